@@ -1,0 +1,11 @@
+//! The contract between `bake` and `runtime`.
+//!
+//! - [`scene`]: the scene description of the original project (Unity-exported JSON), read with its quirks.
+//! - [`pack`]: the baked pack: a fixed header, aligned blobs and a MessagePack manifest, with a reader that
+//!   validates every offset, length, count and enum before anything is handed out.
+//!
+//! This crate has no GPU code and no importers. It is the only place that turns raw bytes into typed data
+//! (see `pack::reader`), so the `unsafe` of memory mapping lives here too.
+
+pub mod pack;
+pub mod scene;

@@ -1,0 +1,245 @@
+//! The manifest: what a pack holds, serialised as MessagePack with named fields.
+//!
+//! Indices (`mesh`, `material`, `texture`, `blob`) point into the manifest's own lists; the reader checks
+//! every one of them. Vectors keep the order bake produced, which is deterministic (scene order, then
+//! first reference), so two bakes of the same input give the same bytes.
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Tool and version that wrote the pack, e.g. "bake 0.1.0".
+    pub generator: String,
+    pub objects: Vec<Object>,
+    pub meshes: Vec<Mesh>,
+    pub materials: Vec<Material>,
+    pub textures: Vec<Texture>,
+    /// Filled by the writer.
+    pub blobs: Vec<Blob>,
+}
+
+/// A range of bytes in the file.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Blob {
+    /// Bytes from the start of the file; a multiple of `BLOB_ALIGN`.
+    pub offset: u64,
+    pub length: u64,
+    /// blake3 of the blob's bytes, checked by `Pack::verify_contents`.
+    pub hash: [u8; 32],
+}
+
+/// One placed thing of the scene: a mesh instance, a light, or both.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Object {
+    pub name: String,
+    /// Column-major 4x4, metres; maps object space to world space (right-handed, Y up).
+    pub world_from_object: [f32; 16],
+    pub mesh: Option<MeshInstance>,
+    pub lights: Vec<Light>,
+    /// False: drawn in the forward pass (the original's `isDeferred`).
+    pub deferred: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct MeshInstance {
+    pub mesh: u32,
+    /// One material per sub-mesh of `mesh`, in the same order (an object may override the mesh's own).
+    pub materials: Vec<u32>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum IndexFormat {
+    U16,
+    U32,
+}
+
+impl IndexFormat {
+    pub fn size(self) -> u64 {
+        match self {
+            IndexFormat::U16 => 2,
+            IndexFormat::U32 => 4,
+        }
+    }
+}
+
+/// Geometry stored once however many objects use it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mesh {
+    /// Where it came from (source path, or `shape:sphere`), for messages and `bake dump`.
+    pub name: String,
+    /// Blob of `Vertex` records (see `pack::Vertex`), all sub-meshes back to back.
+    pub vertex_blob: u32,
+    /// Blob of indices in `index_format`, relative to each sub-mesh's `base_vertex`.
+    pub index_blob: u32,
+    pub index_format: IndexFormat,
+    pub submeshes: Vec<SubMesh>,
+    /// Metres, object space.
+    pub aabb_min: [f32; 3],
+    pub aabb_max: [f32; 3],
+}
+
+/// The triangles of one material.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SubMesh {
+    /// The material the source assigned; objects list theirs in `MeshInstance::materials`.
+    pub material: u32,
+    /// First vertex in the mesh's vertex blob; indices are relative to it.
+    pub base_vertex: u32,
+    pub vertex_count: u32,
+    /// First index in the mesh's index blob; a triangle list.
+    pub first_index: u32,
+    pub index_count: u32,
+    /// Metres, object space.
+    pub aabb_min: [f32; 3],
+    pub aabb_max: [f32; 3],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum AlphaMode {
+    Opaque,
+    /// Discard where alpha < cutoff; cutoff in [0, 1].
+    Mask {
+        cutoff: f32,
+    },
+    Blend,
+}
+
+/// One channel of a texture (0 = R .. 3 = A).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TextureChannel {
+    pub texture: u32,
+    pub channel: u8,
+}
+
+/// Metallic-roughness PBR material (glTF 2.0's model). Texture values multiply the factors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Material {
+    pub name: String,
+    /// Linear RGBA, [0, 1].
+    pub base_color_factor: [f32; 4],
+    /// A `Bc7RgbaUnormSrgb` texture.
+    pub base_color: Option<u32>,
+    /// A `Bc5RgUnorm` texture: tangent-space X, Y; Z is rebuilt.
+    pub normal: Option<u32>,
+    /// Scales the normal map's X and Y.
+    pub normal_scale: f32,
+    /// [0, 1].
+    pub metallic_factor: f32,
+    /// Perceptual roughness, [0, 1].
+    pub roughness_factor: f32,
+    pub metallic: Option<TextureChannel>,
+    pub roughness: Option<TextureChannel>,
+    pub occlusion: Option<TextureChannel>,
+    /// [0, 1]: 0 ignores the occlusion texture.
+    pub occlusion_strength: f32,
+    /// Linear RGB, in units of the base colour's radiance scale (glTF's emissive x emissive_strength).
+    pub emissive_factor: [f32; 3],
+    /// A `Bc7RgbaUnormSrgb` texture.
+    pub emissive: Option<u32>,
+    pub alpha_mode: AlphaMode,
+    pub double_sided: bool,
+}
+
+impl Default for Material {
+    /// glTF's default material: white, fully rough dielectric.
+    fn default() -> Self {
+        Material {
+            name: String::new(),
+            base_color_factor: [1.0; 4],
+            base_color: None,
+            normal: None,
+            normal_scale: 1.0,
+            metallic_factor: 1.0,
+            roughness_factor: 1.0,
+            metallic: None,
+            roughness: None,
+            occlusion: None,
+            occlusion_strength: 1.0,
+            emissive_factor: [0.0; 3],
+            emissive: None,
+            alpha_mode: AlphaMode::Opaque,
+            double_sided: false,
+        }
+    }
+}
+
+/// Block-compressed formats, named after their `wgpu::TextureFormat`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TextureFormat {
+    Bc7RgbaUnormSrgb,
+    Bc7RgbaUnorm,
+    Bc5RgUnorm,
+    Bc4RUnorm,
+}
+
+impl TextureFormat {
+    /// Bytes per 4x4 block.
+    pub fn block_bytes(self) -> u64 {
+        match self {
+            TextureFormat::Bc4RUnorm => 8,
+            _ => 16,
+        }
+    }
+
+    pub fn channels(self) -> u8 {
+        match self {
+            TextureFormat::Bc4RUnorm => 1,
+            TextureFormat::Bc5RgUnorm => 2,
+            _ => 4,
+        }
+    }
+
+    /// Bytes of one mip level of `width` x `height` texels.
+    pub fn level_bytes(self, width: u32, height: u32) -> u64 {
+        u64::from(width.div_ceil(4)) * u64::from(height.div_ceil(4)) * self.block_bytes()
+    }
+}
+
+/// A block-compressed texture with its full mip chain in one blob.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Texture {
+    /// Source path (relative to the bake root), for messages and `bake dump`.
+    pub name: String,
+    pub format: TextureFormat,
+    /// Texels of mip 0.
+    pub width: u32,
+    pub height: u32,
+    /// Some source alpha is below 1.
+    pub has_alpha: bool,
+    pub blob: u32,
+    /// Level 0 first, each half the previous (rounded down, at least 1), down to 1x1.
+    pub mips: Vec<MipLevel>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct MipLevel {
+    /// Bytes from the start of the texture's blob.
+    pub offset: u64,
+    pub length: u64,
+}
+
+/// A light as the original project describes it.
+///
+/// The original gave colours without intensity; they are kept as given here (linear RGB). Physical units
+/// and the attenuation mapping come with the scene-semantics work and are documented there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Light {
+    /// Linear RGB as written in the scene file.
+    pub color: [f32; 3],
+    pub kind: LightKind,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum LightKind {
+    /// At the object's position.
+    Point,
+    /// At the object's position. `direction`: unit, world space, the way the light travels.
+    /// Cosines of the inner and outer cone half-angles, outer <= inner.
+    Spot {
+        direction: [f32; 3],
+        cos_inner: f32,
+        cos_outer: f32,
+    },
+    /// `direction`: unit, world space, the way the light travels.
+    Directional { direction: [f32; 3] },
+}

@@ -1,0 +1,483 @@
+//! The validating reader. Nothing in a pack is trusted: [`Pack::from_bytes`] checks the header, the
+//! manifest hash, and every index, offset, length, count and enum; only then are slices handed out.
+//! This is the one place where bytes become typed data (`bytemuck`, checked) and where the file is mapped.
+
+use std::path::{Path, PathBuf};
+
+use super::{
+    BLOB_ALIGN, FORMAT_VERSION, HEADER_SIZE, Header, IndexFormat, MAGIC, MAX_MANIFEST_BYTES,
+    Manifest, Mesh, Texture, TextureChannel, TextureFormat, Vertex, short_hash,
+};
+
+/// Largest texture side a pack may declare, in texels (wgpu's guaranteed 2D limit is 8192; BC data of
+/// larger sides is still carried, the runtime decides).
+const MAX_TEXTURE_SIDE: u32 = 16384;
+
+#[derive(Debug, thiserror::Error)]
+pub enum PackError {
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}: {source}", path.display())]
+    At {
+        path: PathBuf,
+        source: Box<PackError>,
+    },
+    #[error("not a pack: {0}")]
+    NotAPack(&'static str),
+    #[error(
+        "pack format version {found} is not supported (this build reads version {FORMAT_VERSION})"
+    )]
+    Version { found: u32 },
+    #[error("file is {actual} bytes but its header says {expected}: truncated or extended")]
+    Length { expected: u64, actual: u64 },
+    #[error("manifest range {offset}+{len} is outside the file")]
+    ManifestRange { offset: u64, len: u64 },
+    #[error("manifest hash mismatch: the manifest is corrupt")]
+    ManifestHash,
+    #[error("manifest does not decode: {0}")]
+    ManifestDecode(String),
+    #[error("invalid manifest: {0}")]
+    Invalid(String),
+    #[error("blob {blob}: contents do not match their hash")]
+    BlobHash { blob: u32 },
+    #[error("blob {blob} is not aligned in memory for {what}")]
+    Misaligned { blob: u32, what: &'static str },
+}
+
+type Result<T> = std::result::Result<T, PackError>;
+
+fn invalid(message: String) -> PackError {
+    PackError::Invalid(message)
+}
+
+/// A validated pack over any byte storage: a memory mapping (`Pack::open`), a `Vec<u8>`, or a slice.
+#[derive(Debug)]
+pub struct Pack<B: AsRef<[u8]>> {
+    bytes: B,
+    manifest: Manifest,
+}
+
+impl Pack<memmap2::Mmap> {
+    /// Maps `path` read-only and validates it.
+    pub fn open(path: &Path) -> Result<Self> {
+        let io = |source| PackError::Io {
+            path: path.to_owned(),
+            source,
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        // SAFETY: the mapping is read-only and private to this process; the pack format tells writers to
+        // replace a pack by renaming a new file over it, never by writing into it, so the mapped bytes do
+        // not change under us. Every byte is still validated before use, so even a concurrent writer could
+        // at worst produce garbage values, not out-of-bounds access.
+        let map = unsafe { memmap2::Mmap::map(&file) }.map_err(io)?;
+        Pack::from_bytes(map).map_err(|e| PackError::At {
+            path: path.to_owned(),
+            source: Box::new(e),
+        })
+    }
+}
+
+impl<B: AsRef<[u8]>> Pack<B> {
+    pub fn from_bytes(bytes: B) -> Result<Self> {
+        let manifest = validate(bytes.as_ref())?;
+        Ok(Pack { bytes, manifest })
+    }
+
+    pub fn manifest(&self) -> &Manifest {
+        &self.manifest
+    }
+
+    /// The whole file.
+    pub fn bytes(&self) -> &[u8] {
+        self.bytes.as_ref()
+    }
+
+    /// The bytes of blob `index`.
+    pub fn blob(&self, index: u32) -> Result<&[u8]> {
+        let blob = self
+            .manifest
+            .blobs
+            .get(index as usize)
+            .ok_or_else(|| invalid(format!("blob {index} does not exist")))?;
+        // Ranges were checked by `validate`.
+        Ok(&self.bytes()[blob.offset as usize..(blob.offset + blob.length) as usize])
+    }
+
+    /// A mesh's vertices, cast in place (no copy).
+    pub fn vertices(&self, mesh: &Mesh) -> Result<&[Vertex]> {
+        bytemuck::try_cast_slice(self.blob(mesh.vertex_blob)?).map_err(|_| PackError::Misaligned {
+            blob: mesh.vertex_blob,
+            what: "vertices",
+        })
+    }
+
+    /// A mesh's index bytes, in `mesh.index_format`.
+    pub fn index_bytes(&self, mesh: &Mesh) -> Result<&[u8]> {
+        self.blob(mesh.index_blob)
+    }
+
+    /// Indices widened to u32 (for tools and tests; the runtime uploads `index_bytes` as they are).
+    pub fn indices_u32(&self, mesh: &Mesh) -> Result<Vec<u32>> {
+        let bytes = self.index_bytes(mesh)?;
+        Ok(match mesh.index_format {
+            IndexFormat::U16 => bytes
+                .chunks_exact(2)
+                .map(|c| u32::from(u16::from_le_bytes([c[0], c[1]])))
+                .collect(),
+            IndexFormat::U32 => bytes
+                .chunks_exact(4)
+                .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                .collect(),
+        })
+    }
+
+    /// The BC blocks of one mip level.
+    pub fn mip(&self, texture: &Texture, level: usize) -> Result<&[u8]> {
+        let mip = texture
+            .mips
+            .get(level)
+            .ok_or_else(|| invalid(format!("texture {}: no mip level {level}", texture.name)))?;
+        let blob = self.blob(texture.blob)?;
+        Ok(&blob[mip.offset as usize..(mip.offset + mip.length) as usize])
+    }
+
+    /// Reads every blob: checks its hash, that every index stays inside its sub-mesh and that vertex
+    /// data is finite. `from_bytes` does not do this because it touches the whole file.
+    pub fn verify_contents(&self) -> Result<()> {
+        for (index, blob) in self.manifest.blobs.iter().enumerate() {
+            let bytes = self.blob(index as u32)?;
+            if blake3::hash(bytes).as_bytes() != &blob.hash {
+                return Err(PackError::BlobHash { blob: index as u32 });
+            }
+            debug_assert_eq!(bytes.len() as u64, blob.length);
+        }
+        for (m, mesh) in self.manifest.meshes.iter().enumerate() {
+            let vertices = self.vertices(mesh)?;
+            if let Some(v) = vertices.iter().position(|v| !vertex_is_finite(v)) {
+                return Err(invalid(format!(
+                    "mesh {m} ({}): vertex {v} is not finite",
+                    mesh.name
+                )));
+            }
+            let indices = self.indices_u32(mesh)?;
+            for (s, sub) in mesh.submeshes.iter().enumerate() {
+                let range = sub.first_index as usize..(sub.first_index + sub.index_count) as usize;
+                if let Some(&bad) = indices[range].iter().find(|&&i| i >= sub.vertex_count) {
+                    return Err(invalid(format!(
+                        "mesh {m} ({}): sub-mesh {s} has index {bad} but {} vertices",
+                        mesh.name, sub.vertex_count
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn vertex_is_finite(v: &Vertex) -> bool {
+    v.position
+        .iter()
+        .chain(&v.normal)
+        .chain(&v.tangent)
+        .chain(&v.uv)
+        .all(|x| x.is_finite())
+}
+
+fn validate(bytes: &[u8]) -> Result<Manifest> {
+    if bytes.len() < HEADER_SIZE {
+        return Err(PackError::NotAPack("shorter than the header"));
+    }
+    let header: Header = bytemuck::pod_read_unaligned(&bytes[..HEADER_SIZE]);
+    if header.magic != MAGIC {
+        return Err(PackError::NotAPack("wrong magic bytes"));
+    }
+    if header.version != FORMAT_VERSION {
+        return Err(PackError::Version {
+            found: header.version,
+        });
+    }
+    if header.header_size as usize != HEADER_SIZE {
+        return Err(invalid(format!(
+            "header size {} (expected {HEADER_SIZE})",
+            header.header_size
+        )));
+    }
+    let file_len = bytes.len() as u64;
+    if header.total_len != file_len {
+        return Err(PackError::Length {
+            expected: header.total_len,
+            actual: file_len,
+        });
+    }
+    let manifest_end = header.manifest_offset.checked_add(header.manifest_len);
+    if header.manifest_offset < HEADER_SIZE as u64
+        || header.manifest_len > MAX_MANIFEST_BYTES
+        || manifest_end.is_none_or(|end| end > file_len)
+    {
+        return Err(PackError::ManifestRange {
+            offset: header.manifest_offset,
+            len: header.manifest_len,
+        });
+    }
+    let manifest_bytes = &bytes
+        [header.manifest_offset as usize..(header.manifest_offset + header.manifest_len) as usize];
+    if short_hash(manifest_bytes) != header.manifest_hash {
+        return Err(PackError::ManifestHash);
+    }
+    let manifest: Manifest = rmp_serde::from_slice(manifest_bytes)
+        .map_err(|e| PackError::ManifestDecode(e.to_string()))?;
+    validate_manifest(&manifest, header.manifest_offset)?;
+    Ok(manifest)
+}
+
+/// Checks every cross-reference and range of the manifest; `blob_limit` is where the blob area ends.
+fn validate_manifest(m: &Manifest, blob_limit: u64) -> Result<()> {
+    let mut previous_end = HEADER_SIZE as u64;
+    for (i, blob) in m.blobs.iter().enumerate() {
+        let end = blob.offset.checked_add(blob.length);
+        if blob.offset % BLOB_ALIGN != 0
+            || blob.offset < previous_end
+            || end.is_none_or(|end| end > blob_limit)
+        {
+            return Err(invalid(format!(
+                "blob {i} at {}+{} is misaligned, overlapping or outside the blob area",
+                blob.offset, blob.length
+            )));
+        }
+        previous_end = blob.offset + blob.length;
+    }
+    let blob_len = |index: u32, what: &str| -> Result<u64> {
+        m.blobs
+            .get(index as usize)
+            .map(|b| b.length)
+            .ok_or_else(|| invalid(format!("{what}: blob {index} does not exist")))
+    };
+    for (t, texture) in m.textures.iter().enumerate() {
+        validate_texture(texture, blob_len(texture.blob, &format!("texture {t}"))?)
+            .map_err(|e| invalid(format!("texture {t} ({}): {e}", texture.name)))?;
+    }
+    for (i, material) in m.materials.iter().enumerate() {
+        validate_material(m, material)
+            .map_err(|e| invalid(format!("material {i} ({}): {e}", material.name)))?;
+    }
+    for (i, mesh) in m.meshes.iter().enumerate() {
+        let vertex_bytes = blob_len(mesh.vertex_blob, &format!("mesh {i}"))?;
+        let index_bytes = blob_len(mesh.index_blob, &format!("mesh {i}"))?;
+        validate_mesh(mesh, vertex_bytes, index_bytes, m.materials.len())
+            .map_err(|e| invalid(format!("mesh {i} ({}): {e}", mesh.name)))?;
+    }
+    for (i, object) in m.objects.iter().enumerate() {
+        validate_object(m, object)
+            .map_err(|e| invalid(format!("object {i} ({}): {e}", object.name)))?;
+    }
+    Ok(())
+}
+
+fn finite(values: &[f32], what: &str) -> std::result::Result<(), String> {
+    match values.iter().all(|v| v.is_finite()) {
+        true => Ok(()),
+        false => Err(format!("{what} is not finite")),
+    }
+}
+
+fn unit_direction(d: &[f32; 3], what: &str) -> std::result::Result<(), String> {
+    finite(d, what)?;
+    let len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    match (len2 - 1.0).abs() < 1e-3 {
+        true => Ok(()),
+        false => Err(format!("{what} is not unit length")),
+    }
+}
+
+fn validate_texture(t: &Texture, blob_len: u64) -> std::result::Result<(), String> {
+    if t.width == 0 || t.height == 0 || t.width > MAX_TEXTURE_SIDE || t.height > MAX_TEXTURE_SIDE {
+        return Err(format!(
+            "size {}x{} outside 1..={MAX_TEXTURE_SIDE}",
+            t.width, t.height
+        ));
+    }
+    let levels = 32 - t.width.max(t.height).leading_zeros();
+    if t.mips.len() != levels as usize {
+        return Err(format!(
+            "{} mip levels, a full chain has {levels}",
+            t.mips.len()
+        ));
+    }
+    for (level, mip) in t.mips.iter().enumerate() {
+        let (w, h) = ((t.width >> level).max(1), (t.height >> level).max(1));
+        let expected = t.format.level_bytes(w, h);
+        if mip.length != expected
+            || mip
+                .offset
+                .checked_add(mip.length)
+                .is_none_or(|end| end > blob_len)
+        {
+            return Err(format!(
+                "mip {level} at {}+{} (expected {expected} bytes within the blob's {blob_len})",
+                mip.offset, mip.length
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn validate_material(m: &Manifest, mat: &super::Material) -> std::result::Result<(), String> {
+    let texture =
+        |index: u32, what: &str, formats: &[TextureFormat]| -> std::result::Result<(), String> {
+            match m.textures.get(index as usize) {
+                None => Err(format!("{what} texture {index} does not exist")),
+                Some(t) if !formats.contains(&t.format) => {
+                    Err(format!("{what} texture has format {:?}", t.format))
+                }
+                Some(_) => Ok(()),
+            }
+        };
+    let channel = |c: &TextureChannel, what: &str| -> std::result::Result<(), String> {
+        match m.textures.get(c.texture as usize) {
+            None => Err(format!("{what} texture {} does not exist", c.texture)),
+            Some(t) if c.channel >= t.format.channels() => Err(format!(
+                "{what} reads channel {} of a {:?} texture",
+                c.channel, t.format
+            )),
+            Some(_) => Ok(()),
+        }
+    };
+    let srgb = [TextureFormat::Bc7RgbaUnormSrgb];
+    if let Some(t) = mat.base_color {
+        texture(t, "base colour", &srgb)?;
+    }
+    if let Some(t) = mat.emissive {
+        texture(t, "emissive", &srgb)?;
+    }
+    if let Some(t) = mat.normal {
+        texture(t, "normal", &[TextureFormat::Bc5RgUnorm])?;
+    }
+    for (c, what) in [
+        (&mat.metallic, "metallic"),
+        (&mat.roughness, "roughness"),
+        (&mat.occlusion, "occlusion"),
+    ] {
+        if let Some(c) = c {
+            channel(c, what)?;
+        }
+    }
+    finite(&mat.base_color_factor, "base colour factor")?;
+    finite(&mat.emissive_factor, "emissive factor")?;
+    let scalars = [
+        mat.normal_scale,
+        mat.metallic_factor,
+        mat.roughness_factor,
+        mat.occlusion_strength,
+    ];
+    finite(&scalars, "a scalar factor")?;
+    if let super::AlphaMode::Mask { cutoff } = mat.alpha_mode {
+        finite(&[cutoff], "alpha cutoff")?;
+    }
+    Ok(())
+}
+
+fn validate_mesh(
+    mesh: &Mesh,
+    vertex_bytes: u64,
+    index_bytes: u64,
+    materials: usize,
+) -> std::result::Result<(), String> {
+    let stride = std::mem::size_of::<Vertex>() as u64;
+    if vertex_bytes % stride != 0 {
+        return Err(format!(
+            "vertex blob of {vertex_bytes} bytes is not a whole number of vertices"
+        ));
+    }
+    let vertices = vertex_bytes / stride;
+    let index_size = mesh.index_format.size();
+    if index_bytes % index_size != 0 {
+        return Err(format!(
+            "index blob of {index_bytes} bytes is not a whole number of indices"
+        ));
+    }
+    let indices = index_bytes / index_size;
+    finite(&mesh.aabb_min, "bounds")?;
+    finite(&mesh.aabb_max, "bounds")?;
+    for (s, sub) in mesh.submeshes.iter().enumerate() {
+        let vertex_end = u64::from(sub.base_vertex) + u64::from(sub.vertex_count);
+        let index_end = u64::from(sub.first_index) + u64::from(sub.index_count);
+        if vertex_end > vertices {
+            return Err(format!(
+                "sub-mesh {s}: vertices up to {vertex_end} but the blob holds {vertices}"
+            ));
+        }
+        if index_end > indices || sub.index_count % 3 != 0 {
+            return Err(format!(
+                "sub-mesh {s}: indices up to {index_end} (count {}) but the blob holds {indices}",
+                sub.index_count
+            ));
+        }
+        if mesh.index_format == IndexFormat::U16 && sub.vertex_count > 1 << 16 {
+            return Err(format!(
+                "sub-mesh {s}: {} vertices cannot use 16-bit indices",
+                sub.vertex_count
+            ));
+        }
+        if sub.material as usize >= materials {
+            return Err(format!(
+                "sub-mesh {s}: material {} does not exist",
+                sub.material
+            ));
+        }
+        finite(&sub.aabb_min, "sub-mesh bounds")?;
+        finite(&sub.aabb_max, "sub-mesh bounds")?;
+    }
+    Ok(())
+}
+
+fn validate_object(m: &Manifest, object: &super::Object) -> std::result::Result<(), String> {
+    finite(&object.world_from_object, "transform")?;
+    if let Some(instance) = &object.mesh {
+        let mesh = m
+            .meshes
+            .get(instance.mesh as usize)
+            .ok_or_else(|| format!("mesh {} does not exist", instance.mesh))?;
+        if instance.materials.len() != mesh.submeshes.len() {
+            return Err(format!(
+                "{} materials for {} sub-meshes",
+                instance.materials.len(),
+                mesh.submeshes.len()
+            ));
+        }
+        if let Some(bad) = instance
+            .materials
+            .iter()
+            .find(|&&i| i as usize >= m.materials.len())
+        {
+            return Err(format!("material {bad} does not exist"));
+        }
+    }
+    for light in &object.lights {
+        finite(&light.color, "light colour")?;
+        match &light.kind {
+            super::LightKind::Point => {}
+            super::LightKind::Directional { direction } => {
+                unit_direction(direction, "light direction")?
+            }
+            super::LightKind::Spot {
+                direction,
+                cos_inner,
+                cos_outer,
+            } => {
+                unit_direction(direction, "spot direction")?;
+                let ok = (-1.0..=1.0).contains(cos_inner)
+                    && (-1.0..=1.0).contains(cos_outer)
+                    && cos_outer <= cos_inner;
+                if !ok {
+                    return Err(format!(
+                        "spot cone cosines inner {cos_inner}, outer {cos_outer}"
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,324 @@
+use super::*;
+
+/// A small but complete pack: one triangle mesh, one BC4 texture with its mip chain, one material and
+/// one object with a light. Returns the file's bytes.
+fn sample_pack() -> Vec<u8> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sample.pack");
+    let mut writer = PackWriter::create(&path).unwrap();
+    let vertices: Vec<Vertex> = (0..3)
+        .map(|i| Vertex {
+            position: [i as f32, (i * i) as f32, 0.0],
+            normal: [0.0, 0.0, 1.0],
+            tangent: [1.0, 0.0, 0.0, 1.0],
+            uv: [i as f32 * 0.5, 0.0],
+        })
+        .collect();
+    let vertex_blob = writer.add_blob(bytemuck::cast_slice(&vertices)).unwrap();
+    let index_blob = writer
+        .add_blob(bytemuck::cast_slice(&[0u16, 1, 2, 0]))
+        .unwrap();
+    // 8x4 texels: mips 8x4, 4x2, 2x1, 1x1 -> 2, 1, 1, 1 BC4 blocks.
+    let format = TextureFormat::Bc4RUnorm;
+    let mut texels = Vec::new();
+    let mut mips = Vec::new();
+    for (w, h) in [(8, 4), (4, 2), (2, 1), (1, 1)] {
+        let length = format.level_bytes(w, h);
+        mips.push(MipLevel {
+            offset: texels.len() as u64,
+            length,
+        });
+        texels.extend((0..length).map(|b| b as u8));
+    }
+    let texture_blob = writer.add_blob(&texels).unwrap();
+    let manifest = Manifest {
+        generator: "test".into(),
+        objects: vec![Object {
+            name: "tri".into(),
+            world_from_object: [
+                1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.,
+            ],
+            mesh: Some(MeshInstance {
+                mesh: 0,
+                materials: vec![0],
+            }),
+            lights: vec![Light {
+                color: [1.0, 0.5, 0.25],
+                kind: LightKind::Directional {
+                    direction: [0.0, -1.0, 0.0],
+                },
+            }],
+            deferred: true,
+        }],
+        meshes: vec![Mesh {
+            name: "tri".into(),
+            vertex_blob,
+            index_blob,
+            index_format: IndexFormat::U16,
+            submeshes: vec![SubMesh {
+                material: 0,
+                base_vertex: 0,
+                vertex_count: 3,
+                first_index: 0,
+                index_count: 3,
+                aabb_min: [0.0; 3],
+                aabb_max: [2.0, 4.0, 0.0],
+            }],
+            aabb_min: [0.0; 3],
+            aabb_max: [2.0, 4.0, 0.0],
+        }],
+        materials: vec![Material {
+            name: "m".into(),
+            roughness: Some(TextureChannel {
+                texture: 0,
+                channel: 0,
+            }),
+            ..Material::default()
+        }],
+        textures: vec![Texture {
+            name: "rough.png".into(),
+            format,
+            width: 8,
+            height: 4,
+            has_alpha: false,
+            blob: texture_blob,
+            mips,
+        }],
+        blobs: Vec::new(),
+    };
+    writer.finish(manifest).unwrap();
+    std::fs::read(&path).unwrap()
+}
+
+/// Rewrites the manifest of a valid pack (keeping a correct hash) to reach the semantic checks.
+fn with_manifest(bytes: &[u8], edit: impl FnOnce(&mut Manifest)) -> Vec<u8> {
+    let mut manifest = Pack::from_bytes(bytes).unwrap().manifest().clone();
+    edit(&mut manifest);
+    let encoded = rmp_serde::to_vec_named(&manifest).unwrap();
+    let mut header: Header = bytemuck::pod_read_unaligned(&bytes[..HEADER_SIZE]);
+    let mut out = bytes[..header.manifest_offset as usize].to_vec();
+    out.extend_from_slice(&encoded);
+    header.manifest_len = encoded.len() as u64;
+    header.total_len = out.len() as u64;
+    header.manifest_hash = short_hash(&encoded);
+    out[..HEADER_SIZE].copy_from_slice(bytemuck::bytes_of(&header));
+    out
+}
+
+#[test]
+fn round_trip_keeps_manifest_and_blobs() {
+    let bytes = sample_pack();
+    let pack = Pack::from_bytes(bytes.as_slice()).unwrap();
+    pack.verify_contents().unwrap();
+    let m = pack.manifest();
+    assert_eq!(m.blobs.len(), 3);
+    assert!(m.blobs.iter().all(|b| b.offset % BLOB_ALIGN == 0));
+    let mesh = &m.meshes[0];
+    assert_eq!(pack.indices_u32(mesh).unwrap(), vec![0, 1, 2, 0]);
+    let vertices = pack.vertices(mesh).unwrap();
+    assert_eq!(vertices[2].position, [2.0, 4.0, 0.0]);
+    assert_eq!(pack.mip(&m.textures[0], 0).unwrap().len(), 16);
+    assert_eq!(
+        pack.mip(&m.textures[0], 3).unwrap(),
+        &[0, 1, 2, 3, 4, 5, 6, 7]
+    );
+    assert!(pack.mip(&m.textures[0], 4).is_err());
+}
+
+#[test]
+fn writer_replaces_the_target_only_on_finish() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("out.pack");
+    std::fs::write(&path, b"previous").unwrap();
+    let mut writer = PackWriter::create(&path).unwrap();
+    writer.add_blob(&[1, 2, 3]).unwrap();
+    drop(writer); // an abandoned bake
+    assert_eq!(std::fs::read(&path).unwrap(), b"previous");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "the temporary file is removed"
+    );
+}
+
+#[test]
+fn every_truncation_is_an_error() {
+    let bytes = sample_pack();
+    for len in (0..bytes.len()).step_by(3).chain([bytes.len() - 1]) {
+        assert!(
+            Pack::from_bytes(&bytes[..len]).is_err(),
+            "truncated to {len} bytes was accepted"
+        );
+    }
+}
+
+/// A small xorshift generator: the corruption test must be reproducible.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+}
+
+#[test]
+fn random_byte_flips_never_panic() {
+    let bytes = sample_pack();
+    let header: Header = bytemuck::pod_read_unaligned(&bytes[..HEADER_SIZE]);
+    let manifest_start = header.manifest_offset as usize;
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let (mut rejected, mut accepted) = (0, 0);
+    for round in 0..3000 {
+        let mut corrupt = bytes.clone();
+        for _ in 0..1 + rng.next() % 4 {
+            // Aim a third of the flips at the header and the manifest, where structure lives.
+            let at = match round % 3 {
+                0 => (rng.next() % HEADER_SIZE as u64) as usize,
+                1 => manifest_start + (rng.next() as usize % (bytes.len() - manifest_start)),
+                _ => (rng.next() as usize) % bytes.len(),
+            };
+            corrupt[at] ^= 1 << (rng.next() % 8);
+        }
+        match Pack::from_bytes(corrupt.as_slice()) {
+            Err(_) => rejected += 1,
+            Ok(pack) => {
+                accepted += 1;
+                // Whatever was accepted must be safe to use.
+                let _ = pack.verify_contents();
+                for mesh in &pack.manifest().meshes {
+                    let _ = pack.vertices(mesh);
+                    let _ = pack.indices_u32(mesh);
+                }
+                for texture in &pack.manifest().textures {
+                    for level in 0..texture.mips.len() {
+                        pack.mip(texture, level).unwrap();
+                    }
+                }
+            }
+        }
+    }
+    // Header and manifest flips are always caught (magic, lengths, or the manifest hash).
+    assert!(
+        rejected >= 2000,
+        "only {rejected} of 3000 corruptions rejected ({accepted} accepted)"
+    );
+}
+
+#[test]
+fn blob_corruption_is_caught_by_verify() {
+    let mut bytes = sample_pack();
+    let pack = Pack::from_bytes(bytes.as_slice()).unwrap();
+    let at = pack.manifest().blobs[2].offset as usize + 5;
+    bytes[at] ^= 0x40;
+    let pack = Pack::from_bytes(bytes.as_slice()).unwrap();
+    assert!(matches!(
+        pack.verify_contents(),
+        Err(PackError::BlobHash { blob: 2 })
+    ));
+}
+
+#[test]
+fn semantic_errors_name_the_problem() {
+    let bytes = sample_pack();
+    let cases: Vec<(Box<dyn FnOnce(&mut Manifest)>, &str)> = vec![
+        (
+            Box::new(|m| {
+                m.materials[0].roughness = Some(TextureChannel {
+                    texture: 0,
+                    channel: 1,
+                })
+            }),
+            "channel 1",
+        ),
+        (
+            Box::new(|m| m.materials[0].base_color = Some(0)),
+            "base colour texture has format",
+        ),
+        (
+            Box::new(|m| m.meshes[0].submeshes[0].vertex_count = 4),
+            "vertices up to 4",
+        ),
+        (
+            Box::new(|m| m.meshes[0].submeshes[0].index_count = 6),
+            "indices up to 6",
+        ),
+        (
+            Box::new(|m| m.meshes[0].submeshes[0].material = 7),
+            "material 7 does not exist",
+        ),
+        (
+            Box::new(|m| {
+                m.objects[0].mesh = Some(MeshInstance {
+                    mesh: 3,
+                    materials: vec![],
+                })
+            }),
+            "mesh 3",
+        ),
+        (
+            Box::new(|m| m.objects[0].mesh.as_mut().unwrap().materials.push(0)),
+            "2 materials for 1 sub-meshes",
+        ),
+        (
+            Box::new(|m| m.objects[0].world_from_object[3] = f32::NAN),
+            "transform is not finite",
+        ),
+        (
+            Box::new(|m| m.textures[0].mips.pop().map(drop).unwrap()),
+            "full chain has 4",
+        ),
+        (
+            Box::new(|m| m.textures[0].mips[1].offset = 1 << 40),
+            "mip 1",
+        ),
+        (
+            Box::new(|m| m.blobs[1].offset = m.blobs[0].offset),
+            "overlapping",
+        ),
+        (
+            Box::new(|m| m.blobs[2].length = 1 << 50),
+            "outside the blob area",
+        ),
+        (
+            Box::new(|m| {
+                m.objects[0].lights[0].kind = LightKind::Directional {
+                    direction: [0.0; 3],
+                }
+            }),
+            "not unit length",
+        ),
+    ];
+    for (edit, expected) in cases {
+        let corrupt = with_manifest(&bytes, edit);
+        let error = Pack::from_bytes(corrupt.as_slice())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains(expected),
+            "expected {expected:?} in {error:?}"
+        );
+    }
+}
+
+#[test]
+fn header_errors_are_specific() {
+    let bytes = sample_pack();
+    let mut wrong_version = bytes.clone();
+    wrong_version[8] = 99;
+    assert!(matches!(
+        Pack::from_bytes(wrong_version.as_slice()),
+        Err(PackError::Version { found: 99 })
+    ));
+    let mut extended = bytes.clone();
+    extended.push(0);
+    assert!(matches!(
+        Pack::from_bytes(extended.as_slice()),
+        Err(PackError::Length { .. })
+    ));
+    assert!(matches!(
+        Pack::from_bytes(&b"PNG....."[..]),
+        Err(PackError::NotAPack(_))
+    ));
+}
