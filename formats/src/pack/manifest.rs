@@ -78,11 +78,10 @@ pub struct Mesh {
     pub aabb_max: [f32; 3],
 }
 
-/// The triangles of one material.
+/// The triangles of one material. Which material is the object's choice (`MeshInstance::materials`),
+/// so a mesh shared by objects with different materials is stored once.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SubMesh {
-    /// The material the source assigned; objects list theirs in `MeshInstance::materials`.
-    pub material: u32,
     /// First vertex in the mesh's vertex blob; indices are relative to it.
     pub base_vertex: u32,
     pub vertex_count: u32,

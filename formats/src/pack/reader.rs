@@ -15,15 +15,15 @@ const MAX_TEXTURE_SIDE: u32 = 16384;
 
 #[derive(Debug, thiserror::Error)]
 pub enum PackError {
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     At {
         path: PathBuf,
-        source: Box<PackError>,
+        error: Box<PackError>,
     },
     #[error("not a pack: {0}")]
     NotAPack(&'static str),
@@ -63,9 +63,9 @@ pub struct Pack<B: AsRef<[u8]>> {
 impl Pack<memmap2::Mmap> {
     /// Maps `path` read-only and validates it.
     pub fn open(path: &Path) -> Result<Self> {
-        let io = |source| PackError::Io {
+        let io = |error| PackError::Io {
             path: path.to_owned(),
-            source,
+            error,
         };
         let file = std::fs::File::open(path).map_err(io)?;
         // SAFETY: the mapping is read-only and private to this process; the pack format tells writers to
@@ -75,7 +75,7 @@ impl Pack<memmap2::Mmap> {
         let map = unsafe { memmap2::Mmap::map(&file) }.map_err(io)?;
         Pack::from_bytes(map).map_err(|e| PackError::At {
             path: path.to_owned(),
-            source: Box::new(e),
+            error: Box::new(e),
         })
     }
 }
@@ -266,7 +266,7 @@ fn validate_manifest(m: &Manifest, blob_limit: u64) -> Result<()> {
     for (i, mesh) in m.meshes.iter().enumerate() {
         let vertex_bytes = blob_len(mesh.vertex_blob, &format!("mesh {i}"))?;
         let index_bytes = blob_len(mesh.index_blob, &format!("mesh {i}"))?;
-        validate_mesh(mesh, vertex_bytes, index_bytes, m.materials.len())
+        validate_mesh(mesh, vertex_bytes, index_bytes)
             .map_err(|e| invalid(format!("mesh {i} ({}): {e}", mesh.name)))?;
     }
     for (i, object) in m.objects.iter().enumerate() {
@@ -383,7 +383,6 @@ fn validate_mesh(
     mesh: &Mesh,
     vertex_bytes: u64,
     index_bytes: u64,
-    materials: usize,
 ) -> std::result::Result<(), String> {
     let stride = std::mem::size_of::<Vertex>() as u64;
     if vertex_bytes % stride != 0 {
@@ -419,12 +418,6 @@ fn validate_mesh(
             return Err(format!(
                 "sub-mesh {s}: {} vertices cannot use 16-bit indices",
                 sub.vertex_count
-            ));
-        }
-        if sub.material as usize >= materials {
-            return Err(format!(
-                "sub-mesh {s}: material {} does not exist",
-                sub.material
             ));
         }
         finite(&sub.aabb_min, "sub-mesh bounds")?;

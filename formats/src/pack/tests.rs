@@ -56,7 +56,6 @@ fn sample_pack() -> Vec<u8> {
             index_blob,
             index_format: IndexFormat::U16,
             submeshes: vec![SubMesh {
-                material: 0,
                 base_vertex: 0,
                 vertex_count: 3,
                 first_index: 0,
@@ -245,7 +244,7 @@ fn semantic_errors_name_the_problem() {
             "indices up to 6",
         ),
         (
-            Box::new(|m| m.meshes[0].submeshes[0].material = 7),
+            Box::new(|m| m.objects[0].mesh.as_mut().unwrap().materials[0] = 7),
             "material 7 does not exist",
         ),
         (

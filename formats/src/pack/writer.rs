@@ -8,10 +8,10 @@ use super::{BLOB_ALIGN, Blob, FORMAT_VERSION, HEADER_SIZE, Header, MAGIC, Manife
 
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
     #[error("{}: manifest does not encode: {message}", path.display())]
     Encode { path: PathBuf, message: String },
@@ -39,9 +39,9 @@ impl PackWriter {
             .prefix(&format!(".{name}."))
             .suffix(".partial")
             .tempfile_in(dir)
-            .map_err(|source| WriteError::Io {
+            .map_err(|error| WriteError::Io {
                 path: dir.to_owned(),
-                source,
+                error,
             })?;
         let mut writer = PackWriter {
             path: path.to_owned(),
@@ -53,10 +53,10 @@ impl PackWriter {
         Ok(writer)
     }
 
-    fn io(&self, source: std::io::Error) -> WriteError {
+    fn io(&self, error: std::io::Error) -> WriteError {
         WriteError::Io {
             path: self.path.clone(),
-            source,
+            error,
         }
     }
 
@@ -102,9 +102,9 @@ impl PackWriter {
         };
         let total = self.position;
         let path = self.path.clone();
-        let io = |source| WriteError::Io {
+        let io = |error| WriteError::Io {
             path: path.clone(),
-            source,
+            error,
         };
         let mut temp = self.file.into_inner().map_err(|e| io(e.into_error()))?;
         temp.seek(SeekFrom::Start(0)).map_err(io)?;

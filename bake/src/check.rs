@@ -1,0 +1,176 @@
+//! `bake check`: parse a scene and everything it lists, and report every referenced file that is
+//! missing, unreadable, invalid or outside the root, all at once, each with the objects that use it.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use formats::scene::{self, MeshSource};
+
+use crate::BakeError;
+use crate::paths::Root;
+
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Kind {
+    ObjectFile,
+    Mesh,
+    Texture,
+    Settings,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    Missing,
+    /// Present but it cannot be read or parsed; the message says why.
+    Invalid(String),
+    OutsideRoot,
+}
+
+#[derive(Clone, Debug)]
+pub struct Reference {
+    pub kind: Kind,
+    pub status: Status,
+    /// Object names (or "scene") that reference the file, in first-reference order.
+    pub users: Vec<String>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct CheckReport {
+    /// Keyed by the path relative to the root as written after normalisation.
+    pub files: BTreeMap<String, Reference>,
+    pub objects: usize,
+    pub warnings: Vec<String>,
+}
+
+impl CheckReport {
+    pub fn problems(&self) -> impl Iterator<Item = (&String, &Reference)> {
+        self.files.iter().filter(|(_, r)| r.status != Status::Ok)
+    }
+
+    pub fn is_ok(&self) -> bool {
+        self.problems().next().is_none()
+    }
+
+    fn add(&mut self, path: String, kind: Kind, status: impl FnOnce() -> Status, user: &str) {
+        let entry = self.files.entry(path).or_insert_with(|| Reference {
+            kind,
+            status: status(),
+            users: Vec::new(),
+        });
+        if !entry.users.iter().any(|u| u == user) {
+            entry.users.push(user.to_owned());
+        }
+    }
+}
+
+impl std::fmt::Display for CheckReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for (path, r) in &self.files {
+            let status = match &r.status {
+                Status::Ok => "ok".to_string(),
+                Status::Missing => "MISSING".to_string(),
+                Status::OutsideRoot => "OUTSIDE ROOT".to_string(),
+                Status::Invalid(why) => format!("INVALID ({why})"),
+            };
+            let kind = format!("{:?}", r.kind).to_lowercase();
+            writeln!(
+                f,
+                "{status:<8} {path} [{kind}; referenced by {}]",
+                r.users.join(", ")
+            )?;
+        }
+        let problems = self.problems().count();
+        let by_kind = |k: Kind| self.problems().filter(|(_, r)| r.kind == k).count();
+        write!(
+            f,
+            "{} objects, {} referenced files, {problems} problems ({} object files, {} meshes, {} textures, {} settings)",
+            self.objects,
+            self.files.len(),
+            by_kind(Kind::ObjectFile),
+            by_kind(Kind::Mesh),
+            by_kind(Kind::Texture),
+            by_kind(Kind::Settings)
+        )
+    }
+}
+
+fn file_status(path: &Path) -> Status {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => match std::fs::File::open(path) {
+            Ok(_) => Status::Ok,
+            Err(e) => Status::Invalid(e.to_string()),
+        },
+        Ok(_) => Status::Invalid("not a file".into()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Status::Missing,
+        Err(e) => Status::Invalid(e.to_string()),
+    }
+}
+
+/// Checks `scene_path` and everything it references. Only an unreadable or invalid scene file itself
+/// is an `Err`; every other problem is in the report.
+pub fn check(scene_path: &Path, root: &Root) -> Result<CheckReport, BakeError> {
+    let bytes = std::fs::read(scene_path).map_err(|e| BakeError::new(scene_path, e))?;
+    let (scene_file, warnings) =
+        scene::parse_scene(&bytes, scene_path).map_err(|e| BakeError::message(e.to_string()))?;
+    let mut report = CheckReport {
+        warnings: warnings.iter().map(ToString::to_string).collect(),
+        ..CheckReport::default()
+    };
+    let reference = |report: &mut CheckReport,
+                     raw: &str,
+                     kind: Kind,
+                     user: &str|
+     -> Option<std::path::PathBuf> {
+        let key = scene::normalize_path(raw);
+        match root.resolve_raw(raw) {
+            Ok(path) => {
+                report.add(key, kind, || file_status(&path), user);
+                Some(path)
+            }
+            Err(_) => {
+                report.add(key, kind, || Status::OutsideRoot, user);
+                None
+            }
+        }
+    };
+    for (name, raw) in &scene_file.objects {
+        report.objects += 1;
+        let Some(path) = reference(&mut report, raw, Kind::ObjectFile, "scene") else {
+            continue;
+        };
+        let Ok(bytes) = std::fs::read(&path) else {
+            continue;
+        };
+        let object = match scene::parse_object(&bytes, &path) {
+            Ok((object, warnings)) => {
+                report
+                    .warnings
+                    .extend(warnings.iter().map(ToString::to_string));
+                object
+            }
+            Err(e) => {
+                let message = e.to_string();
+                let entry = report
+                    .files
+                    .get_mut(&scene::normalize_path(raw))
+                    .expect("added above");
+                entry.status = Status::Invalid(
+                    message
+                        .rsplit_once(": ")
+                        .map_or(message.clone(), |(_, m)| m.to_owned()),
+                );
+                continue;
+            }
+        };
+        if let Some(MeshSource::Model(mesh)) = &object.mesh {
+            reference(&mut report, mesh, Kind::Mesh, name);
+        }
+        for texture in object.renderer.iter().flat_map(|r| r.textures.values()) {
+            reference(&mut report, texture, Kind::Texture, name);
+        }
+    }
+    for raw in [&scene_file.terrain, &scene_file.sky].into_iter().flatten() {
+        reference(&mut report, raw, Kind::Settings, "scene");
+    }
+    Ok(report)
+}

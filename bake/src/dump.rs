@@ -1,0 +1,200 @@
+//! `bake dump`: a pack's manifest as stable text or JSON, for diffs and tests.
+//!
+//! Objects come in pack order (itself deterministic) with, per sub-mesh, vertex and index counts, the
+//! material and the world-space AABB. Meshes and textures are identified by the blake3 of their data, and
+//! their source names appear only with `sources`, so the same content baked from different containers
+//! (`.gltf`, `.glb`, embedded) dumps identically.
+
+use formats::pack::{LightKind, Material, Pack, TextureChannel};
+use glam::{Mat4, Vec3};
+use serde_json::{Value, json};
+
+fn short(hash: &[u8; 32]) -> String {
+    hash[..6].iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The world-space box around an object-space box.
+fn world_aabb(world_from_object: &Mat4, min: [f32; 3], max: [f32; 3]) -> ([f32; 3], [f32; 3]) {
+    let (min, max) = (Vec3::from(min), Vec3::from(max));
+    let mut lo = Vec3::INFINITY;
+    let mut hi = Vec3::NEG_INFINITY;
+    for corner in 0..8 {
+        let pick = |bit: u32, a: f32, b: f32| if corner & bit == 0 { a } else { b };
+        let c = Vec3::new(
+            pick(1, min.x, max.x),
+            pick(2, min.y, max.y),
+            pick(4, min.z, max.z),
+        );
+        let w = world_from_object.transform_point3(c);
+        lo = lo.min(w);
+        hi = hi.max(w);
+    }
+    (lo.into(), hi.into())
+}
+
+fn channel(c: &Option<TextureChannel>) -> Value {
+    c.map_or(
+        Value::Null,
+        |c| json!({ "texture": c.texture, "channel": c.channel }),
+    )
+}
+
+fn material_json(m: &Material) -> Value {
+    json!({
+        "name": m.name,
+        "base_color_factor": m.base_color_factor,
+        "base_color": m.base_color,
+        "normal": m.normal,
+        "normal_scale": m.normal_scale,
+        "metallic_factor": m.metallic_factor,
+        "roughness_factor": m.roughness_factor,
+        "metallic": channel(&m.metallic),
+        "roughness": channel(&m.roughness),
+        "occlusion": channel(&m.occlusion),
+        "occlusion_strength": m.occlusion_strength,
+        "emissive_factor": m.emissive_factor,
+        "emissive": m.emissive,
+        "alpha_mode": format!("{:?}", m.alpha_mode),
+        "double_sided": m.double_sided,
+    })
+}
+
+/// The manifest as a JSON document (keys sorted).
+pub fn to_json<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> Value {
+    let m = pack.manifest();
+    let objects: Vec<Value> = m
+        .objects
+        .iter()
+        .map(|o| {
+            let world = Mat4::from_cols_array(&o.world_from_object);
+            let submeshes: Vec<Value> = o.mesh.iter().flat_map(|instance| {
+                let mesh = &m.meshes[instance.mesh as usize];
+                mesh.submeshes.iter().zip(&instance.materials).map(move |(s, material)| {
+                    let (aabb_min, aabb_max) = world_aabb(&world, s.aabb_min, s.aabb_max);
+                    json!({ "vertices": s.vertex_count, "indices": s.index_count, "material": material, "aabb_min": aabb_min, "aabb_max": aabb_max })
+                })
+            }).collect();
+            let lights: Vec<Value> = o
+                .lights
+                .iter()
+                .map(|l| match &l.kind {
+                    LightKind::Point => json!({ "kind": "point", "color": l.color }),
+                    LightKind::Directional { direction } => json!({ "kind": "directional", "color": l.color, "direction": direction }),
+                    LightKind::Spot { direction, cos_inner, cos_outer } => json!({ "kind": "spot", "color": l.color, "direction": direction, "cos_inner": cos_inner, "cos_outer": cos_outer }),
+                })
+                .collect();
+            json!({
+                "name": o.name,
+                "mesh": o.mesh.as_ref().map(|i| i.mesh),
+                "deferred": o.deferred,
+                "position": world.w_axis.truncate().to_array(),
+                "submeshes": submeshes,
+                "lights": lights,
+            })
+        })
+        .collect();
+    let meshes: Vec<Value> = m
+        .meshes
+        .iter()
+        .map(|mesh| {
+            let mut v = json!({
+                "submeshes": mesh.submeshes.len(),
+                "index_format": format!("{:?}", mesh.index_format),
+                "vertices": mesh.submeshes.iter().map(|s| s.vertex_count).sum::<u32>(),
+                "indices": mesh.submeshes.iter().map(|s| s.index_count).sum::<u32>(),
+                "vertex_hash": short(&m.blobs[mesh.vertex_blob as usize].hash),
+                "index_hash": short(&m.blobs[mesh.index_blob as usize].hash),
+            });
+            if sources {
+                v["source"] = json!(mesh.name);
+            }
+            v
+        })
+        .collect();
+    let textures: Vec<Value> = m
+        .textures
+        .iter()
+        .map(|t| {
+            let blob = &m.blobs[t.blob as usize];
+            let mut v = json!({
+                "format": format!("{:?}", t.format),
+                "width": t.width,
+                "height": t.height,
+                "mips": t.mips.len(),
+                "bytes": blob.length,
+                "has_alpha": t.has_alpha,
+                "hash": short(&blob.hash),
+            });
+            if sources {
+                v["source"] = json!(t.name);
+            }
+            v
+        })
+        .collect();
+    json!({
+        "generator": m.generator,
+        "objects": objects,
+        "meshes": meshes,
+        "materials": m.materials.iter().map(material_json).collect::<Vec<_>>(),
+        "textures": textures,
+    })
+}
+
+fn text_value(v: &Value) -> String {
+    match v {
+        Value::Array(items) => format!(
+            "[{}]",
+            items.iter().map(text_value).collect::<Vec<_>>().join(" ")
+        ),
+        Value::Object(map) => {
+            let fields: Vec<String> = map
+                .iter()
+                .filter(|(_, v)| !v.is_null())
+                .map(|(k, v)| format!("{k}={}", text_value(v)))
+                .collect();
+            format!("{{{}}}", fields.join(" "))
+        }
+        Value::String(s) => format!("{s:?}"),
+        other => other.to_string(),
+    }
+}
+
+/// One line per field group, keys sorted, nulls left out.
+pub fn to_text<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> String {
+    let doc = to_json(pack, sources);
+    let mut out = format!(
+        "generator {}\n",
+        doc["generator"].as_str().unwrap_or_default()
+    );
+    for section in ["objects", "meshes", "materials", "textures"] {
+        let items = doc[section]
+            .as_array()
+            .map(Vec::as_slice)
+            .unwrap_or_default();
+        out.push_str(&format!("{section} {}\n", items.len()));
+        for (i, item) in items.iter().enumerate() {
+            let Value::Object(map) = item else { continue };
+            let scalars: Vec<String> = map
+                .iter()
+                .filter(|(k, v)| {
+                    !v.is_null() && !matches!(k.as_str(), "submeshes" | "lights")
+                        || (k.as_str() == "submeshes" && v.is_number())
+                })
+                .map(|(k, v)| format!("{k}={}", text_value(v)))
+                .collect();
+            out.push_str(&format!("  {section}[{i}] {}\n", scalars.join(" ")));
+            for list in ["submeshes", "lights"] {
+                for (j, sub) in map
+                    .get(list)
+                    .and_then(Value::as_array)
+                    .into_iter()
+                    .flatten()
+                    .enumerate()
+                {
+                    out.push_str(&format!("    {list}[{j}] {}\n", text_value(sub)));
+                }
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,137 @@
+//! The `bake` command line: argument parsing only; the work is in the library.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use bake::{BakeOptions, ProgressMode, Quality};
+use clap::{Parser, Subcommand, ValueEnum};
+
+#[derive(Parser)]
+#[command(
+    name = "bake",
+    version,
+    about = "Bake a scene (the original project's JSON) or a glTF model into one pack"
+)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    #[command(flatten)]
+    bake: BakeArgs,
+}
+
+#[derive(clap::Args)]
+struct BakeArgs {
+    /// Scene file (.json) or model (.gltf, .glb).
+    #[arg(required = true)]
+    input: Option<PathBuf>,
+    /// Output pack; replaced only when the bake succeeds.
+    #[arg(short, long, required = true)]
+    output: Option<PathBuf>,
+    #[command(flatten)]
+    root: RootArg,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// BC7 encoder effort.
+    #[arg(long, value_enum, default_value_t = QualityArg::Release)]
+    quality: QualityArg,
+}
+
+#[derive(clap::Args)]
+struct RootArg {
+    /// Folder that every path in the scene is relative to and must stay inside (default: the input's folder).
+    #[arg(long)]
+    root: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum QualityArg {
+    Fast,
+    Release,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print a pack's manifest as stable, sorted text (or JSON).
+    Dump {
+        pack: PathBuf,
+        #[arg(long)]
+        json: bool,
+        /// Also print the source name of every mesh and texture.
+        #[arg(long)]
+        sources: bool,
+    },
+    /// Parse a scene and report every missing or unreadable file it references (exit 1 if any).
+    Check {
+        scene: PathBuf,
+        #[command(flatten)]
+        root: RootArg,
+    },
+}
+
+fn run() -> Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        Some(Command::Dump {
+            pack,
+            json,
+            sources,
+        }) => {
+            let pack = formats::pack::Pack::open(&pack)?;
+            pack.verify_contents().context("pack contents")?;
+            match json {
+                true => println!(
+                    "{}",
+                    serde_json::to_string_pretty(&bake::dump::to_json(&pack, sources))?
+                ),
+                false => print!("{}", bake::dump::to_text(&pack, sources)),
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Command::Check { scene, root }) => {
+            let root = bake::resolve_root(&scene, root.root.as_deref())?;
+            let report = bake::check::check(&scene, &root)?;
+            for warning in &report.warnings {
+                eprintln!("warning: {warning}");
+            }
+            println!("{report}");
+            Ok(if report.is_ok() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            })
+        }
+        None => {
+            let args = cli.bake;
+            let (input, output) = (
+                args.input.expect("required"),
+                args.output.expect("required"),
+            );
+            let options = BakeOptions {
+                root: args.root.root,
+                threads: args.threads,
+                quality: match args.quality {
+                    QualityArg::Fast => Quality::Fast,
+                    QualityArg::Release => Quality::Release,
+                },
+                progress: ProgressMode::Auto,
+            };
+            let summary = bake::bake(&input, &output, &options)?;
+            eprintln!("{summary}");
+            eprintln!("wrote {}", output.display());
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,411 @@
+//! glTF 2.0 import (`.gltf` + external `.bin`, `.glb`, embedded base64).
+//!
+//! The `gltf` crate parses and validates the JSON (indices between objects); buffers and images are
+//! loaded here so every URI is resolved inside the bake root and every size is bounded before anything is
+//! allocated. The node hierarchy is flattened into model space; skinned meshes are taken in their bind pose
+//! (the mesh's own vertices, node transform ignored as the spec requires for skinned nodes).
+
+use std::path::Path;
+
+use base64::Engine;
+use formats::pack::AlphaMode;
+use glam::Mat4;
+
+use super::{
+    ChannelUse, ImportedModel, MaterialDesc, Primitive, TextureSource, TextureUse, accessor,
+};
+use crate::paths::{Root, percent_decode};
+use crate::texture::Role;
+
+/// Largest glTF JSON / glb file read, and the largest single buffer.
+const MAX_FILE_BYTES: u64 = 2 << 30;
+/// Deeper node hierarchies are refused (it also stops cycles, which validation does not catch).
+const MAX_NODE_DEPTH: usize = 128;
+
+type Result<T> = std::result::Result<T, String>;
+
+/// Imports the model at `path` (inside `root`). Errors are messages without the file name; the caller
+/// adds it.
+pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
+    let bytes = read_limited(path)?;
+    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| format!("invalid glTF: {e}"))?;
+    let base = path.parent().unwrap_or(root.dir());
+    let label = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let buffers = load_buffers(&gltf, base, root)?;
+    let mut model = ImportedModel {
+        source_bytes: bytes.len() as u64,
+        ..ImportedModel::default()
+    };
+    let external: u64 = gltf
+        .buffers()
+        .filter(|b| matches!(b.source(), gltf::buffer::Source::Uri(u) if !u.starts_with("data:")))
+        .map(|b| b.length() as u64)
+        .sum();
+    model.source_bytes += external;
+    for material in gltf.materials() {
+        model.materials.push(import_material(
+            &material,
+            &buffers,
+            base,
+            root,
+            &label,
+            &mut model.warnings,
+        )?);
+    }
+    let scene = gltf.default_scene().or_else(|| gltf.scenes().next());
+    let roots: Vec<gltf::Node> = match &scene {
+        Some(scene) => scene.nodes().collect(),
+        // No scene: every node that is nobody's child is a root.
+        None => {
+            let children: std::collections::HashSet<usize> = gltf
+                .nodes()
+                .flat_map(|n| n.children().map(|c| c.index()).collect::<Vec<_>>())
+                .collect();
+            gltf.nodes()
+                .filter(|n| !children.contains(&n.index()))
+                .collect()
+        }
+    };
+    let mut skinned = false;
+    let mut stack: Vec<(gltf::Node, Mat4, usize)> = roots
+        .into_iter()
+        .rev()
+        .map(|n| (n, Mat4::IDENTITY, 0))
+        .collect();
+    while let Some((node, parent, depth)) = stack.pop() {
+        if depth > MAX_NODE_DEPTH {
+            return Err(format!(
+                "node hierarchy deeper than {MAX_NODE_DEPTH} (a cycle?) at node {}",
+                node.index()
+            ));
+        }
+        let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+        let model_from_node = parent * local;
+        if let Some(mesh) = node.mesh() {
+            let transform = match node.skin() {
+                Some(_) => {
+                    skinned = true;
+                    Mat4::IDENTITY
+                }
+                None => model_from_node,
+            };
+            if !transform.is_finite() {
+                return Err(format!("node {} has a non-finite transform", node.index()));
+            }
+            for primitive in mesh.primitives() {
+                let context = |e: String| {
+                    format!("mesh {} primitive {}: {e}", mesh.index(), primitive.index())
+                };
+                if let Some(mut p) =
+                    import_primitive(&primitive, &buffers, &mut model.warnings).map_err(context)?
+                {
+                    p.transform(transform);
+                    model.primitives.push(p);
+                }
+            }
+        }
+        let children: Vec<_> = node.children().collect();
+        stack.extend(
+            children
+                .into_iter()
+                .rev()
+                .map(|c| (c, model_from_node, depth + 1)),
+        );
+    }
+    if skinned {
+        model.warnings.push(
+            "skinned mesh imported in its bind pose; skins and animations are ignored".into(),
+        );
+    }
+    Ok(model)
+}
+
+fn read_limited(path: &Path) -> Result<Vec<u8>> {
+    let len = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
+    if len > MAX_FILE_BYTES {
+        return Err(format!(
+            "{len} bytes is over the {MAX_FILE_BYTES}-byte limit"
+        ));
+    }
+    std::fs::read(path).map_err(|e| e.to_string())
+}
+
+/// Decodes a `data:` URI's payload (base64 or percent-encoded).
+fn decode_data_uri(uri: &str) -> Option<Result<Vec<u8>>> {
+    let rest = uri.strip_prefix("data:")?;
+    let Some((meta, payload)) = rest.split_once(',') else {
+        return Some(Err("data URI without a comma".into()));
+    };
+    Some(match meta.ends_with(";base64") {
+        true => base64::engine::general_purpose::STANDARD
+            .decode(payload.trim())
+            .map_err(|e| format!("data URI is not valid base64: {e}")),
+        false => Ok(percent_decode(payload).into_bytes()),
+    })
+}
+
+/// Reads what a URI points at: a data URI, or a file relative to `base` that must stay in the root.
+fn load_uri(uri: &str, base: &Path, root: &Root) -> Result<Vec<u8>> {
+    if let Some(data) = decode_data_uri(uri) {
+        return data;
+    }
+    if uri.contains("://") {
+        return Err(format!("URI \"{uri}\" is not a relative file reference"));
+    }
+    let path = root.resolve(base, &percent_decode(uri))?;
+    read_limited(&path).map_err(|e| format!("{} (from URI \"{uri}\"): {e}", root.display(&path)))
+}
+
+fn load_buffers(gltf: &gltf::Gltf, base: &Path, root: &Root) -> Result<Vec<Vec<u8>>> {
+    gltf.buffers()
+        .map(|buffer| {
+            let data = match buffer.source() {
+                gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
+                    format!(
+                        "buffer {} refers to a missing GLB binary chunk",
+                        buffer.index()
+                    )
+                })?,
+                gltf::buffer::Source::Uri(uri) => load_uri(uri, base, root)
+                    .map_err(|e| format!("buffer {}: {e}", buffer.index()))?,
+            };
+            if data.len() < buffer.length() {
+                return Err(format!(
+                    "buffer {} has {} bytes but declares byteLength {}",
+                    buffer.index(),
+                    data.len(),
+                    buffer.length()
+                ));
+            }
+            Ok(data)
+        })
+        .collect()
+}
+
+fn import_primitive(
+    primitive: &gltf::Primitive,
+    buffers: &[Vec<u8>],
+    warnings: &mut Vec<String>,
+) -> Result<Option<Primitive>> {
+    use gltf::mesh::Mode;
+    let mode = primitive.mode();
+    if !matches!(
+        mode,
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+    ) {
+        warnings.push(format!(
+            "primitive with mode {mode:?} skipped (only triangles are drawn)"
+        ));
+        return Ok(None);
+    }
+    let positions_accessor = primitive
+        .get(&gltf::Semantic::Positions)
+        .ok_or("no POSITION attribute")?;
+    let positions: Vec<[f32; 3]> = accessor::read_f32(&positions_accessor, buffers)?;
+    let count = positions.len();
+    let attribute = |semantic: gltf::Semantic| primitive.get(&semantic);
+    let normals = attribute(gltf::Semantic::Normals)
+        .map(|a| accessor::read_f32::<3>(&a, buffers))
+        .transpose()?;
+    let tangents = attribute(gltf::Semantic::Tangents)
+        .map(|a| accessor::read_f32::<4>(&a, buffers))
+        .transpose()?;
+    let uvs = attribute(gltf::Semantic::TexCoords(0))
+        .map(|a| accessor::read_f32::<2>(&a, buffers))
+        .transpose()?;
+    for (name, len) in [
+        ("NORMAL", normals.as_ref().map(Vec::len)),
+        ("TANGENT", tangents.as_ref().map(Vec::len)),
+        ("TEXCOORD_0", uvs.as_ref().map(Vec::len)),
+    ] {
+        if let Some(len) = len
+            && len != count
+        {
+            return Err(format!(
+                "{name} has {len} elements but POSITION has {count}"
+            ));
+        }
+    }
+    let order = match primitive.indices() {
+        Some(a) => accessor::read_indices(&a, buffers, count)?,
+        None => (0..count as u32).collect(),
+    };
+    let indices = match mode {
+        Mode::TriangleStrip => (2..order.len())
+            .flat_map(|i| match i % 2 {
+                0 => [order[i - 2], order[i - 1], order[i]],
+                _ => [order[i - 1], order[i - 2], order[i]],
+            })
+            .collect(),
+        Mode::TriangleFan => (2..order.len())
+            .flat_map(|i| [order[0], order[i - 1], order[i]])
+            .collect(),
+        _ => {
+            if order.len() % 3 != 0 {
+                warnings.push(format!(
+                    "{} indices is not a multiple of 3; the last partial triangle is dropped",
+                    order.len()
+                ));
+            }
+            order[..order.len() / 3 * 3].to_vec()
+        }
+    };
+    Ok(Some(Primitive {
+        material: primitive.material().index(),
+        positions,
+        normals,
+        tangents,
+        uvs,
+        indices,
+    }))
+}
+
+/// Where an image's bytes are: an embedded buffer view or data URI, or a file in the root.
+fn image_source(
+    texture: gltf::Texture,
+    buffers: &[Vec<u8>],
+    base: &Path,
+    root: &Root,
+    label: &str,
+) -> Result<TextureSource> {
+    let image = texture.source();
+    let context = |e: String| format!("image {}: {e}", image.index());
+    match image.source() {
+        gltf::image::Source::View { view, .. } => {
+            let buffer = &buffers[view.buffer().index()];
+            let bytes = view
+                .offset()
+                .checked_add(view.length())
+                .and_then(|end| buffer.get(view.offset()..end))
+                .ok_or_else(|| {
+                    context(format!(
+                        "buffer view {} is outside its buffer",
+                        view.index()
+                    ))
+                })?;
+            Ok(TextureSource::embedded(
+                format!("{label}#image{}", image.index()),
+                bytes.to_vec(),
+            ))
+        }
+        gltf::image::Source::Uri { uri, .. } if uri.starts_with("data:") => {
+            let bytes = load_uri(uri, base, root).map_err(context)?;
+            Ok(TextureSource::embedded(
+                format!("{label}#image{}", image.index()),
+                bytes,
+            ))
+        }
+        gltf::image::Source::Uri { uri, .. } => Ok(TextureSource::File(
+            root.resolve(base, &percent_decode(uri)).map_err(context)?,
+        )),
+    }
+}
+
+fn import_material(
+    material: &gltf::Material,
+    buffers: &[Vec<u8>],
+    base: &Path,
+    root: &Root,
+    label: &str,
+    warnings: &mut Vec<String>,
+) -> Result<MaterialDesc> {
+    let name = material.name().map_or_else(
+        || format!("material{}", material.index().unwrap_or(0)),
+        str::to_owned,
+    );
+    let mut source = |texture: gltf::Texture, tex_coord: u32| -> Result<TextureSource> {
+        if tex_coord != 0 {
+            warnings.push(format!(
+                "material {name}: TEXCOORD_{tex_coord} is not supported, TEXCOORD_0 is used"
+            ));
+        }
+        image_source(texture, buffers, base, root, label)
+    };
+    let pbr = material.pbr_metallic_roughness();
+    let mut desc = MaterialDesc::default();
+    if let Some(info) = pbr.base_color_texture() {
+        desc.base_color = Some(TextureUse {
+            source: source(info.texture(), info.tex_coord())?,
+            role: Role::Albedo,
+        });
+    }
+    if let Some(info) = material.emissive_texture() {
+        desc.emissive = Some(TextureUse {
+            source: source(info.texture(), info.tex_coord())?,
+            role: Role::Emissive,
+        });
+    }
+    if let Some(normal) = material.normal_texture() {
+        desc.normal = Some(TextureUse {
+            source: source(normal.texture(), normal.tex_coord())?,
+            role: Role::Normal,
+        });
+        desc.params.normal_scale = normal.scale();
+    }
+    let metal_rough = pbr
+        .metallic_roughness_texture()
+        .map(|info| source(info.texture(), info.tex_coord()))
+        .transpose()?;
+    if let Some(src) = &metal_rough {
+        let orm = TextureUse {
+            source: src.clone(),
+            role: Role::Orm,
+        };
+        desc.roughness = Some(ChannelUse {
+            texture: orm.clone(),
+            channel: 1,
+        });
+        desc.metallic = Some(ChannelUse {
+            texture: orm,
+            channel: 2,
+        });
+    }
+    if let Some(occlusion) = material.occlusion_texture() {
+        let src = source(occlusion.texture(), occlusion.tex_coord())?;
+        // Occlusion packed with metallic-roughness (the common ORM layout) shares that texture's R channel.
+        desc.occlusion = Some(match metal_rough.as_ref() == Some(&src) {
+            true => ChannelUse {
+                texture: TextureUse {
+                    source: src,
+                    role: Role::Orm,
+                },
+                channel: 0,
+            },
+            false => ChannelUse {
+                texture: TextureUse {
+                    source: src,
+                    role: Role::Mask { channel: 0 },
+                },
+                channel: 0,
+            },
+        });
+        desc.params.occlusion_strength = occlusion.strength();
+    }
+    let p = &mut desc.params;
+    p.name = name;
+    p.base_color_factor = pbr.base_color_factor();
+    p.metallic_factor = pbr.metallic_factor();
+    p.roughness_factor = pbr.roughness_factor();
+    let strength = material.emissive_strength().unwrap_or(1.0);
+    p.emissive_factor = material.emissive_factor().map(|c| c * strength);
+    p.alpha_mode = match material.alpha_mode() {
+        gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+        gltf::material::AlphaMode::Mask => AlphaMode::Mask {
+            cutoff: material.alpha_cutoff().unwrap_or(0.5),
+        },
+        gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+    };
+    p.double_sided = material.double_sided();
+    let factors = p.base_color_factor.iter().chain(&p.emissive_factor).chain([
+        &p.metallic_factor,
+        &p.roughness_factor,
+        &p.normal_scale,
+        &p.occlusion_strength,
+    ]);
+    if factors.into_iter().any(|f| !f.is_finite()) {
+        return Err(format!("material {}: a factor is not finite", p.name));
+    }
+    Ok(desc)
+}

@@ -1,0 +1,381 @@
+//! From an input (scene JSON of the original project, or a single glTF model) to a [`Plan`]: the objects
+//! with their transforms and lights, and the distinct meshes they reference, each resolved inside the root.
+//!
+//! Scene semantics: Unity is left-handed with Y up. An object's Unity matrix is `T * R * S` with
+//! `R = Ry * Rx * Rz` (Euler degrees, applied Z, then X, then Y) — Unity's own composition; the original
+//! renderer used `T * S * R`, which differs only under non-uniform scale, and we follow Unity because that
+//! is what the author saw. Our world is right-handed: with `C = diag(1, 1, -1)`,
+//! `world_from_object = C * M_unity * C`, which keeps the determinant's sign (nothing is mirrored).
+//! Directions of lights are given in world space and take the same `C`. Model-space axes of meshes are
+//! the importer's (glTF is already right-handed, Y up); the FBX import convention of Unity comes later.
+
+use std::path::{Path, PathBuf};
+
+use formats::pack::{AlphaMode, Light, LightKind, Material};
+use formats::scene::{self, MeshSource, ObjectFile, Shape, TextureSlot};
+use glam::{EulerRot, Mat4, Quat, Vec3};
+
+use crate::BakeError;
+use crate::mesh::{ChannelUse, MaterialDesc, TextureSource, TextureUse};
+use crate::paths::Root;
+use crate::texture::Role;
+
+/// A distinct mesh source; objects referring to the same one share it.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MeshKey {
+    Model(PathBuf),
+    Shape(Shape),
+}
+
+#[derive(Clone, Debug)]
+pub struct PlannedObject {
+    pub name: String,
+    /// The file that described it (for messages).
+    pub file: PathBuf,
+    pub world_from_object: Mat4,
+    /// Index into `Plan::meshes`, with the object's own material if it sets one (the original's
+    /// MeshRenderer textures replace every material of the mesh).
+    pub mesh: Option<(usize, Option<MaterialDesc>)>,
+    pub lights: Vec<Light>,
+    pub deferred: bool,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Plan {
+    pub objects: Vec<PlannedObject>,
+    /// Distinct meshes in order of first reference.
+    pub meshes: Vec<MeshKey>,
+    pub warnings: Vec<String>,
+    /// Scene and object files read, with their sizes in bytes.
+    pub description_bytes: u64,
+}
+
+impl Plan {
+    /// Objects that use mesh `index`, for messages.
+    pub fn users_of(&self, index: usize) -> Vec<&str> {
+        let users = self
+            .objects
+            .iter()
+            .filter(|o| o.mesh.as_ref().is_some_and(|(m, _)| *m == index));
+        users.map(|o| o.name.as_str()).collect()
+    }
+
+    fn mesh_index(&mut self, key: MeshKey) -> usize {
+        match self.meshes.iter().position(|k| *k == key) {
+            Some(i) => i,
+            None => {
+                self.meshes.push(key);
+                self.meshes.len() - 1
+            }
+        }
+    }
+}
+
+/// True for the single-model inputs (`.gltf`, `.glb`).
+pub fn is_model(path: &Path) -> bool {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    matches!(ext.as_deref(), Some("gltf" | "glb"))
+}
+
+/// A one-object scene: the model at the origin.
+pub fn plan_model(path: &Path, root: &Root) -> Result<Plan, BakeError> {
+    let path = root
+        .resolve(
+            root.dir(),
+            &path.file_name().unwrap_or_default().to_string_lossy(),
+        )
+        .map_err(|e| BakeError::new(path, e))?;
+    let name = path
+        .file_stem()
+        .map_or_else(|| "model".into(), |s| s.to_string_lossy().into_owned());
+    let mut plan = Plan::default();
+    let mesh = plan.mesh_index(MeshKey::Model(path.clone()));
+    plan.objects.push(PlannedObject {
+        name,
+        file: path,
+        world_from_object: Mat4::IDENTITY,
+        mesh: Some((mesh, None)),
+        lights: Vec::new(),
+        deferred: true,
+    });
+    Ok(plan)
+}
+
+fn read(path: &Path, root: &Root) -> Result<Vec<u8>, BakeError> {
+    std::fs::read(path).map_err(|e| BakeError::new(path, e.to_string()).in_root(root))
+}
+
+/// Parses a scene file and every object file it lists. Object files that fail are all reported.
+pub fn plan_scene(scene_path: &Path, root: &Root) -> Result<Plan, BakeError> {
+    let bytes = read(scene_path, root)?;
+    let (scene_file, warnings) =
+        scene::parse_scene(&bytes, scene_path).map_err(|e| BakeError::message(e.to_string()))?;
+    let mut plan = Plan {
+        description_bytes: bytes.len() as u64,
+        ..Plan::default()
+    };
+    plan.warnings
+        .extend(warnings.iter().map(ToString::to_string));
+    let mut errors = Vec::new();
+    for (name, raw) in &scene_file.objects {
+        let result = root
+            .resolve_raw(raw)
+            .map_err(|e| {
+                BakeError::new(scene_path, format!("object \"{name}\": {e}")).in_root(root)
+            })
+            .and_then(|path| {
+                let bytes = read(&path, root)?;
+                plan.description_bytes += bytes.len() as u64;
+                let (object, warnings) = scene::parse_object(&bytes, &path)
+                    .map_err(|e| BakeError::message(e.to_string()))?;
+                plan.warnings
+                    .extend(warnings.iter().map(ToString::to_string));
+                Ok((path, object))
+            })
+            .and_then(|(path, object)| plan_object(&mut plan, name, &path, &object, root));
+        if let Err(e) = result {
+            errors.push(e);
+        }
+    }
+    for (what, raw) in [("terrain", &scene_file.terrain), ("sky", &scene_file.sky)] {
+        if raw.is_some() {
+            plan.warnings.push(format!(
+                "{}: the scene's {what} is not baked yet",
+                scene_path.display()
+            ));
+        }
+    }
+    match errors.len() {
+        0 => Ok(plan),
+        1 => Err(errors.remove(0)),
+        _ => Err(BakeError::message(
+            errors
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join("\n"),
+        )),
+    }
+}
+
+/// Unity's `T * Ry * Rx * Rz * S`, converted to our right-handed frame.
+pub fn world_from_unity(transform: &scene::Transform) -> Mat4 {
+    let [rx, ry, rz] = transform.rotation_deg.map(f32::to_radians);
+    let rotation = Quat::from_euler(EulerRot::YXZ, ry, rx, rz);
+    let unity = Mat4::from_scale_rotation_translation(
+        Vec3::from(transform.scale),
+        rotation,
+        Vec3::from(transform.position),
+    );
+    let flip_z = Mat4::from_scale(Vec3::new(1.0, 1.0, -1.0));
+    flip_z * unity * flip_z
+}
+
+fn unity_direction(d: [f32; 3]) -> Option<[f32; 3]> {
+    let v = Vec3::new(d[0], d[1], -d[2]);
+    (v.is_finite() && v.length_squared() > 0.0).then(|| v.normalize().into())
+}
+
+fn plan_object(
+    plan: &mut Plan,
+    name: &str,
+    path: &Path,
+    object: &ObjectFile,
+    root: &Root,
+) -> Result<(), BakeError> {
+    let err = |message: String| BakeError::new(path, message).in_root(root);
+    let world_from_object = world_from_unity(&object.transform);
+    if !world_from_object.is_finite() {
+        return Err(err("Transform gives a non-finite matrix".into()));
+    }
+    let mut lights = Vec::new();
+    if let Some(l) = &object.point_light {
+        lights.push(Light {
+            color: l.color,
+            kind: LightKind::Point,
+        });
+    }
+    if let Some(l) = &object.direction_light {
+        let direction = unity_direction(l.direction)
+            .ok_or_else(|| err("DirectionLight.direction is zero".into()))?;
+        lights.push(Light {
+            color: l.color,
+            kind: LightKind::Directional { direction },
+        });
+    }
+    if let Some(l) = &object.spot_light {
+        let direction = unity_direction(l.direction)
+            .ok_or_else(|| err("SpotLight.direction is zero".into()))?;
+        // The scene files hold whole-degree cone angles (e.g. 12 and 120): taken as full cone angles in
+        // degrees; missing ones take the original's defaults (half-angles 12.5 and 15 degrees).
+        let half_cos = |full: Option<f32>, default_half: f32| {
+            full.map_or(default_half, |a| a.clamp(0.0, 180.0) * 0.5)
+                .to_radians()
+                .cos()
+        };
+        let cos_inner = half_cos(l.cut_off, 12.5);
+        let cos_outer = half_cos(l.outer_cut_off, 15.0).min(cos_inner);
+        lights.push(Light {
+            color: l.color,
+            kind: LightKind::Spot {
+                direction,
+                cos_inner,
+                cos_outer,
+            },
+        });
+    }
+    let mesh = match &object.mesh {
+        None | Some(MeshSource::Shape(Shape::Point)) => None,
+        Some(MeshSource::Shape(shape)) => Some(MeshKey::Shape(*shape)),
+        Some(MeshSource::Model(raw)) => {
+            let model = root.resolve_raw(raw).map_err(err)?;
+            if !is_model(&model) {
+                return Err(err(format!(
+                    "mesh {}: unsupported format (this bake reads .gltf and .glb)",
+                    root.display(&model)
+                )));
+            }
+            Some(MeshKey::Model(model))
+        }
+    };
+    let material = match (&object.renderer, &mesh) {
+        (Some(renderer), Some(_)) if !renderer.textures.is_empty() => {
+            Some(unity_material(name, &renderer.textures, root).map_err(err)?)
+        }
+        // A shape without textures gets the original's untextured look: white, dielectric, mid-rough.
+        (_, Some(MeshKey::Shape(_))) => {
+            Some(unity_material(name, &Default::default(), root).map_err(err)?)
+        }
+        _ => None,
+    };
+    let mesh = mesh.map(|key| (plan.mesh_index(key), material));
+    plan.objects.push(PlannedObject {
+        name: name.to_owned(),
+        file: path.to_owned(),
+        world_from_object,
+        mesh,
+        lights,
+        deferred: object.is_deferred,
+    });
+    Ok(())
+}
+
+/// Whether an image file has an alpha channel, from its header alone.
+fn has_alpha_channel(path: &Path) -> Result<bool, String> {
+    let reader = image::ImageReader::open(path)
+        .and_then(|r| r.with_guessed_format())
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let decoder = reader
+        .into_decoder()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(image::ImageDecoder::color_type(&decoder).has_alpha())
+}
+
+/// The material of an original-project MeshRenderer. Unity's metallic maps carry smoothness in alpha
+/// (`_MetallicSmoothness`); a metallic map without alpha is a plain mask. Without a metallic map the
+/// surface is a dielectric (metallic 0); without roughness or smoothness, roughness is 0.5.
+fn unity_material(
+    name: &str,
+    textures: &std::collections::BTreeMap<TextureSlot, String>,
+    root: &Root,
+) -> Result<MaterialDesc, String> {
+    let file = |slot: TextureSlot| -> Result<Option<TextureSource>, String> {
+        textures
+            .get(&slot)
+            .map(|raw| root.resolve_raw(raw).map(TextureSource::File))
+            .transpose()
+    };
+    let mask = |source: TextureSource| ChannelUse {
+        texture: TextureUse {
+            source,
+            role: Role::Mask { channel: 0 },
+        },
+        channel: 0,
+    };
+    let mut desc = MaterialDesc {
+        params: Material {
+            name: format!("{name}/material"),
+            metallic_factor: 0.0,
+            roughness_factor: 0.5,
+            alpha_mode: AlphaMode::Opaque,
+            ..Material::default()
+        },
+        base_color: file(TextureSlot::Albedo)?.map(|source| TextureUse {
+            source,
+            role: Role::Albedo,
+        }),
+        normal: file(TextureSlot::Normal)?.map(|source| TextureUse {
+            source,
+            role: Role::Normal,
+        }),
+        ..MaterialDesc::default()
+    };
+    if let Some(source) = file(TextureSlot::Metallic)? {
+        desc.params.metallic_factor = 1.0;
+        let TextureSource::File(path) = &source else {
+            unreachable!("scene textures are files")
+        };
+        if has_alpha_channel(path)? {
+            let packed = TextureUse {
+                source,
+                role: Role::MetallicSmoothness,
+            };
+            desc.params.roughness_factor = 1.0;
+            desc.roughness = Some(ChannelUse {
+                texture: packed.clone(),
+                channel: 1,
+            });
+            desc.metallic = Some(ChannelUse {
+                texture: packed,
+                channel: 2,
+            });
+        } else {
+            desc.metallic = Some(mask(source));
+        }
+    }
+    if let Some(source) = file(TextureSlot::Roughness)? {
+        desc.params.roughness_factor = 1.0;
+        desc.roughness = Some(mask(source));
+    }
+    desc.occlusion = file(TextureSlot::Ao)?.map(mask);
+    Ok(desc)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unity_rotation_order_and_handedness() {
+        // 90 degrees about Unity's Y turns +Z (forward) to +X in Unity; in our frame Unity's +Z is -Z and
+        // Unity's +X stays +X, so our -Z maps to +X.
+        let t = scene::Transform {
+            position: [1.0, 2.0, 3.0],
+            rotation_deg: [0.0, 90.0, 0.0],
+            scale: [1.0; 3],
+        };
+        let m = world_from_unity(&t);
+        assert!((m.transform_vector3(Vec3::NEG_Z) - Vec3::X).length() < 1e-6);
+        assert!((m.transform_point3(Vec3::ZERO) - Vec3::new(1.0, 2.0, -3.0)).length() < 1e-6);
+        assert!(m.determinant() > 0.0, "no mirroring");
+        // Z is applied first, then X: with X = 90 and Z = 90, Unity's +X goes to +Y (by Z) then to -Z... in
+        // Unity, i.e. Rx(90) * Rz(90) * X = Rx(90) * Y = +Z (Unity), which is our -Z.
+        let t = scene::Transform {
+            position: [0.0; 3],
+            rotation_deg: [90.0, 0.0, 90.0],
+            scale: [1.0; 3],
+        };
+        let v = world_from_unity(&t).transform_vector3(Vec3::X);
+        assert!((v - Vec3::NEG_Z).length() < 1e-5, "{v}");
+        // Scale is applied before rotation (T * R * S).
+        let t = scene::Transform {
+            position: [0.0; 3],
+            rotation_deg: [0.0, 0.0, 90.0],
+            scale: [2.0, 1.0, 1.0],
+        };
+        let v = world_from_unity(&t).transform_vector3(Vec3::X);
+        assert!((v.length() - 2.0).abs() < 1e-5, "{v}");
+    }
+}

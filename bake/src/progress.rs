@@ -1,0 +1,93 @@
+//! Progress on stderr: a bar on a terminal, one plain line per finished item otherwise (CI logs, pipes).
+
+use std::io::IsTerminal;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ProgressMode {
+    /// A bar when stderr is a terminal, plain lines when it is not.
+    Auto,
+    /// Plain lines.
+    Plain,
+    /// Nothing (library use, tests).
+    Hidden,
+}
+
+pub struct Progress {
+    bar: Option<ProgressBar>,
+    plain: bool,
+    stage: Mutex<(String, usize)>,
+    done: AtomicUsize,
+}
+
+impl Progress {
+    pub fn new(mode: ProgressMode) -> Self {
+        let terminal = std::io::stderr().is_terminal();
+        let bar = (mode == ProgressMode::Auto && terminal).then(|| {
+            let bar = ProgressBar::new(0);
+            let style = ProgressStyle::with_template(
+                "{prefix:>8} [{bar:30}] {pos}/{len} {elapsed_precise} {wide_msg}",
+            )
+            .expect("the template is valid")
+            .progress_chars("=> ");
+            bar.set_style(style);
+            bar
+        });
+        let plain = mode == ProgressMode::Plain || (mode == ProgressMode::Auto && !terminal);
+        Progress {
+            bar,
+            plain,
+            stage: Mutex::new((String::new(), 0)),
+            done: AtomicUsize::new(0),
+        }
+    }
+
+    /// A stage without countable items.
+    pub fn stage(&self, name: &str) {
+        self.stage_items(name, 0);
+    }
+
+    pub fn stage_items(&self, name: &str, items: usize) {
+        *self.stage.lock().expect("progress lock") = (name.to_owned(), items);
+        self.done.store(0, Ordering::Relaxed);
+        if let Some(bar) = &self.bar {
+            bar.set_prefix(name.to_owned());
+            bar.set_length(items as u64);
+            bar.set_position(0);
+        } else if self.plain {
+            match items {
+                0 => eprintln!("[bake] {name}"),
+                _ => eprintln!("[bake] {name}: {items} items"),
+            }
+        }
+    }
+
+    /// One item of the current stage is done.
+    pub fn item(&self, label: &str) {
+        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(bar) = &self.bar {
+            bar.set_message(label.to_owned());
+            bar.inc(1);
+        } else if self.plain {
+            let (stage, items) = self.stage.lock().expect("progress lock").clone();
+            eprintln!("[bake] {stage} {done}/{items} {label}");
+        }
+    }
+
+    pub fn warn(&self, message: &str) {
+        match &self.bar {
+            Some(bar) => bar.println(format!("warning: {message}")),
+            None if self.plain => eprintln!("warning: {message}"),
+            None => {}
+        }
+    }
+
+    pub fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}

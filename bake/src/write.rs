@@ -1,0 +1,394 @@
+//! The bake stages after planning: import meshes, assemble the manifest (materials and textures interned
+//! in order of first use, so only what objects draw goes in), encode textures, write the pack.
+
+use formats::pack::{
+    IndexFormat, Manifest, Material, Mesh, MeshInstance, MipLevel, Object, PackWriter, SubMesh,
+    Texture, TextureChannel, TextureFormat, Vertex,
+};
+use glam::Vec3;
+use rayon::prelude::*;
+
+use crate::BakeError;
+use crate::mesh::{
+    self, BuiltSubMesh, ChannelUse, ImportedModel, MaterialDesc, TextureSource, TextureUse,
+};
+use crate::paths::Root;
+use crate::plan::{MeshKey, Plan};
+use crate::progress::Progress;
+use crate::texture::{self, BcFormat, EncodedTexture, Quality};
+
+/// Largest image file read (the decoder's own limits bound the decoded size).
+const MAX_IMAGE_FILE_BYTES: u64 = 1 << 30;
+
+pub struct ImportedMesh {
+    pub submeshes: Vec<BuiltSubMesh>,
+    pub materials: Vec<MaterialDesc>,
+    pub warnings: Vec<String>,
+    pub source_bytes: u64,
+}
+
+fn key_label(key: &MeshKey, root: &Root) -> String {
+    match key {
+        MeshKey::Model(path) => root.display(path),
+        MeshKey::Shape(shape) => format!("shape:{}", format!("{shape:?}").to_lowercase()),
+    }
+}
+
+/// Imports every distinct mesh of the plan in parallel, in plan order.
+pub fn import_meshes(
+    plan: &Plan,
+    root: &Root,
+    progress: &Progress,
+) -> Result<Vec<ImportedMesh>, BakeError> {
+    progress.stage_items("import", plan.meshes.len());
+    let results: Vec<Result<ImportedMesh, BakeError>> = plan
+        .meshes
+        .par_iter()
+        .enumerate()
+        .map(|(index, key)| {
+            let fail = |e: String| {
+                let path = match key {
+                    MeshKey::Model(path) => path.clone(),
+                    MeshKey::Shape(_) => key_label(key, root).into(),
+                };
+                BakeError::new(&path, e)
+                    .in_root(root)
+                    .referenced_by(&plan.users_of(index))
+            };
+            let model = match key {
+                MeshKey::Model(path) => mesh::gltf::import(path, root).map_err(fail)?,
+                MeshKey::Shape(shape) => ImportedModel {
+                    primitives: mesh::shapes::primitive(*shape).into_iter().collect(),
+                    ..ImportedModel::default()
+                },
+            };
+            let submeshes = mesh::build(model.primitives).map_err(fail)?;
+            progress.item(&key_label(key, root));
+            let warnings = model
+                .warnings
+                .iter()
+                .map(|w| format!("{}: {w}", key_label(key, root)))
+                .collect();
+            Ok(ImportedMesh {
+                submeshes,
+                materials: model.materials,
+                warnings,
+                source_bytes: model.source_bytes,
+            })
+        })
+        .collect();
+    results.into_iter().collect()
+}
+
+/// The manifest without textures, the texture work list, and the mesh blobs.
+pub struct Assembled {
+    pub manifest: Manifest,
+    /// Distinct textures in order of first use, each with the objects that use it (for messages).
+    pub textures: Vec<(TextureUse, Vec<String>)>,
+    /// (vertex bytes, index bytes) per manifest mesh.
+    pub mesh_blobs: Vec<(Vec<u8>, Vec<u8>)>,
+    pub warnings: Vec<String>,
+    pub source_bytes: u64,
+}
+
+fn pack_format(format: BcFormat) -> TextureFormat {
+    match format {
+        BcFormat::Bc7Srgb => TextureFormat::Bc7RgbaUnormSrgb,
+        BcFormat::Bc7Linear => TextureFormat::Bc7RgbaUnorm,
+        BcFormat::Bc5 => TextureFormat::Bc5RgUnorm,
+        BcFormat::Bc4 => TextureFormat::Bc4RUnorm,
+    }
+}
+
+fn bounds(vertices: &[Vertex]) -> ([f32; 3], [f32; 3]) {
+    let (min, max) = vertices
+        .iter()
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), v| {
+            (
+                lo.min(Vec3::from(v.position)),
+                hi.max(Vec3::from(v.position)),
+            )
+        });
+    match vertices.is_empty() {
+        true => ([0.0; 3], [0.0; 3]),
+        false => (min.into(), max.into()),
+    }
+}
+
+/// Concatenates sub-meshes into one vertex and one index blob; 16-bit indices when every sub-mesh fits.
+/// The index blob is padded to a multiple of 4 bytes (GPU copies need it).
+fn pack_mesh(name: String, submeshes: &[BuiltSubMesh]) -> (Mesh, Vec<u8>, Vec<u8>) {
+    let wide = submeshes.iter().any(|s| s.vertices.len() > 1 << 16);
+    let index_format = if wide {
+        IndexFormat::U32
+    } else {
+        IndexFormat::U16
+    };
+    let (mut vertices, mut indices, mut subs) = (Vec::new(), Vec::new(), Vec::new());
+    for s in submeshes {
+        let (aabb_min, aabb_max) = bounds(&s.vertices);
+        subs.push(SubMesh {
+            base_vertex: (vertices.len() / std::mem::size_of::<Vertex>()) as u32,
+            vertex_count: s.vertices.len() as u32,
+            first_index: (indices.len() as u64 / index_format.size()) as u32,
+            index_count: s.indices.len() as u32,
+            aabb_min,
+            aabb_max,
+        });
+        vertices.extend_from_slice(bytemuck::cast_slice(&s.vertices));
+        for &i in &s.indices {
+            match index_format {
+                IndexFormat::U16 => indices.extend_from_slice(&(i as u16).to_le_bytes()),
+                IndexFormat::U32 => indices.extend_from_slice(&i.to_le_bytes()),
+            }
+        }
+    }
+    indices.resize(indices.len().next_multiple_of(4), 0);
+    let all: Vec<Vertex> = bytemuck::cast_slice::<u8, Vertex>(&vertices).to_vec();
+    let (aabb_min, aabb_max) = bounds(&all);
+    let mesh = Mesh {
+        name,
+        vertex_blob: 0,
+        index_blob: 0,
+        index_format,
+        submeshes: subs,
+        aabb_min,
+        aabb_max,
+    };
+    (mesh, vertices, indices)
+}
+
+/// Interns `item` into `list` by equality, returning its index.
+fn intern<T: PartialEq>(list: &mut Vec<T>, item: T) -> u32 {
+    match list.iter().position(|x| *x == item) {
+        Some(i) => i as u32,
+        None => {
+            list.push(item);
+            list.len() as u32 - 1
+        }
+    }
+}
+
+pub fn assemble(
+    plan: &Plan,
+    imported: Vec<ImportedMesh>,
+    root: &Root,
+) -> Result<Assembled, BakeError> {
+    let mut warnings: Vec<String> = imported
+        .iter()
+        .flat_map(|m| m.warnings.iter().cloned())
+        .collect();
+    let source_bytes = imported.iter().map(|m| m.source_bytes).sum();
+    let mut manifest = Manifest {
+        generator: format!("bake {}", env!("CARGO_PKG_VERSION")),
+        ..Manifest::default()
+    };
+    let mut mesh_blobs = Vec::new();
+    // Plan mesh index -> manifest mesh index (meshes without triangles are left out).
+    let mut mesh_index = vec![None; imported.len()];
+    let mut descs: Vec<MaterialDesc> = Vec::new();
+    for object in &plan.objects {
+        let mut instance = None;
+        if let Some((m, material_override)) = &object.mesh {
+            let source = &imported[*m];
+            if source.submeshes.is_empty() {
+                warnings.push(format!(
+                    "{}: object \"{}\" has a mesh without triangles; it is left out",
+                    root.display(&object.file),
+                    object.name
+                ));
+            } else {
+                let index = *mesh_index[*m].get_or_insert_with(|| {
+                    let (mesh, vertices, indices) =
+                        pack_mesh(key_label(&plan.meshes[*m], root), &source.submeshes);
+                    manifest.meshes.push(mesh);
+                    mesh_blobs.push((vertices, indices));
+                    manifest.meshes.len() as u32 - 1
+                });
+                let materials = source
+                    .submeshes
+                    .iter()
+                    .map(|sub| {
+                        let desc = match (material_override, sub.material) {
+                            (Some(desc), _) => desc.clone(),
+                            (None, Some(i)) => source.materials[i].clone(),
+                            (None, None) => MaterialDesc {
+                                params: Material {
+                                    name: "default".into(),
+                                    ..Material::default()
+                                },
+                                ..MaterialDesc::default()
+                            },
+                        };
+                        intern(&mut descs, desc)
+                    })
+                    .collect();
+                instance = Some(MeshInstance {
+                    mesh: index,
+                    materials,
+                });
+            }
+        }
+        manifest.objects.push(Object {
+            name: object.name.clone(),
+            world_from_object: object.world_from_object.to_cols_array(),
+            mesh: instance,
+            lights: object.lights.clone(),
+            deferred: object.deferred,
+        });
+    }
+    let mut textures: Vec<(TextureUse, Vec<String>)> = Vec::new();
+    let mut texture_index = |use_: &TextureUse| -> u32 {
+        match textures.iter().position(|(t, _)| t == use_) {
+            Some(i) => i as u32,
+            None => {
+                textures.push((use_.clone(), Vec::new()));
+                textures.len() as u32 - 1
+            }
+        }
+    };
+    for desc in &descs {
+        let mut material = desc.params.clone();
+        let channel = |c: &ChannelUse, index: &mut dyn FnMut(&TextureUse) -> u32| TextureChannel {
+            texture: index(&c.texture),
+            channel: c.channel,
+        };
+        material.base_color = desc.base_color.as_ref().map(&mut texture_index);
+        material.normal = desc.normal.as_ref().map(&mut texture_index);
+        material.emissive = desc.emissive.as_ref().map(&mut texture_index);
+        material.metallic = desc
+            .metallic
+            .as_ref()
+            .map(|c| channel(c, &mut texture_index));
+        material.roughness = desc
+            .roughness
+            .as_ref()
+            .map(|c| channel(c, &mut texture_index));
+        material.occlusion = desc
+            .occlusion
+            .as_ref()
+            .map(|c| channel(c, &mut texture_index));
+        manifest.materials.push(material);
+    }
+    // Who uses each texture, for error messages.
+    for object in &manifest.objects {
+        for &m in object.mesh.iter().flat_map(|i| &i.materials) {
+            for (t, (_, users)) in textures.iter_mut().enumerate() {
+                if material_uses(&manifest.materials[m as usize], t as u32)
+                    && !users.contains(&object.name)
+                {
+                    users.push(object.name.clone());
+                }
+            }
+        }
+    }
+    Ok(Assembled {
+        manifest,
+        textures,
+        mesh_blobs,
+        warnings,
+        source_bytes,
+    })
+}
+
+fn material_uses(m: &Material, texture: u32) -> bool {
+    let channels = [m.metallic, m.roughness, m.occlusion];
+    [m.base_color, m.normal, m.emissive]
+        .into_iter()
+        .flatten()
+        .chain(channels.into_iter().flatten().map(|c| c.texture))
+        .any(|t| t == texture)
+}
+
+pub struct EncodedOut {
+    pub name: String,
+    pub texture: EncodedTexture,
+    pub source_bytes: u64,
+}
+
+fn read_image(path: &std::path::Path) -> Result<Vec<u8>, String> {
+    let len = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
+    if len > MAX_IMAGE_FILE_BYTES {
+        return Err(format!(
+            "{len} bytes is over the {MAX_IMAGE_FILE_BYTES}-byte image file limit"
+        ));
+    }
+    std::fs::read(path).map_err(|e| e.to_string())
+}
+
+/// Encodes every texture in parallel, in work-list order.
+pub fn encode_textures(
+    assembled: &Assembled,
+    quality: Quality,
+    root: &Root,
+    progress: &Progress,
+) -> Result<Vec<EncodedOut>, BakeError> {
+    progress.stage_items("encode", assembled.textures.len());
+    let limits = texture::Limits::default();
+    let results: Vec<Result<EncodedOut, BakeError>> = assembled
+        .textures
+        .par_iter()
+        .map(|(use_, users)| {
+            let users: Vec<&str> = users.iter().map(String::as_str).collect();
+            let (name, bytes) = match &use_.source {
+                TextureSource::File(path) => {
+                    let bytes = read_image(path)
+                        .map_err(|e| BakeError::new(path, e).in_root(root).referenced_by(&users))?;
+                    (root.display(path), bytes)
+                }
+                TextureSource::Embedded(e) => (e.label.clone(), e.bytes.to_vec()),
+            };
+            let texture = texture::encode_bytes(&bytes, use_.role, quality, &limits)
+                .map_err(|e| BakeError::message(format!("{name}: {e}")).referenced_by(&users))?;
+            progress.item(&name);
+            Ok(EncodedOut {
+                name,
+                texture,
+                source_bytes: bytes.len() as u64,
+            })
+        })
+        .collect();
+    results.into_iter().collect()
+}
+
+/// Writes blobs (meshes, then textures) and the manifest; returns the pack's size.
+pub fn write_pack(
+    output: &std::path::Path,
+    assembled: &Assembled,
+    encoded: &[EncodedOut],
+) -> Result<u64, BakeError> {
+    let fail = |e: formats::pack::WriteError| BakeError::message(e.to_string());
+    let mut writer = PackWriter::create(output).map_err(fail)?;
+    let mut manifest = assembled.manifest.clone();
+    for (mesh, (vertices, indices)) in manifest.meshes.iter_mut().zip(&assembled.mesh_blobs) {
+        mesh.vertex_blob = writer.add_blob(vertices).map_err(fail)?;
+        mesh.index_blob = writer.add_blob(indices).map_err(fail)?;
+    }
+    for out in encoded {
+        let mut data = Vec::new();
+        let mips = out
+            .texture
+            .mips
+            .iter()
+            .map(|mip| {
+                let level = MipLevel {
+                    offset: data.len() as u64,
+                    length: mip.data.len() as u64,
+                };
+                data.extend_from_slice(&mip.data);
+                level
+            })
+            .collect();
+        let blob = writer.add_blob(&data).map_err(fail)?;
+        manifest.textures.push(Texture {
+            name: out.name.clone(),
+            format: pack_format(out.texture.format),
+            width: out.texture.width,
+            height: out.texture.height,
+            has_alpha: out.texture.has_alpha,
+            blob,
+            mips,
+        });
+    }
+    writer.finish(manifest).map_err(fail)
+}

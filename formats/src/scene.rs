@@ -1,0 +1,1058 @@
+//! Reader for the scene description of the original (Unity-exported) project.
+//!
+//! Three kinds of file, all JSON objects:
+//! - the scene, `{"objects": {name: path}, "terrain": path, "sky": path, "main_camera": path}`;
+//! - an object, `{"name", "components": {"Transform", "MeshFilter", "MeshRenderer", "PointLight",
+//!   "SpotLight", "DirectionLight"}, "isDeferred"}`;
+//! - the terrain `{"name", "heightMap": folder, "material": {slot: path}, "shader", "grass"}` and the sky
+//!   `{"name", "skybox": folder}`.
+//!
+//! Paths are kept exactly as written (relative to the project root, often `.\\asset\\...`);
+//! [`normalize_path`] cleans them. Rotations are Euler angles in degrees; this module does not interpret
+//! them, nor Unity's left-handed axes, nor what `MetallicSmoothness` textures hold.
+//!
+//! The exporter and hand edits left quirks that are real input and are accepted: a UTF-8 BOM, numbers
+//! written as strings in C# style (`"1.5f"`, `"1,5"`, with a warning), booleans written as strings
+//! (`"grass": "true"` is the original's own format), a missing `isDeferred` (true), renderers without a
+//! material, materials with extra keys, and an object holding several lights. The original ignored what it
+//! did not know, so unknown keys and texture slots are warnings, never errors. Wrong shapes, non-finite or
+//! out-of-f32-range numbers, and empty files are errors that name the file and the key.
+//!
+//! The files are parsed by serde_json into a small value tree of our own rather than `serde_json::Value`,
+//! because the scene's object order is meaningful and `Value`'s map (without `preserve_order`) sorts keys.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::de::{Deserializer, MapAccess, SeqAccess, Visitor};
+use serde::{Deserialize, Serialize};
+
+/// Something in a file that was ignored or repaired; loading went on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    pub file: PathBuf,
+    pub message: String,
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.file.display(), self.message)
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("{}: empty file, expected a JSON object", .file.display())]
+    Empty { file: PathBuf },
+    #[error("{}: invalid JSON at line {line} column {column}: {message}", .file.display())]
+    Json {
+        file: PathBuf,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{}: expected a JSON object at the top level, found {found}", .file.display())]
+    NotAnObject { file: PathBuf, found: String },
+    #[error("{}: missing required key `{key}`", .file.display())]
+    Missing { file: PathBuf, key: String },
+    #[error("{}: `{key}` must be {expected}, found {found}", .file.display())]
+    WrongType {
+        file: PathBuf,
+        key: String,
+        expected: &'static str,
+        found: String,
+    },
+    #[error("{}: `{key}` {problem}", .file.display())]
+    Invalid {
+        file: PathBuf,
+        key: String,
+        problem: String,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneFile {
+    /// In file order: (object name, path of its file as written).
+    pub objects: Vec<(String, String)>,
+    pub terrain: Option<String>,
+    pub sky: Option<String>,
+    /// Never read by the original; kept so nothing is lost.
+    pub main_camera: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Transform {
+    pub position: [f32; 3],
+    /// Euler angles in degrees, as Unity shows them.
+    pub rotation_deg: [f32; 3],
+    pub scale: [f32; 3],
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Self {
+            position: [0.0; 3],
+            rotation_deg: [0.0; 3],
+            scale: [1.0; 3],
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash, PartialOrd, Ord)]
+pub enum Shape {
+    Sphere,
+    Plane,
+    Cube,
+    Point,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum MeshSource {
+    /// Path of a model file (FBX, OBJ, ...) as written.
+    Model(String),
+    Shape(Shape),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum TextureSlot {
+    Albedo,
+    Normal,
+    Metallic,
+    Roughness,
+    Ao,
+}
+
+impl TextureSlot {
+    pub const ALL: [TextureSlot; 5] = [
+        Self::Albedo,
+        Self::Normal,
+        Self::Metallic,
+        Self::Roughness,
+        Self::Ao,
+    ];
+
+    /// The key naming this slot in the JSON (the original's shader uniform name).
+    pub fn key(&self) -> &'static str {
+        match self {
+            Self::Albedo => "material.albedo",
+            Self::Normal => "material.normal",
+            Self::Metallic => "material.metallic",
+            Self::Roughness => "material.roughness",
+            Self::Ao => "material.ao",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshRenderer {
+    /// Texture paths as written.
+    pub textures: BTreeMap<TextureSlot, String>,
+    /// The original's shader name: "pbr", "pbr_sss", "light", ...
+    pub shader: Option<String>,
+    /// "triangles", "patches" or "point".
+    pub drawmode: Option<String>,
+    pub has_subsurface: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointLight {
+    /// Linear RGB, no intensity (the original had none).
+    pub color: [f32; 3],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpotLight {
+    pub color: [f32; 3],
+    pub direction: [f32; 3],
+    /// As exported (the real data holds Unity angles such as 9 and 90).
+    pub cut_off: Option<f32>,
+    pub outer_cut_off: Option<f32>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DirectionLight {
+    pub color: [f32; 3],
+    /// Direction the light travels in.
+    pub direction: [f32; 3],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ObjectFile {
+    pub name: String,
+    pub transform: Transform,
+    pub mesh: Option<MeshSource>,
+    pub renderer: Option<MeshRenderer>,
+    pub point_light: Option<PointLight>,
+    pub spot_light: Option<SpotLight>,
+    pub direction_light: Option<DirectionLight>,
+    pub is_deferred: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TerrainFile {
+    pub name: String,
+    /// Folder holding heightMap.png and normalMap.png, as written.
+    pub height_map: Option<String>,
+    pub material: BTreeMap<TextureSlot, String>,
+    pub shader: Option<String>,
+    pub grass: bool,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SkyFile {
+    pub name: String,
+    /// Folder holding right/left/top/bottom/front/back.png, as written.
+    pub skybox: Option<String>,
+}
+
+type Result<T> = std::result::Result<T, SceneError>;
+
+pub fn parse_scene(bytes: &[u8], file: &Path) -> Result<(SceneFile, Vec<Warning>)> {
+    read(bytes, file, |cx, top| {
+        let objects = top.section(cx, "objects", |cx, f| {
+            f.drain()
+                .map(|(key, name, v)| Ok((name.to_owned(), string(cx, &key, v)?)))
+                .collect()
+        })?;
+        Ok(SceneFile {
+            objects: objects.ok_or_else(|| cx.missing("objects"))?,
+            terrain: top.opt(cx, "terrain", string)?,
+            sky: top.opt(cx, "sky", string)?,
+            main_camera: top.opt(cx, "main_camera", string)?,
+        })
+    })
+}
+
+pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warning>)> {
+    read(bytes, file, |cx, top| {
+        let name = top.req(cx, "name", string)?;
+        let is_deferred = top.opt(cx, "isDeferred", boolean)?.unwrap_or(true);
+        let object = top.section(cx, "components", |cx, c| {
+            Ok(ObjectFile {
+                name,
+                transform: c.section(cx, "Transform", transform)?.unwrap_or_default(),
+                mesh: c.section(cx, "MeshFilter", mesh_filter)?.flatten(),
+                renderer: c.section(cx, "MeshRenderer", mesh_renderer)?,
+                point_light: c.section(cx, "PointLight", |cx, f| {
+                    let color = f.req(cx, "color", vec3)?;
+                    Ok(PointLight { color })
+                })?,
+                spot_light: c.section(cx, "SpotLight", |cx, f| {
+                    Ok(SpotLight {
+                        color: f.req(cx, "color", vec3)?,
+                        direction: f.req(cx, "direction", vec3)?,
+                        cut_off: f.opt(cx, "cutOff", number)?,
+                        outer_cut_off: f.opt(cx, "outerCutOff", number)?,
+                    })
+                })?,
+                direction_light: c.section(cx, "DirectionLight", |cx, f| {
+                    let color = f.req(cx, "color", vec3)?;
+                    let direction = f.req(cx, "direction", vec3)?;
+                    Ok(DirectionLight { color, direction })
+                })?,
+                is_deferred,
+            })
+        })?;
+        object.ok_or_else(|| cx.missing("components"))
+    })
+}
+
+pub fn parse_terrain(bytes: &[u8], file: &Path) -> Result<(TerrainFile, Vec<Warning>)> {
+    read(bytes, file, |cx, top| {
+        Ok(TerrainFile {
+            name: top.req(cx, "name", string)?,
+            height_map: top.opt(cx, "heightMap", string)?,
+            material: top
+                .section(cx, "material", texture_map)?
+                .unwrap_or_default(),
+            shader: top.opt(cx, "shader", string)?,
+            grass: top.opt(cx, "grass", boolean)?.unwrap_or(false),
+        })
+    })
+}
+
+pub fn parse_sky(bytes: &[u8], file: &Path) -> Result<(SkyFile, Vec<Warning>)> {
+    read(bytes, file, |cx, top| {
+        let name = top.req(cx, "name", string)?;
+        let skybox = top.opt(cx, "skybox", string)?;
+        Ok(SkyFile { name, skybox })
+    })
+}
+
+/// Turns a path as written by the original project into a clean relative path with '/' separators:
+/// backslashes -> '/', leading "./" (repeated) removed, "//" collapsed, trailing '/' kept off. Does NOT resolve "..".
+pub fn normalize_path(raw: &str) -> String {
+    let unified = raw.replace('\\', "/");
+    let segments: Vec<&str> = unified
+        .split('/')
+        .filter(|s| !s.is_empty())
+        .skip_while(|s| *s == ".")
+        .collect();
+    let joined = segments.join("/");
+    // An absolute path stays visibly absolute, so the caller can reject it instead of reading it as relative.
+    if unified.starts_with('/') {
+        format!("/{joined}")
+    } else {
+        joined
+    }
+}
+
+fn transform(cx: &mut Ctx, f: &mut Fields) -> Result<Transform> {
+    let d = Transform::default();
+    Ok(Transform {
+        position: f.opt(cx, "position", vec3)?.unwrap_or(d.position),
+        rotation_deg: f.opt(cx, "rotation", vec3)?.unwrap_or(d.rotation_deg),
+        scale: f.opt(cx, "scale", vec3)?.unwrap_or(d.scale),
+    })
+}
+
+fn mesh_filter(cx: &mut Ctx, f: &mut Fields) -> Result<Option<MeshSource>> {
+    let pack = f.opt(cx, "pack", string)?;
+    let shape = f.opt(cx, "shape", shape)?;
+    Ok(match (pack, shape) {
+        (Some(pack), shape) => {
+            if shape.is_some() {
+                cx.warn(format!(
+                    "`{}` has both `pack` and `shape`; the shape is ignored",
+                    f.path
+                ));
+            }
+            Some(MeshSource::Model(pack))
+        }
+        (None, Some(shape)) => Some(MeshSource::Shape(shape)),
+        (None, None) => {
+            cx.warn(format!(
+                "`{}` has neither `pack` nor `shape`; the object has no mesh",
+                f.path
+            ));
+            None
+        }
+    })
+}
+
+fn mesh_renderer(cx: &mut Ctx, f: &mut Fields) -> Result<MeshRenderer> {
+    let material = f.section(cx, "material", |cx, m| {
+        let textures = m.section(cx, "textures", texture_map)?.unwrap_or_default();
+        Ok((
+            textures,
+            m.opt(cx, "hasSubSurface", boolean)?.unwrap_or(false),
+        ))
+    })?;
+    let (textures, has_subsurface) = material.unwrap_or_default();
+    Ok(MeshRenderer {
+        textures,
+        shader: f.opt(cx, "shader", string)?,
+        drawmode: f.opt(cx, "drawmode", string)?,
+        has_subsurface,
+    })
+}
+
+fn texture_map(cx: &mut Ctx, f: &mut Fields) -> Result<BTreeMap<TextureSlot, String>> {
+    let mut map = BTreeMap::new();
+    for (key, name, v) in f.drain() {
+        match TextureSlot::ALL.into_iter().find(|s| s.key() == name) {
+            Some(slot) => {
+                map.insert(slot, string(cx, &key, v)?);
+            }
+            None => cx.warn(format!("unknown texture slot {name:?} ignored")),
+        }
+    }
+    Ok(map)
+}
+
+fn shape(cx: &mut Ctx, key: &str, v: &Json) -> Result<Shape> {
+    let name = string(cx, key, v)?;
+    match name.to_ascii_lowercase().as_str() {
+        "sphere" => Ok(Shape::Sphere),
+        "plane" => Ok(Shape::Plane),
+        "cube" => Ok(Shape::Cube),
+        "point" => Ok(Shape::Point),
+        _ => Err(cx.invalid(
+            key,
+            format!("names an unknown shape {name:?} (expected sphere, plane, cube or point)"),
+        )),
+    }
+}
+
+fn string(cx: &mut Ctx, key: &str, v: &Json) -> Result<String> {
+    match v {
+        Json::Str(s) => Ok(s.clone()),
+        other => Err(cx.wrong_type(key, "a string", other.describe())),
+    }
+}
+
+fn boolean(cx: &mut Ctx, key: &str, v: &Json) -> Result<bool> {
+    match v {
+        Json::Bool(b) => Ok(*b),
+        Json::Str(s) if s.trim().eq_ignore_ascii_case("true") => Ok(true),
+        Json::Str(s) if s.trim().eq_ignore_ascii_case("false") => Ok(false),
+        Json::Str(s) => Err(cx.wrong_type(key, "a boolean", format!("the string {s:?}"))),
+        other => Err(cx.wrong_type(key, "a boolean", other.describe())),
+    }
+}
+
+fn number(cx: &mut Ctx, key: &str, v: &Json) -> Result<f32> {
+    let value = match v {
+        Json::Num(n) => *n,
+        Json::Str(s) => {
+            let n = parse_cs_float(s)
+                .ok_or_else(|| cx.wrong_type(key, "a number", format!("the string {s:?}")))?;
+            cx.warn(format!("`{key}` is a number written as a string ({s:?})"));
+            n
+        }
+        other => return Err(cx.wrong_type(key, "a number", other.describe())),
+    };
+    if !value.is_finite() {
+        return Err(cx.invalid(key, format!("must be a finite number, found {value}")));
+    }
+    if value.abs() > f64::from(f32::MAX) {
+        return Err(cx.invalid(key, format!("is {value:e}, outside the f32 range")));
+    }
+    Ok(value as f32)
+}
+
+/// Reads what C#'s `ToString()` and hand edits produce: "1.5", "1.5f", "-2E-05", and "1,5" from a
+/// decimal-comma locale (only when there is no '.', so "1,000.5" is not misread).
+fn parse_cs_float(s: &str) -> Option<f64> {
+    let t = s.trim();
+    let t = t.strip_suffix(['f', 'F']).unwrap_or(t);
+    let t = if t.contains('.') {
+        t.to_owned()
+    } else {
+        t.replacen(',', ".", 1)
+    };
+    t.parse().ok()
+}
+
+fn vec3(cx: &mut Ctx, key: &str, v: &Json) -> Result<[f32; 3]> {
+    match v {
+        Json::Arr(items) if items.len() == 3 => {
+            let mut out = [0.0; 3];
+            for (i, item) in items.iter().enumerate() {
+                out[i] = number(cx, &format!("{key}[{i}]"), item)?;
+            }
+            Ok(out)
+        }
+        other => Err(cx.wrong_type(key, "an array of 3 numbers", other.describe())),
+    }
+}
+
+/// Parses one file and reads its top-level object with `body`, warning about keys it left.
+fn read<T>(
+    bytes: &[u8],
+    file: &Path,
+    body: impl FnOnce(&mut Ctx, &mut Fields) -> Result<T>,
+) -> Result<(T, Vec<Warning>)> {
+    let root = parse_json(bytes, file)?;
+    let mut cx = Ctx {
+        file: file.to_owned(),
+        warnings: Vec::new(),
+    };
+    let mut top = Fields::new(&mut cx, &root, "")?;
+    let out = body(&mut cx, &mut top)?;
+    top.finish(&mut cx);
+    Ok((out, cx.warnings))
+}
+
+fn parse_json(bytes: &[u8], file: &Path) -> Result<Json> {
+    // Windows tools write a BOM; serde_json would reject it.
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if bytes.iter().all(u8::is_ascii_whitespace) {
+        return Err(SceneError::Empty {
+            file: file.to_owned(),
+        });
+    }
+    serde_json::from_slice(bytes).map_err(|e| {
+        let (line, column) = (e.line(), e.column());
+        let full = e.to_string();
+        let message = full
+            .strip_suffix(&format!(" at line {line} column {column}"))
+            .unwrap_or(&full)
+            .to_owned();
+        SceneError::Json {
+            file: file.to_owned(),
+            line,
+            column,
+            message,
+        }
+    })
+}
+
+/// A parsed JSON value whose objects keep their keys in file order (duplicates included).
+enum Json {
+    Null,
+    Bool(bool),
+    Num(f64),
+    Str(String),
+    Arr(Vec<Json>),
+    Obj(Vec<(String, Json)>),
+}
+
+impl Json {
+    fn describe(&self) -> String {
+        match self {
+            Json::Null => "null".into(),
+            Json::Bool(_) => "a boolean".into(),
+            Json::Num(_) => "a number".into(),
+            Json::Str(_) => "a string".into(),
+            Json::Arr(items) => format!("an array of {} items", items.len()),
+            Json::Obj(_) => "an object".into(),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Json {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_any(JsonVisitor)
+    }
+}
+
+struct JsonVisitor;
+
+impl<'de> Visitor<'de> for JsonVisitor {
+    type Value = Json;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a JSON value")
+    }
+    fn visit_unit<E>(self) -> std::result::Result<Json, E> {
+        Ok(Json::Null)
+    }
+    fn visit_bool<E>(self, b: bool) -> std::result::Result<Json, E> {
+        Ok(Json::Bool(b))
+    }
+    fn visit_i64<E>(self, n: i64) -> std::result::Result<Json, E> {
+        Ok(Json::Num(n as f64))
+    }
+    fn visit_u64<E>(self, n: u64) -> std::result::Result<Json, E> {
+        Ok(Json::Num(n as f64))
+    }
+    fn visit_f64<E>(self, n: f64) -> std::result::Result<Json, E> {
+        Ok(Json::Num(n))
+    }
+    fn visit_str<E>(self, s: &str) -> std::result::Result<Json, E> {
+        Ok(Json::Str(s.to_owned()))
+    }
+    fn visit_string<E>(self, s: String) -> std::result::Result<Json, E> {
+        Ok(Json::Str(s))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Json, A::Error> {
+        let mut items = Vec::new();
+        while let Some(item) = seq.next_element()? {
+            items.push(item);
+        }
+        Ok(Json::Arr(items))
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> std::result::Result<Json, A::Error> {
+        let mut entries = Vec::new();
+        while let Some(entry) = map.next_entry()? {
+            entries.push(entry);
+        }
+        Ok(Json::Obj(entries))
+    }
+}
+
+/// The file being read and the warnings gathered so far.
+struct Ctx {
+    file: PathBuf,
+    warnings: Vec<Warning>,
+}
+
+impl Ctx {
+    fn warn(&mut self, message: String) {
+        self.warnings.push(Warning {
+            file: self.file.clone(),
+            message,
+        });
+    }
+    fn missing(&self, key: &str) -> SceneError {
+        SceneError::Missing {
+            file: self.file.clone(),
+            key: key.to_owned(),
+        }
+    }
+    fn wrong_type(&self, key: &str, expected: &'static str, found: String) -> SceneError {
+        SceneError::WrongType {
+            file: self.file.clone(),
+            key: key.to_owned(),
+            expected,
+            found,
+        }
+    }
+    fn invalid(&self, key: &str, problem: String) -> SceneError {
+        SceneError::Invalid {
+            file: self.file.clone(),
+            key: key.to_owned(),
+            problem,
+        }
+    }
+}
+
+/// One JSON object being read: keys are taken out as they are read, and those left at the end are
+/// warned about, so an unknown key is never silently dropped.
+struct Fields<'j> {
+    /// Dotted key path of this object ("" at the top level).
+    path: String,
+    entries: Vec<(&'j str, &'j Json)>,
+}
+
+impl<'j> Fields<'j> {
+    fn new(cx: &mut Ctx, v: &'j Json, path: &str) -> Result<Self> {
+        let Json::Obj(pairs) = v else {
+            return Err(match path {
+                "" => SceneError::NotAnObject {
+                    file: cx.file.clone(),
+                    found: v.describe(),
+                },
+                _ => cx.wrong_type(path, "an object", v.describe()),
+            });
+        };
+        let mut entries: Vec<(&str, &Json)> = Vec::with_capacity(pairs.len());
+        for (key, value) in pairs {
+            // The original's JSON library kept the last of duplicate keys; do the same, but say so.
+            match entries.iter_mut().find(|e| e.0 == key) {
+                Some(entry) => {
+                    cx.warn(format!(
+                        "duplicate key {:?}, the last one is used",
+                        join(path, key)
+                    ));
+                    entry.1 = value;
+                }
+                None => entries.push((key, value)),
+            }
+        }
+        Ok(Self {
+            path: path.to_owned(),
+            entries,
+        })
+    }
+
+    fn take(&mut self, key: &str) -> Option<(String, &'j Json)> {
+        let i = self.entries.iter().position(|e| e.0 == key)?;
+        Some((join(&self.path, key), self.entries.remove(i).1))
+    }
+
+    /// Takes every remaining entry as (full key path, key, value), for objects used as maps.
+    fn drain(&mut self) -> impl Iterator<Item = (String, &'j str, &'j Json)> + use<'j> {
+        let path = self.path.clone();
+        std::mem::take(&mut self.entries)
+            .into_iter()
+            .map(move |(k, v)| (join(&path, k), k, v))
+    }
+
+    fn opt<T>(
+        &mut self,
+        cx: &mut Ctx,
+        key: &str,
+        read: fn(&mut Ctx, &str, &Json) -> Result<T>,
+    ) -> Result<Option<T>> {
+        self.take(key)
+            .map(|(path, v)| read(cx, &path, v))
+            .transpose()
+    }
+
+    fn req<T>(
+        &mut self,
+        cx: &mut Ctx,
+        key: &str,
+        read: fn(&mut Ctx, &str, &Json) -> Result<T>,
+    ) -> Result<T> {
+        self.opt(cx, key, read)?
+            .ok_or_else(|| cx.missing(&join(&self.path, key)))
+    }
+
+    /// Reads a nested object with `read`, then warns about whatever keys it left.
+    fn section<T>(
+        &mut self,
+        cx: &mut Ctx,
+        key: &str,
+        read: impl FnOnce(&mut Ctx, &mut Fields<'j>) -> Result<T>,
+    ) -> Result<Option<T>> {
+        let Some((path, v)) = self.take(key) else {
+            return Ok(None);
+        };
+        let mut inner = Fields::new(cx, v, &path)?;
+        let out = read(cx, &mut inner)?;
+        inner.finish(cx);
+        Ok(Some(out))
+    }
+
+    fn finish(self, cx: &mut Ctx) {
+        for (key, _) in self.entries {
+            cx.warn(format!("unknown key {:?} ignored", join(&self.path, key)));
+        }
+    }
+}
+
+fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_owned()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const OBJECTS: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../shared/testdata/seed-scene/asset/objects"
+    );
+    const ROOT: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../shared/testdata/seed-scene"
+    );
+
+    fn read(rel: &str) -> (Vec<u8>, PathBuf) {
+        let path = Path::new(OBJECTS).join(rel);
+        (std::fs::read(&path).unwrap(), path)
+    }
+
+    fn object(rel: &str) -> (ObjectFile, Vec<Warning>) {
+        let (bytes, path) = read(rel);
+        parse_object(&bytes, &path).unwrap()
+    }
+
+    fn inline(json: &str) -> Result<(ObjectFile, Vec<Warning>)> {
+        parse_object(json.as_bytes(), Path::new("asset/objects/inline.json"))
+    }
+
+    fn err(json: &str) -> String {
+        inline(json).unwrap_err().to_string()
+    }
+
+    fn json_files(dir: &Path, out: &mut Vec<PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                json_files(&path, out);
+            } else if path.extension().is_some_and(|e| e == "json") {
+                out.push(path);
+            }
+        }
+    }
+
+    #[test]
+    fn every_seed_file_parses() {
+        let mut files = Vec::new();
+        json_files(Path::new(OBJECTS), &mut files);
+        let mut parsed = 0;
+        for path in &files {
+            let bytes = std::fs::read(path).unwrap();
+            let name = path.file_name().unwrap().to_str().unwrap();
+            let warnings = match name {
+                "test.json" => {
+                    let e = parse_object(&bytes, path).unwrap_err();
+                    assert!(e.to_string().contains("empty"), "{e}");
+                    assert!(e.to_string().contains("test.json"), "{e}");
+                    continue;
+                }
+                "terrain.json" => parse_terrain(&bytes, path).map(|r| r.1),
+                "sky.json" => parse_sky(&bytes, path).map(|r| r.1),
+                _ if name.starts_with("scene") => parse_scene(&bytes, path).map(|r| r.1),
+                _ => parse_object(&bytes, path).map(|(o, w)| {
+                    assert!(o.mesh.is_some(), "{}: no mesh", path.display());
+                    w
+                }),
+            }
+            .unwrap_or_else(|e| panic!("{e}"));
+            // The only things the real data carries that we ignore are the extra material keys.
+            for w in warnings {
+                let m = &w.message;
+                assert!(
+                    m.contains("texture slot") || m.contains(".float\"") || m.contains(".vec3\""),
+                    "{w}"
+                );
+            }
+            parsed += 1;
+        }
+        assert_eq!(parsed + 1, files.len());
+        assert!(parsed > 200, "only {parsed} files found");
+    }
+
+    #[test]
+    fn scene_lists_objects_in_file_order() {
+        // Counted with python3 (json.load(...)['objects']): scene.json 39, scene_.json 168, scene__.json 42.
+        for (name, count) in [
+            ("scene.json", 39),
+            ("scene_.json", 168),
+            ("scene__.json", 42),
+        ] {
+            let (bytes, path) = read(name);
+            let (scene, warnings) = parse_scene(&bytes, &path).unwrap();
+            assert_eq!(scene.objects.len(), count, "{name}");
+            assert!(warnings.is_empty(), "{warnings:?}");
+            assert_eq!(
+                scene.main_camera.as_deref(),
+                Some("./asset/objects/main_camera.json")
+            );
+            assert_eq!(
+                (scene.terrain.as_deref(), scene.sky.as_deref()),
+                (None, None)
+            );
+            for (_, raw) in &scene.objects {
+                let file = Path::new(ROOT).join(normalize_path(raw));
+                assert!(file.is_file(), "{name}: {raw} -> {}", file.display());
+            }
+        }
+        let (bytes, path) = read("scene.json");
+        let scene = parse_scene(&bytes, &path).unwrap().0;
+        let first = (
+            "Bed".to_owned(),
+            ".\\asset\\objects\\settings\\Bed.json".to_owned(),
+        );
+        assert_eq!(
+            scene.objects[..2],
+            [
+                first,
+                (
+                    "BedHead".into(),
+                    ".\\asset\\objects\\settings\\BedHead.json".into()
+                )
+            ]
+        );
+    }
+
+    #[test]
+    fn lights_of_each_kind() {
+        let (point, _) = object("lights/PointLight (3).json");
+        assert_eq!(
+            point.point_light,
+            Some(PointLight {
+                color: [1.0, 1.0, 1.0]
+            })
+        );
+        assert_eq!(point.transform.position, [-4.922, 1.8, 4.45]);
+        assert_eq!(point.mesh, Some(MeshSource::Shape(Shape::Point)));
+        assert!(!point.is_deferred);
+
+        let (spot, _) = object("lights/SpotLight (3).json");
+        let expected = SpotLight {
+            color: [1.0; 3],
+            direction: [0.0, -1.0, 2.497435e-5],
+            cut_off: Some(9.0),
+            outer_cut_off: Some(90.0),
+        };
+        assert_eq!(spot.spot_light, Some(expected));
+
+        let (sun, _) = object("lights/DirectionLight.json");
+        let light = sun.direction_light.unwrap();
+        assert_eq!(light.color, [1.0, 0.9870283, 0.9481132]);
+        // Only x and z: clippy takes the y (-0.7071067) for a misspelt FRAC_1_SQRT_2.
+        assert_eq!(
+            [light.direction[0], light.direction[2]],
+            [-0.2418446, -0.6644631]
+        );
+        assert_eq!(sun.transform.scale, [0.01; 3]);
+
+        // light.json holds both a point and a directional light and a renderer without material.
+        let (both, warnings) = object("settings/light.json");
+        assert!(both.point_light.is_some() && warnings.is_empty());
+        assert_eq!(both.direction_light.unwrap().direction, [-1.0; 3]);
+        let renderer = both.renderer.unwrap();
+        assert!(renderer.textures.is_empty());
+        assert_eq!(renderer.shader.as_deref(), Some("light"));
+    }
+
+    #[test]
+    fn materials_and_models() {
+        let (bed, _) = object("settings/Bed.json");
+        assert_eq!(
+            bed.mesh,
+            Some(MeshSource::Model(".\\asset\\model\\meshes\\Bed.FBX".into()))
+        );
+        let albedo = &bed.renderer.as_ref().unwrap().textures[&TextureSlot::Albedo];
+        assert_eq!(
+            normalize_path(albedo),
+            "asset/model/textures/Bed_AlbedoTransparency.png"
+        );
+        assert!(bed.is_deferred);
+
+        let (tiny, _) = object("settings/ 1.json");
+        assert_eq!(tiny.name, " 1");
+        assert_eq!(tiny.transform.position[1], -6.053341e-15);
+
+        let (sss, warnings) = object("settings/sphere.json");
+        let renderer = sss.renderer.unwrap();
+        assert!(renderer.has_subsurface);
+        assert_eq!(renderer.textures.len(), 5);
+        let messages: Vec<_> = warnings.iter().map(|w| w.message.as_str()).collect();
+        assert_eq!(
+            messages,
+            [
+                "unknown key \"components.MeshRenderer.material.float\" ignored",
+                "unknown key \"components.MeshRenderer.material.vec3\" ignored"
+            ]
+        );
+
+        let (_, warnings) = object("backpack.json");
+        assert_eq!(warnings.len(), 1);
+        assert_eq!(
+            warnings[0].message,
+            "unknown texture slot \"material.clearCoatRoughness\" ignored"
+        );
+        assert!(
+            warnings[0]
+                .to_string()
+                .starts_with(&format!("{}: ", warnings[0].file.display()))
+        );
+    }
+
+    #[test]
+    fn terrain_and_sky() {
+        let (bytes, path) = read("settings/terrain.json");
+        let (terrain, warnings) = parse_terrain(&bytes, &path).unwrap();
+        assert!(terrain.grass && warnings.is_empty());
+        assert_eq!(
+            terrain.height_map.as_deref(),
+            Some("./asset/heightmap/mountain/")
+        );
+        assert_eq!(
+            terrain.material.keys().copied().collect::<Vec<_>>(),
+            TextureSlot::ALL
+        );
+        assert_eq!(
+            terrain.material[&TextureSlot::Metallic],
+            "./asset/heightmap/mountain/metallic.jpg"
+        );
+
+        let (bytes, path) = read("settings/sky.json");
+        let (sky, _) = parse_sky(&bytes, &path).unwrap();
+        assert_eq!(
+            normalize_path(sky.skybox.as_deref().unwrap()),
+            "asset/skybox"
+        );
+
+        let (t, _) = parse_terrain(br#"{"name":"t","grass":"FALSE"}"#, &path).unwrap();
+        assert!(!t.grass && t.material.is_empty());
+    }
+
+    #[test]
+    fn normalize_paths() {
+        for (raw, clean) in [
+            (
+                ".\\asset\\objects\\settings\\Bed.json",
+                "asset/objects/settings/Bed.json",
+            ),
+            ("./asset/skybox/", "asset/skybox"),
+            ("././asset//model\\\\a b.FBX", "asset/model/a b.FBX"),
+            ("../outside/./x.png", "../outside/./x.png"),
+            ("/abs/x", "/abs/x"),
+        ] {
+            assert_eq!(normalize_path(raw), clean, "{raw}");
+        }
+    }
+
+    #[test]
+    fn quirks_are_accepted_with_warnings() {
+        let json = "\u{feff}{\"name\":\"q\",\"components\":{\"Transform\":{\"position\":[\"1.5\",\"1.5f\",\"1,5\"],\
+            \"scale\":[\"-2E-05\",2,3]},\"MeshFilter\":{\"shape\":\"Cube\"},\"Foo\":{}},\"isDeferred\":\"FALSE\",\"extra\":1}";
+        let (o, warnings) = inline(json).unwrap();
+        assert_eq!(o.transform.position, [1.5; 3]);
+        assert_eq!(o.transform.scale, [-2e-5, 2.0, 3.0]);
+        assert_eq!(o.transform.rotation_deg, [0.0; 3]);
+        assert_eq!(o.mesh, Some(MeshSource::Shape(Shape::Cube)));
+        assert!(!o.is_deferred && o.renderer.is_none());
+        let messages: Vec<_> = warnings.iter().map(|w| w.message.as_str()).collect();
+        assert_eq!(messages.len(), 6, "{messages:?}");
+        assert_eq!(
+            messages[0],
+            "`components.Transform.position[0]` is a number written as a string (\"1.5\")"
+        );
+        assert_eq!(messages[4], "unknown key \"components.Foo\" ignored");
+        assert_eq!(messages[5], "unknown key \"extra\" ignored");
+
+        let (o, warnings) = inline(
+            r#"{"name":"d","components":{"MeshFilter":{"shape":"plane","shape":"sphere"}}}"#,
+        )
+        .unwrap();
+        assert!(o.is_deferred && o.transform == Transform::default());
+        assert_eq!(o.mesh, Some(MeshSource::Shape(Shape::Sphere)));
+        assert_eq!(
+            warnings[0].message,
+            "duplicate key \"components.MeshFilter.shape\", the last one is used"
+        );
+
+        let (o, warnings) = inline(r#"{"name":"m","components":{"MeshFilter":{}}}"#).unwrap();
+        assert!(o.mesh.is_none() && warnings.len() == 1);
+    }
+
+    #[test]
+    fn bad_input_names_file_and_key() {
+        let e = err(r#"{"name":"x","components":{"Transform":{"position":"0,0,0"}}}"#);
+        assert_eq!(
+            e,
+            "asset/objects/inline.json: `components.Transform.position` must be an array of 3 numbers, found a string"
+        );
+        let e = err(r#"{"name":"x","components":{"Transform":{"scale":[1,2]}}}"#);
+        assert!(e.ends_with(
+            "`components.Transform.scale` must be an array of 3 numbers, found an array of 2 items"
+        ));
+        let e = err(r#"{"name":"x","components":{"PointLight":{"color":[1,null,1]}}}"#);
+        assert!(
+            e.ends_with("`components.PointLight.color[1]` must be a number, found null"),
+            "{e}"
+        );
+        let e = err(r#"{"name":"x","components":{"PointLight":{}}}"#);
+        assert!(
+            e.ends_with("missing required key `components.PointLight.color`"),
+            "{e}"
+        );
+        let e = err(
+            r#"{"name":"x","components":{"SpotLight":{"color":[1,1,1],"direction":[0,-1,0],"cutOff":"NaN"}}}"#,
+        );
+        assert!(
+            e.ends_with("`components.SpotLight.cutOff` must be a finite number, found NaN"),
+            "{e}"
+        );
+        let e = err(r#"{"name":"x","components":{"Transform":{"position":[1e39,0,0]}}}"#);
+        assert!(
+            e.contains("`components.Transform.position[0]` is 1e39, outside the f32 range"),
+            "{e}"
+        );
+        let e = err(r#"{"name":"x","components":{"Transform":{"position":["abc",0,0]}}}"#);
+        assert!(
+            e.ends_with("must be a number, found the string \"abc\""),
+            "{e}"
+        );
+        let e = err(r#"{"name":"x","components":{"MeshFilter":{"shape":"torus"}}}"#);
+        assert!(
+            e.contains("`components.MeshFilter.shape` names an unknown shape \"torus\""),
+            "{e}"
+        );
+        let e = err(r#"{"name":"x","components":{},"isDeferred":"maybe"}"#);
+        assert!(
+            e.ends_with("`isDeferred` must be a boolean, found the string \"maybe\""),
+            "{e}"
+        );
+        let e = err(r#"{"components":{}}"#);
+        assert!(e.ends_with("missing required key `name`"), "{e}");
+        let e = err(r#"{"name":"x","components":[]}"#);
+        assert!(
+            e.ends_with("`components` must be an object, found an array of 0 items"),
+            "{e}"
+        );
+        assert!(
+            err("[1]")
+                .ends_with("expected a JSON object at the top level, found an array of 1 items")
+        );
+        let e = err("{\n  \"name\": \"x\",\n    oops\n}");
+        assert!(
+            e.starts_with("asset/objects/inline.json: invalid JSON at line 3 column 5: "),
+            "{e}"
+        );
+        for empty in ["", " \n\t", "\u{feff}"] {
+            assert_eq!(
+                err(empty),
+                "asset/objects/inline.json: empty file, expected a JSON object"
+            );
+        }
+        let e = parse_scene(br#"{"objects":{"a":1}}"#, Path::new("s.json"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, "s.json: `objects.a` must be a string, found a number");
+    }
+}
