@@ -338,8 +338,11 @@ pub fn encode_textures(
                 }
                 TextureSource::Embedded(e) => (e.label.clone(), e.bytes.to_vec()),
             };
-            let texture = texture::encode_bytes(&bytes, use_.role, quality, &limits)
-                .map_err(|e| BakeError::message(format!("{name}: {e}")).referenced_by(&users))?;
+            let texture =
+                texture::encode_bytes(&bytes, use_.role, quality, &limits).map_err(|e| {
+                    BakeError::message(format!("{name}: {}", crate::one_line(&e.to_string())))
+                        .referenced_by(&users)
+                })?;
             progress.item(&name);
             Ok(EncodedOut {
                 name,

@@ -28,7 +28,7 @@ type Result<T> = std::result::Result<T, String>;
 /// adds it.
 pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
     let bytes = read_limited(path)?;
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| format!("invalid glTF: {e}"))?;
+    let gltf = parse(&bytes)?;
     let base = path.parent().unwrap_or(root.dir());
     let label = path
         .file_name()
@@ -120,6 +120,48 @@ pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
         );
     }
     Ok(model)
+}
+
+/// `gltf::Gltf::from_slice`, with two inputs that crash gltf 1.4 refused first: a GLB header whose
+/// length is below the header's own size (an integer underflow) and a POSITION attribute naming a missing
+/// accessor (its validation hook indexes before checking).
+fn parse(bytes: &[u8]) -> Result<gltf::Gltf> {
+    const GLB_HEADER_BYTES: u32 = 12;
+    if bytes.starts_with(b"glTF") {
+        let length = bytes
+            .get(8..12)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        if length.is_none_or(|l| l < GLB_HEADER_BYTES) {
+            return Err(format!(
+                "invalid GLB: header length {length:?} is shorter than the {GLB_HEADER_BYTES}-byte header"
+            ));
+        }
+    }
+    let unchecked = gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| format!("invalid glTF: {e}"))?;
+    let json = unchecked.document.into_json();
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position = primitive
+                .attributes
+                .get(&gltf::json::validation::Checked::Valid(
+                    gltf::Semantic::Positions,
+                ));
+            if let Some(index) = position
+                && index.value() >= json.accessors.len()
+            {
+                return Err(format!(
+                    "invalid glTF: mesh {m} primitive {p}: POSITION accessor {} does not exist",
+                    index.value()
+                ));
+            }
+        }
+    }
+    let document = gltf::Document::from_json(json).map_err(|e| format!("invalid glTF: {e}"))?;
+    Ok(gltf::Gltf {
+        document,
+        blob: unchecked.blob,
+    })
 }
 
 fn read_limited(path: &Path) -> Result<Vec<u8>> {

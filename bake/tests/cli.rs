@@ -1,0 +1,256 @@
+//! The `bake` binary on real and hostile input: `bake check` on the original scene, paths escaping the
+//! root, a bake killed while it writes, and bad-input reporting.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn testdata(relative: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/testdata")
+        .join(relative)
+}
+
+fn bake() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_bake"))
+}
+
+fn text(output: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+/// Every mesh and texture path the scene's object files reference, counted by hand from the JSON with
+/// serde_json (independently of `formats::scene`): path -> referencing object names.
+fn referenced_assets(
+    scene_root: &Path,
+    scene: &Path,
+) -> std::collections::BTreeMap<String, Vec<String>> {
+    let normalise = |raw: &str| raw.replace('\\', "/").trim_start_matches("./").to_string();
+    let scene: serde_json::Value = serde_json::from_slice(&std::fs::read(scene).unwrap()).unwrap();
+    let mut out = std::collections::BTreeMap::<String, Vec<String>>::new();
+    for (name, path) in scene["objects"].as_object().unwrap() {
+        let object: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(scene_root.join(normalise(path.as_str().unwrap()))).unwrap(),
+        )
+        .unwrap();
+        let components = &object["components"];
+        let mut paths: Vec<String> = components["MeshFilter"]["pack"]
+            .as_str()
+            .map(normalise)
+            .into_iter()
+            .collect();
+        if let Some(textures) = components["MeshRenderer"]["material"]["textures"].as_object() {
+            paths.extend(textures.values().filter_map(|v| v.as_str()).map(normalise));
+        }
+        for p in paths {
+            out.entry(p).or_default().push(name.clone());
+        }
+    }
+    out
+}
+
+#[test]
+fn check_lists_each_missing_asset_of_the_seed_scene_once() {
+    let root = testdata("seed-scene");
+    let scene = root.join("asset/objects/scene.json");
+    let output = bake()
+        .arg("check")
+        .arg(&scene)
+        .arg("--root")
+        .arg(&root)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = text(&output);
+    assert_eq!(
+        output.status.code(),
+        Some(1),
+        "missing files must fail the check\n{stdout}\n{stderr}"
+    );
+    assert!(
+        !stderr.contains("error"),
+        "every object file parses: {stderr}"
+    );
+    let expected = referenced_assets(&root, &scene);
+    assert!(
+        expected.len() > 20,
+        "the seed scene references {} assets",
+        expected.len()
+    );
+    for (path, users) in &expected {
+        let lines: Vec<&str> = stdout
+            .lines()
+            .filter(|l| l.contains(&format!(" {path} [")))
+            .collect();
+        assert_eq!(lines.len(), 1, "{path} should be listed once:\n{stdout}");
+        assert!(lines[0].starts_with("MISSING"), "{}", lines[0]);
+        for user in users {
+            assert!(
+                lines[0].contains(user.as_str()),
+                "{path} should name {user}: {}",
+                lines[0]
+            );
+        }
+    }
+    let object_files = stdout
+        .lines()
+        .filter(|l| l.contains("[objectfile;"))
+        .count();
+    assert_eq!(
+        object_files, 39,
+        "every object file of scene.json is listed"
+    );
+    assert!(
+        stdout
+            .lines()
+            .filter(|l| l.contains("[objectfile;"))
+            .all(|l| l.starts_with("ok")),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn an_empty_object_file_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("scene.json"),
+        r#"{"objects":{"Empty":"./test.json"}}"#,
+    )
+    .unwrap();
+    std::fs::copy(
+        testdata("seed-scene/asset/objects/test.json"),
+        dir.path().join("test.json"),
+    )
+    .unwrap();
+    let output = bake()
+        .arg(dir.path().join("scene.json"))
+        .arg("-o")
+        .arg(dir.path().join("out.pack"))
+        .output()
+        .unwrap();
+    let (_, stderr) = text(&output);
+    assert!(!output.status.success());
+    assert!(
+        stderr.contains("test.json") && stderr.contains("empty"),
+        "{stderr}"
+    );
+    assert!(
+        !dir.path().join("out.pack").exists(),
+        "nothing is written on failure"
+    );
+}
+
+/// A scene in a temp root whose one object uses `texture` (a raw path as in the scene files).
+fn scene_with_texture(dir: &Path, texture: &str) -> PathBuf {
+    let object = format!(
+        r#"{{"name":"Ball","components":{{"Transform":{{"position":[0,0,0],"rotation":[0,0,0],"scale":[1,1,1]}},"MeshFilter":{{"shape":"sphere"}},"MeshRenderer":{{"material":{{"textures":{{"material.albedo":"{texture}"}}}}}}}}}}"#
+    );
+    std::fs::write(dir.join("ball.json"), object).unwrap();
+    let scene = dir.join("scene.json");
+    std::fs::write(&scene, r#"{"objects":{"Ball":".\\ball.json"}}"#).unwrap();
+    scene
+}
+
+#[test]
+fn paths_outside_the_root_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_with_texture(dir.path(), "../../../../../../etc/hostname");
+    let output = bake()
+        .arg(&scene)
+        .arg("-o")
+        .arg(dir.path().join("out.pack"))
+        .output()
+        .unwrap();
+    let (_, stderr) = text(&output);
+    assert!(!output.status.success());
+    assert!(
+        stderr.contains("outside the bake root") && stderr.contains("ball.json"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_bad_texture_names_the_file_and_who_uses_it() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.png"), b"\x89PNG\r\n\x1a\n not really").unwrap();
+    let scene = scene_with_texture(dir.path(), "./bad.png");
+    let output = bake()
+        .arg(&scene)
+        .arg("-o")
+        .arg(dir.path().join("out.pack"))
+        .output()
+        .unwrap();
+    let (_, stderr) = text(&output);
+    assert!(!output.status.success());
+    assert!(
+        stderr.contains("bad.png") && stderr.contains("referenced by Ball"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_bake_killed_while_writing_leaves_the_previous_pack() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("helmet.pack");
+    let model = testdata("gltf/bevy/assets/models/FlightHelmet/FlightHelmet.gltf");
+    let run = |out: &Path| {
+        bake()
+            .arg(&model)
+            .arg("-o")
+            .arg(out)
+            .args(["--quality", "fast"])
+            .output()
+            .unwrap()
+    };
+    assert!(run(&out).status.success());
+    let previous = std::fs::read(&out).unwrap();
+
+    // Kill the next bake as soon as its temporary pack appears, i.e. while it is writing.
+    let mut killed_while_writing = 0;
+    for _attempt in 0..6 {
+        let mut child = bake()
+            .arg(&model)
+            .arg("-o")
+            .arg(&out)
+            .args(["--quality", "fast"])
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let partial = || {
+            std::fs::read_dir(dir.path())
+                .unwrap()
+                .flatten()
+                .any(|e| e.file_name().to_string_lossy().ends_with(".partial"))
+        };
+        let mut writing = false;
+        while child.try_wait().unwrap().is_none() {
+            if partial() {
+                writing = true;
+                child.kill().unwrap();
+                break;
+            }
+            std::thread::yield_now();
+        }
+        let status = child.wait().unwrap();
+        if writing && !status.success() {
+            killed_while_writing += 1;
+        }
+        let pack = formats::pack::Pack::open(&out).expect("the previous pack is still readable");
+        pack.verify_contents().unwrap();
+        assert_eq!(
+            std::fs::read(&out).unwrap(),
+            previous,
+            "killed or finished, the pack is whole"
+        );
+        for stale in std::fs::read_dir(dir.path()).unwrap().flatten() {
+            if stale.file_name().to_string_lossy().ends_with(".partial") {
+                std::fs::remove_file(stale.path()).unwrap();
+            }
+        }
+    }
+    assert!(
+        killed_while_writing > 0,
+        "no attempt caught the bake while it was writing"
+    );
+}

@@ -1,0 +1,3 @@
+//! The root package: the `demo` binary and the end-to-end tests (`tests/`).
+
+pub mod demo;
