@@ -191,3 +191,41 @@ fn malformed_images_give_clean_errors_or_sane_packs() {
         "PngSuite's 14 corrupt x*.png files must be rejected (rejected {rejected})"
     );
 }
+
+/// Errors in what the importer reads are refused with a message that says which rule broke (the glTF
+/// validator's code for each file is in its .report.json beside it).
+#[test]
+fn structural_gltf_errors_are_refused() {
+    let cases = [
+        ("node/node_loop.gltf", "cycle"),
+        ("node/node_parent_override.gltf", "more than one parent"),
+        ("node/matrix_trs.gltf", "both a matrix and TRS"),
+        ("node/rotation_non_unit.gltf", "not a unit quaternion"),
+        // Its first error found is the extra parent (it also lists a non-root in its scene).
+        ("node/node_loop_scene.gltf", "more than one parent"),
+        ("glb/chunk_too_big.glb", "GLB"),
+        ("glb/two_empty_bin_chunks.glb", "second BIN chunk"),
+        ("glb/unaligned_chunk.glb", "not a multiple of 4"),
+        ("asset/1_0_version.gltf", "is not 2.x"),
+        ("asset/min_version_invalid.gltf", "minVersion"),
+        ("buffer_view/invalid_stride_multiple.gltf", "byteStride"),
+        ("buffer_view/invalid_stride_too_big.gltf", "byteStride"),
+        ("mesh_data/joints_no_weights.gltf", "buffer view"),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (file, expected) in cases {
+        let input = testdata("malformed/gltf-validator/test/base/data").join(file);
+        let options = bake::BakeOptions {
+            threads: Some(1),
+            quality: bake::Quality::Fast,
+            ..Default::default()
+        };
+        let error = bake::bake(&input, &dir.path().join("out.pack"), &options)
+            .expect_err(file)
+            .to_string();
+        assert!(
+            error.contains(expected),
+            "{file}: expected {expected:?} in {error:?}"
+        );
+    }
+}

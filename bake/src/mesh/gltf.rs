@@ -4,6 +4,12 @@
 //! loaded here so every URI is resolved inside the bake root and every size is bounded before anything is
 //! allocated. The node hierarchy is flattened into model space; skinned meshes are taken in their bind pose
 //! (the mesh's own vertices, node transform ignored as the spec requires for skinned nodes).
+//!
+//! Validation policy: what this importer reads must be valid, or the model is refused — the asset version,
+//! the GLB container, buffer views against their buffers and the stride rules, the node graph (a forest,
+//! scenes listing roots), node transforms (a matrix or TRS, never both; unit rotations), and every accessor
+//! it reads (see `accessor`). Errors in parts it does not read (cameras, skins, animations, unused images,
+//! accessor min/max metadata) do not stop the bake.
 
 use std::path::Path;
 
@@ -157,11 +163,155 @@ fn parse(bytes: &[u8]) -> Result<gltf::Gltf> {
             }
         }
     }
-    let document = gltf::Document::from_json(json).map_err(|e| format!("invalid glTF: {e}"))?;
+    // gltf's own message starts with "invalid glTF".
+    let document = gltf::Document::from_json(json).map_err(|e| e.to_string())?;
+    check_structure(bytes, document.as_json()).map_err(|e| format!("invalid glTF: {e}"))?;
     Ok(gltf::Gltf {
         document,
         blob: unchecked.blob,
     })
+}
+
+/// The GLB container: the declared length is the file's, chunks are 4-byte aligned and inside the file,
+/// JSON comes first and neither JSON nor BIN repeats.
+fn check_glb(bytes: &[u8]) -> Result<()> {
+    let u32_at = |at: usize| {
+        bytes
+            .get(at..at + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    };
+    let declared = u32_at(8).unwrap_or(0) as usize;
+    if declared != bytes.len() {
+        return Err(format!(
+            "GLB header says {declared} bytes, the file has {}",
+            bytes.len()
+        ));
+    }
+    const JSON: u32 = 0x4E4F_534A;
+    const BIN: u32 = 0x004E_4942;
+    let (mut at, mut seen_bin) = (12, false);
+    while at < bytes.len() {
+        let (Some(length), Some(kind)) = (u32_at(at), u32_at(at + 4)) else {
+            return Err(format!("GLB chunk header at byte {at} is cut off"));
+        };
+        let length = length as usize;
+        if length % 4 != 0 {
+            return Err(format!(
+                "GLB chunk at byte {at} has length {length}, not a multiple of 4"
+            ));
+        }
+        if at + 8 + length > bytes.len() {
+            return Err(format!(
+                "GLB chunk at byte {at} ({length} bytes) runs past the end of the file"
+            ));
+        }
+        match kind {
+            JSON if at == 12 => {}
+            JSON => return Err("GLB has a second JSON chunk".into()),
+            _ if at == 12 => return Err("GLB does not start with its JSON chunk".into()),
+            BIN if seen_bin => return Err("GLB has a second BIN chunk".into()),
+            BIN => seen_bin = true,
+            _ => {} // Unknown chunk types are skipped, as the spec allows.
+        }
+        at += 8 + length;
+    }
+    Ok(())
+}
+
+/// "major.minor" as numbers.
+fn version(v: &str) -> Option<(u32, u32)> {
+    let (major, minor) = v.split_once('.')?;
+    Some((major.parse().ok()?, minor.parse().ok()?))
+}
+
+/// The parts of a document this importer relies on, checked beyond what `gltf` validates (see the module
+/// doc for the policy).
+fn check_structure(bytes: &[u8], json: &gltf::json::Root) -> Result<()> {
+    let asset = &json.asset;
+    let Some(asset_version @ (2, _)) = version(&asset.version) else {
+        return Err(format!("asset version \"{}\" is not 2.x", asset.version));
+    };
+    if let Some(min) = &asset.min_version
+        && version(min).is_none_or(|m| m > asset_version)
+    {
+        return Err(format!(
+            "asset minVersion \"{min}\" is above the version \"{}\"",
+            asset.version
+        ));
+    }
+    if bytes.starts_with(b"glTF") {
+        check_glb(bytes)?;
+    }
+    for (v, view) in json.buffer_views.iter().enumerate() {
+        let buffer_len = json.buffers[view.buffer.value()].byte_length.0;
+        let end = view
+            .byte_offset
+            .map_or(0, |o| o.0)
+            .checked_add(view.byte_length.0);
+        if end.is_none_or(|end| end > buffer_len) {
+            return Err(format!(
+                "buffer view {v} ends past its buffer's {buffer_len} bytes"
+            ));
+        }
+        if let Some(stride) = view.byte_stride
+            && (!(4..=252).contains(&stride.0) || stride.0 % 4 != 0)
+        {
+            return Err(format!(
+                "buffer view {v}: byteStride {} is not a multiple of 4 in 4..=252",
+                stride.0
+            ));
+        }
+        if let Some(stride) = view.byte_stride
+            && stride.0 as u64 > view.byte_length.0
+        {
+            return Err(format!(
+                "buffer view {v}: byteStride {} exceeds its byteLength {}",
+                stride.0, view.byte_length.0
+            ));
+        }
+    }
+    let mut parent = vec![None; json.nodes.len()];
+    for (n, node) in json.nodes.iter().enumerate() {
+        for child in node.children.iter().flatten() {
+            if parent[child.value()].replace(n).is_some() {
+                return Err(format!("node {} has more than one parent", child.value()));
+            }
+        }
+        let trs = node.translation.is_some() || node.rotation.is_some() || node.scale.is_some();
+        if node.matrix.is_some() && trs {
+            return Err(format!("node {n} has both a matrix and TRS properties"));
+        }
+        if let Some(q) = &node.rotation {
+            let len2: f32 = q.0.iter().map(|c| c * c).sum();
+            // Exporters write 6 to 7 digits; anything further off than that is not a rotation.
+            if !((len2 - 1.0).abs() < 1e-3) {
+                return Err(format!(
+                    "node {n}: rotation {:?} is not a unit quaternion",
+                    q.0
+                ));
+            }
+        }
+    }
+    for n in 0..json.nodes.len() {
+        // With at most one parent each, walking up from a node either reaches a root or loops.
+        let mut at = n;
+        for _ in 0..=json.nodes.len() {
+            match parent[at] {
+                Some(p) if p == n => return Err(format!("node {n} is its own ancestor (a cycle)")),
+                Some(p) => at = p,
+                None => break,
+            }
+        }
+    }
+    for (s, scene) in json.scenes.iter().enumerate() {
+        if let Some(node) = scene.nodes.iter().find(|n| parent[n.value()].is_some()) {
+            return Err(format!(
+                "scene {s} lists node {}, which is not a root",
+                node.value()
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn read_limited(path: &Path) -> Result<Vec<u8>> {
