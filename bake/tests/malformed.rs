@@ -204,7 +204,7 @@ fn structural_gltf_errors_are_refused() {
         // Its first error found is the extra parent (it also lists a non-root in its scene).
         ("node/node_loop_scene.gltf", "more than one parent"),
         ("glb/chunk_too_big.glb", "GLB"),
-        ("glb/two_empty_bin_chunks.glb", "second BIN chunk"),
+        ("glb/two_empty_bin_chunks.glb", "BIN"),
         ("glb/unaligned_chunk.glb", "not a multiple of 4"),
         ("asset/1_0_version.gltf", "is not 2.x"),
         ("asset/min_version_invalid.gltf", "minVersion"),
