@@ -210,7 +210,7 @@ fn structural_gltf_errors_are_refused() {
         ("asset/min_version_invalid.gltf", "minVersion"),
         ("buffer_view/invalid_stride_multiple.gltf", "byteStride"),
         ("buffer_view/invalid_stride_too_big.gltf", "byteStride"),
-        ("mesh_data/joints_no_weights.gltf", "buffer view"),
+        ("mesh_data/joints_no_weights.gltf", "bufferView"),
     ];
     let dir = tempfile::tempdir().unwrap();
     for (file, expected) in cases {
