@@ -9,8 +9,12 @@ use formats::pack::{LightKind, Pack, TextureFormat};
 fn committed_demo_textures_match_the_generator() {
     let dir = scenes::demo::demo_dir();
     for (relative, bytes) in scenes::demo::textures() {
-        let committed = std::fs::read(dir.join(relative)).unwrap_or_else(|e| panic!("{relative}: {e}"));
-        assert!(committed == bytes, "{relative} differs from the generator: run `cargo run -- --generate-assets`");
+        let committed =
+            std::fs::read(dir.join(relative)).unwrap_or_else(|e| panic!("{relative}: {e}"));
+        assert!(
+            committed == bytes,
+            "{relative} differs from the generator: run `cargo run -- --generate-assets`"
+        );
     }
 }
 
@@ -23,34 +27,81 @@ fn demo_pack_holds_the_scene() {
     pack.verify_contents().unwrap();
     let m = pack.manifest();
     let names: Vec<&str> = m.objects.iter().map(|o| o.name.as_str()).collect();
-    assert_eq!(names, ["Ground", "BrickCube", "GoldSphere", "PlasticSphere", "Sun", "Lamp"], "scene order is kept");
-    assert_eq!(m.meshes.len(), 3, "plane, cube and one sphere shared by both spheres");
+    assert_eq!(
+        names,
+        [
+            "Ground",
+            "BrickCube",
+            "GoldSphere",
+            "PlasticSphere",
+            "Sun",
+            "Lamp"
+        ],
+        "scene order is kept"
+    );
+    assert_eq!(
+        m.meshes.len(),
+        3,
+        "plane, cube and one sphere shared by both spheres"
+    );
     assert_eq!(m.materials.len(), 4);
-    assert_eq!(m.textures.len(), scenes::demo::textures().len(), "every texture once");
+    assert_eq!(
+        m.textures.len(),
+        scenes::demo::textures().len(),
+        "every texture once"
+    );
 
     let object = |name: &str| m.objects.iter().find(|o| o.name == name).unwrap();
-    let material = |name: &str| &m.materials[object(name).mesh.as_ref().unwrap().materials[0] as usize];
+    let material =
+        |name: &str| &m.materials[object(name).mesh.as_ref().unwrap().materials[0] as usize];
     // Unity MetallicSmoothness: one BC7 linear texture, roughness in G, metallic in B.
     let ground = material("Ground");
     let (rough, metal) = (ground.roughness.unwrap(), ground.metallic.unwrap());
-    assert_eq!((rough.texture, rough.channel, metal.texture, metal.channel), (rough.texture, 1, rough.texture, 2));
-    assert_eq!(m.textures[rough.texture as usize].format, TextureFormat::Bc7RgbaUnorm);
-    assert_eq!(m.textures[ground.normal.unwrap() as usize].format, TextureFormat::Bc5RgUnorm);
+    assert_eq!(
+        (rough.texture, rough.channel, metal.texture, metal.channel),
+        (rough.texture, 1, rough.texture, 2)
+    );
+    assert_eq!(
+        m.textures[rough.texture as usize].format,
+        TextureFormat::Bc7RgbaUnorm
+    );
+    assert_eq!(
+        m.textures[ground.normal.unwrap() as usize].format,
+        TextureFormat::Bc5RgUnorm
+    );
     // Plain greyscale maps are BC4 masks.
     let gold = material("GoldSphere");
-    assert_eq!(m.textures[gold.metallic.unwrap().texture as usize].format, TextureFormat::Bc4RUnorm);
-    assert_eq!(m.textures[gold.roughness.unwrap().texture as usize].format, TextureFormat::Bc4RUnorm);
+    assert_eq!(
+        m.textures[gold.metallic.unwrap().texture as usize].format,
+        TextureFormat::Bc4RUnorm
+    );
+    assert_eq!(
+        m.textures[gold.roughness.unwrap().texture as usize].format,
+        TextureFormat::Bc4RUnorm
+    );
     let plastic = material("PlasticSphere");
-    assert!(plastic.base_color.is_none() && plastic.metallic_factor == 0.0 && plastic.roughness_factor == 0.5);
+    assert!(
+        plastic.base_color.is_none()
+            && plastic.metallic_factor == 0.0
+            && plastic.roughness_factor == 0.5
+    );
 
     // Unity's +Z is our -Z: the cube at Unity z = 2 sits at z = -2.
     assert_eq!(object("BrickCube").world_from_object[14], -2.0);
-    let LightKind::Directional { direction } = object("Sun").lights[0].kind else { panic!("the sun is directional") };
-    assert!(direction[1] < 0.0 && direction[2] < 0.0, "{direction:?}: Unity z 0.45 becomes -0.45");
+    let LightKind::Directional { direction } = object("Sun").lights[0].kind else {
+        panic!("the sun is directional")
+    };
+    assert!(
+        direction[1] < 0.0 && direction[2] < 0.0,
+        "{direction:?}: Unity z 0.45 becomes -0.45"
+    );
     assert_eq!(object("Lamp").lights[0].kind, LightKind::Point);
 
     let stats = runtime::SceneStats::of(&pack);
-    assert_eq!((stats.objects, stats.draws, stats.lights, stats.textures), (6, 4, 2, 9));
+    assert_eq!(
+        (stats.objects, stats.draws, stats.lights, stats.textures),
+        (6, 4, 2, 9)
+    );
     let sphere_triangles = 64 * 32 * 2 - 2 * 64;
     assert_eq!(stats.triangles, 2 + 12 + 2 * sphere_triangles as u64);
 }

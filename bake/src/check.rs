@@ -94,6 +94,33 @@ impl std::fmt::Display for CheckReport {
     }
 }
 
+/// A glTF model's own buffers and images; a model that does not parse is marked invalid.
+fn model_references(report: &mut CheckReport, key: &str, model: &Path, root: &Root, user: &str) {
+    match crate::mesh::gltf::external_files(model, root) {
+        Ok(files) => {
+            for (kind, path) in files {
+                let kind = match kind {
+                    crate::mesh::gltf::ExternalKind::Buffer => Kind::Mesh,
+                    crate::mesh::gltf::ExternalKind::Image => Kind::Texture,
+                };
+                match path {
+                    Ok(path) => report.add(root.display(&path), kind, || file_status(&path), user),
+                    Err(e) => {
+                        report.add(format!("{key} -> {e}"), kind, || Status::OutsideRoot, user)
+                    }
+                }
+            }
+        }
+        Err(e) => {
+            report
+                .files
+                .get_mut(key)
+                .expect("added by the caller")
+                .status = Status::Invalid(e)
+        }
+    }
+}
+
 fn file_status(path: &Path) -> Status {
     match std::fs::metadata(path) {
         Ok(m) if m.is_file() => match std::fs::File::open(path) {
@@ -162,8 +189,18 @@ pub fn check(scene_path: &Path, root: &Root) -> Result<CheckReport, BakeError> {
                 continue;
             }
         };
-        if let Some(MeshSource::Model(mesh)) = &object.mesh {
-            reference(&mut report, mesh, Kind::Mesh, name);
+        if let Some(MeshSource::Model(mesh)) = &object.mesh
+            && let Some(model) = reference(&mut report, mesh, Kind::Mesh, name)
+            && crate::plan::is_model(&model)
+            && report.files[&scene::normalize_path(mesh)].status == Status::Ok
+        {
+            model_references(
+                &mut report,
+                &scene::normalize_path(mesh),
+                &model,
+                root,
+                name,
+            );
         }
         for texture in object.renderer.iter().flat_map(|r| r.textures.values()) {
             reference(&mut report, texture, Kind::Texture, name);

@@ -254,3 +254,43 @@ fn a_bake_killed_while_writing_leaves_the_previous_pack() {
         "no attempt caught the bake while it was writing"
     );
 }
+
+#[test]
+fn check_follows_a_models_own_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let model_dir = dir.path().join("model");
+    std::fs::create_dir_all(&model_dir).unwrap();
+    let source = testdata("gltf/assimp/test/models/glTF2/BoxTextured-glTF");
+    for file in ["BoxTextured.gltf", "BoxTextured0.bin"] {
+        std::fs::copy(source.join(file), model_dir.join(file)).unwrap();
+    }
+    let object =
+        r#"{"name":"Box","components":{"MeshFilter":{"pack":".\\model\\BoxTextured.gltf"}}}"#;
+    std::fs::write(dir.path().join("box.json"), object).unwrap();
+    std::fs::write(
+        dir.path().join("scene.json"),
+        r#"{"objects":{"Box":"./box.json"}}"#,
+    )
+    .unwrap();
+    let output = bake()
+        .arg("check")
+        .arg(dir.path().join("scene.json"))
+        .output()
+        .unwrap();
+    let (stdout, _) = text(&output);
+    assert_eq!(output.status.code(), Some(1), "{stdout}");
+    let line = |path: &str| {
+        stdout
+            .lines()
+            .find(|l| l.contains(&format!(" {path} [")))
+            .unwrap_or_else(|| panic!("{path} not listed:\n{stdout}"))
+            .to_owned()
+    };
+    assert!(line("model/BoxTextured.gltf").starts_with("ok"));
+    assert!(line("model/BoxTextured0.bin").starts_with("ok"));
+    let png = line("model/CesiumLogoFlat.png");
+    assert!(
+        png.starts_with("MISSING") && png.contains("texture; referenced by Box"),
+        "{png}"
+    );
+}

@@ -314,6 +314,40 @@ fn check_structure(bytes: &[u8], json: &gltf::json::Root) -> Result<()> {
     Ok(())
 }
 
+/// Files a model references (external buffers, then images), resolved inside the root, for `bake check`.
+pub fn external_files(
+    path: &Path,
+    root: &Root,
+) -> Result<
+    Vec<(
+        ExternalKind,
+        std::result::Result<std::path::PathBuf, String>,
+    )>,
+> {
+    let gltf = parse(&read_limited(path)?)?;
+    let base = path.parent().unwrap_or(root.dir());
+    let resolve = |uri: &str| root.resolve(base, &percent_decode(uri));
+    let buffers = gltf.buffers().filter_map(|b| match b.source() {
+        gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => {
+            Some((ExternalKind::Buffer, resolve(uri)))
+        }
+        _ => None,
+    });
+    let images = gltf.images().filter_map(|i| match i.source() {
+        gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
+            Some((ExternalKind::Image, resolve(uri)))
+        }
+        _ => None,
+    });
+    Ok(buffers.chain(images).collect())
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExternalKind {
+    Buffer,
+    Image,
+}
+
 fn read_limited(path: &Path) -> Result<Vec<u8>> {
     let len = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
     if len > MAX_FILE_BYTES {
