@@ -195,7 +195,7 @@ fn check_glb(bytes: &[u8]) -> Result<()> {
             return Err(format!("GLB chunk header at byte {at} is cut off"));
         };
         let length = length as usize;
-        if length % 4 != 0 {
+        if !length.is_multiple_of(4) {
             return Err(format!(
                 "GLB chunk at byte {at} has length {length}, not a multiple of 4"
             ));
@@ -284,7 +284,7 @@ fn check_structure(bytes: &[u8], json: &gltf::json::Root) -> Result<()> {
         if let Some(q) = &node.rotation {
             let len2: f32 = q.0.iter().map(|c| c * c).sum();
             // Exporters write 6 to 7 digits; anything further off than that is not a rotation.
-            if !((len2 - 1.0).abs() < 1e-3) {
+            if (len2 - 1.0).abs() >= 1e-3 || len2.is_nan() {
                 return Err(format!(
                     "node {n}: rotation {:?} is not a unit quaternion",
                     q.0

@@ -385,14 +385,14 @@ fn validate_mesh(
     index_bytes: u64,
 ) -> std::result::Result<(), String> {
     let stride = std::mem::size_of::<Vertex>() as u64;
-    if vertex_bytes % stride != 0 {
+    if !vertex_bytes.is_multiple_of(stride) {
         return Err(format!(
             "vertex blob of {vertex_bytes} bytes is not a whole number of vertices"
         ));
     }
     let vertices = vertex_bytes / stride;
     let index_size = mesh.index_format.size();
-    if index_bytes % index_size != 0 {
+    if !index_bytes.is_multiple_of(index_size) {
         return Err(format!(
             "index blob of {index_bytes} bytes is not a whole number of indices"
         ));

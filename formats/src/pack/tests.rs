@@ -221,7 +221,8 @@ fn blob_corruption_is_caught_by_verify() {
 #[test]
 fn semantic_errors_name_the_problem() {
     let bytes = sample_pack();
-    let cases: Vec<(Box<dyn FnOnce(&mut Manifest)>, &str)> = vec![
+    type Edit = Box<dyn FnOnce(&mut Manifest)>;
+    let cases: Vec<(Edit, &str)> = vec![
         (
             Box::new(|m| {
                 m.materials[0].roughness = Some(TextureChannel {
