@@ -81,12 +81,15 @@ pub fn is_model(path: &Path) -> bool {
 
 /// A one-object scene: the model at the origin.
 pub fn plan_model(path: &Path, root: &Root) -> Result<Plan, BakeError> {
-    let path = root
-        .resolve(
-            root.dir(),
-            &path.file_name().unwrap_or_default().to_string_lossy(),
-        )
-        .map_err(|e| BakeError::new(path, e))?;
+    let real = path.canonicalize().map_err(|e| BakeError::new(path, e))?;
+    if !real.starts_with(root.dir()) {
+        let problem = format!(
+            "the model is outside the bake root {}",
+            root.dir().display()
+        );
+        return Err(BakeError::new(path, problem));
+    }
+    let path = real;
     let name = path
         .file_stem()
         .map_or_else(|| "model".into(), |s| s.to_string_lossy().into_owned());

@@ -16,6 +16,8 @@ pub enum ProgressMode {
     Hidden,
 }
 
+const BAR_TEMPLATE: &str = "{prefix:>8} [{bar:30}] {pos}/{len} {elapsed_precise} {wide_msg}";
+
 pub struct Progress {
     bar: Option<ProgressBar>,
     plain: bool,
@@ -28,12 +30,7 @@ impl Progress {
         let terminal = std::io::stderr().is_terminal();
         let bar = (mode == ProgressMode::Auto && terminal).then(|| {
             let bar = ProgressBar::new(0);
-            let style = ProgressStyle::with_template(
-                "{prefix:>8} [{bar:30}] {pos}/{len} {elapsed_precise} {wide_msg}",
-            )
-            .expect("the template is valid")
-            .progress_chars("=> ");
-            bar.set_style(style);
+            bar.enable_steady_tick(std::time::Duration::from_millis(100));
             bar
         });
         let plain = mode == ProgressMode::Plain || (mode == ProgressMode::Auto && !terminal);
@@ -54,9 +51,20 @@ impl Progress {
         *self.stage.lock().expect("progress lock") = (name.to_owned(), items);
         self.done.store(0, Ordering::Relaxed);
         if let Some(bar) = &self.bar {
-            bar.set_prefix(name.to_owned());
-            bar.set_length(items as u64);
+            // A stage without countable work shows a spinner, not an empty bar.
+            let template = match items {
+                0 => "{prefix:>8} {spinner} {elapsed_precise}",
+                _ => BAR_TEMPLATE,
+            };
+            bar.set_message("");
             bar.set_position(0);
+            bar.set_length(items as u64);
+            bar.set_prefix(name.to_owned());
+            bar.set_style(
+                ProgressStyle::with_template(template)
+                    .expect("the template is valid")
+                    .progress_chars("=> "),
+            );
         } else if self.plain {
             match items {
                 0 => eprintln!("[bake] {name}"),

@@ -294,3 +294,34 @@ fn check_follows_a_models_own_files() {
         "{png}"
     );
 }
+
+#[test]
+fn a_model_bakes_with_a_root_above_it_and_not_outside_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let models = testdata("gltf/assimp/test/models/glTF2");
+    let model = models.join("BoxTextured-glTF/BoxTextured.gltf");
+    let out = dir.path().join("box.pack");
+    let ok = bake()
+        .arg(&model)
+        .arg("-o")
+        .arg(&out)
+        .arg("--root")
+        .arg(&models)
+        .output()
+        .unwrap();
+    assert!(ok.status.success(), "{}", text(&ok).1);
+    let outside = bake()
+        .arg(&model)
+        .arg("-o")
+        .arg(&out)
+        .arg("--root")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(!outside.status.success());
+    assert!(
+        text(&outside).1.contains("outside the bake root"),
+        "{}",
+        text(&outside).1
+    );
+}
