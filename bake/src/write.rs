@@ -144,8 +144,15 @@ fn pack_mesh(name: String, submeshes: &[BuiltSubMesh]) -> (Mesh, Vec<u8>, Vec<u8
         }
     }
     indices.resize(indices.len().next_multiple_of(4), 0);
-    let all: Vec<Vertex> = bytemuck::cast_slice::<u8, Vertex>(&vertices).to_vec();
-    let (aabb_min, aabb_max) = bounds(&all);
+    let (aabb_min, aabb_max) = subs.iter().fold(
+        ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]),
+        |(lo, hi), s| {
+            (
+                std::array::from_fn(|k| lo[k].min(s.aabb_min[k])),
+                std::array::from_fn(|k| hi[k].max(s.aabb_max[k])),
+            )
+        },
+    );
     let mesh = Mesh {
         name,
         vertex_blob: 0,
