@@ -321,18 +321,10 @@ fn unity_material(
             unreachable!("scene textures are files")
         };
         if has_alpha_channel(path)? {
-            let packed = TextureUse {
+            desc.params.roughness_factor = 1.0;
+            desc.set_metal_rough(TextureUse {
                 source,
                 role: Role::MetallicSmoothness,
-            };
-            desc.params.roughness_factor = 1.0;
-            desc.roughness = Some(ChannelUse {
-                texture: packed.clone(),
-                channel: 1,
-            });
-            desc.metallic = Some(ChannelUse {
-                texture: packed,
-                channel: 2,
             });
         } else {
             desc.metallic = Some(mask(source));

@@ -123,21 +123,10 @@ fn an_empty_object_file_is_a_clear_error() {
         dir.path().join("test.json"),
     )
     .unwrap();
-    let output = bake()
-        .arg(dir.path().join("scene.json"))
-        .arg("-o")
-        .arg(dir.path().join("out.pack"))
-        .output()
-        .unwrap();
-    let (_, stderr) = text(&output);
-    assert!(!output.status.success());
+    let stderr = bake_fails(&dir.path().join("scene.json"), &dir.path().join("out.pack"));
     assert!(
         stderr.contains("test.json") && stderr.contains("empty"),
         "{stderr}"
-    );
-    assert!(
-        !dir.path().join("out.pack").exists(),
-        "nothing is written on failure"
     );
 }
 
@@ -152,18 +141,23 @@ fn scene_with_texture(dir: &Path, texture: &str) -> PathBuf {
     scene
 }
 
+/// Bakes `input` to `out`, expects a failure that writes nothing, and returns stderr.
+fn bake_fails(input: &Path, out: &Path) -> String {
+    let output = bake().arg(input).arg("-o").arg(out).output().unwrap();
+    assert!(
+        !output.status.success(),
+        "the bake of {} should fail",
+        input.display()
+    );
+    assert!(!out.exists(), "nothing is written on failure");
+    text(&output).1
+}
+
 #[test]
 fn paths_outside_the_root_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_with_texture(dir.path(), "../../../../../../etc/hostname");
-    let output = bake()
-        .arg(&scene)
-        .arg("-o")
-        .arg(dir.path().join("out.pack"))
-        .output()
-        .unwrap();
-    let (_, stderr) = text(&output);
-    assert!(!output.status.success());
+    let stderr = bake_fails(&scene, &dir.path().join("out.pack"));
     assert!(
         stderr.contains("outside the bake root") && stderr.contains("ball.json"),
         "{stderr}"
@@ -175,14 +169,7 @@ fn a_bad_texture_names_the_file_and_who_uses_it() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("bad.png"), b"\x89PNG\r\n\x1a\n not really").unwrap();
     let scene = scene_with_texture(dir.path(), "./bad.png");
-    let output = bake()
-        .arg(&scene)
-        .arg("-o")
-        .arg(dir.path().join("out.pack"))
-        .output()
-        .unwrap();
-    let (_, stderr) = text(&output);
-    assert!(!output.status.success());
+    let stderr = bake_fails(&scene, &dir.path().join("out.pack"));
     assert!(
         stderr.contains("bad.png") && stderr.contains("referenced by Ball"),
         "{stderr}"

@@ -575,17 +575,9 @@ fn import_material(
         .map(|info| source(info.texture(), info.tex_coord()))
         .transpose()?;
     if let Some(src) = &metal_rough {
-        let orm = TextureUse {
+        desc.set_metal_rough(TextureUse {
             source: src.clone(),
             role: Role::Orm,
-        };
-        desc.roughness = Some(ChannelUse {
-            texture: orm.clone(),
-            channel: 1,
-        });
-        desc.metallic = Some(ChannelUse {
-            texture: orm,
-            channel: 2,
         });
     }
     if let Some(occlusion) = material.occlusion_texture() {

@@ -133,6 +133,19 @@ pub struct MaterialDesc {
 }
 
 impl MaterialDesc {
+    /// Roughness and metallic from one texture in the ORM layout (G = roughness, B = metallic), as
+    /// glTF's metallicRoughness and converted Unity MetallicSmoothness maps both store them.
+    pub fn set_metal_rough(&mut self, texture: TextureUse) {
+        self.roughness = Some(ChannelUse {
+            texture: texture.clone(),
+            channel: 1,
+        });
+        self.metallic = Some(ChannelUse {
+            texture,
+            channel: 2,
+        });
+    }
+
     pub fn textures(&self) -> impl Iterator<Item = &TextureUse> {
         let channels = [&self.metallic, &self.roughness, &self.occlusion];
         [&self.base_color, &self.normal, &self.emissive]
