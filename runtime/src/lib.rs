@@ -1,70 +1,29 @@
-//! The lean runtime: maps a pack and renders it.
+//! The lean runtime: maps a pack, uploads straight from the mapping, creates only what the pack needs,
+//! and renders frames through one readable frame function ([`renderer::Renderer::render`]).
 //!
-//! So far this crate opens packs (memory-mapped and validated by `formats`) and describes what a frame
-//! would have to draw; the device, the deferred pipeline and the viewer come next (see DESIGN.md,
-//! "A frame"). Nothing here copies blob data: every figure comes from the manifest.
+//! Features, one module each with a shader folder of the same name: [`gbuffer`], [`lighting`],
+//! [`tonemap`]; shared GPU structs in [`frame_data`], shader sources and bind-group layouts in
+//! [`shaders`]. [`headless`] renders without a window; the `viewer` binary opens one.
 
+pub mod camera;
+pub mod capture;
+pub mod frame_data;
+pub mod gbuffer;
+pub mod gpu;
+pub mod headless;
+pub mod lighting;
+pub mod renderer;
+pub mod scene;
+pub mod settings;
+pub mod shaders;
+mod stats;
+pub mod timing;
+pub mod tonemap;
+pub mod window;
+
+pub use camera::Camera;
 pub use formats::pack::{Pack, PackError};
-
-/// What a pack asks the GPU for: the figures the stats overlay will show.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct SceneStats {
-    pub objects: usize,
-    /// Draw calls: one per drawn sub-mesh instance.
-    pub draws: usize,
-    pub triangles: u64,
-    pub lights: usize,
-    pub textures: usize,
-    /// Bytes of vertex and index data.
-    pub mesh_bytes: u64,
-    /// Bytes of BC blocks, all mip levels.
-    pub texture_bytes: u64,
-}
-
-impl SceneStats {
-    pub fn of<B: AsRef<[u8]>>(pack: &Pack<B>) -> Self {
-        let m = pack.manifest();
-        let blob_len = |b: u32| m.blobs[b as usize].length;
-        let mut stats = SceneStats {
-            objects: m.objects.len(),
-            textures: m.textures.len(),
-            ..Self::default()
-        };
-        for object in &m.objects {
-            stats.lights += object.lights.len();
-            if let Some(instance) = &object.mesh {
-                let mesh = &m.meshes[instance.mesh as usize];
-                stats.draws += mesh.submeshes.len();
-                stats.triangles += mesh
-                    .submeshes
-                    .iter()
-                    .map(|s| u64::from(s.index_count / 3))
-                    .sum::<u64>();
-            }
-        }
-        stats.mesh_bytes = m
-            .meshes
-            .iter()
-            .map(|mesh| blob_len(mesh.vertex_blob) + blob_len(mesh.index_blob))
-            .sum();
-        stats.texture_bytes = m.textures.iter().map(|t| blob_len(t.blob)).sum();
-        stats
-    }
-}
-
-impl std::fmt::Display for SceneStats {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let mib = |b: u64| b as f64 / (1024.0 * 1024.0);
-        write!(
-            f,
-            "{} objects, {} draws, {} triangles, {} lights, {} textures; meshes {:.2} MiB, textures {:.2} MiB",
-            self.objects,
-            self.draws,
-            self.triangles,
-            self.lights,
-            self.textures,
-            mib(self.mesh_bytes),
-            mib(self.texture_bytes)
-        )
-    }
-}
+pub use gpu::{Gpu, GpuError};
+pub use renderer::Renderer;
+pub use settings::RenderSettings;
+pub use stats::SceneStats;

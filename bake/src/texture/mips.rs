@@ -26,6 +26,50 @@ impl Level {
     }
 }
 
+/// `level` resampled up to whole 4x4 blocks, bilinearly with texel centres aligned: WebGPU requires the
+/// base size of a BC texture to be a multiple of the block size. Texture coordinates address the whole
+/// image either way, so the content keeps its mapping; sizes that already fit are returned as they are.
+pub(super) fn to_block_multiple(level: Level, renormalise: bool) -> Level {
+    let (width, height) = (
+        level.width.next_multiple_of(4),
+        level.height.next_multiple_of(4),
+    );
+    if (width, height) == (level.width, level.height) {
+        return level;
+    }
+    // Source position of a destination texel centre, and its two bilinear taps.
+    let taps = |dst: u32, dst_size: u32, src_size: u32| -> (u32, u32, f32) {
+        let x = ((dst as f32 + 0.5) * src_size as f32 / dst_size as f32 - 0.5)
+            .clamp(0.0, (src_size - 1) as f32);
+        let x0 = x.floor() as u32;
+        (x0, (x0 + 1).min(src_size - 1), x - x0 as f32)
+    };
+    let mut texels = vec![Vec4::ZERO; width as usize * height as usize];
+    texels
+        .par_chunks_mut(width as usize)
+        .enumerate()
+        .for_each(|(y, row)| {
+            let (y0, y1, fy) = taps(y as u32, height, level.height);
+            let (row0, row1) = (level.row(y0), level.row(y1));
+            for (x, out) in row.iter_mut().enumerate() {
+                let (x0, x1, fx) = taps(x as u32, width, level.width);
+                let top = row0[x0 as usize].lerp(row0[x1 as usize], fx);
+                let bottom = row1[x0 as usize].lerp(row1[x1 as usize], fx);
+                let sum = top.lerp(bottom, fy);
+                *out = if renormalise {
+                    sum.truncate().normalize_or(Vec3::Z).extend(0.0)
+                } else {
+                    sum
+                };
+            }
+        });
+    Level {
+        width,
+        height,
+        texels,
+    }
+}
+
 /// The full chain from `level0` down to 1x1; `renormalise` keeps XYZ unit length (normal maps).
 pub(super) fn chain(level0: Level, renormalise: bool) -> Vec<Level> {
     let mut levels = vec![level0];

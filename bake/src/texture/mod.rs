@@ -185,7 +185,8 @@ pub fn process(
     {
         return Err(TextureError::MaskChannel(channel));
     }
-    let level0 = filter_space(image, role);
+    let level0 = mips::to_block_multiple(filter_space(image, role), role == Role::Normal);
+    let (width, height) = (level0.width, level0.height);
     let has_alpha = role == Role::Albedo && level0.texels.par_iter().any(|t| t.w < 1.0);
     let format = match role {
         Role::Albedo | Role::Emissive => BcFormat::Bc7Srgb,

@@ -139,7 +139,8 @@ fn checker_is_filtered_in_linear_light() {
         Quality::Release,
     )
     .unwrap();
-    let texel = decode_mip(texture.format, &texture.mips[1]);
+    // The 2x2 source is first resampled to a 4x4 base (block-aligned); its 1x1 mip is the mean.
+    let texel = decode_mip(texture.format, texture.mips.last().unwrap());
     println!("1x1 mip of a black/white checker: {texel:?}");
     // Linear 0.5 is sRGB 187.5; averaging the sRGB codes would give 128.
     for &c in &texel[..3] {
@@ -149,25 +150,28 @@ fn checker_is_filtered_in_linear_light() {
 
 #[test]
 fn mip_chains_go_down_to_1x1() {
-    // Each chain starts with the source size.
-    let chains: [&[(u32, u32)]; 3] = [
-        &[(1, 1)],
-        &[(3, 5), (1, 2), (1, 1)],
-        &[
-            (512, 256),
-            (256, 128),
-            (128, 64),
-            (64, 32),
-            (32, 16),
-            (16, 8),
-            (8, 4),
-            (4, 2),
-            (2, 1),
-            (1, 1),
-        ],
+    // Each chain starts with the source size rounded up to whole 4x4 blocks.
+    let chains: [(u32, u32, &[(u32, u32)]); 3] = [
+        (1, 1, &[(4, 4), (2, 2), (1, 1)]),
+        (3, 5, &[(4, 8), (2, 4), (1, 2), (1, 1)]),
+        (
+            512,
+            256,
+            &[
+                (512, 256),
+                (256, 128),
+                (128, 64),
+                (64, 32),
+                (32, 16),
+                (16, 8),
+                (8, 4),
+                (4, 2),
+                (2, 1),
+                (1, 1),
+            ],
+        ),
     ];
-    for sizes in chains {
-        let (width, height) = sizes[0];
+    for (width, height, sizes) in chains {
         let image =
             RgbaImage::from_raw(width, height, noise((width * height * 4) as usize, 7)).unwrap();
         for role in [

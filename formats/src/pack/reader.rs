@@ -299,6 +299,12 @@ fn validate_texture(t: &Texture, blob_len: u64) -> std::result::Result<(), Strin
             t.width, t.height
         ));
     }
+    if t.width % 4 != 0 || t.height % 4 != 0 {
+        return Err(format!(
+            "size {}x{} is not whole 4x4 blocks",
+            t.width, t.height
+        ));
+    }
     let levels = 32 - t.width.max(t.height).leading_zeros();
     if t.mips.len() != levels as usize {
         return Err(format!(

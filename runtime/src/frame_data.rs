@@ -1,0 +1,155 @@
+//! GPU-visible structs, declared once here and in `shaders/common/frame.wgsl` /
+//! `shaders/gbuffer/material.wgsl`; a test compares every size and field offset with naga's layout of
+//! the WGSL declaration. Units and spaces are documented on the WGSL side, which the shaders read.
+
+use bytemuck::{Pod, Zeroable};
+
+/// At most this many directional lights are shaded (the rest are reported and ignored).
+pub const MAX_DIRECTIONAL_LIGHTS: usize = 4;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct DirectionalLight {
+    pub to_light: [f32; 4],
+    pub illuminance: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Frame {
+    pub clip_from_world: [[f32; 4]; 4],
+    pub world_from_clip: [[f32; 4]; 4],
+    pub ambient: [f32; 4],
+    pub viewport: [f32; 4],
+    pub exposure: f32,
+    pub directional_count: u32,
+    pub local_count: u32,
+    pub _pad: u32,
+    pub directional: [DirectionalLight; MAX_DIRECTIONAL_LIGHTS],
+}
+const _: () = assert!(std::mem::size_of::<Frame>() == 304);
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Object {
+    pub world_from_object: [[f32; 4]; 4],
+    pub normal_from_object: [[f32; 4]; 4],
+}
+const _: () = assert!(std::mem::size_of::<Object>() == 128);
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct LocalLight {
+    pub position_range: [f32; 4],
+    pub intensity: [f32; 4],
+    pub direction_spot: [f32; 4],
+    pub cone: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<LocalLight>() == 64);
+
+pub const MATERIAL_HAS_BASE_COLOR: u32 = 1;
+pub const MATERIAL_HAS_NORMAL: u32 = 2;
+pub const MATERIAL_HAS_METALLIC: u32 = 4;
+pub const MATERIAL_HAS_ROUGHNESS: u32 = 8;
+pub const MATERIAL_HAS_OCCLUSION: u32 = 16;
+pub const MATERIAL_HAS_EMISSIVE: u32 = 32;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Material {
+    pub base_color_factor: [f32; 4],
+    pub emissive_factor: [f32; 4],
+    pub metallic_factor: f32,
+    pub roughness_factor: f32,
+    pub normal_scale: f32,
+    pub occlusion_strength: f32,
+    pub alpha_cutoff: f32,
+    pub flags: u32,
+    pub metallic_channel: u32,
+    pub roughness_channel: u32,
+    pub occlusion_channel: u32,
+    pub _pad: [u32; 3],
+}
+const _: () = assert!(std::mem::size_of::<Material>() == 80);
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Tonemap {
+    pub mode: u32,
+    pub _pad: [u32; 3],
+}
+const _: () = assert!(std::mem::size_of::<Tonemap>() == 16);
+
+#[cfg(test)]
+mod tests {
+    use crate::shaders::Program;
+
+    /// (WGSL struct name, Rust size, Rust field offsets in declaration order).
+    fn rust_layouts() -> Vec<(&'static str, usize, Vec<usize>)> {
+        use super::*;
+        use std::mem::{offset_of, size_of};
+        vec![
+            ("DirectionalLight", size_of::<DirectionalLight>(), vec![offset_of!(DirectionalLight, to_light), offset_of!(DirectionalLight, illuminance)]),
+            (
+                "Frame",
+                size_of::<Frame>(),
+                vec![
+                    offset_of!(Frame, clip_from_world),
+                    offset_of!(Frame, world_from_clip),
+                    offset_of!(Frame, ambient),
+                    offset_of!(Frame, viewport),
+                    offset_of!(Frame, exposure),
+                    offset_of!(Frame, directional_count),
+                    offset_of!(Frame, local_count),
+                    offset_of!(Frame, _pad),
+                    offset_of!(Frame, directional),
+                ],
+            ),
+            ("Object", size_of::<Object>(), vec![offset_of!(Object, world_from_object), offset_of!(Object, normal_from_object)]),
+            (
+                "LocalLight",
+                size_of::<LocalLight>(),
+                vec![offset_of!(LocalLight, position_range), offset_of!(LocalLight, intensity), offset_of!(LocalLight, direction_spot), offset_of!(LocalLight, cone)],
+            ),
+            (
+                "Material",
+                size_of::<Material>(),
+                vec![
+                    offset_of!(Material, base_color_factor),
+                    offset_of!(Material, emissive_factor),
+                    offset_of!(Material, metallic_factor),
+                    offset_of!(Material, roughness_factor),
+                    offset_of!(Material, normal_scale),
+                    offset_of!(Material, occlusion_strength),
+                    offset_of!(Material, alpha_cutoff),
+                    offset_of!(Material, flags),
+                    offset_of!(Material, metallic_channel),
+                    offset_of!(Material, roughness_channel),
+                    offset_of!(Material, occlusion_channel),
+                    offset_of!(Material, _pad),
+                    offset_of!(Material, _pad) + 4,
+                    offset_of!(Material, _pad) + 8,
+                ],
+            ),
+            ("Tonemap", size_of::<Tonemap>(), vec![0, 4, 8, 12]),
+        ]
+    }
+
+    #[test]
+    fn rust_structs_match_the_wgsl_layouts() {
+        let mut checked = 0;
+        for program in [Program::forward(true), Program::tonemap()] {
+            let source = program.source();
+            let module = naga::front::wgsl::parse_str(&source).unwrap();
+            for (name, size, offsets) in rust_layouts() {
+                let Some((_, ty)) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)) else { continue };
+                let naga::TypeInner::Struct { members, span } = &ty.inner else { panic!("{name} is not a struct") };
+                assert_eq!(*span as usize, size, "{name}: WGSL size {span}, Rust {size}");
+                let wgsl: Vec<usize> = members.iter().map(|m| m.offset as usize).collect();
+                assert_eq!(wgsl, offsets, "{name}: field offsets differ");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, rust_layouts().len(), "every struct was found in a program");
+    }
+}

@@ -1,0 +1,173 @@
+//! The G-buffer: every deferred sub-mesh writes its surface into four colour targets and a reversed-Z
+//! depth buffer (cleared to 0 = infinitely far, compare `Greater`).
+//!
+//! | target | format | contents |
+//! |---|---|---|
+//! | `gbuffer.base_color` | Rgba8UnormSrgb | base colour |
+//! | `gbuffer.normal` | Rg16Float | octahedral normal, camera-relative world space |
+//! | `gbuffer.material` | Rgba8Unorm | metallic, roughness, occlusion |
+//! | `gbuffer.emissive` | Rgba16Float | emitted radiance, pre-exposed |
+//! | `gbuffer.depth` | Depth32Float | reversed Z, infinite far plane |
+
+use crate::scene::{Draw, GpuScene};
+use crate::shaders::Program;
+
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+pub const COLOR_FORMATS: [(&str, wgpu::TextureFormat); 4] = [
+    ("gbuffer.base_color", wgpu::TextureFormat::Rgba8UnormSrgb),
+    ("gbuffer.normal", wgpu::TextureFormat::Rg16Float),
+    ("gbuffer.material", wgpu::TextureFormat::Rgba8Unorm),
+    ("gbuffer.emissive", wgpu::TextureFormat::Rgba16Float),
+];
+
+/// The vertex layout of `formats::pack::Vertex`: position, normal, tangent, uv.
+pub const VERTEX_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x2];
+
+pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<formats::pack::Vertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &VERTEX_ATTRIBUTES,
+    }
+}
+
+/// The G-buffer targets at one size.
+pub struct Targets {
+    pub color: Vec<wgpu::TextureView>,
+    pub depth: wgpu::TextureView,
+}
+
+impl Targets {
+    pub fn new(device: &wgpu::Device, (width, height): (u32, u32)) -> Self {
+        let make = |label, format| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        Targets {
+            color: COLOR_FORMATS.iter().map(|&(label, format)| make(label, format)).collect(),
+            depth: make("gbuffer.depth", DEPTH_FORMAT),
+        }
+    }
+}
+
+/// Records draws of `scene` with `pipeline`, the frame group at 0 and materials at 1.
+pub fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, scene: &GpuScene, draws: &[Draw]) {
+    for draw in draws {
+        let mesh = &scene.meshes[draw.mesh as usize];
+        let sub = &mesh.submeshes[draw.submesh as usize];
+        pass.set_bind_group(1, &scene.materials[draw.material as usize], &[]);
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        pass.set_index_buffer(mesh.indices.slice(..), mesh.index_format);
+        let indices = sub.first_index..sub.first_index + sub.index_count;
+        pass.draw_indexed(indices, sub.base_vertex as i32, draw.object..draw.object + 1);
+    }
+}
+
+pub struct GBuffer {
+    pipeline: wgpu::RenderPipeline,
+    pub targets: Targets,
+}
+
+impl GBuffer {
+    pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout, scene: &GpuScene, size: (u32, u32)) -> Self {
+        let module = Program::gbuffer().module(device);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("gbuffer"),
+            bind_group_layouts: &[Some(frame_layout), Some(&scene.material_layout)],
+            immediate_size: 0,
+        });
+        let targets: Vec<Option<wgpu::ColorTargetState>> =
+            COLOR_FORMATS.iter().map(|&(_, format)| Some(format.into())).collect();
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("gbuffer"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(vertex_layout())],
+            },
+            primitive: mesh_primitive(),
+            depth_stencil: Some(depth_state(true)),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_gbuffer"),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        GBuffer { pipeline, targets: Targets::new(device, size) }
+    }
+
+    pub fn resize(&mut self, device: &wgpu::Device, size: (u32, u32)) {
+        self.targets = Targets::new(device, size);
+    }
+
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame_group: &wgpu::BindGroup,
+        scene: &GpuScene,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = self
+            .targets
+            .color
+            .iter()
+            .map(|view| {
+                Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+                })
+            })
+            .collect();
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gbuffer"),
+            color_attachments: &attachments,
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.targets.depth,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Store }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, frame_group, &[]);
+        draw_meshes(&mut pass, scene, &scene.deferred_draws);
+    }
+}
+
+/// Triangle lists, counter-clockwise front faces; no culling, because glTF's double-sided materials and
+/// the original's open meshes are both common and the G-buffer flips back-face normals.
+pub fn mesh_primitive() -> wgpu::PrimitiveState {
+    wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleList, front_face: wgpu::FrontFace::Ccw, cull_mode: None, ..Default::default() }
+}
+
+/// Reversed Z: nearer is greater.
+pub fn depth_state(write: bool) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
+        stencil: Default::default(),
+        bias: Default::default(),
+    }
+}

@@ -1,0 +1,84 @@
+//! The wgpu device: Vulkan first, then any backend that works, with the features the runtime needs.
+
+/// Why no device could be made.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error("no GPU adapter found (tried {tried}); on a machine without a GPU install Mesa's lavapipe (mesa-vulkan-drivers)")]
+    NoAdapter { tried: String },
+    #[error("adapter {adapter} cannot sample BC-compressed textures, which packs store")]
+    NoBcTextures { adapter: String },
+    #[error("device request failed: {0}")]
+    Device(#[from] wgpu::RequestDeviceError),
+}
+
+pub struct Gpu {
+    pub instance: wgpu::Instance,
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    /// GPU timestamps around passes are available.
+    pub timestamps: bool,
+}
+
+impl Gpu {
+    /// A device for rendering to textures, or to `surface` when given (the surface must come from the
+    /// same `instance`).
+    pub fn new(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<Self, GpuError> {
+        let request = |force_fallback_adapter| {
+            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                force_fallback_adapter,
+                compatible_surface: surface,
+                apply_limit_buckets: false,
+            }))
+        };
+        let adapter = request(false).or_else(|_| request(true)).map_err(|_| GpuError::NoAdapter {
+            tried: format!("{:?}", instance_backends()),
+        })?;
+        let info = adapter.get_info();
+        let available = adapter.features();
+        if !available.contains(wgpu::Features::TEXTURE_COMPRESSION_BC) {
+            return Err(GpuError::NoBcTextures { adapter: format!("{} ({:?})", info.name, info.backend) });
+        }
+        let timestamps = available.contains(wgpu::Features::TIMESTAMP_QUERY);
+        let mut required_features = wgpu::Features::TEXTURE_COMPRESSION_BC;
+        if timestamps {
+            required_features |= wgpu::Features::TIMESTAMP_QUERY;
+        }
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("runtime.device"),
+            required_features,
+            required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))?;
+        Ok(Gpu { instance, adapter, device, queue, timestamps })
+    }
+
+    /// A device without a window (headless rendering, tests): Vulkan alone first (probing the other
+    /// backends is slow and noisy on machines without a display), then every backend.
+    pub fn headless() -> Result<Self, GpuError> {
+        let vulkan_only = wgpu::Backends::from_env().is_none();
+        match Self::new(instance_for(if vulkan_only { wgpu::Backends::VULKAN } else { instance_backends() }), None) {
+            Err(GpuError::NoAdapter { .. }) if vulkan_only => Self::new(new_instance(), None),
+            result => result,
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} ({:?}, {:?}), timestamps {}", info.name, info.backend, info.device_type, if self.timestamps { "on" } else { "off" })
+    }
+}
+
+/// Backends to try: `WGPU_BACKEND` if set, else Vulkan first and every other native backend after it.
+fn instance_backends() -> wgpu::Backends {
+    wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::METAL | wgpu::Backends::DX12 | wgpu::Backends::GL)
+}
+
+pub fn new_instance() -> wgpu::Instance {
+    instance_for(instance_backends())
+}
+
+fn instance_for(backends: wgpu::Backends) -> wgpu::Instance {
+    wgpu::Instance::new(wgpu::InstanceDescriptor { backends, ..wgpu::InstanceDescriptor::new_without_display_handle() })
+}

@@ -1,0 +1,178 @@
+//! Lighting: the deferred pass (a full-screen triangle over the G-buffer) and the forward pass for
+//! objects marked `isDeferred: false`, both writing pre-exposed radiance into the HDR target
+//! (`lighting.hdr`, Rgba16Float).
+//!
+//! Model (shaders/common/brdf.wgsl): Lambert + GGX / height-correlated Smith / Schlick for directional,
+//! point and spot lights in physical units (see `settings`), plus a uniform ambient term with the
+//! split-sum environment BRDF and multiple-scattering compensation. Point and spot lights exist only when
+//! the pack has them: otherwise no light buffer is made and the shaders are built without the loop.
+
+use crate::gbuffer::{self, Targets};
+use crate::scene::GpuScene;
+use crate::shaders::{self, Program};
+
+pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+pub struct Lighting {
+    gbuffer_layout: wgpu::BindGroupLayout,
+    gbuffer_group: wgpu::BindGroup,
+    deferred: wgpu::RenderPipeline,
+    /// Only when the scene has forward draws.
+    forward: Option<wgpu::RenderPipeline>,
+    pub hdr: wgpu::Texture,
+    pub hdr_view: wgpu::TextureView,
+}
+
+fn hdr_target(device: &wgpu::Device, (width, height): (u32, u32)) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("lighting.hdr"),
+        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: HDR_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+fn gbuffer_group(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, targets: &Targets) -> wgpu::BindGroup {
+    let mut resources: Vec<wgpu::BindingResource> = targets.color.iter().map(wgpu::BindingResource::TextureView).collect();
+    resources.push(wgpu::BindingResource::TextureView(&targets.depth));
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("lighting.gbuffer"),
+        layout,
+        entries: &shaders::GBUFFER.bind(&resources),
+    })
+}
+
+impl Lighting {
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        scene: &GpuScene,
+        targets: &Targets,
+        size: (u32, u32),
+    ) -> Self {
+        let local_lights = !scene.local.is_empty();
+        let gbuffer_layout = shaders::GBUFFER.create(device, wgpu::ShaderStages::FRAGMENT);
+        let module = Program::deferred(local_lights).module(device);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("lighting.deferred"),
+            bind_group_layouts: &[Some(frame_layout), Some(&gbuffer_layout)],
+            immediate_size: 0,
+        });
+        let deferred = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("lighting.deferred"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_fullscreen"), compilation_options: Default::default(), buffers: &[] },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_deferred"),
+                compilation_options: Default::default(),
+                targets: &[Some(HDR_FORMAT.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let forward = (!scene.forward_draws.is_empty()).then(|| {
+            let module = Program::forward(local_lights).module(device);
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("lighting.forward"),
+                bind_group_layouts: &[Some(frame_layout), Some(&scene.material_layout)],
+                immediate_size: 0,
+            });
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("lighting.forward"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(gbuffer::vertex_layout())],
+                },
+                primitive: gbuffer::mesh_primitive(),
+                depth_stencil: Some(gbuffer::depth_state(true)),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_forward"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(HDR_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        });
+        let hdr = hdr_target(device, size);
+        let hdr_view = hdr.create_view(&Default::default());
+        let gbuffer_group = gbuffer_group(device, &gbuffer_layout, targets);
+        Lighting { gbuffer_layout, gbuffer_group, deferred, forward, hdr, hdr_view }
+    }
+
+    pub fn has_forward(&self) -> bool {
+        self.forward.is_some()
+    }
+
+    pub fn resize(&mut self, device: &wgpu::Device, targets: &Targets, size: (u32, u32)) {
+        self.hdr = hdr_target(device, size);
+        self.hdr_view = self.hdr.create_view(&Default::default());
+        self.gbuffer_group = gbuffer_group(device, &self.gbuffer_layout, targets);
+    }
+
+    /// The deferred pass over the whole target.
+    pub fn record_deferred(&self, encoder: &mut wgpu::CommandEncoder, frame_group: &wgpu::BindGroup, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("lighting.deferred"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.hdr_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.deferred);
+        pass.set_bind_group(0, frame_group, &[]);
+        pass.set_bind_group(1, &self.gbuffer_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// The forward pass, on top of the deferred result, depth-tested against the G-buffer's depth.
+    pub fn record_forward(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame_group: &wgpu::BindGroup,
+        scene: &GpuScene,
+        depth: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let Some(pipeline) = &self.forward else { return };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("lighting.forward"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.hdr_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, frame_group, &[]);
+        gbuffer::draw_meshes(&mut pass, scene, &scene.forward_draws);
+    }
+}

@@ -1,0 +1,223 @@
+//! The renderer: the scene on the GPU, the features it needs, and [`Renderer::render`], the one function
+//! that wires a frame:
+//!
+//! ```text
+//! frame data -> gbuffer -> lighting.deferred -> lighting.forward (if any) -> tonemap -> output
+//! ```
+
+use std::time::{Duration, Instant};
+
+use formats::pack::Pack;
+use glam::Vec3;
+
+use crate::camera::Camera;
+use crate::frame_data::{self, MAX_DIRECTIONAL_LIGHTS};
+use crate::gbuffer::GBuffer;
+use crate::lighting::Lighting;
+use crate::scene::{GpuScene, UploadStats};
+use crate::settings::RenderSettings;
+use crate::shaders;
+use crate::timing::GpuTimer;
+use crate::tonemap::Tonemap;
+use crate::Gpu;
+
+/// Counts of one frame, for the stats overlay.
+#[derive(Clone, Debug, Default)]
+pub struct FrameStats {
+    pub draws: usize,
+    pub triangles: u64,
+    /// Milliseconds per pass, when timestamps are available.
+    pub gpu_passes: Vec<(&'static str, f32)>,
+}
+
+/// Wall time of each start-up step (launch to first frame is their sum plus the frame).
+#[derive(Clone, Debug, Default)]
+pub struct StartupTimes {
+    pub upload: Duration,
+    pub pipelines: Duration,
+}
+
+pub struct Renderer {
+    settings: RenderSettings,
+    pub scene: GpuScene,
+    frame_uniform: wgpu::Buffer,
+    objects: wgpu::Buffer,
+    /// Only when the scene has point or spot lights.
+    local_lights: Option<wgpu::Buffer>,
+    frame_group: wgpu::BindGroup,
+    gbuffer: GBuffer,
+    lighting: Lighting,
+    tonemap: Tonemap,
+    timer: Option<GpuTimer>,
+    size: (u32, u32),
+    pub startup: StartupTimes,
+}
+
+fn storage(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.max(16),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+impl Renderer {
+    /// Uploads `pack` and builds the features it needs, rendering to `output_format` at `size`.
+    pub fn new<B: AsRef<[u8]>>(
+        gpu: &Gpu,
+        pack: &Pack<B>,
+        settings: RenderSettings,
+        output_format: wgpu::TextureFormat,
+        size: (u32, u32),
+    ) -> Result<Self, formats::pack::PackError> {
+        let size = (size.0.max(1), size.1.max(1));
+        let start = Instant::now();
+        let scene = GpuScene::upload(gpu, pack, &settings)?;
+        let upload = start.elapsed();
+
+        let start = Instant::now();
+        let device = &gpu.device;
+        let has_local = !scene.local.is_empty();
+        let frame_layout_desc = if has_local { shaders::FRAME_WITH_LOCAL_LIGHTS } else { shaders::FRAME };
+        let frame_layout = frame_layout_desc.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
+        let frame_uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame.uniform"),
+            size: std::mem::size_of::<frame_data::Frame>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let objects = storage(device, "frame.objects", (scene.objects.len() * std::mem::size_of::<frame_data::Object>()) as u64);
+        let local_lights = has_local
+            .then(|| storage(device, "frame.local_lights", (scene.local.len() * std::mem::size_of::<frame_data::LocalLight>()) as u64));
+        let mut resources = vec![frame_uniform.as_entire_binding(), objects.as_entire_binding()];
+        resources.extend(local_lights.iter().map(|b| b.as_entire_binding()));
+        let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(frame_layout_desc.label),
+            layout: &frame_layout,
+            entries: &frame_layout_desc.bind(&resources),
+        });
+        let gbuffer = GBuffer::new(device, &frame_layout, &scene, size);
+        let lighting = Lighting::new(device, &frame_layout, &scene, &gbuffer.targets, size);
+        let tonemap = Tonemap::new(gpu, output_format, &lighting.hdr_view, settings.tonemapper);
+        let timer = GpuTimer::new(gpu);
+        let pipelines = start.elapsed();
+        Ok(Renderer {
+            settings,
+            scene,
+            frame_uniform,
+            objects,
+            local_lights,
+            frame_group,
+            gbuffer,
+            lighting,
+            tonemap,
+            timer,
+            size,
+            startup: StartupTimes { upload, pipelines },
+        })
+    }
+
+    /// The features this pack made the renderer create, in frame order.
+    pub fn features(&self) -> Vec<&'static str> {
+        let mut out = vec!["gbuffer", "lighting.deferred"];
+        if !self.scene.directional.is_empty() {
+            out.push("lighting.directional");
+        }
+        if self.local_lights.is_some() {
+            out.push("lighting.local_lights");
+        }
+        if self.lighting.has_forward() {
+            out.push("lighting.forward");
+        }
+        out.push("tonemap");
+        if self.timer.is_some() {
+            out.push("timing");
+        }
+        out
+    }
+
+    pub fn upload_stats(&self) -> UploadStats {
+        self.scene.stats
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    pub fn settings(&self) -> &RenderSettings {
+        &self.settings
+    }
+
+    /// The HDR target (Rgba16Float, pre-exposed radiance) of the last frame.
+    pub fn hdr(&self) -> &wgpu::Texture {
+        &self.lighting.hdr
+    }
+
+    pub fn resize(&mut self, gpu: &Gpu, size: (u32, u32)) {
+        let size = (size.0.max(1), size.1.max(1));
+        if size == self.size {
+            return;
+        }
+        self.size = size;
+        self.gbuffer.resize(&gpu.device, size);
+        self.lighting.resize(&gpu.device, &self.gbuffer.targets, size);
+        self.tonemap.resize(&gpu.device, &self.lighting.hdr_view);
+    }
+
+    fn frame_data(&self, camera: &Camera) -> frame_data::Frame {
+        let (width, height) = self.size;
+        let clip_from_world = camera.clip_from_world(width as f32 / height as f32);
+        let mut directional = [frame_data::DirectionalLight::default(); MAX_DIRECTIONAL_LIGHTS];
+        for (slot, light) in directional.iter_mut().zip(&self.scene.directional) {
+            *slot = frame_data::DirectionalLight {
+                to_light: light.to_light.normalize_or(Vec3::Y).extend(0.0).to_array(),
+                illuminance: light.illuminance.extend(0.0).to_array(),
+            };
+        }
+        frame_data::Frame {
+            clip_from_world: clip_from_world.to_cols_array_2d(),
+            world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
+            ambient: [self.settings.ambient[0], self.settings.ambient[1], self.settings.ambient[2], 0.0],
+            viewport: [width as f32, height as f32, 1.0 / width as f32, 1.0 / height as f32],
+            exposure: self.settings.exposure(),
+            directional_count: self.scene.directional.len().min(MAX_DIRECTIONAL_LIGHTS) as u32,
+            local_count: self.scene.local.len() as u32,
+            _pad: 0,
+            directional,
+        }
+    }
+
+    /// Renders one frame from `camera` into `output` (a view of a target in the output format) and
+    /// submits it. With `read_timings`, waits for the GPU and reports per-pass times.
+    pub fn render(&mut self, gpu: &Gpu, camera: &Camera, output: &wgpu::TextureView, read_timings: bool) -> FrameStats {
+        let queue = &gpu.queue;
+        queue.write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&self.frame_data(camera)));
+        queue.write_buffer(&self.objects, 0, bytemuck::cast_slice(&self.scene.object_data(camera.position)));
+        if let Some(buffer) = &self.local_lights {
+            queue.write_buffer(buffer, 0, bytemuck::cast_slice(&self.scene.local_light_data(camera.position)));
+        }
+
+        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        let timer = self.timer.as_ref();
+        let span = |label| timer.and_then(|t| t.pass(label));
+        self.gbuffer.record(&mut encoder, &self.frame_group, &self.scene, span("gbuffer"));
+        self.lighting.record_deferred(&mut encoder, &self.frame_group, span("lighting.deferred"));
+        self.lighting.record_forward(&mut encoder, &self.frame_group, &self.scene, &self.gbuffer.targets.depth, span("lighting.forward"));
+        self.tonemap.record(&mut encoder, output, span("tonemap"));
+        if let Some(timer) = timer {
+            timer.resolve(&mut encoder);
+        }
+        queue.submit([encoder.finish()]);
+
+        let scene = &self.scene;
+        FrameStats {
+            draws: scene.deferred_draws.len() + scene.forward_draws.len(),
+            triangles: scene.triangles(&scene.deferred_draws) + scene.triangles(&scene.forward_draws),
+            gpu_passes: match (timer, read_timings) {
+                (Some(timer), true) => timer.read(&gpu.device),
+                _ => Vec::new(),
+            },
+        }
+    }
+}

@@ -1,0 +1,336 @@
+//! The scene on the GPU: meshes, BC textures and materials uploaded straight from slices of the pack's
+//! mapping (no decode, no intermediate copy of blob data), the draw lists, and the lights in physical
+//! units. Only what the pack holds is created.
+
+use formats::pack::{self, LightKind, Pack, TextureFormat};
+use glam::{DVec3, Mat3, Mat4, Vec3};
+
+use crate::frame_data;
+use crate::settings::RenderSettings;
+use crate::shaders;
+
+/// Bytes handed to the GPU, for the upload-without-copy check and the stats overlay.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct UploadStats {
+    /// Vertex and index bytes written to buffers.
+    pub mesh_bytes: u64,
+    /// BC bytes written to textures, all mip levels.
+    pub texture_bytes: u64,
+}
+
+pub struct GpuMesh {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_format: wgpu::IndexFormat,
+    pub submeshes: Vec<pack::SubMesh>,
+}
+
+/// One sub-mesh of one object with one material.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Draw {
+    pub object: u32,
+    pub mesh: u32,
+    pub submesh: u32,
+    pub material: u32,
+}
+
+/// A directional light in physical units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Directional {
+    /// Unit, world space, towards the light.
+    pub to_light: Vec3,
+    /// Lux per RGB channel.
+    pub illuminance: Vec3,
+}
+
+/// A point or spot light in physical units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Local {
+    /// Metres, world space.
+    pub position: DVec3,
+    /// Candela per RGB channel.
+    pub intensity: Vec3,
+    /// Metres.
+    pub range: f32,
+    /// Spot: unit direction the light travels, cos(outer), cos(inner).
+    pub spot: Option<(Vec3, f32, f32)>,
+}
+
+pub struct GpuScene {
+    pub meshes: Vec<GpuMesh>,
+    pub textures: Vec<wgpu::Texture>,
+    pub material_layout: wgpu::BindGroupLayout,
+    pub materials: Vec<wgpu::BindGroup>,
+    pub deferred_draws: Vec<Draw>,
+    pub forward_draws: Vec<Draw>,
+    /// World from object, per pack object, in f64 so camera-relative matrices stay exact far away.
+    pub objects: Vec<glam::DMat4>,
+    pub directional: Vec<Directional>,
+    pub local: Vec<Local>,
+    pub stats: UploadStats,
+    pub warnings: Vec<String>,
+}
+
+fn wgpu_format(format: TextureFormat) -> wgpu::TextureFormat {
+    match format {
+        TextureFormat::Bc7RgbaUnormSrgb => wgpu::TextureFormat::Bc7RgbaUnormSrgb,
+        TextureFormat::Bc7RgbaUnorm => wgpu::TextureFormat::Bc7RgbaUnorm,
+        TextureFormat::Bc5RgUnorm => wgpu::TextureFormat::Bc5RgUnorm,
+        TextureFormat::Bc4RUnorm => wgpu::TextureFormat::Bc4RUnorm,
+    }
+}
+
+fn upload_texture<B: AsRef<[u8]>>(gpu: &crate::Gpu, pack: &Pack<B>, texture: &pack::Texture, stats: &mut UploadStats) -> Result<wgpu::Texture, pack::PackError> {
+    let gpu_texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(&texture.name),
+        size: wgpu::Extent3d { width: texture.width, height: texture.height, depth_or_array_layers: 1 },
+        mip_level_count: texture.mips.len() as u32,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu_format(texture.format),
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    for level in 0..texture.mips.len() {
+        let blocks = pack.mip(texture, level)?;
+        let (w, h) = ((texture.width >> level).max(1), (texture.height >> level).max(1));
+        let (blocks_x, blocks_y) = (w.div_ceil(4), h.div_ceil(4));
+        gpu.queue.write_texture(
+            wgpu::TexelCopyTextureInfo { texture: &gpu_texture, mip_level: level as u32, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+            blocks,
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(blocks_x * texture.format.block_bytes() as u32), rows_per_image: Some(blocks_y) },
+            // Compressed copies cover whole blocks: the physical size of the level.
+            wgpu::Extent3d { width: blocks_x * 4, height: blocks_y * 4, depth_or_array_layers: 1 },
+        );
+        stats.texture_bytes += blocks.len() as u64;
+    }
+    Ok(gpu_texture)
+}
+
+fn upload_buffer(gpu: &crate::Gpu, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.len().max(4) as u64,
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    gpu.queue.write_buffer(&buffer, 0, bytes);
+    buffer
+}
+
+/// A 1x1 white texture bound where a material has no texture (its flag tells the shader to ignore it).
+fn placeholder_texture(gpu: &crate::Gpu) -> wgpu::Texture {
+    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("scene.placeholder_texture"),
+        size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    gpu.queue.write_texture(
+        texture.as_image_copy(),
+        &[255; 4],
+        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4), rows_per_image: Some(1) },
+        wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+    );
+    texture
+}
+
+fn material_data(m: &pack::Material) -> frame_data::Material {
+    use frame_data::*;
+    let mut flags = 0;
+    let mut set = |present: bool, flag: u32| {
+        if present {
+            flags |= flag;
+        }
+    };
+    set(m.base_color.is_some(), MATERIAL_HAS_BASE_COLOR);
+    set(m.normal.is_some(), MATERIAL_HAS_NORMAL);
+    set(m.metallic.is_some(), MATERIAL_HAS_METALLIC);
+    set(m.roughness.is_some(), MATERIAL_HAS_ROUGHNESS);
+    set(m.occlusion.is_some(), MATERIAL_HAS_OCCLUSION);
+    set(m.emissive.is_some(), MATERIAL_HAS_EMISSIVE);
+    let channel = |c: Option<pack::TextureChannel>| c.map_or(0, |c| u32::from(c.channel));
+    frame_data::Material {
+        base_color_factor: m.base_color_factor,
+        emissive_factor: [m.emissive_factor[0], m.emissive_factor[1], m.emissive_factor[2], 0.0],
+        metallic_factor: m.metallic_factor,
+        roughness_factor: m.roughness_factor,
+        normal_scale: m.normal_scale,
+        occlusion_strength: m.occlusion_strength,
+        alpha_cutoff: match m.alpha_mode {
+            pack::AlphaMode::Mask { cutoff } => cutoff,
+            pack::AlphaMode::Opaque | pack::AlphaMode::Blend => 0.0,
+        },
+        flags,
+        metallic_channel: channel(m.metallic),
+        roughness_channel: channel(m.roughness),
+        occlusion_channel: channel(m.occlusion),
+        _pad: [0; 3],
+    }
+}
+
+impl GpuScene {
+    pub fn upload<B: AsRef<[u8]>>(gpu: &crate::Gpu, pack: &Pack<B>, settings: &RenderSettings) -> Result<Self, pack::PackError> {
+        let m = pack.manifest();
+        let mut stats = UploadStats::default();
+        let mut meshes = Vec::with_capacity(m.meshes.len());
+        for mesh in &m.meshes {
+            let vertices = pack.blob(mesh.vertex_blob)?;
+            let indices = pack.index_bytes(mesh)?;
+            stats.mesh_bytes += (vertices.len() + indices.len()) as u64;
+            meshes.push(GpuMesh {
+                vertices: upload_buffer(gpu, &format!("{}.vertices", mesh.name), vertices, wgpu::BufferUsages::VERTEX),
+                indices: upload_buffer(gpu, &format!("{}.indices", mesh.name), indices, wgpu::BufferUsages::INDEX),
+                index_format: match mesh.index_format {
+                    pack::IndexFormat::U16 => wgpu::IndexFormat::Uint16,
+                    pack::IndexFormat::U32 => wgpu::IndexFormat::Uint32,
+                },
+                submeshes: mesh.submeshes.clone(),
+            });
+        }
+        let textures: Vec<wgpu::Texture> = m.textures.iter().map(|t| upload_texture(gpu, pack, t, &mut stats)).collect::<Result<_, _>>()?;
+
+        let material_layout = shaders::MATERIAL.create(&gpu.device, wgpu::ShaderStages::FRAGMENT);
+        let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("scene.material_sampler"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            anisotropy_clamp: 8,
+            ..Default::default()
+        });
+        let placeholder = placeholder_texture(gpu).create_view(&Default::default());
+        let views: Vec<wgpu::TextureView> = textures.iter().map(|t| t.create_view(&Default::default())).collect();
+        let view = |index: Option<u32>| index.map_or(&placeholder, |i| &views[i as usize]);
+        let materials = m
+            .materials
+            .iter()
+            .map(|material| {
+                let uniform = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(&format!("{}.uniform", material.name)),
+                    size: std::mem::size_of::<frame_data::Material>() as u64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                gpu.queue.write_buffer(&uniform, 0, bytemuck::bytes_of(&material_data(material)));
+                let textures = [
+                    material.base_color,
+                    material.normal,
+                    material.metallic.map(|c| c.texture),
+                    material.roughness.map(|c| c.texture),
+                    material.occlusion.map(|c| c.texture),
+                    material.emissive,
+                ];
+                let mut resources = vec![uniform.as_entire_binding(), wgpu::BindingResource::Sampler(&sampler)];
+                resources.extend(textures.iter().map(|&t| wgpu::BindingResource::TextureView(view(t))));
+                gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(&material.name),
+                    layout: &material_layout,
+                    entries: &shaders::MATERIAL.bind(&resources),
+                })
+            })
+            .collect();
+
+        let mut scene = GpuScene {
+            meshes,
+            textures,
+            material_layout,
+            materials,
+            deferred_draws: Vec::new(),
+            forward_draws: Vec::new(),
+            objects: Vec::with_capacity(m.objects.len()),
+            directional: Vec::new(),
+            local: Vec::new(),
+            stats,
+            warnings: Vec::new(),
+        };
+        let local_intensity = settings.local_light_intensity();
+        for (index, object) in m.objects.iter().enumerate() {
+            let world = Mat4::from_cols_array(&object.world_from_object).as_dmat4();
+            scene.objects.push(world);
+            if let Some(instance) = &object.mesh {
+                for (submesh, &material) in instance.materials.iter().enumerate() {
+                    let draw = Draw { object: index as u32, mesh: instance.mesh, submesh: submesh as u32, material };
+                    match object.deferred {
+                        true => scene.deferred_draws.push(draw),
+                        false => scene.forward_draws.push(draw),
+                    }
+                }
+            }
+            for light in &object.lights {
+                let color = Vec3::from(light.color);
+                let position = world.w_axis.truncate();
+                let local = |spot| Local {
+                    position,
+                    intensity: color * local_intensity,
+                    range: RenderSettings::local_light_range(color.max_element() * local_intensity),
+                    spot,
+                };
+                match light.kind {
+                    LightKind::Directional { direction } => {
+                        scene.directional.push(Directional { to_light: -Vec3::from(direction), illuminance: color * settings.sun_illuminance })
+                    }
+                    LightKind::Point => scene.local.push(local(None)),
+                    LightKind::Spot { direction, cos_inner, cos_outer } => scene.local.push(local(Some((Vec3::from(direction), cos_outer, cos_inner)))),
+                }
+            }
+        }
+        if scene.directional.len() > frame_data::MAX_DIRECTIONAL_LIGHTS {
+            scene.warnings.push(format!(
+                "{} directional lights; the first {} are shaded",
+                scene.directional.len(),
+                frame_data::MAX_DIRECTIONAL_LIGHTS
+            ));
+        }
+        Ok(scene)
+    }
+
+    /// Per-object data relative to `camera` (metres): translation subtracted in f64, then narrowed.
+    pub fn object_data(&self, camera: DVec3) -> Vec<frame_data::Object> {
+        self.objects
+            .iter()
+            .map(|world| {
+                let mut relative = *world;
+                relative.w_axis -= camera.extend(0.0);
+                let relative = relative.as_mat4();
+                let linear = Mat3::from_mat4(relative);
+                // A zero scale has no normal matrix; its triangles are degenerate anyway.
+                let normal = match linear.determinant().abs() > 1e-30 {
+                    true => linear.inverse().transpose(),
+                    false => Mat3::IDENTITY,
+                };
+                frame_data::Object { world_from_object: relative.to_cols_array_2d(), normal_from_object: Mat4::from_mat3(normal).to_cols_array_2d() }
+            })
+            .collect()
+    }
+
+    /// Local lights relative to `camera`, in the shader's layout.
+    pub fn local_light_data(&self, camera: DVec3) -> Vec<frame_data::LocalLight> {
+        self.local
+            .iter()
+            .map(|l| {
+                let p = (l.position - camera).as_vec3();
+                let (direction, spot, cone) = match l.spot {
+                    Some((d, cos_outer, cos_inner)) => (d, 1.0, [cos_outer, 1.0 / (cos_inner - cos_outer).max(1e-4), 0.0, 0.0]),
+                    None => (Vec3::ZERO, 0.0, [0.0; 4]),
+                };
+                frame_data::LocalLight {
+                    position_range: [p.x, p.y, p.z, l.range],
+                    intensity: l.intensity.extend(0.0).to_array(),
+                    direction_spot: direction.extend(spot).to_array(),
+                    cone,
+                }
+            })
+            .collect()
+    }
+
+    pub fn triangles(&self, draws: &[Draw]) -> u64 {
+        draws.iter().map(|d| u64::from(self.meshes[d.mesh as usize].submeshes[d.submesh as usize].index_count / 3)).sum()
+    }
+}

@@ -1,0 +1,68 @@
+//! Render settings, and how the original project's unitless lights become physical ones.
+//!
+//! The original gave lights a colour and nothing else (attenuation constant 1, linear 0, quadratic 0 for
+//! point lights, i.e. no falloff at all). Here a light's colour is kept as given and multiplied by a
+//! physical quantity: directional lights by an illuminance in lux, point and spot lights by a luminous
+//! flux in lumens turned into an intensity I = flux / (4 pi) candela (a spot is a masked point light, so
+//! narrowing its cone does not brighten it), with inverse-square falloff windowed to zero where the
+//! illuminance falls below `LOCAL_LIGHT_CUTOFF_LUX`.
+
+/// Illuminance where a point or spot light's influence ends, lux (sets its range).
+pub const LOCAL_LIGHT_CUTOFF_LUX: f32 = 0.05;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tonemapper {
+    /// AgX (Sobotka), see shaders/tonemap/tonemap.wgsl.
+    AgX,
+    /// Clamp to [0, 1], for tests.
+    Clamp,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Camera exposure, EV at ISO 100; the HDR target holds radiance * 1 / (1.2 * 2^EV100).
+    pub exposure_ev100: f32,
+    /// Uniform ambient radiance, nits, until the sky provides lighting.
+    pub ambient: [f32; 3],
+    /// Illuminance of a directional light of colour (1, 1, 1), lux (direct sunlight is about 100 000).
+    pub sun_illuminance: f32,
+    /// Luminous flux of a point or spot light of colour (1, 1, 1), lumens (a 60 W bulb is about 800).
+    pub local_light_flux: f32,
+    pub tonemapper: Tonemapper,
+}
+
+impl Default for RenderSettings {
+    /// A sunny day: sun 100 klx, an overcast-bright ambient of 5 knits, exposure EV100 14.5.
+    fn default() -> Self {
+        RenderSettings {
+            exposure_ev100: 14.5,
+            ambient: [4000.0, 4500.0, 5500.0],
+            sun_illuminance: 100_000.0,
+            local_light_flux: 800.0,
+            tonemapper: Tonemapper::AgX,
+        }
+    }
+}
+
+impl RenderSettings {
+    /// Scale from nits to HDR-target values (Lagarde and de Rousiers 2014, with the 1.2 of a
+    /// K = 12.5 meter at ISO 100).
+    pub fn exposure(&self) -> f32 {
+        1.0 / (1.2 * 2f32.powf(self.exposure_ev100))
+    }
+
+    /// EV100 giving `exposure` (the inverse of [`RenderSettings::exposure`]).
+    pub fn ev100_for_exposure(exposure: f32) -> f32 {
+        (1.0 / (1.2 * exposure)).log2()
+    }
+
+    /// Intensity of a local light of colour (1, 1, 1), candela.
+    pub fn local_light_intensity(&self) -> f32 {
+        self.local_light_flux / (4.0 * std::f32::consts::PI)
+    }
+
+    /// Distance where a light of `intensity` candela falls to the cutoff illuminance, metres.
+    pub fn local_light_range(intensity: f32) -> f32 {
+        (intensity.max(0.0) / LOCAL_LIGHT_CUTOFF_LUX).sqrt().max(0.01)
+    }
+}

@@ -1,0 +1,286 @@
+//! WGSL sources and bind-group layouts, each defined once.
+//!
+//! A [`GroupLayout`] lists its bindings in order (binding number = position); both the wgpu layout and
+//! the WGSL declarations are generated from that list, so no binding number is kept in sync by hand.
+//! WGSL has no includes: a [`Program`] is its files (under `shaders/`) concatenated, followed by the
+//! generated declarations. Every program is validated by naga in a unit test.
+
+/// What a binding holds.
+#[derive(Clone, Copy, Debug)]
+pub enum Resource {
+    /// `var<uniform>` of the named WGSL type.
+    Uniform(&'static str),
+    /// `var<storage, read>` of the named WGSL type.
+    Storage(&'static str),
+    /// `texture_2d<f32>`, filterable.
+    Texture,
+    /// `texture_depth_2d`, read with `textureLoad`.
+    DepthTexture,
+    /// A filtering `sampler`.
+    Sampler,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Binding {
+    pub name: &'static str,
+    pub resource: Resource,
+}
+
+const fn binding(name: &'static str, resource: Resource) -> Binding {
+    Binding { name, resource }
+}
+
+/// The bindings of one bind group, numbered by position.
+#[derive(Clone, Copy, Debug)]
+pub struct GroupLayout {
+    pub label: &'static str,
+    pub bindings: &'static [Binding],
+}
+
+/// Per-frame data and per-object transforms; the light list only when the scene has local lights.
+pub const FRAME: GroupLayout = GroupLayout {
+    label: "frame",
+    bindings: &[binding("frame", Resource::Uniform("Frame")), binding("objects", Resource::Storage("array<Object>"))],
+};
+pub const FRAME_WITH_LOCAL_LIGHTS: GroupLayout = GroupLayout {
+    label: "frame.local_lights",
+    bindings: &[
+        binding("frame", Resource::Uniform("Frame")),
+        binding("objects", Resource::Storage("array<Object>")),
+        binding("local_lights", Resource::Storage("array<LocalLight>")),
+    ],
+};
+pub const MATERIAL: GroupLayout = GroupLayout {
+    label: "material",
+    bindings: &[
+        binding("material", Resource::Uniform("Material")),
+        binding("material_sampler", Resource::Sampler),
+        binding("base_color_texture", Resource::Texture),
+        binding("normal_texture", Resource::Texture),
+        binding("metallic_texture", Resource::Texture),
+        binding("roughness_texture", Resource::Texture),
+        binding("occlusion_texture", Resource::Texture),
+        binding("emissive_texture", Resource::Texture),
+    ],
+};
+pub const GBUFFER: GroupLayout = GroupLayout {
+    label: "gbuffer",
+    bindings: &[
+        binding("gbuffer_base_color", Resource::Texture),
+        binding("gbuffer_normal", Resource::Texture),
+        binding("gbuffer_material", Resource::Texture),
+        binding("gbuffer_emissive", Resource::Texture),
+        binding("gbuffer_depth", Resource::DepthTexture),
+    ],
+};
+pub const TONEMAP: GroupLayout = GroupLayout {
+    label: "tonemap",
+    bindings: &[binding("tonemap", Resource::Uniform("Tonemap")), binding("hdr_texture", Resource::Texture)],
+};
+
+impl GroupLayout {
+    /// The WGSL declarations of this group's bindings as group `group`.
+    pub fn wgsl(&self, group: u32) -> String {
+        let mut out = String::new();
+        for (index, b) in self.bindings.iter().enumerate() {
+            let declaration = match b.resource {
+                Resource::Uniform(ty) => format!("var<uniform> {}: {ty};", b.name),
+                Resource::Storage(ty) => format!("var<storage, read> {}: {ty};", b.name),
+                Resource::Texture => format!("var {}: texture_2d<f32>;", b.name),
+                Resource::DepthTexture => format!("var {}: texture_depth_2d;", b.name),
+                Resource::Sampler => format!("var {}: sampler;", b.name),
+            };
+            out.push_str(&format!("@group({group}) @binding({index}) {declaration}\n"));
+        }
+        out
+    }
+
+    pub fn entries(&self, visibility: wgpu::ShaderStages) -> Vec<wgpu::BindGroupLayoutEntry> {
+        let buffer = |ty| wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None };
+        self.bindings
+            .iter()
+            .enumerate()
+            .map(|(index, b)| wgpu::BindGroupLayoutEntry {
+                binding: index as u32,
+                visibility,
+                ty: match b.resource {
+                    Resource::Uniform(_) => buffer(wgpu::BufferBindingType::Uniform),
+                    Resource::Storage(_) => buffer(wgpu::BufferBindingType::Storage { read_only: true }),
+                    Resource::Texture => wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    Resource::DepthTexture => wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    Resource::Sampler => wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                },
+                count: None,
+            })
+            .collect()
+    }
+
+    pub fn create(&self, device: &wgpu::Device, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayout {
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(self.label),
+            entries: &self.entries(visibility),
+        })
+    }
+
+    /// Bind-group entries for `resources`, given in binding order.
+    pub fn bind<'a>(&self, resources: &[wgpu::BindingResource<'a>]) -> Vec<wgpu::BindGroupEntry<'a>> {
+        assert_eq!(resources.len(), self.bindings.len(), "group {} takes {} resources", self.label, self.bindings.len());
+        resources
+            .iter()
+            .enumerate()
+            .map(|(index, resource)| wgpu::BindGroupEntry { binding: index as u32, resource: resource.clone() })
+            .collect()
+    }
+}
+
+macro_rules! shader_file {
+    ($path:literal) => {
+        ($path, include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shaders/", $path)))
+    };
+}
+
+const FRAME_WGSL: (&str, &str) = shader_file!("common/frame.wgsl");
+const OCTAHEDRAL: (&str, &str) = shader_file!("common/octahedral.wgsl");
+const BRDF: (&str, &str) = shader_file!("common/brdf.wgsl");
+const MATERIAL_WGSL: (&str, &str) = shader_file!("gbuffer/material.wgsl");
+const GBUFFER_WGSL: (&str, &str) = shader_file!("gbuffer/gbuffer.wgsl");
+const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
+const LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/local_lights.wgsl");
+const NO_LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/no_local_lights.wgsl");
+const DEFERRED: (&str, &str) = shader_file!("lighting/deferred.wgsl");
+const FORWARD: (&str, &str) = shader_file!("lighting/forward.wgsl");
+const TONEMAP_WGSL: (&str, &str) = shader_file!("tonemap/tonemap.wgsl");
+
+/// One shader module: its source files and its bind groups (group number = position).
+#[derive(Clone, Debug)]
+pub struct Program {
+    pub label: &'static str,
+    pub files: Vec<(&'static str, &'static str)>,
+    pub groups: Vec<GroupLayout>,
+}
+
+impl Program {
+    pub fn gbuffer() -> Self {
+        Program {
+            label: "gbuffer",
+            files: vec![FRAME_WGSL, OCTAHEDRAL, BRDF, MATERIAL_WGSL, GBUFFER_WGSL],
+            groups: vec![FRAME, MATERIAL],
+        }
+    }
+
+    fn frame_group(local_lights: bool) -> (GroupLayout, (&'static str, &'static str)) {
+        match local_lights {
+            true => (FRAME_WITH_LOCAL_LIGHTS, LOCAL_LIGHTS),
+            false => (FRAME, NO_LOCAL_LIGHTS),
+        }
+    }
+
+    pub fn deferred(local_lights: bool) -> Self {
+        let (frame, lights) = Self::frame_group(local_lights);
+        Program {
+            label: "lighting.deferred",
+            files: vec![FRAME_WGSL, OCTAHEDRAL, BRDF, SHADE, lights, DEFERRED],
+            groups: vec![frame, GBUFFER],
+        }
+    }
+
+    pub fn forward(local_lights: bool) -> Self {
+        let (frame, lights) = Self::frame_group(local_lights);
+        Program {
+            label: "lighting.forward",
+            files: vec![FRAME_WGSL, OCTAHEDRAL, BRDF, MATERIAL_WGSL, SHADE, lights, FORWARD],
+            groups: vec![frame, MATERIAL],
+        }
+    }
+
+    pub fn tonemap() -> Self {
+        Program { label: "tonemap", files: vec![TONEMAP_WGSL], groups: vec![TONEMAP] }
+    }
+
+    /// Every program variant the runtime can build (for validation tests).
+    pub fn all() -> Vec<Program> {
+        vec![
+            Self::gbuffer(),
+            Self::deferred(false),
+            Self::deferred(true),
+            Self::forward(false),
+            Self::forward(true),
+            Self::tonemap(),
+        ]
+    }
+
+    pub fn source(&self) -> String {
+        let mut out = String::new();
+        for (path, text) in &self.files {
+            out.push_str(&format!("// ---- shaders/{path}\n{text}\n"));
+        }
+        out.push_str("// ---- bindings (generated from runtime/src/shaders.rs)\n");
+        for (group, layout) in self.groups.iter().enumerate() {
+            out.push_str(&layout.wgsl(group as u32));
+        }
+        out
+    }
+
+    pub fn module(&self, device: &wgpu::Device) -> wgpu::ShaderModule {
+        device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(self.label),
+            source: wgpu::ShaderSource::Wgsl(self.source().into()),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(program: &Program) -> (naga::Module, naga::valid::ModuleInfo) {
+        let source = program.source();
+        let module = naga::front::wgsl::parse_str(&source)
+            .unwrap_or_else(|e| panic!("{}: {}", program.label, e.emit_to_string(&source)));
+        let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{}: {}", program.label, e.emit_to_string(&source)));
+        (module, info)
+    }
+
+    #[test]
+    fn every_program_validates_with_naga() {
+        for program in Program::all() {
+            parse(&program);
+        }
+    }
+
+    #[test]
+    fn every_wgsl_file_is_part_of_a_program() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shaders");
+        let used: std::collections::HashSet<&str> = Program::all().iter().flat_map(|p| p.files.iter().map(|f| f.0).collect::<Vec<_>>()).collect();
+        for folder in std::fs::read_dir(&dir).unwrap().flatten().filter(|e| e.path().is_dir()) {
+            for file in std::fs::read_dir(folder.path()).unwrap().flatten() {
+                let relative = format!("{}/{}", folder.file_name().to_string_lossy(), file.file_name().to_string_lossy());
+                assert!(used.contains(relative.as_str()), "shaders/{relative} is in no program, so naga never checks it");
+            }
+        }
+    }
+
+    #[test]
+    fn declared_bindings_are_the_layouts() {
+        for program in Program::all() {
+            let (module, _) = parse(&program);
+            for (group, layout) in program.groups.iter().enumerate() {
+                for (index, b) in layout.bindings.iter().enumerate() {
+                    let found = module.global_variables.iter().find(|(_, v)| v.name.as_deref() == Some(b.name)).map(|(_, v)| v.binding);
+                    let expected = naga::ResourceBinding { group: group as u32, binding: index as u32 };
+                    assert_eq!(found, Some(Some(expected)), "{}: {}", program.label, b.name);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,86 @@
+//! Tonemapping: the pre-exposed HDR target to the output (an sRGB target, which encodes on write).
+//! AgX by default (shaders/tonemap/tonemap.wgsl); `Clamp` for tests.
+
+use crate::frame_data;
+use crate::settings::Tonemapper;
+use crate::shaders::{self, Program};
+
+pub struct Tonemap {
+    layout: wgpu::BindGroupLayout,
+    group: wgpu::BindGroup,
+    uniform: wgpu::Buffer,
+    pipeline: wgpu::RenderPipeline,
+}
+
+fn group(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, uniform: &wgpu::Buffer, hdr: &wgpu::TextureView) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("tonemap"),
+        layout,
+        entries: &shaders::TONEMAP.bind(&[uniform.as_entire_binding(), wgpu::BindingResource::TextureView(hdr)]),
+    })
+}
+
+impl Tonemap {
+    pub fn new(gpu: &crate::Gpu, output_format: wgpu::TextureFormat, hdr: &wgpu::TextureView, tonemapper: Tonemapper) -> Self {
+        let device = &gpu.device;
+        let layout = shaders::TONEMAP.create(device, wgpu::ShaderStages::FRAGMENT);
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("tonemap.uniform"),
+            size: std::mem::size_of::<frame_data::Tonemap>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let operator = match tonemapper {
+            Tonemapper::AgX => 0,
+            Tonemapper::Clamp => 1,
+        };
+        gpu.queue.write_buffer(&uniform, 0, bytemuck::bytes_of(&frame_data::Tonemap { mode: operator, _pad: [0; 3] }));
+        let module = Program::tonemap().module(device);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("tonemap"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("tonemap"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_fullscreen"), compilation_options: Default::default(), buffers: &[] },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_tonemap"),
+                compilation_options: Default::default(),
+                targets: &[Some(output_format.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let group = group(device, &layout, &uniform, hdr);
+        Tonemap { layout, group, uniform, pipeline }
+    }
+
+    pub fn resize(&mut self, device: &wgpu::Device, hdr: &wgpu::TextureView) {
+        self.group = group(device, &self.layout, &self.uniform, hdr);
+    }
+
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, output: &wgpu::TextureView, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("tonemap"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: output,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}

@@ -1,0 +1,115 @@
+//! Shared helpers of the GPU tests: a device (failing, not skipping, under CI), packs built in code, and
+//! the demo pack baked from assets_src.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use formats::pack::{self, Light, Manifest, Material, Mesh, MeshInstance, Object, Pack, PackWriter, Vertex};
+use formats::scene::Shape;
+use glam::{Mat4, Vec3};
+use runtime::{Camera, Gpu, RenderSettings, Renderer, headless};
+
+/// The GPU, or `None` (with a note) when there is none and we are not under CI.
+pub fn gpu() -> Option<Gpu> {
+    match Gpu::headless() {
+        Ok(gpu) => Some(gpu),
+        Err(e) if std::env::var_os("CI").is_some() => panic!("CI must have a GPU adapter (lavapipe): {e}"),
+        Err(e) => {
+            eprintln!("skipping: {e}");
+            None
+        }
+    }
+}
+
+/// An object of a test scene: a procedural shape with a material.
+pub struct Item {
+    pub shape: Shape,
+    pub world_from_object: Mat4,
+    pub material: Material,
+    pub deferred: bool,
+}
+
+/// Writes a pack of `items` and `lights` (each light at a world position) into `dir`.
+pub fn build_pack(dir: &Path, items: &[Item], lights: &[(Vec3, Light)]) -> Pack<memmap2::Mmap> {
+    let path = dir.join(format!("test-{}.pack", items.len() * 31 + lights.len()));
+    let mut writer = PackWriter::create(&path).unwrap();
+    let mut manifest = Manifest { generator: "runtime tests".into(), ..Manifest::default() };
+    for (i, item) in items.iter().enumerate() {
+        let primitive = bake::mesh::shapes::primitive(item.shape).expect("a shape with triangles");
+        let built = bake::mesh::build(vec![primitive]).unwrap();
+        let sub = &built[0];
+        let vertex_blob = writer.add_blob(bytemuck::cast_slice::<Vertex, u8>(&sub.vertices)).unwrap();
+        let indices: Vec<u32> = sub.indices.clone();
+        let index_blob = writer.add_blob(bytemuck::cast_slice(&indices)).unwrap();
+        let (lo, hi) = sub.vertices.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), v| (lo.min(v.position.into()), hi.max(v.position.into())));
+        manifest.meshes.push(Mesh {
+            name: format!("mesh{i}"),
+            vertex_blob,
+            index_blob,
+            index_format: pack::IndexFormat::U32,
+            submeshes: vec![pack::SubMesh {
+                base_vertex: 0,
+                vertex_count: sub.vertices.len() as u32,
+                first_index: 0,
+                index_count: indices.len() as u32,
+                aabb_min: lo.into(),
+                aabb_max: hi.into(),
+            }],
+            aabb_min: lo.into(),
+            aabb_max: hi.into(),
+        });
+        manifest.materials.push(Material { name: format!("material{i}"), ..item.material.clone() });
+        manifest.objects.push(Object {
+            name: format!("item{i}"),
+            world_from_object: item.world_from_object.to_cols_array(),
+            mesh: Some(MeshInstance { mesh: i as u32, materials: vec![i as u32] }),
+            lights: Vec::new(),
+            deferred: item.deferred,
+        });
+    }
+    for (i, (position, light)) in lights.iter().enumerate() {
+        manifest.objects.push(Object {
+            name: format!("light{i}"),
+            world_from_object: Mat4::from_translation(*position).to_cols_array(),
+            mesh: None,
+            lights: vec![light.clone()],
+            deferred: false,
+        });
+    }
+    writer.finish(manifest).unwrap();
+    Pack::open(&path).unwrap()
+}
+
+/// A plain material: base colour, metallic and roughness factors, no textures.
+pub fn material(base: f32, metallic: f32, roughness: f32) -> Material {
+    Material { base_color_factor: [base, base, base, 1.0], metallic_factor: metallic, roughness_factor: roughness, ..Material::default() }
+}
+
+/// Settings where the HDR target holds radiance in nits unscaled (exposure 1) and nothing is lit
+/// unless the test says so.
+pub fn unit_exposure(ambient: f32) -> RenderSettings {
+    RenderSettings {
+        exposure_ev100: RenderSettings::ev100_for_exposure(1.0),
+        ambient: [ambient; 3],
+        ..RenderSettings::default()
+    }
+}
+
+pub fn render(gpu: &Gpu, pack: &Pack<memmap2::Mmap>, settings: RenderSettings, camera: &Camera, size: (u32, u32)) -> headless::Frame {
+    let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, size).unwrap();
+    headless::render(gpu, &mut renderer, camera, 1)
+}
+
+/// The demo pack, baked once per test process into the target folder.
+pub fn demo_pack() -> Pack<memmap2::Mmap> {
+    static BAKED: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    let path = BAKED.get_or_init(|| {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let out = root.join("target/runtime-tests/demo.pack");
+        std::fs::create_dir_all(out.parent().unwrap()).unwrap();
+        let options = bake::BakeOptions { quality: bake::Quality::Fast, ..Default::default() };
+        bake::bake(&root.join("assets_src/demo/scene.json"), &out, &options).unwrap();
+        out
+    });
+    Pack::open(path).unwrap()
+}

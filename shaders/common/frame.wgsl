@@ -1,0 +1,48 @@
+// Per-frame data shared by every pass. Positions are camera-relative world space (world minus the camera
+// position, metres): f32 keeps millimetres kilometres away from the origin. Layouts mirror
+// runtime/src/frame_data.rs (checked by a test against naga's layout).
+
+struct DirectionalLight {
+    /// Unit, world space, pointing towards the light (w unused).
+    to_light: vec4<f32>,
+    /// Illuminance on a surface facing the light, lux, per RGB channel (w unused).
+    illuminance: vec4<f32>,
+}
+
+struct Frame {
+    /// Clip space from camera-relative world space; reversed Z (near 1, infinity 0).
+    clip_from_world: mat4x4<f32>,
+    /// The inverse of `clip_from_world`.
+    world_from_clip: mat4x4<f32>,
+    /// Uniform ambient radiance, nits, RGB (w unused).
+    ambient: vec4<f32>,
+    /// Target size in pixels (xy) and its reciprocal (zw).
+    viewport: vec4<f32>,
+    /// Scale from nits to the values stored in the HDR target (pre-exposure): 1 / (1.2 * 2^EV100).
+    exposure: f32,
+    directional_count: u32,
+    local_count: u32,
+    _pad: u32,
+    directional: array<DirectionalLight, 4>,
+}
+
+struct Object {
+    /// Camera-relative world space from object space, metres.
+    world_from_object: mat4x4<f32>,
+    /// Inverse transpose of the upper 3x3 of `world_from_object` (for normals; w row and column unused).
+    normal_from_object: mat4x4<f32>,
+}
+
+struct LocalLight {
+    /// Camera-relative world position, metres (xyz); range where its window reaches zero, metres (w).
+    position_range: vec4<f32>,
+    /// Luminous intensity, candela, per RGB channel (w unused).
+    intensity: vec4<f32>,
+    /// Unit direction the light travels (xyz); w = 1 for a spot, 0 for a point light.
+    direction_spot: vec4<f32>,
+    /// Spot cone: cos(outer half-angle) (x) and 1 / (cos(inner) - cos(outer)) (y).
+    cone: vec4<f32>,
+}
+
+/// Largest value the Rgba16Float HDR target stores (f16 max is 65504): nothing overflows to Inf.
+const HDR_MAX: f32 = 64000.0;

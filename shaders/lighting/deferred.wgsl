@@ -1,0 +1,35 @@
+// Deferred lighting: one full-screen triangle reads the G-buffer and writes pre-exposed radiance.
+
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+/// Camera-relative world position of a pixel from its reversed-Z depth.
+fn reconstruct(pixel: vec2<f32>, depth: f32) -> vec3<f32> {
+    let ndc = vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
+    let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
+    return p.xyz / p.w;
+}
+
+@fragment
+fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(coord.xy);
+    let depth = textureLoad(gbuffer_depth, pixel, 0);
+    if depth <= 0.0 {
+        // Nothing drawn: the background is the ambient radiance until the sky arrives.
+        return vec4<f32>(min(frame.ambient.rgb * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
+    }
+    let position = reconstruct(coord.xy, depth);
+    var s: Surface;
+    s.base_color = textureLoad(gbuffer_base_color, pixel, 0).rgb;
+    s.normal = oct_decode(textureLoad(gbuffer_normal, pixel, 0).xy);
+    let m = textureLoad(gbuffer_material, pixel, 0);
+    s.metallic = m.x;
+    s.roughness = m.y;
+    s.occlusion = m.z;
+    let v = normalize(-position);
+    let radiance = shade(s, position, v) * frame.exposure + textureLoad(gbuffer_emissive, pixel, 0).rgb;
+    return vec4<f32>(min(radiance, vec3<f32>(HDR_MAX)), 1.0);
+}

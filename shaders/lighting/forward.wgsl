@@ -1,0 +1,9 @@
+// Forward pass for objects the scene marks `isDeferred: false`: the same surface and lighting as the
+// deferred path, shaded where it is drawn (depth-tested against the G-buffer's depth).
+
+@fragment
+fn fs_forward(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let s = material_surface(in, front);
+    let radiance = shade(s, in.position, normalize(-in.position)) * frame.exposure + material_emissive(in);
+    return vec4<f32>(min(radiance, vec3<f32>(HDR_MAX)), 1.0);
+}
