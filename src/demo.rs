@@ -14,6 +14,12 @@ pub fn demo_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("assets_src/demo")
 }
 
+/// The demo's opening view: looking down -Z from 7 m out, every object in sight (the
+/// golden images' `overview`).
+pub fn camera() -> runtime::Camera {
+    runtime::Camera::parse("-1,2.2,7,10,-12").expect("a valid camera")
+}
+
 /// The demo's scene file.
 pub fn demo_scene() -> PathBuf {
     demo_dir().join("scene.json")

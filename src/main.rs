@@ -1,16 +1,18 @@
-//! `demo`: bakes the bundled demo scene when its pack is missing or older than its sources, then opens
-//! the pack with the runtime and reports what a frame will draw.
+//! `demo`: bakes the bundled demo scene when its pack is missing, older than its sources or unreadable
+//! by this build, then opens it in the viewer window. Without a display it renders the demo view to a
+//! PNG instead and says where it is.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use clap::Parser;
+use runtime::headless::{self, Capture};
+use runtime::window::{self, ViewerError};
+use runtime::{Pack, RenderSettings};
 
 #[derive(Parser)]
-#[command(
-    name = "demo",
-    about = "Bake (if needed) and open the bundled demo scene"
-)]
+#[command(name = "demo", about = "Bake (if needed) and show the bundled demo scene")]
 struct Args {
     /// Where the demo pack lives.
     #[arg(long, default_value = "target/demo/demo.pack")]
@@ -18,39 +20,64 @@ struct Args {
     /// Bake even if the pack looks up to date.
     #[arg(long)]
     rebake: bool,
+    /// Render the PNG without trying to open a window.
+    #[arg(long)]
+    headless: bool,
+    /// The PNG written when there is no window.
+    #[arg(long, default_value = "target/demo/demo.png")]
+    out: PathBuf,
     /// Rewrite the demo's generated textures in assets_src/demo/ and exit.
     #[arg(long)]
     generate_assets: bool,
 }
 
+/// The window size, and the size of the PNG rendered without one.
+const SIZE: (u32, u32) = (1280, 720);
+
 fn main() -> Result<()> {
+    let launch = Instant::now();
     let args = Args::parse();
     if args.generate_assets {
         let dir = scenes::demo::demo_dir();
-        scenes::demo::write_textures(&dir)
-            .with_context(|| format!("writing textures into {}", dir.display()))?;
+        scenes::demo::write_textures(&dir).with_context(|| format!("writing textures into {}", dir.display()))?;
         println!("wrote the demo textures into {}", dir.display());
         return Ok(());
     }
-    if args.rebake || scenes::demo::needs_bake(&args.pack) {
-        if let Some(dir) = args.pack.parent() {
-            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let (pack, open) = open_or_bake(&args.pack, args.rebake)?;
+    if !args.headless {
+        let options = window::Options { title: "scenes demo".into(), ..window::Options::default() };
+        match window::run(pack, RenderSettings::default(), scenes::demo::camera(), SIZE, launch, open, options) {
+            Ok(()) => return Ok(()),
+            Err(ViewerError::NoDisplay(why)) => eprintln!("no display ({why}): rendering the demo view to {} instead", args.out.display()),
+            Err(ViewerError::Other(error)) => return Err(error),
         }
-        let options = bake::BakeOptions {
-            progress: bake::ProgressMode::Auto,
-            ..bake::BakeOptions::default()
-        };
-        let summary = bake::bake(&scenes::demo::demo_scene(), &args.pack, &options)?;
-        eprintln!("{summary}");
     }
-    let pack = runtime::Pack::open(&args.pack)?;
-    println!(
-        "{}: {}",
-        args.pack.display(),
-        runtime::SceneStats::of(&pack)
-    );
-    println!(
-        "The renderer (viewer window and headless PNG capture) is not built yet; this demo stops at the pack."
-    );
+    if let Some(dir) = args.out.parent() {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let (pack, open) = open_or_bake(&args.pack, false)?;
+    let request = Capture { camera: scenes::demo::camera(), size: SIZE, frames: 1, png: args.out.clone(), exr: None };
+    headless::run(&pack, RenderSettings::default(), &request, launch, open)?;
+    println!("the demo frame is {}", std::fs::canonicalize(&args.out).unwrap_or(args.out).display());
     Ok(())
+}
+
+/// Maps the demo pack, baking it first when it is missing, stale or from another pack version.
+fn open_or_bake(path: &Path, rebake: bool) -> Result<(Pack<runtime::Mmap>, Duration)> {
+    if !rebake && !scenes::demo::needs_bake(path) {
+        let start = Instant::now();
+        match Pack::open(path) {
+            Ok(pack) => return Ok((pack, start.elapsed())),
+            Err(error) => eprintln!("{}: {error}; baking it again", path.display()),
+        }
+    }
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let options = bake::BakeOptions { progress: bake::ProgressMode::Auto, ..bake::BakeOptions::default() };
+    let summary = bake::bake(&scenes::demo::demo_scene(), path, &options)?;
+    eprintln!("{summary}");
+    let start = Instant::now();
+    let pack = Pack::open(path).with_context(|| format!("opening the pack just baked, {}", path.display()))?;
+    Ok((pack, start.elapsed()))
 }

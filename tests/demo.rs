@@ -96,6 +96,10 @@ fn demo_pack_holds_the_scene() {
         "{direction:?}: Unity z 0.45 becomes -0.45"
     );
     assert_eq!(object("Lamp").lights[0].kind, LightKind::Point);
+    assert!(
+        !object("PlasticSphere").deferred && object("GoldSphere").deferred,
+        "the plastic sphere exercises the forward pass"
+    );
 
     let stats = runtime::SceneStats::of(&pack);
     assert_eq!(
@@ -104,4 +108,39 @@ fn demo_pack_holds_the_scene() {
     );
     let sphere_triangles = 64 * 32 * 2 - 2 * 64;
     assert_eq!(stats.triangles, 2 + 12 + 2 * sphere_triangles as u64);
+}
+
+/// `demo` with no display renders the demo view to the PNG it names (the README's first command on a
+/// machine without a display; CI runs it again as `cargo run --release`).
+#[test]
+fn demo_without_a_display_writes_the_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let (pack, png) = (dir.path().join("demo.pack"), dir.path().join("demo.png"));
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_demo"))
+        .arg("--pack")
+        .arg(&pack)
+        .arg("--out")
+        .arg(&png)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    if !output.status.success() && stderr.contains("no GPU adapter") && std::env::var_os("CI").is_none() {
+        eprintln!("no GPU, test not run: {stderr}");
+        return;
+    }
+    assert!(output.status.success(), "demo failed: {stderr}");
+    assert!(stderr.contains("no display"), "says why it renders headless: {stderr}");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains(&format!("the demo frame is {}", png.canonicalize().unwrap().display())),
+        "says where the PNG is: {stdout}"
+    );
+    let image = image::open(&png).unwrap().to_rgb8();
+    assert_eq!(image.dimensions(), (1280, 720));
+    let first = image.get_pixel(0, 0);
+    assert!(image.pixels().any(|p| p != first), "the frame is not one flat colour");
+    assert!(pack.exists(), "the pack was baked where --pack says");
 }

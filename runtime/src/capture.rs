@@ -44,8 +44,8 @@ pub fn read_hdr(gpu: &crate::Gpu, texture: &wgpu::Texture) -> Vec<[f32; 4]> {
         .collect()
 }
 
-pub fn write_png(path: &Path, width: u32, height: u32, rgba8: Vec<u8>) -> image::ImageResult<()> {
-    image::RgbaImage::from_raw(width, height, rgba8).expect("the read-back holds width x height texels").save(path)
+pub fn write_png(path: &Path, width: u32, height: u32, rgba8: &[u8]) -> image::ImageResult<()> {
+    image::save_buffer(path, rgba8, width, height, image::ExtendedColorType::Rgba8)
 }
 
 pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[[f32; 4]]) -> image::ImageResult<()> {

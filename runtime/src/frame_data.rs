@@ -24,7 +24,8 @@ pub struct Frame {
     pub exposure: f32,
     pub directional_count: u32,
     pub local_count: u32,
-    pub _pad: u32,
+    /// `LOBE_DIFFUSE | LOBE_SPECULAR`, or one of them for a debug view.
+    pub lobes: u32,
     pub directional: [DirectionalLight; MAX_DIRECTIONAL_LIGHTS],
 }
 const _: () = assert!(std::mem::size_of::<Frame>() == 304);
@@ -46,6 +47,9 @@ pub struct LocalLight {
     pub cone: [f32; 4],
 }
 const _: () = assert!(std::mem::size_of::<LocalLight>() == 64);
+
+pub const LOBE_DIFFUSE: u32 = 1;
+pub const LOBE_SPECULAR: u32 = 2;
 
 pub const MATERIAL_HAS_BASE_COLOR: u32 = 1;
 pub const MATERIAL_HAS_NORMAL: u32 = 2;
@@ -101,7 +105,7 @@ mod tests {
                     offset_of!(Frame, exposure),
                     offset_of!(Frame, directional_count),
                     offset_of!(Frame, local_count),
-                    offset_of!(Frame, _pad),
+                    offset_of!(Frame, lobes),
                     offset_of!(Frame, directional),
                 ],
             ),

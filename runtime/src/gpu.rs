@@ -70,9 +70,10 @@ impl Gpu {
     }
 }
 
-/// Backends to try: `WGPU_BACKEND` if set, else Vulkan first and every other native backend after it.
+/// Backends to try: `WGPU_BACKEND` if set, else Vulkan first, then Metal and DX12. OpenGL is left out:
+/// its shading language cannot load depth textures, which the deferred lighting pass does.
 fn instance_backends() -> wgpu::Backends {
-    wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::METAL | wgpu::Backends::DX12 | wgpu::Backends::GL)
+    wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::METAL | wgpu::Backends::DX12)
 }
 
 pub fn new_instance() -> wgpu::Instance {

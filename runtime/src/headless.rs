@@ -1,8 +1,14 @@
 //! Rendering without a window: into an sRGB texture, then read back (PNG, EXR, tests).
 
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+
 use crate::camera::Camera;
 use crate::renderer::{FrameStats, Renderer};
-use crate::{Gpu, capture};
+use crate::settings::RenderSettings;
+use crate::{Gpu, Pack, capture};
 
 /// The output format of headless frames (and of the golden images).
 pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -46,4 +52,68 @@ pub fn render(gpu: &Gpu, renderer: &mut Renderer, camera: &Camera, frames: u32) 
         stats = renderer.render(gpu, camera, &view, frame + 1 == frames.max(1));
     }
     Frame { width, height, rgba8: capture::read_texture(gpu, &target, 4), hdr: capture::read_hdr(gpu, renderer.hdr()), stats }
+}
+
+/// What to capture, and where.
+pub struct Capture {
+    pub camera: Camera,
+    pub size: (u32, u32),
+    /// Frames rendered before the read-back (at least 1).
+    pub frames: u32,
+    /// The tonemapped frame.
+    pub png: PathBuf,
+    /// The linear HDR frame (pre-exposed radiance), OpenEXR.
+    pub exr: Option<PathBuf>,
+}
+
+/// Wall time of the start-up steps before the renderer exists, for the start-up report.
+#[derive(Clone, Copy, Debug)]
+pub struct Launch {
+    /// When the process started.
+    pub at: Instant,
+    /// Opening and mapping the pack.
+    pub open: Duration,
+    /// Creating the GPU device.
+    pub device: Duration,
+}
+
+impl Launch {
+    /// The start-up report printed once the first frame is done: device, features, warnings and the
+    /// time from launch to first frame, split into its steps.
+    pub fn report(&self, gpu: &Gpu, renderer: &Renderer) -> String {
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
+        let mut lines = vec![format!("device: {}", gpu.describe()), format!("features: {}", renderer.features().join(", "))];
+        lines.extend(renderer.scene.warnings.iter().map(|w| format!("warning: {w}")));
+        lines.push(format!(
+            "first frame after {:.0} ms: open/map {:.1} ms, device {:.0} ms, upload {:.1} ms, pipelines {:.0} ms",
+            ms(self.at.elapsed()),
+            ms(self.open),
+            ms(self.device),
+            ms(renderer.startup.upload),
+            ms(renderer.startup.pipelines),
+        ));
+        lines.join("\n")
+    }
+}
+
+/// Renders `pack` headless and writes the capture's files, reporting start-up, counts and GPU pass
+/// times on stderr and each file written on stdout. `launch` holds the steps already taken.
+pub fn run<B: AsRef<[u8]>>(pack: &Pack<B>, settings: RenderSettings, request: &Capture, launch: Instant, open: Duration) -> Result<Frame> {
+    let start = Instant::now();
+    let gpu = Gpu::headless().context("creating the GPU device")?;
+    let launch = Launch { at: launch, open, device: start.elapsed() };
+    let mut renderer = Renderer::new(&gpu, pack, settings, OUTPUT_FORMAT, request.size).context("uploading the pack")?;
+    let frame = render(&gpu, &mut renderer, &request.camera, request.frames);
+    eprintln!("{}", launch.report(&gpu, &renderer));
+    eprintln!("{}", frame.stats);
+    if let Some((x, y, c)) = frame.first_non_finite() {
+        eprintln!("warning: the HDR frame has a non-finite value at pixel ({x}, {y}), channel {c}");
+    }
+    capture::write_png(&request.png, frame.width, frame.height, &frame.rgba8).with_context(|| format!("writing {}", request.png.display()))?;
+    println!("wrote {}", request.png.display());
+    if let Some(path) = &request.exr {
+        capture::write_exr(path, frame.width, frame.height, &frame.hdr).with_context(|| format!("writing {}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(frame)
 }

@@ -23,6 +23,7 @@ pub mod window;
 
 pub use camera::Camera;
 pub use formats::pack::{Pack, PackError};
+pub use memmap2::Mmap;
 pub use gpu::{Gpu, GpuError};
 pub use renderer::Renderer;
 pub use settings::RenderSettings;

@@ -30,6 +30,17 @@ pub struct FrameStats {
     pub gpu_passes: Vec<(&'static str, f32)>,
 }
 
+impl std::fmt::Display for FrameStats {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} draws, {} triangles; GPU: ", self.draws, self.triangles)?;
+        if self.gpu_passes.is_empty() {
+            return write!(f, "no timestamps");
+        }
+        let passes: Vec<String> = self.gpu_passes.iter().map(|(label, ms)| format!("{label} {ms:.2} ms")).collect();
+        write!(f, "{}", passes.join(", "))
+    }
+}
+
 /// Wall time of each start-up step (launch to first frame is their sum plus the frame).
 #[derive(Clone, Debug, Default)]
 pub struct StartupTimes {
@@ -183,7 +194,7 @@ impl Renderer {
             exposure: self.settings.exposure(),
             directional_count: self.scene.directional.len().min(MAX_DIRECTIONAL_LIGHTS) as u32,
             local_count: self.scene.local.len() as u32,
-            _pad: 0,
+            lobes: self.settings.lobes.mask(),
             directional,
         }
     }

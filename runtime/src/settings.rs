@@ -18,6 +18,28 @@ pub enum Tonemapper {
     Clamp,
 }
 
+/// Which reflection lobes the lighting shades: both, or one alone (a debug view; tests compare the
+/// diffuse lobe with Lambert's law).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Lobes {
+    #[default]
+    Both,
+    DiffuseOnly,
+    SpecularOnly,
+}
+
+impl Lobes {
+    /// The `Frame::lobes` bit mask.
+    pub fn mask(self) -> u32 {
+        use crate::frame_data::{LOBE_DIFFUSE, LOBE_SPECULAR};
+        match self {
+            Lobes::Both => LOBE_DIFFUSE | LOBE_SPECULAR,
+            Lobes::DiffuseOnly => LOBE_DIFFUSE,
+            Lobes::SpecularOnly => LOBE_SPECULAR,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
     /// Camera exposure, EV at ISO 100; the HDR target holds radiance * 1 / (1.2 * 2^EV100).
@@ -29,6 +51,7 @@ pub struct RenderSettings {
     /// Luminous flux of a point or spot light of colour (1, 1, 1), lumens (a 60 W bulb is about 800).
     pub local_light_flux: f32,
     pub tonemapper: Tonemapper,
+    pub lobes: Lobes,
 }
 
 impl Default for RenderSettings {
@@ -40,6 +63,7 @@ impl Default for RenderSettings {
             sun_illuminance: 100_000.0,
             local_light_flux: 800.0,
             tonemapper: Tonemapper::AgX,
+            lobes: Lobes::Both,
         }
     }
 }

@@ -44,12 +44,18 @@ fn surface_f0(s: Surface) -> vec3<f32> {
     return mix(vec3<f32>(DIELECTRIC_F0), s.base_color, s.metallic);
 }
 
+/// Reflected light split by lobe, so a debug view (and a test) can look at one alone.
+struct Lobes {
+    diffuse: vec3<f32>,
+    specular: vec3<f32>,
+}
+
 /// BRDF times the cosine of the light: multiply by the light's illuminance (lux) for radiance (nits).
 /// `v` and `l` point away from the surface.
-fn brdf_cos(s: Surface, v: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
+fn brdf_cos(s: Surface, v: vec3<f32>, l: vec3<f32>) -> Lobes {
     let n_dot_l = clamp(dot(s.normal, l), 0.0, 1.0);
     if n_dot_l <= 0.0 {
-        return vec3<f32>(0.0);
+        return Lobes(vec3<f32>(0.0), vec3<f32>(0.0));
     }
     let h = normalize(v + l);
     let n_dot_v = max(dot(s.normal, v), 1e-4);
@@ -59,7 +65,7 @@ fn brdf_cos(s: Surface, v: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
     let a = roughness * roughness;
     let specular = d_ggx(n_dot_h, a) * v_smith_ggx_correlated(n_dot_v, n_dot_l, a) * f_schlick(surface_f0(s), v_dot_h);
     let diffuse = s.base_color * (1.0 - s.metallic) / PI;
-    return (diffuse + specular) * n_dot_l;
+    return Lobes(diffuse * n_dot_l, specular * n_dot_l);
 }
 
 /// Karis' analytic fit of the split-sum environment BRDF: (scale, bias) of F0.
@@ -72,7 +78,7 @@ fn env_brdf_approx(roughness: f32, n_dot_v: f32) -> vec2<f32> {
 }
 
 /// Reflected radiance under a uniform environment of `radiance` (nits).
-fn ambient(s: Surface, v: vec3<f32>, radiance: vec3<f32>) -> vec3<f32> {
+fn ambient(s: Surface, v: vec3<f32>, radiance: vec3<f32>) -> Lobes {
     let n_dot_v = max(dot(s.normal, v), 1e-4);
     let ab = env_brdf_approx(max(s.roughness, MIN_ROUGHNESS), n_dot_v);
     let f0 = surface_f0(s);
@@ -80,5 +86,5 @@ fn ambient(s: Surface, v: vec3<f32>, radiance: vec3<f32>) -> vec3<f32> {
     // Single scattering loses energy on rough surfaces; scale it back by 1 / (A + B) for F0 = 1.
     let specular = single * (1.0 + f0 * (1.0 / max(ab.x + ab.y, 1e-3) - 1.0));
     let diffuse = s.base_color * (1.0 - s.metallic) * (vec3<f32>(1.0) - specular);
-    return (diffuse + specular) * radiance * s.occlusion;
+    return Lobes(diffuse * radiance * s.occlusion, specular * radiance * s.occlusion);
 }

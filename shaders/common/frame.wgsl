@@ -22,7 +22,8 @@ struct Frame {
     exposure: f32,
     directional_count: u32,
     local_count: u32,
-    _pad: u32,
+    /// Which reflection lobes are shaded: `LOBE_DIFFUSE | LOBE_SPECULAR` normally, one alone for a debug view.
+    lobes: u32,
     directional: array<DirectionalLight, 4>,
 }
 
@@ -43,6 +44,9 @@ struct LocalLight {
     /// Spot cone: cos(outer half-angle) (x) and 1 / (cos(inner) - cos(outer)) (y).
     cone: vec4<f32>,
 }
+
+const LOBE_DIFFUSE: u32 = 1u;
+const LOBE_SPECULAR: u32 = 2u;
 
 /// Largest value the Rgba16Float HDR target stores (f16 max is 65504): nothing overflows to Inf.
 const HDR_MAX: f32 = 64000.0;

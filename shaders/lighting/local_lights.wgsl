@@ -21,7 +21,7 @@ fn local_lights_radiance(s: Surface, position: vec3<f32>, v: vec3<f32>) -> vec3<
             let t = clamp((cd - light.cone.x) * light.cone.y, 0.0, 1.0);
             attenuation *= t * t;
         }
-        radiance += brdf_cos(s, v, l) * light.intensity.rgb * attenuation;
+        radiance += weigh(brdf_cos(s, v, l)) * light.intensity.rgb * attenuation;
     }
     return radiance;
 }

@@ -1,12 +1,19 @@
 // Direct and ambient lighting of one surface point, in nits (before exposure).
 
+/// The lobes the frame asks for (`frame.lobes`: all of them, or one alone for a debug view).
+fn weigh(l: Lobes) -> vec3<f32> {
+    let diffuse = select(0.0, 1.0, (frame.lobes & LOBE_DIFFUSE) != 0u);
+    let specular = select(0.0, 1.0, (frame.lobes & LOBE_SPECULAR) != 0u);
+    return l.diffuse * diffuse + l.specular * specular;
+}
+
 /// Radiance leaving `s` at camera-relative `position` towards the camera (`v`, unit, pointing away from
 /// the surface).
 fn shade(s: Surface, position: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
-    var radiance = ambient(s, v, frame.ambient.rgb);
+    var radiance = weigh(ambient(s, v, frame.ambient.rgb));
     for (var i = 0u; i < min(frame.directional_count, 4u); i++) {
         let light = frame.directional[i];
-        radiance += brdf_cos(s, v, light.to_light.xyz) * light.illuminance.rgb;
+        radiance += weigh(brdf_cos(s, v, light.to_light.xyz)) * light.illuminance.rgb;
     }
     return radiance + local_lights_radiance(s, position, v);
 }

@@ -4,18 +4,20 @@
 
 use std::path::{Path, PathBuf};
 
-use formats::pack::{self, Light, Manifest, Material, Mesh, MeshInstance, Object, Pack, PackWriter, Vertex};
+use formats::pack::{self, Light, LightKind, Manifest, Material, Mesh, MeshInstance, Object, Pack, PackWriter, Vertex};
 use formats::scene::Shape;
 use glam::{Mat4, Vec3};
 use runtime::{Camera, Gpu, RenderSettings, Renderer, headless};
 
-/// The GPU, or `None` (with a note) when there is none and we are not under CI.
-pub fn gpu() -> Option<Gpu> {
-    match Gpu::headless() {
+/// The GPU shared by the tests of this process, or `None` (with a note) when there is none and we are
+/// not under CI: under CI a missing adapter fails the test.
+pub fn gpu() -> Option<&'static Gpu> {
+    static GPU: std::sync::OnceLock<Result<Gpu, String>> = std::sync::OnceLock::new();
+    match GPU.get_or_init(|| Gpu::headless().map_err(|e| e.to_string())) {
         Ok(gpu) => Some(gpu),
         Err(e) if std::env::var_os("CI").is_some() => panic!("CI must have a GPU adapter (lavapipe): {e}"),
         Err(e) => {
-            eprintln!("skipping: {e}");
+            eprintln!("no GPU, test not run: {e}");
             None
         }
     }
@@ -31,7 +33,8 @@ pub struct Item {
 
 /// Writes a pack of `items` and `lights` (each light at a world position) into `dir`.
 pub fn build_pack(dir: &Path, items: &[Item], lights: &[(Vec3, Light)]) -> Pack<memmap2::Mmap> {
-    let path = dir.join(format!("test-{}.pack", items.len() * 31 + lights.len()));
+    static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let path = dir.join(format!("test-{}.pack", COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)));
     let mut writer = PackWriter::create(&path).unwrap();
     let mut manifest = Manifest { generator: "runtime tests".into(), ..Manifest::default() };
     for (i, item) in items.iter().enumerate() {
@@ -100,16 +103,40 @@ pub fn render(gpu: &Gpu, pack: &Pack<memmap2::Mmap>, settings: RenderSettings, c
     headless::render(gpu, &mut renderer, camera, 1)
 }
 
-/// The demo pack, baked once per test process into the target folder.
+/// The demo pack, baked once per test binary into Cargo's scratch folder for tests.
 pub fn demo_pack() -> Pack<memmap2::Mmap> {
     static BAKED: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     let path = BAKED.get_or_init(|| {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let out = root.join("target/runtime-tests/demo.pack");
-        std::fs::create_dir_all(out.parent().unwrap()).unwrap();
+        let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{}-demo.pack", env!("CARGO_CRATE_NAME")));
         let options = bake::BakeOptions { quality: bake::Quality::Fast, ..Default::default() };
         bake::bake(&root.join("assets_src/demo/scene.json"), &out, &options).unwrap();
         out
     });
     Pack::open(path).unwrap()
+}
+
+impl Item {
+    /// A deferred object.
+    pub fn new(shape: Shape, world_from_object: Mat4, material: Material) -> Self {
+        Item { shape, world_from_object, material, deferred: true }
+    }
+}
+
+/// A directional light of colour (1, 1, 1) travelling along `direction`.
+pub fn sun(direction: Vec3) -> (Vec3, Light) {
+    (Vec3::ZERO, Light { color: [1.0; 3], kind: LightKind::Directional { direction: direction.normalize().to_array() } })
+}
+
+/// A point light of colour (1, 1, 1) at `position`.
+pub fn point_light(position: Vec3) -> (Vec3, Light) {
+    (position, Light { color: [1.0; 3], kind: LightKind::Point })
+}
+
+/// The camera-relative ray through the centre of pixel (x, y), as a unit world direction.
+pub fn pixel_ray(camera: &Camera, size: (u32, u32), x: u32, y: u32) -> glam::DVec3 {
+    let clip_from_world = camera.clip_from_world(size.0 as f32 / size.1 as f32).as_dmat4();
+    let ndc = glam::DVec2::new((f64::from(x) + 0.5) / f64::from(size.0) * 2.0 - 1.0, 1.0 - (f64::from(y) + 0.5) / f64::from(size.1) * 2.0);
+    let far = clip_from_world.inverse().project_point3(ndc.extend(0.5));
+    far.normalize()
 }

@@ -1,0 +1,84 @@
+//! Golden images: views of the demo pack compared with committed references (`tests/golden/*.png`)
+//! using NVIDIA FLIP. On a mismatch the actual frame and the FLIP error map are written next to the test
+//! output and their paths are printed. `UPDATE_GOLDEN=1` rewrites the references (look at them before
+//! committing).
+
+use std::path::{Path, PathBuf};
+
+use runtime::{Camera, RenderSettings};
+
+use crate::common;
+
+pub const SIZE: (u32, u32) = (256, 144);
+
+/// The views: name and "x,y,z,yaw,pitch".
+pub const VIEWS: [(&str, &str); 4] = [
+    ("overview", "-1,2.2,7,10,-12"),
+    ("gold_sphere", "4.5,1.6,2.5,38.7,-9.6"),
+    ("lamp_side", "-5,2,2,-50.2,-17.7"),
+    ("top_down", "0,9,1.5,0,-80"),
+];
+
+/// Mean FLIP error allowed against a reference. Identical renders give 0; a different software
+/// rasteriser or encoder build moves a few edge pixels (a few thousandths), a broken feature far more.
+const FLIP_MEAN_MAX: f32 = 0.01;
+
+fn references() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+fn failures_dir() -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join("golden")
+}
+
+fn rgb(rgba: &[u8]) -> Vec<u8> {
+    rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
+/// Mean FLIP error of `test` against `reference` (both RGB8), and the error map in the magma palette.
+fn flip(reference: &[u8], test: &[u8], (width, height): (u32, u32)) -> (f32, Vec<u8>) {
+    let reference = nv_flip::FlipImageRgb8::with_data(width, height, reference);
+    let test = nv_flip::FlipImageRgb8::with_data(width, height, test);
+    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let mean = nv_flip::FlipPool::from_image(&error).mean();
+    (mean, error.apply_color_lut(&nv_flip::magma_lut()).to_vec())
+}
+
+fn save_rgb(path: &Path, (width, height): (u32, u32), rgb: Vec<u8>) {
+    image::RgbImage::from_raw(width, height, rgb).unwrap().save(path).unwrap_or_else(|e| panic!("writing {}: {e}", path.display()));
+}
+
+#[test]
+fn demo_views_match_their_references() {
+    let Some(gpu) = common::gpu() else { return };
+    let pack = common::demo_pack();
+    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let mut failures = Vec::new();
+    for (name, camera) in VIEWS {
+        let frame = common::render(gpu, &pack, RenderSettings::default(), &Camera::parse(camera).unwrap(), SIZE);
+        assert_eq!(frame.first_non_finite(), None, "view {name}: non-finite HDR value (x, y, channel)");
+        let actual = rgb(&frame.rgba8);
+        let reference_path = references().join(format!("{name}.png"));
+        if update {
+            std::fs::create_dir_all(references()).unwrap();
+            save_rgb(&reference_path, SIZE, actual);
+            eprintln!("wrote {}", reference_path.display());
+            continue;
+        }
+        let reference = image::open(&reference_path)
+            .unwrap_or_else(|e| panic!("reading {} (UPDATE_GOLDEN=1 writes it): {e}", reference_path.display()))
+            .to_rgb8();
+        assert_eq!(reference.dimensions(), SIZE, "{}: wrong size", reference_path.display());
+        let (mean, diff) = flip(reference.as_raw(), &actual, SIZE);
+        eprintln!("{name}: FLIP mean {mean:.5}");
+        if mean > FLIP_MEAN_MAX {
+            std::fs::create_dir_all(failures_dir()).unwrap();
+            let actual_path = failures_dir().join(format!("{name}-actual.png"));
+            let diff_path = failures_dir().join(format!("{name}-flip.png"));
+            save_rgb(&actual_path, SIZE, actual);
+            save_rgb(&diff_path, SIZE, diff);
+            failures.push(format!("{name}: FLIP mean {mean:.4} > {FLIP_MEAN_MAX} (see {} and {})", actual_path.display(), diff_path.display()));
+        }
+    }
+    assert!(failures.is_empty(), "golden images differ:\n{}", failures.join("\n"));
+}
