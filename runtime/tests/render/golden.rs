@@ -74,7 +74,7 @@ fn demo_views_match_their_references() {
         if mean > FLIP_MEAN_MAX {
             std::fs::create_dir_all(failures_dir()).unwrap();
             let actual_path = failures_dir().join(format!("{name}-actual.png"));
-            let diff_path = failures_dir().join(format!("{name}-flip.png"));
+            let diff_path = failures_dir().join(format!("{name}-diff.png"));
             save_rgb(&actual_path, SIZE, actual);
             save_rgb(&diff_path, SIZE, diff);
             failures.push(format!("{name}: FLIP mean {mean:.4} > {FLIP_MEAN_MAX} (see {} and {})", actual_path.display(), diff_path.display()));
