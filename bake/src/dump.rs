@@ -131,13 +131,18 @@ pub fn to_json<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> Value {
             v
         })
         .collect();
-    json!({
+    let mut doc = json!({
         "generator": m.generator,
         "objects": objects,
         "meshes": meshes,
         "materials": m.materials.iter().map(material_json).collect::<Vec<_>>(),
         "textures": textures,
-    })
+    });
+    // Only packs with cameras list them, so older dumps stay as they were.
+    if !m.cameras.is_empty() {
+        doc["cameras"] = serde_json::to_value(&m.cameras).expect("cameras serialise");
+    }
+    doc
 }
 
 fn text_value(v: &Value) -> String {
@@ -166,11 +171,10 @@ pub fn to_text<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> String {
         "generator {}\n",
         doc["generator"].as_str().unwrap_or_default()
     );
-    for section in ["objects", "meshes", "materials", "textures"] {
-        let items = doc[section]
-            .as_array()
-            .map(Vec::as_slice)
-            .unwrap_or_default();
+    for section in ["objects", "meshes", "materials", "textures", "cameras"] {
+        let Some(items) = doc.get(section).and_then(Value::as_array) else {
+            continue;
+        };
         out.push_str(&format!("{section} {}\n", items.len()));
         for (i, item) in items.iter().enumerate() {
             let Value::Object(map) = item else { continue };

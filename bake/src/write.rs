@@ -2,15 +2,16 @@
 //! in order of first use, so only what objects draw goes in), encode textures, write the pack.
 
 use formats::pack::{
-    IndexFormat, Manifest, Material, Mesh, MeshInstance, MipLevel, Object, PackWriter, SubMesh,
+    Camera, IndexFormat, Manifest, Material, Mesh, MeshInstance, MipLevel, Object, PackWriter, SubMesh,
     Texture, TextureChannel, TextureFormat, Vertex,
 };
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
 use crate::BakeError;
 use crate::mesh::{
-    self, BuiltSubMesh, ChannelUse, ImportedModel, MaterialDesc, TextureSource, TextureUse,
+    self, BuiltSubMesh, ChannelUse, ImportedModel, MaterialDesc, ModelCamera, TextureSource,
+    TextureUse,
 };
 use crate::paths::Root;
 use crate::plan::{MeshKey, Plan};
@@ -23,6 +24,7 @@ const MAX_IMAGE_FILE_BYTES: u64 = 1 << 30;
 pub struct ImportedMesh {
     pub submeshes: Vec<BuiltSubMesh>,
     pub materials: Vec<MaterialDesc>,
+    pub cameras: Vec<ModelCamera>,
     pub warnings: Vec<String>,
     pub source_bytes: u64,
 }
@@ -72,6 +74,7 @@ pub fn import_meshes(
             Ok(ImportedMesh {
                 submeshes,
                 materials: model.materials,
+                cameras: model.cameras,
                 warnings,
                 source_bytes: model.source_bytes,
             })
@@ -165,6 +168,32 @@ fn pack_mesh(name: String, submeshes: &[BuiltSubMesh]) -> (Mesh, Vec<u8>, Vec<u8
     (mesh, vertices, indices)
 }
 
+/// `name`, or `name (2)`, `name (3)`, ... if a camera has it already.
+fn unique_name(cameras: &[Camera], name: String) -> String {
+    let taken = |n: &str| cameras.iter().any(|c| c.name == n);
+    if !taken(&name) {
+        return name;
+    }
+    (2..).map(|i| format!("{name} ({i})")).find(|n| !taken(n)).expect("a free name")
+}
+
+/// A camera at `world_from_camera` (looking down its -Z) as position, yaw and pitch. Roll is dropped
+/// (the viewer has none); a camera whose view direction collapses under the transform is refused.
+fn place_camera(name: String, world_from_camera: Mat4, fov_y: f32) -> Result<Camera, String> {
+    let forward = world_from_camera.transform_vector3(Vec3::NEG_Z).normalize_or_zero();
+    let position = world_from_camera.w_axis.truncate();
+    if forward == Vec3::ZERO || !position.is_finite() {
+        return Err(format!("camera \"{name}\" has a degenerate transform; left out"));
+    }
+    Ok(Camera {
+        name,
+        position: position.to_array(),
+        yaw: (-forward.x).atan2(-forward.z).to_degrees(),
+        pitch: forward.y.clamp(-1.0, 1.0).asin().to_degrees(),
+        fov_y,
+    })
+}
+
 /// Interns `item` into `list` by equality, returning its index.
 fn intern<T: PartialEq>(list: &mut Vec<T>, item: T) -> u32 {
     match list.iter().position(|x| *x == item) {
@@ -234,6 +263,21 @@ pub fn assemble(
                     mesh: index,
                     materials,
                 });
+            }
+        }
+        if let Some((m, _)) = &object.mesh {
+            for camera in &imported[*m].cameras {
+                // A model baked alone names its cameras as it does; in a scene, after the object too.
+                let name = match plan.objects.len() {
+                    1 => camera.name.clone(),
+                    _ => format!("{}/{}", object.name, camera.name),
+                };
+                let world_from_camera = object.world_from_object * camera.model_from_camera;
+                let placed = place_camera(unique_name(&manifest.cameras, name), world_from_camera, camera.fov_y);
+                match placed {
+                    Ok(placed) => manifest.cameras.push(placed),
+                    Err(problem) => warnings.push(format!("{}: {problem}", root.display(&object.file))),
+                }
             }
         }
         manifest.objects.push(Object {

@@ -40,6 +40,27 @@ impl Camera {
         Ok(Camera { position: DVec3::new(x, y, z), yaw: yaw as f32, pitch: (pitch as f32).clamp(-90.0, 90.0), ..Camera::default() })
     }
 
+    /// The camera the pack names `name` (see `formats::pack::Camera`), or an error listing the names.
+    pub fn named<B: AsRef<[u8]>>(pack: &formats::pack::Pack<B>, name: &str) -> Result<Self, String> {
+        let cameras = &pack.manifest().cameras;
+        let Some(c) = cameras.iter().find(|c| c.name == name) else {
+            let names: Vec<String> = cameras.iter().map(|c| format!("\"{}\"", c.name)).collect();
+            return Err(match names.is_empty() {
+                true => format!("camera \"{name}\": the pack names no cameras; give x,y,z,yaw,pitch"),
+                false => format!("camera \"{name}\": the pack names {}", names.join(", ")),
+            });
+        };
+        Ok(Camera { position: glam::Vec3::from(c.position).as_dvec3(), yaw: c.yaw, pitch: c.pitch, fov_y: c.fov_y, ..Camera::default() })
+    }
+
+    /// A camera given as `"x,y,z,yaw,pitch"` or as the name of one of the pack's cameras.
+    pub fn from_arg<B: AsRef<[u8]>>(pack: &formats::pack::Pack<B>, text: &str) -> Result<Self, String> {
+        match text.contains(',') {
+            true => Self::parse(text),
+            false => Self::named(pack, text),
+        }
+    }
+
     /// World from view rotation: Ry(yaw) * Rx(pitch); the view looks down its -Z. No degenerate up
     /// vector, even looking straight up or down.
     pub fn world_from_view(&self) -> Mat4 {

@@ -8,8 +8,8 @@
 //! Validation policy: what this importer reads must be valid, or the model is refused — the asset version,
 //! the GLB container, buffer views against their buffers and the stride rules, the node graph (a forest,
 //! scenes listing roots), node transforms (a matrix or TRS, never both; unit rotations), and every accessor
-//! it reads (see `accessor`). Errors in parts it does not read (cameras, skins, animations, unused images,
-//! accessor min/max metadata) do not stop the bake.
+//! it reads (see `accessor`). Errors in parts it does not read (skins, animations, unused images,
+//! accessor min/max metadata) do not stop the bake; a camera it cannot use is left out with a warning.
 
 use std::path::Path;
 
@@ -18,7 +18,8 @@ use formats::pack::AlphaMode;
 use glam::Mat4;
 
 use super::{
-    ChannelUse, ImportedModel, MaterialDesc, Primitive, TextureSource, TextureUse, accessor,
+    ChannelUse, ImportedModel, MaterialDesc, ModelCamera, Primitive, TextureSource, TextureUse,
+    accessor,
 };
 use crate::paths::{Root, percent_decode};
 use crate::texture::Role;
@@ -89,6 +90,10 @@ pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
         }
         let local = Mat4::from_cols_array_2d(&node.transform().matrix());
         let model_from_node = parent * local;
+        if let Some(camera) = node.camera() {
+            let json = &gltf.as_json().cameras[camera.index()];
+            import_camera(&node, camera.index(), json, model_from_node, &mut model);
+        }
         if let Some(mesh) = node.mesh() {
             let transform = match node.skin() {
                 Some(_) => {
@@ -126,6 +131,43 @@ pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
         );
     }
     Ok(model)
+}
+
+/// A camera node: perspective cameras are kept (named after the camera, else the node); orthographic
+/// ones, inconsistent ones and degenerate transforms are left out with a warning. The JSON is read
+/// directly: `gltf::Camera::projection` panics on a camera whose type names the projection it lacks.
+fn import_camera(
+    node: &gltf::Node,
+    index: usize,
+    json: &gltf::json::camera::Camera,
+    model_from_camera: Mat4,
+    model: &mut ImportedModel,
+) {
+    use gltf::json::camera::Type;
+    use gltf::json::validation::Checked;
+    let name = json
+        .name
+        .as_deref()
+        .or(node.name())
+        .map_or_else(|| format!("camera {index}"), str::to_owned);
+    let fov_y = match (&json.type_, &json.perspective) {
+        (Checked::Valid(Type::Perspective), Some(perspective)) => perspective.yfov.to_degrees(),
+        (Checked::Valid(Type::Orthographic), _) => {
+            model.warnings.push(format!("camera \"{name}\" is orthographic; only perspective cameras are kept"));
+            return;
+        }
+        _ => {
+            model.warnings.push(format!("camera \"{name}\" has no perspective projection; left out"));
+            return;
+        }
+    };
+    if !model_from_camera.is_finite() || !(fov_y > 0.0 && fov_y < 180.0) {
+        model.warnings.push(format!(
+            "camera \"{name}\" has a non-finite transform or a field of view outside (0, 180) degrees; left out"
+        ));
+        return;
+    }
+    model.cameras.push(ModelCamera { name, model_from_camera, fov_y });
 }
 
 /// `gltf::Gltf::from_slice`, with two inputs that crash gltf 1.4 refused first: a GLB header whose

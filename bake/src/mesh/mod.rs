@@ -155,11 +155,21 @@ impl MaterialDesc {
     }
 }
 
+/// A perspective camera of a model, in model space (looking down its -Z, +Y up, as glTF's).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelCamera {
+    pub name: String,
+    pub model_from_camera: glam::Mat4,
+    /// Vertical field of view, degrees.
+    pub fov_y: f32,
+}
+
 /// What an importer returns.
 #[derive(Clone, Debug, Default)]
 pub struct ImportedModel {
     pub primitives: Vec<Primitive>,
     pub materials: Vec<MaterialDesc>,
+    pub cameras: Vec<ModelCamera>,
     pub warnings: Vec<String>,
     /// Bytes of the model file and the buffers it loaded (embedded images included, external ones not).
     pub source_bytes: u64,

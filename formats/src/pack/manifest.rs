@@ -14,8 +14,25 @@ pub struct Manifest {
     pub meshes: Vec<Mesh>,
     pub materials: Vec<Material>,
     pub textures: Vec<Texture>,
+    /// Viewpoints the scene names, for `viewer --camera NAME`; names are unique.
+    #[serde(default)]
+    pub cameras: Vec<Camera>,
     /// Filled by the writer.
     pub blobs: Vec<Blob>,
+}
+
+/// A named viewpoint (a glTF camera node placed in the world). No roll: the viewer's camera has none.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Camera {
+    pub name: String,
+    /// Metres, world space.
+    pub position: [f32; 3],
+    /// Degrees about +Y; 0 looks toward -Z, 90 toward -X.
+    pub yaw: f32,
+    /// Degrees, positive upward, [-90, 90].
+    pub pitch: f32,
+    /// Vertical field of view, degrees, (0, 180).
+    pub fov_y: f32,
 }
 
 /// A range of bytes in the file.

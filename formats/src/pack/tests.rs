@@ -83,6 +83,7 @@ fn sample_pack() -> Vec<u8> {
             blob: texture_blob,
             mips,
         }],
+        cameras: vec![camera("sample")],
         blobs: Vec::new(),
     };
     writer.finish(manifest).unwrap();
@@ -218,6 +219,10 @@ fn blob_corruption_is_caught_by_verify() {
     ));
 }
 
+fn camera(name: &str) -> Camera {
+    Camera { name: name.into(), position: [0.0, 1.0, 2.0], yaw: 30.0, pitch: -10.0, fov_y: 45.0 }
+}
+
 #[test]
 fn semantic_errors_name_the_problem() {
     let bytes = sample_pack();
@@ -288,6 +293,22 @@ fn semantic_errors_name_the_problem() {
                 }
             }),
             "not unit length",
+        ),
+        (
+            Box::new(|m| m.cameras.push(Camera { pitch: 91.0, ..camera("a") })),
+            "pitch 91 is outside",
+        ),
+        (
+            Box::new(|m| m.cameras.push(Camera { fov_y: 0.0, ..camera("a") })),
+            "field of view 0 is outside",
+        ),
+        (
+            Box::new(|m| m.cameras.push(Camera { position: [f32::INFINITY, 0.0, 0.0], ..camera("a") })),
+            "position is not finite",
+        ),
+        (
+            Box::new(|m| m.cameras.extend([camera("a"), camera("a")])),
+            "\"a\" is used twice",
         ),
     ];
     for (edit, expected) in cases {
