@@ -301,11 +301,14 @@ impl GpuScene {
                 let relative = relative.as_mat4();
                 let linear = Mat3::from_mat4(relative);
                 // A zero scale has no normal matrix; its triangles are degenerate anyway.
-                let normal = match linear.determinant().abs() > 1e-30 {
+                let determinant = linear.determinant();
+                let normal = match determinant.abs() > 1e-30 {
                     true => linear.inverse().transpose(),
                     false => Mat3::IDENTITY,
                 };
-                frame_data::Object { world_from_object: relative.to_cols_array_2d(), normal_from_object: Mat4::from_mat3(normal).to_cols_array_2d() }
+                let mut normal_from_object = Mat4::from_mat3(normal);
+                normal_from_object.w_axis.w = if determinant < 0.0 { -1.0 } else { 1.0 };
+                frame_data::Object { world_from_object: relative.to_cols_array_2d(), normal_from_object: normal_from_object.to_cols_array_2d() }
             })
             .collect()
     }

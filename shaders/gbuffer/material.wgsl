@@ -44,6 +44,8 @@ struct VertexOut {
     @location(1) normal: vec3<f32>,
     @location(2) tangent: vec4<f32>,
     @location(3) uv: vec2<f32>,
+    /// 1, or -1 for a mirroring transform (see `Object::normal_from_object`).
+    @location(4) @interpolate(flat) handedness: f32,
 }
 
 @vertex
@@ -56,6 +58,7 @@ fn vs_main(in: VertexIn) -> VertexOut {
     out.normal = (object.normal_from_object * vec4<f32>(in.normal, 0.0)).xyz;
     out.tangent = vec4<f32>((object.world_from_object * vec4<f32>(in.tangent.xyz, 0.0)).xyz, in.tangent.w);
     out.uv = in.uv;
+    out.handedness = object.normal_from_object[3][3];
     return out;
 }
 
@@ -67,8 +70,10 @@ fn has(flag: u32) -> bool {
     return (material.flags & flag) != 0u;
 }
 
-/// The material's surface at a fragment; `front` flips the normal of back faces (double-sided).
-fn material_surface(in: VertexOut, front: bool) -> Surface {
+/// The material's surface at a fragment; `front` (the rasteriser's, undone for mirroring transforms)
+/// flips the normal of back faces (double-sided).
+fn material_surface(in: VertexOut, rasterised_front: bool) -> Surface {
+    let front = rasterised_front == (in.handedness > 0.0);
     var base = material.base_color_factor;
     if has(MATERIAL_HAS_BASE_COLOR) {
         base *= textureSample(base_color_texture, material_sampler, in.uv);
@@ -85,7 +90,7 @@ fn material_surface(in: VertexOut, front: bool) -> Surface {
         let xy = (textureSample(normal_texture, material_sampler, in.uv).xy * 2.0 - 1.0) * material.normal_scale;
         let z = sqrt(clamp(1.0 - dot(xy, xy), 0.0, 1.0));
         let t = normalize(in.tangent.xyz - n * dot(n, in.tangent.xyz));
-        let b = cross(n, t) * select(-1.0, 1.0, in.tangent.w >= 0.0);
+        let b = cross(n, t) * select(-1.0, 1.0, in.tangent.w >= 0.0) * sign(in.handedness);
         let mapped = t * xy.x + b * xy.y + n * z;
         n = select(n, normalize(mapped), dot(mapped, mapped) > 1e-12);
     }

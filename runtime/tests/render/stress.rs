@@ -69,3 +69,20 @@ fn precision_holds_100_km_from_the_origin() {
     eprintln!("100 km from the origin: worst relative HDR difference {worst:.2e}");
     assert!(worst < 1e-2, "the frame 100 km away differs from the one at the origin by {worst}");
 }
+
+/// A mirroring transform swaps the rasteriser's front and back faces: a sphere scaled by (-1, 1, 1) is
+/// the same sphere and must shade the same (not inside out) in the deferred and the forward pass.
+#[test]
+fn mirrored_transforms_shade_like_plain_ones() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let camera = Camera { position: DVec3::new(0.0, 0.0, 3.0), ..Camera::default() };
+    let lights = [common::sun(Vec3::new(-0.5, -0.6, -0.6))];
+    for deferred in [true, false] {
+        let sphere = |scale: Vec3| Item { deferred, ..Item::new(Shape::Sphere, Mat4::from_scale(scale), material(0.7, 0.0, 0.4)) };
+        let plain = common::render(gpu, &common::build_pack(dir.path(), &[sphere(Vec3::ONE)], &lights), RenderSettings::default(), &camera, SIZE);
+        let mirrored = common::render(gpu, &common::build_pack(dir.path(), &[sphere(Vec3::new(-1.0, 1.0, 1.0))], &lights), RenderSettings::default(), &camera, SIZE);
+        let worst = plain.hdr.iter().zip(&mirrored.hdr).flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs() / a[c].abs().max(1e-2))).fold(0f32, f32::max);
+        assert!(worst < 0.02, "deferred {deferred}: the mirrored sphere differs by {worst} (relative)");
+    }
+}
