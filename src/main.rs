@@ -12,7 +12,10 @@ use runtime::window::{self, ViewerError};
 use runtime::{Pack, RenderSettings};
 
 #[derive(Parser)]
-#[command(name = "demo", about = "Bake (if needed) and show the bundled demo scene")]
+#[command(
+    name = "demo",
+    about = "Bake (if needed) and show the bundled demo scene"
+)]
 struct Args {
     /// Where the demo pack lives.
     #[arg(long, default_value = "target/demo/demo.pack")]
@@ -39,16 +42,31 @@ fn main() -> Result<()> {
     let args = Args::parse();
     if args.generate_assets {
         let dir = scenes::demo::demo_dir();
-        scenes::demo::write_textures(&dir).with_context(|| format!("writing textures into {}", dir.display()))?;
+        scenes::demo::write_textures(&dir)
+            .with_context(|| format!("writing textures into {}", dir.display()))?;
         println!("wrote the demo textures into {}", dir.display());
         return Ok(());
     }
     let (pack, open) = open_or_bake(&args.pack, args.rebake)?;
     if !args.headless {
-        let options = window::Options { title: "scenes demo".into(), ..window::Options::default() };
-        match window::run(pack, RenderSettings::default(), scenes::demo::camera(), SIZE, launch, open, options) {
+        let options = window::Options {
+            title: "scenes demo".into(),
+            ..window::Options::default()
+        };
+        match window::run(
+            pack,
+            RenderSettings::default(),
+            scenes::demo::camera(),
+            SIZE,
+            launch,
+            open,
+            options,
+        ) {
             Ok(()) => return Ok(()),
-            Err(ViewerError::NoDisplay(why)) => eprintln!("no display ({why}): rendering the demo view to {} instead", args.out.display()),
+            Err(ViewerError::NoDisplay(why)) => eprintln!(
+                "no display ({why}): rendering the demo view to {} instead",
+                args.out.display()
+            ),
             Err(ViewerError::Other(error)) => return Err(error),
         }
     }
@@ -56,9 +74,20 @@ fn main() -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
     let (pack, open) = open_or_bake(&args.pack, false)?;
-    let request = Capture { camera: scenes::demo::camera(), size: SIZE, frames: 1, png: args.out.clone(), exr: None };
+    let request = Capture {
+        camera: scenes::demo::camera(),
+        size: SIZE,
+        frames: 1,
+        png: args.out.clone(),
+        exr: None,
+    };
     headless::run(&pack, RenderSettings::default(), &request, launch, open)?;
-    println!("the demo frame is {}", std::fs::canonicalize(&args.out).unwrap_or(args.out).display());
+    println!(
+        "the demo frame is {}",
+        std::fs::canonicalize(&args.out)
+            .unwrap_or(args.out)
+            .display()
+    );
     Ok(())
 }
 
@@ -74,10 +103,14 @@ fn open_or_bake(path: &Path, rebake: bool) -> Result<(Pack<runtime::Mmap>, Durat
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
-    let options = bake::BakeOptions { progress: bake::ProgressMode::Auto, ..bake::BakeOptions::default() };
+    let options = bake::BakeOptions {
+        progress: bake::ProgressMode::Auto,
+        ..bake::BakeOptions::default()
+    };
     let summary = bake::bake(&scenes::demo::demo_scene(), path, &options)?;
     eprintln!("{summary}");
     let start = Instant::now();
-    let pack = Pack::open(path).with_context(|| format!("opening the pack just baked, {}", path.display()))?;
+    let pack = Pack::open(path)
+        .with_context(|| format!("opening the pack just baked, {}", path.display()))?;
     Ok((pack, start.elapsed()))
 }

@@ -12,7 +12,8 @@ fn model_with_cameras(dir: &std::path::Path) -> std::path::PathBuf {
     for file in ["BoxTextured0.bin", "CesiumLogoFlat.png"] {
         std::fs::copy(source.join(file), dir.join(file)).unwrap();
     }
-    let mut json: serde_json::Value = serde_json::from_slice(&std::fs::read(source.join("BoxTextured.gltf")).unwrap()).unwrap();
+    let mut json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(source.join("BoxTextured.gltf")).unwrap()).unwrap();
     let half = (-10f64).to_radians();
     json["cameras"] = serde_json::json!([
         {"name": "Front", "type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}},
@@ -41,7 +42,14 @@ fn gltf_cameras_become_named_pack_cameras() {
     let model = model_with_cameras(dir.path());
     let out = dir.path().join("box.pack");
     let summary = common::bake(&model, &out, 1, bake::Quality::Fast);
-    assert!(summary.warnings.iter().any(|w| w.contains("camera \"Ortho\" is orthographic")), "{:?}", summary.warnings);
+    assert!(
+        summary
+            .warnings
+            .iter()
+            .any(|w| w.contains("camera \"Ortho\" is orthographic")),
+        "{:?}",
+        summary.warnings
+    );
     let pack = Pack::open(&out).unwrap();
     let cameras = &pack.manifest().cameras;
     let names: Vec<&str> = cameras.iter().map(|c| c.name.as_str()).collect();
@@ -50,17 +58,29 @@ fn gltf_cameras_become_named_pack_cameras() {
     let close = |a: f32, b: f32| (a - b).abs() < 1e-3;
     let front = &cameras[0];
     assert_eq!(front.position, [0.0, 1.0, 5.0]);
-    assert!(close(front.yaw, 0.0) && close(front.pitch, -20.0), "{front:?}");
+    assert!(
+        close(front.yaw, 0.0) && close(front.pitch, -20.0),
+        "{front:?}"
+    );
     assert!(close(front.fov_y, 0.8f32.to_degrees()));
     // Parent turned 90 degrees about +Y and moved to x = 2: the child 3 m down its +Z sits at x = 5 and
     // looks toward -X.
     let side = &cameras[1];
-    assert!(side.position.iter().zip([5.0, 0.0, 0.0]).all(|(a, b)| close(*a, b)), "{side:?}");
+    assert!(
+        side.position
+            .iter()
+            .zip([5.0, 0.0, 0.0])
+            .all(|(a, b)| close(*a, b)),
+        "{side:?}"
+    );
     assert!(close(side.yaw, 90.0) && close(side.pitch, 0.0), "{side:?}");
 
     let camera = runtime::Camera::named(&pack, "Side").unwrap();
     assert_eq!((camera.yaw, camera.fov_y), (side.yaw, side.fov_y));
     let error = runtime::Camera::named(&pack, "Back").unwrap_err();
-    assert!(error.contains("\"Front\", \"Side\", \"Front (2)\""), "{error}");
+    assert!(
+        error.contains("\"Front\", \"Side\", \"Front (2)\""),
+        "{error}"
+    );
     assert!(runtime::Camera::from_arg(&pack, "0,1,2,3,4").is_ok());
 }

@@ -127,20 +127,32 @@ fn demo_without_a_display_writes_the_png() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
-    if !output.status.success() && stderr.contains("no GPU adapter") && std::env::var_os("CI").is_none() {
+    if !output.status.success()
+        && stderr.contains("no GPU adapter")
+        && std::env::var_os("CI").is_none()
+    {
         eprintln!("no GPU, test not run: {stderr}");
         return;
     }
     assert!(output.status.success(), "demo failed: {stderr}");
-    assert!(stderr.contains("no display"), "says why it renders headless: {stderr}");
+    assert!(
+        stderr.contains("no display"),
+        "says why it renders headless: {stderr}"
+    );
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(
-        stdout.contains(&format!("the demo frame is {}", png.canonicalize().unwrap().display())),
+        stdout.contains(&format!(
+            "the demo frame is {}",
+            png.canonicalize().unwrap().display()
+        )),
         "says where the PNG is: {stdout}"
     );
     let image = image::open(&png).unwrap().to_rgb8();
     assert_eq!(image.dimensions(), (1280, 720));
     let first = image.get_pixel(0, 0);
-    assert!(image.pixels().any(|p| p != first), "the frame is not one flat colour");
+    assert!(
+        image.pixels().any(|p| p != first),
+        "the frame is not one flat colour"
+    );
     assert!(pack.exists(), "the pack was baked where --pack says");
 }

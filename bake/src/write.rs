@@ -2,8 +2,8 @@
 //! in order of first use, so only what objects draw goes in), encode textures, write the pack.
 
 use formats::pack::{
-    Camera, IndexFormat, Manifest, Material, Mesh, MeshInstance, MipLevel, Object, PackWriter, SubMesh,
-    Texture, TextureChannel, TextureFormat, Vertex,
+    Camera, IndexFormat, Manifest, Material, Mesh, MeshInstance, MipLevel, Object, PackWriter,
+    SubMesh, Texture, TextureChannel, TextureFormat, Vertex,
 };
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
@@ -174,16 +174,23 @@ fn unique_name(cameras: &[Camera], name: String) -> String {
     if !taken(&name) {
         return name;
     }
-    (2..).map(|i| format!("{name} ({i})")).find(|n| !taken(n)).expect("a free name")
+    (2..)
+        .map(|i| format!("{name} ({i})"))
+        .find(|n| !taken(n))
+        .expect("a free name")
 }
 
 /// A camera at `world_from_camera` (looking down its -Z) as position, yaw and pitch. Roll is dropped
 /// (the viewer has none); a camera whose view direction collapses under the transform is refused.
 fn place_camera(name: String, world_from_camera: Mat4, fov_y: f32) -> Result<Camera, String> {
-    let forward = world_from_camera.transform_vector3(Vec3::NEG_Z).normalize_or_zero();
+    let forward = world_from_camera
+        .transform_vector3(Vec3::NEG_Z)
+        .normalize_or_zero();
     let position = world_from_camera.w_axis.truncate();
     if forward == Vec3::ZERO || !position.is_finite() {
-        return Err(format!("camera \"{name}\" has a degenerate transform; left out"));
+        return Err(format!(
+            "camera \"{name}\" has a degenerate transform; left out"
+        ));
     }
     Ok(Camera {
         name,
@@ -273,10 +280,16 @@ pub fn assemble(
                     _ => format!("{}/{}", object.name, camera.name),
                 };
                 let world_from_camera = object.world_from_object * camera.model_from_camera;
-                let placed = place_camera(unique_name(&manifest.cameras, name), world_from_camera, camera.fov_y);
+                let placed = place_camera(
+                    unique_name(&manifest.cameras, name),
+                    world_from_camera,
+                    camera.fov_y,
+                );
                 match placed {
                     Ok(placed) => manifest.cameras.push(placed),
-                    Err(problem) => warnings.push(format!("{}: {problem}", root.display(&object.file))),
+                    Err(problem) => {
+                        warnings.push(format!("{}: {problem}", root.display(&object.file)))
+                    }
                 }
             }
         }

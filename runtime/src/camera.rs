@@ -20,7 +20,13 @@ pub struct Camera {
 
 impl Default for Camera {
     fn default() -> Self {
-        Camera { position: DVec3::new(0.0, 1.7, 5.0), yaw: 0.0, pitch: 0.0, fov_y: 60.0, near: 0.05 }
+        Camera {
+            position: DVec3::new(0.0, 1.7, 5.0),
+            yaw: 0.0,
+            pitch: 0.0,
+            fov_y: 60.0,
+            near: 0.05,
+        }
     }
 }
 
@@ -29,32 +35,58 @@ impl Camera {
     pub fn parse(text: &str) -> Result<Self, String> {
         let values: Vec<f64> = text
             .split(',')
-            .map(|v| v.trim().parse::<f64>().map_err(|e| format!("camera \"{text}\": \"{v}\" is not a number ({e})")))
+            .map(|v| {
+                v.trim()
+                    .parse::<f64>()
+                    .map_err(|e| format!("camera \"{text}\": \"{v}\" is not a number ({e})"))
+            })
             .collect::<Result<_, _>>()?;
         let [x, y, z, yaw, pitch] = values[..] else {
-            return Err(format!("camera \"{text}\": expected x,y,z,yaw,pitch (5 numbers), found {}", values.len()));
+            return Err(format!(
+                "camera \"{text}\": expected x,y,z,yaw,pitch (5 numbers), found {}",
+                values.len()
+            ));
         };
         if values.iter().any(|v| !v.is_finite()) {
             return Err(format!("camera \"{text}\": every value must be finite"));
         }
-        Ok(Camera { position: DVec3::new(x, y, z), yaw: yaw as f32, pitch: (pitch as f32).clamp(-90.0, 90.0), ..Camera::default() })
+        Ok(Camera {
+            position: DVec3::new(x, y, z),
+            yaw: yaw as f32,
+            pitch: (pitch as f32).clamp(-90.0, 90.0),
+            ..Camera::default()
+        })
     }
 
     /// The camera the pack names `name` (see `formats::pack::Camera`), or an error listing the names.
-    pub fn named<B: AsRef<[u8]>>(pack: &formats::pack::Pack<B>, name: &str) -> Result<Self, String> {
+    pub fn named<B: AsRef<[u8]>>(
+        pack: &formats::pack::Pack<B>,
+        name: &str,
+    ) -> Result<Self, String> {
         let cameras = &pack.manifest().cameras;
         let Some(c) = cameras.iter().find(|c| c.name == name) else {
             let names: Vec<String> = cameras.iter().map(|c| format!("\"{}\"", c.name)).collect();
             return Err(match names.is_empty() {
-                true => format!("camera \"{name}\": the pack names no cameras; give x,y,z,yaw,pitch"),
+                true => {
+                    format!("camera \"{name}\": the pack names no cameras; give x,y,z,yaw,pitch")
+                }
                 false => format!("camera \"{name}\": the pack names {}", names.join(", ")),
             });
         };
-        Ok(Camera { position: glam::Vec3::from(c.position).as_dvec3(), yaw: c.yaw, pitch: c.pitch, fov_y: c.fov_y, ..Camera::default() })
+        Ok(Camera {
+            position: glam::Vec3::from(c.position).as_dvec3(),
+            yaw: c.yaw,
+            pitch: c.pitch,
+            fov_y: c.fov_y,
+            ..Camera::default()
+        })
     }
 
     /// A camera given as `"x,y,z,yaw,pitch"` or as the name of one of the pack's cameras.
-    pub fn from_arg<B: AsRef<[u8]>>(pack: &formats::pack::Pack<B>, text: &str) -> Result<Self, String> {
+    pub fn from_arg<B: AsRef<[u8]>>(
+        pack: &formats::pack::Pack<B>,
+        text: &str,
+    ) -> Result<Self, String> {
         match text.contains(',') {
             true => Self::parse(text),
             false => Self::named(pack, text),
@@ -64,7 +96,8 @@ impl Camera {
     /// World from view rotation: Ry(yaw) * Rx(pitch); the view looks down its -Z. No degenerate up
     /// vector, even looking straight up or down.
     pub fn world_from_view(&self) -> Mat4 {
-        Mat4::from_rotation_y(self.yaw.to_radians()) * Mat4::from_rotation_x(self.pitch.to_radians())
+        Mat4::from_rotation_y(self.yaw.to_radians())
+            * Mat4::from_rotation_x(self.pitch.to_radians())
     }
 
     /// Unit direction the camera looks in, world space.
@@ -94,12 +127,23 @@ mod tests {
 
     #[test]
     fn yaw_and_pitch_follow_the_convention() {
-        let at = |yaw, pitch| Camera { yaw, pitch, ..Camera::default() }.forward();
+        let at = |yaw, pitch| {
+            Camera {
+                yaw,
+                pitch,
+                ..Camera::default()
+            }
+            .forward()
+        };
         assert!((at(0.0, 0.0) - Vec3::NEG_Z).length() < 1e-6);
         assert!((at(90.0, 0.0) - Vec3::NEG_X).length() < 1e-6);
         assert!((at(0.0, 90.0) - Vec3::Y).length() < 1e-6);
         assert!((at(0.0, -90.0) - Vec3::NEG_Y).length() < 1e-6);
-        let straight_up = Camera { pitch: 90.0, ..Camera::default() }.clip_from_world(16.0 / 9.0);
+        let straight_up = Camera {
+            pitch: 90.0,
+            ..Camera::default()
+        }
+        .clip_from_world(16.0 / 9.0);
         assert!(straight_up.is_finite() && straight_up.determinant().abs() > 0.0);
     }
 
@@ -119,9 +163,16 @@ mod tests {
     #[test]
     fn parse_reads_five_numbers_and_rejects_others() {
         let c = Camera::parse("1, 2.5,-3,90,-10").unwrap();
-        assert_eq!((c.position, c.yaw, c.pitch), (DVec3::new(1.0, 2.5, -3.0), 90.0, -10.0));
+        assert_eq!(
+            (c.position, c.yaw, c.pitch),
+            (DVec3::new(1.0, 2.5, -3.0), 90.0, -10.0)
+        );
         assert!(Camera::parse("1,2,3").unwrap_err().contains("5 numbers"));
-        assert!(Camera::parse("1,2,x,0,0").unwrap_err().contains("not a number"));
+        assert!(
+            Camera::parse("1,2,x,0,0")
+                .unwrap_err()
+                .contains("not a number")
+        );
         assert!(Camera::parse("1,2,NaN,0,0").is_err());
     }
 }

@@ -14,20 +14,36 @@ pub fn read_texture(gpu: &crate::Gpu, texture: &wgpu::Texture, bytes_per_texel: 
         usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
         mapped_at_creation: false,
     });
-    let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("capture") });
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("capture"),
+        });
     encoder.copy_texture_to_buffer(
         texture.as_image_copy(),
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(height) },
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(height),
+            },
         },
-        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
     );
     gpu.queue.submit([encoder.finish()]);
     let slice = buffer.slice(..);
     slice.map_async(wgpu::MapMode::Read, |_| {});
-    gpu.device.poll(wgpu::PollType::wait_indefinitely()).expect("the device is alive while capturing");
-    let mapped = slice.get_mapped_range().expect("the buffer was mapped above");
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the device is alive while capturing");
+    let mapped = slice
+        .get_mapped_range()
+        .expect("the buffer was mapped above");
     let mut out = Vec::with_capacity((row * height) as usize);
     for y in 0..height as usize {
         out.extend_from_slice(&mapped[y * padded as usize..][..row as usize]);
@@ -40,7 +56,9 @@ pub fn read_hdr(gpu: &crate::Gpu, texture: &wgpu::Texture) -> Vec<[f32; 4]> {
     let bytes = read_texture(gpu, texture, 8);
     bytes
         .chunks_exact(8)
-        .map(|t| std::array::from_fn(|c| half::f16::from_le_bytes([t[c * 2], t[c * 2 + 1]]).to_f32()))
+        .map(|t| {
+            std::array::from_fn(|c| half::f16::from_le_bytes([t[c * 2], t[c * 2 + 1]]).to_f32())
+        })
         .collect()
 }
 
@@ -48,7 +66,14 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgba8: &[u8]) -> image::I
     image::save_buffer(path, rgba8, width, height, image::ExtendedColorType::Rgba8)
 }
 
-pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[[f32; 4]]) -> image::ImageResult<()> {
+pub fn write_exr(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: &[[f32; 4]],
+) -> image::ImageResult<()> {
     let flat: Vec<f32> = rgba.iter().flatten().copied().collect();
-    image::Rgba32FImage::from_raw(width, height, flat).expect("the read-back holds width x height texels").save(path)
+    image::Rgba32FImage::from_raw(width, height, flat)
+        .expect("the read-back holds width x height texels")
+        .save(path)
 }

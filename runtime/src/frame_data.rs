@@ -93,7 +93,14 @@ mod tests {
         use super::*;
         use std::mem::{offset_of, size_of};
         vec![
-            ("DirectionalLight", size_of::<DirectionalLight>(), vec![offset_of!(DirectionalLight, to_light), offset_of!(DirectionalLight, illuminance)]),
+            (
+                "DirectionalLight",
+                size_of::<DirectionalLight>(),
+                vec![
+                    offset_of!(DirectionalLight, to_light),
+                    offset_of!(DirectionalLight, illuminance),
+                ],
+            ),
             (
                 "Frame",
                 size_of::<Frame>(),
@@ -109,11 +116,23 @@ mod tests {
                     offset_of!(Frame, directional),
                 ],
             ),
-            ("Object", size_of::<Object>(), vec![offset_of!(Object, world_from_object), offset_of!(Object, normal_from_object)]),
+            (
+                "Object",
+                size_of::<Object>(),
+                vec![
+                    offset_of!(Object, world_from_object),
+                    offset_of!(Object, normal_from_object),
+                ],
+            ),
             (
                 "LocalLight",
                 size_of::<LocalLight>(),
-                vec![offset_of!(LocalLight, position_range), offset_of!(LocalLight, intensity), offset_of!(LocalLight, direction_spot), offset_of!(LocalLight, cone)],
+                vec![
+                    offset_of!(LocalLight, position_range),
+                    offset_of!(LocalLight, intensity),
+                    offset_of!(LocalLight, direction_spot),
+                    offset_of!(LocalLight, cone),
+                ],
             ),
             (
                 "Material",
@@ -146,14 +165,29 @@ mod tests {
             let source = program.source();
             let module = naga::front::wgsl::parse_str(&source).unwrap();
             for (name, size, offsets) in rust_layouts() {
-                let Some((_, ty)) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)) else { continue };
-                let naga::TypeInner::Struct { members, span } = &ty.inner else { panic!("{name} is not a struct") };
-                assert_eq!(*span as usize, size, "{name}: WGSL size {span}, Rust {size}");
+                let Some((_, ty)) = module
+                    .types
+                    .iter()
+                    .find(|(_, t)| t.name.as_deref() == Some(name))
+                else {
+                    continue;
+                };
+                let naga::TypeInner::Struct { members, span } = &ty.inner else {
+                    panic!("{name} is not a struct")
+                };
+                assert_eq!(
+                    *span as usize, size,
+                    "{name}: WGSL size {span}, Rust {size}"
+                );
                 let wgsl: Vec<usize> = members.iter().map(|m| m.offset as usize).collect();
                 assert_eq!(wgsl, offsets, "{name}: field offsets differ");
                 checked += 1;
             }
         }
-        assert_eq!(checked, rust_layouts().len(), "every struct was found in a program");
+        assert_eq!(
+            checked,
+            rust_layouts().len(),
+            "every struct was found in a program"
+        );
     }
 }

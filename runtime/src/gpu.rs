@@ -3,7 +3,9 @@
 /// Why no device could be made.
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {
-    #[error("no GPU adapter found (tried {tried}); on a machine without a GPU install Mesa's lavapipe (mesa-vulkan-drivers)")]
+    #[error(
+        "no GPU adapter found (tried {tried}); on a machine without a GPU install Mesa's lavapipe (mesa-vulkan-drivers)"
+    )]
     NoAdapter { tried: String },
     #[error("adapter {adapter} cannot sample BC-compressed textures, which packs store")]
     NoBcTextures { adapter: String },
@@ -23,7 +25,10 @@ pub struct Gpu {
 impl Gpu {
     /// A device for rendering to textures, or to `surface` when given (the surface must come from the
     /// same `instance`).
-    pub fn new(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<Self, GpuError> {
+    pub fn new(
+        instance: wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Self, GpuError> {
         let request = |force_fallback_adapter| {
             pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
                 power_preference: wgpu::PowerPreference::HighPerformance,
@@ -32,33 +37,52 @@ impl Gpu {
                 apply_limit_buckets: false,
             }))
         };
-        let adapter = request(false).or_else(|_| request(true)).map_err(|_| GpuError::NoAdapter {
-            tried: format!("{:?}", instance_backends()),
-        })?;
+        let adapter =
+            request(false)
+                .or_else(|_| request(true))
+                .map_err(|_| GpuError::NoAdapter {
+                    tried: format!("{:?}", instance_backends()),
+                })?;
         let info = adapter.get_info();
         let available = adapter.features();
         if !available.contains(wgpu::Features::TEXTURE_COMPRESSION_BC) {
-            return Err(GpuError::NoBcTextures { adapter: format!("{} ({:?})", info.name, info.backend) });
+            return Err(GpuError::NoBcTextures {
+                adapter: format!("{} ({:?})", info.name, info.backend),
+            });
         }
         let timestamps = available.contains(wgpu::Features::TIMESTAMP_QUERY);
         let mut required_features = wgpu::Features::TEXTURE_COMPRESSION_BC;
         if timestamps {
             required_features |= wgpu::Features::TIMESTAMP_QUERY;
         }
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("runtime.device"),
-            required_features,
-            required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
-            ..Default::default()
-        }))?;
-        Ok(Gpu { instance, adapter, device, queue, timestamps })
+        let (device, queue) =
+            pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+                label: Some("runtime.device"),
+                required_features,
+                required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
+                ..Default::default()
+            }))?;
+        Ok(Gpu {
+            instance,
+            adapter,
+            device,
+            queue,
+            timestamps,
+        })
     }
 
     /// A device without a window (headless rendering, tests): Vulkan alone first (probing the other
     /// backends is slow and noisy on machines without a display), then every backend.
     pub fn headless() -> Result<Self, GpuError> {
         let vulkan_only = wgpu::Backends::from_env().is_none();
-        match Self::new(instance_for(if vulkan_only { wgpu::Backends::VULKAN } else { instance_backends() }), None) {
+        match Self::new(
+            instance_for(if vulkan_only {
+                wgpu::Backends::VULKAN
+            } else {
+                instance_backends()
+            }),
+            None,
+        ) {
             Err(GpuError::NoAdapter { .. }) if vulkan_only => Self::new(new_instance(), None),
             result => result,
         }
@@ -66,14 +90,21 @@ impl Gpu {
 
     pub fn describe(&self) -> String {
         let info = self.adapter.get_info();
-        format!("{} ({:?}, {:?}), timestamps {}", info.name, info.backend, info.device_type, if self.timestamps { "on" } else { "off" })
+        format!(
+            "{} ({:?}, {:?}), timestamps {}",
+            info.name,
+            info.backend,
+            info.device_type,
+            if self.timestamps { "on" } else { "off" }
+        )
     }
 }
 
 /// Backends to try: `WGPU_BACKEND` if set, else Vulkan first, then Metal and DX12. OpenGL is left out:
 /// its shading language cannot load depth textures, which the deferred lighting pass does.
-fn instance_backends() -> wgpu::Backends {
-    wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::METAL | wgpu::Backends::DX12)
+pub fn instance_backends() -> wgpu::Backends {
+    wgpu::Backends::from_env()
+        .unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::METAL | wgpu::Backends::DX12)
 }
 
 pub fn new_instance() -> wgpu::Instance {
@@ -81,5 +112,8 @@ pub fn new_instance() -> wgpu::Instance {
 }
 
 fn instance_for(backends: wgpu::Backends) -> wgpu::Instance {
-    wgpu::Instance::new(wgpu::InstanceDescriptor { backends, ..wgpu::InstanceDescriptor::new_without_display_handle() })
+    wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    })
 }

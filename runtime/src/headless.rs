@@ -38,7 +38,11 @@ pub fn render(gpu: &Gpu, renderer: &mut Renderer, camera: &Camera, frames: u32) 
     let (width, height) = renderer.size();
     let target = gpu.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("headless.output"),
-        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -51,7 +55,13 @@ pub fn render(gpu: &Gpu, renderer: &mut Renderer, camera: &Camera, frames: u32) 
     for frame in 0..frames.max(1) {
         stats = renderer.render(gpu, camera, &view, frame + 1 == frames.max(1));
     }
-    Frame { width, height, rgba8: capture::read_texture(gpu, &target, 4), hdr: capture::read_hdr(gpu, renderer.hdr()), stats }
+    Frame {
+        width,
+        height,
+        rgba8: capture::read_texture(gpu, &target, 4),
+        hdr: capture::read_hdr(gpu, renderer.hdr()),
+        stats,
+    }
 }
 
 /// What to capture, and where.
@@ -82,8 +92,17 @@ impl Launch {
     /// time from launch to first frame, split into its steps.
     pub fn report(&self, gpu: &Gpu, renderer: &Renderer) -> String {
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
-        let mut lines = vec![format!("device: {}", gpu.describe()), format!("features: {}", renderer.features().join(", "))];
-        lines.extend(renderer.scene.warnings.iter().map(|w| format!("warning: {w}")));
+        let mut lines = vec![
+            format!("device: {}", gpu.describe()),
+            format!("features: {}", renderer.features().join(", ")),
+        ];
+        lines.extend(
+            renderer
+                .scene
+                .warnings
+                .iter()
+                .map(|w| format!("warning: {w}")),
+        );
         lines.push(format!(
             "first frame after {:.0} ms: open/map {:.1} ms, device {:.0} ms, upload {:.1} ms, pipelines {:.0} ms",
             ms(self.at.elapsed()),
@@ -98,21 +117,34 @@ impl Launch {
 
 /// Renders `pack` headless and writes the capture's files, reporting start-up, counts and GPU pass
 /// times on stderr and each file written on stdout. `launch` holds the steps already taken.
-pub fn run<B: AsRef<[u8]>>(pack: &Pack<B>, settings: RenderSettings, request: &Capture, launch: Instant, open: Duration) -> Result<Frame> {
+pub fn run<B: AsRef<[u8]>>(
+    pack: &Pack<B>,
+    settings: RenderSettings,
+    request: &Capture,
+    launch: Instant,
+    open: Duration,
+) -> Result<Frame> {
     let start = Instant::now();
     let gpu = Gpu::headless().context("creating the GPU device")?;
-    let launch = Launch { at: launch, open, device: start.elapsed() };
-    let mut renderer = Renderer::new(&gpu, pack, settings, OUTPUT_FORMAT, request.size).context("uploading the pack")?;
+    let launch = Launch {
+        at: launch,
+        open,
+        device: start.elapsed(),
+    };
+    let mut renderer = Renderer::new(&gpu, pack, settings, OUTPUT_FORMAT, request.size)
+        .context("uploading the pack")?;
     let frame = render(&gpu, &mut renderer, &request.camera, request.frames);
     eprintln!("{}", launch.report(&gpu, &renderer));
     eprintln!("{}", frame.stats);
     if let Some((x, y, c)) = frame.first_non_finite() {
         eprintln!("warning: the HDR frame has a non-finite value at pixel ({x}, {y}), channel {c}");
     }
-    capture::write_png(&request.png, frame.width, frame.height, &frame.rgba8).with_context(|| format!("writing {}", request.png.display()))?;
+    capture::write_png(&request.png, frame.width, frame.height, &frame.rgba8)
+        .with_context(|| format!("writing {}", request.png.display()))?;
     println!("wrote {}", request.png.display());
     if let Some(path) = &request.exr {
-        capture::write_exr(path, frame.width, frame.height, &frame.hdr).with_context(|| format!("writing {}", path.display()))?;
+        capture::write_exr(path, frame.width, frame.height, &frame.hdr)
+            .with_context(|| format!("writing {}", path.display()))?;
         println!("wrote {}", path.display());
     }
     Ok(frame)

@@ -23,8 +23,8 @@ pub mod window;
 
 pub use camera::Camera;
 pub use formats::pack::{Pack, PackError};
-pub use memmap2::Mmap;
 pub use gpu::{Gpu, GpuError};
+pub use memmap2::Mmap;
 pub use renderer::Renderer;
 pub use settings::RenderSettings;
 pub use stats::SceneStats;

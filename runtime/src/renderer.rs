@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 use formats::pack::Pack;
 use glam::Vec3;
 
+use crate::Gpu;
 use crate::camera::Camera;
 use crate::frame_data::{self, MAX_DIRECTIONAL_LIGHTS};
 use crate::gbuffer::GBuffer;
@@ -19,7 +20,6 @@ use crate::settings::RenderSettings;
 use crate::shaders;
 use crate::timing::GpuTimer;
 use crate::tonemap::Tonemap;
-use crate::Gpu;
 
 /// Counts of one frame, for the stats overlay.
 #[derive(Clone, Debug, Default)]
@@ -32,11 +32,19 @@ pub struct FrameStats {
 
 impl std::fmt::Display for FrameStats {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} draws, {} triangles; GPU: ", self.draws, self.triangles)?;
+        write!(
+            f,
+            "{} draws, {} triangles; GPU: ",
+            self.draws, self.triangles
+        )?;
         if self.gpu_passes.is_empty() {
             return write!(f, "no timestamps");
         }
-        let passes: Vec<String> = self.gpu_passes.iter().map(|(label, ms)| format!("{label} {ms:.2} ms")).collect();
+        let passes: Vec<String> = self
+            .gpu_passes
+            .iter()
+            .map(|(label, ms)| format!("{label} {ms:.2} ms"))
+            .collect();
         write!(f, "{}", passes.join(", "))
     }
 }
@@ -90,7 +98,11 @@ impl Renderer {
         let start = Instant::now();
         let device = &gpu.device;
         let has_local = !scene.local.is_empty();
-        let frame_layout_desc = if has_local { shaders::FRAME_WITH_LOCAL_LIGHTS } else { shaders::FRAME };
+        let frame_layout_desc = if has_local {
+            shaders::FRAME_WITH_LOCAL_LIGHTS
+        } else {
+            shaders::FRAME
+        };
         let frame_layout = frame_layout_desc.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
         let frame_uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame.uniform"),
@@ -98,10 +110,22 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let objects = storage(device, "frame.objects", (scene.objects.len() * std::mem::size_of::<frame_data::Object>()) as u64);
-        let local_lights = has_local
-            .then(|| storage(device, "frame.local_lights", (scene.local.len() * std::mem::size_of::<frame_data::LocalLight>()) as u64));
-        let mut resources = vec![frame_uniform.as_entire_binding(), objects.as_entire_binding()];
+        let objects = storage(
+            device,
+            "frame.objects",
+            (scene.objects.len() * std::mem::size_of::<frame_data::Object>()) as u64,
+        );
+        let local_lights = has_local.then(|| {
+            storage(
+                device,
+                "frame.local_lights",
+                (scene.local.len() * std::mem::size_of::<frame_data::LocalLight>()) as u64,
+            )
+        });
+        let mut resources = vec![
+            frame_uniform.as_entire_binding(),
+            objects.as_entire_binding(),
+        ];
         resources.extend(local_lights.iter().map(|b| b.as_entire_binding()));
         let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some(frame_layout_desc.label),
@@ -172,7 +196,8 @@ impl Renderer {
         }
         self.size = size;
         self.gbuffer.resize(&gpu.device, size);
-        self.lighting.resize(&gpu.device, &self.gbuffer.targets, size);
+        self.lighting
+            .resize(&gpu.device, &self.gbuffer.targets, size);
         self.tonemap.resize(&gpu.device, &self.lighting.hdr_view);
     }
 
@@ -189,8 +214,18 @@ impl Renderer {
         frame_data::Frame {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
-            ambient: [self.settings.ambient[0], self.settings.ambient[1], self.settings.ambient[2], 0.0],
-            viewport: [width as f32, height as f32, 1.0 / width as f32, 1.0 / height as f32],
+            ambient: [
+                self.settings.ambient[0],
+                self.settings.ambient[1],
+                self.settings.ambient[2],
+                0.0,
+            ],
+            viewport: [
+                width as f32,
+                height as f32,
+                1.0 / width as f32,
+                1.0 / height as f32,
+            ],
             exposure: self.settings.exposure(),
             directional_count: self.scene.directional.len().min(MAX_DIRECTIONAL_LIGHTS) as u32,
             local_count: self.scene.local.len() as u32,
@@ -201,20 +236,54 @@ impl Renderer {
 
     /// Renders one frame from `camera` into `output` (a view of a target in the output format) and
     /// submits it. With `read_timings`, waits for the GPU and reports per-pass times.
-    pub fn render(&mut self, gpu: &Gpu, camera: &Camera, output: &wgpu::TextureView, read_timings: bool) -> FrameStats {
+    pub fn render(
+        &mut self,
+        gpu: &Gpu,
+        camera: &Camera,
+        output: &wgpu::TextureView,
+        read_timings: bool,
+    ) -> FrameStats {
         let queue = &gpu.queue;
-        queue.write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&self.frame_data(camera)));
-        queue.write_buffer(&self.objects, 0, bytemuck::cast_slice(&self.scene.object_data(camera.position)));
+        queue.write_buffer(
+            &self.frame_uniform,
+            0,
+            bytemuck::bytes_of(&self.frame_data(camera)),
+        );
+        queue.write_buffer(
+            &self.objects,
+            0,
+            bytemuck::cast_slice(&self.scene.object_data(camera.position)),
+        );
         if let Some(buffer) = &self.local_lights {
-            queue.write_buffer(buffer, 0, bytemuck::cast_slice(&self.scene.local_light_data(camera.position)));
+            queue.write_buffer(
+                buffer,
+                0,
+                bytemuck::cast_slice(&self.scene.local_light_data(camera.position)),
+            );
         }
 
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
         let timer = self.timer.as_ref();
         let span = |label| timer.and_then(|t| t.pass(label));
-        self.gbuffer.record(&mut encoder, &self.frame_group, &self.scene, span("gbuffer"));
-        self.lighting.record_deferred(&mut encoder, &self.frame_group, span("lighting.deferred"));
-        self.lighting.record_forward(&mut encoder, &self.frame_group, &self.scene, &self.gbuffer.targets.depth, span("lighting.forward"));
+        self.gbuffer.record(
+            &mut encoder,
+            &self.frame_group,
+            &self.scene,
+            span("gbuffer"),
+        );
+        self.lighting
+            .record_deferred(&mut encoder, &self.frame_group, span("lighting.deferred"));
+        self.lighting.record_forward(
+            &mut encoder,
+            &self.frame_group,
+            &self.scene,
+            &self.gbuffer.targets.depth,
+            span("lighting.forward"),
+        );
         self.tonemap.record(&mut encoder, output, span("tonemap"));
         if let Some(timer) = timer {
             timer.resolve(&mut encoder);
@@ -224,7 +293,8 @@ impl Renderer {
         let scene = &self.scene;
         FrameStats {
             draws: scene.deferred_draws.len() + scene.forward_draws.len(),
-            triangles: scene.triangles(&scene.deferred_draws) + scene.triangles(&scene.forward_draws),
+            triangles: scene.triangles(&scene.deferred_draws)
+                + scene.triangles(&scene.forward_draws),
             gpu_passes: match (timer, read_timings) {
                 (Some(timer), true) => timer.read(&gpu.device),
                 _ => Vec::new(),

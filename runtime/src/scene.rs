@@ -80,10 +80,19 @@ fn wgpu_format(format: TextureFormat) -> wgpu::TextureFormat {
     }
 }
 
-fn upload_texture<B: AsRef<[u8]>>(gpu: &crate::Gpu, pack: &Pack<B>, texture: &pack::Texture, stats: &mut UploadStats) -> Result<wgpu::Texture, pack::PackError> {
+fn upload_texture<B: AsRef<[u8]>>(
+    gpu: &crate::Gpu,
+    pack: &Pack<B>,
+    texture: &pack::Texture,
+    stats: &mut UploadStats,
+) -> Result<wgpu::Texture, pack::PackError> {
     let gpu_texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
         label: Some(&texture.name),
-        size: wgpu::Extent3d { width: texture.width, height: texture.height, depth_or_array_layers: 1 },
+        size: wgpu::Extent3d {
+            width: texture.width,
+            height: texture.height,
+            depth_or_array_layers: 1,
+        },
         mip_level_count: texture.mips.len() as u32,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -93,21 +102,42 @@ fn upload_texture<B: AsRef<[u8]>>(gpu: &crate::Gpu, pack: &Pack<B>, texture: &pa
     });
     for level in 0..texture.mips.len() {
         let blocks = pack.mip(texture, level)?;
-        let (w, h) = ((texture.width >> level).max(1), (texture.height >> level).max(1));
+        let (w, h) = (
+            (texture.width >> level).max(1),
+            (texture.height >> level).max(1),
+        );
         let (blocks_x, blocks_y) = (w.div_ceil(4), h.div_ceil(4));
         gpu.queue.write_texture(
-            wgpu::TexelCopyTextureInfo { texture: &gpu_texture, mip_level: level as u32, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+            wgpu::TexelCopyTextureInfo {
+                texture: &gpu_texture,
+                mip_level: level as u32,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
             blocks,
-            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(blocks_x * texture.format.block_bytes() as u32), rows_per_image: Some(blocks_y) },
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(blocks_x * texture.format.block_bytes() as u32),
+                rows_per_image: Some(blocks_y),
+            },
             // Compressed copies cover whole blocks: the physical size of the level.
-            wgpu::Extent3d { width: blocks_x * 4, height: blocks_y * 4, depth_or_array_layers: 1 },
+            wgpu::Extent3d {
+                width: blocks_x * 4,
+                height: blocks_y * 4,
+                depth_or_array_layers: 1,
+            },
         );
         stats.texture_bytes += blocks.len() as u64;
     }
     Ok(gpu_texture)
 }
 
-fn upload_buffer(gpu: &crate::Gpu, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+fn upload_buffer(
+    gpu: &crate::Gpu,
+    label: &str,
+    bytes: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
     let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
         size: bytes.len().max(4) as u64,
@@ -122,7 +152,11 @@ fn upload_buffer(gpu: &crate::Gpu, label: &str, bytes: &[u8], usage: wgpu::Buffe
 fn placeholder_texture(gpu: &crate::Gpu) -> wgpu::Texture {
     let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("scene.placeholder_texture"),
-        size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+        size: wgpu::Extent3d {
+            width: 1,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -133,8 +167,16 @@ fn placeholder_texture(gpu: &crate::Gpu) -> wgpu::Texture {
     gpu.queue.write_texture(
         texture.as_image_copy(),
         &[255; 4],
-        wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4), rows_per_image: Some(1) },
-        wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(4),
+            rows_per_image: Some(1),
+        },
+        wgpu::Extent3d {
+            width: 1,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
     );
     texture
 }
@@ -156,7 +198,12 @@ fn material_data(m: &pack::Material) -> frame_data::Material {
     let channel = |c: Option<pack::TextureChannel>| c.map_or(0, |c| u32::from(c.channel));
     frame_data::Material {
         base_color_factor: m.base_color_factor,
-        emissive_factor: [m.emissive_factor[0], m.emissive_factor[1], m.emissive_factor[2], 0.0],
+        emissive_factor: [
+            m.emissive_factor[0],
+            m.emissive_factor[1],
+            m.emissive_factor[2],
+            0.0,
+        ],
         metallic_factor: m.metallic_factor,
         roughness_factor: m.roughness_factor,
         normal_scale: m.normal_scale,
@@ -174,7 +221,11 @@ fn material_data(m: &pack::Material) -> frame_data::Material {
 }
 
 impl GpuScene {
-    pub fn upload<B: AsRef<[u8]>>(gpu: &crate::Gpu, pack: &Pack<B>, settings: &RenderSettings) -> Result<Self, pack::PackError> {
+    pub fn upload<B: AsRef<[u8]>>(
+        gpu: &crate::Gpu,
+        pack: &Pack<B>,
+        settings: &RenderSettings,
+    ) -> Result<Self, pack::PackError> {
         let m = pack.manifest();
         let mut stats = UploadStats::default();
         let mut meshes = Vec::with_capacity(m.meshes.len());
@@ -183,8 +234,18 @@ impl GpuScene {
             let indices = pack.index_bytes(mesh)?;
             stats.mesh_bytes += (vertices.len() + indices.len()) as u64;
             meshes.push(GpuMesh {
-                vertices: upload_buffer(gpu, &format!("{}.vertices", mesh.name), vertices, wgpu::BufferUsages::VERTEX),
-                indices: upload_buffer(gpu, &format!("{}.indices", mesh.name), indices, wgpu::BufferUsages::INDEX),
+                vertices: upload_buffer(
+                    gpu,
+                    &format!("{}.vertices", mesh.name),
+                    vertices,
+                    wgpu::BufferUsages::VERTEX,
+                ),
+                indices: upload_buffer(
+                    gpu,
+                    &format!("{}.indices", mesh.name),
+                    indices,
+                    wgpu::BufferUsages::INDEX,
+                ),
                 index_format: match mesh.index_format {
                     pack::IndexFormat::U16 => wgpu::IndexFormat::Uint16,
                     pack::IndexFormat::U32 => wgpu::IndexFormat::Uint32,
@@ -192,7 +253,11 @@ impl GpuScene {
                 submeshes: mesh.submeshes.clone(),
             });
         }
-        let textures: Vec<wgpu::Texture> = m.textures.iter().map(|t| upload_texture(gpu, pack, t, &mut stats)).collect::<Result<_, _>>()?;
+        let textures: Vec<wgpu::Texture> = m
+            .textures
+            .iter()
+            .map(|t| upload_texture(gpu, pack, t, &mut stats))
+            .collect::<Result<_, _>>()?;
 
         let material_layout = shaders::MATERIAL.create(&gpu.device, wgpu::ShaderStages::FRAGMENT);
         let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
@@ -206,7 +271,10 @@ impl GpuScene {
             ..Default::default()
         });
         let placeholder = placeholder_texture(gpu).create_view(&Default::default());
-        let views: Vec<wgpu::TextureView> = textures.iter().map(|t| t.create_view(&Default::default())).collect();
+        let views: Vec<wgpu::TextureView> = textures
+            .iter()
+            .map(|t| t.create_view(&Default::default()))
+            .collect();
         let view = |index: Option<u32>| index.map_or(&placeholder, |i| &views[i as usize]);
         let materials = m
             .materials
@@ -218,7 +286,8 @@ impl GpuScene {
                     usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                     mapped_at_creation: false,
                 });
-                gpu.queue.write_buffer(&uniform, 0, bytemuck::bytes_of(&material_data(material)));
+                gpu.queue
+                    .write_buffer(&uniform, 0, bytemuck::bytes_of(&material_data(material)));
                 let textures = [
                     material.base_color,
                     material.normal,
@@ -227,8 +296,15 @@ impl GpuScene {
                     material.occlusion.map(|c| c.texture),
                     material.emissive,
                 ];
-                let mut resources = vec![uniform.as_entire_binding(), wgpu::BindingResource::Sampler(&sampler)];
-                resources.extend(textures.iter().map(|&t| wgpu::BindingResource::TextureView(view(t))));
+                let mut resources = vec![
+                    uniform.as_entire_binding(),
+                    wgpu::BindingResource::Sampler(&sampler),
+                ];
+                resources.extend(
+                    textures
+                        .iter()
+                        .map(|&t| wgpu::BindingResource::TextureView(view(t))),
+                );
                 gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(&material.name),
                     layout: &material_layout,
@@ -256,7 +332,12 @@ impl GpuScene {
             scene.objects.push(world);
             if let Some(instance) = &object.mesh {
                 for (submesh, &material) in instance.materials.iter().enumerate() {
-                    let draw = Draw { object: index as u32, mesh: instance.mesh, submesh: submesh as u32, material };
+                    let draw = Draw {
+                        object: index as u32,
+                        mesh: instance.mesh,
+                        submesh: submesh as u32,
+                        material,
+                    };
                     match object.deferred {
                         true => scene.deferred_draws.push(draw),
                         false => scene.forward_draws.push(draw),
@@ -273,11 +354,20 @@ impl GpuScene {
                     spot,
                 };
                 match light.kind {
-                    LightKind::Directional { direction } => {
-                        scene.directional.push(Directional { to_light: -Vec3::from(direction), illuminance: color * settings.sun_illuminance })
-                    }
+                    LightKind::Directional { direction } => scene.directional.push(Directional {
+                        to_light: -Vec3::from(direction),
+                        illuminance: color * settings.sun_illuminance,
+                    }),
                     LightKind::Point => scene.local.push(local(None)),
-                    LightKind::Spot { direction, cos_inner, cos_outer } => scene.local.push(local(Some((Vec3::from(direction), cos_outer, cos_inner)))),
+                    LightKind::Spot {
+                        direction,
+                        cos_inner,
+                        cos_outer,
+                    } => {
+                        scene
+                            .local
+                            .push(local(Some((Vec3::from(direction), cos_outer, cos_inner))))
+                    }
                 }
             }
         }
@@ -308,7 +398,10 @@ impl GpuScene {
                 };
                 let mut normal_from_object = Mat4::from_mat3(normal);
                 normal_from_object.w_axis.w = if determinant < 0.0 { -1.0 } else { 1.0 };
-                frame_data::Object { world_from_object: relative.to_cols_array_2d(), normal_from_object: normal_from_object.to_cols_array_2d() }
+                frame_data::Object {
+                    world_from_object: relative.to_cols_array_2d(),
+                    normal_from_object: normal_from_object.to_cols_array_2d(),
+                }
             })
             .collect()
     }
@@ -320,7 +413,11 @@ impl GpuScene {
             .map(|l| {
                 let p = (l.position - camera).as_vec3();
                 let (direction, spot, cone) = match l.spot {
-                    Some((d, cos_outer, cos_inner)) => (d, 1.0, [cos_outer, 1.0 / (cos_inner - cos_outer).max(1e-4), 0.0, 0.0]),
+                    Some((d, cos_outer, cos_inner)) => (
+                        d,
+                        1.0,
+                        [cos_outer, 1.0 / (cos_inner - cos_outer).max(1e-4), 0.0, 0.0],
+                    ),
                     None => (Vec3::ZERO, 0.0, [0.0; 4]),
                 };
                 frame_data::LocalLight {
@@ -334,6 +431,13 @@ impl GpuScene {
     }
 
     pub fn triangles(&self, draws: &[Draw]) -> u64 {
-        draws.iter().map(|d| u64::from(self.meshes[d.mesh as usize].submeshes[d.submesh as usize].index_count / 3)).sum()
+        draws
+            .iter()
+            .map(|d| {
+                u64::from(
+                    self.meshes[d.mesh as usize].submeshes[d.submesh as usize].index_count / 3,
+                )
+            })
+            .sum()
     }
 }

@@ -87,6 +87,8 @@ impl RenderSettings {
 
     /// Distance where a light of `intensity` candela falls to the cutoff illuminance, metres.
     pub fn local_light_range(intensity: f32) -> f32 {
-        (intensity.max(0.0) / LOCAL_LIGHT_CUTOFF_LUX).sqrt().max(0.01)
+        (intensity.max(0.0) / LOCAL_LIGHT_CUTOFF_LUX)
+            .sqrt()
+            .max(0.01)
     }
 }

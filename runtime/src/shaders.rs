@@ -40,7 +40,10 @@ pub struct GroupLayout {
 /// Per-frame data and per-object transforms; the light list only when the scene has local lights.
 pub const FRAME: GroupLayout = GroupLayout {
     label: "frame",
-    bindings: &[binding("frame", Resource::Uniform("Frame")), binding("objects", Resource::Storage("array<Object>"))],
+    bindings: &[
+        binding("frame", Resource::Uniform("Frame")),
+        binding("objects", Resource::Storage("array<Object>")),
+    ],
 };
 pub const FRAME_WITH_LOCAL_LIGHTS: GroupLayout = GroupLayout {
     label: "frame.local_lights",
@@ -75,7 +78,10 @@ pub const GBUFFER: GroupLayout = GroupLayout {
 };
 pub const TONEMAP: GroupLayout = GroupLayout {
     label: "tonemap",
-    bindings: &[binding("tonemap", Resource::Uniform("Tonemap")), binding("hdr_texture", Resource::Texture)],
+    bindings: &[
+        binding("tonemap", Resource::Uniform("Tonemap")),
+        binding("hdr_texture", Resource::Texture),
+    ],
 };
 
 impl GroupLayout {
@@ -90,13 +96,19 @@ impl GroupLayout {
                 Resource::DepthTexture => format!("var {}: texture_depth_2d;", b.name),
                 Resource::Sampler => format!("var {}: sampler;", b.name),
             };
-            out.push_str(&format!("@group({group}) @binding({index}) {declaration}\n"));
+            out.push_str(&format!(
+                "@group({group}) @binding({index}) {declaration}\n"
+            ));
         }
         out
     }
 
     pub fn entries(&self, visibility: wgpu::ShaderStages) -> Vec<wgpu::BindGroupLayoutEntry> {
-        let buffer = |ty| wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None };
+        let buffer = |ty| wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        };
         self.bindings
             .iter()
             .enumerate()
@@ -105,7 +117,9 @@ impl GroupLayout {
                 visibility,
                 ty: match b.resource {
                     Resource::Uniform(_) => buffer(wgpu::BufferBindingType::Uniform),
-                    Resource::Storage(_) => buffer(wgpu::BufferBindingType::Storage { read_only: true }),
+                    Resource::Storage(_) => {
+                        buffer(wgpu::BufferBindingType::Storage { read_only: true })
+                    }
                     Resource::Texture => wgpu::BindingType::Texture {
                         sample_type: wgpu::TextureSampleType::Float { filterable: true },
                         view_dimension: wgpu::TextureViewDimension::D2,
@@ -116,14 +130,20 @@ impl GroupLayout {
                         view_dimension: wgpu::TextureViewDimension::D2,
                         multisampled: false,
                     },
-                    Resource::Sampler => wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    Resource::Sampler => {
+                        wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)
+                    }
                 },
                 count: None,
             })
             .collect()
     }
 
-    pub fn create(&self, device: &wgpu::Device, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayout {
+    pub fn create(
+        &self,
+        device: &wgpu::Device,
+        visibility: wgpu::ShaderStages,
+    ) -> wgpu::BindGroupLayout {
         device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some(self.label),
             entries: &self.entries(visibility),
@@ -131,19 +151,34 @@ impl GroupLayout {
     }
 
     /// Bind-group entries for `resources`, given in binding order.
-    pub fn bind<'a>(&self, resources: &[wgpu::BindingResource<'a>]) -> Vec<wgpu::BindGroupEntry<'a>> {
-        assert_eq!(resources.len(), self.bindings.len(), "group {} takes {} resources", self.label, self.bindings.len());
+    pub fn bind<'a>(
+        &self,
+        resources: &[wgpu::BindingResource<'a>],
+    ) -> Vec<wgpu::BindGroupEntry<'a>> {
+        assert_eq!(
+            resources.len(),
+            self.bindings.len(),
+            "group {} takes {} resources",
+            self.label,
+            self.bindings.len()
+        );
         resources
             .iter()
             .enumerate()
-            .map(|(index, resource)| wgpu::BindGroupEntry { binding: index as u32, resource: resource.clone() })
+            .map(|(index, resource)| wgpu::BindGroupEntry {
+                binding: index as u32,
+                resource: resource.clone(),
+            })
             .collect()
     }
 }
 
 macro_rules! shader_file {
     ($path:literal) => {
-        ($path, include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shaders/", $path)))
+        (
+            $path,
+            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shaders/", $path)),
+        )
     };
 }
 
@@ -196,13 +231,25 @@ impl Program {
         let (frame, lights) = Self::frame_group(local_lights);
         Program {
             label: "lighting.forward",
-            files: vec![FRAME_WGSL, OCTAHEDRAL, BRDF, MATERIAL_WGSL, SHADE, lights, FORWARD],
+            files: vec![
+                FRAME_WGSL,
+                OCTAHEDRAL,
+                BRDF,
+                MATERIAL_WGSL,
+                SHADE,
+                lights,
+                FORWARD,
+            ],
             groups: vec![frame, MATERIAL],
         }
     }
 
     pub fn tonemap() -> Self {
-        Program { label: "tonemap", files: vec![TONEMAP_WGSL], groups: vec![TONEMAP] }
+        Program {
+            label: "tonemap",
+            files: vec![TONEMAP_WGSL],
+            groups: vec![TONEMAP],
+        }
     }
 
     /// Every program variant the runtime can build (for validation tests).
@@ -245,9 +292,12 @@ mod tests {
         let source = program.source();
         let module = naga::front::wgsl::parse_str(&source)
             .unwrap_or_else(|e| panic!("{}: {}", program.label, e.emit_to_string(&source)));
-        let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::default())
-            .validate(&module)
-            .unwrap_or_else(|e| panic!("{}: {}", program.label, e.emit_to_string(&source)));
+        let info = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}: {}", program.label, e.emit_to_string(&source)));
         (module, info)
     }
 
@@ -261,11 +311,25 @@ mod tests {
     #[test]
     fn every_wgsl_file_is_part_of_a_program() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shaders");
-        let used: std::collections::HashSet<&str> = Program::all().iter().flat_map(|p| p.files.iter().map(|f| f.0).collect::<Vec<_>>()).collect();
-        for folder in std::fs::read_dir(&dir).unwrap().flatten().filter(|e| e.path().is_dir()) {
+        let used: std::collections::HashSet<&str> = Program::all()
+            .iter()
+            .flat_map(|p| p.files.iter().map(|f| f.0).collect::<Vec<_>>())
+            .collect();
+        for folder in std::fs::read_dir(&dir)
+            .unwrap()
+            .flatten()
+            .filter(|e| e.path().is_dir())
+        {
             for file in std::fs::read_dir(folder.path()).unwrap().flatten() {
-                let relative = format!("{}/{}", folder.file_name().to_string_lossy(), file.file_name().to_string_lossy());
-                assert!(used.contains(relative.as_str()), "shaders/{relative} is in no program, so naga never checks it");
+                let relative = format!(
+                    "{}/{}",
+                    folder.file_name().to_string_lossy(),
+                    file.file_name().to_string_lossy()
+                );
+                assert!(
+                    used.contains(relative.as_str()),
+                    "shaders/{relative} is in no program, so naga never checks it"
+                );
             }
         }
     }
@@ -276,8 +340,15 @@ mod tests {
             let (module, _) = parse(&program);
             for (group, layout) in program.groups.iter().enumerate() {
                 for (index, b) in layout.bindings.iter().enumerate() {
-                    let found = module.global_variables.iter().find(|(_, v)| v.name.as_deref() == Some(b.name)).map(|(_, v)| v.binding);
-                    let expected = naga::ResourceBinding { group: group as u32, binding: index as u32 };
+                    let found = module
+                        .global_variables
+                        .iter()
+                        .find(|(_, v)| v.name.as_deref() == Some(b.name))
+                        .map(|(_, v)| v.binding);
+                    let expected = naga::ResourceBinding {
+                        group: group as u32,
+                        binding: index as u32,
+                    };
                     assert_eq!(found, Some(Some(expected)), "{}: {}", program.label, b.name);
                 }
             }

@@ -2,7 +2,6 @@
 
 use formats::pack::Pack;
 
-
 /// What a pack asks the GPU for: the figures the stats overlay will show.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct SceneStats {

@@ -1,7 +1,12 @@
 //! GPU timestamps around every pass, labelled as the pass, when the adapter has `TIMESTAMP_QUERY`.
 
 /// The passes of a frame, in order; each gets a begin and an end query.
-pub const PASSES: [&str; 4] = ["gbuffer", "lighting.deferred", "lighting.forward", "tonemap"];
+pub const PASSES: [&str; 4] = [
+    "gbuffer",
+    "lighting.deferred",
+    "lighting.forward",
+    "tonemap",
+];
 
 pub struct GpuTimer {
     queries: wgpu::QuerySet,
@@ -18,11 +23,28 @@ impl GpuTimer {
         }
         let count = PASSES.len() as u32 * 2;
         let bytes = u64::from(count) * 8;
-        let buffer = |label, usage| gpu.device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: bytes, usage, mapped_at_creation: false });
+        let buffer = |label, usage| {
+            gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: bytes,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
         Some(GpuTimer {
-            queries: gpu.device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("timing.queries"), ty: wgpu::QueryType::Timestamp, count }),
-            resolve: buffer("timing.resolve", wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC),
-            readback: buffer("timing.readback", wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ),
+            queries: gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("timing.queries"),
+                ty: wgpu::QueryType::Timestamp,
+                count,
+            }),
+            resolve: buffer(
+                "timing.resolve",
+                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            ),
+            readback: buffer(
+                "timing.readback",
+                wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            ),
             period: gpu.queue.get_timestamp_period(),
         })
     }
@@ -30,7 +52,11 @@ impl GpuTimer {
     /// The timestamp writes for pass `label` (one of [`PASSES`]).
     pub fn pass(&self, label: &str) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
         let index = PASSES.iter().position(|p| *p == label)? as u32;
-        Some(wgpu::RenderPassTimestampWrites { query_set: &self.queries, beginning_of_pass_write_index: Some(index * 2), end_of_pass_write_index: Some(index * 2 + 1) })
+        Some(wgpu::RenderPassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: Some(index * 2),
+            end_of_pass_write_index: Some(index * 2 + 1),
+        })
     }
 
     /// Copies this frame's timestamps where [`GpuTimer::read`] finds them.
@@ -47,7 +73,9 @@ impl GpuTimer {
         if device.poll(wgpu::PollType::wait_indefinitely()).is_err() {
             return Vec::new();
         }
-        let Ok(mapped) = slice.get_mapped_range() else { return Vec::new() };
+        let Ok(mapped) = slice.get_mapped_range() else {
+            return Vec::new();
+        };
         let ticks: Vec<u64> = bytemuck::pod_collect_to_vec(&mapped);
         drop(mapped);
         self.readback.unmap();

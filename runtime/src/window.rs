@@ -1,9 +1,870 @@
-//! The windowed viewer (being written).
+//! The windowed viewer: a winit window presenting [`Renderer`] frames through a wgpu surface, a free-fly
+//! camera, an egui overlay with frame statistics, and screenshots.
+//!
+//! [`run`] opens the window and returns when it closes. Where no window can be opened (no X11 or Wayland
+//! display) it fails with [`ViewerError::NoDisplay`], so a caller can fall back to headless rendering.
+//!
+//! Controls (physical key positions, so WASD stays put on other layouts):
+//!
+//! | key                          | action                                                 |
+//! |------------------------------|--------------------------------------------------------|
+//! | W A S D                      | fly forward, left, back, right (along the view)        |
+//! | E or Space / Q or Ctrl       | fly up / down (world Y)                                |
+//! | Shift (held)                 | fly five times faster                                  |
+//! | right or left mouse (held)   | look around                                            |
+//! | mouse wheel                  | scale the flying speed (x1.25 a notch)                 |
+//! | F1 or H                      | show / hide the overlay                                |
+//! | F12 or P                     | write `screenshot-<unix time>.png` (without overlay)   |
+//! | Esc                          | close                                                  |
+//!
+//! Input that egui wants (a click or drag on the overlay) does not reach the camera.
+//!
+//! Screenshots render the current view once more into an offscreen texture of the surface's format and
+//! read that back, so they never include the overlay and work whatever usages the surface allows.
 
-use std::time::{Duration, Instant};
+use std::collections::HashSet;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
-use crate::{Camera, Pack, RenderSettings};
+use anyhow::{Context as _, anyhow};
+use glam::Vec3;
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::error::EventLoopError;
+use winit::event::{
+    DeviceEvent, DeviceId, ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent,
+};
+use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::{Window, WindowId};
 
-pub fn run(_pack: Pack<memmap2::Mmap>, _settings: RenderSettings, _camera: Camera, _size: (u32, u32), _launch: Instant, _open: Duration) -> anyhow::Result<()> {
-    anyhow::bail!("the windowed viewer is not built yet; use --headless")
+use crate::headless::Launch;
+use crate::renderer::FrameStats;
+use crate::{Camera, Gpu, Pack, RenderSettings, Renderer, capture};
+
+/// What [`run`] does besides showing the pack.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// The window title (the pack's name).
+    pub title: String,
+    /// Close after this many presented frames (scripted runs); `None` runs until closed.
+    pub max_frames: Option<u32>,
+    /// Write a screenshot once this many frames are presented (scripted runs).
+    pub screenshot_after: Option<u32>,
+}
+
+/// Why [`run`] failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ViewerError {
+    /// No window can be opened here (no display server, or it refused the window). Nothing was rendered;
+    /// rendering headless may still work.
+    #[error("no display: {0}; use --headless")]
+    NoDisplay(String),
+    /// Anything else: the device, the surface, the pack, a screenshot requested by [`Options`].
+    #[error(transparent)]
+    Other(#[from] anyhow::Error),
+}
+
+/// Opens a window of `size` pixels showing `pack` from `camera` and runs until it is closed (Esc, the
+/// window's close button, or [`Options::max_frames`]). `launch` (process start) and `open` (time to map
+/// the pack) go into the start-up report printed to stderr once the first frame is presented.
+///
+/// # Errors
+///
+/// [`ViewerError::NoDisplay`] when the event loop or the window cannot be created (on Linux: neither
+/// `WAYLAND_DISPLAY` nor `DISPLAY` names a display that answers); [`ViewerError::Other`] when the device,
+/// the surface or the pack upload fails, or a screenshot asked for by [`Options::screenshot_after`] cannot
+/// be written.
+pub fn run(
+    pack: Pack<memmap2::Mmap>,
+    settings: RenderSettings,
+    camera: Camera,
+    size: (u32, u32),
+    launch: Instant,
+    open: Duration,
+    options: Options,
+) -> Result<(), ViewerError> {
+    let event_loop = EventLoop::new().map_err(event_loop_error)?;
+    let startup = Startup {
+        pack,
+        settings,
+        camera,
+        size,
+        launch,
+        open,
+        options,
+    };
+    let mut app = App {
+        startup: Some(startup),
+        viewer: None,
+        error: None,
+    };
+    event_loop
+        .run_app(&mut app)
+        .context("running the event loop")?;
+    app.error.map_or(Ok(()), Err)
+}
+
+/// An event loop that cannot be made for want of a display is [`ViewerError::NoDisplay`].
+fn event_loop_error(error: EventLoopError) -> ViewerError {
+    match error {
+        EventLoopError::Os(error) => no_display(&error),
+        EventLoopError::NotSupported(_) => ViewerError::NoDisplay(error.to_string()),
+        other => anyhow::Error::new(other)
+            .context("creating the event loop")
+            .into(),
+    }
+}
+
+/// winit's OS error without the `os error at FILE:LINE: ` that starts its message.
+fn no_display(error: &winit::error::OsError) -> ViewerError {
+    let text = error.to_string();
+    let message = text
+        .strip_prefix("os error at ")
+        .and_then(|rest| rest.split_once(": "))
+        .map_or(text.as_str(), |(_, message)| message);
+    ViewerError::NoDisplay(message.trim_end_matches('.').to_owned())
+}
+
+// --------------------------------------------------------------------------------------------------
+// The event loop: starts the viewer on the first `resumed` and hands it the events.
+
+/// What [`run`] was given, kept until the event loop can create the window.
+struct Startup {
+    pack: Pack<memmap2::Mmap>,
+    settings: RenderSettings,
+    camera: Camera,
+    size: (u32, u32),
+    launch: Instant,
+    open: Duration,
+    options: Options,
+}
+
+struct App {
+    startup: Option<Startup>,
+    viewer: Option<Viewer>,
+    /// The error that ended the event loop.
+    error: Option<ViewerError>,
+}
+
+impl App {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: ViewerError) {
+        self.error = Some(error);
+        event_loop.exit();
+    }
+}
+
+/// Whether the viewer goes on after an event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Flow {
+    Continue,
+    Exit,
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        // Later resumes (mobile platforms) keep the viewer they have.
+        let Some(startup) = self.startup.take() else {
+            return;
+        };
+        match Viewer::new(event_loop, startup) {
+            Ok(viewer) => self.viewer = Some(viewer),
+            Err(error) => self.fail(event_loop, error),
+        }
+    }
+
+    fn window_event(
+        &mut self,
+        event_loop: &ActiveEventLoop,
+        _window: WindowId,
+        event: WindowEvent,
+    ) {
+        let Some(viewer) = &mut self.viewer else {
+            return;
+        };
+        match viewer.window_event(&event) {
+            Ok(Flow::Continue) => {}
+            Ok(Flow::Exit) => event_loop.exit(),
+            Err(error) => self.fail(event_loop, error.into()),
+        }
+    }
+
+    fn device_event(
+        &mut self,
+        _event_loop: &ActiveEventLoop,
+        _device: DeviceId,
+        event: DeviceEvent,
+    ) {
+        if let (Some(viewer), DeviceEvent::MouseMotion { delta }) = (&mut self.viewer, event) {
+            viewer.controls.look(&mut viewer.camera, delta);
+        }
+    }
+
+    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(viewer) = &self.viewer
+            && !viewer.minimised
+        {
+            viewer.window.request_redraw();
+        }
+    }
+}
+
+// --------------------------------------------------------------------------------------------------
+// The viewer: window, surface, device, renderer, overlay and camera.
+
+/// GPU timestamps are read (which waits for the GPU) once per this many frames.
+const TIMING_INTERVAL: u32 = 30;
+
+struct Viewer {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    gpu: Gpu,
+    renderer: Renderer,
+    features: Vec<&'static str>,
+    overlay: Overlay,
+    camera: Camera,
+    controls: Controls,
+    clock: FrameClock,
+    /// The last frame's counts, with the last GPU times read.
+    stats: FrameStats,
+    presented: u32,
+    minimised: bool,
+    options: Options,
+    /// Start-up times, reported once the first frame is presented.
+    launch: Option<Launch>,
+}
+
+impl Viewer {
+    fn new(event_loop: &ActiveEventLoop, startup: Startup) -> Result<Self, ViewerError> {
+        let Startup {
+            pack,
+            settings,
+            camera,
+            size,
+            launch,
+            open,
+            options,
+        } = startup;
+        let attributes = Window::default_attributes()
+            .with_title(&options.title)
+            .with_inner_size(PhysicalSize::new(size.0, size.1));
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .map_err(|error| no_display(&error))?,
+        );
+
+        let start = Instant::now();
+        let instance = instance_with_display(event_loop);
+        let surface = instance
+            .create_surface(window.clone())
+            .context("creating the window surface")?;
+        let gpu = Gpu::new(instance, Some(&surface)).context("creating the GPU device")?;
+        let device = start.elapsed();
+
+        let config = surface_config(&surface, &gpu.adapter, window.inner_size())?;
+        surface.configure(&gpu.device, &config);
+        let renderer = Renderer::new(
+            &gpu,
+            &pack,
+            settings,
+            config.format,
+            (config.width, config.height),
+        )
+        .context("uploading the pack")?;
+        let overlay = Overlay::new(&window, &gpu, config.format);
+        Ok(Viewer {
+            features: renderer.features(),
+            window,
+            surface,
+            config,
+            gpu,
+            renderer,
+            overlay,
+            camera,
+            controls: Controls::default(),
+            clock: FrameClock::new(),
+            stats: FrameStats::default(),
+            presented: 0,
+            minimised: false,
+            options,
+            launch: Some(Launch {
+                at: launch,
+                open,
+                device,
+            }),
+        })
+    }
+
+    fn window_event(&mut self, event: &WindowEvent) -> anyhow::Result<Flow> {
+        let consumed = self.overlay.on_event(&self.window, event);
+        match event {
+            WindowEvent::CloseRequested => return Ok(Flow::Exit),
+            WindowEvent::RedrawRequested => return self.redraw(),
+            WindowEvent::Resized(size) => self.resize(*size),
+            WindowEvent::Focused(false) => self.release_all(),
+            WindowEvent::KeyboardInput { event, .. } => return Ok(self.key(event, consumed)),
+            WindowEvent::MouseInput { state, button, .. } => {
+                self.mouse_button(*button, *state, consumed)
+            }
+            WindowEvent::MouseWheel { delta, .. } if !consumed => self.controls.scroll(*delta),
+            _ => {}
+        }
+        Ok(Flow::Continue)
+    }
+
+    fn key(&mut self, event: &KeyEvent, consumed: bool) -> Flow {
+        let PhysicalKey::Code(code) = event.physical_key else {
+            return Flow::Continue;
+        };
+        let pressed = event.state.is_pressed() && !consumed;
+        self.controls.key(code, pressed);
+        if !pressed || event.repeat {
+            return Flow::Continue;
+        }
+        match code {
+            KeyCode::Escape => return Flow::Exit,
+            KeyCode::F1 | KeyCode::KeyH => self.overlay.visible = !self.overlay.visible,
+            KeyCode::F12 | KeyCode::KeyP => match self.screenshot() {
+                Ok(path) => println!("wrote {}", path.display()),
+                Err(error) => eprintln!("screenshot failed: {error:#}"),
+            },
+            _ => {}
+        }
+        Flow::Continue
+    }
+
+    /// Looking around lasts while the button that started it is held; it does not start over the overlay.
+    fn mouse_button(&mut self, button: MouseButton, state: ElementState, consumed: bool) {
+        let look_button = matches!(button, MouseButton::Left | MouseButton::Right);
+        match (state, self.controls.look_button) {
+            (ElementState::Pressed, None) if look_button && !consumed => {
+                self.controls.look_button = Some(button)
+            }
+            (ElementState::Released, Some(held)) if held == button => {
+                self.controls.look_button = None
+            }
+            _ => return,
+        }
+        self.window
+            .set_cursor_visible(self.controls.look_button.is_none());
+    }
+
+    fn release_all(&mut self) {
+        self.controls.release_all();
+        self.window.set_cursor_visible(true);
+    }
+
+    fn resize(&mut self, size: PhysicalSize<u32>) {
+        self.minimised = size.width == 0 || size.height == 0;
+        if self.minimised {
+            return;
+        }
+        self.config.width = size.width;
+        self.config.height = size.height;
+        self.surface.configure(&self.gpu.device, &self.config);
+        self.renderer.resize(&self.gpu, (size.width, size.height));
+    }
+
+    /// One frame: move the camera, render, draw the overlay on top, present.
+    fn redraw(&mut self) -> anyhow::Result<Flow> {
+        let dt = self.clock.tick();
+        self.controls.fly(&mut self.camera, dt);
+        if self.minimised {
+            return Ok(Flow::Continue);
+        }
+        let Some(frame) = self.acquire()? else {
+            return Ok(Flow::Continue);
+        };
+        let view = frame
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let read_timings = self.presented.is_multiple_of(TIMING_INTERVAL);
+        let mut stats = self
+            .renderer
+            .render(&self.gpu, &self.camera, &view, read_timings);
+        if !read_timings {
+            stats.gpu_passes = std::mem::take(&mut self.stats.gpu_passes);
+        }
+        self.stats = stats;
+        if self.overlay.visible {
+            let hud = Hud {
+                frame_ms: self.clock.smoothed_ms,
+                stats: &self.stats,
+                camera: &self.camera,
+                speed: self.controls.speed,
+                features: &self.features,
+            };
+            self.overlay.draw(
+                &self.window,
+                &self.gpu,
+                &view,
+                (self.config.width, self.config.height),
+                &hud,
+            );
+        }
+        self.window.pre_present_notify();
+        self.gpu.queue.present(frame);
+        self.presented += 1;
+        self.after_present()
+    }
+
+    /// The next surface texture, or `None` to skip this frame (the surface was reconfigured or is hidden).
+    fn acquire(&mut self) -> anyhow::Result<Option<wgpu::SurfaceTexture>> {
+        match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => Ok(Some(frame)),
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                Ok(None)
+            }
+            wgpu::CurrentSurfaceTexture::Outdated => {
+                self.surface.configure(&self.gpu.device, &self.config);
+                Ok(None)
+            }
+            wgpu::CurrentSurfaceTexture::Lost => {
+                self.surface = self
+                    .gpu
+                    .instance
+                    .create_surface(self.window.clone())
+                    .context("recreating the lost window surface")?;
+                self.surface.configure(&self.gpu.device, &self.config);
+                Ok(None)
+            }
+            wgpu::CurrentSurfaceTexture::Validation => Err(anyhow!(
+                "acquiring the next surface texture raised a validation error"
+            )),
+        }
+    }
+
+    /// The start-up report after the first frame, the scripted screenshot, and the frame limit.
+    fn after_present(&mut self) -> anyhow::Result<Flow> {
+        if let Some(launch) = self.launch.take() {
+            eprintln!("{}", launch.report(&self.gpu, &self.renderer));
+            eprintln!(
+                "surface: {}x{} {:?}, {:?}",
+                self.config.width, self.config.height, self.config.format, self.config.present_mode
+            );
+        }
+        if self.options.screenshot_after == Some(self.presented) {
+            println!("wrote {}", self.screenshot()?.display());
+        }
+        let done = self
+            .options
+            .max_frames
+            .is_some_and(|frames| self.presented >= frames);
+        Ok(if done { Flow::Exit } else { Flow::Continue })
+    }
+
+    /// Renders the current view offscreen (no overlay) and writes it to `screenshot-<unix time>.png`.
+    fn screenshot(&mut self) -> anyhow::Result<PathBuf> {
+        let (width, height) = self.renderer.size();
+        let texture = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("window.screenshot"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: self.config.format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        self.renderer.render(
+            &self.gpu,
+            &self.camera,
+            &texture.create_view(&wgpu::TextureViewDescriptor::default()),
+            false,
+        );
+        let mut rgba8 = capture::read_texture(&self.gpu, &texture, 4);
+        if self.config.format == wgpu::TextureFormat::Bgra8UnormSrgb {
+            rgba8.chunks_exact_mut(4).for_each(|texel| texel.swap(0, 2));
+        }
+        let time = SystemTime::now()
+            .duration_since(UNIX_EPOCH)
+            .context("the system clock is before 1970")?;
+        let path = PathBuf::from(format!("screenshot-{}.png", time.as_secs()));
+        capture::write_png(&path, width, height, &rgba8)
+            .with_context(|| format!("writing {}", path.display()))?;
+        Ok(path)
+    }
+}
+
+/// The backends of [`crate::gpu::new_instance`], connected to the event loop's display (wgpu wants it
+/// at instance creation where presenting needs it; Vulkan, Metal and DX12 ignore it).
+fn instance_with_display(event_loop: &ActiveEventLoop) -> wgpu::Instance {
+    let backends = crate::gpu::instance_backends();
+    let display = Box::new(event_loop.owned_display_handle());
+    wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends,
+        ..wgpu::InstanceDescriptor::new_with_display_handle(display)
+    })
+}
+
+/// An sRGB format (the renderer writes display-referred values and lets the target encode them), vsync.
+fn surface_config(
+    surface: &wgpu::Surface<'_>,
+    adapter: &wgpu::Adapter,
+    size: PhysicalSize<u32>,
+) -> anyhow::Result<wgpu::SurfaceConfiguration> {
+    let caps = surface.get_capabilities(adapter);
+    let preferred = [
+        wgpu::TextureFormat::Rgba8UnormSrgb,
+        wgpu::TextureFormat::Bgra8UnormSrgb,
+    ];
+    let format = preferred
+        .into_iter()
+        .find(|format| caps.formats.contains(format))
+        .or_else(|| {
+            caps.formats
+                .iter()
+                .copied()
+                .find(|format| format.is_srgb() && format.block_copy_size(None) == Some(4))
+        })
+        .with_context(|| {
+            format!(
+                "the window surface offers no 8-bit sRGB format (it offers {:?})",
+                caps.formats
+            )
+        })?;
+    Ok(wgpu::SurfaceConfiguration {
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        format,
+        color_space: wgpu::SurfaceColorSpace::Auto,
+        width: size.width.max(1),
+        height: size.height.max(1),
+        present_mode: wgpu::PresentMode::AutoVsync,
+        desired_maximum_frame_latency: 2,
+        alpha_mode: wgpu::CompositeAlphaMode::Auto,
+        view_formats: Vec::new(),
+    })
+}
+
+/// Frame time, smoothed for display.
+struct FrameClock {
+    last: Instant,
+    /// Exponential moving average of the frame time, milliseconds.
+    smoothed_ms: f32,
+}
+
+impl FrameClock {
+    /// Weight of the newest frame in the average.
+    const SMOOTHING: f32 = 0.1;
+    /// Longest step the camera takes at once, seconds (a stall does not fling it away).
+    const MAX_STEP: f32 = 0.1;
+
+    fn new() -> Self {
+        FrameClock {
+            last: Instant::now(),
+            smoothed_ms: 0.0,
+        }
+    }
+
+    /// Seconds since the last tick, at most [`FrameClock::MAX_STEP`].
+    fn tick(&mut self) -> f32 {
+        let now = Instant::now();
+        let dt = now.duration_since(self.last).as_secs_f32();
+        self.last = now;
+        let ms = dt * 1e3;
+        self.smoothed_ms = if self.smoothed_ms == 0.0 {
+            ms
+        } else {
+            self.smoothed_ms + (ms - self.smoothed_ms) * Self::SMOOTHING
+        };
+        dt.min(Self::MAX_STEP)
+    }
+}
+
+// --------------------------------------------------------------------------------------------------
+// The free-fly camera controls.
+
+/// Held keys and buttons, and the flying speed.
+struct Controls {
+    held: HashSet<KeyCode>,
+    /// The mouse button held for looking around.
+    look_button: Option<MouseButton>,
+    /// Base flying speed, metres per second.
+    speed: f32,
+}
+
+impl Default for Controls {
+    fn default() -> Self {
+        Controls {
+            held: HashSet::new(),
+            look_button: None,
+            speed: 4.0,
+        }
+    }
+}
+
+impl Controls {
+    /// Degrees per pixel of mouse motion.
+    const LOOK_SENSITIVITY: f64 = 0.15;
+    /// Speed factor per mouse-wheel notch.
+    const SPEED_STEP: f32 = 1.25;
+    const SPEED_RANGE: (f32, f32) = (0.05, 5000.0);
+    /// Speed factor while Shift is held.
+    const BOOST: f32 = 5.0;
+    /// Pixels of a touchpad scroll counted as one notch.
+    const PIXELS_PER_NOTCH: f64 = 40.0;
+
+    fn key(&mut self, code: KeyCode, pressed: bool) {
+        if pressed {
+            self.held.insert(code);
+        } else {
+            self.held.remove(&code);
+        }
+    }
+
+    fn release_all(&mut self) {
+        self.held.clear();
+        self.look_button = None;
+    }
+
+    /// Turns the camera by a mouse motion while a look button is held; right and up turn right and up.
+    fn look(&self, camera: &mut Camera, (dx, dy): (f64, f64)) {
+        if self.look_button.is_none() {
+            return;
+        }
+        camera.yaw = (f64::from(camera.yaw) - dx * Self::LOOK_SENSITIVITY).rem_euclid(360.0) as f32;
+        camera.pitch =
+            (f64::from(camera.pitch) - dy * Self::LOOK_SENSITIVITY).clamp(-90.0, 90.0) as f32;
+    }
+
+    fn scroll(&mut self, delta: MouseScrollDelta) {
+        let notches = match delta {
+            MouseScrollDelta::LineDelta(_, y) => y,
+            MouseScrollDelta::PixelDelta(position) => (position.y / Self::PIXELS_PER_NOTCH) as f32,
+        };
+        let (min, max) = Self::SPEED_RANGE;
+        self.speed = (self.speed * Self::SPEED_STEP.powf(notches)).clamp(min, max);
+    }
+
+    /// Moves the camera for `dt` seconds of the held keys.
+    fn fly(&self, camera: &mut Camera, dt: f32) {
+        let held = |codes: &[KeyCode]| codes.iter().any(|code| self.held.contains(code));
+        let axis = |plus: &[KeyCode], minus: &[KeyCode]| {
+            f32::from(u8::from(held(plus))) - f32::from(u8::from(held(minus)))
+        };
+        let direction = camera.forward() * axis(&[KeyCode::KeyW], &[KeyCode::KeyS])
+            + camera.right() * axis(&[KeyCode::KeyD], &[KeyCode::KeyA])
+            + Vec3::Y
+                * axis(
+                    &[KeyCode::KeyE, KeyCode::Space],
+                    &[KeyCode::KeyQ, KeyCode::ControlLeft, KeyCode::ControlRight],
+                );
+        let boost = if held(&[KeyCode::ShiftLeft, KeyCode::ShiftRight]) {
+            Self::BOOST
+        } else {
+            1.0
+        };
+        camera.position += (direction.normalize_or_zero() * self.speed * boost * dt).as_dvec3();
+    }
+}
+
+// --------------------------------------------------------------------------------------------------
+// The egui overlay.
+
+/// The key help shown in the overlay (the table in the module documentation).
+const KEY_HELP: [&str; 8] = [
+    "W A S D: fly",
+    "E / Space, Q / Ctrl: up, down",
+    "Shift: x5 speed",
+    "right or left mouse: look",
+    "wheel: speed",
+    "F1 / H: overlay",
+    "F12 / P: screenshot",
+    "Esc: close",
+];
+
+/// System monospace fonts for the overlay, the first that exists wins: egui 0.38 ships fonts only with its
+/// `default_fonts` feature, whose crate (`epaint_default_fonts` 0.38) the registry here lacks.
+const FONT_PATHS: [&str; 7] = [
+    "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf",
+    "/usr/share/fonts/TTF/DejaVuSansMono.ttf",
+    "/usr/share/fonts/dejavu-sans-mono-fonts/DejaVuSansMono.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationMono-Regular.ttf",
+    "/usr/share/fonts/truetype/noto/NotoSansMono-Regular.ttf",
+    "/System/Library/Fonts/Menlo.ttc",
+    "C:\\Windows\\Fonts\\consola.ttf",
+];
+
+/// Gives `ctx` the first of [`FONT_PATHS`] for all its text, or warns that the overlay will show no text.
+fn install_font(ctx: &egui::Context) {
+    let Some((path, bytes)) = FONT_PATHS
+        .iter()
+        .find_map(|path| Some((path, std::fs::read(path).ok()?)))
+    else {
+        eprintln!(
+            "warning: the overlay found none of its fonts ({}), so it shows no text",
+            FONT_PATHS.join(", ")
+        );
+        return;
+    };
+    let families = [egui::FontFamily::Proportional, egui::FontFamily::Monospace].map(|family| {
+        egui::InsertFontFamily {
+            family,
+            priority: egui::FontPriority::Highest,
+        }
+    });
+    ctx.add_font(egui::FontInsert::new(
+        path,
+        egui::FontData::from_owned(bytes),
+        families.to_vec(),
+    ));
+}
+
+/// egui drawn over the frame, into the same surface texture.
+struct Overlay {
+    visible: bool,
+    state: egui_winit::State,
+    renderer: egui_wgpu::Renderer,
+}
+
+/// What the overlay shows.
+struct Hud<'a> {
+    frame_ms: f32,
+    stats: &'a FrameStats,
+    camera: &'a Camera,
+    speed: f32,
+    features: &'a [&'static str],
+}
+
+impl Overlay {
+    fn new(window: &Window, gpu: &Gpu, format: wgpu::TextureFormat) -> Self {
+        let ctx = egui::Context::default();
+        install_font(&ctx);
+        let max_texture_side = gpu.device.limits().max_texture_dimension_2d as usize;
+        let state = egui_winit::State::new(
+            ctx,
+            egui::ViewportId::ROOT,
+            window,
+            Some(window.scale_factor() as f32),
+            window.theme(),
+            Some(max_texture_side),
+        );
+        let renderer =
+            egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
+        Overlay {
+            visible: true,
+            state,
+            renderer,
+        }
+    }
+
+    /// Passes `event` to egui while the overlay is shown; true when egui wants it for itself.
+    fn on_event(&mut self, window: &Window, event: &WindowEvent) -> bool {
+        self.visible && self.state.on_window_event(window, event).consumed
+    }
+
+    /// Runs the overlay UI and draws it over `target` (which holds the frame) with its own encoder.
+    fn draw(
+        &mut self,
+        window: &Window,
+        gpu: &Gpu,
+        target: &wgpu::TextureView,
+        (width, height): (u32, u32),
+        hud: &Hud<'_>,
+    ) {
+        let input = self.state.take_egui_input(window);
+        let ctx = self.state.egui_ctx().clone();
+        let mut output = ctx.run_pass(input, |ctx| hud.show(ctx));
+        self.state
+            .handle_platform_output(window, output.platform_output);
+        let jobs = ctx.tessellate(output.shapes, output.pixels_per_point);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [width, height],
+            pixels_per_point: output.pixels_per_point,
+        };
+        // egui 0.38 panics (in debug builds) when a `TexturesDelta` is dropped with deltas left in it.
+        for (id, deltas) in output.textures_delta.set.drain() {
+            for delta in deltas {
+                self.renderer
+                    .update_texture(&gpu.device, &gpu.queue, id, &delta);
+            }
+        }
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("overlay"),
+            });
+        let commands =
+            self.renderer
+                .update_buffers(&gpu.device, &gpu.queue, &mut encoder, &jobs, &screen);
+        let mut pass = encoder
+            .begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("overlay"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            })
+            .forget_lifetime();
+        self.renderer.render(&mut pass, &jobs, &screen);
+        drop(pass);
+        gpu.queue
+            .submit(commands.into_iter().chain([encoder.finish()]));
+        for id in output.textures_delta.free.drain() {
+            self.renderer.free_texture(&id);
+        }
+    }
+}
+
+impl Hud<'_> {
+    /// Points; longer lines wrap.
+    const WIDTH: f32 = 230.0;
+
+    fn show(&self, ctx: &egui::Context) {
+        egui::Window::new("viewer")
+            .default_pos([8.0, 8.0])
+            .default_width(Self::WIDTH)
+            .resizable(false)
+            .show(ctx, |ui| {
+                let fps = if self.frame_ms > 0.0 {
+                    1e3 / self.frame_ms
+                } else {
+                    0.0
+                };
+                ui.label(format!("frame {:.2} ms ({fps:.0} FPS)", self.frame_ms));
+                ui.label(format!(
+                    "{} draws, {} triangles",
+                    self.stats.draws, self.stats.triangles
+                ));
+                ui.separator();
+                if self.stats.gpu_passes.is_empty() {
+                    ui.label("GPU: no timestamps");
+                }
+                for (pass, ms) in &self.stats.gpu_passes {
+                    ui.label(format!("GPU {pass}: {ms:.2} ms"));
+                }
+                ui.separator();
+                let p = self.camera.position;
+                ui.label(format!("position {:.2}, {:.2}, {:.2} m", p.x, p.y, p.z));
+                ui.label(format!(
+                    "yaw {:.1}°, pitch {:.1}°",
+                    self.camera.yaw, self.camera.pitch
+                ));
+                ui.label(format!("speed {:.2} m/s", self.speed));
+                ui.separator();
+                ui.label(format!("features: {}", self.features.join(", ")));
+                egui::CollapsingHeader::new("keys").show(ui, |ui| {
+                    for line in KEY_HELP {
+                        ui.label(line);
+                    }
+                });
+            });
+    }
 }

@@ -43,12 +43,25 @@ unsafe impl GlobalAlloc for Counting {
 static ALLOCATOR: Counting = Counting;
 
 /// Loads `pack` into a renderer with the allocator watching; the largest heap allocation made.
-fn load_watched(gpu: &runtime::Gpu, pack: &runtime::Pack<memmap2::Mmap>) -> (runtime::scene::UploadStats, u64) {
+fn load_watched(
+    gpu: &runtime::Gpu,
+    pack: &runtime::Pack<memmap2::Mmap>,
+) -> (runtime::scene::UploadStats, u64) {
     LARGEST.store(0, Ordering::SeqCst);
     TRACKING.store(true, Ordering::SeqCst);
-    let renderer = runtime::Renderer::new(gpu, pack, runtime::RenderSettings::default(), runtime::headless::OUTPUT_FORMAT, (64, 64)).unwrap();
+    let renderer = runtime::Renderer::new(
+        gpu,
+        pack,
+        runtime::RenderSettings::default(),
+        runtime::headless::OUTPUT_FORMAT,
+        (64, 64),
+    )
+    .unwrap();
     TRACKING.store(false, Ordering::SeqCst);
-    (renderer.upload_stats(), LARGEST.load(Ordering::SeqCst) as u64)
+    (
+        renderer.upload_stats(),
+        LARGEST.load(Ordering::SeqCst) as u64,
+    )
 }
 
 /// A pack with large blobs: a mesh of 2^17 vertices (6 MiB) and a 2048x2048 BC4 texture (2 MiB at
@@ -73,26 +86,50 @@ fn large_pack(dir: &std::path::Path) -> runtime::Pack<memmap2::Mmap> {
         size /= 2;
     }
     let texture_blob = writer.add_blob(&vec![0u8; offset as usize]).unwrap();
-    let mut manifest = Manifest { generator: "upload test".into(), ..Manifest::default() };
+    let mut manifest = Manifest {
+        generator: "upload test".into(),
+        ..Manifest::default()
+    };
     manifest.meshes.push(pack::Mesh {
         name: "large".into(),
         vertex_blob,
         index_blob,
         index_format: IndexFormat::U32,
-        submeshes: vec![pack::SubMesh { base_vertex: 0, vertex_count: vertices.len() as u32, first_index: 0, index_count: indices.len() as u32, aabb_min: [0.0; 3], aabb_max: [0.0; 3] }],
+        submeshes: vec![pack::SubMesh {
+            base_vertex: 0,
+            vertex_count: vertices.len() as u32,
+            first_index: 0,
+            index_count: indices.len() as u32,
+            aabb_min: [0.0; 3],
+            aabb_max: [0.0; 3],
+        }],
         aabb_min: [0.0; 3],
         aabb_max: [0.0; 3],
     });
-    manifest.textures.push(pack::Texture { name: "large".into(), format: TextureFormat::Bc4RUnorm, width: 2048, height: 2048, has_alpha: false, blob: texture_blob, mips });
+    manifest.textures.push(pack::Texture {
+        name: "large".into(),
+        format: TextureFormat::Bc4RUnorm,
+        width: 2048,
+        height: 2048,
+        has_alpha: false,
+        blob: texture_blob,
+        mips,
+    });
     manifest.materials.push(pack::Material {
         name: "large".into(),
-        occlusion: Some(pack::TextureChannel { texture: 0, channel: 0 }),
+        occlusion: Some(pack::TextureChannel {
+            texture: 0,
+            channel: 0,
+        }),
         ..pack::Material::default()
     });
     manifest.objects.push(pack::Object {
         name: "large".into(),
         world_from_object: glam::Mat4::IDENTITY.to_cols_array(),
-        mesh: Some(pack::MeshInstance { mesh: 0, materials: vec![0] }),
+        mesh: Some(pack::MeshInstance {
+            mesh: 0,
+            materials: vec![0],
+        }),
         lights: Vec::new(),
         deferred: true,
     });
@@ -103,7 +140,11 @@ fn large_pack(dir: &std::path::Path) -> runtime::Pack<memmap2::Mmap> {
 fn blob_bytes(pack: &runtime::Pack<memmap2::Mmap>) -> (Vec<u64>, Vec<u64>) {
     let m = pack.manifest();
     let blob_len = |b: u32| m.blobs[b as usize].length;
-    let meshes = m.meshes.iter().flat_map(|mesh| [blob_len(mesh.vertex_blob), blob_len(mesh.index_blob)]).collect();
+    let meshes = m
+        .meshes
+        .iter()
+        .flat_map(|mesh| [blob_len(mesh.vertex_blob), blob_len(mesh.index_blob)])
+        .collect();
     let textures = m.textures.iter().map(|t| blob_len(t.blob)).collect();
     (meshes, textures)
 }
@@ -118,12 +159,26 @@ fn upload_sends_the_blob_bytes_without_a_heap_copy() {
     let dir = tempfile::tempdir().unwrap();
     let mut largest_allocations = Vec::new();
     let mut smallest_large_blob = 0;
-    for (name, pack) in [("demo", common::demo_pack()), ("large", large_pack(dir.path()))] {
+    for (name, pack) in [
+        ("demo", common::demo_pack()),
+        ("large", large_pack(dir.path())),
+    ] {
         let (meshes, textures) = blob_bytes(&pack);
         let (uploaded, largest) = load_watched(gpu, &pack);
-        assert_eq!(uploaded.mesh_bytes, meshes.iter().sum::<u64>(), "{name}: mesh bytes uploaded differ from the mesh blobs");
-        assert_eq!(uploaded.texture_bytes, textures.iter().sum::<u64>(), "{name}: texture bytes uploaded differ from the texture blobs");
-        largest_allocations.push(format!("{name} pack {largest} bytes (blobs {} bytes)", uploaded.mesh_bytes + uploaded.texture_bytes));
+        assert_eq!(
+            uploaded.mesh_bytes,
+            meshes.iter().sum::<u64>(),
+            "{name}: mesh bytes uploaded differ from the mesh blobs"
+        );
+        assert_eq!(
+            uploaded.texture_bytes,
+            textures.iter().sum::<u64>(),
+            "{name}: texture bytes uploaded differ from the texture blobs"
+        );
+        largest_allocations.push(format!(
+            "{name} pack {largest} bytes (blobs {} bytes)",
+            uploaded.mesh_bytes + uploaded.texture_bytes
+        ));
         smallest_large_blob = meshes.iter().chain(&textures).copied().min().unwrap();
         if name == "large" {
             assert!(
@@ -132,5 +187,8 @@ fn upload_sends_the_blob_bytes_without_a_heap_copy() {
             );
         }
     }
-    eprintln!("largest heap allocation while loading: {}; the large pack's smallest blob {smallest_large_blob} bytes", largest_allocations.join(", "));
+    eprintln!(
+        "largest heap allocation while loading: {}; the large pack's smallest blob {smallest_large_blob} bytes",
+        largest_allocations.join(", ")
+    );
 }

@@ -153,11 +153,15 @@ fn import_camera(
     let fov_y = match (&json.type_, &json.perspective) {
         (Checked::Valid(Type::Perspective), Some(perspective)) => perspective.yfov.to_degrees(),
         (Checked::Valid(Type::Orthographic), _) => {
-            model.warnings.push(format!("camera \"{name}\" is orthographic; only perspective cameras are kept"));
+            model.warnings.push(format!(
+                "camera \"{name}\" is orthographic; only perspective cameras are kept"
+            ));
             return;
         }
         _ => {
-            model.warnings.push(format!("camera \"{name}\" has no perspective projection; left out"));
+            model.warnings.push(format!(
+                "camera \"{name}\" has no perspective projection; left out"
+            ));
             return;
         }
     };
@@ -167,7 +171,11 @@ fn import_camera(
         ));
         return;
     }
-    model.cameras.push(ModelCamera { name, model_from_camera, fov_y });
+    model.cameras.push(ModelCamera {
+        name,
+        model_from_camera,
+        fov_y,
+    });
 }
 
 /// `gltf::Gltf::from_slice`, with two inputs that crash gltf 1.4 refused first: a GLB header whose

@@ -274,9 +274,13 @@ fn validate_manifest(m: &Manifest, blob_limit: u64) -> Result<()> {
             .map_err(|e| invalid(format!("object {i} ({}): {e}", object.name)))?;
     }
     for (i, camera) in m.cameras.iter().enumerate() {
-        validate_camera(camera).map_err(|e| invalid(format!("camera {i} ({}): {e}", camera.name)))?;
+        validate_camera(camera)
+            .map_err(|e| invalid(format!("camera {i} ({}): {e}", camera.name)))?;
         if m.cameras[..i].iter().any(|c| c.name == camera.name) {
-            return Err(invalid(format!("camera {i}: the name \"{}\" is used twice", camera.name)));
+            return Err(invalid(format!(
+                "camera {i}: the name \"{}\" is used twice",
+                camera.name
+            )));
         }
     }
     Ok(())
@@ -289,7 +293,10 @@ fn validate_camera(c: &super::Camera) -> std::result::Result<(), String> {
         return Err(format!("pitch {} is outside [-90, 90] degrees", c.pitch));
     }
     if !(c.fov_y > 0.0 && c.fov_y < 180.0) {
-        return Err(format!("field of view {} is outside (0, 180) degrees", c.fov_y));
+        return Err(format!(
+            "field of view {} is outside (0, 180) degrees",
+            c.fov_y
+        ));
     }
     Ok(())
 }

@@ -220,7 +220,13 @@ fn blob_corruption_is_caught_by_verify() {
 }
 
 fn camera(name: &str) -> Camera {
-    Camera { name: name.into(), position: [0.0, 1.0, 2.0], yaw: 30.0, pitch: -10.0, fov_y: 45.0 }
+    Camera {
+        name: name.into(),
+        position: [0.0, 1.0, 2.0],
+        yaw: 30.0,
+        pitch: -10.0,
+        fov_y: 45.0,
+    }
 }
 
 #[test]
@@ -295,15 +301,30 @@ fn semantic_errors_name_the_problem() {
             "not unit length",
         ),
         (
-            Box::new(|m| m.cameras.push(Camera { pitch: 91.0, ..camera("a") })),
+            Box::new(|m| {
+                m.cameras.push(Camera {
+                    pitch: 91.0,
+                    ..camera("a")
+                })
+            }),
             "pitch 91 is outside",
         ),
         (
-            Box::new(|m| m.cameras.push(Camera { fov_y: 0.0, ..camera("a") })),
+            Box::new(|m| {
+                m.cameras.push(Camera {
+                    fov_y: 0.0,
+                    ..camera("a")
+                })
+            }),
             "field of view 0 is outside",
         ),
         (
-            Box::new(|m| m.cameras.push(Camera { position: [f32::INFINITY, 0.0, 0.0], ..camera("a") })),
+            Box::new(|m| {
+                m.cameras.push(Camera {
+                    position: [f32::INFINITY, 0.0, 0.0],
+                    ..camera("a")
+                })
+            }),
             "position is not finite",
         ),
         (

@@ -44,18 +44,26 @@ impl Targets {
             device
                 .create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
-                    size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                    size: wgpu::Extent3d {
+                        width,
+                        height,
+                        depth_or_array_layers: 1,
+                    },
                     mip_level_count: 1,
                     sample_count: 1,
                     dimension: wgpu::TextureDimension::D2,
                     format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
                     view_formats: &[],
                 })
                 .create_view(&Default::default())
         };
         Targets {
-            color: COLOR_FORMATS.iter().map(|&(label, format)| make(label, format)).collect(),
+            color: COLOR_FORMATS
+                .iter()
+                .map(|&(label, format)| make(label, format))
+                .collect(),
             depth: make("gbuffer.depth", DEPTH_FORMAT),
         }
     }
@@ -70,7 +78,11 @@ pub fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, scene: &GpuScene, draws: &[D
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
         pass.set_index_buffer(mesh.indices.slice(..), mesh.index_format);
         let indices = sub.first_index..sub.first_index + sub.index_count;
-        pass.draw_indexed(indices, sub.base_vertex as i32, draw.object..draw.object + 1);
+        pass.draw_indexed(
+            indices,
+            sub.base_vertex as i32,
+            draw.object..draw.object + 1,
+        );
     }
 }
 
@@ -80,15 +92,22 @@ pub struct GBuffer {
 }
 
 impl GBuffer {
-    pub fn new(device: &wgpu::Device, frame_layout: &wgpu::BindGroupLayout, scene: &GpuScene, size: (u32, u32)) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        scene: &GpuScene,
+        size: (u32, u32),
+    ) -> Self {
         let module = Program::gbuffer().module(device);
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("gbuffer"),
             bind_group_layouts: &[Some(frame_layout), Some(&scene.material_layout)],
             immediate_size: 0,
         });
-        let targets: Vec<Option<wgpu::ColorTargetState>> =
-            COLOR_FORMATS.iter().map(|&(_, format)| Some(format.into())).collect();
+        let targets: Vec<Option<wgpu::ColorTargetState>> = COLOR_FORMATS
+            .iter()
+            .map(|&(_, format)| Some(format.into()))
+            .collect();
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("gbuffer"),
             layout: Some(&layout),
@@ -110,7 +129,10 @@ impl GBuffer {
             multiview_mask: None,
             cache: None,
         });
-        GBuffer { pipeline, targets: Targets::new(device, size) }
+        GBuffer {
+            pipeline,
+            targets: Targets::new(device, size),
+        }
     }
 
     pub fn resize(&mut self, device: &wgpu::Device, size: (u32, u32)) {
@@ -133,7 +155,10 @@ impl GBuffer {
                     view,
                     depth_slice: None,
                     resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
                 })
             })
             .collect();
@@ -142,7 +167,10 @@ impl GBuffer {
             color_attachments: &attachments,
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &self.targets.depth,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Store }),
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Store,
+                }),
                 stencil_ops: None,
             }),
             timestamp_writes: timestamps,
@@ -158,7 +186,12 @@ impl GBuffer {
 /// Triangle lists, counter-clockwise front faces; no culling, because glTF's double-sided materials and
 /// the original's open meshes are both common and the G-buffer flips back-face normals.
 pub fn mesh_primitive() -> wgpu::PrimitiveState {
-    wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleList, front_face: wgpu::FrontFace::Ccw, cull_mode: None, ..Default::default() }
+    wgpu::PrimitiveState {
+        topology: wgpu::PrimitiveTopology::TriangleList,
+        front_face: wgpu::FrontFace::Ccw,
+        cull_mode: None,
+        ..Default::default()
+    }
 }
 
 /// Reversed Z: nearer is greater.

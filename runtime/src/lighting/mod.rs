@@ -26,18 +26,32 @@ pub struct Lighting {
 fn hdr_target(device: &wgpu::Device, (width, height): (u32, u32)) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some("lighting.hdr"),
-        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: HDR_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
     })
 }
 
-fn gbuffer_group(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, targets: &Targets) -> wgpu::BindGroup {
-    let mut resources: Vec<wgpu::BindingResource> = targets.color.iter().map(wgpu::BindingResource::TextureView).collect();
+fn gbuffer_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    targets: &Targets,
+) -> wgpu::BindGroup {
+    let mut resources: Vec<wgpu::BindingResource> = targets
+        .color
+        .iter()
+        .map(wgpu::BindingResource::TextureView)
+        .collect();
     resources.push(wgpu::BindingResource::TextureView(&targets.depth));
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("lighting.gbuffer"),
@@ -65,7 +79,12 @@ impl Lighting {
         let deferred = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("lighting.deferred"),
             layout: Some(&layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_fullscreen"), compilation_options: Default::default(), buffers: &[] },
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_fullscreen"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
             primitive: Default::default(),
             depth_stencil: None,
             multisample: Default::default(),
@@ -110,7 +129,14 @@ impl Lighting {
         let hdr = hdr_target(device, size);
         let hdr_view = hdr.create_view(&Default::default());
         let gbuffer_group = gbuffer_group(device, &gbuffer_layout, targets);
-        Lighting { gbuffer_layout, gbuffer_group, deferred, forward, hdr, hdr_view }
+        Lighting {
+            gbuffer_layout,
+            gbuffer_group,
+            deferred,
+            forward,
+            hdr,
+            hdr_view,
+        }
     }
 
     pub fn has_forward(&self) -> bool {
@@ -124,14 +150,22 @@ impl Lighting {
     }
 
     /// The deferred pass over the whole target.
-    pub fn record_deferred(&self, encoder: &mut wgpu::CommandEncoder, frame_group: &wgpu::BindGroup, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) {
+    pub fn record_deferred(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame_group: &wgpu::BindGroup,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("lighting.deferred"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: &self.hdr_view,
                 depth_slice: None,
                 resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
             })],
             depth_stencil_attachment: None,
             timestamp_writes: timestamps,
@@ -153,18 +187,26 @@ impl Lighting {
         depth: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let Some(pipeline) = &self.forward else { return };
+        let Some(pipeline) = &self.forward else {
+            return;
+        };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("lighting.forward"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: &self.hdr_view,
                 depth_slice: None,
                 resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: depth,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store }),
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                }),
                 stencil_ops: None,
             }),
             timestamp_writes: timestamps,

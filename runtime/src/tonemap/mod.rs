@@ -12,16 +12,29 @@ pub struct Tonemap {
     pipeline: wgpu::RenderPipeline,
 }
 
-fn group(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, uniform: &wgpu::Buffer, hdr: &wgpu::TextureView) -> wgpu::BindGroup {
+fn group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniform: &wgpu::Buffer,
+    hdr: &wgpu::TextureView,
+) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("tonemap"),
         layout,
-        entries: &shaders::TONEMAP.bind(&[uniform.as_entire_binding(), wgpu::BindingResource::TextureView(hdr)]),
+        entries: &shaders::TONEMAP.bind(&[
+            uniform.as_entire_binding(),
+            wgpu::BindingResource::TextureView(hdr),
+        ]),
     })
 }
 
 impl Tonemap {
-    pub fn new(gpu: &crate::Gpu, output_format: wgpu::TextureFormat, hdr: &wgpu::TextureView, tonemapper: Tonemapper) -> Self {
+    pub fn new(
+        gpu: &crate::Gpu,
+        output_format: wgpu::TextureFormat,
+        hdr: &wgpu::TextureView,
+        tonemapper: Tonemapper,
+    ) -> Self {
         let device = &gpu.device;
         let layout = shaders::TONEMAP.create(device, wgpu::ShaderStages::FRAGMENT);
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
@@ -34,7 +47,14 @@ impl Tonemap {
             Tonemapper::AgX => 0,
             Tonemapper::Clamp => 1,
         };
-        gpu.queue.write_buffer(&uniform, 0, bytemuck::bytes_of(&frame_data::Tonemap { mode: operator, _pad: [0; 3] }));
+        gpu.queue.write_buffer(
+            &uniform,
+            0,
+            bytemuck::bytes_of(&frame_data::Tonemap {
+                mode: operator,
+                _pad: [0; 3],
+            }),
+        );
         let module = Program::tonemap().module(device);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("tonemap"),
@@ -44,7 +64,12 @@ impl Tonemap {
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("tonemap"),
             layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_fullscreen"), compilation_options: Default::default(), buffers: &[] },
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_fullscreen"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
             primitive: Default::default(),
             depth_stencil: None,
             multisample: Default::default(),
@@ -58,21 +83,34 @@ impl Tonemap {
             cache: None,
         });
         let group = group(device, &layout, &uniform, hdr);
-        Tonemap { layout, group, uniform, pipeline }
+        Tonemap {
+            layout,
+            group,
+            uniform,
+            pipeline,
+        }
     }
 
     pub fn resize(&mut self, device: &wgpu::Device, hdr: &wgpu::TextureView) {
         self.group = group(device, &self.layout, &self.uniform, hdr);
     }
 
-    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, output: &wgpu::TextureView, timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>) {
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        output: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("tonemap"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: output,
                 depth_slice: None,
                 resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
             })],
             depth_stencil_attachment: None,
             timestamp_writes: timestamps,

@@ -4,7 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use formats::pack::{self, Light, LightKind, Manifest, Material, Mesh, MeshInstance, Object, Pack, PackWriter, Vertex};
+use formats::pack::{
+    self, Light, LightKind, Manifest, Material, Mesh, MeshInstance, Object, Pack, PackWriter,
+    Vertex,
+};
 use formats::scene::Shape;
 use glam::{Mat4, Vec3};
 use runtime::{Camera, Gpu, RenderSettings, Renderer, headless};
@@ -15,7 +18,9 @@ pub fn gpu() -> Option<&'static Gpu> {
     static GPU: std::sync::OnceLock<Result<Gpu, String>> = std::sync::OnceLock::new();
     match GPU.get_or_init(|| Gpu::headless().map_err(|e| e.to_string())) {
         Ok(gpu) => Some(gpu),
-        Err(e) if std::env::var_os("CI").is_some() => panic!("CI must have a GPU adapter (lavapipe): {e}"),
+        Err(e) if std::env::var_os("CI").is_some() => {
+            panic!("CI must have a GPU adapter (lavapipe): {e}")
+        }
         Err(e) => {
             eprintln!("no GPU, test not run: {e}");
             None
@@ -34,17 +39,30 @@ pub struct Item {
 /// Writes a pack of `items` and `lights` (each light at a world position) into `dir`.
 pub fn build_pack(dir: &Path, items: &[Item], lights: &[(Vec3, Light)]) -> Pack<memmap2::Mmap> {
     static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let path = dir.join(format!("test-{}.pack", COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)));
+    let path = dir.join(format!(
+        "test-{}.pack",
+        COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    ));
     let mut writer = PackWriter::create(&path).unwrap();
-    let mut manifest = Manifest { generator: "runtime tests".into(), ..Manifest::default() };
+    let mut manifest = Manifest {
+        generator: "runtime tests".into(),
+        ..Manifest::default()
+    };
     for (i, item) in items.iter().enumerate() {
         let primitive = bake::mesh::shapes::primitive(item.shape).expect("a shape with triangles");
         let built = bake::mesh::build(vec![primitive]).unwrap();
         let sub = &built[0];
-        let vertex_blob = writer.add_blob(bytemuck::cast_slice::<Vertex, u8>(&sub.vertices)).unwrap();
+        let vertex_blob = writer
+            .add_blob(bytemuck::cast_slice::<Vertex, u8>(&sub.vertices))
+            .unwrap();
         let indices: Vec<u32> = sub.indices.clone();
         let index_blob = writer.add_blob(bytemuck::cast_slice(&indices)).unwrap();
-        let (lo, hi) = sub.vertices.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), v| (lo.min(v.position.into()), hi.max(v.position.into())));
+        let (lo, hi) = sub
+            .vertices
+            .iter()
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v.position.into()), hi.max(v.position.into()))
+            });
         manifest.meshes.push(Mesh {
             name: format!("mesh{i}"),
             vertex_blob,
@@ -61,11 +79,17 @@ pub fn build_pack(dir: &Path, items: &[Item], lights: &[(Vec3, Light)]) -> Pack<
             aabb_min: lo.into(),
             aabb_max: hi.into(),
         });
-        manifest.materials.push(Material { name: format!("material{i}"), ..item.material.clone() });
+        manifest.materials.push(Material {
+            name: format!("material{i}"),
+            ..item.material.clone()
+        });
         manifest.objects.push(Object {
             name: format!("item{i}"),
             world_from_object: item.world_from_object.to_cols_array(),
-            mesh: Some(MeshInstance { mesh: i as u32, materials: vec![i as u32] }),
+            mesh: Some(MeshInstance {
+                mesh: i as u32,
+                materials: vec![i as u32],
+            }),
             lights: Vec::new(),
             deferred: item.deferred,
         });
@@ -85,7 +109,12 @@ pub fn build_pack(dir: &Path, items: &[Item], lights: &[(Vec3, Light)]) -> Pack<
 
 /// A plain material: base colour, metallic and roughness factors, no textures.
 pub fn material(base: f32, metallic: f32, roughness: f32) -> Material {
-    Material { base_color_factor: [base, base, base, 1.0], metallic_factor: metallic, roughness_factor: roughness, ..Material::default() }
+    Material {
+        base_color_factor: [base, base, base, 1.0],
+        metallic_factor: metallic,
+        roughness_factor: roughness,
+        ..Material::default()
+    }
 }
 
 /// Settings where the HDR target holds radiance in nits unscaled (exposure 1) and nothing is lit
@@ -98,7 +127,13 @@ pub fn unit_exposure(ambient: f32) -> RenderSettings {
     }
 }
 
-pub fn render(gpu: &Gpu, pack: &Pack<memmap2::Mmap>, settings: RenderSettings, camera: &Camera, size: (u32, u32)) -> headless::Frame {
+pub fn render(
+    gpu: &Gpu,
+    pack: &Pack<memmap2::Mmap>,
+    settings: RenderSettings,
+    camera: &Camera,
+    size: (u32, u32),
+) -> headless::Frame {
     let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, size).unwrap();
     headless::render(gpu, &mut renderer, camera, 1)
 }
@@ -108,8 +143,12 @@ pub fn demo_pack() -> Pack<memmap2::Mmap> {
     static BAKED: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     let path = BAKED.get_or_init(|| {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{}-demo.pack", env!("CARGO_CRATE_NAME")));
-        let options = bake::BakeOptions { quality: bake::Quality::Fast, ..Default::default() };
+        let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("{}-demo.pack", env!("CARGO_CRATE_NAME")));
+        let options = bake::BakeOptions {
+            quality: bake::Quality::Fast,
+            ..Default::default()
+        };
         bake::bake(&root.join("assets_src/demo/scene.json"), &out, &options).unwrap();
         out
     });
@@ -119,24 +158,48 @@ pub fn demo_pack() -> Pack<memmap2::Mmap> {
 impl Item {
     /// A deferred object.
     pub fn new(shape: Shape, world_from_object: Mat4, material: Material) -> Self {
-        Item { shape, world_from_object, material, deferred: true }
+        Item {
+            shape,
+            world_from_object,
+            material,
+            deferred: true,
+        }
     }
 }
 
 /// A directional light of colour (1, 1, 1) travelling along `direction`.
 pub fn sun(direction: Vec3) -> (Vec3, Light) {
-    (Vec3::ZERO, Light { color: [1.0; 3], kind: LightKind::Directional { direction: direction.normalize().to_array() } })
+    (
+        Vec3::ZERO,
+        Light {
+            color: [1.0; 3],
+            kind: LightKind::Directional {
+                direction: direction.normalize().to_array(),
+            },
+        },
+    )
 }
 
 /// A point light of colour (1, 1, 1) at `position`.
 pub fn point_light(position: Vec3) -> (Vec3, Light) {
-    (position, Light { color: [1.0; 3], kind: LightKind::Point })
+    (
+        position,
+        Light {
+            color: [1.0; 3],
+            kind: LightKind::Point,
+        },
+    )
 }
 
 /// The camera-relative ray through the centre of pixel (x, y), as a unit world direction.
 pub fn pixel_ray(camera: &Camera, size: (u32, u32), x: u32, y: u32) -> glam::DVec3 {
-    let clip_from_world = camera.clip_from_world(size.0 as f32 / size.1 as f32).as_dmat4();
-    let ndc = glam::DVec2::new((f64::from(x) + 0.5) / f64::from(size.0) * 2.0 - 1.0, 1.0 - (f64::from(y) + 0.5) / f64::from(size.1) * 2.0);
+    let clip_from_world = camera
+        .clip_from_world(size.0 as f32 / size.1 as f32)
+        .as_dmat4();
+    let ndc = glam::DVec2::new(
+        (f64::from(x) + 0.5) / f64::from(size.0) * 2.0 - 1.0,
+        1.0 - (f64::from(y) + 0.5) / f64::from(size.1) * 2.0,
+    );
     let far = clip_from_world.inverse().project_point3(ndc.extend(0.5));
     far.normalize()
 }

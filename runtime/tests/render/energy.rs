@@ -18,24 +18,54 @@ const SIZE: (u32, u32) = (128, 96);
 fn white_furnace_reflects_what_it_receives() {
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let camera = Camera { position: DVec3::new(0.0, 0.0, 3.0), ..Camera::default() };
-    let sphere = |m| common::build_pack(dir.path(), &[Item::new(Shape::Sphere, Mat4::IDENTITY, m)], &[]);
+    let camera = Camera {
+        position: DVec3::new(0.0, 0.0, 3.0),
+        ..Camera::default()
+    };
+    let sphere = |m| {
+        common::build_pack(
+            dir.path(),
+            &[Item::new(Shape::Sphere, Mat4::IDENTITY, m)],
+            &[],
+        )
+    };
     let settings = common::unit_exposure(1.0);
 
-    let grey = common::render(gpu, &sphere(material(0.25, 0.0, 0.5)), settings.clone(), &camera, SIZE);
-    let inside: Vec<usize> = (0..grey.hdr.len()).filter(|&i| grey.hdr[i][1] < 0.5).collect();
+    let grey = common::render(
+        gpu,
+        &sphere(material(0.25, 0.0, 0.5)),
+        settings.clone(),
+        &camera,
+        SIZE,
+    );
+    let inside: Vec<usize> = (0..grey.hdr.len())
+        .filter(|&i| grey.hdr[i][1] < 0.5)
+        .collect();
     // The sphere's silhouette (radius asin(1/3) at 60 degrees field of view) covers about 19% of the frame.
-    assert!(inside.len() > grey.hdr.len() / 8, "the sphere covers only {} pixels", inside.len());
+    assert!(
+        inside.len() > grey.hdr.len() / 8,
+        "the sphere covers only {} pixels",
+        inside.len()
+    );
 
     const TOLERANCE: f32 = 0.01;
     let mut worst: (f32, f32, f32) = (0.0, 0.0, 0.0);
     for metallic in [0.0, 1.0] {
         for roughness in [0.0, 0.25, 0.5, 0.75, 1.0] {
-            let frame = common::render(gpu, &sphere(material(1.0, metallic, roughness)), settings.clone(), &camera, SIZE);
+            let frame = common::render(
+                gpu,
+                &sphere(material(1.0, metallic, roughness)),
+                settings.clone(),
+                &camera,
+                SIZE,
+            );
             for &i in &inside {
                 for &value in &frame.hdr[i][..3] {
                     let error = (value - 1.0).abs();
-                    assert!(error <= TOLERANCE, "metallic {metallic}, roughness {roughness}: pixel {i} reads {value}, not 1 within {TOLERANCE}");
+                    assert!(
+                        error <= TOLERANCE,
+                        "metallic {metallic}, roughness {roughness}: pixel {i} reads {value}, not 1 within {TOLERANCE}"
+                    );
                     if error > worst.0 {
                         worst = (error, metallic, roughness);
                     }
@@ -43,12 +73,22 @@ fn white_furnace_reflects_what_it_receives() {
             }
         }
     }
-    eprintln!("white furnace: worst deviation {:.2e} (metallic {}, roughness {})", worst.0, worst.1, worst.2);
+    eprintln!(
+        "white furnace: worst deviation {:.2e} (metallic {}, roughness {})",
+        worst.0, worst.1, worst.2
+    );
 }
 
 /// The BRDF of `shaders/common/brdf.wgsl` in f64: Lambert diffuse and GGX / height-correlated Smith /
 /// Schlick specular, times the light's cosine; (diffuse, specular) for a grey base colour.
-fn brdf_cos_f64(base: f64, metallic: f64, roughness: f64, n: DVec3, v: DVec3, l: DVec3) -> (f64, f64) {
+fn brdf_cos_f64(
+    base: f64,
+    metallic: f64,
+    roughness: f64,
+    n: DVec3,
+    v: DVec3,
+    l: DVec3,
+) -> (f64, f64) {
     let n_dot_l = n.dot(l).clamp(0.0, 1.0);
     let h = (v + l).normalize();
     let n_dot_v = n.dot(v).max(1e-4);
@@ -62,7 +102,10 @@ fn brdf_cos_f64(base: f64, metallic: f64, roughness: f64, n: DVec3, v: DVec3, l:
     let vis = 0.5 / (gv + gl);
     let f0 = 0.04 * (1.0 - metallic) + base * metallic;
     let f = f0 + (1.0 - f0) * (1.0 - v_dot_h).powi(5);
-    (base * (1.0 - metallic) / std::f64::consts::PI * n_dot_l, d * vis * f * n_dot_l)
+    (
+        base * (1.0 - metallic) / std::f64::consts::PI * n_dot_l,
+        d * vis * f * n_dot_l,
+    )
 }
 
 /// A plane of albedo 1 lit by one point light of intensity I: the diffuse lobe alone reads
@@ -73,17 +116,37 @@ fn point_light_on_a_lambertian_plane_matches_the_analytic_radiance() {
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
     let light_position = Vec3::new(0.5, 2.0, -0.5);
-    let plane = Item::new(Shape::Plane, Mat4::from_scale(Vec3::new(20.0, 1.0, 20.0)), material(1.0, 0.0, 1.0));
+    let plane = Item::new(
+        Shape::Plane,
+        Mat4::from_scale(Vec3::new(20.0, 1.0, 20.0)),
+        material(1.0, 0.0, 1.0),
+    );
     let pack = common::build_pack(dir.path(), &[plane], &[common::point_light(light_position)]);
-    let camera = Camera { position: DVec3::new(0.0, 3.0, 2.0), pitch: -60.0, ..Camera::default() };
+    let camera = Camera {
+        position: DVec3::new(0.0, 3.0, 2.0),
+        pitch: -60.0,
+        ..Camera::default()
+    };
     let settings = common::unit_exposure(0.0);
     let intensity = f64::from(settings.local_light_intensity());
-    let range = f64::from(RenderSettings::local_light_range(settings.local_light_intensity()));
+    let range = f64::from(RenderSettings::local_light_range(
+        settings.local_light_intensity(),
+    ));
 
-    let diffuse = common::render(gpu, &pack, RenderSettings { lobes: Lobes::DiffuseOnly, ..settings.clone() }, &camera, SIZE);
+    let diffuse = common::render(
+        gpu,
+        &pack,
+        RenderSettings {
+            lobes: Lobes::DiffuseOnly,
+            ..settings.clone()
+        },
+        &camera,
+        SIZE,
+    );
     let full = common::render(gpu, &pack, settings, &camera, SIZE);
 
-    let (mut checked, mut worst_diffuse, mut worst_full, mut lambert_vs_full) = (0, 0f64, 0f64, 0f64);
+    let (mut checked, mut worst_diffuse, mut worst_full, mut lambert_vs_full) =
+        (0, 0f64, 0f64, 0f64);
     for y in 0..SIZE.1 {
         for x in 0..SIZE.0 {
             let ray = common::pixel_ray(&camera, SIZE, x, y);
@@ -100,9 +163,11 @@ fn point_light_on_a_lambertian_plane_matches_the_analytic_radiance() {
             let (lambert, specular) = brdf_cos_f64(1.0, 0.0, 1.0, n, v, l);
             let irradiance_scale = intensity / (d * d);
             let i = (y * SIZE.0 + x) as usize;
-            let rel = |measured: f32, expected: f64| (f64::from(measured) - expected).abs() / expected;
+            let rel =
+                |measured: f32, expected: f64| (f64::from(measured) - expected).abs() / expected;
             worst_diffuse = worst_diffuse.max(rel(diffuse.hdr[i][1], lambert * irradiance_scale));
-            worst_full = worst_full.max(rel(full.hdr[i][1], (lambert + specular) * irradiance_scale));
+            worst_full =
+                worst_full.max(rel(full.hdr[i][1], (lambert + specular) * irradiance_scale));
             lambert_vs_full = lambert_vs_full.max(rel(full.hdr[i][1], lambert * irradiance_scale));
             checked += 1;
         }
@@ -113,7 +178,18 @@ fn point_light_on_a_lambertian_plane_matches_the_analytic_radiance() {
         worst_full * 100.0,
         lambert_vs_full * 100.0
     );
-    assert!(checked > (SIZE.0 * SIZE.1 / 2) as usize, "only {checked} pixels see the plane");
-    assert!(worst_diffuse < 0.02, "diffuse lobe off Lambert's law by {:.2}%", worst_diffuse * 100.0);
-    assert!(worst_full < 0.02, "full BRDF off its f64 evaluation by {:.2}%", worst_full * 100.0);
+    assert!(
+        checked > (SIZE.0 * SIZE.1 / 2) as usize,
+        "only {checked} pixels see the plane"
+    );
+    assert!(
+        worst_diffuse < 0.02,
+        "diffuse lobe off Lambert's law by {:.2}%",
+        worst_diffuse * 100.0
+    );
+    assert!(
+        worst_full < 0.02,
+        "full BRDF off its f64 evaluation by {:.2}%",
+        worst_full * 100.0
+    );
 }

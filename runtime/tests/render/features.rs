@@ -8,8 +8,19 @@ use crate::common::{self, Item, material};
 
 fn features(pack: &runtime::Pack<memmap2::Mmap>) -> Vec<&'static str> {
     let gpu = common::gpu().expect("checked by the caller");
-    let renderer = Renderer::new(gpu, pack, common::unit_exposure(1.0), headless::OUTPUT_FORMAT, (64, 64)).unwrap();
-    renderer.features().into_iter().filter(|f| *f != "timing").collect()
+    let renderer = Renderer::new(
+        gpu,
+        pack,
+        common::unit_exposure(1.0),
+        headless::OUTPUT_FORMAT,
+        (64, 64),
+    )
+    .unwrap();
+    renderer
+        .features()
+        .into_iter()
+        .filter(|f| *f != "timing")
+        .collect()
 }
 
 #[test]
@@ -22,15 +33,50 @@ fn features_follow_the_pack() {
     let sun = common::sun(Vec3::new(0.0, -1.0, -0.3));
 
     let sun_only = common::build_pack(dir.path(), &[sphere()], &[sun.clone()]);
-    assert_eq!(features(&sun_only), ["gbuffer", "lighting.deferred", "lighting.directional", "tonemap"]);
+    assert_eq!(
+        features(&sun_only),
+        [
+            "gbuffer",
+            "lighting.deferred",
+            "lighting.directional",
+            "tonemap"
+        ]
+    );
 
     let unlit = common::build_pack(dir.path(), &[sphere()], &[]);
-    assert_eq!(features(&unlit), ["gbuffer", "lighting.deferred", "tonemap"]);
+    assert_eq!(
+        features(&unlit),
+        ["gbuffer", "lighting.deferred", "tonemap"]
+    );
 
-    let lamp = common::build_pack(dir.path(), &[sphere()], &[sun, common::point_light(Vec3::new(0.0, 2.0, 0.0))]);
-    assert_eq!(features(&lamp), ["gbuffer", "lighting.deferred", "lighting.directional", "lighting.local_lights", "tonemap"]);
+    let lamp = common::build_pack(
+        dir.path(),
+        &[sphere()],
+        &[sun, common::point_light(Vec3::new(0.0, 2.0, 0.0))],
+    );
+    assert_eq!(
+        features(&lamp),
+        [
+            "gbuffer",
+            "lighting.deferred",
+            "lighting.directional",
+            "lighting.local_lights",
+            "tonemap"
+        ]
+    );
 
-    let forward = Item { deferred: false, ..sphere() };
+    let forward = Item {
+        deferred: false,
+        ..sphere()
+    };
     let with_forward = common::build_pack(dir.path(), &[sphere(), forward], &[]);
-    assert_eq!(features(&with_forward), ["gbuffer", "lighting.deferred", "lighting.forward", "tonemap"]);
+    assert_eq!(
+        features(&with_forward),
+        [
+            "gbuffer",
+            "lighting.deferred",
+            "lighting.forward",
+            "tonemap"
+        ]
+    );
 }

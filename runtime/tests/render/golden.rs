@@ -32,7 +32,9 @@ fn failures_dir() -> PathBuf {
 }
 
 fn rgb(rgba: &[u8]) -> Vec<u8> {
-    rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
+    rgba.chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect()
 }
 
 /// Mean FLIP error of `test` against `reference` (both RGB8), and the error map in the magma palette.
@@ -45,7 +47,10 @@ fn flip(reference: &[u8], test: &[u8], (width, height): (u32, u32)) -> (f32, Vec
 }
 
 fn save_rgb(path: &Path, (width, height): (u32, u32), rgb: Vec<u8>) {
-    image::RgbImage::from_raw(width, height, rgb).unwrap().save(path).unwrap_or_else(|e| panic!("writing {}: {e}", path.display()));
+    image::RgbImage::from_raw(width, height, rgb)
+        .unwrap()
+        .save(path)
+        .unwrap_or_else(|e| panic!("writing {}: {e}", path.display()));
 }
 
 #[test]
@@ -55,8 +60,18 @@ fn demo_views_match_their_references() {
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
     let mut failures = Vec::new();
     for (name, camera) in VIEWS {
-        let frame = common::render(gpu, &pack, RenderSettings::default(), &Camera::parse(camera).unwrap(), SIZE);
-        assert_eq!(frame.first_non_finite(), None, "view {name}: non-finite HDR value (x, y, channel)");
+        let frame = common::render(
+            gpu,
+            &pack,
+            RenderSettings::default(),
+            &Camera::parse(camera).unwrap(),
+            SIZE,
+        );
+        assert_eq!(
+            frame.first_non_finite(),
+            None,
+            "view {name}: non-finite HDR value (x, y, channel)"
+        );
         let actual = rgb(&frame.rgba8);
         let reference_path = references().join(format!("{name}.png"));
         if update {
@@ -66,9 +81,19 @@ fn demo_views_match_their_references() {
             continue;
         }
         let reference = image::open(&reference_path)
-            .unwrap_or_else(|e| panic!("reading {} (UPDATE_GOLDEN=1 writes it): {e}", reference_path.display()))
+            .unwrap_or_else(|e| {
+                panic!(
+                    "reading {} (UPDATE_GOLDEN=1 writes it): {e}",
+                    reference_path.display()
+                )
+            })
             .to_rgb8();
-        assert_eq!(reference.dimensions(), SIZE, "{}: wrong size", reference_path.display());
+        assert_eq!(
+            reference.dimensions(),
+            SIZE,
+            "{}: wrong size",
+            reference_path.display()
+        );
         let (mean, diff) = flip(reference.as_raw(), &actual, SIZE);
         eprintln!("{name}: FLIP mean {mean:.5}");
         if mean > FLIP_MEAN_MAX {
@@ -77,8 +102,16 @@ fn demo_views_match_their_references() {
             let diff_path = failures_dir().join(format!("{name}-diff.png"));
             save_rgb(&actual_path, SIZE, actual);
             save_rgb(&diff_path, SIZE, diff);
-            failures.push(format!("{name}: FLIP mean {mean:.4} > {FLIP_MEAN_MAX} (see {} and {})", actual_path.display(), diff_path.display()));
+            failures.push(format!(
+                "{name}: FLIP mean {mean:.4} > {FLIP_MEAN_MAX} (see {} and {})",
+                actual_path.display(),
+                diff_path.display()
+            ));
         }
     }
-    assert!(failures.is_empty(), "golden images differ:\n{}", failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "golden images differ:\n{}",
+        failures.join("\n")
+    );
 }

@@ -23,8 +23,18 @@ fn demo_hdr_stays_finite_in_stress_views() {
         ("100 km away, looking back", "100000,500,100000,45,0"),
     ];
     for (name, camera) in views {
-        let frame = common::render(gpu, &pack, RenderSettings::default(), &Camera::parse(camera).unwrap(), SIZE);
-        assert_eq!(frame.first_non_finite(), None, "{name}: non-finite HDR value (x, y, channel)");
+        let frame = common::render(
+            gpu,
+            &pack,
+            RenderSettings::default(),
+            &Camera::parse(camera).unwrap(),
+            SIZE,
+        );
+        assert_eq!(
+            frame.first_non_finite(),
+            None,
+            "{name}: non-finite HDR value (x, y, channel)"
+        );
     }
 }
 
@@ -32,16 +42,37 @@ fn demo_hdr_stays_finite_in_stress_views() {
 fn extreme_packs_render_finite() {
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let camera = Camera { position: DVec3::new(0.0, 1.0, 4.0), ..Camera::default() };
+    let camera = Camera {
+        position: DVec3::new(0.0, 1.0, 4.0),
+        ..Camera::default()
+    };
     let empty = common::build_pack(dir.path(), &[], &[]);
-    let zero_scale = Item::new(Shape::Sphere, Mat4::from_scale(Vec3::ZERO), material(1.0, 0.0, 0.0));
-    let mirrored = Item::new(Shape::Cube, Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)), material(0.0, 1.0, 0.0));
-    let lights = [common::sun(Vec3::new(0.0, -1.0, 0.0)), common::point_light(Vec3::new(0.0, 1.0, 0.0))];
+    let zero_scale = Item::new(
+        Shape::Sphere,
+        Mat4::from_scale(Vec3::ZERO),
+        material(1.0, 0.0, 0.0),
+    );
+    let mirrored = Item::new(
+        Shape::Cube,
+        Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)),
+        material(0.0, 1.0, 0.0),
+    );
+    let lights = [
+        common::sun(Vec3::new(0.0, -1.0, 0.0)),
+        common::point_light(Vec3::new(0.0, 1.0, 0.0)),
+    ];
     // The point light sits on the cube's top face (distance zero) and the sun is straight overhead.
     let degenerate = common::build_pack(dir.path(), &[zero_scale, mirrored], &lights);
-    for (name, pack) in [("empty pack", &empty), ("zero scale, mirrored, light on a surface", &degenerate)] {
+    for (name, pack) in [
+        ("empty pack", &empty),
+        ("zero scale, mirrored, light on a surface", &degenerate),
+    ] {
         let frame = common::render(gpu, pack, RenderSettings::default(), &camera, SIZE);
-        assert_eq!(frame.first_non_finite(), None, "{name}: non-finite HDR value (x, y, channel)");
+        assert_eq!(
+            frame.first_non_finite(),
+            None,
+            "{name}: non-finite HDR value (x, y, channel)"
+        );
     }
 }
 
@@ -53,21 +84,59 @@ fn precision_holds_100_km_from_the_origin() {
     let dir = tempfile::tempdir().unwrap();
     let scene_at = |offset: Vec3| {
         let items = [
-            Item::new(Shape::Sphere, Mat4::from_translation(offset + Vec3::Y), material(0.8, 0.0, 0.3)),
-            Item::new(Shape::Plane, Mat4::from_translation(offset) * Mat4::from_scale(Vec3::splat(5.0)), material(0.5, 0.0, 0.8)),
+            Item::new(
+                Shape::Sphere,
+                Mat4::from_translation(offset + Vec3::Y),
+                material(0.8, 0.0, 0.3),
+            ),
+            Item::new(
+                Shape::Plane,
+                Mat4::from_translation(offset) * Mat4::from_scale(Vec3::splat(5.0)),
+                material(0.5, 0.0, 0.8),
+            ),
         ];
-        let lights = [common::sun(Vec3::new(-0.3, -1.0, -0.4)), common::point_light(offset + Vec3::new(1.5, 2.0, 1.0))];
+        let lights = [
+            common::sun(Vec3::new(-0.3, -1.0, -0.4)),
+            common::point_light(offset + Vec3::new(1.5, 2.0, 1.0)),
+        ];
         common::build_pack(dir.path(), &items, &lights)
     };
     let offset = Vec3::new(100_000.0, 0.0, -100_000.0);
-    let camera = Camera { position: DVec3::new(0.3, 1.4, 3.5), pitch: -8.0, ..Camera::default() };
-    let far_camera = Camera { position: camera.position + offset.as_dvec3(), ..camera };
-    let near = common::render(gpu, &scene_at(Vec3::ZERO), RenderSettings::default(), &camera, SIZE);
-    let far = common::render(gpu, &scene_at(offset), RenderSettings::default(), &far_camera, SIZE);
+    let camera = Camera {
+        position: DVec3::new(0.3, 1.4, 3.5),
+        pitch: -8.0,
+        ..Camera::default()
+    };
+    let far_camera = Camera {
+        position: camera.position + offset.as_dvec3(),
+        ..camera
+    };
+    let near = common::render(
+        gpu,
+        &scene_at(Vec3::ZERO),
+        RenderSettings::default(),
+        &camera,
+        SIZE,
+    );
+    let far = common::render(
+        gpu,
+        &scene_at(offset),
+        RenderSettings::default(),
+        &far_camera,
+        SIZE,
+    );
     assert_eq!(far.first_non_finite(), None);
-    let worst = near.hdr.iter().zip(&far.hdr).flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs() / a[c].abs().max(1e-3))).fold(0f32, f32::max);
+    let worst = near
+        .hdr
+        .iter()
+        .zip(&far.hdr)
+        .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs() / a[c].abs().max(1e-3)))
+        .fold(0f32, f32::max);
     eprintln!("100 km from the origin: worst relative HDR difference {worst:.2e}");
-    assert!(worst < 1e-2, "the frame 100 km away differs from the one at the origin by {worst}");
+    assert!(
+        worst < 1e-2,
+        "the frame 100 km away differs from the one at the origin by {worst}"
+    );
 }
 
 /// A mirroring transform swaps the rasteriser's front and back faces: a sphere scaled by (-1, 1, 1) is
@@ -76,13 +145,43 @@ fn precision_holds_100_km_from_the_origin() {
 fn mirrored_transforms_shade_like_plain_ones() {
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let camera = Camera { position: DVec3::new(0.0, 0.0, 3.0), ..Camera::default() };
+    let camera = Camera {
+        position: DVec3::new(0.0, 0.0, 3.0),
+        ..Camera::default()
+    };
     let lights = [common::sun(Vec3::new(-0.5, -0.6, -0.6))];
     for deferred in [true, false] {
-        let sphere = |scale: Vec3| Item { deferred, ..Item::new(Shape::Sphere, Mat4::from_scale(scale), material(0.7, 0.0, 0.4)) };
-        let plain = common::render(gpu, &common::build_pack(dir.path(), &[sphere(Vec3::ONE)], &lights), RenderSettings::default(), &camera, SIZE);
-        let mirrored = common::render(gpu, &common::build_pack(dir.path(), &[sphere(Vec3::new(-1.0, 1.0, 1.0))], &lights), RenderSettings::default(), &camera, SIZE);
-        let worst = plain.hdr.iter().zip(&mirrored.hdr).flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs() / a[c].abs().max(1e-2))).fold(0f32, f32::max);
-        assert!(worst < 0.02, "deferred {deferred}: the mirrored sphere differs by {worst} (relative)");
+        let sphere = |scale: Vec3| Item {
+            deferred,
+            ..Item::new(
+                Shape::Sphere,
+                Mat4::from_scale(scale),
+                material(0.7, 0.0, 0.4),
+            )
+        };
+        let plain = common::render(
+            gpu,
+            &common::build_pack(dir.path(), &[sphere(Vec3::ONE)], &lights),
+            RenderSettings::default(),
+            &camera,
+            SIZE,
+        );
+        let mirrored = common::render(
+            gpu,
+            &common::build_pack(dir.path(), &[sphere(Vec3::new(-1.0, 1.0, 1.0))], &lights),
+            RenderSettings::default(),
+            &camera,
+            SIZE,
+        );
+        let worst = plain
+            .hdr
+            .iter()
+            .zip(&mirrored.hdr)
+            .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs() / a[c].abs().max(1e-2)))
+            .fold(0f32, f32::max);
+        assert!(
+            worst < 0.02,
+            "deferred {deferred}: the mirrored sphere differs by {worst} (relative)"
+        );
     }
 }
