@@ -185,6 +185,7 @@ macro_rules! shader_file {
 const FRAME_WGSL: (&str, &str) = shader_file!("common/frame.wgsl");
 const OCTAHEDRAL: (&str, &str) = shader_file!("common/octahedral.wgsl");
 const BRDF: (&str, &str) = shader_file!("common/brdf.wgsl");
+const FULLSCREEN: (&str, &str) = shader_file!("common/fullscreen.wgsl");
 const MATERIAL_WGSL: (&str, &str) = shader_file!("gbuffer/material.wgsl");
 const GBUFFER_WGSL: (&str, &str) = shader_file!("gbuffer/gbuffer.wgsl");
 const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
@@ -222,7 +223,9 @@ impl Program {
         let (frame, lights) = Self::frame_group(local_lights);
         Program {
             label: "lighting.deferred",
-            files: vec![FRAME_WGSL, OCTAHEDRAL, BRDF, SHADE, lights, DEFERRED],
+            files: vec![
+                FRAME_WGSL, OCTAHEDRAL, BRDF, FULLSCREEN, SHADE, lights, DEFERRED,
+            ],
             groups: vec![frame, GBUFFER],
         }
     }
@@ -247,7 +250,7 @@ impl Program {
     pub fn tonemap() -> Self {
         Program {
             label: "tonemap",
-            files: vec![TONEMAP_WGSL],
+            files: vec![FULLSCREEN, TONEMAP_WGSL],
             groups: vec![TONEMAP],
         }
     }

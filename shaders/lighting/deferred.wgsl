@@ -1,11 +1,5 @@
 // Deferred lighting: one full-screen triangle reads the G-buffer and writes pre-exposed radiance.
 
-@vertex
-fn vs_fullscreen(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
-    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
-    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
-}
-
 /// Camera-relative world position of a pixel from its reversed-Z depth.
 fn reconstruct(pixel: vec2<f32>, depth: f32) -> vec3<f32> {
     let ndc = vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);

@@ -165,7 +165,7 @@ fn import_camera(
             return;
         }
     };
-    if !model_from_camera.is_finite() || !(fov_y > 0.0 && fov_y < 180.0) {
+    if !(model_from_camera.is_finite() && fov_y > 0.0 && fov_y < 180.0) {
         model.warnings.push(format!(
             "camera \"{name}\" has a non-finite transform or a field of view outside (0, 180) degrees; left out"
         ));

@@ -151,7 +151,8 @@ fn checker_is_filtered_in_linear_light() {
 #[test]
 fn mip_chains_go_down_to_1x1() {
     // Each chain starts with the source size rounded up to whole 4x4 blocks.
-    let chains: [(u32, u32, &[(u32, u32)]); 3] = [
+    type Chain = (u32, u32, &'static [(u32, u32)]);
+    let chains: [Chain; 3] = [
         (1, 1, &[(4, 4), (2, 2), (1, 1)]),
         (3, 5, &[(4, 8), (2, 4), (1, 2), (1, 1)]),
         (

@@ -324,7 +324,7 @@ fn validate_texture(t: &Texture, blob_len: u64) -> std::result::Result<(), Strin
             t.width, t.height
         ));
     }
-    if t.width % 4 != 0 || t.height % 4 != 0 {
+    if !t.width.is_multiple_of(4) || !t.height.is_multiple_of(4) {
         return Err(format!(
             "size {}x{} is not whole 4x4 blocks",
             t.width, t.height

@@ -32,7 +32,7 @@ fn features_follow_the_pack() {
     let sphere = || Item::new(Shape::Sphere, Mat4::IDENTITY, material(0.5, 0.0, 0.5));
     let sun = common::sun(Vec3::new(0.0, -1.0, -0.3));
 
-    let sun_only = common::build_pack(dir.path(), &[sphere()], &[sun.clone()]);
+    let sun_only = common::build_pack(dir.path(), &[sphere()], std::slice::from_ref(&sun));
     assert_eq!(
         features(&sun_only),
         [
