@@ -53,15 +53,16 @@ fn main() -> Result<()> {
             title: "scenes demo".into(),
             ..window::Options::default()
         };
-        match window::run(
+        let startup = window::Startup {
             pack,
-            RenderSettings::default(),
-            scenes::demo::camera(),
-            SIZE,
+            settings: RenderSettings::default(),
+            camera: scenes::demo::camera(),
+            size: SIZE,
             launch,
             open,
             options,
-        ) {
+        };
+        match window::run(startup) {
             Ok(()) => return Ok(()),
             Err(ViewerError::NoDisplay(why)) => eprintln!(
                 "no display ({why}): rendering the demo view to {} instead",

@@ -36,20 +36,13 @@ impl Frame {
 /// Renders `frames` frames from `camera` (the last is read back) at the renderer's size.
 pub fn render(gpu: &Gpu, renderer: &mut Renderer, camera: &Camera, frames: u32) -> Frame {
     let (width, height) = renderer.size();
-    let target = gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("headless.output"),
-        size: wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: OUTPUT_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let target = crate::gpu::texture_2d(
+        &gpu.device,
+        "headless.output",
+        (width, height),
+        OUTPUT_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+    );
     let view = target.create_view(&Default::default());
     let mut stats = FrameStats::default();
     for frame in 0..frames.max(1) {

@@ -87,12 +87,19 @@ fn main() -> Result<()> {
             max_frames: args.frames,
             screenshot_after: args.screenshot_after,
         };
-        return window::run(pack, settings, camera, args.size, launch, open, options).map_err(
-            |error| match error {
-                ViewerError::NoDisplay(_) => anyhow!("{error}"),
-                ViewerError::Other(error) => error,
-            },
-        );
+        let startup = window::Startup {
+            pack,
+            settings,
+            camera,
+            size: args.size,
+            launch,
+            open,
+            options,
+        };
+        return window::run(startup).map_err(|error| match error {
+            ViewerError::NoDisplay(_) => anyhow!("{error}"),
+            ViewerError::Other(error) => error,
+        });
     }
     let capture = headless::Capture {
         camera,

@@ -150,20 +150,13 @@ fn upload_buffer(
 
 /// A 1x1 white texture bound where a material has no texture (its flag tells the shader to ignore it).
 fn placeholder_texture(gpu: &crate::Gpu) -> wgpu::Texture {
-    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("scene.placeholder_texture"),
-        size: wgpu::Extent3d {
-            width: 1,
-            height: 1,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8Unorm,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
+    let texture = crate::gpu::texture_2d(
+        &gpu.device,
+        "scene.placeholder_texture",
+        (1, 1),
+        wgpu::TextureFormat::Rgba8Unorm,
+        wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+    );
     gpu.queue.write_texture(
         texture.as_image_copy(),
         &[255; 4],

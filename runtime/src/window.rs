@@ -66,9 +66,8 @@ pub enum ViewerError {
     Other(#[from] anyhow::Error),
 }
 
-/// Opens a window of `size` pixels showing `pack` from `camera` and runs until it is closed (Esc, the
-/// window's close button, or [`Options::max_frames`]). `launch` (process start) and `open` (time to map
-/// the pack) go into the start-up report printed to stderr once the first frame is presented.
+/// Opens a window showing `startup.pack` and runs until it is closed (Esc, the window's close button, or
+/// [`Options::max_frames`]). The start-up report is printed to stderr once the first frame is presented.
 ///
 /// # Errors
 ///
@@ -76,25 +75,8 @@ pub enum ViewerError {
 /// `WAYLAND_DISPLAY` nor `DISPLAY` names a display that answers); [`ViewerError::Other`] when the device,
 /// the surface or the pack upload fails, or a screenshot asked for by [`Options::screenshot_after`] cannot
 /// be written.
-pub fn run(
-    pack: Pack<memmap2::Mmap>,
-    settings: RenderSettings,
-    camera: Camera,
-    size: (u32, u32),
-    launch: Instant,
-    open: Duration,
-    options: Options,
-) -> Result<(), ViewerError> {
+pub fn run(startup: Startup) -> Result<(), ViewerError> {
     let event_loop = EventLoop::new().map_err(event_loop_error)?;
-    let startup = Startup {
-        pack,
-        settings,
-        camera,
-        size,
-        launch,
-        open,
-        options,
-    };
     let mut app = App {
         startup: Some(startup),
         viewer: None,
@@ -130,15 +112,18 @@ fn no_display(error: &winit::error::OsError) -> ViewerError {
 // --------------------------------------------------------------------------------------------------
 // The event loop: starts the viewer on the first `resumed` and hands it the events.
 
-/// What [`run`] was given, kept until the event loop can create the window.
-struct Startup {
-    pack: Pack<memmap2::Mmap>,
-    settings: RenderSettings,
-    camera: Camera,
-    size: (u32, u32),
-    launch: Instant,
-    open: Duration,
-    options: Options,
+/// What [`run`] shows, and how; kept until the event loop can create the window.
+pub struct Startup {
+    pub pack: Pack<memmap2::Mmap>,
+    pub settings: RenderSettings,
+    /// Where the free-fly camera starts.
+    pub camera: Camera,
+    /// The window's inner size, pixels.
+    pub size: (u32, u32),
+    /// When the process started, and how long mapping the pack took (for the start-up report).
+    pub launch: Instant,
+    pub open: Duration,
+    pub options: Options,
 }
 
 struct App {
@@ -460,20 +445,13 @@ impl Viewer {
     /// Renders the current view offscreen (no overlay) and writes it to `screenshot-<unix time>.png`.
     fn screenshot(&mut self) -> anyhow::Result<PathBuf> {
         let (width, height) = self.renderer.size();
-        let texture = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("window.screenshot"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: self.config.format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let texture = crate::gpu::texture_2d(
+            &self.gpu.device,
+            "window.screenshot",
+            (width, height),
+            self.config.format,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
         self.renderer.render(
             &self.gpu,
             &self.camera,
@@ -798,15 +776,7 @@ impl Overlay {
         let mut pass = encoder
             .begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("overlay"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
+                color_attachments: &[Some(crate::gpu::attachment(target, wgpu::LoadOp::Load))],
                 depth_stencil_attachment: None,
                 timestamp_writes: None,
                 occlusion_query_set: None,

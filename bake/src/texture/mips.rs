@@ -55,18 +55,22 @@ pub(super) fn to_block_multiple(level: Level, renormalise: bool) -> Level {
                 let (x0, x1, fx) = taps(x as u32, width, level.width);
                 let top = row0[x0 as usize].lerp(row0[x1 as usize], fx);
                 let bottom = row1[x0 as usize].lerp(row1[x1 as usize], fx);
-                let sum = top.lerp(bottom, fy);
-                *out = if renormalise {
-                    sum.truncate().normalize_or(Vec3::Z).extend(0.0)
-                } else {
-                    sum
-                };
+                *out = filtered(top.lerp(bottom, fy), renormalise);
             }
         });
     Level {
         width,
         height,
         texels,
+    }
+}
+
+/// A filtered texel, its XYZ made unit length again for normal maps (opposite vectors can cancel: the
+/// flat normal then).
+fn filtered(sum: Vec4, renormalise: bool) -> Vec4 {
+    match renormalise {
+        true => sum.truncate().normalize_or(Vec3::Z).extend(0.0),
+        false => sum,
     }
 }
 
@@ -99,12 +103,7 @@ pub(super) fn downsample(src: &Level, renormalise: bool) -> Level {
                     }
                     sum += line * wy;
                 }
-                *out = if renormalise {
-                    // Opposite vectors can cancel; fall back to the flat normal.
-                    sum.truncate().normalize_or(Vec3::Z).extend(0.0)
-                } else {
-                    sum
-                };
+                *out = filtered(sum, renormalise);
             }
         });
     Level {

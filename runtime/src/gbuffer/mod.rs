@@ -41,23 +41,14 @@ pub struct Targets {
 impl Targets {
     pub fn new(device: &wgpu::Device, (width, height): (u32, u32)) -> Self {
         let make = |label, format| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width,
-                        height,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                        | wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
+            crate::gpu::texture_2d(
+                device,
+                label,
+                (width, height),
+                format,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            )
+            .create_view(&Default::default())
         };
         Targets {
             color: COLOR_FORMATS
@@ -98,37 +89,17 @@ impl GBuffer {
         scene: &GpuScene,
         size: (u32, u32),
     ) -> Self {
-        let module = Program::gbuffer().module(device);
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("gbuffer"),
-            bind_group_layouts: &[Some(frame_layout), Some(&scene.material_layout)],
-            immediate_size: 0,
-        });
         let targets: Vec<Option<wgpu::ColorTargetState>> = COLOR_FORMATS
             .iter()
             .map(|&(_, format)| Some(format.into()))
             .collect();
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("gbuffer"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(vertex_layout())],
-            },
-            primitive: mesh_primitive(),
-            depth_stencil: Some(depth_state(true)),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_gbuffer"),
-                compilation_options: Default::default(),
-                targets: &targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = mesh_pipeline(
+            device,
+            &Program::gbuffer(),
+            [frame_layout, &scene.material_layout],
+            "fs_gbuffer",
+            &targets,
+        );
         GBuffer {
             pipeline,
             targets: Targets::new(device, size),
@@ -151,15 +122,10 @@ impl GBuffer {
             .color
             .iter()
             .map(|view| {
-                Some(wgpu::RenderPassColorAttachment {
+                Some(crate::gpu::attachment(
                     view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })
+                    wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                ))
             })
             .collect();
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -181,6 +147,44 @@ impl GBuffer {
         pass.set_bind_group(0, frame_group, &[]);
         draw_meshes(&mut pass, scene, &scene.deferred_draws);
     }
+}
+
+/// A pipeline drawing the pack's meshes with `program` (`vs_main` of `gbuffer/material.wgsl`, then
+/// `fragment`): the frame group at 0, materials at 1, depth tested and written.
+pub fn mesh_pipeline(
+    device: &wgpu::Device,
+    program: &Program,
+    [frame_layout, material_layout]: [&wgpu::BindGroupLayout; 2],
+    fragment: &str,
+    targets: &[Option<wgpu::ColorTargetState>],
+) -> wgpu::RenderPipeline {
+    let module = program.module(device);
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(program.label),
+        bind_group_layouts: &[Some(frame_layout), Some(material_layout)],
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(program.label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(vertex_layout())],
+        },
+        primitive: mesh_primitive(),
+        depth_stencil: Some(depth_state(true)),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some(fragment),
+            compilation_options: Default::default(),
+            targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 /// Triangle lists, counter-clockwise front faces; no culling, because glTF's double-sided materials and

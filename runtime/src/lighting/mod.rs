@@ -24,22 +24,15 @@ pub struct Lighting {
 }
 
 fn hdr_target(device: &wgpu::Device, (width, height): (u32, u32)) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("lighting.hdr"),
-        size: wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: HDR_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+    crate::gpu::texture_2d(
+        device,
+        "lighting.hdr",
+        (width, height),
+        HDR_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT
             | wgpu::TextureUsages::TEXTURE_BINDING
             | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    })
+    )
 }
 
 fn gbuffer_group(
@@ -70,61 +63,20 @@ impl Lighting {
     ) -> Self {
         let local_lights = !scene.local.is_empty();
         let gbuffer_layout = shaders::GBUFFER.create(device, wgpu::ShaderStages::FRAGMENT);
-        let module = Program::deferred(local_lights).module(device);
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("lighting.deferred"),
-            bind_group_layouts: &[Some(frame_layout), Some(&gbuffer_layout)],
-            immediate_size: 0,
-        });
-        let deferred = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("lighting.deferred"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_fullscreen"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_deferred"),
-                compilation_options: Default::default(),
-                targets: &[Some(HDR_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let deferred = Program::deferred(local_lights).fullscreen_pipeline(
+            device,
+            &[frame_layout, &gbuffer_layout],
+            "fs_deferred",
+            HDR_FORMAT,
+        );
         let forward = (!scene.forward_draws.is_empty()).then(|| {
-            let module = Program::forward(local_lights).module(device);
-            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("lighting.forward"),
-                bind_group_layouts: &[Some(frame_layout), Some(&scene.material_layout)],
-                immediate_size: 0,
-            });
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("lighting.forward"),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(gbuffer::vertex_layout())],
-                },
-                primitive: gbuffer::mesh_primitive(),
-                depth_stencil: Some(gbuffer::depth_state(true)),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_forward"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(HDR_FORMAT.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            gbuffer::mesh_pipeline(
+                device,
+                &Program::forward(local_lights),
+                [frame_layout, &scene.material_layout],
+                "fs_forward",
+                &[Some(HDR_FORMAT.into())],
+            )
         });
         let hdr = hdr_target(device, size);
         let hdr_view = hdr.create_view(&Default::default());
@@ -158,15 +110,10 @@ impl Lighting {
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("lighting.deferred"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &self.hdr_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
+            color_attachments: &[Some(crate::gpu::attachment(
+                &self.hdr_view,
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            ))],
             depth_stencil_attachment: None,
             timestamp_writes: timestamps,
             occlusion_query_set: None,
@@ -192,15 +139,10 @@ impl Lighting {
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("lighting.forward"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &self.hdr_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
+            color_attachments: &[Some(crate::gpu::attachment(
+                &self.hdr_view,
+                wgpu::LoadOp::Load,
+            ))],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: depth,
                 depth_ops: Some(wgpu::Operations {

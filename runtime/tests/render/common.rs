@@ -138,6 +138,24 @@ pub fn render(
     headless::render(gpu, &mut renderer, camera, 1)
 }
 
+/// Renders `view` ("x,y,z,yaw,pitch") of `pack` with `settings` and fails the test, naming the view, if
+/// the HDR frame holds a NaN or an infinity.
+pub fn render_finite(
+    gpu: &Gpu,
+    pack: &Pack<memmap2::Mmap>,
+    settings: RenderSettings,
+    (name, view): (&str, &str),
+    size: (u32, u32),
+) -> headless::Frame {
+    let frame = render(gpu, pack, settings, &Camera::parse(view).unwrap(), size);
+    assert_eq!(
+        frame.first_non_finite(),
+        None,
+        "view {name}: non-finite HDR value (x, y, channel)"
+    );
+    frame
+}
+
 /// The demo pack, baked once per test binary into Cargo's scratch folder for tests.
 pub fn demo_pack() -> Pack<memmap2::Mmap> {
     static BAKED: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();

@@ -5,9 +5,20 @@
 
 use std::path::{Path, PathBuf};
 
-use runtime::{Camera, RenderSettings};
+use runtime::RenderSettings;
 
 use crate::common;
+
+/// The settings of the golden views (`GOLDEN_EV100` overrides the exposure, to see the test fail).
+fn settings() -> RenderSettings {
+    let ev = std::env::var("GOLDEN_EV100")
+        .ok()
+        .and_then(|v| v.parse().ok());
+    RenderSettings {
+        exposure_ev100: ev.unwrap_or(RenderSettings::default().exposure_ev100),
+        ..RenderSettings::default()
+    }
+}
 
 pub const SIZE: (u32, u32) = (256, 144);
 
@@ -60,18 +71,7 @@ fn demo_views_match_their_references() {
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
     let mut failures = Vec::new();
     for (name, camera) in VIEWS {
-        let frame = common::render(
-            gpu,
-            &pack,
-            RenderSettings::default(),
-            &Camera::parse(camera).unwrap(),
-            SIZE,
-        );
-        assert_eq!(
-            frame.first_non_finite(),
-            None,
-            "view {name}: non-finite HDR value (x, y, channel)"
-        );
+        let frame = common::render_finite(gpu, &pack, settings(), (name, camera), SIZE);
         let actual = rgb(&frame.rgba8);
         let reference_path = references().join(format!("{name}.png"));
         if update {

@@ -15,26 +15,15 @@ fn demo_hdr_stays_finite_in_stress_views() {
     let pack = common::demo_pack();
     let views = [
         ("inside the gold sphere", "2.5,1,0,0,0"),
-        ("inside the brick cube", "0,1,2,45,10"),
+        ("inside the brick cube", "0,1,-2,45,10"),
         ("straight up", "0,1.7,5,0,90"),
         ("straight down", "0,1.7,5,0,-90"),
         ("on the ground plane, grazing", "0,0,6,0,0"),
-        ("at the lamp", "-1,2.5,-1.5,30,-45"),
+        ("at the lamp", "-1,2.5,1.5,30,-45"),
         ("100 km away, looking back", "100000,500,100000,45,0"),
     ];
     for (name, camera) in views {
-        let frame = common::render(
-            gpu,
-            &pack,
-            RenderSettings::default(),
-            &Camera::parse(camera).unwrap(),
-            SIZE,
-        );
-        assert_eq!(
-            frame.first_non_finite(),
-            None,
-            "{name}: non-finite HDR value (x, y, channel)"
-        );
+        common::render_finite(gpu, &pack, RenderSettings::default(), (name, camera), SIZE);
     }
 }
 
