@@ -1,19 +1,15 @@
 //! From an input (scene JSON of the original project, or a single glTF model) to a [`Plan`]: the objects
 //! with their transforms and lights, and the distinct meshes they reference, each resolved inside the root.
 //!
-//! Scene semantics: Unity is left-handed with Y up. An object's Unity matrix is `T * R * S` with
-//! `R = Ry * Rx * Rz` (Euler degrees, applied Z, then X, then Y) — Unity's own composition; the original
-//! renderer used `T * S * R`, which differs only under non-uniform scale, and we follow Unity because that
-//! is what the author saw. Our world is right-handed: with `C = diag(1, 1, -1)`,
-//! `world_from_object = C * M_unity * C`, which keeps the determinant's sign (nothing is mirrored).
-//! Directions of lights are given in world space and take the same `C`. Model-space axes of meshes are
-//! the importer's (glTF is already right-handed, Y up); the FBX import convention of Unity comes later.
+//! Scene semantics (transforms, light directions and cones) are `formats::unity`'s. Model-space axes of
+//! meshes are the importer's (glTF is already right-handed, Y up).
 
 use std::path::{Path, PathBuf};
 
 use formats::pack::{AlphaMode, Light, LightKind, Material};
 use formats::scene::{self, MeshSource, ObjectFile, Shape, TextureSlot};
-use glam::{EulerRot, Mat4, Quat, Vec3};
+use formats::unity;
+use glam::Mat4;
 
 use crate::BakeError;
 use crate::mesh::{ChannelUse, MaterialDesc, TextureSource, TextureUse};
@@ -163,24 +159,6 @@ pub fn plan_scene(scene_path: &Path, root: &Root) -> Result<Plan, BakeError> {
     }
 }
 
-/// Unity's `T * Ry * Rx * Rz * S`, converted to our right-handed frame.
-pub fn world_from_unity(transform: &scene::Transform) -> Mat4 {
-    let [rx, ry, rz] = transform.rotation_deg.map(f32::to_radians);
-    let rotation = Quat::from_euler(EulerRot::YXZ, ry, rx, rz);
-    let unity = Mat4::from_scale_rotation_translation(
-        Vec3::from(transform.scale),
-        rotation,
-        Vec3::from(transform.position),
-    );
-    let flip_z = Mat4::from_scale(Vec3::new(1.0, 1.0, -1.0));
-    flip_z * unity * flip_z
-}
-
-fn unity_direction(d: [f32; 3]) -> Option<[f32; 3]> {
-    let v = Vec3::new(d[0], d[1], -d[2]);
-    (v.is_finite() && v.length_squared() > 0.0).then(|| v.normalize().into())
-}
-
 fn plan_object(
     plan: &mut Plan,
     name: &str,
@@ -189,7 +167,7 @@ fn plan_object(
     root: &Root,
 ) -> Result<(), BakeError> {
     let err = |message: String| BakeError::new(path, message).in_root(root);
-    let world_from_object = world_from_unity(&object.transform);
+    let world_from_object = unity::world_from_unity(&object.transform);
     if !world_from_object.is_finite() {
         return Err(err("Transform gives a non-finite matrix".into()));
     }
@@ -201,25 +179,19 @@ fn plan_object(
         });
     }
     if let Some(l) = &object.direction_light {
-        let direction = unity_direction(l.direction)
-            .ok_or_else(|| err("DirectionLight.direction is zero".into()))?;
+        let direction = unity::direction_from_unity(l.direction)
+            .ok_or_else(|| err("DirectionLight.direction is zero".into()))?
+            .to_array();
         lights.push(Light {
             color: l.color,
             kind: LightKind::Directional { direction },
         });
     }
     if let Some(l) = &object.spot_light {
-        let direction = unity_direction(l.direction)
-            .ok_or_else(|| err("SpotLight.direction is zero".into()))?;
-        // The scene files hold whole-degree cone angles (e.g. 12 and 120): taken as full cone angles in
-        // degrees; missing ones take the original's defaults (half-angles 12.5 and 15 degrees).
-        let half_cos = |full: Option<f32>, default_half: f32| {
-            full.map_or(default_half, |a| a.clamp(0.0, 180.0) * 0.5)
-                .to_radians()
-                .cos()
-        };
-        let cos_inner = half_cos(l.cut_off, 12.5);
-        let cos_outer = half_cos(l.outer_cut_off, 15.0).min(cos_inner);
+        let direction = unity::direction_from_unity(l.direction)
+            .ok_or_else(|| err("SpotLight.direction is zero".into()))?
+            .to_array();
+        let (cos_inner, cos_outer) = unity::spot_cone(l.cut_off, l.outer_cut_off);
         lights.push(Light {
             color: l.color,
             kind: LightKind::Spot {
@@ -336,41 +308,4 @@ fn unity_material(
     }
     desc.occlusion = file(TextureSlot::Ao)?.map(mask);
     Ok(desc)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn unity_rotation_order_and_handedness() {
-        // 90 degrees about Unity's Y turns +Z (forward) to +X in Unity; in our frame Unity's +Z is -Z and
-        // Unity's +X stays +X, so our -Z maps to +X.
-        let t = scene::Transform {
-            position: [1.0, 2.0, 3.0],
-            rotation_deg: [0.0, 90.0, 0.0],
-            scale: [1.0; 3],
-        };
-        let m = world_from_unity(&t);
-        assert!((m.transform_vector3(Vec3::NEG_Z) - Vec3::X).length() < 1e-6);
-        assert!((m.transform_point3(Vec3::ZERO) - Vec3::new(1.0, 2.0, -3.0)).length() < 1e-6);
-        assert!(m.determinant() > 0.0, "no mirroring");
-        // Z is applied first, then X: with X = 90 and Z = 90, Unity's +X goes to +Y (by Z) then to -Z... in
-        // Unity, i.e. Rx(90) * Rz(90) * X = Rx(90) * Y = +Z (Unity), which is our -Z.
-        let t = scene::Transform {
-            position: [0.0; 3],
-            rotation_deg: [90.0, 0.0, 90.0],
-            scale: [1.0; 3],
-        };
-        let v = world_from_unity(&t).transform_vector3(Vec3::X);
-        assert!((v - Vec3::NEG_Z).length() < 1e-5, "{v}");
-        // Scale is applied before rotation (T * R * S).
-        let t = scene::Transform {
-            position: [0.0; 3],
-            rotation_deg: [0.0, 0.0, 90.0],
-            scale: [2.0, 1.0, 1.0],
-        };
-        let v = world_from_unity(&t).transform_vector3(Vec3::X);
-        assert!((v.length() - 2.0).abs() < 1e-5, "{v}");
-    }
 }

@@ -1,6 +1,7 @@
 //! The contract between `bake` and `runtime`.
 //!
 //! - [`scene`]: the scene description of the original project (Unity-exported JSON), read with its quirks.
+//! - [`unity`]: what the scene's Unity values mean here (axes, Euler order, transforms, light angles).
 //! - [`pack`]: the baked pack: a fixed header, aligned blobs and a MessagePack manifest, with a reader that
 //!   validates every offset, length, count and enum before anything is handed out.
 //!
@@ -9,3 +10,4 @@
 
 pub mod pack;
 pub mod scene;
+pub mod unity;
