@@ -225,6 +225,15 @@ fn plan_object(
         }
         _ => None,
     };
+    if let (Some(renderer), Some(_)) = (&object.renderer, &mesh) {
+        let notes = unity::shader_notes(renderer.shader.as_deref(), renderer.drawmode.as_deref());
+        let file = root.display(path);
+        plan.warnings.extend(
+            notes
+                .into_iter()
+                .map(|note| format!("{file}: object \"{name}\": {note}")),
+        );
+    }
     let mesh = mesh.map(|key| (plan.mesh_index(key), material));
     plan.objects.push(PlannedObject {
         name: name.to_owned(),

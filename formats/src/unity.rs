@@ -18,6 +18,12 @@
 //! Here colours stay as written and the runtime gives them physical units (see `runtime::settings`:
 //! 100 000 lux for a directional light of colour 1, 800 lumens for a point or spot light, inverse-square
 //! falloff windowed at 0.05 lux).
+//!
+//! **Shaders.** Every `MeshRenderer.shader` becomes our one material model, metallic-roughness PBR (see
+//! [`shader_notes`]): `pbr` exactly; `pbr_tess`, `pbr_clearcoat`, `pbr_anisotropy` and `pbr_sss` as their
+//! base layer, with a warning naming what is left out; `light` (the original's unlit light gizmos) and
+//! unknown names as plain PBR with a warning. `drawmode` `triangles` is what we draw; `patches` (the
+//! tessellated path) is drawn as triangles; `point` belongs to light gizmos without a mesh.
 
 use glam::{EulerRot, Mat4, Quat, Vec3};
 
@@ -60,6 +66,30 @@ pub fn spot_cone(cut_off: Option<f32>, outer_cut_off: Option<f32>) -> (f32, f32)
     let cos_inner = half_cos(cut_off, DEFAULT_SPOT_INNER_HALF_DEG);
     let cos_outer = half_cos(outer_cut_off, DEFAULT_SPOT_OUTER_HALF_DEG).min(cos_inner);
     (cos_inner, cos_outer)
+}
+
+/// What our material model leaves out of an object's `shader` and `drawmode` (empty for plain `pbr` with
+/// triangles, or none given). Only objects that draw a mesh are asked.
+pub fn shader_notes(shader: Option<&str>, drawmode: Option<&str>) -> Vec<String> {
+    let mut notes = Vec::new();
+    let shader_note = match shader.unwrap_or("pbr") {
+        "pbr" => None,
+        "pbr_tess" => Some("tessellation and displacement are not drawn"),
+        "pbr_clearcoat" => Some("the clear-coat layer is not modelled, only the base layer"),
+        "pbr_anisotropy" => Some("anisotropic highlights are drawn isotropic"),
+        "pbr_sss" => Some("subsurface scattering is not modelled; the surface is opaque"),
+        "light" => Some("the unlit light-gizmo shader is drawn as a plain PBR surface"),
+        _ => Some("an unknown shader; drawn as plain PBR"),
+    };
+    if let Some(note) = shader_note {
+        notes.push(format!("shader \"{}\": {note}", shader.unwrap_or_default()));
+    }
+    match drawmode.unwrap_or("triangles") {
+        "triangles" => {}
+        "patches" => notes.push("drawmode \"patches\": drawn as triangles".into()),
+        other => notes.push(format!("drawmode \"{other}\": drawn as triangles")),
+    }
+    notes
 }
 
 #[cfg(test)]
@@ -108,6 +138,20 @@ mod tests {
         assert_eq!(inner, outer);
         assert_eq!(direction_from_unity([0.0; 3]), None);
         assert_eq!(direction_from_unity([0.0, 0.0, 2.0]), Some(Vec3::NEG_Z));
+    }
+
+    #[test]
+    fn shaders_map_to_pbr_with_notes() {
+        assert!(shader_notes(Some("pbr"), Some("triangles")).is_empty());
+        assert!(shader_notes(None, None).is_empty());
+        let sss = shader_notes(Some("pbr_sss"), Some("patches"));
+        assert!(
+            sss[0].contains("pbr_sss")
+                && sss[0].contains("subsurface")
+                && sss[1].contains("patches"),
+            "{sss:?}"
+        );
+        assert!(shader_notes(Some("toon"), None)[0].contains("unknown shader"));
     }
 
     /// World matrices of real scene objects against values worked out by hand from their JSON: the
