@@ -79,6 +79,9 @@ pub struct BakeOptions {
     pub threads: Option<usize>,
     pub quality: Quality,
     pub progress: ProgressMode,
+    /// Missing models become placeholder boxes and missing albedo textures a checker, instead of an
+    /// error; each is listed in the summary.
+    pub allow_missing: bool,
 }
 
 impl Default for BakeOptions {
@@ -88,6 +91,7 @@ impl Default for BakeOptions {
             threads: None,
             quality: Quality::Release,
             progress: ProgressMode::Hidden,
+            allow_missing: false,
         }
     }
 }
@@ -106,6 +110,8 @@ pub struct BakeSummary {
     /// (stage, wall time) in order.
     pub stages: Vec<(&'static str, Duration)>,
     pub warnings: Vec<String>,
+    /// Files replaced by placeholders (`allow_missing`), e.g. "mesh asset/model/Bed.FBX".
+    pub missing: Vec<String>,
 }
 
 impl std::fmt::Display for BakeSummary {
@@ -131,6 +137,16 @@ impl std::fmt::Display for BakeSummary {
         write!(f, "time {:.2}s: {}", total.as_secs_f64(), stages.join(", "))?;
         if !self.warnings.is_empty() {
             write!(f, "\n{} warnings (listed above)", self.warnings.len())?;
+        }
+        if !self.missing.is_empty() {
+            write!(
+                f,
+                "\n{} missing files replaced by placeholders:",
+                self.missing.len()
+            )?;
+            for entry in &self.missing {
+                write!(f, "\n  {entry}")?;
+            }
         }
         Ok(())
     }
@@ -176,12 +192,13 @@ fn bake_in_pool(
     let input = std::path::absolute(input).map_err(|e| BakeError::new(input, e))?;
     let plan = match plan::is_model(&input) {
         true => plan::plan_model(&input, &root)?,
-        false => plan::plan_scene(&input, &root)?,
+        false => plan::plan_scene(&input, &root, options.allow_missing)?,
     };
     for warning in &plan.warnings {
         progress.warn(warning);
     }
     summary.warnings.extend(plan.warnings.iter().cloned());
+    summary.missing.clone_from(&plan.missing);
     summary.source_bytes += plan.description_bytes;
     lap(&mut summary, "plan");
 

@@ -37,6 +37,10 @@ struct BakeArgs {
     /// BC7 encoder effort.
     #[arg(long, value_enum, default_value_t = QualityArg::Release)]
     quality: QualityArg,
+    /// Bake despite missing files: a missing model becomes a 1 m placeholder box, a missing albedo
+    /// texture a checker (other missing textures are left out); the summary lists them.
+    #[arg(long)]
+    allow_missing: bool,
 }
 
 #[derive(clap::Args)]
@@ -117,6 +121,7 @@ fn run() -> Result<ExitCode> {
                     QualityArg::Release => Quality::Release,
                 },
                 progress: ProgressMode::Auto,
+                allow_missing: args.allow_missing,
             };
             let summary = bake::bake(&input, &output, &options)?;
             eprintln!("{summary}");

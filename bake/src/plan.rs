@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use formats::pack::{AlphaMode, Light, LightKind, Material};
 use formats::scene::{self, MeshSource, ObjectFile, Shape, TextureSlot};
 use formats::unity;
-use glam::Mat4;
+use glam::{Mat4, Vec3};
 
 use crate::BakeError;
 use crate::mesh::{ChannelUse, MaterialDesc, TextureSource, TextureUse};
@@ -21,6 +21,9 @@ use crate::texture::Role;
 pub enum MeshKey {
     Model(PathBuf),
     Shape(Shape),
+    /// A missing model under `--allow-missing`: a cube of this half-size (f32 bits) in model space, chosen
+    /// so that it stands 1 m across in the world under its object's scale.
+    Placeholder(u32),
 }
 
 #[derive(Clone, Debug)]
@@ -44,6 +47,8 @@ pub struct Plan {
     pub warnings: Vec<String>,
     /// Scene and object files read, with their sizes in bytes.
     pub description_bytes: u64,
+    /// Under `--allow-missing`: missing files replaced by a placeholder, e.g. "mesh asset/model/Bed.FBX".
+    pub missing: Vec<String>,
 }
 
 impl Plan {
@@ -107,7 +112,9 @@ fn read(path: &Path, root: &Root) -> Result<Vec<u8>, BakeError> {
 }
 
 /// Parses a scene file and every object file it lists. Object files that fail are all reported.
-pub fn plan_scene(scene_path: &Path, root: &Root) -> Result<Plan, BakeError> {
+/// With `allow_missing`, a missing model becomes a placeholder box and a missing albedo texture a
+/// checker (other missing texture slots are left empty), each listed in `Plan::missing`.
+pub fn plan_scene(scene_path: &Path, root: &Root, allow_missing: bool) -> Result<Plan, BakeError> {
     let bytes = read(scene_path, root)?;
     let (scene_file, warnings) =
         scene::parse_scene(&bytes, scene_path).map_err(|e| BakeError::message(e.to_string()))?;
@@ -133,7 +140,9 @@ pub fn plan_scene(scene_path: &Path, root: &Root) -> Result<Plan, BakeError> {
                     .extend(warnings.iter().map(ToString::to_string));
                 Ok((path, object))
             })
-            .and_then(|(path, object)| plan_object(&mut plan, name, &path, &object, root));
+            .and_then(|(path, object)| {
+                plan_object(&mut plan, name, &path, &object, root, allow_missing)
+            });
         if let Err(e) = result {
             errors.push(e);
         }
@@ -165,6 +174,7 @@ fn plan_object(
     path: &Path,
     object: &ObjectFile,
     root: &Root,
+    allow_missing: bool,
 ) -> Result<(), BakeError> {
     let err = |message: String| BakeError::new(path, message).in_root(root);
     let world_from_object = unity::world_from_unity(&object.transform);
@@ -206,25 +216,36 @@ fn plan_object(
         Some(MeshSource::Shape(shape)) => Some(MeshKey::Shape(*shape)),
         Some(MeshSource::Model(raw)) => {
             let model = root.resolve_raw(raw).map_err(err)?;
-            if !is_model(&model) {
+            if allow_missing && !model.exists() {
+                note_missing(&mut plan.missing, format!("mesh {}", root.display(&model)));
+                let scale = Vec3::from(object.transform.scale).abs().max_element();
+                let half_size = (0.5 / scale).clamp(1e-3, 1e6);
+                Some(MeshKey::Placeholder(half_size.to_bits()))
+            } else if !is_model(&model) {
                 return Err(err(format!(
                     "mesh {}: unsupported format (this bake reads .gltf and .glb)",
                     root.display(&model)
                 )));
+            } else {
+                Some(MeshKey::Model(model))
             }
-            Some(MeshKey::Model(model))
         }
     };
+    let mut missing = allow_missing.then(Vec::new);
     let material = match (&object.renderer, &mesh) {
         (Some(renderer), Some(_)) if !renderer.textures.is_empty() => {
-            Some(unity_material(name, &renderer.textures, root).map_err(err)?)
+            Some(unity_material(name, &renderer.textures, root, &mut missing).map_err(err)?)
         }
-        // A shape without textures gets the original's untextured look: white, dielectric, mid-rough.
-        (_, Some(MeshKey::Shape(_))) => {
-            Some(unity_material(name, &Default::default(), root).map_err(err)?)
+        // A shape or placeholder without textures gets the original's untextured look: white,
+        // dielectric, mid-rough.
+        (_, Some(MeshKey::Shape(_) | MeshKey::Placeholder(_))) => {
+            Some(unity_material(name, &Default::default(), root, &mut None).map_err(err)?)
         }
         _ => None,
     };
+    for entry in missing.into_iter().flatten() {
+        note_missing(&mut plan.missing, entry);
+    }
     if let (Some(renderer), Some(_)) = (&object.renderer, &mesh) {
         let notes = unity::shader_notes(renderer.shader.as_deref(), renderer.drawmode.as_deref());
         let file = root.display(path);
@@ -260,16 +281,35 @@ fn has_alpha_channel(path: &Path) -> Result<bool, String> {
 /// The material of an original-project MeshRenderer. Unity's metallic maps carry smoothness in alpha
 /// (`_MetallicSmoothness`); a metallic map without alpha is a plain mask. Without a metallic map the
 /// surface is a dielectric (metallic 0); without roughness or smoothness, roughness is 0.5.
+/// Records a missing file once.
+fn note_missing(list: &mut Vec<String>, entry: String) {
+    if !list.contains(&entry) {
+        list.push(entry);
+    }
+}
+
+/// The material of a scene object. With `missing` (under `--allow-missing`), a missing albedo becomes a
+/// checker and other missing slots are left empty, each recorded there.
 fn unity_material(
     name: &str,
     textures: &std::collections::BTreeMap<TextureSlot, String>,
     root: &Root,
+    missing: &mut Option<Vec<String>>,
 ) -> Result<MaterialDesc, String> {
+    let missing = std::cell::RefCell::new(missing.as_mut());
     let file = |slot: TextureSlot| -> Result<Option<TextureSource>, String> {
-        textures
-            .get(&slot)
-            .map(|raw| root.resolve_raw(raw).map(TextureSource::File))
-            .transpose()
+        let Some(raw) = textures.get(&slot) else {
+            return Ok(None);
+        };
+        let path = root.resolve_raw(raw)?;
+        let mut missing = missing.borrow_mut();
+        match missing.as_mut() {
+            Some(list) if !path.exists() => {
+                note_missing(list, format!("texture {}", root.display(&path)));
+                Ok((slot == TextureSlot::Albedo).then_some(TextureSource::Checker))
+            }
+            _ => Ok(Some(TextureSource::File(path))),
+        }
     };
     let mask = |source: TextureSource| ChannelUse {
         texture: TextureUse {

@@ -33,7 +33,35 @@ fn key_label(key: &MeshKey, root: &Root) -> String {
     match key {
         MeshKey::Model(path) => root.display(path),
         MeshKey::Shape(shape) => format!("shape:{}", format!("{shape:?}").to_lowercase()),
+        MeshKey::Placeholder(half_size) => {
+            format!("placeholder:{}", f32::from_bits(*half_size) * 2.0)
+        }
     }
+}
+
+/// A missing model's stand-in: the unit cube shape (+-1) scaled to `half_size`.
+fn placeholder(half_size: f32) -> ImportedModel {
+    let mut cube =
+        mesh::shapes::primitive(formats::scene::Shape::Cube).expect("the cube has triangles");
+    cube.transform(Mat4::from_scale(Vec3::splat(half_size)));
+    ImportedModel {
+        primitives: vec![cube],
+        ..ImportedModel::default()
+    }
+}
+
+/// A 64 x 64 magenta and grey checker (8 texels a square) as PNG bytes: a missing albedo texture's
+/// stand-in, unmistakable in a render.
+fn checker_png() -> Vec<u8> {
+    let image = image::RgbaImage::from_fn(64, 64, |x, y| match (x / 8 + y / 8) % 2 {
+        0 => image::Rgba([255, 0, 255, 255]),
+        _ => image::Rgba([48, 48, 48, 255]),
+    });
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut bytes, image::ImageFormat::Png)
+        .expect("encoding to memory cannot fail");
+    bytes.into_inner()
 }
 
 /// Imports every distinct mesh of the plan in parallel, in plan order.
@@ -51,7 +79,7 @@ pub fn import_meshes(
             let fail = |e: String| {
                 let path = match key {
                     MeshKey::Model(path) => path.clone(),
-                    MeshKey::Shape(_) => key_label(key, root).into(),
+                    MeshKey::Shape(_) | MeshKey::Placeholder(_) => key_label(key, root).into(),
                 };
                 BakeError::new(&path, e)
                     .in_root(root)
@@ -63,6 +91,7 @@ pub fn import_meshes(
                     primitives: mesh::shapes::primitive(*shape).into_iter().collect(),
                     ..ImportedModel::default()
                 },
+                MeshKey::Placeholder(half_size) => placeholder(f32::from_bits(*half_size)),
             };
             let submeshes = mesh::build(model.primitives).map_err(fail)?;
             progress.item(&key_label(key, root));
@@ -401,6 +430,7 @@ pub fn encode_textures(
                     (root.display(path), bytes)
                 }
                 TextureSource::Embedded(e) => (e.label.clone(), e.bytes.to_vec()),
+                TextureSource::Checker => ("checker (missing texture)".into(), checker_png()),
             };
             let texture =
                 texture::encode_bytes(&bytes, use_.role, quality, &limits).map_err(|e| {

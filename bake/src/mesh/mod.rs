@@ -62,6 +62,8 @@ pub enum TextureSource {
     File(PathBuf),
     /// Bytes inside a model (glb chunk, data URI).
     Embedded(Embedded),
+    /// A checker standing in for a missing albedo texture (`--allow-missing`).
+    Checker,
 }
 
 /// Image bytes carried inside a model, identified by their content alone, so the same image embedded in
