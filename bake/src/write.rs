@@ -126,6 +126,8 @@ pub struct Assembled {
 fn pack_format(format: BcFormat) -> TextureFormat {
     match format {
         BcFormat::Bc7Srgb => TextureFormat::Bc7RgbaUnormSrgb,
+        BcFormat::Bc1Srgb => TextureFormat::Bc1RgbaUnormSrgb,
+        BcFormat::Bc3Srgb => TextureFormat::Bc3RgbaUnormSrgb,
         BcFormat::Bc7Linear => TextureFormat::Bc7RgbaUnorm,
         BcFormat::Bc5 => TextureFormat::Bc5RgUnorm,
         BcFormat::Bc4 => TextureFormat::Bc4RUnorm,

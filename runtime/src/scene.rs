@@ -74,6 +74,8 @@ pub struct GpuScene {
 fn wgpu_format(format: TextureFormat) -> wgpu::TextureFormat {
     match format {
         TextureFormat::Bc7RgbaUnormSrgb => wgpu::TextureFormat::Bc7RgbaUnormSrgb,
+        TextureFormat::Bc1RgbaUnormSrgb => wgpu::TextureFormat::Bc1RgbaUnormSrgb,
+        TextureFormat::Bc3RgbaUnormSrgb => wgpu::TextureFormat::Bc3RgbaUnormSrgb,
         TextureFormat::Bc7RgbaUnorm => wgpu::TextureFormat::Bc7RgbaUnorm,
         TextureFormat::Bc5RgUnorm => wgpu::TextureFormat::Bc5RgUnorm,
         TextureFormat::Bc4RUnorm => wgpu::TextureFormat::Bc4RUnorm,

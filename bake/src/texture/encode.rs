@@ -77,6 +77,7 @@ pub(super) fn encode_level(level: &Level, format: BcFormat, bc7: &bc7::EncodeSet
                         &mut blocks,
                     );
                 }
+                BcFormat::Bc1Srgb | BcFormat::Bc3Srgb => unreachable!("{}", PASSED_THROUGH),
             }
             blocks
         })
@@ -84,11 +85,15 @@ pub(super) fn encode_level(level: &Level, format: BcFormat, bc7: &bc7::EncodeSet
     strips.concat()
 }
 
+/// `process` picks only the formats it encodes; BC1 and BC3 come from DDS files as they are.
+const PASSED_THROUGH: &str = "BC1 and BC3 are passed through from DDS, never encoded";
+
 fn texel_bytes(format: BcFormat) -> usize {
     match format {
         BcFormat::Bc7Srgb | BcFormat::Bc7Linear => 4,
         BcFormat::Bc5 => 2,
         BcFormat::Bc4 => 1,
+        BcFormat::Bc1Srgb | BcFormat::Bc3Srgb => unreachable!("{}", PASSED_THROUGH),
     }
 }
 
@@ -104,6 +109,7 @@ fn pack(format: BcFormat, t: Vec4, out: &mut Vec<u8>) {
         BcFormat::Bc7Linear => out.extend(t.to_array().map(unorm8)),
         BcFormat::Bc5 => out.extend([unorm8(t.x * 0.5 + 0.5), unorm8(t.y * 0.5 + 0.5)]),
         BcFormat::Bc4 => out.push(unorm8(t.x)),
+        BcFormat::Bc1Srgb | BcFormat::Bc3Srgb => unreachable!("{}", PASSED_THROUGH),
     }
 }
 

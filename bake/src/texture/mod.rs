@@ -37,6 +37,7 @@
 //! BC6H); peak working memory is about 32 bytes per source texel on top of the decoded image, and
 //! `Limits` bounds only the decode.
 
+mod dds;
 mod decode;
 mod encode;
 mod mips;
@@ -83,14 +84,17 @@ pub enum BcFormat {
     Bc7Linear,
     Bc5,
     Bc4,
+    /// Only passed through from DDS files (see `dds`), never encoded here.
+    Bc1Srgb,
+    Bc3Srgb,
 }
 
 impl BcFormat {
     /// Bytes per 4x4 block.
     pub fn block_bytes(self) -> usize {
         match self {
-            BcFormat::Bc7Srgb | BcFormat::Bc7Linear | BcFormat::Bc5 => 16,
-            BcFormat::Bc4 => 8,
+            BcFormat::Bc7Srgb | BcFormat::Bc7Linear | BcFormat::Bc5 | BcFormat::Bc3Srgb => 16,
+            BcFormat::Bc4 | BcFormat::Bc1Srgb => 8,
         }
     }
 }
@@ -129,14 +133,17 @@ pub struct EncodedTexture {
     pub height: u32,
     /// The stored alpha carries information (only `Albedo` whose source has some alpha < 1).
     pub has_alpha: bool,
-    /// Full chain from `width` x `height` down to 1x1.
+    /// From `width` x `height` down: the full chain to 1x1 when encoded here, the file's own levels
+    /// when a DDS passes through.
     pub mips: Vec<Mip>,
 }
 
 #[derive(thiserror::Error, Debug)]
 pub enum TextureError {
-    #[error("unsupported image format (expected PNG or JPEG)")]
+    #[error("unsupported image format (expected PNG, JPEG or DDS)")]
     UnsupportedFormat,
+    #[error("DDS: {0}")]
+    Dds(String),
     #[error("{format} decode failed: {}", decode::detail(source))]
     Decode {
         format: &'static str,
@@ -167,6 +174,12 @@ pub fn encode_bytes(
     quality: Quality,
     limits: &Limits,
 ) -> Result<EncodedTexture, TextureError> {
+    if bytes.starts_with(b"DDS ") {
+        return match dds::read(bytes, role, limits)? {
+            dds::Contents::Blocks(texture) => Ok(texture),
+            dds::Contents::Image(image) => process(&image, role, quality),
+        };
+    }
     process(&decode(bytes, limits)?, role, quality)
 }
 
@@ -270,6 +283,8 @@ pub fn decode_mip(format: BcFormat, mip: &Mip) -> Vec<u8> {
         let mut texels = [0u8; 64];
         match format {
             BcFormat::Bc7Srgb | BcFormat::Bc7Linear => bcdec_rs::bc7(block, &mut texels, 16),
+            BcFormat::Bc1Srgb => bcdec_rs::bc1(block, &mut texels, 16),
+            BcFormat::Bc3Srgb => bcdec_rs::bc3(block, &mut texels, 16),
             BcFormat::Bc5 => {
                 let mut rg = [0u8; 32];
                 bcdec_rs::bc5(block, &mut rg, 8, false);

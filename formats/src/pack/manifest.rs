@@ -186,13 +186,17 @@ pub enum TextureFormat {
     Bc7RgbaUnorm,
     Bc5RgUnorm,
     Bc4RUnorm,
+    /// Passed through from a DDS source (DXT1), colour.
+    Bc1RgbaUnormSrgb,
+    /// Passed through from a DDS source (DXT5), colour.
+    Bc3RgbaUnormSrgb,
 }
 
 impl TextureFormat {
     /// Bytes per 4x4 block.
     pub fn block_bytes(self) -> u64 {
         match self {
-            TextureFormat::Bc4RUnorm => 8,
+            TextureFormat::Bc4RUnorm | TextureFormat::Bc1RgbaUnormSrgb => 8,
             _ => 16,
         }
     }
@@ -211,7 +215,8 @@ impl TextureFormat {
     }
 }
 
-/// A block-compressed texture with its full mip chain in one blob.
+/// A block-compressed texture with its mip chain in one blob (full for what bake encodes; a DDS passed
+/// through keeps the levels it has).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Texture {
     /// Source path (relative to the bake root), for messages and `bake dump`.

@@ -331,9 +331,9 @@ fn validate_texture(t: &Texture, blob_len: u64) -> std::result::Result<(), Strin
         ));
     }
     let levels = 32 - t.width.max(t.height).leading_zeros();
-    if t.mips.len() != levels as usize {
+    if t.mips.is_empty() || t.mips.len() > levels as usize {
         return Err(format!(
-            "{} mip levels, a full chain has {levels}",
+            "{} mip levels, expected 1 to a full chain of {levels}",
             t.mips.len()
         ));
     }
@@ -376,7 +376,11 @@ fn validate_material(m: &Manifest, mat: &super::Material) -> std::result::Result
             Some(_) => Ok(()),
         }
     };
-    let srgb = [TextureFormat::Bc7RgbaUnormSrgb];
+    let srgb = [
+        TextureFormat::Bc7RgbaUnormSrgb,
+        TextureFormat::Bc1RgbaUnormSrgb,
+        TextureFormat::Bc3RgbaUnormSrgb,
+    ];
     if let Some(t) = mat.base_color {
         texture(t, "base colour", &srgb)?;
     }

@@ -277,8 +277,8 @@ fn semantic_errors_name_the_problem() {
             "transform is not finite",
         ),
         (
-            Box::new(|m| m.textures[0].mips.pop().map(drop).unwrap()),
-            "full chain has 4",
+            Box::new(|m| m.textures[0].mips.clear()),
+            "0 mip levels, expected 1 to a full chain of 4",
         ),
         (
             Box::new(|m| m.textures[0].mips[1].offset = 1 << 40),
