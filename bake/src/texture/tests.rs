@@ -426,7 +426,7 @@ fn limits_and_bad_inputs_are_clear_errors() {
     let unsupported = decode(b"GIF89a....", &Limits::default()).unwrap_err();
     assert_eq!(
         unsupported.to_string(),
-        "unsupported image format (expected PNG or JPEG)"
+        "unsupported image format (expected PNG, JPEG or DDS)"
     );
 
     let image = DynamicImage::ImageRgb8(RgbImage::new(4, 4));
