@@ -28,7 +28,7 @@ fn demo_pack_holds_the_scene() {
     let m = pack.manifest();
     let names: Vec<&str> = m.objects.iter().map(|o| o.name.as_str()).collect();
     assert_eq!(
-        names,
+        names[..6],
         [
             "Ground",
             "BrickCube",
@@ -39,12 +39,15 @@ fn demo_pack_holds_the_scene() {
         ],
         "scene order is kept"
     );
+    assert!(names.contains(&"House_Wall_Back") && names.contains(&"Spot_Porch"));
     assert_eq!(
         m.meshes.len(),
         3,
-        "plane, cube and one sphere shared by both spheres"
+        "plane, cube and sphere, each stored once however many objects use it"
     );
-    assert_eq!(m.materials.len(), 4);
+    // Every object with a mesh has a material of its own (named after it); textures are shared.
+    let drawn = m.objects.iter().filter(|o| o.mesh.is_some()).count();
+    assert_eq!(m.materials.len(), drawn);
     assert_eq!(
         m.textures.len(),
         scenes::demo::textures().len(),
@@ -101,13 +104,31 @@ fn demo_pack_holds_the_scene() {
         "the plastic sphere exercises the forward pass"
     );
 
+    let spot = object("Spot_Table");
+    let LightKind::Spot {
+        direction,
+        cos_inner,
+        cos_outer,
+    } = spot.lights[0].kind
+    else {
+        panic!("a spot light")
+    };
+    // cutOff 30 / outerCutOff 60 are full cone angles: half-angles 15 and 30 degrees, pointing down.
+    assert!(
+        (cos_inner - 15f32.to_radians().cos()).abs() < 1e-6
+            && (cos_outer - 30f32.to_radians().cos()).abs() < 1e-6
+    );
+    assert_eq!(direction, [0.0, -1.0, 0.0]);
+
     let stats = runtime::SceneStats::of(&pack);
     assert_eq!(
         (stats.objects, stats.draws, stats.lights, stats.textures),
-        (6, 4, 2, 9)
+        (28, 22, 6, 9)
     );
     let sphere_triangles = 64 * 32 * 2 - 2 * 64;
-    assert_eq!(stats.triangles, 2 + 12 + 2 * sphere_triangles as u64);
+    // The ground plane, 18 cubes (the brick cube and the house's walls, floor, roof, door and furniture)
+    // and three spheres (gold, plastic, the pillow).
+    assert_eq!(stats.triangles, 2 + 18 * 12 + 3 * sphere_triangles as u64);
 }
 
 /// `demo` with no display renders the demo view to the PNG it names (the README's first command on a

@@ -23,11 +23,12 @@ fn settings() -> RenderSettings {
 pub const SIZE: (u32, u32) = (256, 144);
 
 /// The views: name and "x,y,z,yaw,pitch".
-pub const VIEWS: [(&str, &str); 4] = [
+pub const VIEWS: [(&str, &str); 5] = [
     ("overview", "-1,2.2,7,10,-12"),
     ("gold_sphere", "4.5,1.6,2.5,38.7,-9.6"),
     ("lamp_side", "-5,2,2,-50.2,-17.7"),
     ("top_down", "0,9,1.5,0,-80"),
+    ("house_door", "-4.2,1.7,-2.0,60,-10"),
 ];
 
 /// Mean FLIP error allowed against a reference. Identical renders give 0; a different software
