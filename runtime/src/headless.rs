@@ -126,8 +126,12 @@ pub fn run<B: AsRef<[u8]>>(
     };
     let mut renderer = Renderer::new(&gpu, pack, settings, OUTPUT_FORMAT, request.size)
         .context("uploading the pack")?;
-    let frame = render(&gpu, &mut renderer, &request.camera, request.frames);
+    // The first frame alone, so the report times it; then the rest, the last of which is kept.
+    let mut frame = render(&gpu, &mut renderer, &request.camera, 1);
     eprintln!("{}", launch.report(&gpu, &renderer));
+    if request.frames > 1 {
+        frame = render(&gpu, &mut renderer, &request.camera, request.frames - 1);
+    }
     eprintln!("{}", frame.stats);
     if let Some((x, y, c)) = frame.first_non_finite() {
         eprintln!("warning: the HDR frame has a non-finite value at pixel ({x}, {y}), channel {c}");
