@@ -13,6 +13,9 @@ fn threshold(format: TextureFormat) -> f64 {
         TextureFormat::Bc7RgbaUnorm => 38.0,
         TextureFormat::Bc5RgUnorm => 36.0,
         TextureFormat::Bc4RUnorm => 40.0,
+        TextureFormat::Bc1RgbaUnormSrgb | TextureFormat::Bc3RgbaUnormSrgb => {
+            unreachable!("bake passes BC1 and BC3 through from DDS only")
+        }
     }
 }
 
@@ -25,9 +28,16 @@ fn decode(format: TextureFormat, width: u32, height: u32, blocks: &[u8]) -> Vec<
         let (bx, by) = (b % bw, b / bw);
         let mut texels = [[0u8, 0, 0, 255]; 16];
         match format {
-            TextureFormat::Bc7RgbaUnormSrgb | TextureFormat::Bc7RgbaUnorm => {
+            TextureFormat::Bc7RgbaUnormSrgb
+            | TextureFormat::Bc7RgbaUnorm
+            | TextureFormat::Bc1RgbaUnormSrgb
+            | TextureFormat::Bc3RgbaUnormSrgb => {
                 let mut rgba = [0u8; 64];
-                bcdec_rs::bc7(block, &mut rgba, 16);
+                match format {
+                    TextureFormat::Bc1RgbaUnormSrgb => bcdec_rs::bc1(block, &mut rgba, 16),
+                    TextureFormat::Bc3RgbaUnormSrgb => bcdec_rs::bc3(block, &mut rgba, 16),
+                    _ => bcdec_rs::bc7(block, &mut rgba, 16),
+                }
                 for (t, px) in texels.iter_mut().enumerate() {
                     px.copy_from_slice(&rgba[t * 4..t * 4 + 4]);
                 }

@@ -49,7 +49,7 @@ fn seed_scene_bakes_with_placeholders_where_unity_had_them() {
         .unwrap_err()
         .to_string();
     assert!(
-        error.contains(".FBX") && !out.exists(),
+        error.contains("asset/model/") && !out.exists(),
         "without --allow-missing a missing file is an error: {error}"
     );
 

@@ -96,7 +96,7 @@ impl std::fmt::Display for CheckReport {
 
 /// A glTF model's own buffers and images; a model that does not parse is marked invalid.
 fn model_references(report: &mut CheckReport, key: &str, model: &Path, root: &Root, user: &str) {
-    match crate::mesh::gltf::external_files(model, root) {
+    match crate::mesh::gltf::external_files(model, root, &mut report.warnings) {
         Ok(files) => {
             for (kind, path) in files {
                 let kind = match kind {
@@ -149,10 +149,15 @@ pub fn check(scene_path: &Path, root: &Root) -> Result<CheckReport, BakeError> {
                      user: &str|
      -> Option<std::path::PathBuf> {
         let key = scene::normalize_path(raw);
-        match root.resolve_raw(raw) {
+        match root.resolve_raw_any_case(raw, &mut report.warnings) {
             Ok(path) => {
                 report.add(key, kind, || file_status(&path), user);
                 Some(path)
+            }
+            // Inside the root but ambiguous by case (or behind a symlink out of it): say why.
+            Err(e) if root.resolve_raw(raw).is_ok() => {
+                report.add(key, kind, || Status::Invalid(e), user);
+                None
             }
             Err(_) => {
                 report.add(key, kind, || Status::OutsideRoot, user);

@@ -72,12 +72,12 @@ impl Plan {
     }
 }
 
-/// True for the single-model inputs (`.gltf`, `.glb`).
+/// True for the single-model inputs (`.gltf`, `.glb`, `.fbx`, any case).
 pub fn is_model(path: &Path) -> bool {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
-    matches!(ext.as_deref(), Some("gltf" | "glb"))
+    matches!(ext.as_deref(), Some("gltf" | "glb" | "fbx"))
 }
 
 /// A one-object scene: the model at the origin.
@@ -127,7 +127,7 @@ pub fn plan_scene(scene_path: &Path, root: &Root, allow_missing: bool) -> Result
     let mut errors = Vec::new();
     for (name, raw) in &scene_file.objects {
         let result = root
-            .resolve_raw(raw)
+            .resolve_raw_any_case(raw, &mut plan.warnings)
             .map_err(|e| {
                 BakeError::new(scene_path, format!("object \"{name}\": {e}")).in_root(root)
             })
@@ -215,7 +215,9 @@ fn plan_object(
         None | Some(MeshSource::Shape(Shape::Point)) => None,
         Some(MeshSource::Shape(shape)) => Some(MeshKey::Shape(*shape)),
         Some(MeshSource::Model(raw)) => {
-            let model = root.resolve_raw(raw).map_err(err)?;
+            let model = root
+                .resolve_raw_any_case(raw, &mut plan.warnings)
+                .map_err(err)?;
             if allow_missing && !model.exists() {
                 note_missing(&mut plan.missing, format!("mesh {}", root.display(&model)));
                 let scale = Vec3::from(object.transform.scale).abs().max_element();
@@ -223,7 +225,7 @@ fn plan_object(
                 Some(MeshKey::Placeholder(half_size.to_bits()))
             } else if !is_model(&model) {
                 return Err(err(format!(
-                    "mesh {}: unsupported format (this bake reads .gltf and .glb)",
+                    "mesh {}: unsupported format (this bake reads .gltf, .glb and .fbx)",
                     root.display(&model)
                 )));
             } else {
@@ -233,14 +235,28 @@ fn plan_object(
     };
     let mut missing = allow_missing.then(Vec::new);
     let material = match (&object.renderer, &mesh) {
-        (Some(renderer), Some(_)) if !renderer.textures.is_empty() => {
-            Some(unity_material(name, &renderer.textures, root, &mut missing).map_err(err)?)
-        }
+        (Some(renderer), Some(_)) if !renderer.textures.is_empty() => Some(
+            unity_material(
+                name,
+                &renderer.textures,
+                root,
+                &mut missing,
+                &mut plan.warnings,
+            )
+            .map_err(err)?,
+        ),
         // A shape or placeholder without textures gets the original's untextured look: white,
         // dielectric, mid-rough.
-        (_, Some(MeshKey::Shape(_) | MeshKey::Placeholder(_))) => {
-            Some(unity_material(name, &Default::default(), root, &mut None).map_err(err)?)
-        }
+        (_, Some(MeshKey::Shape(_) | MeshKey::Placeholder(_))) => Some(
+            unity_material(
+                name,
+                &Default::default(),
+                root,
+                &mut None,
+                &mut plan.warnings,
+            )
+            .map_err(err)?,
+        ),
         _ => None,
     };
     for entry in missing.into_iter().flatten() {
@@ -295,13 +311,14 @@ fn unity_material(
     textures: &std::collections::BTreeMap<TextureSlot, String>,
     root: &Root,
     missing: &mut Option<Vec<String>>,
+    warnings: &mut Vec<String>,
 ) -> Result<MaterialDesc, String> {
     let missing = std::cell::RefCell::new(missing.as_mut());
-    let file = |slot: TextureSlot| -> Result<Option<TextureSource>, String> {
+    let mut file = |slot: TextureSlot| -> Result<Option<TextureSource>, String> {
         let Some(raw) = textures.get(&slot) else {
             return Ok(None);
         };
-        let path = root.resolve_raw(raw)?;
+        let path = root.resolve_raw_any_case(raw, warnings)?;
         let mut missing = missing.borrow_mut();
         match missing.as_mut() {
             Some(list) if !path.exists() => {

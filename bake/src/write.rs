@@ -86,6 +86,9 @@ pub fn import_meshes(
                     .referenced_by(&plan.users_of(index))
             };
             let model = match key {
+                MeshKey::Model(path) if mesh::fbx::is_fbx(path) => {
+                    mesh::fbx::import(path, root).map_err(fail)?
+                }
                 MeshKey::Model(path) => mesh::gltf::import(path, root).map_err(fail)?,
                 MeshKey::Shape(shape) => ImportedModel {
                     primitives: mesh::shapes::primitive(*shape).into_iter().collect(),

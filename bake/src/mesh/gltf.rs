@@ -40,9 +40,11 @@ pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
     let label = path
         .file_name()
         .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-    let buffers = load_buffers(&gltf, base, root)?;
+    let mut warnings = Vec::new();
+    let buffers = load_buffers(&gltf, base, root, &mut warnings)?;
     let mut model = ImportedModel {
         source_bytes: bytes.len() as u64,
+        warnings,
         ..ImportedModel::default()
     };
     let external: u64 = gltf
@@ -368,6 +370,7 @@ fn check_structure(bytes: &[u8], json: &gltf::json::Root) -> Result<()> {
 pub fn external_files(
     path: &Path,
     root: &Root,
+    warnings: &mut Vec<String>,
 ) -> Result<
     Vec<(
         ExternalKind,
@@ -376,20 +379,23 @@ pub fn external_files(
 > {
     let gltf = parse(&read_limited(path)?)?;
     let base = path.parent().unwrap_or(root.dir());
-    let resolve = |uri: &str| root.resolve(base, &percent_decode(uri));
     let buffers = gltf.buffers().filter_map(|b| match b.source() {
         gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => {
-            Some((ExternalKind::Buffer, resolve(uri)))
+            Some((ExternalKind::Buffer, uri))
         }
         _ => None,
     });
     let images = gltf.images().filter_map(|i| match i.source() {
         gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
-            Some((ExternalKind::Image, resolve(uri)))
+            Some((ExternalKind::Image, uri))
         }
         _ => None,
     });
-    Ok(buffers.chain(images).collect())
+    let files = buffers.chain(images).map(|(kind, uri)| {
+        let path = root.resolve_any_case(base, &percent_decode(uri), warnings);
+        (kind, path)
+    });
+    Ok(files.collect())
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -423,18 +429,23 @@ fn decode_data_uri(uri: &str) -> Option<Result<Vec<u8>>> {
 }
 
 /// Reads what a URI points at: a data URI, or a file relative to `base` that must stay in the root.
-fn load_uri(uri: &str, base: &Path, root: &Root) -> Result<Vec<u8>> {
+fn load_uri(uri: &str, base: &Path, root: &Root, warnings: &mut Vec<String>) -> Result<Vec<u8>> {
     if let Some(data) = decode_data_uri(uri) {
         return data;
     }
     if uri.contains("://") {
         return Err(format!("URI \"{uri}\" is not a relative file reference"));
     }
-    let path = root.resolve(base, &percent_decode(uri))?;
+    let path = root.resolve_any_case(base, &percent_decode(uri), warnings)?;
     read_limited(&path).map_err(|e| format!("{} (from URI \"{uri}\"): {e}", root.display(&path)))
 }
 
-fn load_buffers(gltf: &gltf::Gltf, base: &Path, root: &Root) -> Result<Vec<Vec<u8>>> {
+fn load_buffers(
+    gltf: &gltf::Gltf,
+    base: &Path,
+    root: &Root,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<Vec<u8>>> {
     gltf.buffers()
         .map(|buffer| {
             let data = match buffer.source() {
@@ -444,7 +455,7 @@ fn load_buffers(gltf: &gltf::Gltf, base: &Path, root: &Root) -> Result<Vec<Vec<u
                         buffer.index()
                     )
                 })?,
-                gltf::buffer::Source::Uri(uri) => load_uri(uri, base, root)
+                gltf::buffer::Source::Uri(uri) => load_uri(uri, base, root, warnings)
                     .map_err(|e| format!("buffer {}: {e}", buffer.index()))?,
             };
             if data.len() < buffer.length() {
@@ -545,6 +556,7 @@ fn image_source(
     base: &Path,
     root: &Root,
     label: &str,
+    warnings: &mut Vec<String>,
 ) -> Result<TextureSource> {
     let image = texture.source();
     let context = |e: String| format!("image {}: {e}", image.index());
@@ -567,14 +579,15 @@ fn image_source(
             ))
         }
         gltf::image::Source::Uri { uri, .. } if uri.starts_with("data:") => {
-            let bytes = load_uri(uri, base, root).map_err(context)?;
+            let bytes = load_uri(uri, base, root, warnings).map_err(context)?;
             Ok(TextureSource::embedded(
                 format!("{label}#image{}", image.index()),
                 bytes,
             ))
         }
         gltf::image::Source::Uri { uri, .. } => Ok(TextureSource::File(
-            root.resolve(base, &percent_decode(uri)).map_err(context)?,
+            root.resolve_any_case(base, &percent_decode(uri), warnings)
+                .map_err(context)?,
         )),
     }
 }
@@ -597,7 +610,7 @@ fn import_material(
                 "material {name}: TEXCOORD_{tex_coord} is not supported, TEXCOORD_0 is used"
             ));
         }
-        image_source(texture, buffers, base, root, label)
+        image_source(texture, buffers, base, root, label, warnings)
     };
     let pbr = material.pbr_metallic_roughness();
     let mut desc = MaterialDesc::default();

@@ -3,6 +3,7 @@
 //! MikkTSpace tangents when there are UVs, an orthonormal tangent otherwise) and checks every value.
 
 pub mod accessor;
+pub mod fbx;
 pub mod gltf;
 pub mod shapes;
 
