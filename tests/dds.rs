@@ -61,22 +61,6 @@ fn bc1_dds_blocks_reach_the_pack_untouched() {
         .collect();
     assert!(stored == dds.data, "the pack's BC1 blocks are the file's");
 
-    if let Ok(gpu) = runtime::Gpu::headless() {
-        let mut renderer = runtime::Renderer::new(
-            &gpu,
-            &pack,
-            runtime::RenderSettings::default(),
-            runtime::headless::OUTPUT_FORMAT,
-            (64, 64),
-        )
-        .unwrap();
-        let camera = runtime::Camera::parse("0,1,3,0,-15").unwrap();
-        let frame = runtime::headless::render(&gpu, &mut renderer, &camera, 1);
-        assert_eq!(frame.first_non_finite(), None);
-    } else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must have a GPU adapter (lavapipe)"
-        );
-    }
+    // The runtime uploads and samples the BC1 blocks.
+    common::render_finite(&pack, "0,1,3,0,-15", (64, 64));
 }

@@ -119,35 +119,12 @@ fn seed_scene_bakes_with_placeholders_where_unity_had_them() {
         "{lights} lights, {placeholders} placeholders"
     );
 
-    let Some(gpu) = runtime_gpu() else { return };
-    let mut renderer = runtime::Renderer::new(
-        &gpu,
-        &pack,
-        runtime::RenderSettings::default(),
-        runtime::headless::OUTPUT_FORMAT,
-        (192, 108),
-    )
-    .unwrap();
-    let camera = runtime::Camera::parse("16,3,9,40,-15").unwrap();
-    let frame = runtime::headless::render(&gpu, &mut renderer, &camera, 1);
-    assert_eq!(frame.first_non_finite(), None);
-    assert!(renderer.features().contains(&"lighting.local_lights"));
+    let Some((features, frame)) = common::render_finite(&pack, "16,3,9,40,-15", (192, 108)) else {
+        return;
+    };
+    assert!(features.contains(&"lighting.local_lights"));
     assert!(
         frame.stats.draws >= placeholders,
         "every placeholder is drawn"
     );
-}
-
-/// A GPU, or `None` outside CI when there is none.
-fn runtime_gpu() -> Option<runtime::Gpu> {
-    match runtime::Gpu::headless() {
-        Ok(gpu) => Some(gpu),
-        Err(e) if std::env::var_os("CI").is_some() => {
-            panic!("CI must have a GPU adapter (lavapipe): {e}")
-        }
-        Err(e) => {
-            eprintln!("no GPU, render not checked: {e}");
-            None
-        }
-    }
 }

@@ -8,17 +8,14 @@
 //! are compared as sets (every OBJ vertex near a baked one and the reverse), within 1e-4 of the bounding
 //! box diagonal.
 
+mod corpus;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use corpus::{bake_capped, files, run_all, testdata};
 
 use glam::{DMat3, DVec3, Mat4, Vec3};
-
-fn testdata(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/testdata")
-        .join(relative)
-}
 
 fn bake(input: &Path, out: &Path) -> bake::BakeSummary {
     let options = bake::BakeOptions {
@@ -238,119 +235,25 @@ fn jeep1_ascii_bakes() {
     );
 }
 
-/// Address-space cap for one bake, in KiB (`ulimit -v`).
-const MEMORY_CAP_KIB: u64 = 4 << 20;
 const TIME_LIMIT: Duration = Duration::from_secs(10);
-
-/// One bake in its own process under the caps: `Ok(true)` baked a valid pack, `Ok(false)` a clean
-/// error (exit 1, last line `error: ...` naming the file), `Err` anything else.
-fn bake_capped(input: &Path, out: &Path) -> Result<bool, String> {
-    let culprit = input.file_name().unwrap().to_string_lossy().into_owned();
-    let mut child = Command::new("sh")
-        .arg("-c")
-        .arg(format!("ulimit -v {MEMORY_CAP_KIB}; exec \"$0\" \"$@\""))
-        .arg(env!("CARGO_BIN_EXE_bake"))
-        .arg(input)
-        .arg("-o")
-        .arg(out)
-        .args(["--threads", "1", "--quality", "fast"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .map_err(|e| e.to_string())?;
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().map_err(|e| e.to_string())? {
-            break status;
-        }
-        if start.elapsed() > TIME_LIMIT {
-            let _ = child.kill();
-            let _ = child.wait();
-            return Err(format!("ran for more than {TIME_LIMIT:?}"));
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    };
-    let mut stderr = String::new();
-    std::io::Read::read_to_string(&mut child.stderr.take().expect("piped"), &mut stderr)
-        .map_err(|e| e.to_string())?;
-    match status.code() {
-        Some(0) => {
-            let pack = formats::pack::Pack::open(out)
-                .map_err(|e| format!("baked an unreadable pack: {e}"))?;
-            pack.verify_contents()
-                .map_err(|e| format!("baked an invalid pack: {e}"))?;
-            Ok(true)
-        }
-        Some(1) => {
-            let last = stderr.lines().last().unwrap_or_default();
-            match last.starts_with("error: ") && last.contains(&culprit) {
-                true => Ok(false),
-                false => Err(format!("unclear error message: {stderr}")),
-            }
-        }
-        _ => Err(format!(
-            "crashed ({status}): {}",
-            stderr.lines().rev().take(3).collect::<Vec<_>>().join(" | ")
-        )),
-    }
-}
-
-fn fbx_files(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_owned()];
-    while let Some(d) = stack.pop() {
-        for path in std::fs::read_dir(&d).unwrap().flatten().map(|e| e.path()) {
-            if path.is_dir() {
-                stack.push(path);
-            } else if path
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("fbx"))
-            {
-                out.push(path);
-            }
-        }
-    }
-    out.sort();
-    out
-}
 
 #[test]
 fn every_fbx_bakes_or_fails_cleanly() {
-    let mut inputs = fbx_files(&testdata("fbx"));
-    inputs.extend(fbx_files(&testdata("malformed/fbx-ufbx-fuzz")));
+    let mut inputs = files(&testdata("fbx"), &["fbx"]);
+    inputs.extend(files(&testdata("malformed/fbx-ufbx-fuzz"), &["fbx"]));
     assert!(inputs.len() > 150, "found only {} FBX files", inputs.len());
     let dir = tempfile::tempdir().unwrap();
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let results = std::sync::Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..2 {
-            s.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some(input) = inputs.get(i) else { break };
-                    let result = bake_capped(input, &dir.path().join(format!("{i}.pack")));
-                    results.lock().unwrap().push((input.clone(), result));
-                }
-            });
-        }
+    let (baked, rejected) = run_all(&inputs, |i, input| {
+        let name = input.file_name().unwrap().to_string_lossy().into_owned();
+        bake_capped(
+            input,
+            &name,
+            &dir.path().join(format!("{i}.pack")),
+            TIME_LIMIT,
+        )
     });
-    let results = results.into_inner().unwrap();
-    let failures: Vec<String> = results
-        .iter()
-        .filter_map(|(p, r)| r.as_ref().err().map(|e| format!("{}: {e}", p.display())))
-        .collect();
-    let baked = results.iter().filter(|(_, r)| r == &Ok(true)).count();
     println!(
-        "{} FBX files: {baked} baked, {} rejected cleanly, {} failures",
-        results.len(),
-        results.len() - baked - failures.len(),
-        failures.len()
-    );
-    assert!(
-        failures.is_empty(),
-        "{} of {} FBX files broke the contract:\n{}",
-        failures.len(),
-        results.len(),
-        failures.join("\n")
+        "{} FBX files: {baked} baked, {rejected} rejected cleanly",
+        inputs.len()
     );
 }

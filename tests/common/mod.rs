@@ -25,3 +25,45 @@ pub fn bake(
     bake::bake(input, output, &options)
         .unwrap_or_else(|e| panic!("bake of {} failed: {e}", input.display()))
 }
+
+/// The GPU for tests that also render, or `None` (with a note) when there is none and `CI` is not set;
+/// under CI a missing adapter fails the test.
+pub fn gpu() -> Option<runtime::Gpu> {
+    match runtime::Gpu::headless() {
+        Ok(gpu) => Some(gpu),
+        Err(e) if std::env::var_os("CI").is_some() => {
+            panic!("CI must have a GPU adapter (lavapipe): {e}")
+        }
+        Err(e) => {
+            eprintln!("no GPU, render not checked: {e}");
+            None
+        }
+    }
+}
+
+/// Renders `pack` from `camera` ("x,y,z,yaw,pitch") at `size` with the default settings, asserting the
+/// HDR frame is finite; `None` when there is no GPU outside CI (see [`gpu`]). Returns the renderer's
+/// features and the frame.
+pub fn render_finite<B: AsRef<[u8]>>(
+    pack: &formats::pack::Pack<B>,
+    camera: &str,
+    size: (u32, u32),
+) -> Option<(Vec<&'static str>, runtime::headless::Frame)> {
+    let gpu = gpu()?;
+    let settings = runtime::RenderSettings::default();
+    let mut renderer =
+        runtime::Renderer::new(&gpu, pack, settings, runtime::headless::OUTPUT_FORMAT, size)
+            .unwrap();
+    let frame = runtime::headless::render(
+        &gpu,
+        &mut renderer,
+        &runtime::Camera::parse(camera).unwrap(),
+        1,
+    );
+    assert_eq!(
+        frame.first_non_finite(),
+        None,
+        "non-finite HDR value (x, y, channel)"
+    );
+    Some((renderer.features(), frame))
+}

@@ -38,8 +38,6 @@ use super::{ChannelUse, ImportedModel, MaterialDesc, Primitive, TextureSource, T
 use crate::paths::Root;
 use crate::texture::{self, Role};
 
-/// Largest FBX file read.
-const MAX_FILE_BYTES: u64 = 2 << 30;
 /// Memory ufbx may allocate for the loaded scene, and for its temporary parse state.
 const MAX_UFBX_BYTES: usize = 4 << 30;
 /// Deeper node hierarchies are refused.
@@ -50,7 +48,7 @@ type Result<T> = std::result::Result<T, String>;
 /// Imports the model at `path` (inside `root`). Errors are messages without the file name; the caller
 /// adds it.
 pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
-    let bytes = read_limited(path)?;
+    let bytes = super::read_limited(path)?;
     let scene = load(&bytes)?;
     let base = path.parent().unwrap_or(root.dir());
     let label = path
@@ -323,7 +321,7 @@ impl Importer<'_> {
         let path = self.find_file(&written, &name)?;
         if is_tga(&name) {
             let label = self.root.display(&path);
-            let bytes = read_limited(&path).map_err(|e| format!("{label}: {e}"))?;
+            let bytes = super::read_limited(&path).map_err(|e| format!("{label}: {e}"))?;
             let bytes = transcode_tga(&name, bytes).map_err(|e| format!("{label}: {e}"))?;
             return Ok(TextureSource::embedded(label, bytes));
         }
@@ -446,14 +444,4 @@ fn transcode_tga(name: &str, bytes: Vec<u8>) -> Result<Vec<u8>> {
         .write_to(&mut png, image::ImageFormat::Png)
         .map_err(|e| format!("TGA to PNG failed: {e}"))?;
     Ok(png.into_inner())
-}
-
-fn read_limited(path: &Path) -> Result<Vec<u8>> {
-    let len = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
-    if len > MAX_FILE_BYTES {
-        return Err(format!(
-            "{len} bytes is over the {MAX_FILE_BYTES}-byte limit"
-        ));
-    }
-    std::fs::read(path).map_err(|e| e.to_string())
 }

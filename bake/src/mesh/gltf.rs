@@ -24,8 +24,6 @@ use super::{
 use crate::paths::{Root, percent_decode};
 use crate::texture::Role;
 
-/// Largest glTF JSON / glb file read, and the largest single buffer.
-const MAX_FILE_BYTES: u64 = 2 << 30;
 /// Deeper node hierarchies are refused (it also stops cycles, which validation does not catch).
 const MAX_NODE_DEPTH: usize = 128;
 
@@ -34,7 +32,7 @@ type Result<T> = std::result::Result<T, String>;
 /// Imports the model at `path` (inside `root`). Errors are messages without the file name; the caller
 /// adds it.
 pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
-    let bytes = read_limited(path)?;
+    let bytes = super::read_limited(path)?;
     let gltf = parse(&bytes)?;
     let base = path.parent().unwrap_or(root.dir());
     let label = path
@@ -377,7 +375,7 @@ pub fn external_files(
         std::result::Result<std::path::PathBuf, String>,
     )>,
 > {
-    let gltf = parse(&read_limited(path)?)?;
+    let gltf = parse(&super::read_limited(path)?)?;
     let base = path.parent().unwrap_or(root.dir());
     let buffers = gltf.buffers().filter_map(|b| match b.source() {
         gltf::buffer::Source::Uri(uri) if !uri.starts_with("data:") => {
@@ -404,16 +402,6 @@ pub enum ExternalKind {
     Image,
 }
 
-fn read_limited(path: &Path) -> Result<Vec<u8>> {
-    let len = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
-    if len > MAX_FILE_BYTES {
-        return Err(format!(
-            "{len} bytes is over the {MAX_FILE_BYTES}-byte limit"
-        ));
-    }
-    std::fs::read(path).map_err(|e| e.to_string())
-}
-
 /// Decodes a `data:` URI's payload (base64 or percent-encoded).
 fn decode_data_uri(uri: &str) -> Option<Result<Vec<u8>>> {
     let rest = uri.strip_prefix("data:")?;
@@ -437,7 +425,8 @@ fn load_uri(uri: &str, base: &Path, root: &Root, warnings: &mut Vec<String>) -> 
         return Err(format!("URI \"{uri}\" is not a relative file reference"));
     }
     let path = root.resolve_any_case(base, &percent_decode(uri), warnings)?;
-    read_limited(&path).map_err(|e| format!("{} (from URI \"{uri}\"): {e}", root.display(&path)))
+    super::read_limited(&path)
+        .map_err(|e| format!("{} (from URI \"{uri}\"): {e}", root.display(&path)))
 }
 
 fn load_buffers(

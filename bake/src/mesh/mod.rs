@@ -167,6 +167,20 @@ pub struct ModelCamera {
     pub fov_y: f32,
 }
 
+/// Largest model file (glTF JSON, glb, FBX) or external buffer an importer reads.
+pub const MAX_FILE_BYTES: u64 = 2 << 30;
+
+/// Reads a file an importer needs, refusing one over [`MAX_FILE_BYTES`] before allocating for it.
+pub fn read_limited(path: &std::path::Path) -> Result<Vec<u8>, String> {
+    let len = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
+    if len > MAX_FILE_BYTES {
+        return Err(format!(
+            "{len} bytes is over the {MAX_FILE_BYTES}-byte limit"
+        ));
+    }
+    std::fs::read(path).map_err(|e| e.to_string())
+}
+
 /// What an importer returns.
 #[derive(Clone, Debug, Default)]
 pub struct ImportedModel {
