@@ -196,7 +196,7 @@ pub fn check(scene_path: &Path, root: &Root) -> Result<CheckReport, BakeError> {
         };
         if let Some(MeshSource::Model(mesh)) = &object.mesh
             && let Some(model) = reference(&mut report, mesh, Kind::Mesh, name)
-            && crate::plan::is_model(&model)
+            && is_gltf(&model)
             && report.files[&scene::normalize_path(mesh)].status == Status::Ok
         {
             model_references(
@@ -215,4 +215,12 @@ pub fn check(scene_path: &Path, root: &Root) -> Result<CheckReport, BakeError> {
         reference(&mut report, raw, Kind::Settings, "scene");
     }
     Ok(report)
+}
+
+/// glTF models list their own buffers and images; FBX and OBJ references are not followed yet.
+fn is_gltf(path: &Path) -> bool {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    matches!(ext.as_deref(), Some("gltf" | "glb"))
 }

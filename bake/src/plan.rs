@@ -72,12 +72,12 @@ impl Plan {
     }
 }
 
-/// True for the single-model inputs (`.gltf`, `.glb`, `.fbx`, any case).
+/// True for the single-model inputs (`.gltf`, `.glb`, `.fbx`, `.obj`, any case).
 pub fn is_model(path: &Path) -> bool {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
-    matches!(ext.as_deref(), Some("gltf" | "glb" | "fbx"))
+    matches!(ext.as_deref(), Some("gltf" | "glb" | "fbx" | "obj"))
 }
 
 /// A one-object scene: the model at the origin.
@@ -225,7 +225,7 @@ fn plan_object(
                 Some(MeshKey::Placeholder(half_size.to_bits()))
             } else if !is_model(&model) {
                 return Err(err(format!(
-                    "mesh {}: unsupported format (this bake reads .gltf, .glb and .fbx)",
+                    "mesh {}: unsupported format (this bake reads .gltf, .glb, .fbx and .obj)",
                     root.display(&model)
                 )));
             } else {

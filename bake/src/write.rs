@@ -89,6 +89,9 @@ pub fn import_meshes(
                 MeshKey::Model(path) if mesh::fbx::is_fbx(path) => {
                     mesh::fbx::import(path, root).map_err(fail)?
                 }
+                MeshKey::Model(path) if mesh::obj::is_obj(path) => {
+                    mesh::obj::import(path, root).map_err(fail)?
+                }
                 MeshKey::Model(path) => mesh::gltf::import(path, root).map_err(fail)?,
                 MeshKey::Shape(shape) => ImportedModel {
                     primitives: mesh::shapes::primitive(*shape).into_iter().collect(),

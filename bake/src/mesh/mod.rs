@@ -5,6 +5,7 @@
 pub mod accessor;
 pub mod fbx;
 pub mod gltf;
+pub mod obj;
 pub mod shapes;
 
 use std::path::PathBuf;
