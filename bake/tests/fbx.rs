@@ -9,13 +9,14 @@
 //! box diagonal.
 
 mod corpus;
+mod oracle;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Duration;
 
 use corpus::{bake_capped, files, run_all, testdata};
 
-use glam::{DMat3, DVec3, Mat4, Vec3};
+use glam::{DMat3, DVec3, Vec3};
 
 fn bake(input: &Path, out: &Path) -> bake::BakeSummary {
     let options = bake::BakeOptions {
@@ -25,23 +26,6 @@ fn bake(input: &Path, out: &Path) -> bake::BakeSummary {
     };
     bake::bake(input, out, &options)
         .unwrap_or_else(|e| panic!("{}: bake failed: {e}", input.display()))
-}
-
-/// Every vertex of every object in world space.
-fn world_vertices<B: AsRef<[u8]>>(pack: &formats::pack::Pack<B>) -> Vec<Vec3> {
-    let manifest = pack.manifest();
-    let mut out = Vec::new();
-    for object in &manifest.objects {
-        let Some(instance) = &object.mesh else {
-            continue;
-        };
-        let world_from_object = Mat4::from_cols_array(&object.world_from_object);
-        let mesh = &manifest.meshes[instance.mesh as usize];
-        for v in pack.vertices(mesh).unwrap() {
-            out.push(world_from_object.transform_point3(Vec3::from(v.position)));
-        }
-    }
-    out
 }
 
 fn obj_vertices(path: &Path) -> Vec<DVec3> {
@@ -82,18 +66,6 @@ fn world_from_file(fbx: &Path) -> DMat3 {
     file_from_world.transpose() * scene.settings.unit_meters
 }
 
-/// The largest distance from a point of `a` to its nearest point of `b`.
-fn one_sided(a: &[DVec3], b: &[DVec3]) -> f64 {
-    a.iter()
-        .map(|p| {
-            b.iter()
-                .map(|q| p.distance_squared(*q))
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0, f64::max)
-        .sqrt()
-}
-
 /// `Ok(detail)` or `Err(why)` for one FBX against its OBJ.
 fn compare_with_obj(fbx: &Path, obj: &Path, dir: &Path) -> Result<String, String> {
     let out = dir.join(format!(
@@ -107,7 +79,7 @@ fn compare_with_obj(fbx: &Path, obj: &Path, dir: &Path) -> Result<String, String
     };
     bake::bake(fbx, &out, &options).map_err(|e| format!("bake failed: {e}"))?;
     let pack = formats::pack::Pack::open(&out).map_err(|e| e.to_string())?;
-    let baked: Vec<DVec3> = world_vertices(&pack)
+    let baked: Vec<DVec3> = oracle::world_vertices(&pack)
         .into_iter()
         .map(|v| v.as_dvec3())
         .collect();
@@ -122,8 +94,8 @@ fn compare_with_obj(fbx: &Path, obj: &Path, dir: &Path) -> Result<String, String
             (lo.min(*v), hi.max(*v))
         });
     let tolerance = 1e-4 * (max - min).length();
-    let missing = one_sided(&expected, &baked);
-    let extra = one_sided(&baked, &expected);
+    let missing = oracle::one_sided(&expected, &baked);
+    let extra = oracle::one_sided(&baked, &expected);
     let detail = format!(
         "{} OBJ vertices, {} baked; worst OBJ->baked {missing:.2e}, baked->OBJ {extra:.2e}, tolerance {tolerance:.2e}",
         expected.len(),
@@ -135,32 +107,9 @@ fn compare_with_obj(fbx: &Path, obj: &Path, dir: &Path) -> Result<String, String
     }
 }
 
-/// The `.obj` a ufbx test file is checked against: the same name without `_<version>_<ascii|binary>`.
-fn oracle_of(fbx: &Path) -> Option<PathBuf> {
-    let stem = fbx.file_stem()?.to_str()?;
-    let (rest, format) = stem.rsplit_once('_')?;
-    let (name, version) = rest.rsplit_once('_')?;
-    let versioned = matches!(format, "ascii" | "binary") && version.parse::<u32>().is_ok();
-    let obj = fbx.with_file_name(format!("{name}.obj"));
-    (versioned && obj.is_file()).then_some(obj)
-}
-
 #[test]
 fn ufbx_files_match_their_obj_positions() {
-    let data = testdata("fbx/ufbx/data");
-    let mut pairs: Vec<(PathBuf, PathBuf)> = std::fs::read_dir(&data)
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "fbx"))
-        .filter_map(|fbx| oracle_of(&fbx).map(|obj| (fbx, obj)))
-        .collect();
-    pairs.sort();
-    assert!(
-        pairs.len() >= 15,
-        "found only {} FBX/OBJ pairs",
-        pairs.len()
-    );
+    let pairs = oracle::ufbx_pairs();
     let dir = tempfile::tempdir().unwrap();
     let mut failures = Vec::new();
     for (fbx, obj) in &pairs {
@@ -220,7 +169,7 @@ fn jeep1_ascii_bakes() {
     assert!(summary.submeshes >= 1, "{summary:?}");
     let pack = formats::pack::Pack::open(&out).unwrap();
     pack.verify_contents().unwrap();
-    let vertices = world_vertices(&pack);
+    let vertices = oracle::world_vertices(&pack);
     assert!(!vertices.is_empty());
     // Upright: a vehicle is wider and longer than it is tall.
     let (min, max) = vertices

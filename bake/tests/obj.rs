@@ -4,13 +4,14 @@
 //! pack that verifies, in its own capped process.
 
 mod corpus;
+mod oracle;
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use corpus::{bake_capped, run_all, testdata};
 
-use glam::{DVec3, Mat4, Vec3};
+use glam::DVec3;
 
 fn options() -> bake::BakeOptions {
     bake::BakeOptions {
@@ -21,22 +22,6 @@ fn options() -> bake::BakeOptions {
 }
 
 /// Every vertex of every object in world space.
-fn world_vertices<B: AsRef<[u8]>>(pack: &formats::pack::Pack<B>) -> Vec<Vec3> {
-    let manifest = pack.manifest();
-    let mut out = Vec::new();
-    for object in &manifest.objects {
-        let Some(instance) = &object.mesh else {
-            continue;
-        };
-        let world_from_object = Mat4::from_cols_array(&object.world_from_object);
-        let mesh = &manifest.meshes[instance.mesh as usize];
-        for v in pack.vertices(mesh).unwrap() {
-            out.push(world_from_object.transform_point3(Vec3::from(v.position)));
-        }
-    }
-    out
-}
-
 fn triangles<B: AsRef<[u8]>>(pack: &formats::pack::Pack<B>) -> u64 {
     let manifest = pack.manifest();
     let per_mesh = |mesh: &formats::pack::Mesh| -> u64 {
@@ -72,34 +57,12 @@ fn read_obj(path: &Path) -> (Vec<DVec3>, u64) {
     (vertices, triangles)
 }
 
-/// The largest distance from a point of `a` to its nearest point of `b`.
-fn one_sided(a: &[DVec3], b: &[DVec3]) -> f64 {
-    a.iter()
-        .map(|p| {
-            b.iter()
-                .map(|q| p.distance_squared(*q))
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0, f64::max)
-        .sqrt()
-}
-
-/// The `.obj` a ufbx test file is checked against: the same name without `_<version>_<ascii|binary>`.
-fn oracle_of(fbx: &Path) -> Option<PathBuf> {
-    let stem = fbx.file_stem()?.to_str()?;
-    let (rest, format) = stem.rsplit_once('_')?;
-    let (name, version) = rest.rsplit_once('_')?;
-    let versioned = matches!(format, "ascii" | "binary") && version.parse::<u32>().is_ok();
-    let obj = fbx.with_file_name(format!("{name}.obj"));
-    (versioned && obj.is_file()).then_some(obj)
-}
-
 /// `Ok(detail)` or `Err(why)` for one OBJ baked on its own.
 fn check_obj(obj: &Path, out: &Path) -> Result<String, String> {
     bake::bake(obj, out, &options()).map_err(|e| format!("bake failed: {e}"))?;
     let pack = formats::pack::Pack::open(out).map_err(|e| e.to_string())?;
     pack.verify_contents().map_err(|e| e.to_string())?;
-    let baked: Vec<DVec3> = world_vertices(&pack)
+    let baked: Vec<DVec3> = oracle::world_vertices(&pack)
         .into_iter()
         .map(|v| v.as_dvec3())
         .collect();
@@ -110,8 +73,8 @@ fn check_obj(obj: &Path, out: &Path) -> Result<String, String> {
             (lo.min(*v), hi.max(*v))
         });
     let tolerance = 1e-6 * (max - min).length();
-    let missing = one_sided(&expected, &baked);
-    let extra = one_sided(&baked, &expected);
+    let missing = oracle::one_sided(&expected, &baked);
+    let extra = oracle::one_sided(&baked, &expected);
     let baked_triangles = triangles(&pack);
     let detail = format!(
         "{} v lines, {} baked vertices; worst OBJ->baked {missing:.2e}, baked->OBJ {extra:.2e}, \
@@ -127,20 +90,8 @@ fn check_obj(obj: &Path, out: &Path) -> Result<String, String> {
 
 #[test]
 fn ufbx_objs_bake_to_their_own_vertices_and_faces() {
-    let data = testdata("fbx/ufbx/data");
-    let mut pairs: Vec<(PathBuf, PathBuf)> = std::fs::read_dir(&data)
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|e| e == "fbx"))
-        .filter_map(|fbx| oracle_of(&fbx).map(|obj| (fbx, obj)))
-        .collect();
-    pairs.sort();
-    assert!(
-        pairs.len() >= 15,
-        "found only {} FBX/OBJ pairs",
-        pairs.len()
-    );
+    let data = corpus::testdata("fbx/ufbx/data");
+    let pairs = oracle::ufbx_pairs();
     // The pairs share few OBJs; the other OBJs there (animation frames) are checked the same way.
     let mut objs: Vec<PathBuf> = pairs.iter().map(|(_, obj)| obj.clone()).collect();
     objs.extend(corpus::files(&data, &["obj"]));
