@@ -111,24 +111,10 @@ fn compare_with_obj(fbx: &Path, obj: &Path, dir: &Path) -> Result<String, String
 fn ufbx_files_match_their_obj_positions() {
     let pairs = oracle::ufbx_pairs();
     let dir = tempfile::tempdir().unwrap();
-    let mut failures = Vec::new();
-    for (fbx, obj) in &pairs {
-        let name = fbx.file_name().unwrap().to_string_lossy();
-        match compare_with_obj(fbx, obj, dir.path()) {
-            Ok(detail) => println!("match    {name}: {detail}"),
-            Err(why) => {
-                println!("MISMATCH {name}: {why}");
-                failures.push(format!("{name}: {why}"));
-            }
-        }
-    }
-    assert!(
-        failures.is_empty(),
-        "{} of {} FBX files differ from their OBJ:\n{}",
-        failures.len(),
-        pairs.len(),
-        failures.join("\n")
-    );
+    oracle::assert_each(&pairs, "FBX files differ from their OBJ", |(fbx, obj)| {
+        let name = fbx.file_name().unwrap().to_string_lossy().into_owned();
+        (name, compare_with_obj(fbx, obj, dir.path()))
+    });
 }
 
 #[test]

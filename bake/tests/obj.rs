@@ -99,24 +99,14 @@ fn ufbx_objs_bake_to_their_own_vertices_and_faces() {
     objs.dedup();
     println!("{} FBX/OBJ pairs, {} OBJ files", pairs.len(), objs.len());
     let dir = tempfile::tempdir().unwrap();
-    let mut failures = Vec::new();
-    for obj in &objs {
-        let name = obj.file_name().unwrap().to_string_lossy();
-        let out = dir.path().join(format!("{name}.pack"));
-        match check_obj(obj, &out) {
-            Ok(detail) => println!("match    {name}: {detail}"),
-            Err(why) => {
-                println!("MISMATCH {name}: {why}");
-                failures.push(format!("{name}: {why}"));
-            }
-        }
-    }
-    assert!(
-        failures.is_empty(),
-        "{} of {} OBJ files differ from their own vertices or faces:\n{}",
-        failures.len(),
-        objs.len(),
-        failures.join("\n")
+    oracle::assert_each(
+        &objs,
+        "OBJ files differ from their own vertices or faces",
+        |obj| {
+            let name = obj.file_name().unwrap().to_string_lossy().into_owned();
+            let out = dir.path().join(format!("{name}.pack"));
+            (name, check_obj(obj, &out))
+        },
     );
 }
 

@@ -63,3 +63,28 @@ pub fn ufbx_pairs() -> Vec<(PathBuf, PathBuf)> {
     );
     pairs
 }
+
+/// Runs `check` on every item, printing each outcome, and fails listing every mismatch.
+pub fn assert_each<T>(
+    items: &[T],
+    what: &str,
+    check: impl Fn(&T) -> (String, Result<String, String>),
+) {
+    let mut failures = Vec::new();
+    for item in items {
+        match check(item) {
+            (name, Ok(detail)) => println!("match    {name}: {detail}"),
+            (name, Err(why)) => {
+                println!("MISMATCH {name}: {why}");
+                failures.push(format!("{name}: {why}"));
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} {what}:\n{}",
+        failures.len(),
+        items.len(),
+        failures.join("\n")
+    );
+}
