@@ -120,10 +120,36 @@ fn demo_pack_holds_the_scene() {
     );
     assert_eq!(direction, [0.0, -1.0, 0.0]);
 
+    // The scene's cameras: its main camera (the golden images' overview) first, then the camera object.
+    let names: Vec<&str> = m.cameras.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["Overview", "Living_Room_View"]);
+    let overview = runtime::Camera::named(&pack, "Overview").unwrap();
+    let code = scenes::demo::camera();
+    assert!(
+        overview.position.distance(code.position) < 1e-5
+            && (overview.yaw - code.yaw).abs() < 1e-4
+            && (overview.pitch - code.pitch).abs() < 1e-4,
+        "the main camera is the demo's view: {overview:?} vs {code:?}"
+    );
+    // The sky's sun stands where the directional light comes from, until the sky drives the light.
+    let sun = m
+        .sky
+        .as_ref()
+        .and_then(|s| s.sun)
+        .expect("the sky places the sun");
+    let LightKind::Directional { direction } = object("Sun").lights[0].kind else {
+        unreachable!()
+    };
+    let angle = sun
+        .toward_sun()
+        .angle_between(-glam::Vec3::from(direction))
+        .to_degrees();
+    assert!(angle < 0.5, "sun {sun:?} is {angle} degrees off the light");
+
     let stats = runtime::SceneStats::of(&pack);
     assert_eq!(
         (stats.objects, stats.draws, stats.lights, stats.textures),
-        (28, 22, 6, 9)
+        (29, 22, 6, 9)
     );
     let sphere_triangles = 64 * 32 * 2 - 2 * 64;
     // The ground plane, 18 cubes (the brick cube and the house's walls, floor, roof, door and furniture)

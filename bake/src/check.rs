@@ -211,10 +211,70 @@ pub fn check(scene_path: &Path, root: &Root) -> Result<CheckReport, BakeError> {
             reference(&mut report, texture, Kind::Texture, name);
         }
     }
-    for raw in [&scene_file.terrain, &scene_file.sky].into_iter().flatten() {
-        reference(&mut report, raw, Kind::Settings, "scene");
+    if let Some(raw) = &scene_file.terrain
+        && let Some(path) = reference(&mut report, raw, Kind::Settings, "scene")
+        && let Some(terrain) = parse_settings(&mut report, raw, &path, scene::parse_terrain)
+    {
+        let user = format!("terrain \"{}\"", terrain.name);
+        if let Some(folder) = &terrain.height_map {
+            let height_map = format!("{}/heightMap.png", scene::normalize_path(folder));
+            reference(&mut report, &height_map, Kind::Texture, &user);
+        }
+        for texture in terrain.material.values() {
+            reference(&mut report, texture, Kind::Texture, &user);
+        }
+    }
+    if let Some(raw) = &scene_file.sky
+        && let Some(path) = reference(&mut report, raw, Kind::Settings, "scene")
+        && let Some(sky) = parse_settings(&mut report, raw, &path, scene::parse_sky)
+        && let Some(folder) = &sky.skybox
+    {
+        let key = scene::normalize_path(folder);
+        let faces = root
+            .resolve_raw_any_case(folder, &mut report.warnings)
+            .and_then(|dir| crate::settings::skybox_faces(&dir, root));
+        match faces {
+            Ok(faces) => {
+                for face in faces {
+                    report.add(root.display(&face), Kind::Texture, || Status::Ok, "skybox");
+                }
+            }
+            Err(e) => report.add(key, Kind::Texture, || Status::Invalid(e), "skybox"),
+        }
     }
     Ok(report)
+}
+
+/// A terrain or sky file's contents; one that does not parse is marked invalid.
+fn parse_settings<T, W>(
+    report: &mut CheckReport,
+    raw: &str,
+    path: &Path,
+    parse: impl Fn(&[u8], &Path) -> Result<(T, Vec<W>), scene::SceneError>,
+) -> Option<T>
+where
+    W: ToString,
+{
+    let key = scene::normalize_path(raw);
+    if report.files[&key].status != Status::Ok {
+        return None;
+    }
+    let parsed = std::fs::read(path)
+        .map_err(|e| e.to_string())
+        .and_then(|bytes| parse(&bytes, path).map_err(|e| e.to_string()));
+    match parsed {
+        Ok((value, warnings)) => {
+            report
+                .warnings
+                .extend(warnings.iter().map(ToString::to_string));
+            Some(value)
+        }
+        Err(e) => {
+            let entry = report.files.get_mut(&key).expect("added by the caller");
+            entry.status = Status::Invalid(e);
+            None
+        }
+    }
 }
 
 /// glTF models list their own buffers and images; FBX and OBJ references are not followed yet.

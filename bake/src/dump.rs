@@ -142,6 +142,20 @@ pub fn to_json<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> Value {
     if !m.cameras.is_empty() {
         doc["cameras"] = serde_json::to_value(&m.cameras).expect("cameras serialise");
     }
+    if let Some(t) = &m.terrain {
+        let h = &t.height_map;
+        doc["terrain"] = json!([{
+            "name": t.name,
+            "height_map": format!("{}x{}", h.width, h.height),
+            "height_hash": short(&m.blobs[h.blob as usize].hash),
+            "normal_map": t.normal_map,
+            "material": t.material,
+            "grass": t.grass,
+        }]);
+    }
+    if let Some(sky) = &m.sky {
+        doc["sky"] = json!([{"name": sky.name, "skybox": sky.skybox, "sun": sky.sun}]);
+    }
     doc
 }
 
@@ -171,7 +185,16 @@ pub fn to_text<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> String {
         "generator {}\n",
         doc["generator"].as_str().unwrap_or_default()
     );
-    for section in ["objects", "meshes", "materials", "textures", "cameras"] {
+    let sections = [
+        "objects",
+        "meshes",
+        "materials",
+        "textures",
+        "cameras",
+        "terrain",
+        "sky",
+    ];
+    for section in sections {
         let Some(items) = doc.get(section).and_then(Value::as_array) else {
             continue;
         };

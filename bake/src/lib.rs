@@ -14,6 +14,7 @@ pub mod mesh;
 pub mod paths;
 pub mod plan;
 mod progress;
+pub mod settings;
 pub mod texture;
 mod write;
 

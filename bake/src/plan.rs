@@ -12,14 +12,16 @@ use formats::unity;
 use glam::{Mat4, Vec3};
 
 use crate::BakeError;
-use crate::mesh::{ChannelUse, MaterialDesc, TextureSource, TextureUse};
+use crate::mesh::{ChannelUse, MaterialDesc, ModelSpace, TextureSource, TextureUse};
 use crate::paths::Root;
+use crate::settings::{self, PlannedSky, PlannedTerrain};
 use crate::texture::Role;
 
 /// A distinct mesh source; objects referring to the same one share it.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum MeshKey {
-    Model(PathBuf),
+    /// A model file, taken in the space its placer expects.
+    Model(PathBuf, ModelSpace),
     Shape(Shape),
     /// A missing model under `--allow-missing`: a cube of this half-size (f32 bits) in model space, chosen
     /// so that it stands 1 m across in the world under its object's scale.
@@ -49,6 +51,21 @@ pub struct Plan {
     pub description_bytes: u64,
     /// Under `--allow-missing`: missing files replaced by a placeholder, e.g. "mesh asset/model/Bed.FBX".
     pub missing: Vec<String>,
+    pub terrain: Option<PlannedTerrain>,
+    pub sky: Option<PlannedSky>,
+    /// The scene's own viewpoints: its main camera first, then objects with a Camera, in scene order.
+    pub cameras: Vec<PlannedCamera>,
+}
+
+#[derive(Clone, Debug)]
+pub struct PlannedCamera {
+    pub name: String,
+    /// The file that described it (for messages).
+    pub file: PathBuf,
+    /// Looking down its -Z (Unity's forward), +Y up.
+    pub world_from_camera: Mat4,
+    /// Vertical, degrees.
+    pub fov_y: f32,
 }
 
 impl Plan {
@@ -95,7 +112,7 @@ pub fn plan_model(path: &Path, root: &Root) -> Result<Plan, BakeError> {
         .file_stem()
         .map_or_else(|| "model".into(), |s| s.to_string_lossy().into_owned());
     let mut plan = Plan::default();
-    let mesh = plan.mesh_index(MeshKey::Model(path.clone()));
+    let mesh = plan.mesh_index(MeshKey::Model(path.clone(), ModelSpace::Authored));
     plan.objects.push(PlannedObject {
         name,
         file: path,
@@ -125,6 +142,11 @@ pub fn plan_scene(scene_path: &Path, root: &Root, allow_missing: bool) -> Result
     plan.warnings
         .extend(warnings.iter().map(ToString::to_string));
     let mut errors = Vec::new();
+    if let Some(raw) = &scene_file.main_camera
+        && let Err(e) = plan_main_camera(&mut plan, raw, root)
+    {
+        errors.push(e);
+    }
     for (name, raw) in &scene_file.objects {
         let result = root
             .resolve_raw_any_case(raw, &mut plan.warnings)
@@ -147,12 +169,16 @@ pub fn plan_scene(scene_path: &Path, root: &Root, allow_missing: bool) -> Result
             errors.push(e);
         }
     }
-    for (what, raw) in [("terrain", &scene_file.terrain), ("sky", &scene_file.sky)] {
-        if raw.is_some() {
-            plan.warnings.push(format!(
-                "{}: the scene's {what} is not baked yet",
-                scene_path.display()
-            ));
+    if let Some(raw) = &scene_file.terrain {
+        match settings::plan_terrain(raw, root, allow_missing, &mut plan) {
+            Ok(terrain) => plan.terrain = terrain,
+            Err(e) => errors.push(e),
+        }
+    }
+    if let Some(raw) = &scene_file.sky {
+        match settings::plan_sky(raw, root, allow_missing, &mut plan) {
+            Ok(sky) => plan.sky = Some(sky),
+            Err(e) => errors.push(e),
         }
     }
     match errors.len() {
@@ -168,6 +194,37 @@ pub fn plan_scene(scene_path: &Path, root: &Root, allow_missing: bool) -> Result
     }
 }
 
+/// The scene's `main_camera` object file (which the original never read, so a missing one is only a
+/// warning): its Transform places the first camera, with its Camera's field of view or Unity's default.
+fn plan_main_camera(plan: &mut Plan, raw: &str, root: &Root) -> Result<(), BakeError> {
+    let path = root
+        .resolve_raw_any_case(raw, &mut plan.warnings)
+        .map_err(|e| BakeError::message(format!("main_camera: {e}")))?;
+    if !path.exists() {
+        plan.warnings.push(format!(
+            "main camera {} is missing; the scene has no main camera",
+            root.display(&path)
+        ));
+        return Ok(());
+    }
+    let bytes = read(&path, root)?;
+    plan.description_bytes += bytes.len() as u64;
+    let (object, warnings) =
+        scene::parse_object(&bytes, &path).map_err(|e| BakeError::message(e.to_string()))?;
+    plan.warnings
+        .extend(warnings.iter().map(ToString::to_string));
+    let fov_y = object
+        .camera
+        .map_or(scene::DEFAULT_FIELD_OF_VIEW, |c| c.field_of_view);
+    plan.cameras.push(PlannedCamera {
+        name: object.name,
+        file: path,
+        world_from_camera: unity::world_from_unity(&object.transform),
+        fov_y,
+    });
+    Ok(())
+}
+
 fn plan_object(
     plan: &mut Plan,
     name: &str,
@@ -180,6 +237,14 @@ fn plan_object(
     let world_from_object = unity::world_from_unity(&object.transform);
     if !world_from_object.is_finite() {
         return Err(err("Transform gives a non-finite matrix".into()));
+    }
+    if let Some(camera) = object.camera {
+        plan.cameras.push(PlannedCamera {
+            name: name.to_owned(),
+            file: path.to_owned(),
+            world_from_camera: world_from_object,
+            fov_y: camera.field_of_view,
+        });
     }
     let mut lights = Vec::new();
     if let Some(l) = &object.point_light {
@@ -229,7 +294,7 @@ fn plan_object(
                     root.display(&model)
                 )));
             } else {
-                Some(MeshKey::Model(model))
+                Some(MeshKey::Model(model, ModelSpace::Unity))
             }
         }
     };
@@ -306,7 +371,7 @@ fn note_missing(list: &mut Vec<String>, entry: String) {
 
 /// The material of a scene object. With `missing` (under `--allow-missing`), a missing albedo becomes a
 /// checker and other missing slots are left empty, each recorded there.
-fn unity_material(
+pub(crate) fn unity_material(
     name: &str,
     textures: &std::collections::BTreeMap<TextureSlot, String>,
     root: &Root,

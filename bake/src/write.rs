@@ -1,22 +1,25 @@
 //! The bake stages after planning: import meshes, assemble the manifest (materials and textures interned
-//! in order of first use, so only what objects draw goes in), encode textures, write the pack.
+//! in order of first use, so only what objects, the terrain and the sky draw goes in), encode textures, write the pack.
+
+use std::path::PathBuf;
 
 use formats::pack::{
-    Camera, IndexFormat, Manifest, Material, Mesh, MeshInstance, MipLevel, Object, PackWriter,
-    SubMesh, Texture, TextureChannel, TextureFormat, Vertex,
+    Camera, HeightMap, IndexFormat, Manifest, Material, Mesh, MeshInstance, MipLevel, Object,
+    PackWriter, Sky, SubMesh, Terrain, Texture, TextureChannel, TextureFormat, Vertex,
 };
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
 use crate::BakeError;
 use crate::mesh::{
-    self, BuiltSubMesh, ChannelUse, ImportedModel, MaterialDesc, ModelCamera, TextureSource,
-    TextureUse,
+    self, BuiltSubMesh, ChannelUse, ImportedModel, MaterialDesc, ModelCamera, ModelSpace,
+    TextureSource, TextureUse,
 };
 use crate::paths::Root;
 use crate::plan::{MeshKey, Plan};
 use crate::progress::Progress;
-use crate::texture::{self, BcFormat, EncodedTexture, Quality};
+use crate::settings;
+use crate::texture::{self, BcFormat, EncodedTexture, Quality, Role};
 
 /// Largest image file read (the decoder's own limits bound the decoded size).
 const MAX_IMAGE_FILE_BYTES: u64 = 1 << 30;
@@ -31,7 +34,7 @@ pub struct ImportedMesh {
 
 fn key_label(key: &MeshKey, root: &Root) -> String {
     match key {
-        MeshKey::Model(path) => root.display(path),
+        MeshKey::Model(path, _) => root.display(path),
         MeshKey::Shape(shape) => format!("shape:{}", format!("{shape:?}").to_lowercase()),
         MeshKey::Placeholder(half_size) => {
             format!("placeholder:{}", f32::from_bits(*half_size) * 2.0)
@@ -78,27 +81,30 @@ pub fn import_meshes(
         .map(|(index, key)| {
             let fail = |e: String| {
                 let path = match key {
-                    MeshKey::Model(path) => path.clone(),
+                    MeshKey::Model(path, _) => path.clone(),
                     MeshKey::Shape(_) | MeshKey::Placeholder(_) => key_label(key, root).into(),
                 };
                 BakeError::new(&path, e)
                     .in_root(root)
                     .referenced_by(&plan.users_of(index))
             };
-            let model = match key {
-                MeshKey::Model(path) if mesh::fbx::is_fbx(path) => {
-                    mesh::fbx::import(path, root).map_err(fail)?
+            let mut model = match key {
+                MeshKey::Model(path, space) if mesh::fbx::is_fbx(path) => {
+                    mesh::fbx::import(path, root, *space).map_err(fail)?
                 }
-                MeshKey::Model(path) if mesh::obj::is_obj(path) => {
+                MeshKey::Model(path, _) if mesh::obj::is_obj(path) => {
                     mesh::obj::import(path, root).map_err(fail)?
                 }
-                MeshKey::Model(path) => mesh::gltf::import(path, root).map_err(fail)?,
+                MeshKey::Model(path, _) => mesh::gltf::import(path, root).map_err(fail)?,
                 MeshKey::Shape(shape) => ImportedModel {
                     primitives: mesh::shapes::primitive(*shape).into_iter().collect(),
                     ..ImportedModel::default()
                 },
                 MeshKey::Placeholder(half_size) => placeholder(f32::from_bits(*half_size)),
             };
+            if let MeshKey::Model(_, ModelSpace::Unity) = key {
+                model.transform(formats::unity::object_from_unity_model());
+            }
             let submeshes = mesh::build(model.primitives).map_err(fail)?;
             progress.item(&key_label(key, root));
             let warnings = model
@@ -125,6 +131,8 @@ pub struct Assembled {
     pub textures: Vec<(TextureUse, Vec<String>)>,
     /// (vertex bytes, index bytes) per manifest mesh.
     pub mesh_blobs: Vec<(Vec<u8>, Vec<u8>)>,
+    /// The terrain's height samples, when the scene has a terrain.
+    pub height_samples: Option<Vec<u8>>,
     pub warnings: Vec<String>,
     pub source_bytes: u64,
 }
@@ -267,6 +275,13 @@ pub fn assemble(
     // Plan mesh index -> manifest mesh index (meshes without triangles are left out).
     let mut mesh_index = vec![None; imported.len()];
     let mut descs: Vec<MaterialDesc> = Vec::new();
+    for camera in &plan.cameras {
+        let name = unique_name(&manifest.cameras, camera.name.clone());
+        match place_camera(name, camera.world_from_camera, camera.fov_y) {
+            Ok(placed) => manifest.cameras.push(placed),
+            Err(problem) => warnings.push(format!("{}: {problem}", root.display(&camera.file))),
+        }
+    }
     for object in &plan.objects {
         let mut instance = None;
         if let Some((m, material_override)) = &object.mesh {
@@ -338,6 +353,10 @@ pub fn assemble(
             deferred: object.deferred,
         });
     }
+    let terrain_material = plan
+        .terrain
+        .as_ref()
+        .map(|t| intern(&mut descs, t.material.clone()));
     let mut textures: Vec<(TextureUse, Vec<String>)> = Vec::new();
     let mut texture_index = |use_: &TextureUse| -> u32 {
         match textures.iter().position(|(t, _)| t == use_) {
@@ -371,7 +390,55 @@ pub fn assemble(
             .map(|c| channel(c, &mut texture_index));
         manifest.materials.push(material);
     }
+    let file_texture = |path: &PathBuf, role| TextureUse {
+        source: TextureSource::File(path.clone()),
+        role,
+    };
+    let mut height_samples = None;
+    if let (Some(t), Some(material)) = (&plan.terrain, terrain_material) {
+        let (width, height, samples) = settings::read_height_map(&t.height_map)
+            .map_err(|e| BakeError::new(&t.height_map, e).in_root(root))?;
+        height_samples = Some(samples);
+        manifest.terrain = Some(Terrain {
+            name: t.name.clone(),
+            height_map: HeightMap {
+                width,
+                height,
+                blob: 0,
+            },
+            normal_map: t
+                .normal_map
+                .as_ref()
+                .map(|p| texture_index(&file_texture(p, Role::Normal))),
+            material,
+            grass: t.grass,
+        });
+    }
+    manifest.sky = plan.sky.as_ref().map(|sky| Sky {
+        name: sky.name.clone(),
+        skybox: sky.skybox.as_ref().map(|faces| {
+            faces
+                .each_ref()
+                .map(|p| texture_index(&file_texture(p, Role::Emissive)))
+        }),
+        sun: sky.sun,
+    });
     // Who uses each texture, for error messages.
+    let mut user = |texture: u32, name: String| {
+        let users = &mut textures[texture as usize].1;
+        if !users.contains(&name) {
+            users.push(name);
+        }
+    };
+    if let Some(t) = &manifest.terrain {
+        let material = &manifest.materials[t.material as usize];
+        for texture in t.normal_map.into_iter().chain(material_textures(material)) {
+            user(texture, format!("terrain \"{}\"", t.name));
+        }
+    }
+    for &face in manifest.sky.iter().flat_map(|s| s.skybox.iter().flatten()) {
+        user(face, "skybox".into());
+    }
     for object in &manifest.objects {
         for &m in object.mesh.iter().flat_map(|i| &i.materials) {
             for (t, (_, users)) in textures.iter_mut().enumerate() {
@@ -387,18 +454,23 @@ pub fn assemble(
         manifest,
         textures,
         mesh_blobs,
+        height_samples,
         warnings,
         source_bytes,
     })
 }
 
-fn material_uses(m: &Material, texture: u32) -> bool {
+/// Every texture a material samples.
+fn material_textures(m: &Material) -> impl Iterator<Item = u32> {
     let channels = [m.metallic, m.roughness, m.occlusion];
     [m.base_color, m.normal, m.emissive]
         .into_iter()
         .flatten()
         .chain(channels.into_iter().flatten().map(|c| c.texture))
-        .any(|t| t == texture)
+}
+
+fn material_uses(m: &Material, texture: u32) -> bool {
+    material_textures(m).any(|t| t == texture)
 }
 
 pub struct EncodedOut {
@@ -468,6 +540,9 @@ pub fn write_pack(
     for (mesh, (vertices, indices)) in manifest.meshes.iter_mut().zip(&assembled.mesh_blobs) {
         mesh.vertex_blob = writer.add_blob(vertices).map_err(fail)?;
         mesh.index_blob = writer.add_blob(indices).map_err(fail)?;
+    }
+    if let (Some(terrain), Some(samples)) = (&mut manifest.terrain, &assembled.height_samples) {
+        terrain.height_map.blob = writer.add_blob(samples).map_err(fail)?;
     }
     for out in encoded {
         let mut data = Vec::new();

@@ -2,6 +2,7 @@
 //!
 //! - [`scene`]: the scene description of the original project (Unity-exported JSON), read with its quirks.
 //! - [`unity`]: what the scene's Unity values mean here (axes, Euler order, transforms, light angles).
+//! - [`time_of_day`]: the sun's elevation and azimuth, given or from solar time, day and latitude.
 //! - [`pack`]: the baked pack: a fixed header, aligned blobs and a MessagePack manifest, with a reader that
 //!   validates every offset, length, count and enum before anything is handed out.
 //!
@@ -10,4 +11,5 @@
 
 pub mod pack;
 pub mod scene;
+pub mod time_of_day;
 pub mod unity;

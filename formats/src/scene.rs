@@ -3,9 +3,19 @@
 //! Three kinds of file, all JSON objects:
 //! - the scene, `{"objects": {name: path}, "terrain": path, "sky": path, "main_camera": path}`;
 //! - an object, `{"name", "components": {"Transform", "MeshFilter", "MeshRenderer", "PointLight",
-//!   "SpotLight", "DirectionLight"}, "isDeferred"}`;
+//!   "SpotLight", "DirectionLight", "Camera"}, "isDeferred"}`;
 //! - the terrain `{"name", "heightMap": folder, "material": {slot: path}, "shader", "grass"}` and the sky
-//!   `{"name", "skybox": folder}`.
+//!   `{"name", "skybox": folder, "sun", "time"}`.
+//!
+//! Our additions, all optional, so every file of the original still loads:
+//! - `main_camera` (which the original never read) names an object file whose Transform places the
+//!   scene's first camera; any object with a `"Camera": {"fieldOfView": degrees}` component (Unity's
+//!   vertical field of view, default 60) is a named camera too. Cameras look along the object's Unity
+//!   +Z (forward), +Y up.
+//! - The sky's time of day, either `"sun": {"elevation": degrees, "azimuth": degrees}` (azimuth as
+//!   the headless `--sun` reads it: 0 toward Unity's +Z, north, and 90 toward Unity's -X, west) or
+//!   `"time": {"hour": local solar time 0..24, "dayOfYear": 1..366, "latitude": degrees, north
+//!   positive}`; see [`crate::time_of_day`]. `sun` wins when both are given (with a warning).
 //!
 //! Paths are kept exactly as written (relative to the project root, often `.\\asset\\...`);
 //! [`normalize_path`] cleans them. Rotations are Euler angles in degrees; this module does not interpret
@@ -186,8 +196,19 @@ pub struct ObjectFile {
     pub point_light: Option<PointLight>,
     pub spot_light: Option<SpotLight>,
     pub direction_light: Option<DirectionLight>,
+    /// Our addition: the object is a viewpoint (see the module docs).
+    pub camera: Option<CameraComponent>,
     pub is_deferred: bool,
 }
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CameraComponent {
+    /// Vertical field of view, degrees.
+    pub field_of_view: f32,
+}
+
+/// Unity's default vertical field of view, degrees.
+pub const DEFAULT_FIELD_OF_VIEW: f32 = 60.0;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TerrainFile {
@@ -204,6 +225,8 @@ pub struct SkyFile {
     pub name: String,
     /// Folder holding right/left/top/bottom/front/back.png, as written.
     pub skybox: Option<String>,
+    /// Our addition: where the sun stands.
+    pub sun: Option<crate::time_of_day::SunSetting>,
 }
 
 type Result<T> = std::result::Result<T, SceneError>;
@@ -251,6 +274,18 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
                     let direction = f.req(cx, "direction", vec3)?;
                     Ok(DirectionLight { color, direction })
                 })?,
+                camera: c.section(cx, "Camera", |cx, f| {
+                    let field_of_view = f
+                        .opt(cx, "fieldOfView", number)?
+                        .unwrap_or(DEFAULT_FIELD_OF_VIEW);
+                    if !(field_of_view > 0.0 && field_of_view < 180.0) {
+                        return Err(cx.invalid(
+                            "components.Camera.fieldOfView",
+                            format!("{field_of_view} is outside (0, 180) degrees"),
+                        ));
+                    }
+                    Ok(CameraComponent { field_of_view })
+                })?,
                 is_deferred,
             })
         })?;
@@ -276,7 +311,30 @@ pub fn parse_sky(bytes: &[u8], file: &Path) -> Result<(SkyFile, Vec<Warning>)> {
     read(bytes, file, |cx, top| {
         let name = top.req(cx, "name", string)?;
         let skybox = top.opt(cx, "skybox", string)?;
-        Ok(SkyFile { name, skybox })
+        let angles = top.section(cx, "sun", |cx, f| {
+            Ok(crate::time_of_day::SunSetting::Angles {
+                elevation_deg: f.req(cx, "elevation", number)?,
+                azimuth_deg: f.req(cx, "azimuth", number)?,
+            })
+        })?;
+        let time = top.section(cx, "time", |cx, f| {
+            Ok(crate::time_of_day::SunSetting::Time {
+                hour: f.req(cx, "hour", number)?,
+                day_of_year: f.req(cx, "dayOfYear", number)?,
+                latitude_deg: f.req(cx, "latitude", number)?,
+            })
+        })?;
+        if angles.is_some() && time.is_some() {
+            cx.warn("both `sun` and `time` are given; `time` is ignored".into());
+        }
+        let sun = angles.or(time);
+        if let Some(problem) = sun
+            .as_ref()
+            .and_then(crate::time_of_day::SunSetting::problem)
+        {
+            return Err(cx.invalid("sun", problem));
+        }
+        Ok(SkyFile { name, skybox, sun })
     })
 }
 
@@ -928,6 +986,68 @@ mod tests {
 
         let (t, _) = parse_terrain(br#"{"name":"t","grass":"FALSE"}"#, &path).unwrap();
         assert!(!t.grass && t.material.is_empty());
+    }
+
+    #[test]
+    fn our_optional_fields() {
+        let path = Path::new("x.json");
+        let (sky, _) = parse_sky(br#"{"name":"s"}"#, path).unwrap();
+        assert_eq!(sky.sun, None, "the original's files have no sun");
+        let (sky, warnings) = parse_sky(
+            br#"{"name":"s","sun":{"elevation":20,"azimuth":"90"},
+                 "time":{"hour":9,"dayOfYear":100,"latitude":40}}"#,
+            path,
+        )
+        .unwrap();
+        let sun = sky.sun.unwrap().angles();
+        assert_eq!((sun.elevation_deg, sun.azimuth_deg), (20.0, 90.0));
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.message.contains("`time` is ignored"))
+        );
+        let (sky, _) = parse_sky(
+            br#"{"name":"s","time":{"hour":9,"dayOfYear":100,"latitude":40}}"#,
+            path,
+        )
+        .unwrap();
+        let morning = sky.sun.unwrap().angles();
+        assert!(
+            morning.elevation_deg > 20.0 && morning.azimuth_deg > 180.0,
+            "a spring morning sun in the south-east: {morning:?}"
+        );
+        let error = parse_sky(
+            br#"{"name":"s","time":{"hour":30,"dayOfYear":1,"latitude":0}}"#,
+            path,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            error.contains("x.json") && error.contains("hour 30"),
+            "{error}"
+        );
+
+        let camera = |json: &str| parse_object(json.as_bytes(), path).map(|(o, _)| o.camera);
+        assert_eq!(
+            camera(r#"{"name":"c","components":{"Camera":{}}}"#).unwrap(),
+            Some(CameraComponent {
+                field_of_view: DEFAULT_FIELD_OF_VIEW
+            })
+        );
+        assert_eq!(
+            camera(r#"{"name":"c","components":{"Camera":{"fieldOfView":35}}}"#)
+                .unwrap()
+                .unwrap()
+                .field_of_view,
+            35.0
+        );
+        let error = camera(r#"{"name":"c","components":{"Camera":{"fieldOfView":0}}}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains("fieldOfView") && error.contains("outside"),
+            "{error}"
+        );
     }
 
     #[test]

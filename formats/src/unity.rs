@@ -9,6 +9,16 @@
 //! which differs only when a non-uniform scale meets a rotation. We follow Unity, because the scene files
 //! record what the author saw in Unity's editor (e.g. `Stair_Collider_B`, scale (0.007, 0.01, 0.01)).
 //!
+//! **Models.** Unity's model importers mirror a file's X axis into Unity's left-handed space, so a model
+//! file's point `p` is `C M F p` here, with `F = diag(-1, 1, 1)` (see [`object_from_unity_model`]): a
+//! half-turn about +Y against the same model baked on its own, which is where Unity showed it (Unity's
+//! forward, +Z, is our -Z). An FBX keeps its file's axes and units in Unity: with *Bake Axis Conversion*
+//! off (Unity's default) the Z-up-to-Y-up turn and the unit scale sit on the object's Transform, as in
+//! the seed scene, where `Garden_KitchenGround`, a ground, is turned 270 degrees about X and scaled
+//! 0.01 (its geometry is Z-up centimetres). So bake takes an FBX in a Unity scene raw: file axes and
+//! units, and, when one node holds the mesh, that node's own space (Unity makes a file's single root
+//! node the object itself, so the Transform already holds the node's transform).
+//!
 //! **Lights.** `DirectionLight.direction` is the way the light travels, in Unity world space.
 //! `SpotLight.cutOff` / `outerCutOff` are whole degrees such as 12 / 120 or 9 / 90: Unity's inner and
 //! outer *full* spot angles as its exporter wrote them (an outer value of 120 cannot be a half-angle of
@@ -47,6 +57,15 @@ pub fn world_from_unity(transform: &Transform) -> Mat4 {
     );
     let flip = Mat4::from_scale(FLIP_Z);
     flip * unity * flip
+}
+
+/// Our object space from a model file's own, for a model that a Unity scene places: Unity's importers
+/// (FBX and OBJ, and glTFast and UnityGLTF for glTF) mirror the file's X to reach its left-handed axes,
+/// `F = diag(-1, 1, 1)`, so a file point `p` is `C M F p` here, which is `(C M C)(C F) p` with
+/// [`world_from_unity`]'s `C M C`. `C F = diag(-1, 1, -1)` is a half-turn about +Y: no mirroring, no
+/// rewinding.
+pub fn object_from_unity_model() -> Mat4 {
+    Mat4::from_scale(Vec3::new(-1.0, 1.0, -1.0))
 }
 
 /// A Unity world-space direction as a unit vector here, or `None` if it is zero or not finite.

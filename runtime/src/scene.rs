@@ -58,7 +58,8 @@ pub struct Local {
 
 pub struct GpuScene {
     pub meshes: Vec<GpuMesh>,
-    pub textures: Vec<wgpu::Texture>,
+    /// By pack texture index; `None` for textures nothing draws.
+    pub textures: Vec<Option<wgpu::Texture>>,
     pub material_layout: wgpu::BindGroupLayout,
     pub materials: Vec<wgpu::BindGroup>,
     pub deferred_draws: Vec<Draw>,
@@ -248,10 +249,17 @@ impl GpuScene {
                 submeshes: mesh.submeshes.clone(),
             });
         }
-        let textures: Vec<wgpu::Texture> = m
+        let drawn = crate::stats::drawn_textures(m);
+        let textures: Vec<Option<wgpu::Texture>> = m
             .textures
             .iter()
-            .map(|t| upload_texture(gpu, pack, t, &mut stats))
+            .enumerate()
+            .map(|(i, t)| {
+                let drawn = drawn.contains(&(i as u32));
+                drawn
+                    .then(|| upload_texture(gpu, pack, t, &mut stats))
+                    .transpose()
+            })
             .collect::<Result<_, _>>()?;
 
         let material_layout = shaders::MATERIAL.create(&gpu.device, wgpu::ShaderStages::FRAGMENT);
@@ -266,11 +274,16 @@ impl GpuScene {
             ..Default::default()
         });
         let placeholder = placeholder_texture(gpu).create_view(&Default::default());
-        let views: Vec<wgpu::TextureView> = textures
+        let views: Vec<Option<wgpu::TextureView>> = textures
             .iter()
-            .map(|t| t.create_view(&Default::default()))
+            .map(|t| t.as_ref().map(|t| t.create_view(&Default::default())))
             .collect();
-        let view = |index: Option<u32>| index.map_or(&placeholder, |i| &views[i as usize]);
+        // Materials nothing draws (the terrain's, until its pass) bind the placeholder.
+        let view = |index: Option<u32>| {
+            index
+                .and_then(|i| views[i as usize].as_ref())
+                .unwrap_or(&placeholder)
+        };
         let materials = m
             .materials
             .iter()

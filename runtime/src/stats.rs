@@ -17,15 +17,37 @@ pub struct SceneStats {
     pub texture_bytes: u64,
 }
 
+/// The textures the frame samples: those of the materials that objects draw with. The terrain's and
+/// the sky's textures wait for the passes that draw them.
+pub fn drawn_textures(m: &formats::pack::Manifest) -> std::collections::BTreeSet<u32> {
+    let materials: std::collections::BTreeSet<u32> = m
+        .objects
+        .iter()
+        .flat_map(|o| o.mesh.iter().flat_map(|i| i.materials.iter().copied()))
+        .collect();
+    materials
+        .into_iter()
+        .flat_map(|i| {
+            let mat = &m.materials[i as usize];
+            let channels = [mat.metallic, mat.roughness, mat.occlusion];
+            [mat.base_color, mat.normal, mat.emissive]
+                .into_iter()
+                .flatten()
+                .chain(channels.into_iter().flatten().map(|c| c.texture))
+        })
+        .collect()
+}
+
 impl SceneStats {
     pub fn of<B: AsRef<[u8]>>(pack: &Pack<B>) -> Self {
         let m = pack.manifest();
         let blob_len = |b: u32| m.blobs[b as usize].length;
         let mut stats = SceneStats {
             objects: m.objects.len(),
-            textures: m.textures.len(),
             ..Self::default()
         };
+        let textures = drawn_textures(m);
+        stats.textures = textures.len();
         for object in &m.objects {
             stats.lights += object.lights.len();
             if let Some(instance) = &object.mesh {
@@ -43,7 +65,10 @@ impl SceneStats {
             .iter()
             .map(|mesh| blob_len(mesh.vertex_blob) + blob_len(mesh.index_blob))
             .sum();
-        stats.texture_bytes = m.textures.iter().map(|t| blob_len(t.blob)).sum();
+        stats.texture_bytes = textures
+            .iter()
+            .map(|&t| blob_len(m.textures[t as usize].blob))
+            .sum();
         stats
     }
 }
@@ -62,5 +87,54 @@ impl std::fmt::Display for SceneStats {
             mib(self.mesh_bytes),
             mib(self.texture_bytes)
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use formats::pack::{HeightMap, Manifest, Material, MeshInstance, Object, Sky, Terrain};
+
+    /// Textures only the terrain or the sky use are not uploaded (nothing draws them yet).
+    #[test]
+    fn only_drawn_materials_textures_are_uploaded() {
+        let material = |base_color| Material {
+            base_color: Some(base_color),
+            ..Material::default()
+        };
+        let manifest = Manifest {
+            objects: vec![Object {
+                name: "cube".into(),
+                world_from_object: glam::Mat4::IDENTITY.to_cols_array(),
+                mesh: Some(MeshInstance {
+                    mesh: 0,
+                    materials: vec![0],
+                }),
+                lights: Vec::new(),
+                deferred: true,
+            }],
+            materials: vec![material(0), material(1)],
+            terrain: Some(Terrain {
+                name: "terrain".into(),
+                height_map: HeightMap {
+                    width: 2,
+                    height: 2,
+                    blob: 0,
+                },
+                normal_map: Some(2),
+                material: 1,
+                grass: false,
+            }),
+            sky: Some(Sky {
+                name: "sky".into(),
+                skybox: Some([3, 4, 5, 6, 7, 8]),
+            }),
+            ..Manifest::default()
+        };
+        assert_eq!(
+            super::drawn_textures(&manifest)
+                .into_iter()
+                .collect::<Vec<_>>(),
+            [0]
+        );
     }
 }

@@ -1,11 +1,14 @@
 //! FBX import (binary and ASCII, 6.x and 7.x) through [ufbx](https://github.com/ufbx/ufbx).
 //!
-//! Conventions. ufbx converts the file's own axes and units when it loads: to right-handed, +Y up, +Z
-//! front, metres (`target_axes = right_handed_y_up`, `target_unit_meters = 1`), with
-//! `SpaceConversion::ModifyGeometry`, so vertices and node transforms are rewritten and no extra root
-//! transform is left to apply. Left-handed files are mirrored in Z (`handedness_conversion_axis`), with
-//! the winding fixed by ufbx. A model baked on its own therefore stands upright in our right-handed,
-//! Y-up world, at the size it was authored.
+//! Conventions. For [`ModelSpace::Authored`] (a model baked on its own) ufbx converts the file's own
+//! axes and units when it loads: to right-handed, +Y up, +Z front, metres (`target_axes =
+//! right_handed_y_up`, `target_unit_meters = 1`), with `SpaceConversion::ModifyGeometry`, so vertices
+//! and node transforms are rewritten and no extra root transform is left to apply. Left-handed files are
+//! mirrored in Z (`handedness_conversion_axis`), with the winding fixed by ufbx. Such a model stands
+//! upright in our right-handed, Y-up world, at the size it was authored. For [`ModelSpace::Unity`] (an
+//! object of a Unity scene) nothing is converted: the file's axes and units are what the object's
+//! Transform was made for (see `formats::unity`), and a file whose mesh sits in one node is taken in
+//! that node's space; a file with several mesh nodes keeps their placement in the file, with a warning.
 //!
 //! Steps. Every node with a mesh is one instance (a mesh shared by several nodes is emitted once per
 //! node), taken in model space by its `geometry_to_world` (geometric transform included); a mirroring
@@ -34,7 +37,9 @@ use std::path::{Path, PathBuf};
 
 use glam::{DMat4, DVec4, Mat4};
 
-use super::{ChannelUse, ImportedModel, MaterialDesc, Primitive, TextureSource, TextureUse};
+use super::{
+    ChannelUse, ImportedModel, MaterialDesc, ModelSpace, Primitive, TextureSource, TextureUse,
+};
 use crate::paths::Root;
 use crate::texture::{self, Role};
 
@@ -47,9 +52,9 @@ type Result<T> = std::result::Result<T, String>;
 
 /// Imports the model at `path` (inside `root`). Errors are messages without the file name; the caller
 /// adds it.
-pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
+pub fn import(path: &Path, root: &Root, space: ModelSpace) -> Result<ImportedModel> {
     let bytes = super::read_limited(path)?;
-    let scene = load(&bytes)?;
+    let scene = load(&bytes, space)?;
     let base = path.parent().unwrap_or(root.dir());
     let label = path
         .file_name()
@@ -70,11 +75,23 @@ pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
             .warnings
             .push(format!("ufbx: {}", warning.description));
     }
+    let mesh_nodes = scene.nodes.iter().filter(|n| n.mesh.is_some()).count();
+    let in_node_space = space == ModelSpace::Unity && mesh_nodes == 1;
+    if space == ModelSpace::Unity && mesh_nodes > 1 {
+        importer.model.warnings.push(format!(
+            "{mesh_nodes} mesh nodes: placed by their transforms in the file, under the object's \
+             Transform (Unity may have held some of them in the object itself)"
+        ));
+    }
     let mut skinned = false;
     for node in scene.nodes.iter() {
         let Some(mesh) = &node.mesh else { continue };
         skinned |= !mesh.skin_deformers.is_empty() || !mesh.blend_deformers.is_empty();
-        importer.instance(node, mesh)?;
+        let model_from_geometry = match in_node_space {
+            true => &node.geometry_to_node,
+            false => &node.geometry_to_world,
+        };
+        importer.instance(node, mesh, matrix(model_from_geometry))?;
     }
     if skinned {
         importer
@@ -92,22 +109,28 @@ pub fn is_fbx(path: &Path) -> bool {
 }
 
 /// Loads FBX `bytes` with the conversions of the module doc.
-fn load(bytes: &[u8]) -> Result<ufbx::SceneRoot> {
+fn load(bytes: &[u8], space: ModelSpace) -> Result<ufbx::SceneRoot> {
     let limits = || ufbx::AllocatorOpts {
         memory_limit: MAX_UFBX_BYTES,
         ..Default::default()
     };
-    let options = ufbx::LoadOpts {
+    let raw = ufbx::LoadOpts {
         temp_allocator: limits(),
         result_allocator: limits(),
         file_format: ufbx::FileFormat::Fbx,
         node_depth_limit: MAX_NODE_DEPTH,
-        target_axes: ufbx::CoordinateAxes::right_handed_y_up(),
-        target_unit_meters: 1.0,
-        space_conversion: ufbx::SpaceConversion::ModifyGeometry,
-        handedness_conversion_axis: ufbx::MirrorAxis::Z,
         ignore_animation: true,
         ..Default::default()
+    };
+    let options = match space {
+        ModelSpace::Unity => raw,
+        ModelSpace::Authored => ufbx::LoadOpts {
+            target_axes: ufbx::CoordinateAxes::right_handed_y_up(),
+            target_unit_meters: 1.0,
+            space_conversion: ufbx::SpaceConversion::ModifyGeometry,
+            handedness_conversion_axis: ufbx::MirrorAxis::Z,
+            ..raw
+        },
     };
     ufbx::load_memory(bytes, options).map_err(|e| format!("FBX: {}", e.description))
 }
@@ -123,8 +146,12 @@ struct Importer<'a> {
 
 impl Importer<'_> {
     /// One node's instance of `mesh`: a primitive per material part, in model space.
-    fn instance(&mut self, node: &ufbx::Node, mesh: &ufbx::Mesh) -> Result<()> {
-        let model_from_geometry = matrix(&node.geometry_to_world);
+    fn instance(
+        &mut self,
+        node: &ufbx::Node,
+        mesh: &ufbx::Mesh,
+        model_from_geometry: Mat4,
+    ) -> Result<()> {
         if !model_from_geometry.is_finite() {
             return Err(format!(
                 "node \"{}\" has a non-finite transform",

@@ -182,6 +182,18 @@ pub fn read_limited(path: &std::path::Path) -> Result<Vec<u8>, String> {
     std::fs::read(path).map_err(|e| e.to_string())
 }
 
+/// The space a model file is taken in, which depends on who placed it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ModelSpace {
+    /// As its author saw it: right-handed, +Y up, metres (ufbx converts an FBX's axes and units; glTF
+    /// and OBJ are so already). A model baked on its own.
+    Authored,
+    /// As Unity's importer holds it, for an object of a Unity scene whose Transform carries the rest:
+    /// an FBX keeps its file's axes and units, and every format is turned by
+    /// [`formats::unity::object_from_unity_model`] (Unity's X mirror, seen in our axes).
+    Unity,
+}
+
 /// What an importer returns.
 #[derive(Clone, Debug, Default)]
 pub struct ImportedModel {
@@ -191,6 +203,18 @@ pub struct ImportedModel {
     pub warnings: Vec<String>,
     /// Bytes of the model file and the buffers it loaded (embedded images included, external ones not).
     pub source_bytes: u64,
+}
+
+impl ImportedModel {
+    /// Applies a new-model-from-model transform to every primitive and camera.
+    pub fn transform(&mut self, transform: Mat4) {
+        for primitive in &mut self.primitives {
+            primitive.transform(transform);
+        }
+        for camera in &mut self.cameras {
+            camera.model_from_camera = transform * camera.model_from_camera;
+        }
+    }
 }
 
 /// The triangles of one material, ready for the pack.

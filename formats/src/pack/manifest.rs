@@ -17,8 +17,55 @@ pub struct Manifest {
     /// Viewpoints the scene names, for `viewer --camera NAME`; names are unique.
     #[serde(default)]
     pub cameras: Vec<Camera>,
+    /// The scene's terrain, when it has one.
+    #[serde(default)]
+    pub terrain: Option<Terrain>,
+    /// The scene's sky settings, when it has any.
+    #[serde(default)]
+    pub sky: Option<Sky>,
     /// Filled by the writer.
     pub blobs: Vec<Blob>,
+}
+
+/// The scene's terrain as its file describes it (the original's `settings/terrain.json`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Terrain {
+    pub name: String,
+    pub height_map: HeightMap,
+    /// The source's normal map (`normalMap.png`), a texture in the source's tangent space.
+    pub normal_map: Option<u32>,
+    /// Index into `materials`: the surface's textures, as for a mesh.
+    pub material: u32,
+    /// Whether grass grows on it (the original's `"grass": "true"`).
+    pub grass: bool,
+}
+
+/// Height samples as the source image holds them: `width * height` unsigned 16-bit little-endian
+/// values, row-major, the image's top row first. 8-bit sources are widened by 257 (255 -> 65535).
+/// Metres per unit and the spacing between samples are terrain settings, not part of the image.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct HeightMap {
+    pub width: u32,
+    pub height: u32,
+    pub blob: u32,
+}
+
+impl HeightMap {
+    pub fn byte_len(&self) -> u64 {
+        u64::from(self.width) * u64::from(self.height) * 2
+    }
+}
+
+/// The scene's sky settings (the original's `settings/sky.json`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sky {
+    pub name: String,
+    /// The night sky's cube faces as textures of one square size, in the order +X, -X, +Y, -Y, +Z, -Z
+    /// (from the original's right, left, top, bottom, front, back, as its OpenGL renderer bound them).
+    pub skybox: Option<[u32; 6]>,
+    /// Where the sun stands, when the scene says (see `crate::time_of_day`).
+    #[serde(default)]
+    pub sun: Option<crate::time_of_day::SunAngles>,
 }
 
 /// A named viewpoint (a glTF camera node placed in the world). No roll: the viewer's camera has none.

@@ -273,6 +273,13 @@ fn validate_manifest(m: &Manifest, blob_limit: u64) -> Result<()> {
         validate_object(m, object)
             .map_err(|e| invalid(format!("object {i} ({}): {e}", object.name)))?;
     }
+    if let Some(terrain) = &m.terrain {
+        validate_terrain(m, terrain, blob_len(terrain.height_map.blob, "terrain")?)
+            .map_err(|e| invalid(format!("terrain ({}): {e}", terrain.name)))?;
+    }
+    if let Some(sky) = &m.sky {
+        validate_sky(m, sky).map_err(|e| invalid(format!("sky ({}): {e}", sky.name)))?;
+    }
     for (i, camera) in m.cameras.iter().enumerate() {
         validate_camera(camera)
             .map_err(|e| invalid(format!("camera {i} ({}): {e}", camera.name)))?;
@@ -281,6 +288,54 @@ fn validate_manifest(m: &Manifest, blob_limit: u64) -> Result<()> {
                 "camera {i}: the name \"{}\" is used twice",
                 camera.name
             )));
+        }
+    }
+    Ok(())
+}
+
+fn validate_terrain(
+    m: &Manifest,
+    t: &super::Terrain,
+    height_bytes: u64,
+) -> std::result::Result<(), String> {
+    let h = &t.height_map;
+    if h.width < 2 || h.height < 2 || h.byte_len() != height_bytes {
+        return Err(format!(
+            "a {}x{} height map in a blob of {height_bytes} bytes (at least 2x2, 2 bytes a sample)",
+            h.width, h.height
+        ));
+    }
+    if t.material as usize >= m.materials.len() {
+        return Err(format!("material {} does not exist", t.material));
+    }
+    match t.normal_map {
+        Some(n) if n as usize >= m.textures.len() => Err(format!("texture {n} does not exist")),
+        _ => Ok(()),
+    }
+}
+
+fn validate_sky(m: &Manifest, sky: &super::Sky) -> std::result::Result<(), String> {
+    if let Some(sun) = sky.sun {
+        let setting = crate::time_of_day::SunSetting::Angles {
+            elevation_deg: sun.elevation_deg,
+            azimuth_deg: sun.azimuth_deg,
+        };
+        if let Some(problem) = setting.problem() {
+            return Err(format!("sun: {problem}"));
+        }
+    }
+    let Some(faces) = sky.skybox else {
+        return Ok(());
+    };
+    let size = |i: u32| m.textures.get(i as usize).map(|t| (t.width, t.height));
+    let first = size(faces[0]);
+    for face in faces {
+        match size(face) {
+            None => return Err(format!("skybox texture {face} does not exist")),
+            Some((w, h)) if w != h || Some((w, h)) != first => {
+                return Err("the skybox faces are not squares of one size".into());
+            }
+            Some(_) => {}
         }
     }
     Ok(())

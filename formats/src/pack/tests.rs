@@ -84,6 +84,26 @@ fn sample_pack() -> Vec<u8> {
             mips,
         }],
         cameras: vec![camera("sample")],
+        // Heights 2 x (vertex bytes / 4): the vertex blob doubles as 16-bit samples.
+        terrain: Some(Terrain {
+            name: "t".into(),
+            height_map: HeightMap {
+                width: 2,
+                height: (3 * std::mem::size_of::<Vertex>() / 4) as u32,
+                blob: vertex_blob,
+            },
+            normal_map: None,
+            material: 0,
+            grass: true,
+        }),
+        sky: Some(Sky {
+            name: "s".into(),
+            skybox: None,
+            sun: Some(crate::time_of_day::SunAngles {
+                elevation_deg: 30.0,
+                azimuth_deg: 200.0,
+            }),
+        }),
         blobs: Vec::new(),
     };
     writer.finish(manifest).unwrap();
@@ -330,6 +350,30 @@ fn semantic_errors_name_the_problem() {
         (
             Box::new(|m| m.cameras.extend([camera("a"), camera("a")])),
             "\"a\" is used twice",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().height_map.width = 3),
+            "a 3x",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().material = 5),
+            "terrain (t): material 5 does not exist",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().normal_map = Some(9)),
+            "texture 9 does not exist",
+        ),
+        (
+            Box::new(|m| m.sky.as_mut().unwrap().skybox = Some([4, 0, 0, 0, 0, 0])),
+            "skybox texture 4 does not exist",
+        ),
+        (
+            Box::new(|m| m.sky.as_mut().unwrap().skybox = Some([0; 6])),
+            "the skybox faces are not squares",
+        ),
+        (
+            Box::new(|m| m.sky.as_mut().unwrap().sun.as_mut().unwrap().elevation_deg = f32::NAN),
+            "sun: elevation NaN",
         ),
     ];
     for (edit, expected) in cases {

@@ -1,0 +1,225 @@
+//! The scene's terrain and sky files (the original's `settings/terrain.json` and `settings/sky.json`)
+//! go into the pack: the height samples unchanged (the real Puget Sound map among them), the normal map
+//! and material as textures, the grass flag, and the six skybox faces in cube order; missing folders are
+//! errors naming the file, or, under `--allow-missing`, left out and listed.
+
+use std::path::Path;
+
+use formats::pack::{Pack, TextureFormat};
+
+fn options(allow_missing: bool) -> bake::BakeOptions {
+    bake::BakeOptions {
+        quality: bake::Quality::Fast,
+        threads: Some(1),
+        allow_missing,
+        ..bake::BakeOptions::default()
+    }
+}
+
+fn save_grey16(path: &Path, width: u32, height: u32, sample: impl Fn(u32, u32) -> u16) {
+    image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_fn(width, height, |x, y| {
+        image::Luma([sample(x, y)])
+    })
+    .save(path)
+    .unwrap();
+}
+
+fn save_colour(path: &Path, rgb: [u8; 3]) {
+    image::RgbImage::from_pixel(8, 8, image::Rgb(rgb))
+        .save_with_format(path, image::ImageFormat::Png)
+        .unwrap();
+}
+
+/// A scene folder: `scene.json` naming `terrain.json` and `sky.json`, one cube object, and the
+/// terrain's and sky's folders as `files` makes them.
+fn scene(dir: &Path, terrain: &str, sky: &str) -> std::path::PathBuf {
+    std::fs::write(dir.join("terrain.json"), terrain).unwrap();
+    std::fs::write(dir.join("sky.json"), sky).unwrap();
+    std::fs::write(
+        dir.join("cube.json"),
+        r#"{"name":"Cube","components":{"Transform":{"position":[0,0,0],"rotation":[0,0,0],"scale":[1,1,1]},
+            "MeshFilter":{"shape":"cube"}}}"#,
+    )
+    .unwrap();
+    let scene = dir.join("scene.json");
+    std::fs::write(
+        &scene,
+        r#"{"objects":{"Cube":"cube.json"},"terrain":".\\terrain.json","sky":"./sky.json"}"#,
+    )
+    .unwrap();
+    scene
+}
+
+const TERRAIN: &str = r#"{"name":"terrain","heightMap":"./Heights/",
+    "material":{"material.albedo":"./Heights/albedo.png"},"shader":"pbr","grass":"true"}"#;
+const SKY: &str = r#"{"name":"sky","skybox":".\\skybox\\"}"#;
+
+/// Faces as the original names them, some in another case, each its own colour.
+const FACES: [(&str, [u8; 3]); 6] = [
+    ("Right.PNG", [255, 0, 0]),
+    ("left.png", [0, 255, 0]),
+    ("top.png", [0, 0, 255]),
+    ("BOTTOM.png", [255, 255, 0]),
+    ("front.png", [0, 255, 255]),
+    ("back.png", [255, 0, 255]),
+];
+
+fn heights(x: u32, y: u32) -> u16 {
+    (x * 1000 + y * 37) as u16
+}
+
+#[test]
+fn terrain_and_sky_go_into_the_pack() {
+    let dir = tempfile::tempdir().unwrap();
+    let heights_dir = dir.path().join("heights");
+    std::fs::create_dir_all(&heights_dir).unwrap();
+    save_grey16(&heights_dir.join("heightMap.png"), 33, 17, heights);
+    save_colour(&heights_dir.join("normalMap.png"), [128, 128, 255]);
+    save_colour(&heights_dir.join("albedo.png"), [90, 140, 60]);
+    let sky_dir = dir.path().join("skybox");
+    std::fs::create_dir_all(&sky_dir).unwrap();
+    for (name, rgb) in FACES {
+        save_colour(&sky_dir.join(name), rgb);
+    }
+    let out = dir.path().join("out.pack");
+    let summary = bake::bake(&scene(dir.path(), TERRAIN, SKY), &out, &options(false)).unwrap();
+    assert!(
+        summary
+            .warnings
+            .iter()
+            .any(|w| w.contains("Heights") && w.contains("by case only")),
+        "{:?}",
+        summary.warnings
+    );
+
+    let pack = Pack::open(&out).unwrap();
+    let m = pack.manifest();
+    let terrain = m.terrain.as_ref().expect("a terrain");
+    assert_eq!((terrain.name.as_str(), terrain.grass), ("terrain", true));
+    let h = &terrain.height_map;
+    assert_eq!((h.width, h.height), (33, 17));
+    let expected: Vec<u8> = (0..17)
+        .flat_map(|y| (0..33).map(move |x| heights(x, y)))
+        .flat_map(u16::to_le_bytes)
+        .collect();
+    assert!(
+        pack.blob(h.blob).unwrap() == expected,
+        "height samples unchanged"
+    );
+    let normal = &m.textures[terrain.normal_map.expect("a normal map") as usize];
+    assert_eq!(normal.format, TextureFormat::Bc5RgUnorm);
+    let material = &m.materials[terrain.material as usize];
+    let albedo = &m.textures[material.base_color.expect("the terrain's albedo") as usize];
+    assert!(albedo.name.ends_with("albedo.png"), "{}", albedo.name);
+
+    let faces = m.sky.as_ref().and_then(|s| s.skybox).expect("six faces");
+    for (face, (name, _)) in faces.iter().zip(FACES) {
+        let texture = &m.textures[*face as usize];
+        assert!(texture.name.ends_with(name), "{} for {name}", texture.name);
+        assert_eq!(
+            (texture.width, texture.format),
+            (8, TextureFormat::Bc7RgbaUnormSrgb)
+        );
+    }
+    // The terrain's and sky's textures, the normal map and five more faces, are all in the pack.
+    assert_eq!(m.textures.len(), 1 + 1 + 6, "albedo, normal map, six faces");
+}
+
+#[test]
+fn a_real_16_bit_height_map_keeps_its_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let heights_dir = dir.path().join("heights");
+    std::fs::create_dir_all(&heights_dir).unwrap();
+    let puget = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../shared/testdata/terrain/Tutorials/Tutorial08_Tessellation/assets/ps_height_1k.png"
+    );
+    std::fs::copy(puget, heights_dir.join("heightMap.png")).unwrap();
+    let terrain = r#"{"name":"puget","heightMap":"heights","grass":"false"}"#;
+    let sky = r#"{"name":"sky"}"#;
+    let out = dir.path().join("out.pack");
+    let summary = bake::bake(&scene(dir.path(), terrain, sky), &out, &options(false)).unwrap();
+    assert!(
+        summary.warnings.iter().any(|w| w.contains("normalMap.png")),
+        "a missing normal map is a warning: {:?}",
+        summary.warnings
+    );
+    let pack = Pack::open(&out).unwrap();
+    let terrain = pack.manifest().terrain.as_ref().unwrap();
+    assert_eq!(
+        (terrain.height_map.width, terrain.height_map.height),
+        (1025, 1025)
+    );
+    assert!(!terrain.grass && terrain.normal_map.is_none());
+    let samples: Vec<u16> = pack
+        .blob(terrain.height_map.blob)
+        .unwrap()
+        .chunks_exact(2)
+        .map(|b| u16::from_le_bytes([b[0], b[1]]))
+        .collect();
+    let (min, max) = (samples.iter().min(), samples.iter().max());
+    // 0.1 m per unit: sea level and Mount Rainier's 4379.8 m.
+    assert_eq!((min, max), (Some(&0), Some(&43798)));
+    assert_eq!(pack.manifest().sky.as_ref().unwrap().skybox, None);
+}
+
+#[test]
+fn missing_folders_are_errors_or_listed_under_allow_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let sky_dir = dir.path().join("skybox");
+    std::fs::create_dir_all(&sky_dir).unwrap();
+    for (name, rgb) in FACES.iter().filter(|(n, _)| *n != "top.png") {
+        save_colour(&sky_dir.join(name), *rgb);
+    }
+    let input = scene(dir.path(), TERRAIN, SKY);
+    let out = dir.path().join("out.pack");
+    let error = bake::bake(&input, &out, &options(false))
+        .unwrap_err()
+        .to_string();
+    for needle in [
+        "terrain.json",
+        "heightMap",
+        "Heights",
+        "sky.json",
+        "\"top\"",
+    ] {
+        assert!(error.contains(needle), "{needle} in: {error}");
+    }
+    assert!(!out.exists(), "nothing written");
+
+    let summary = bake::bake(&input, &out, &options(true)).unwrap();
+    let listed = summary.missing.join("\n");
+    assert!(
+        listed.contains("terrain") && listed.contains("skybox") && listed.contains("\"top\""),
+        "{listed}"
+    );
+    let pack = Pack::open(&out).unwrap();
+    assert_eq!(pack.manifest().terrain, None);
+    assert_eq!(pack.manifest().sky.as_ref().unwrap().skybox, None);
+}
+
+#[test]
+fn check_follows_the_terrain_and_sky_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let sky_dir = dir.path().join("skybox");
+    std::fs::create_dir_all(&sky_dir).unwrap();
+    for (name, rgb) in FACES.iter().filter(|(n, _)| *n != "top.png") {
+        save_colour(&sky_dir.join(name), *rgb);
+    }
+    let input = scene(dir.path(), TERRAIN, SKY);
+    let root = bake::resolve_root(&input, None).unwrap();
+    let report = bake::check::check(&input, &root).unwrap();
+    let text = report.to_string();
+    println!("{text}");
+    let line = |path: &str| text.lines().find(|l| l.contains(path)).unwrap_or_default();
+    assert!(
+        line("Heights/heightMap.png").starts_with("MISSING"),
+        "{text}"
+    );
+    assert!(line("Heights/albedo.png").starts_with("MISSING"), "{text}");
+    assert!(
+        line("skybox").starts_with("INVALID") && line("skybox").contains("\"top\""),
+        "{text}"
+    );
+    assert!(line("terrain.json").starts_with("ok"), "{text}");
+}
