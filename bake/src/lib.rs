@@ -203,7 +203,10 @@ fn bake_in_pool(
     summary.source_bytes += plan.description_bytes;
     lap(&mut summary, "plan");
 
-    let imported = write::import_meshes(&plan, &root, &progress)?;
+    let imported = write::import_meshes(&plan, &root, options.allow_missing, &progress)?;
+    for mesh in &imported {
+        summary.missing.extend(mesh.missing.iter().cloned());
+    }
     lap(&mut summary, "import");
     let assembled = write::assemble(&plan, imported, &root)?;
     for warning in &assembled.warnings {

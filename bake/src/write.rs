@@ -25,6 +25,8 @@ use crate::texture::{self, BcFormat, EncodedTexture, Quality, Role};
 const MAX_IMAGE_FILE_BYTES: u64 = 1 << 30;
 
 pub struct ImportedMesh {
+    /// Textures the model names but the root lacks (baked without them under `--allow-missing`).
+    pub missing: Vec<String>,
     pub submeshes: Vec<BuiltSubMesh>,
     pub materials: Vec<MaterialDesc>,
     pub cameras: Vec<ModelCamera>,
@@ -68,9 +70,11 @@ fn checker_png() -> Vec<u8> {
 }
 
 /// Imports every distinct mesh of the plan in parallel, in plan order.
+/// A model naming textures the root lacks is an error unless `allow_missing`.
 pub fn import_meshes(
     plan: &Plan,
     root: &Root,
+    allow_missing: bool,
     progress: &Progress,
 ) -> Result<Vec<ImportedMesh>, BakeError> {
     progress.stage_items("import", plan.meshes.len());
@@ -105,6 +109,12 @@ pub fn import_meshes(
             if let MeshKey::Model(_, ModelSpace::Unity) = key {
                 model.transform(formats::unity::object_from_unity_model());
             }
+            if !model.missing.is_empty() && !allow_missing {
+                return Err(fail(format!(
+                    "not found in the bake root: {} (--allow-missing bakes without them)",
+                    model.missing.join(", ")
+                )));
+            }
             let submeshes = mesh::build(model.primitives).map_err(fail)?;
             progress.item(&key_label(key, root));
             let warnings = model
@@ -112,7 +122,13 @@ pub fn import_meshes(
                 .iter()
                 .map(|w| format!("{}: {w}", key_label(key, root)))
                 .collect();
+            let label = key_label(key, root);
             Ok(ImportedMesh {
+                missing: model
+                    .missing
+                    .iter()
+                    .map(|m| format!("{m} in {label}"))
+                    .collect(),
                 submeshes,
                 materials: model.materials,
                 cameras: model.cameras,

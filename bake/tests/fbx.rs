@@ -151,7 +151,26 @@ fn jeep1_ascii_bakes() {
     let input = testdata("fbx/assimp-nonbsd/test/models-nonbsd/FBX/2013_ASCII/jeep1.fbx");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("jeep1.pack");
-    let summary = bake(&input, &out);
+    // Its texture, jeep1.jpg, is not in the corpus: an error naming it, unless --allow-missing.
+    let options = |allow_missing| bake::BakeOptions {
+        quality: bake::Quality::Fast,
+        threads: Some(1),
+        allow_missing,
+        ..bake::BakeOptions::default()
+    };
+    let error = bake::bake(&input, &out, &options(false))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("jeep1.jpg") && error.contains("--allow-missing"),
+        "{error}"
+    );
+    assert!(!out.exists());
+    let summary = bake::bake(&input, &out, &options(true)).unwrap();
+    assert_eq!(
+        summary.missing,
+        ["texture \"jeep1.jpg\" (material Material01, base colour) in jeep1.fbx"]
+    );
     assert!(summary.submeshes >= 1, "{summary:?}");
     let pack = formats::pack::Pack::open(&out).unwrap();
     pack.verify_contents().unwrap();

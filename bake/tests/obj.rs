@@ -146,7 +146,7 @@ map_Kd missing.png
 ";
 
 #[test]
-fn mtl_materials_textures_and_a_missing_map() {
+fn mtl_materials_textures_and_a_missing_map_under_allow_missing() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("textures")).unwrap();
     image::RgbaImage::from_pixel(8, 8, image::Rgba([200, 40, 40, 255]))
@@ -155,16 +155,25 @@ fn mtl_materials_textures_and_a_missing_map() {
     std::fs::write(dir.path().join("scene.obj"), TWO_QUADS).unwrap();
     std::fs::write(dir.path().join("scene.mtl"), TWO_MATERIALS).unwrap();
     let out = dir.path().join("scene.pack");
-    let summary = bake::bake(&dir.path().join("scene.obj"), &out, &options()).unwrap();
-    assert_eq!(summary.submeshes, 2, "{summary:?}");
-    assert_eq!(summary.textures, 1, "{summary:?}");
+    let input = dir.path().join("scene.obj");
+    let error = bake::bake(&input, &out, &options())
+        .unwrap_err()
+        .to_string();
     assert!(
-        summary
-            .warnings
-            .iter()
-            .any(|w| w.contains("material blue") && w.contains("\"missing.png\" not found")),
-        "{:?}",
-        summary.warnings
+        error.contains("\"missing.png\" (material blue, base colour)")
+            && error.contains("scene.obj"),
+        "{error}"
+    );
+    let allow_missing = bake::BakeOptions {
+        allow_missing: true,
+        ..options()
+    };
+    let summary = bake::bake(&input, &out, &allow_missing).unwrap();
+    assert_eq!(summary.submeshes, 2, "{summary:?}");
+    assert_eq!(summary.textures, 2, "Red.png and the checker: {summary:?}");
+    assert_eq!(
+        summary.missing,
+        ["texture \"missing.png\" (material blue, base colour) in scene.obj"]
     );
     let pack = formats::pack::Pack::open(&out).unwrap();
     pack.verify_contents().unwrap();
@@ -183,7 +192,8 @@ fn mtl_materials_textures_and_a_missing_map() {
     let expected = (2.0f32 / 12.0).sqrt().sqrt();
     assert!((red.roughness_factor - expected).abs() < 1e-6, "{red:?}");
     assert_eq!(blue.base_color_factor, [0.0, 0.0, 0.5, 1.0]);
-    assert!(blue.base_color.is_none());
+    let checker = &manifest.textures[blue.base_color.expect("a checker") as usize];
+    assert!(checker.name.contains("checker"), "{}", checker.name);
     assert_eq!((blue.roughness_factor, blue.metallic_factor), (0.25, 1.0));
     // V is flipped: the corner at vt (0, 0) is at uv (0, 1).
     let mesh = &manifest.meshes[0];

@@ -26,7 +26,8 @@
 //!
 //! Textures. Embedded content becomes an embedded texture; otherwise the file name is resolved inside the
 //! bake root, first as written relative to the model, then by its bare name next to the model (exporters
-//! often store the artist's absolute path). A texture not found is a warning and its slot stays empty.
+//! often store the artist's absolute path). A texture not found is listed as missing (an error unless
+//! `--allow-missing`, which leaves the slot empty and a base colour a checker).
 //! TGA (common in FBX, no magic bytes for the texture pipeline to recognise) is transcoded to PNG here.
 //!
 //! Limits: skinning, blend shapes and animation are ignored (the bind pose is baked); ufbx's allocator is
@@ -313,7 +314,10 @@ impl Importer<'_> {
             },
         };
         match self.texture_source(file) {
-            Ok(source) => Some(TextureUse { source, role }),
+            Ok(Ok(source)) => Some(TextureUse { source, role }),
+            Ok(Err(written)) => {
+                super::missing_texture(&mut self.model.missing, &written, material, slot, role)
+            }
             Err(e) => {
                 self.model.warnings.push(format!(
                     "material {material}: {slot} texture left empty: {e}"
@@ -323,7 +327,11 @@ impl Importer<'_> {
         }
     }
 
-    fn texture_source(&mut self, texture: &ufbx::Texture) -> Result<TextureSource> {
+    /// The texture's source; the inner error is the file name as written when it is not found.
+    fn texture_source(
+        &mut self,
+        texture: &ufbx::Texture,
+    ) -> Result<std::result::Result<TextureSource, String>> {
         let written = match texture.relative_filename.is_empty() {
             true => texture.filename.to_string(),
             false => texture.relative_filename.to_string(),
@@ -343,30 +351,28 @@ impl Importer<'_> {
                 }
             );
             let bytes = transcode_tga(&name, content.to_vec())?;
-            return Ok(TextureSource::embedded(label, bytes));
+            return Ok(Ok(TextureSource::embedded(label, bytes)));
         }
-        let path = self.find_file(&written, &name)?;
+        let Some(path) = self.find_file(&written, &name)? else {
+            return Ok(Err(written));
+        };
         if is_tga(&name) {
             let label = self.root.display(&path);
             let bytes = super::read_limited(&path).map_err(|e| format!("{label}: {e}"))?;
             let bytes = transcode_tga(&name, bytes).map_err(|e| format!("{label}: {e}"))?;
-            return Ok(TextureSource::embedded(label, bytes));
+            return Ok(Ok(TextureSource::embedded(label, bytes)));
         }
-        Ok(TextureSource::File(path))
+        Ok(Ok(TextureSource::File(path)))
     }
 
-    /// An external texture inside the root: as written relative to the model, else by name beside it.
-    fn find_file(&self, written: &str, name: &str) -> Result<PathBuf> {
+    /// An external texture inside the root: as written relative to the model, else by name beside it;
+    /// `None` when it is not there.
+    fn find_file(&self, written: &str, name: &str) -> Result<Option<PathBuf>> {
         if written.is_empty() {
             return Err("the texture names no file".into());
         }
         let candidates = [written, name].map(|c| self.root.resolve(self.base, c));
-        candidates
-            .iter()
-            .flatten()
-            .find(|p| p.is_file())
-            .cloned()
-            .ok_or_else(|| format!("\"{written}\" not found in the bake root"))
+        Ok(candidates.iter().flatten().find(|p| p.is_file()).cloned())
     }
 }
 

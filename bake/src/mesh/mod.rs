@@ -201,8 +201,31 @@ pub struct ImportedModel {
     pub materials: Vec<MaterialDesc>,
     pub cameras: Vec<ModelCamera>,
     pub warnings: Vec<String>,
+    /// External textures the model names but the bake root lacks, e.g. `"wood.png" (material Table,
+    /// base colour)`. Their slots are empty, a base colour a checker; bake refuses the model unless
+    /// `--allow-missing` is given.
+    pub missing: Vec<String>,
     /// Bytes of the model file and the buffers it loaded (embedded images included, external ones not).
     pub source_bytes: u64,
+}
+
+/// A texture slot whose file is not found: recorded in `missing`; a base colour becomes a checker, so
+/// the gap shows.
+pub fn missing_texture(
+    missing: &mut Vec<String>,
+    written: &str,
+    material: &str,
+    slot: &str,
+    role: crate::texture::Role,
+) -> Option<TextureUse> {
+    let entry = format!("texture \"{written}\" (material {material}, {slot})");
+    if !missing.contains(&entry) {
+        missing.push(entry);
+    }
+    (role == crate::texture::Role::Albedo).then_some(TextureUse {
+        source: TextureSource::Checker,
+        role,
+    })
 }
 
 impl ImportedModel {

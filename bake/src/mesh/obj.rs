@@ -28,8 +28,8 @@
 //!
 //! Textures. A map's options (`-o`, `-s`, `-bm`, ...) are skipped; its file name is resolved inside the
 //! root relative to the MTL, then by its bare name beside the MTL (exporters often store the artist's
-//! absolute path). A name leaving the root is an error; a file not found is a warning and its slot stays
-//! empty. TGA maps are not transcoded here (the texture pipeline reads PNG, JPEG and DDS): a warning,
+//! absolute path). A name leaving the root is an error; a file not found is listed as missing (an error
+//! unless `--allow-missing`, which leaves the slot empty and a base colour a checker). TGA maps are not transcoded here (the texture pipeline reads PNG, JPEG and DDS): a warning,
 //! slot empty.
 //!
 //! Limits: vertex colours, free-form geometry (curves, surfaces) and smoothing groups are ignored; the
@@ -106,7 +106,13 @@ pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
                 Some(&index) => index,
                 None => {
                     let folder = libraries.folders.get(id).map_or(base, PathBuf::as_path);
-                    let desc = material(&materials[id], folder, root, &mut model.warnings)?;
+                    let desc = material(
+                        &materials[id],
+                        folder,
+                        root,
+                        &mut model.warnings,
+                        &mut model.missing,
+                    )?;
                     model.materials.push(desc);
                     converted.insert(id, model.materials.len() - 1);
                     model.materials.len() - 1
@@ -400,6 +406,7 @@ fn material(
     folder: &Path,
     root: &Root,
     warnings: &mut Vec<String>,
+    missing: &mut Vec<String>,
 ) -> Result<MaterialDesc> {
     let name = m.name.as_str();
     let mut desc = MaterialDesc::default();
@@ -420,6 +427,7 @@ fn material(
         folder,
         material: name,
         warnings,
+        missing,
     };
     let diffuse_map = m.diffuse_texture.as_deref().or(param(m, "map_Kd"));
     desc.base_color = textures.get("base colour", diffuse_map, Role::Albedo)?;
@@ -483,10 +491,21 @@ struct Textures<'a> {
     folder: &'a Path,
     material: &'a str,
     warnings: &'a mut Vec<String>,
+    missing: &'a mut Vec<String>,
+}
+
+/// Where a map statement's file is.
+enum Lookup {
+    Found(PathBuf),
+    /// It is there but cannot be used; the slot stays empty with this warning.
+    Unusable(String),
+    /// Not in the bake root: the name as written.
+    Missing(String),
 }
 
 impl Textures<'_> {
-    /// The texture of a map statement, `None` when there is none or its file is not found (a warning).
+    /// The texture of a map statement: `None` when there is none or it cannot be used (a warning); a
+    /// file not found is recorded as missing (see [`super::missing_texture`]).
     fn get(
         &mut self,
         slot: &str,
@@ -497,11 +516,18 @@ impl Textures<'_> {
             return Ok(None);
         };
         match self.find(slot, statement)? {
-            Ok(path) => Ok(Some(TextureUse {
+            Lookup::Found(path) => Ok(Some(TextureUse {
                 source: TextureSource::File(path),
                 role,
             })),
-            Err(why) => {
+            Lookup::Missing(written) => Ok(super::missing_texture(
+                self.missing,
+                &written,
+                self.material,
+                slot,
+                role,
+            )),
+            Lookup::Unusable(why) => {
                 self.warnings.push(format!(
                     "material {}: {slot} texture left empty: {why}",
                     self.material
@@ -511,15 +537,11 @@ impl Textures<'_> {
         }
     }
 
-    /// The file of a map statement; the inner error says why the slot stays empty.
-    fn find(
-        &mut self,
-        slot: &str,
-        statement: &str,
-    ) -> Result<std::result::Result<PathBuf, String>> {
+    /// The file of a map statement.
+    fn find(&mut self, slot: &str, statement: &str) -> Result<Lookup> {
         let (written, _) = map_statement(statement);
         if written.is_empty() {
-            return Ok(Err(format!("\"{statement}\" names no file")));
+            return Ok(Lookup::Unusable(format!("\"{statement}\" names no file")));
         }
         let relative = formats::scene::normalize_path(written);
         let bare = relative.rsplit('/').next().unwrap_or_default().to_owned();
@@ -532,13 +554,13 @@ impl Textures<'_> {
                 continue;
             }
             if bare.to_ascii_lowercase().ends_with(".tga") {
-                return Ok(Err(format!(
+                return Ok(Lookup::Unusable(format!(
                     "\"{written}\" is TGA, which OBJ import does not convert yet"
                 )));
             }
-            return Ok(Ok(path));
+            return Ok(Lookup::Found(path));
         }
-        Ok(Err(format!("\"{written}\" not found in the bake root")))
+        Ok(Lookup::Missing(written.to_owned()))
     }
 }
 
