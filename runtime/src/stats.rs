@@ -127,6 +127,7 @@ mod tests {
             sky: Some(Sky {
                 name: "sky".into(),
                 skybox: Some([3, 4, 5, 6, 7, 8]),
+                sun: None,
             }),
             ..Manifest::default()
         };
