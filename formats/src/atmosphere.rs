@@ -105,7 +105,7 @@ impl Atmosphere {
             ))
         } else if !self.ground_albedo.iter().all(|a| (0.0..=1.0).contains(a)) {
             Some("ground albedo must be in [0, 1]".into())
-        } else if !(self.ozone_width_km > 0.0) {
+        } else if self.ozone_width_km <= 0.0 {
             Some("the ozone layer's width must be positive".into())
         } else if !(self.sun_angular_radius_deg > 0.0 && self.sun_angular_radius_deg < 10.0) {
             Some("the sun's angular radius must be in (0, 10) degrees".into())
