@@ -32,8 +32,9 @@ const TABLE_R: usize = 128;
 const TABLE_MU: usize = 2048;
 /// Quadrature steps per table entry.
 const TABLE_STEPS: usize = 400;
-/// Altitude above the ground an observer is clamped to, km.
-const MIN_ALTITUDE_KM: f64 = 1e-6;
+/// Altitude above the ground an observer is raised to, km (as the runtime does: its f32 positions are
+/// planet-centred).
+const MIN_ALTITUDE_KM: f64 = 0.01;
 
 use std::f64::consts::PI;
 
@@ -368,12 +369,26 @@ impl Sky {
         paths: usize,
         seed: u64,
     ) -> Estimate {
+        self.radiance_to_order(altitude_km, view, sun, paths, seed, usize::MAX)
+    }
+
+    /// [`Sky::radiance`] with the walks cut after scattering order `max_order` (2: light scattered
+    /// twice, by the air or the ground; for checking against [`Sky::second_order_quadrature`]).
+    pub fn radiance_to_order(
+        &self,
+        altitude_km: f64,
+        view: DVec3,
+        sun: DVec3,
+        paths: usize,
+        seed: u64,
+        max_order: usize,
+    ) -> Estimate {
         let p = self.observer(altitude_km);
         let single = self.single_scattering(p, view, sun, SINGLE_STEPS);
         let mut rng = fastrand::Rng::with_seed(seed);
         let (mut sum, mut sum_sq) = (DVec3::ZERO, DVec3::ZERO);
         for _ in 0..paths {
-            let sample = self.multiple_path(p, view, sun, &mut rng);
+            let sample = self.multiple_path(p, view, sun, max_order, &mut rng);
             sum += sample;
             sum_sq += sample * sample;
         }
@@ -392,7 +407,14 @@ impl Sky {
     }
 
     /// One walk's estimate of the light scattered twice or more toward the observer along `view`.
-    fn multiple_path(&self, p: DVec3, view: DVec3, sun: DVec3, rng: &mut fastrand::Rng) -> DVec3 {
+    fn multiple_path(
+        &self,
+        p: DVec3,
+        view: DVec3,
+        sun: DVec3,
+        max_order: usize,
+        rng: &mut fastrand::Rng,
+    ) -> DVec3 {
         let Some(mut seg) = self.segment(p, view) else {
             return DVec3::ZERO;
         };
@@ -419,6 +441,10 @@ impl Sky {
                 let lit = n.dot(sun).max(0.0) / PI;
                 total +=
                     throughput * ground_weight * lit * self.transmittance_to_space(ground_end, sun);
+            }
+            // Segment `bounce` carries light of order bounce + 1.
+            if bounce + 2 > max_order {
+                break;
             }
             // Pick the next vertex in proportion to the mean of the channels' weights.
             let mean = |v: DVec3| (v.x + v.y + v.z) / 3.0;
@@ -458,6 +484,55 @@ impl Sky {
             match self.segment(origin, dir) {
                 Some(next) => seg = next,
                 None => break,
+            }
+        }
+        total
+    }
+
+    /// Light scattered exactly twice toward the observer (air-air and ground-air), by deterministic
+    /// quadrature: `view_steps` points on the view ray, at each a grid of `theta_steps` x `phi_steps`
+    /// directions around the view direction (the Mie peak is narrow there), the sun's single scattering
+    /// along each by [`PATH_STEPS`] steps, plus the sunlit ground where the direction meets it.
+    pub fn second_order_quadrature(
+        &self,
+        altitude_km: f64,
+        view: DVec3,
+        sun: DVec3,
+        view_steps: usize,
+        theta_steps: usize,
+        phi_steps: usize,
+    ) -> DVec3 {
+        let p = self.observer(altitude_km);
+        let Some(seg) = self.segment(p, view) else {
+            return DVec3::ZERO;
+        };
+        let mut points = Vec::new();
+        self.march(&seg, sun, view_steps, |q, r, m| points.push((q, r, m)));
+        let (t, b) = view.any_orthonormal_pair();
+        let mut total = DVec3::ZERO;
+        for j in 0..theta_steps {
+            let theta = (j as f64 + 0.5) / theta_steps as f64 * PI;
+            let solid = theta.sin() * (PI / theta_steps as f64) * (2.0 * PI / phi_steps as f64);
+            let mu = theta.cos();
+            let phase_r = rayleigh_phase(mu);
+            let phase_m = mie_phase(mu, self.medium.g);
+            for k in 0..phi_steps {
+                let phi = (k as f64 + 0.5) / phi_steps as f64 * 2.0 * PI;
+                let dir = view * mu + (t * phi.cos() + b * phi.sin()) * theta.sin();
+                for &(q, rayleigh, mie) in &points {
+                    let Some(next) = self.segment(q, dir) else {
+                        continue;
+                    };
+                    let (single, transmittance) = self.march(&next, sun, PATH_STEPS, |_, _, _| {});
+                    let mut incoming = single;
+                    if next.hits_ground {
+                        let g = next.start + next.dir * next.t_end;
+                        let n = g.normalize();
+                        incoming += transmittance * self.medium.albedo * n.dot(sun).max(0.0) / PI
+                            * self.transmittance_to_space(g, sun);
+                    }
+                    total += (rayleigh * phase_r + mie * phase_m) * incoming * solid;
+                }
             }
         }
         total

@@ -84,6 +84,33 @@ pub struct Tonemap {
 }
 const _: () = assert!(std::mem::size_of::<Tonemap>() == 16);
 
+/// The atmosphere, observer and sample counts of the sky programs (`shaders/sky/atmosphere.wgsl`):
+/// kilometres and per kilometre; `sun_direction` is a unit vector in the observer's frame (+Y up).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct Sky {
+    pub rayleigh_scattering: [f32; 3],
+    pub bottom_radius: f32,
+    pub ozone_absorption: [f32; 3],
+    pub top_radius: f32,
+    pub ground_albedo: [f32; 3],
+    pub mie_scattering: f32,
+    pub mie_absorption: f32,
+    pub mie_g: f32,
+    pub rayleigh_scale_height: f32,
+    pub mie_scale_height: f32,
+    pub ozone_center: f32,
+    pub ozone_half_width: f32,
+    pub observer_altitude: f32,
+    pub transmittance_steps: u32,
+    pub sun_direction: [f32; 3],
+    pub multiscattering_steps: u32,
+    pub skyview_steps: u32,
+    /// 0 leaves the multiple-scattering term out.
+    pub multiscattering_enabled: u32,
+    pub _pad: [u32; 2],
+}
+
 #[cfg(test)]
 mod tests {
     use crate::shaders::Program;
@@ -155,13 +182,25 @@ mod tests {
                 ],
             ),
             ("Tonemap", size_of::<Tonemap>(), vec![0, 4, 8, 12]),
+            (
+                "Sky",
+                size_of::<Sky>(),
+                vec![
+                    0, 12, 16, 28, 32, 44, 48, 52, 56, 60, 64, 68, 72, 76, 80, 92, 96, 100, 104,
+                    108,
+                ],
+            ),
         ]
     }
 
     #[test]
     fn rust_structs_match_the_wgsl_layouts() {
         let mut checked = 0;
-        for program in [Program::forward(true), Program::tonemap()] {
+        for program in [
+            Program::forward(true),
+            Program::tonemap(),
+            Program::sky_transmittance(),
+        ] {
             let source = program.source();
             let module = naga::front::wgsl::parse_str(&source).unwrap();
             for (name, size, offsets) in rust_layouts() {

@@ -18,6 +18,10 @@ pub enum Resource {
     DepthTexture,
     /// A filtering `sampler`.
     Sampler,
+    /// `texture_storage_2d<rgba16float, write>`.
+    StorageTexture,
+    /// `var<storage, read_write>` of the named WGSL type.
+    StorageReadWrite(&'static str),
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -76,6 +80,45 @@ pub const GBUFFER: GroupLayout = GroupLayout {
         binding("gbuffer_depth", Resource::DepthTexture),
     ],
 };
+pub const SKY_TRANSMITTANCE: GroupLayout = GroupLayout {
+    label: "sky.transmittance",
+    bindings: &[
+        binding("sky", Resource::Uniform("Sky")),
+        binding("transmittance_out", Resource::StorageTexture),
+    ],
+};
+pub const SKY_MULTISCATTERING: GroupLayout = GroupLayout {
+    label: "sky.multiscattering",
+    bindings: &[
+        binding("sky", Resource::Uniform("Sky")),
+        binding("transmittance_lut", Resource::Texture),
+        binding("lut_sampler", Resource::Sampler),
+        binding("multiscattering_out", Resource::StorageTexture),
+    ],
+};
+pub const SKY_VIEW: GroupLayout = GroupLayout {
+    label: "sky.skyview",
+    bindings: &[
+        binding("sky", Resource::Uniform("Sky")),
+        binding("transmittance_lut", Resource::Texture),
+        binding("multiscattering_lut", Resource::Texture),
+        binding("lut_sampler", Resource::Sampler),
+        binding("skyview_out", Resource::StorageTexture),
+    ],
+};
+pub const SKY_PROBE: GroupLayout = GroupLayout {
+    label: "sky.probe",
+    bindings: &[
+        binding("sky", Resource::Uniform("Sky")),
+        binding("skyview_lut", Resource::Texture),
+        binding("lut_sampler", Resource::Sampler),
+        binding("probe_directions", Resource::Storage("array<vec4<f32>>")),
+        binding(
+            "probe_radiance",
+            Resource::StorageReadWrite("array<vec4<f32>>"),
+        ),
+    ],
+};
 pub const TONEMAP: GroupLayout = GroupLayout {
     label: "tonemap",
     bindings: &[
@@ -95,6 +138,12 @@ impl GroupLayout {
                 Resource::Texture => format!("var {}: texture_2d<f32>;", b.name),
                 Resource::DepthTexture => format!("var {}: texture_depth_2d;", b.name),
                 Resource::Sampler => format!("var {}: sampler;", b.name),
+                Resource::StorageTexture => {
+                    format!("var {}: texture_storage_2d<rgba16float, write>;", b.name)
+                }
+                Resource::StorageReadWrite(ty) => {
+                    format!("var<storage, read_write> {}: {ty};", b.name)
+                }
             };
             out.push_str(&format!(
                 "@group({group}) @binding({index}) {declaration}\n"
@@ -132,6 +181,14 @@ impl GroupLayout {
                     },
                     Resource::Sampler => {
                         wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)
+                    }
+                    Resource::StorageTexture => wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format: wgpu::TextureFormat::Rgba16Float,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                    },
+                    Resource::StorageReadWrite(_) => {
+                        buffer(wgpu::BufferBindingType::Storage { read_only: false })
                     }
                 },
                 count: None,
@@ -194,6 +251,14 @@ const NO_LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/no_local_lights.wgs
 const DEFERRED: (&str, &str) = shader_file!("lighting/deferred.wgsl");
 const FORWARD: (&str, &str) = shader_file!("lighting/forward.wgsl");
 const TONEMAP_WGSL: (&str, &str) = shader_file!("tonemap/tonemap.wgsl");
+const ATMOSPHERE: (&str, &str) = shader_file!("sky/atmosphere.wgsl");
+const SKY_LOOKUP: (&str, &str) = shader_file!("sky/lookup.wgsl");
+const MULTISCATTERING_LOOKUP: (&str, &str) = shader_file!("sky/multiscattering_lookup.wgsl");
+const TRANSMITTANCE: (&str, &str) = shader_file!("sky/transmittance.wgsl");
+const MULTISCATTERING: (&str, &str) = shader_file!("sky/multiscattering.wgsl");
+const SKYVIEW_MAP: (&str, &str) = shader_file!("sky/skyview_map.wgsl");
+const SKYVIEW_LUT: (&str, &str) = shader_file!("sky/skyview_lut.wgsl");
+const SKY_PROBE_WGSL: (&str, &str) = shader_file!("sky/probe.wgsl");
 
 /// One shader module: its source files and its bind groups (group number = position).
 #[derive(Clone, Debug)]
@@ -255,6 +320,44 @@ impl Program {
         }
     }
 
+    pub fn sky_transmittance() -> Self {
+        Program {
+            label: "sky.transmittance",
+            files: vec![ATMOSPHERE, TRANSMITTANCE],
+            groups: vec![SKY_TRANSMITTANCE],
+        }
+    }
+
+    pub fn sky_multiscattering() -> Self {
+        Program {
+            label: "sky.multiscattering",
+            files: vec![ATMOSPHERE, SKY_LOOKUP, MULTISCATTERING],
+            groups: vec![SKY_MULTISCATTERING],
+        }
+    }
+
+    pub fn sky_view() -> Self {
+        Program {
+            label: "sky.skyview",
+            files: vec![
+                ATMOSPHERE,
+                SKY_LOOKUP,
+                MULTISCATTERING_LOOKUP,
+                SKYVIEW_MAP,
+                SKYVIEW_LUT,
+            ],
+            groups: vec![SKY_VIEW],
+        }
+    }
+
+    pub fn sky_probe() -> Self {
+        Program {
+            label: "sky.probe",
+            files: vec![ATMOSPHERE, SKYVIEW_MAP, SKY_PROBE_WGSL],
+            groups: vec![SKY_PROBE],
+        }
+    }
+
     /// Every program variant the runtime can build (for validation tests).
     pub fn all() -> Vec<Program> {
         vec![
@@ -264,7 +367,36 @@ impl Program {
             Self::forward(false),
             Self::forward(true),
             Self::tonemap(),
+            Self::sky_transmittance(),
+            Self::sky_multiscattering(),
+            Self::sky_view(),
+            Self::sky_probe(),
         ]
+    }
+
+    /// A compute pipeline of this program's `entry`, its groups laid out as `groups`.
+    pub fn compute_pipeline(
+        &self,
+        device: &wgpu::Device,
+        groups: &[&wgpu::BindGroupLayout],
+        entry: &str,
+    ) -> wgpu::ComputePipeline {
+        let module = self.module(device);
+        let groups: Vec<Option<&wgpu::BindGroupLayout>> =
+            groups.iter().copied().map(Some).collect();
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(self.label),
+            bind_group_layouts: &groups,
+            immediate_size: 0,
+        });
+        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(self.label),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some(entry),
+            compilation_options: Default::default(),
+            cache: None,
+        })
     }
 
     pub fn source(&self) -> String {

@@ -134,3 +134,31 @@ fn extremes_are_finite() {
     let e = stiff.radiance(0.0, direction(30.0, 0.0), direction(30.0, 0.0), 0, 1);
     assert!(e.single.is_finite() && e.single.x > 1.0, "{e:?}");
 }
+
+/// The walks' second order against deterministic quadrature of the same integral: the path tracer's
+/// vertex choice, phase sampling and ground bounce are right.
+#[test]
+fn second_order_walks_match_quadrature() {
+    let sky = Sky::new(&Atmosphere::default());
+    for (view, sun) in [
+        (direction(20.0, 120.0), direction(30.0, 0.0)),
+        (direction(3.0, 20.0), direction(8.0, 0.0)),
+    ] {
+        let walked = sky.radiance_to_order(0.0, view, sun, 4000, 5, 2);
+        let quadrature = sky.second_order_quadrature(0.0, view, sun, 32, 96, 32);
+        println!(
+            "walks {:.5} +- {:.5}, quadrature {quadrature:.5}",
+            walked.multiple, walked.multiple_error
+        );
+        for c in 0..3 {
+            let error = (walked.multiple[c] - quadrature[c]).abs();
+            assert!(
+                error < 4.0 * walked.multiple_error[c] + 0.01 * quadrature[c],
+                "channel {c}: walks {} +- {}, quadrature {}",
+                walked.multiple[c],
+                walked.multiple_error[c],
+                quadrature[c]
+            );
+        }
+    }
+}

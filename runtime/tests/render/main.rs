@@ -5,4 +5,5 @@ mod common;
 mod energy;
 mod features;
 mod golden;
+mod sky;
 mod stress;

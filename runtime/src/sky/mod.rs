@@ -1,0 +1,305 @@
+//! The sky after Hillaire 2020: compute passes fill a transmittance LUT (once per atmosphere), a
+//! multiple-scattering LUT (once per atmosphere) and a sky-view LUT (when the sun or the observer's
+//! altitude moves), all Rgba16Float, per unit of solar irradiance at the top of the atmosphere.
+//! The atmosphere is `formats::atmosphere` (kilometres); `SkySettings` holds LUT sizes and sample counts.
+//!
+//! The shaders are `shaders/sky/`: `atmosphere.wgsl` (medium, phase functions, LUT mappings),
+//! `lookup.wgsl` (reading transmittance and multiple scattering), one file per LUT, and `probe.wgsl`,
+//! which reads the sky-view LUT for a list of directions exactly as the sky is drawn, so tests and the
+//! report measure what ships.
+
+use formats::atmosphere::Atmosphere;
+use glam::Vec3;
+
+use crate::Gpu;
+use crate::frame_data;
+use crate::shaders::{self, Program};
+
+/// LUT sizes and sample counts (the defaults are Hillaire's, and the original's).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SkySettings {
+    pub transmittance_size: (u32, u32),
+    pub transmittance_steps: u32,
+    pub multiscattering_size: u32,
+    pub multiscattering_steps: u32,
+    pub skyview_size: (u32, u32),
+    pub skyview_steps: u32,
+    /// Hillaire's multiple-scattering term (off only to measure what it adds).
+    pub multiple_scattering: bool,
+}
+
+impl Default for SkySettings {
+    fn default() -> Self {
+        SkySettings {
+            transmittance_size: (256, 64),
+            transmittance_steps: 40,
+            multiscattering_size: 32,
+            multiscattering_steps: 20,
+            skyview_size: (192, 108),
+            skyview_steps: 30,
+            multiple_scattering: true,
+        }
+    }
+}
+
+/// Where the sky is seen from: the sun's direction in the observer's frame (+Y up) and the observer's
+/// altitude above the ground in kilometres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SkyView {
+    pub sun_direction: Vec3,
+    pub altitude_km: f32,
+}
+
+pub struct SkyLuts {
+    settings: SkySettings,
+    uniform: wgpu::Buffer,
+    sampler: wgpu::Sampler,
+    transmittance: wgpu::TextureView,
+    multiscattering: wgpu::TextureView,
+    pub skyview: wgpu::TextureView,
+    skyview_pipeline: wgpu::ComputePipeline,
+    skyview_group: wgpu::BindGroup,
+}
+
+const USAGE: wgpu::TextureUsages =
+    wgpu::TextureUsages::STORAGE_BINDING.union(wgpu::TextureUsages::TEXTURE_BINDING);
+
+fn lut(device: &wgpu::Device, label: &str, size: (u32, u32)) -> wgpu::TextureView {
+    crate::gpu::texture_2d(device, label, size, wgpu::TextureFormat::Rgba16Float, USAGE)
+        .create_view(&Default::default())
+}
+
+fn groups_of(size: (u32, u32), workgroup: u32) -> (u32, u32) {
+    (size.0.div_ceil(workgroup), size.1.div_ceil(workgroup))
+}
+
+/// The uniform for `atmosphere` seen as `view` with `settings`.
+fn uniform_data(
+    atmosphere: &Atmosphere,
+    settings: &SkySettings,
+    view: &SkyView,
+) -> frame_data::Sky {
+    let g = atmosphere.mie_g.clamp(
+        -formats::atmosphere::MAX_MIE_G,
+        formats::atmosphere::MAX_MIE_G,
+    );
+    let sun = view.sun_direction.try_normalize().unwrap_or(Vec3::Y);
+    frame_data::Sky {
+        rayleigh_scattering: atmosphere.rayleigh_scattering,
+        bottom_radius: atmosphere.bottom_radius_km,
+        ozone_absorption: atmosphere.ozone_absorption,
+        top_radius: atmosphere.top_radius_km,
+        ground_albedo: atmosphere.ground_albedo,
+        mie_scattering: atmosphere.mie_scattering,
+        mie_absorption: atmosphere.mie_absorption,
+        mie_g: g,
+        rayleigh_scale_height: atmosphere.rayleigh_scale_height_km,
+        mie_scale_height: atmosphere.mie_scale_height_km,
+        ozone_center: atmosphere.ozone_center_km,
+        ozone_half_width: atmosphere.ozone_width_km / 2.0,
+        observer_altitude: view.altitude_km.max(0.0),
+        transmittance_steps: settings.transmittance_steps,
+        sun_direction: sun.to_array(),
+        multiscattering_steps: settings.multiscattering_steps,
+        skyview_steps: settings.skyview_steps,
+        multiscattering_enabled: settings.multiple_scattering.into(),
+        _pad: [0; 2],
+    }
+}
+
+impl SkyLuts {
+    /// Creates the LUTs and fills the transmittance and multiple-scattering ones for `atmosphere`.
+    pub fn new(gpu: &Gpu, atmosphere: &Atmosphere, settings: SkySettings, view: &SkyView) -> Self {
+        let device = &gpu.device;
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("sky.uniform"),
+            size: std::mem::size_of::<frame_data::Sky>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        gpu.queue.write_buffer(
+            &uniform,
+            0,
+            bytemuck::bytes_of(&uniform_data(atmosphere, &settings, view)),
+        );
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("sky.lut_sampler"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let m = settings.multiscattering_size;
+        let transmittance = lut(device, "sky.transmittance", settings.transmittance_size);
+        let multiscattering = lut(device, "sky.multiscattering", (m, m));
+        let skyview = lut(device, "sky.skyview", settings.skyview_size);
+
+        let layout = shaders::SKY_TRANSMITTANCE.create(device, wgpu::ShaderStages::COMPUTE);
+        let transmittance_pipeline =
+            Program::sky_transmittance().compute_pipeline(device, &[&layout], "cs_transmittance");
+        let transmittance_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sky.transmittance"),
+            layout: &layout,
+            entries: &shaders::SKY_TRANSMITTANCE.bind(&[
+                uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&transmittance),
+            ]),
+        });
+        let layout = shaders::SKY_MULTISCATTERING.create(device, wgpu::ShaderStages::COMPUTE);
+        let multiscattering_pipeline = Program::sky_multiscattering().compute_pipeline(
+            device,
+            &[&layout],
+            "cs_multiscattering",
+        );
+        let multiscattering_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sky.multiscattering"),
+            layout: &layout,
+            entries: &shaders::SKY_MULTISCATTERING.bind(&[
+                uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&transmittance),
+                wgpu::BindingResource::Sampler(&sampler),
+                wgpu::BindingResource::TextureView(&multiscattering),
+            ]),
+        });
+        let layout = shaders::SKY_VIEW.create(device, wgpu::ShaderStages::COMPUTE);
+        let skyview_pipeline =
+            Program::sky_view().compute_pipeline(device, &[&layout], "cs_skyview");
+        let skyview_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sky.skyview"),
+            layout: &layout,
+            entries: &shaders::SKY_VIEW.bind(&[
+                uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&transmittance),
+                wgpu::BindingResource::TextureView(&multiscattering),
+                wgpu::BindingResource::Sampler(&sampler),
+                wgpu::BindingResource::TextureView(&skyview),
+            ]),
+        });
+
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("sky.static_luts"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&transmittance_pipeline);
+            pass.set_bind_group(0, &transmittance_group, &[]);
+            let (x, y) = groups_of(settings.transmittance_size, 8);
+            pass.dispatch_workgroups(x, y, 1);
+            pass.set_pipeline(&multiscattering_pipeline);
+            pass.set_bind_group(0, &multiscattering_group, &[]);
+            let (x, y) = groups_of((m, m), 8);
+            pass.dispatch_workgroups(x, y, 1);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        SkyLuts {
+            settings,
+            uniform,
+            sampler,
+            transmittance,
+            multiscattering,
+            skyview,
+            skyview_pipeline,
+            skyview_group,
+        }
+    }
+
+    /// Writes the uniform for a new view (the sky-view LUT follows at the next `record_skyview`).
+    pub fn set_view(&self, queue: &wgpu::Queue, atmosphere: &Atmosphere, view: &SkyView) {
+        let data = uniform_data(atmosphere, &self.settings, view);
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
+    }
+
+    /// Recomputes the sky-view LUT.
+    pub fn record_skyview(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("sky.skyview"),
+            timestamp_writes: timestamps,
+        });
+        pass.set_pipeline(&self.skyview_pipeline);
+        pass.set_bind_group(0, &self.skyview_group, &[]);
+        let (x, y) = groups_of(self.settings.skyview_size, 8);
+        pass.dispatch_workgroups(x, y, 1);
+    }
+
+    /// The sky radiance the renderer shows for each direction (observer frame, +Y up), per unit solar
+    /// irradiance, after recomputing the sky-view LUT: for tests and the report.
+    pub fn probe(&self, gpu: &Gpu, directions: &[Vec3]) -> Vec<Vec3> {
+        let device = &gpu.device;
+        let input: Vec<[f32; 4]> = directions
+            .iter()
+            .map(|d| d.extend(0.0).to_array())
+            .collect();
+        let bytes = (input.len().max(1) * 16) as u64;
+        let storage = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: bytes,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let directions_buffer = storage(
+            "sky.probe_directions",
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        );
+        gpu.queue
+            .write_buffer(&directions_buffer, 0, bytemuck::cast_slice(&input));
+        let output = storage(
+            "sky.probe_radiance",
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        );
+        let readback = storage(
+            "sky.probe_readback",
+            wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        );
+        let layout = shaders::SKY_PROBE.create(device, wgpu::ShaderStages::COMPUTE);
+        let pipeline = Program::sky_probe().compute_pipeline(device, &[&layout], "cs_probe");
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sky.probe"),
+            layout: &layout,
+            entries: &shaders::SKY_PROBE.bind(&[
+                self.uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&self.skyview),
+                wgpu::BindingResource::Sampler(&self.sampler),
+                directions_buffer.as_entire_binding(),
+                output.as_entire_binding(),
+            ]),
+        });
+        let mut encoder = device.create_command_encoder(&Default::default());
+        self.record_skyview(&mut encoder, None);
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups((input.len() as u32).div_ceil(64), 1, 1);
+        }
+        encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, bytes);
+        gpu.queue.submit([encoder.finish()]);
+        let slice = readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .expect("the device is alive while probing");
+        let mapped = slice
+            .get_mapped_range()
+            .expect("the buffer was mapped above");
+        let values: Vec<[f32; 4]> = bytemuck::cast_slice(&mapped).to_vec();
+        values
+            .iter()
+            .take(directions.len())
+            .map(|v| Vec3::new(v[0], v[1], v[2]))
+            .collect()
+    }
+
+    pub fn transmittance(&self) -> &wgpu::TextureView {
+        &self.transmittance
+    }
+
+    pub fn multiscattering(&self) -> &wgpu::TextureView {
+        &self.multiscattering
+    }
+}

@@ -1,0 +1,62 @@
+// Hillaire's sky-view LUT: the sky's in-scattered radiance (per unit solar irradiance) seen from the
+// observer over the mapping of skyview_map.wgsl.
+
+// Radiance in-scattered along the ray from the observer at `origin` along `dir`, up to the ground or
+// space, for the sun toward `sun`.
+fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) -> vec3<f32> {
+    var start = origin;
+    if length(origin) > sky.top_radius {
+        // From space: start where the ray enters the atmosphere, if it does.
+        let b = dot(origin, dir);
+        let disc = b * b - (dot(origin, origin) - sky.top_radius * sky.top_radius);
+        if disc < 0.0 || -b - sqrt(disc) < 0.0 {
+            return vec3<f32>(0.0);
+        }
+        start = origin + dir * (-b - sqrt(disc));
+    }
+    let t_ground = ground_hit(start, dir);
+    let t_top = max(sphere_exit(start, dir, sky.top_radius), 0.0);
+    let t_end = select(t_top, t_ground, t_ground > 0.0);
+    let mu = dot(dir, sun);
+    let phase_r = rayleigh_phase(mu);
+    let phase_m = mie_phase(mu, sky.mie_g);
+    var transmittance = vec3<f32>(1.0);
+    var radiance = vec3<f32>(0.0);
+    // Steps grow quadratically with distance: fine near the observer, where the air is densest.
+    var t0 = 0.0;
+    for (var i = 0u; i < steps; i += 1u) {
+        let s = (f32(i) + 1.0) / f32(steps);
+        let t1 = t_end * s * s;
+        let dt = t1 - t0;
+        let q = start + dir * (t0 + 0.5 * dt);
+        let m = medium_at(length(q));
+        let sun_light = transmittance_to_space(q, sun);
+        let ms = multiple_scattering(q, sun);
+        let source = m.rayleigh * (phase_r * sun_light + ms) + m.mie * (phase_m * sun_light + ms);
+        radiance += transmittance * source * step_length(m.extinction, dt);
+        transmittance *= exp(-m.extinction * dt);
+        t0 = t1;
+    }
+    return radiance;
+}
+
+@compute @workgroup_size(8, 8)
+fn cs_skyview(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(skyview_out);
+    if any(id.xy >= size) {
+        return;
+    }
+    let uv = (vec2<f32>(id.xy) + 0.5) / vec2<f32>(size);
+    let origin = observer_position();
+    let params = skyview_params(uv, length(origin));
+    let cos_zenith = params.x;
+    let sin_zenith = sqrt(max(1.0 - cos_zenith * cos_zenith, 0.0));
+    let cos_azimuth = params.y;
+    let sin_azimuth = sqrt(max(1.0 - cos_azimuth * cos_azimuth, 0.0));
+    // The sun in the XY plane, +X toward it; views on the +Z side (the sky is symmetric).
+    let mu_s = sky.sun_direction.y;
+    let sun = vec3<f32>(sqrt(max(1.0 - mu_s * mu_s, 0.0)), mu_s, 0.0);
+    let view = vec3<f32>(cos_azimuth * sin_zenith, cos_zenith, sin_azimuth * sin_zenith);
+    let radiance = integrate_sky(origin, view, sun, max(sky.skyview_steps, 1u));
+    textureStore(skyview_out, id.xy, vec4<f32>(radiance, 1.0));
+}
