@@ -108,7 +108,10 @@ pub struct Sky {
     pub skyview_steps: u32,
     /// 0 leaves the multiple-scattering term out.
     pub multiscattering_enabled: u32,
-    pub _pad: [u32; 2],
+    /// The sun's illuminance at the top of the atmosphere, lux.
+    pub sun_illuminance: f32,
+    /// Radians.
+    pub sun_angular_radius: f32,
 }
 
 #[cfg(test)]

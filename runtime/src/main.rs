@@ -45,6 +45,31 @@ struct Args {
     /// Exposure, EV at ISO 100.
     #[arg(long, allow_hyphen_values = true)]
     ev100: Option<f32>,
+    /// "elevation,azimuth" of the sun in degrees (azimuth 0 toward -Z, 90 toward -X), over the scene's
+    /// time of day.
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_sun)]
+    sun: Option<formats::time_of_day::SunAngles>,
+}
+
+fn parse_sun(text: &str) -> Result<formats::time_of_day::SunAngles, String> {
+    let values: Vec<f32> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("sun \"{text}\": {e}"))?;
+    let [elevation_deg, azimuth_deg] = values[..] else {
+        return Err(format!(
+            "sun \"{text}\": expected elevation,azimuth (2 numbers)"
+        ));
+    };
+    let setting = formats::time_of_day::SunSetting::Angles {
+        elevation_deg,
+        azimuth_deg,
+    };
+    match setting.problem() {
+        Some(problem) => Err(format!("sun \"{text}\": {problem}")),
+        None => Ok(setting.angles()),
+    }
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
@@ -67,6 +92,7 @@ fn main() -> Result<()> {
     if let Some(ev) = args.ev100 {
         settings.exposure_ev100 = ev;
     }
+    settings.sun = args.sun;
 
     let start = Instant::now();
     let pack = Pack::open(&args.pack)?;

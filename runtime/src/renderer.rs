@@ -18,6 +18,7 @@ use crate::lighting::Lighting;
 use crate::scene::{GpuScene, UploadStats};
 use crate::settings::RenderSettings;
 use crate::shaders;
+use crate::sky::{SkyPass, SkySettings, SkyView};
 use crate::timing::GpuTimer;
 use crate::tonemap::Tonemap;
 
@@ -67,6 +68,10 @@ pub struct Renderer {
     gbuffer: GBuffer,
     lighting: Lighting,
     tonemap: Tonemap,
+    /// Only when the pack has a sky.
+    sky: Option<SkyPass>,
+    /// The scene's own sun, when its sky places it.
+    scene_sun: Option<Vec3>,
     timer: Option<GpuTimer>,
     size: (u32, u32),
     pub startup: StartupTimes,
@@ -135,6 +140,24 @@ impl Renderer {
         let gbuffer = GBuffer::new(device, &frame_layout, &scene, size);
         let lighting = Lighting::new(device, &frame_layout, &scene, &gbuffer.targets, size);
         let tonemap = Tonemap::new(gpu, output_format, &lighting.hdr_view, settings.tonemapper);
+        let scene_sun = pack
+            .manifest()
+            .sky
+            .as_ref()
+            .and_then(|s| s.sun)
+            .map(|sun| sun.toward_sun());
+        let sky = pack.manifest().sky.as_ref().map(|_| {
+            let view = sky_view(&settings, scene_sun, &scene, None);
+            SkyPass::new(
+                gpu,
+                formats::atmosphere::Atmosphere::default(),
+                SkySettings::default(),
+                &view,
+                &frame_uniform,
+                &gbuffer.targets.depth,
+                crate::lighting::HDR_FORMAT,
+            )
+        });
         let timer = GpuTimer::new(gpu);
         let pipelines = start.elapsed();
         Ok(Renderer {
@@ -147,6 +170,8 @@ impl Renderer {
             gbuffer,
             lighting,
             tonemap,
+            sky,
+            scene_sun,
             timer,
             size,
             startup: StartupTimes { upload, pipelines },
@@ -161,6 +186,9 @@ impl Renderer {
         }
         if self.local_lights.is_some() {
             out.push("lighting.local_lights");
+        }
+        if self.sky.is_some() {
+            out.push("sky");
         }
         if self.lighting.has_forward() {
             out.push("lighting.forward");
@@ -199,6 +227,13 @@ impl Renderer {
         self.lighting
             .resize(&gpu.device, &self.gbuffer.targets, size);
         self.tonemap.resize(&gpu.device, &self.lighting.hdr_view);
+        if let Some(sky) = &mut self.sky {
+            sky.resize(
+                &gpu.device,
+                &self.frame_uniform,
+                &self.gbuffer.targets.depth,
+            );
+        }
     }
 
     fn frame_data(&self, camera: &Camera) -> frame_data::Frame {
@@ -210,6 +245,28 @@ impl Renderer {
                 to_light: light.to_light.normalize_or(Vec3::Y).extend(0.0).to_array(),
                 illuminance: light.illuminance.extend(0.0).to_array(),
             };
+        }
+        let mut directional_count = self.scene.directional.len().min(MAX_DIRECTIONAL_LIGHTS);
+        // With a sky, the first directional light is its sun (white when the scene has none): the
+        // scene's colour as a tint, the sky's sun illuminance through the atmosphere to the camera.
+        if let Some(sky) = &self.sky {
+            let view = self.sky_view(camera);
+            let tint = self
+                .scene
+                .directional
+                .first()
+                .map_or(Vec3::ONE, |l| l.illuminance / self.settings.sun_illuminance);
+            let transmittance = crate::sky::sun_transmittance(
+                &sky.atmosphere,
+                view.altitude_km,
+                view.sun_direction,
+            );
+            let illuminance = tint * SkySettings::default().sun_illuminance_lux * transmittance;
+            directional[0] = frame_data::DirectionalLight {
+                to_light: view.sun_direction.extend(0.0).to_array(),
+                illuminance: illuminance.extend(0.0).to_array(),
+            };
+            directional_count = directional_count.max(1);
         }
         frame_data::Frame {
             clip_from_world: clip_from_world.to_cols_array_2d(),
@@ -227,11 +284,16 @@ impl Renderer {
                 1.0 / height as f32,
             ],
             exposure: self.settings.exposure(),
-            directional_count: self.scene.directional.len().min(MAX_DIRECTIONAL_LIGHTS) as u32,
+            directional_count: directional_count as u32,
             local_count: self.scene.local.len() as u32,
             lobes: self.settings.lobes.mask(),
             directional,
         }
+    }
+
+    /// Where the sky is seen from for `camera`.
+    fn sky_view(&self, camera: &Camera) -> SkyView {
+        sky_view(&self.settings, self.scene_sun, &self.scene, Some(camera))
     }
 
     /// Renders one frame from `camera` into `output` (a view of a target in the output format) and
@@ -269,6 +331,16 @@ impl Renderer {
             });
         let timer = self.timer.as_ref();
         let span = |label| timer.and_then(|t| t.pass(label));
+        if let Some(sky) = &self.sky {
+            sky.record_luts(
+                gpu,
+                &mut encoder,
+                &self.sky_view(camera),
+                &self.frame_uniform,
+                std::mem::offset_of!(frame_data::Frame, ambient) as u64,
+                timer.and_then(|t| t.compute_pass("sky.luts")),
+            );
+        }
         self.gbuffer.record(
             &mut encoder,
             &self.frame_group,
@@ -277,6 +349,13 @@ impl Renderer {
         );
         self.lighting
             .record_deferred(&mut encoder, &self.frame_group, span("lighting.deferred"));
+        if let Some(sky) = &self.sky {
+            sky.record_background(
+                &mut encoder,
+                &self.lighting.hdr_view,
+                span("sky.background"),
+            );
+        }
         self.lighting.record_forward(
             &mut encoder,
             &self.frame_group,
@@ -300,5 +379,27 @@ impl Renderer {
                 _ => Vec::new(),
             },
         }
+    }
+}
+
+/// The sky's view: the sun from the settings' override, else the scene's sky, else its first
+/// directional light, else 45 degrees up; the altitude is the camera's height above y = 0 (the
+/// ground), in kilometres.
+fn sky_view(
+    settings: &RenderSettings,
+    scene_sun: Option<Vec3>,
+    scene: &GpuScene,
+    camera: Option<&Camera>,
+) -> SkyView {
+    let sun = settings
+        .sun
+        .map(|s| s.toward_sun())
+        .or(scene_sun)
+        .or_else(|| scene.directional.first().map(|l| l.to_light))
+        .and_then(|v| v.try_normalize())
+        .unwrap_or(Vec3::new(0.0, 1.0, -1.0).normalize());
+    SkyView {
+        sun_direction: sun,
+        altitude_km: camera.map_or(0.0, |c| (c.position.y / 1000.0) as f32),
     }
 }

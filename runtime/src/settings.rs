@@ -44,14 +44,17 @@ impl Lobes {
 pub struct RenderSettings {
     /// Camera exposure, EV at ISO 100; the HDR target holds radiance * 1 / (1.2 * 2^EV100).
     pub exposure_ev100: f32,
-    /// Uniform ambient radiance, nits, until the sky provides lighting.
+    /// Uniform ambient radiance, nits, for scenes without a sky (with one, the sky's light replaces it).
     pub ambient: [f32; 3],
     /// Illuminance of a directional light of colour (1, 1, 1), lux (direct sunlight is about 100 000).
+    /// With a sky, its first directional light is the sun instead, lit through the atmosphere.
     pub sun_illuminance: f32,
     /// Luminous flux of a point or spot light of colour (1, 1, 1), lumens (a 60 W bulb is about 800).
     pub local_light_flux: f32,
     pub tonemapper: Tonemapper,
     pub lobes: Lobes,
+    /// Where the sun stands, over the scene's own time of day (the headless `--sun`).
+    pub sun: Option<formats::time_of_day::SunAngles>,
 }
 
 impl Default for RenderSettings {
@@ -64,6 +67,7 @@ impl Default for RenderSettings {
             local_light_flux: 800.0,
             tonemapper: Tonemapper::AgX,
             lobes: Lobes::Both,
+            sun: None,
         }
     }
 }

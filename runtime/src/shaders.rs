@@ -106,6 +106,26 @@ pub const SKY_VIEW: GroupLayout = GroupLayout {
         binding("skyview_out", Resource::StorageTexture),
     ],
 };
+pub const SKY_BACKGROUND: GroupLayout = GroupLayout {
+    label: "sky.background",
+    bindings: &[
+        binding("frame", Resource::Uniform("Frame")),
+        binding("sky", Resource::Uniform("Sky")),
+        binding("skyview_lut", Resource::Texture),
+        binding("transmittance_lut", Resource::Texture),
+        binding("lut_sampler", Resource::Sampler),
+        binding("gbuffer_depth", Resource::DepthTexture),
+    ],
+};
+pub const SKY_AMBIENT: GroupLayout = GroupLayout {
+    label: "sky.ambient",
+    bindings: &[
+        binding("sky", Resource::Uniform("Sky")),
+        binding("skyview_lut", Resource::Texture),
+        binding("lut_sampler", Resource::Sampler),
+        binding("sky_ambient", Resource::StorageReadWrite("vec4<f32>")),
+    ],
+};
 pub const SKY_PROBE: GroupLayout = GroupLayout {
     label: "sky.probe",
     bindings: &[
@@ -259,6 +279,9 @@ const MULTISCATTERING: (&str, &str) = shader_file!("sky/multiscattering.wgsl");
 const SKYVIEW_MAP: (&str, &str) = shader_file!("sky/skyview_map.wgsl");
 const SKYVIEW_LUT: (&str, &str) = shader_file!("sky/skyview_lut.wgsl");
 const SKY_PROBE_WGSL: (&str, &str) = shader_file!("sky/probe.wgsl");
+const SKYVIEW_LOOKUP: (&str, &str) = shader_file!("sky/skyview_lookup.wgsl");
+const SKY_BACKGROUND_WGSL: (&str, &str) = shader_file!("sky/background.wgsl");
+const SKY_AMBIENT_WGSL: (&str, &str) = shader_file!("sky/ambient.wgsl");
 
 /// One shader module: its source files and its bind groups (group number = position).
 #[derive(Clone, Debug)]
@@ -353,8 +376,32 @@ impl Program {
     pub fn sky_probe() -> Self {
         Program {
             label: "sky.probe",
-            files: vec![ATMOSPHERE, SKYVIEW_MAP, SKY_PROBE_WGSL],
+            files: vec![ATMOSPHERE, SKYVIEW_MAP, SKYVIEW_LOOKUP, SKY_PROBE_WGSL],
             groups: vec![SKY_PROBE],
+        }
+    }
+
+    pub fn sky_background() -> Self {
+        Program {
+            label: "sky.background",
+            files: vec![
+                FRAME_WGSL,
+                FULLSCREEN,
+                ATMOSPHERE,
+                SKY_LOOKUP,
+                SKYVIEW_MAP,
+                SKYVIEW_LOOKUP,
+                SKY_BACKGROUND_WGSL,
+            ],
+            groups: vec![SKY_BACKGROUND],
+        }
+    }
+
+    pub fn sky_ambient() -> Self {
+        Program {
+            label: "sky.ambient",
+            files: vec![ATMOSPHERE, SKYVIEW_MAP, SKYVIEW_LOOKUP, SKY_AMBIENT_WGSL],
+            groups: vec![SKY_AMBIENT],
         }
     }
 
@@ -371,6 +418,8 @@ impl Program {
             Self::sky_multiscattering(),
             Self::sky_view(),
             Self::sky_probe(),
+            Self::sky_background(),
+            Self::sky_ambient(),
         ]
     }
 

@@ -1,9 +1,11 @@
 //! GPU timestamps around every pass, labelled as the pass, when the adapter has `TIMESTAMP_QUERY`.
 
 /// The passes of a frame, in order; each gets a begin and an end query.
-pub const PASSES: [&str; 4] = [
+pub const PASSES: [&str; 6] = [
+    "sky.luts",
     "gbuffer",
     "lighting.deferred",
+    "sky.background",
     "lighting.forward",
     "tonemap",
 ];
@@ -53,6 +55,16 @@ impl GpuTimer {
     pub fn pass(&self, label: &str) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
         let index = PASSES.iter().position(|p| *p == label)? as u32;
         Some(wgpu::RenderPassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: Some(index * 2),
+            end_of_pass_write_index: Some(index * 2 + 1),
+        })
+    }
+
+    /// The timestamp writes for compute pass `label` (one of [`PASSES`]).
+    pub fn compute_pass(&self, label: &str) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        let index = PASSES.iter().position(|p| *p == label)? as u32;
+        Some(wgpu::ComputePassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(index * 2),
             end_of_pass_write_index: Some(index * 2 + 1),

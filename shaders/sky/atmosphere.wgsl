@@ -23,8 +23,10 @@ struct Sky {
     skyview_steps: u32,
     // 0: the multiple-scattering term is left out (to measure what it adds).
     multiscattering_enabled: u32,
-    pad1: u32,
-    pad2: u32,
+    // The sun's illuminance at the top of the atmosphere, lux: LUT radiance is per unit of it.
+    sun_illuminance: f32,
+    // Radians.
+    sun_angular_radius: f32,
 }
 
 const PI: f32 = 3.14159265358979;

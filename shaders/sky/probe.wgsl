@@ -1,11 +1,5 @@
 // The sky's radiance for a list of view directions, as the sky pass reads it (for tests and the
-// report): the sky-view LUT at each direction.
-
-fn sky_radiance(view: vec3<f32>) -> vec3<f32> {
-    let r = length(observer_position());
-    let uv = skyview_uv(view, sky.sun_direction, r);
-    return textureSampleLevel(skyview_lut, lut_sampler, uv, 0.0).rgb;
-}
+// report).
 
 @compute @workgroup_size(64)
 fn cs_probe(@builtin(global_invocation_id) id: vec3<u32>) {

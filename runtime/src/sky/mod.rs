@@ -15,6 +15,9 @@ use crate::Gpu;
 use crate::frame_data;
 use crate::shaders::{self, Program};
 
+mod pass;
+pub use pass::SkyPass;
+
 /// LUT sizes and sample counts (the defaults are Hillaire's, and the original's).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SkySettings {
@@ -26,6 +29,9 @@ pub struct SkySettings {
     pub skyview_steps: u32,
     /// Hillaire's multiple-scattering term (off only to measure what it adds).
     pub multiple_scattering: bool,
+    /// The sun's illuminance at the top of the atmosphere, lux (the solar constant, 1361 W/m^2, at
+    /// about 93 lm/W); the sun's light at the ground is this times the transmittance toward it.
+    pub sun_illuminance_lux: f32,
 }
 
 impl Default for SkySettings {
@@ -38,6 +44,7 @@ impl Default for SkySettings {
             skyview_size: (192, 108),
             skyview_steps: 30,
             multiple_scattering: true,
+            sun_illuminance_lux: 127_000.0,
         }
     }
 }
@@ -52,8 +59,8 @@ pub struct SkyView {
 
 pub struct SkyLuts {
     settings: SkySettings,
-    uniform: wgpu::Buffer,
-    sampler: wgpu::Sampler,
+    pub uniform: wgpu::Buffer,
+    pub sampler: wgpu::Sampler,
     transmittance: wgpu::TextureView,
     multiscattering: wgpu::TextureView,
     pub skyview: wgpu::TextureView,
@@ -103,7 +110,8 @@ fn uniform_data(
         multiscattering_steps: settings.multiscattering_steps,
         skyview_steps: settings.skyview_steps,
         multiscattering_enabled: settings.multiple_scattering.into(),
-        _pad: [0; 2],
+        sun_illuminance: settings.sun_illuminance_lux,
+        sun_angular_radius: atmosphere.sun_angular_radius_deg.to_radians(),
     }
 }
 
@@ -302,4 +310,43 @@ impl SkyLuts {
     pub fn multiscattering(&self) -> &wgpu::TextureView {
         &self.multiscattering
     }
+}
+
+/// Transmittance from `altitude_km` toward `to_sun` to space, by quadrature of the same atmosphere
+/// the LUTs hold (256 steps in f64): the sun's colour and illuminance at the observer. 0 when the
+/// ground is in the way.
+pub fn sun_transmittance(atmosphere: &Atmosphere, altitude_km: f32, to_sun: Vec3) -> Vec3 {
+    use glam::DVec3;
+    let ground = f64::from(atmosphere.bottom_radius_km);
+    let top = f64::from(atmosphere.top_radius_km);
+    let r = ground + f64::from(altitude_km.max(0.01));
+    let d = to_sun.as_dvec3().normalize_or(DVec3::Y);
+    let p = DVec3::new(0.0, r, 0.0);
+    // The ground blocks the sun when the ray's closest approach lies ahead and below the ground.
+    let b = p.dot(d);
+    if b < 0.0 && r * r - b * b < ground * ground {
+        return Vec3::ZERO;
+    }
+    let disc = b * b - (r * r - top * top);
+    let t_end = if disc > 0.0 { -b + disc.sqrt() } else { 0.0 };
+    if r >= top || t_end <= 0.0 {
+        return Vec3::ONE;
+    }
+    let v = |c: [f32; 3]| DVec3::from(c.map(f64::from));
+    let steps = 256;
+    let dt = t_end / steps as f64;
+    let mut depth = DVec3::ZERO;
+    for i in 0..steps {
+        let h = (p + d * ((i as f64 + 0.5) * dt)).length() - ground;
+        let rayleigh = (-h / f64::from(atmosphere.rayleigh_scale_height_km)).exp();
+        let mie = (-h / f64::from(atmosphere.mie_scale_height_km)).exp();
+        let half_width = f64::from(atmosphere.ozone_width_km) / 2.0;
+        let ozone = (1.0 - (h - f64::from(atmosphere.ozone_center_km)).abs() / half_width).max(0.0);
+        let mie_extinction = f64::from(atmosphere.mie_scattering + atmosphere.mie_absorption);
+        depth += (v(atmosphere.rayleigh_scattering) * rayleigh
+            + DVec3::splat(mie_extinction * mie)
+            + v(atmosphere.ozone_absorption) * ozone)
+            * dt;
+    }
+    (-depth).exp().as_vec3()
 }

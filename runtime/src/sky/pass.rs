@@ -1,0 +1,157 @@
+//! The sky in the frame: after the deferred pass, the sky-view LUT and the sun's disk fill the pixels
+//! no surface covers; a one-thread compute pass turns the sky into the ambient radiance the lighting
+//! uses (copied into the frame uniform's `ambient`), so the sky lights the scene.
+
+use formats::atmosphere::Atmosphere;
+
+use super::{SkyLuts, SkySettings, SkyView};
+use crate::Gpu;
+use crate::shaders::{self, Program};
+
+pub struct SkyPass {
+    pub luts: SkyLuts,
+    pub atmosphere: Atmosphere,
+    background: wgpu::RenderPipeline,
+    background_layout: wgpu::BindGroupLayout,
+    background_group: wgpu::BindGroup,
+    ambient: wgpu::ComputePipeline,
+    ambient_group: wgpu::BindGroup,
+    ambient_buffer: wgpu::Buffer,
+}
+
+fn background_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    luts: &SkyLuts,
+    frame_uniform: &wgpu::Buffer,
+    depth: &wgpu::TextureView,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("sky.background"),
+        layout,
+        entries: &shaders::SKY_BACKGROUND.bind(&[
+            frame_uniform.as_entire_binding(),
+            luts.uniform.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&luts.skyview),
+            wgpu::BindingResource::TextureView(luts.transmittance()),
+            wgpu::BindingResource::Sampler(&luts.sampler),
+            wgpu::BindingResource::TextureView(depth),
+        ]),
+    })
+}
+
+impl SkyPass {
+    pub fn new(
+        gpu: &Gpu,
+        atmosphere: Atmosphere,
+        settings: SkySettings,
+        view: &SkyView,
+        frame_uniform: &wgpu::Buffer,
+        depth: &wgpu::TextureView,
+        hdr_format: wgpu::TextureFormat,
+    ) -> Self {
+        let device = &gpu.device;
+        let luts = SkyLuts::new(gpu, &atmosphere, settings, view);
+        let background_layout = shaders::SKY_BACKGROUND.create(
+            device,
+            wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::VERTEX,
+        );
+        let background = Program::sky_background().fullscreen_pipeline(
+            device,
+            &[&background_layout],
+            "fs_sky",
+            hdr_format,
+        );
+        let background_group =
+            background_group(device, &background_layout, &luts, frame_uniform, depth);
+        let ambient_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("sky.ambient"),
+            size: 16,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let ambient_layout = shaders::SKY_AMBIENT.create(device, wgpu::ShaderStages::COMPUTE);
+        let ambient =
+            Program::sky_ambient().compute_pipeline(device, &[&ambient_layout], "cs_ambient");
+        let ambient_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sky.ambient"),
+            layout: &ambient_layout,
+            entries: &shaders::SKY_AMBIENT.bind(&[
+                luts.uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&luts.skyview),
+                wgpu::BindingResource::Sampler(&luts.sampler),
+                ambient_buffer.as_entire_binding(),
+            ]),
+        });
+        SkyPass {
+            luts,
+            atmosphere,
+            background,
+            background_layout,
+            background_group,
+            ambient,
+            ambient_group,
+            ambient_buffer,
+        }
+    }
+
+    pub fn resize(
+        &mut self,
+        device: &wgpu::Device,
+        frame_uniform: &wgpu::Buffer,
+        depth: &wgpu::TextureView,
+    ) {
+        self.background_group = background_group(
+            device,
+            &self.background_layout,
+            &self.luts,
+            frame_uniform,
+            depth,
+        );
+    }
+
+    /// The sky-view LUT for this frame's view, and the ambient it gives, copied into the frame
+    /// uniform at `ambient_offset` (before the passes that read it).
+    pub fn record_luts(
+        &self,
+        gpu: &Gpu,
+        encoder: &mut wgpu::CommandEncoder,
+        view: &SkyView,
+        frame_uniform: &wgpu::Buffer,
+        ambient_offset: u64,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        self.luts.set_view(&gpu.queue, &self.atmosphere, view);
+        self.luts.record_skyview(encoder, timestamps);
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("sky.ambient"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&self.ambient);
+            pass.set_bind_group(0, &self.ambient_group, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        encoder.copy_buffer_to_buffer(&self.ambient_buffer, 0, frame_uniform, ambient_offset, 16);
+    }
+
+    /// The sky behind the scene, into `hdr` (loaded, not cleared).
+    pub fn record_background(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        hdr: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("sky.background"),
+            color_attachments: &[Some(crate::gpu::attachment(hdr, wgpu::LoadOp::Load))],
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.background);
+        pass.set_bind_group(0, &self.background_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}

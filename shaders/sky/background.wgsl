@@ -1,0 +1,56 @@
+// The sky behind everything: where the G-buffer holds no surface, the sky-view LUT's radiance, the
+// sun's disk and, below the horizon, the planet's ground, scaled to the sun's illuminance and
+// pre-exposed. World space here is the observer's
+// frame (our +Y up), so view directions index the LUT directly.
+
+// Linear limb darkening of the sun's disk (intensity at the limb over the centre, 1 - u).
+const LIMB_DARKENING: f32 = 0.6;
+
+fn sun_disk(view: vec3<f32>) -> vec3<f32> {
+    let cos_angle = dot(view, sky.sun_direction);
+    let cos_radius = cos(sky.sun_angular_radius);
+    if cos_angle < cos_radius {
+        return vec3<f32>(0.0);
+    }
+    // sin of the angle from the disk's centre over sin of its radius: 0 at the centre, 1 at the limb.
+    let x = clamp(sqrt(max(1.0 - cos_angle * cos_angle, 0.0)) / sin(sky.sun_angular_radius), 0.0, 1.0);
+    let mu = sqrt(1.0 - x * x);
+    let darkening = 1.0 - LIMB_DARKENING * (1.0 - mu);
+    // The disk's radiance integrates to the illuminance: L_centre * solid angle * (1 - u / 3) = E.
+    let solid_angle = 2.0 * PI * (1.0 - cos_radius);
+    let centre = sky.sun_illuminance / (solid_angle * (1.0 - LIMB_DARKENING / 3.0));
+    return centre * darkening * transmittance_to_space(observer_position(), sky.sun_direction);
+}
+
+// The planet's Lambertian ground where no geometry covers it, lit by the sun and by the sky's ambient
+// (frame.ambient, the sky's light on an upward surface), seen through the air in between.
+fn planet_ground(origin: vec3<f32>, view: vec3<f32>, t: f32) -> vec3<f32> {
+    let g = origin + view * t;
+    let n = normalize(g);
+    let sun = sky.sun_illuminance * max(dot(n, sky.sun_direction), 0.0) / PI
+        * transmittance_to_space(g + n * GROUND_OFFSET_KM, sky.sun_direction);
+    let lit = sky.ground_albedo * (sun + frame.ambient.rgb);
+    // T(origin -> g) from two transmittances to space along the reversed ray.
+    let up = -view;
+    let through = transmittance_to_space(g + n * GROUND_OFFSET_KM, up)
+        / max(transmittance_to_space(origin, up), vec3<f32>(1e-6));
+    return lit * clamp(through, vec3<f32>(0.0), vec3<f32>(1.0));
+}
+
+@fragment
+fn fs_sky(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
+    let depth = textureLoad(gbuffer_depth, vec2<i32>(coord.xy), 0);
+    if depth > 0.0 {
+        discard;
+    }
+    let ndc = vec2<f32>(coord.x * frame.viewport.z * 2.0 - 1.0, 1.0 - coord.y * frame.viewport.w * 2.0);
+    let near = frame.world_from_clip * vec4<f32>(ndc, 1.0, 1.0);
+    let view = normalize(near.xyz / near.w);
+    var radiance = sky_radiance(view) * sky.sun_illuminance + sun_disk(view);
+    let origin = observer_position();
+    let t_ground = ground_hit(origin, view);
+    if t_ground > 0.0 {
+        radiance += planet_ground(origin, view, t_ground);
+    }
+    return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
+}
