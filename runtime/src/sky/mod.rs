@@ -350,3 +350,40 @@ pub fn sun_transmittance(atmosphere: &Atmosphere, altitude_km: f32, to_sun: Vec3
     }
     (-depth).exp().as_vec3()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn toward(elevation_deg: f32) -> Vec3 {
+        let e = elevation_deg.to_radians();
+        Vec3::new(0.0, e.sin(), -e.cos())
+    }
+
+    /// The sun's light is redder at sunset than at noon and gone once the sun is below the horizon.
+    #[test]
+    fn sunset_light_is_redder_and_the_sun_can_set() {
+        let atmosphere = Atmosphere::default();
+        let at = |elevation| sun_transmittance(&atmosphere, 0.0, toward(elevation));
+        let (noon, sunset) = (at(60.0), at(2.0));
+        let redness = |t: Vec3| t.x / t.z;
+        assert!(
+            redness(sunset) > 3.0 * redness(noon),
+            "noon {noon}, sunset {sunset}"
+        );
+        assert!(
+            noon.min_element() > 0.5 && noon.max_element() < 1.0,
+            "{noon}"
+        );
+        assert_eq!(at(-1.0), Vec3::ZERO);
+        assert_eq!(at(-90.0), Vec3::ZERO);
+        // From above the atmosphere nothing is in the way.
+        assert_eq!(
+            sun_transmittance(&atmosphere, 150.0, toward(10.0)),
+            Vec3::ONE
+        );
+        // Straight up from 10 km, less air than from the ground.
+        let high = sun_transmittance(&atmosphere, 10.0, Vec3::Y);
+        assert!(high.z > sun_transmittance(&atmosphere, 0.0, Vec3::Y).z);
+    }
+}

@@ -38,6 +38,16 @@ pub struct Item {
 
 /// Writes a pack of `items` and `lights` (each light at a world position) into `dir`.
 pub fn build_pack(dir: &Path, items: &[Item], lights: &[(Vec3, Light)]) -> Pack<memmap2::Mmap> {
+    build_pack_with_sky(dir, items, lights, None)
+}
+
+/// [`build_pack`] with the scene's sky settings.
+pub fn build_pack_with_sky(
+    dir: &Path,
+    items: &[Item],
+    lights: &[(Vec3, Light)],
+    sky: Option<formats::pack::Sky>,
+) -> Pack<memmap2::Mmap> {
     static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let path = dir.join(format!(
         "test-{}.pack",
@@ -103,6 +113,7 @@ pub fn build_pack(dir: &Path, items: &[Item], lights: &[(Vec3, Light)]) -> Pack<
             deferred: false,
         });
     }
+    manifest.sky = sky;
     writer.finish(manifest).unwrap();
     Pack::open(&path).unwrap()
 }

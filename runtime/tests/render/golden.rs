@@ -31,6 +31,13 @@ pub const VIEWS: [(&str, &str); 5] = [
     ("house_door", "-4.2,1.7,-2.0,60,-10"),
 ];
 
+/// Sky views: name, camera and the sun's "elevation, azimuth" (over the demo's own time of day).
+pub const SKY_VIEWS: [(&str, &str, [f32; 2]); 3] = [
+    ("sky_noon", "-1,2.2,7,10,-5", [65.0, 200.0]),
+    ("sky_sunset", "0,1.7,5,180,6", [1.5, 180.0]),
+    ("sky_from_100km", "0,100000,0,0,-25", [30.0, 90.0]),
+];
+
 /// Mean FLIP error allowed against a reference. Identical renders give 0; a different software
 /// rasteriser or encoder build moves a few edge pixels (a few thousandths), a broken feature far more.
 const FLIP_MEAN_MAX: f32 = 0.01;
@@ -71,8 +78,19 @@ fn demo_views_match_their_references() {
     let pack = common::demo_pack();
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
     let mut failures = Vec::new();
-    for (name, camera) in VIEWS {
-        let frame = common::render_finite(gpu, &pack, settings(), (name, camera), SIZE);
+    let views = VIEWS.iter().map(|&(name, camera)| (name, camera, None));
+    let sky_views = SKY_VIEWS
+        .iter()
+        .map(|&(name, camera, [elevation_deg, azimuth_deg])| {
+            let sun = formats::time_of_day::SunAngles {
+                elevation_deg,
+                azimuth_deg,
+            };
+            (name, camera, Some(sun))
+        });
+    for (name, camera, sun) in views.chain(sky_views) {
+        let settings = RenderSettings { sun, ..settings() };
+        let frame = common::render_finite(gpu, &pack, settings, (name, camera), SIZE);
         let actual = rgb(&frame.rgba8);
         let reference_path = references().join(format!("{name}.png"));
         if update {

@@ -101,3 +101,49 @@ fn sky_radiance_matches_the_reference() {
     }
     assert!(worst_mean.is_finite());
 }
+
+/// Stiff and extreme cases read back finite and non-negative: Mie g = 0.999, the sun overhead, at the
+/// horizon and 18 degrees below, the observer below the ground (raised to it), on it, at the top of the
+/// atmosphere and beyond, looking straight up, down and along the horizon.
+#[test]
+fn extreme_skies_are_finite() {
+    let Some(gpu) = crate::common::gpu() else {
+        return;
+    };
+    let directions = [
+        Vec3::Y,
+        Vec3::NEG_Y,
+        Vec3::X,
+        Vec3::NEG_Z,
+        Vec3::new(0.0, 0.001, 1.0).normalize(),
+    ];
+    for atmosphere in [
+        formats::atmosphere::Atmosphere::default(),
+        formats::atmosphere::Atmosphere {
+            mie_g: 0.999,
+            ..Default::default()
+        },
+    ] {
+        let first = SkyView {
+            sun_direction: Vec3::Y,
+            altitude_km: 0.0,
+        };
+        let luts = SkyLuts::new(gpu, &atmosphere, SkySettings::default(), &first);
+        for sun_elevation in [90.0, 0.0, -0.27, -18.0] {
+            for altitude_km in [-1.0, 0.0, 100.0, 250.0] {
+                let view = SkyView {
+                    sun_direction: direction(sun_elevation, 30.0).as_vec3(),
+                    altitude_km,
+                };
+                luts.set_view(&gpu.queue, &atmosphere, &view);
+                for (d, l) in directions.iter().zip(luts.probe(gpu, &directions)) {
+                    assert!(
+                        l.is_finite() && l.min_element() >= 0.0,
+                        "g {}, sun {sun_elevation}, altitude {altitude_km}, view {d}: {l}",
+                        atmosphere.mie_g
+                    );
+                }
+            }
+        }
+    }
+}

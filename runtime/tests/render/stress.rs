@@ -27,6 +27,42 @@ fn demo_hdr_stays_finite_in_stress_views() {
     }
 }
 
+/// A sky with the sun overhead, at the horizon, just set and at night, seen from the ground (straight up
+/// into the sun too), from below it, from the top of the atmosphere and from above it.
+#[test]
+fn skies_stay_finite_at_the_extremes() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let sky = formats::pack::Sky {
+        name: "sky".into(),
+        skybox: None,
+        sun: None,
+    };
+    let ball = Item::new(Shape::Sphere, Mat4::IDENTITY, material(0.8, 0.0, 0.5));
+    let pack = common::build_pack_with_sky(dir.path(), &[ball], &[], Some(sky));
+    let cameras = [
+        ("ground", "0,1.7,5,0,2"),
+        ("up", "0,1.7,5,0,90"),
+        ("below ground", "0,-50,5,0,0"),
+        ("top of the atmosphere", "0,100000,0,0,-30"),
+        ("beyond", "0,400000,0,0,-90"),
+    ];
+    for elevation_deg in [90.0, 0.0, -0.27, -18.0] {
+        let sun = formats::time_of_day::SunAngles {
+            elevation_deg,
+            azimuth_deg: 180.0,
+        };
+        let settings = RenderSettings {
+            sun: Some(sun),
+            ..RenderSettings::default()
+        };
+        for (name, camera) in cameras {
+            let name = format!("{name}, sun at {elevation_deg}");
+            common::render_finite(gpu, &pack, settings.clone(), (&name, camera), SIZE);
+        }
+    }
+}
+
 #[test]
 fn extreme_packs_render_finite() {
     let Some(gpu) = common::gpu() else { return };
