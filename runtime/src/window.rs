@@ -661,7 +661,7 @@ const KEY_HELP: [&str; 8] = [
 
 /// System monospace fonts for the overlay, the first that exists wins: egui 0.38 ships fonts only with its
 /// `default_fonts` feature, whose crate (`epaint_default_fonts` 0.38) the registry here lacks.
-const FONT_PATHS: [&str; 7] = [
+pub const FONT_PATHS: [&str; 7] = [
     "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf",
     "/usr/share/fonts/TTF/DejaVuSansMono.ttf",
     "/usr/share/fonts/dejavu-sans-mono-fonts/DejaVuSansMono.ttf",

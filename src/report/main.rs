@@ -1,0 +1,68 @@
+//! `report`: every technique measured against its reference, error against run time.
+//!
+//! ```text
+//! cargo run --release --bin report -- [--quick] --out DIR
+//! ```
+//! writes `DIR/report.json` (`{"rows": [...]}`: `technique`, `setting`, `gpu_ms`, `cpu_ms`, `error`,
+//! `metric`, `reference`, and per technique its own details; the rows at the shipped defaults have
+//! `setting` = `"default"`), `DIR/REPORT.md` (a table per technique) and a plot of error against GPU
+//! time per technique (`DIR/<technique>.png`). `--quick` measures fewer cases, for CI.
+
+mod output;
+mod sky;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+
+#[derive(Parser)]
+#[command(
+    version,
+    about = "Measure each technique against its reference: error against run time"
+)]
+struct Args {
+    /// Fewer cases and samples (a few minutes on a CPU rasteriser).
+    #[arg(long)]
+    quick: bool,
+    /// Folder for report.json, REPORT.md and the plots.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// One measurement: a technique at one setting against its reference.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Row {
+    pub technique: &'static str,
+    pub setting: String,
+    /// GPU time of the technique's per-frame work, ms (None without timestamp queries).
+    pub gpu_ms: Option<f64>,
+    /// Wall time of the same work, submission to completion, ms.
+    pub cpu_ms: f64,
+    pub error: f64,
+    pub metric: &'static str,
+    pub reference: String,
+    /// The technique's own figures (e.g. the largest error, per-case tables).
+    pub details: serde_json::Value,
+}
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    let start = Instant::now();
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let gpu = runtime::Gpu::headless().context("no GPU adapter for the report")?;
+    let info = gpu.adapter.get_info();
+    let adapter = format!("{} ({:?})", info.name, info.backend);
+    eprintln!("report on {adapter}");
+    // Later techniques add their sections here.
+    let sections = vec![sky::measure(&gpu, args.quick)?];
+    output::write(&args.out, &sections, &adapter, args.quick)?;
+    eprintln!(
+        "wrote {} in {:.0} s",
+        args.out.join("REPORT.md").display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

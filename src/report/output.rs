@@ -1,0 +1,129 @@
+//! Writing the report: `report.json`, `REPORT.md` and one plot per technique.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+use crate::Row;
+
+/// A technique's measurements and what to say about them.
+pub struct Section {
+    pub technique: &'static str,
+    pub title: &'static str,
+    pub intro: String,
+    pub rows: Vec<Row>,
+    /// Extra Markdown tables.
+    pub tables: Vec<String>,
+}
+
+pub fn write(dir: &Path, sections: &[Section], adapter: &str, quick: bool) -> Result<()> {
+    let rows: Vec<&Row> = sections.iter().flat_map(|s| &s.rows).collect();
+    let json = serde_json::json!({ "adapter": adapter, "quick": quick, "rows": rows });
+    let path = dir.join("report.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&json)?)
+        .with_context(|| format!("writing {}", path.display()))?;
+
+    let mut md = format!(
+        "# Error against run time\n\nMeasured by `cargo run --release --bin report -- {}--out DIR` on \
+         {adapter}. Each technique is compared with a reference that does not share its shortcuts; \
+         `setting` = `default` rows are the shipped defaults.\n",
+        if quick { "--quick " } else { "" }
+    );
+    for section in sections {
+        md.push_str(&format!("\n## {}\n\n{}\n\n", section.title, section.intro));
+        md.push_str("| setting | error | metric | GPU ms | wall ms |\n|---|---|---|---|---|\n");
+        for row in &section.rows {
+            md.push_str(&format!(
+                "| {} | {:.2}% | {} | {} | {:.2} |\n",
+                row.setting,
+                100.0 * row.error,
+                row.metric,
+                row.gpu_ms.map_or("-".into(), |ms| format!("{ms:.3}")),
+                row.cpu_ms
+            ));
+        }
+        let plot = format!("{}.png", section.technique);
+        plot_section(&dir.join(&plot), section)?;
+        md.push_str(&format!("\n![error against time]({plot})\n"));
+        for table in &section.tables {
+            md.push_str(&format!("\n{table}"));
+        }
+    }
+    let path = dir.join("REPORT.md");
+    std::fs::write(&path, md).with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+/// Error (%) against GPU time (wall time without timestamps), one labelled point per setting.
+fn plot_section(path: &Path, section: &Section) -> Result<()> {
+    use plotters::prelude::*;
+    let font = register_font();
+    let time = |r: &Row| r.gpu_ms.unwrap_or(r.cpu_ms);
+    let points: Vec<(f64, f64, &str)> = section
+        .rows
+        .iter()
+        .map(|r| (time(r), 100.0 * r.error, r.setting.as_str()))
+        .filter(|(t, e, _)| t.is_finite() && e.is_finite())
+        .collect();
+    let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.15 + 1e-6;
+    let y_max = points.iter().map(|p| p.1).fold(0.0, f64::max) * 1.15 + 1e-6;
+    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
+        let mut builder = ChartBuilder::on(&root);
+        builder.margin(20);
+        if font {
+            builder.x_label_area_size(45).y_label_area_size(60).caption(
+                format!("{}: error against time", section.title),
+                ("sans-serif", 22),
+            );
+        }
+        let mut chart = builder.build_cartesian_2d(0.0..x_max, 0.0..y_max)?;
+        let mut mesh = chart.configure_mesh();
+        if font {
+            mesh.x_desc("GPU time per frame (ms)").y_desc("error (%)");
+        } else {
+            mesh.disable_x_axis().disable_y_axis();
+        }
+        mesh.draw()?;
+        chart.draw_series(
+            points
+                .iter()
+                .map(|&(x, y, _)| Circle::new((x, y), 5, BLUE.filled())),
+        )?;
+        if font {
+            // Labels to the right of their points, staggered so neighbours do not overprint.
+            let dy = y_max / 28.0;
+            chart.draw_series(points.iter().enumerate().map(|(i, &(x, y, label))| {
+                let offset = (i % 3) as f64 * dy;
+                Text::new(
+                    label.to_string(),
+                    (x + x_max * 0.01, y + offset + dy * 0.5),
+                    ("sans-serif", 14).into_font(),
+                )
+            }))?;
+        }
+        Ok(())
+    };
+    draw().map_err(|e| anyhow::anyhow!("plotting {}: {e}", path.display()))?;
+    root.present()
+        .map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
+    Ok(())
+}
+
+/// Registers a system font for the plots' text; without one the plots have no labels.
+fn register_font() -> bool {
+    static FONT: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *FONT.get_or_init(|| {
+        let Some(bytes) = runtime::window::FONT_PATHS
+            .iter()
+            .find_map(|p| std::fs::read(p).ok())
+        else {
+            eprintln!("report: no system font; plots carry no labels");
+            return false;
+        };
+        let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+        plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes)
+            .is_ok()
+    })
+}

@@ -1,0 +1,308 @@
+//! The sky (technique `sky`): the radiance the renderer draws (its sky-view LUT, read by the probe
+//! program as the sky pass reads it) against `reference::sky` (f64 quadrature for single scattering, path
+//! tracing for multiple scattering), over sun elevations, observer altitudes and view directions, at the
+//! default settings and sweeps of LUT size and sample counts. Metric `mean_rel_radiance`: the mean over
+//! cases and directions of |L - L_ref|_1 / |L_ref|_1 (RGB). From the ground, views below the horizon
+//! meet it at once and are left out.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use formats::atmosphere::Atmosphere;
+use glam::{DVec3, Vec3};
+use rayon::prelude::*;
+use runtime::sky::{SkyLuts, SkySettings, SkyView};
+
+use crate::Row;
+use crate::output::Section;
+
+/// A unit vector at `elevation` above the horizon and `azimuth` (0 toward -Z, 90 toward -X).
+fn direction(elevation_deg: f64, azimuth_deg: f64) -> DVec3 {
+    let (e, a) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
+    DVec3::new(-a.sin() * e.cos(), e.sin(), -a.cos() * e.cos())
+}
+
+struct Plan {
+    suns: Vec<f64>,
+    altitudes: Vec<f64>,
+    directions: Vec<DVec3>,
+    paths: usize,
+}
+
+fn plan(quick: bool) -> Plan {
+    let (suns, altitudes, rings, sectors, paths) = match quick {
+        true => (vec![10.0, 60.0], vec![0.0, 10.0], 8, 8, 96),
+        false => (
+            vec![-4.0, 0.0, 2.0, 10.0, 30.0, 60.0, 90.0],
+            vec![0.0, 1.0, 10.0, 100.0],
+            25,
+            20,
+            256,
+        ),
+    };
+    // Rings uniform in sin(elevation) (equal solid angle), sectors offset so no view hits the sun.
+    let mut directions = Vec::new();
+    for i in 0..rings {
+        let s = -0.98 + 1.96 * (i as f64 + 0.5) / rings as f64;
+        for j in 0..sectors {
+            let azimuth = (j as f64 + 0.37) / sectors as f64 * 360.0;
+            directions.push(direction(s.asin().to_degrees(), azimuth));
+        }
+    }
+    Plan {
+        suns,
+        altitudes,
+        directions,
+        paths,
+    }
+}
+
+/// The settings swept, by name; the first is the shipped default.
+fn settings() -> Vec<(String, SkySettings)> {
+    let d = SkySettings::default();
+    vec![
+        ("default".into(), d),
+        (
+            "sky-view 96x54".into(),
+            SkySettings {
+                skyview_size: (96, 54),
+                ..d
+            },
+        ),
+        (
+            "sky-view 384x216".into(),
+            SkySettings {
+                skyview_size: (384, 216),
+                ..d
+            },
+        ),
+        (
+            "sky-view 10 steps".into(),
+            SkySettings {
+                skyview_steps: 10,
+                ..d
+            },
+        ),
+        (
+            "sky-view 60 steps".into(),
+            SkySettings {
+                skyview_steps: 60,
+                ..d
+            },
+        ),
+        (
+            "transmittance 64x16, 10 steps".into(),
+            SkySettings {
+                transmittance_size: (64, 16),
+                transmittance_steps: 10,
+                ..d
+            },
+        ),
+        (
+            "multiple scattering off".into(),
+            SkySettings {
+                multiple_scattering: false,
+                ..d
+            },
+        ),
+    ]
+}
+
+fn relative(gpu: Vec3, reference: DVec3) -> f64 {
+    let d = (gpu.as_dvec3() - reference).abs();
+    (d.x + d.y + d.z) / (reference.x + reference.y + reference.z).max(1e-12)
+}
+
+/// GPU and wall time of one sky-view LUT update, ms, the median of 7.
+fn time_skyview(gpu: &runtime::Gpu, luts: &SkyLuts) -> (Option<f64>, f64) {
+    let device = &gpu.device;
+    let queries = gpu.timestamps.then(|| {
+        device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("report.sky"),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        })
+    });
+    let buffer = |usage| {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("report.sky.timestamps"),
+            size: 16,
+            usage,
+            mapped_at_creation: false,
+        })
+    };
+    let resolve = buffer(wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC);
+    let readback = buffer(wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
+    let (mut gpu_ms, mut cpu_ms) = (Vec::new(), Vec::new());
+    for _ in 0..7 {
+        let start = Instant::now();
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let writes = queries.as_ref().map(|q| wgpu::ComputePassTimestampWrites {
+            query_set: q,
+            beginning_of_pass_write_index: Some(0),
+            end_of_pass_write_index: Some(1),
+        });
+        luts.record_skyview(&mut encoder, writes);
+        if let Some(q) = &queries {
+            encoder.resolve_query_set(q, 0..2, &resolve, 0);
+            encoder.copy_buffer_to_buffer(&resolve, 0, &readback, 0, 16);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .expect("the device is alive");
+        cpu_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        if queries.is_some() {
+            let slice = readback.slice(..);
+            slice.map_async(wgpu::MapMode::Read, |_| {});
+            device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .expect("the device is alive");
+            let ticks: Vec<u64> =
+                bytemuck::pod_collect_to_vec(&slice.get_mapped_range().expect("mapped above"));
+            readback.unmap();
+            let period = f64::from(gpu.queue.get_timestamp_period());
+            gpu_ms.push(ticks[1].saturating_sub(ticks[0]) as f64 * period / 1e6);
+        }
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let gpu = (!gpu_ms.is_empty()).then(|| median(gpu_ms));
+    (gpu, median(cpu_ms))
+}
+
+pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
+    let atmosphere = Atmosphere::default();
+    let plan = plan(quick);
+    let cases: Vec<(f64, f64)> = plan
+        .suns
+        .iter()
+        .flat_map(|&s| plan.altitudes.iter().map(move |&a| (s, a)))
+        .collect();
+    eprintln!(
+        "sky: reference for {} cases x {} directions, {} paths each",
+        cases.len(),
+        plan.directions.len(),
+        plan.paths
+    );
+    let start = Instant::now();
+    let sky = reference::sky::Sky::new(&atmosphere);
+    let jobs: Vec<(usize, usize)> = (0..cases.len())
+        .flat_map(|c| (0..plan.directions.len()).map(move |d| (c, d)))
+        .collect();
+    let references: Vec<DVec3> = jobs
+        .par_iter()
+        .map(|&(c, d)| {
+            let (sun, altitude) = cases[c];
+            let seed = (c * 100_000 + d) as u64;
+            let view = plan.directions[d];
+            sky.radiance(altitude, view, direction(sun, 0.0), plan.paths, seed)
+                .total()
+        })
+        .collect();
+    let reference_s = start.elapsed().as_secs_f64();
+    eprintln!("sky: reference took {reference_s:.1} s");
+
+    let directions: Vec<Vec3> = plan.directions.iter().map(|d| d.as_vec3()).collect();
+    let mut rows = Vec::new();
+    let mut case_table = String::new();
+    for (name, setting) in settings() {
+        let view = |(sun, altitude): (f64, f64)| SkyView {
+            sun_direction: direction(sun, 0.0).as_vec3(),
+            altitude_km: altitude as f32,
+        };
+        let luts = SkyLuts::new(gpu, &atmosphere, setting, &view(cases[0]));
+        let (mut sum, mut count, mut max) = (0.0, 0usize, 0.0f64);
+        let mut per_case = Vec::new();
+        for (c, &case) in cases.iter().enumerate() {
+            luts.set_view(&gpu.queue, &atmosphere, &view(case));
+            let rendered = luts.probe(gpu, &directions);
+            let mut errors = Vec::new();
+            for (d, l) in rendered.iter().enumerate() {
+                if case.1 < 0.1 && plan.directions[d].y < 0.0 {
+                    continue;
+                }
+                let error = match l.is_finite() {
+                    true => relative(*l, references[c * plan.directions.len() + d]),
+                    false => f64::INFINITY,
+                };
+                errors.push(error);
+            }
+            let case_mean = errors.iter().sum::<f64>() / errors.len() as f64;
+            let case_max = errors.iter().copied().fold(0.0, f64::max);
+            sum += errors.iter().sum::<f64>();
+            count += errors.len();
+            max = max.max(case_max);
+            per_case.push(serde_json::json!({
+                "sun_elevation_deg": case.0, "altitude_km": case.1,
+                "mean_rel_radiance": case_mean, "max_rel_radiance": case_max,
+                "directions": errors.len(),
+            }));
+            if name == "default" {
+                case_table.push_str(&format!(
+                    "| {} | {} | {:.2}% | {:.2}% | {} |\n",
+                    case.0,
+                    case.1,
+                    100.0 * case_mean,
+                    100.0 * case_max,
+                    errors.len()
+                ));
+            }
+        }
+        luts.set_view(&gpu.queue, &atmosphere, &view(cases[0]));
+        let (gpu_ms, cpu_ms) = time_skyview(gpu, &luts);
+        let error = sum / count as f64;
+        eprintln!(
+            "sky: {name}: mean {:.2}%, max {:.2}%, {}",
+            100.0 * error,
+            100.0 * max,
+            gpu_ms.map_or("no GPU timestamps".into(), |ms| format!("{ms:.3} ms GPU"))
+        );
+        let mut details = serde_json::json!({
+            "max_rel_radiance": max,
+            "skyview_size": [setting.skyview_size.0, setting.skyview_size.1],
+            "skyview_steps": setting.skyview_steps,
+            "transmittance_size": [setting.transmittance_size.0, setting.transmittance_size.1],
+            "transmittance_steps": setting.transmittance_steps,
+            "multiple_scattering": setting.multiple_scattering,
+        });
+        if name == "default" {
+            details["cases"] = serde_json::Value::Array(per_case);
+        }
+        rows.push(Row {
+            technique: "sky",
+            setting: name,
+            gpu_ms,
+            cpu_ms,
+            error,
+            metric: "mean_rel_radiance",
+            reference: format!(
+                "reference::sky (f64; {} path-traced walks per direction for multiple scattering)",
+                plan.paths
+            ),
+            details,
+        });
+    }
+    let intro = format!(
+        "The sky's radiance as drawn (sky-view LUT) against `reference::sky`, over {} sun \
+         elevations x {} observer altitudes x {} view directions (below-horizon views left out on \
+         the ground). `gpu_ms` is one sky-view LUT update (per frame); the transmittance and \
+         multiple-scattering LUTs are built once per atmosphere. The reference took {reference_s:.0} s.",
+        plan.suns.len(),
+        plan.altitudes.len(),
+        plan.directions.len()
+    );
+    let table = format!(
+        "At the default settings, per case:\n\n| sun elevation (deg) | altitude (km) | mean | max | \
+         directions |\n|---|---|---|---|---|\n{case_table}"
+    );
+    Ok(Section {
+        technique: "sky",
+        title: "Sky (Hillaire 2020)",
+        intro,
+        rows,
+        tables: vec![table],
+    })
+}
