@@ -3,7 +3,8 @@
 //! (`demo --generate-assets` rewrites them; a test checks the committed files match this code).
 //!
 //! The textures exercise every texture path of bake: sRGB albedo (PNG and JPEG), tangent-space normals
-//! derived from a height field, Unity's `MetallicSmoothness` (RGBA), and plain greyscale masks.
+//! derived from a height field, Unity's `MetallicSmoothness` (RGBA), and plain greyscale masks; six star
+//! faces make the sky's night.
 
 use std::path::{Path, PathBuf};
 
@@ -178,6 +179,43 @@ pub fn textures() -> Vec<(&'static str, Vec<u8>)> {
             encode(metal_roughness, ImageFormat::Png),
         ),
     ]
+    .into_iter()
+    .chain(
+        STAR_FACES
+            .iter()
+            .enumerate()
+            .map(|(face, &name)| (name, encode(star_face(face as u32), ImageFormat::Png))),
+    )
+    .collect()
+}
+
+/// The night sky's cube faces under the original's names (the sky file's `skybox` folder).
+const STAR_FACES: [&str; 6] = [
+    "stars/right.png",
+    "stars/left.png",
+    "stars/top.png",
+    "stars/bottom.png",
+    "stars/front.png",
+    "stars/back.png",
+];
+
+/// One face of a star field: about 1.2% of texels hold a star, brightness falling as a power law (many
+/// faint, few bright), colour from warm to cool.
+fn star_face(face: u32) -> RgbImage {
+    const STARS: u32 = 128;
+    RgbImage::from_fn(STARS, STARS, |x, y| {
+        let (x, y) = (x as i32, y as i32);
+        if hash(x, y, 100 + face) > 0.012 {
+            return Rgb([0, 0, 0]);
+        }
+        let brightness = 0.08 + 0.92 * hash(x, y, 200 + face).powi(8);
+        let warmth = hash(x, y, 300 + face);
+        Rgb([
+            to_u8(brightness * (0.8 + 0.3 * warmth)),
+            to_u8(brightness * (0.85 + 0.1 * warmth)),
+            to_u8(brightness * (1.1 - 0.3 * warmth)),
+        ])
+    })
 }
 
 /// Writes the generated textures into `dir`.

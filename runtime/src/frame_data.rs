@@ -112,6 +112,9 @@ pub struct Sky {
     pub sun_illuminance: f32,
     /// Radians.
     pub sun_angular_radius: f32,
+    /// Nits of a star-map texel of 1.
+    pub star_radiance: f32,
+    pub _pad: [f32; 3],
 }
 
 #[cfg(test)]

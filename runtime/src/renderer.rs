@@ -146,18 +146,23 @@ impl Renderer {
             .as_ref()
             .and_then(|s| s.sun)
             .map(|sun| sun.toward_sun());
-        let sky = pack.manifest().sky.as_ref().map(|_| {
-            let view = sky_view(&settings, scene_sun, &scene, None);
-            SkyPass::new(
-                gpu,
-                formats::atmosphere::Atmosphere::default(),
-                SkySettings::default(),
-                &view,
-                &frame_uniform,
-                &gbuffer.targets.depth,
-                crate::lighting::HDR_FORMAT,
-            )
-        });
+        let mut scene = scene;
+        let sky = match pack.manifest().sky {
+            None => None,
+            Some(_) => {
+                let view = sky_view(&settings, scene_sun, &scene, None);
+                let stars = crate::sky::star_map(gpu, pack, &mut scene.stats)?;
+                Some(SkyPass::new(
+                    gpu,
+                    formats::atmosphere::Atmosphere::default(),
+                    SkySettings::default(),
+                    &view,
+                    &frame_uniform,
+                    &gbuffer.targets.depth,
+                    stars,
+                ))
+            }
+        };
         let timer = GpuTimer::new(gpu);
         let pipelines = start.elapsed();
         Ok(Renderer {

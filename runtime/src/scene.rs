@@ -89,12 +89,24 @@ fn upload_texture<B: AsRef<[u8]>>(
     texture: &pack::Texture,
     stats: &mut UploadStats,
 ) -> Result<wgpu::Texture, pack::PackError> {
-    let gpu_texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(&texture.name),
+    let gpu_texture = bc_texture(gpu, texture, &texture.name, 1);
+    write_mips(gpu, pack, texture, &gpu_texture, 0, stats)?;
+    Ok(gpu_texture)
+}
+
+/// A sampled BC texture shaped like `texture`, with `layers` array layers (6 for a cube).
+pub(crate) fn bc_texture(
+    gpu: &crate::Gpu,
+    texture: &pack::Texture,
+    label: &str,
+    layers: u32,
+) -> wgpu::Texture {
+    gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
         size: wgpu::Extent3d {
             width: texture.width,
             height: texture.height,
-            depth_or_array_layers: 1,
+            depth_or_array_layers: layers,
         },
         mip_level_count: texture.mips.len() as u32,
         sample_count: 1,
@@ -102,7 +114,19 @@ fn upload_texture<B: AsRef<[u8]>>(
         format: wgpu_format(texture.format),
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
-    });
+    })
+}
+
+/// Writes every mip level of pack `texture` into array layer `layer` of `target`, straight from the
+/// mapping.
+pub(crate) fn write_mips<B: AsRef<[u8]>>(
+    gpu: &crate::Gpu,
+    pack: &Pack<B>,
+    texture: &pack::Texture,
+    target: &wgpu::Texture,
+    layer: u32,
+    stats: &mut UploadStats,
+) -> Result<(), pack::PackError> {
     for level in 0..texture.mips.len() {
         let blocks = pack.mip(texture, level)?;
         let (w, h) = (
@@ -112,9 +136,13 @@ fn upload_texture<B: AsRef<[u8]>>(
         let (blocks_x, blocks_y) = (w.div_ceil(4), h.div_ceil(4));
         gpu.queue.write_texture(
             wgpu::TexelCopyTextureInfo {
-                texture: &gpu_texture,
+                texture: target,
                 mip_level: level as u32,
-                origin: wgpu::Origin3d::ZERO,
+                origin: wgpu::Origin3d {
+                    x: 0,
+                    y: 0,
+                    z: layer,
+                },
                 aspect: wgpu::TextureAspect::All,
             },
             blocks,
@@ -132,7 +160,7 @@ fn upload_texture<B: AsRef<[u8]>>(
         );
         stats.texture_bytes += blocks.len() as u64;
     }
-    Ok(gpu_texture)
+    Ok(())
 }
 
 fn upload_buffer(

@@ -16,6 +16,8 @@ pub enum Resource {
     Texture,
     /// `texture_depth_2d`, read with `textureLoad`.
     DepthTexture,
+    /// `texture_cube<f32>`, filterable.
+    TextureCube,
     /// A filtering `sampler`.
     Sampler,
     /// `texture_storage_2d<rgba16float, write>`.
@@ -115,6 +117,7 @@ pub const SKY_BACKGROUND: GroupLayout = GroupLayout {
         binding("transmittance_lut", Resource::Texture),
         binding("lut_sampler", Resource::Sampler),
         binding("gbuffer_depth", Resource::DepthTexture),
+        binding("star_map", Resource::TextureCube),
     ],
 };
 pub const SKY_AMBIENT: GroupLayout = GroupLayout {
@@ -157,6 +160,7 @@ impl GroupLayout {
                 Resource::Storage(ty) => format!("var<storage, read> {}: {ty};", b.name),
                 Resource::Texture => format!("var {}: texture_2d<f32>;", b.name),
                 Resource::DepthTexture => format!("var {}: texture_depth_2d;", b.name),
+                Resource::TextureCube => format!("var {}: texture_cube<f32>;", b.name),
                 Resource::Sampler => format!("var {}: sampler;", b.name),
                 Resource::StorageTexture => {
                     format!("var {}: texture_storage_2d<rgba16float, write>;", b.name)
@@ -197,6 +201,11 @@ impl GroupLayout {
                     Resource::DepthTexture => wgpu::BindingType::Texture {
                         sample_type: wgpu::TextureSampleType::Depth,
                         view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    Resource::TextureCube => wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::Cube,
                         multisampled: false,
                     },
                     Resource::Sampler => {

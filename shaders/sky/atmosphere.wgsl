@@ -27,6 +27,11 @@ struct Sky {
     sun_illuminance: f32,
     // Radians.
     sun_angular_radius: f32,
+    // Nits of a star-map texel of 1.
+    star_radiance: f32,
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
 }
 
 const PI: f32 = 3.14159265358979;

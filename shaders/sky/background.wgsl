@@ -22,6 +22,14 @@ fn sun_disk(view: vec3<f32>) -> vec3<f32> {
     return centre * darkening * transmittance_to_space(observer_position(), sky.sun_direction);
 }
 
+// The night sky's star map, seen through the atmosphere: faint light that the day's sky outshines
+// on its own, so no blend factor is needed. The cube is indexed in Unity's axes (z negated), as the
+// original bound its faces.
+fn stars(origin: vec3<f32>, view: vec3<f32>) -> vec3<f32> {
+    let texel = textureSampleLevel(star_map, lut_sampler, vec3<f32>(view.xy, -view.z), 0.0).rgb;
+    return texel * sky.star_radiance * transmittance_to_space(origin, view);
+}
+
 // The planet's Lambertian ground where no geometry covers it, lit by the sun and by the sky's ambient
 // (frame.ambient, the sky's light on an upward surface), seen through the air in between.
 fn planet_ground(origin: vec3<f32>, view: vec3<f32>, t: f32) -> vec3<f32> {
@@ -51,6 +59,8 @@ fn fs_sky(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     let t_ground = ground_hit(origin, view);
     if t_ground > 0.0 {
         radiance += planet_ground(origin, view, t_ground);
+    } else {
+        radiance += stars(origin, view);
     }
     return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
 }

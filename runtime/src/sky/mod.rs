@@ -16,7 +16,7 @@ use crate::frame_data;
 use crate::shaders::{self, Program};
 
 mod pass;
-pub use pass::SkyPass;
+pub use pass::{SkyPass, star_map};
 
 /// LUT sizes and sample counts (the defaults are Hillaire's, and the original's).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,6 +32,9 @@ pub struct SkySettings {
     /// The sun's illuminance at the top of the atmosphere, lux (the solar constant, 1361 W/m^2, at
     /// about 93 lm/W); the sun's light at the ground is this times the transmittance toward it.
     pub sun_illuminance_lux: f32,
+    /// Radiance of a star-map texel of 1, nits: 0.1 is about Sirius (1e-5 lux) spread over a texel of a
+    /// 128x128 face.
+    pub star_radiance_nits: f32,
 }
 
 impl Default for SkySettings {
@@ -45,6 +48,7 @@ impl Default for SkySettings {
             skyview_steps: 30,
             multiple_scattering: true,
             sun_illuminance_lux: 127_000.0,
+            star_radiance_nits: 0.1,
         }
     }
 }
@@ -112,6 +116,8 @@ fn uniform_data(
         multiscattering_enabled: settings.multiple_scattering.into(),
         sun_illuminance: settings.sun_illuminance_lux,
         sun_angular_radius: atmosphere.sun_angular_radius_deg.to_radians(),
+        star_radiance: settings.star_radiance_nits,
+        _pad: [0.0; 3],
     }
 }
 

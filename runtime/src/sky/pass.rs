@@ -1,8 +1,9 @@
-//! The sky in the frame: after the deferred pass, the sky-view LUT and the sun's disk fill the pixels
-//! no surface covers; a one-thread compute pass turns the sky into the ambient radiance the lighting
+//! The sky in the frame: after the deferred pass, the sky-view LUT, the sun's disk and the star map
+//! (the pack's skybox as a cube) fill the pixels no surface covers; a one-thread compute pass turns the sky into the ambient radiance the lighting
 //! uses (copied into the frame uniform's `ambient`), so the sky lights the scene.
 
 use formats::atmosphere::Atmosphere;
+use formats::pack::Pack;
 
 use super::{SkyLuts, SkySettings, SkyView};
 use crate::Gpu;
@@ -17,6 +18,48 @@ pub struct SkyPass {
     ambient: wgpu::ComputePipeline,
     ambient_group: wgpu::BindGroup,
     ambient_buffer: wgpu::Buffer,
+    star_map: wgpu::TextureView,
+}
+
+/// The pack's skybox faces as one cube texture, uploaded from the mapping; a black 1x1 cube when the
+/// sky has none.
+pub fn star_map<B: AsRef<[u8]>>(
+    gpu: &Gpu,
+    pack: &Pack<B>,
+    stats: &mut crate::scene::UploadStats,
+) -> Result<wgpu::TextureView, formats::pack::PackError> {
+    let cube = |texture: &wgpu::Texture| {
+        texture.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("sky.star_map"),
+            dimension: Some(wgpu::TextureViewDimension::Cube),
+            ..Default::default()
+        })
+    };
+    let m = pack.manifest();
+    let Some(faces) = m.sky.as_ref().and_then(|s| s.skybox) else {
+        let black = gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("sky.no_stars"),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 6,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        return Ok(cube(&black));
+    };
+    let first = &m.textures[faces[0] as usize];
+    let texture = crate::scene::bc_texture(gpu, first, "sky.star_map", 6);
+    for (layer, face) in faces.iter().enumerate() {
+        let face = &m.textures[*face as usize];
+        crate::scene::write_mips(gpu, pack, face, &texture, layer as u32, stats)?;
+    }
+    Ok(cube(&texture))
 }
 
 fn background_group(
@@ -25,6 +68,7 @@ fn background_group(
     luts: &SkyLuts,
     frame_uniform: &wgpu::Buffer,
     depth: &wgpu::TextureView,
+    stars: &wgpu::TextureView,
 ) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("sky.background"),
@@ -36,6 +80,7 @@ fn background_group(
             wgpu::BindingResource::TextureView(luts.transmittance()),
             wgpu::BindingResource::Sampler(&luts.sampler),
             wgpu::BindingResource::TextureView(depth),
+            wgpu::BindingResource::TextureView(stars),
         ]),
     })
 }
@@ -48,7 +93,7 @@ impl SkyPass {
         view: &SkyView,
         frame_uniform: &wgpu::Buffer,
         depth: &wgpu::TextureView,
-        hdr_format: wgpu::TextureFormat,
+        star_map: wgpu::TextureView,
     ) -> Self {
         let device = &gpu.device;
         let luts = SkyLuts::new(gpu, &atmosphere, settings, view);
@@ -60,10 +105,16 @@ impl SkyPass {
             device,
             &[&background_layout],
             "fs_sky",
-            hdr_format,
+            crate::lighting::HDR_FORMAT,
         );
-        let background_group =
-            background_group(device, &background_layout, &luts, frame_uniform, depth);
+        let background_group = background_group(
+            device,
+            &background_layout,
+            &luts,
+            frame_uniform,
+            depth,
+            &star_map,
+        );
         let ambient_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sky.ambient"),
             size: 16,
@@ -92,6 +143,7 @@ impl SkyPass {
             ambient,
             ambient_group,
             ambient_buffer,
+            star_map,
         }
     }
 
@@ -107,6 +159,7 @@ impl SkyPass {
             &self.luts,
             frame_uniform,
             depth,
+            &self.star_map,
         );
     }
 

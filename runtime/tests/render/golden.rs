@@ -31,11 +31,13 @@ pub const VIEWS: [(&str, &str); 5] = [
     ("house_door", "-4.2,1.7,-2.0,60,-10"),
 ];
 
-/// Sky views: name, camera and the sun's "elevation, azimuth" (over the demo's own time of day).
-pub const SKY_VIEWS: [(&str, &str, [f32; 2]); 3] = [
-    ("sky_noon", "-1,2.2,7,10,-5", [65.0, 200.0]),
-    ("sky_sunset", "0,1.7,5,180,6", [1.5, 180.0]),
-    ("sky_from_100km", "0,100000,0,0,-25", [30.0, 90.0]),
+/// Sky views: name, camera, the sun's "elevation, azimuth" (over the demo's own time of day) and the
+/// exposure change, EV (the night needs 18.5 EV more than the day).
+pub const SKY_VIEWS: [(&str, &str, [f32; 2], f32); 4] = [
+    ("sky_noon", "-1,2.2,7,10,-5", [65.0, 200.0], 0.0),
+    ("sky_sunset", "0,1.7,5,180,6", [1.5, 180.0], 0.0),
+    ("sky_night_stars", "0,1.7,5,180,25", [-18.0, 180.0], -18.5),
+    ("sky_from_100km", "0,100000,0,0,-25", [30.0, 90.0], 0.0),
 ];
 
 /// Mean FLIP error allowed against a reference. Identical renders give 0; a different software
@@ -78,18 +80,25 @@ fn demo_views_match_their_references() {
     let pack = common::demo_pack();
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
     let mut failures = Vec::new();
-    let views = VIEWS.iter().map(|&(name, camera)| (name, camera, None));
+    let views = VIEWS
+        .iter()
+        .map(|&(name, camera)| (name, camera, None, 0.0));
     let sky_views = SKY_VIEWS
         .iter()
-        .map(|&(name, camera, [elevation_deg, azimuth_deg])| {
+        .map(|&(name, camera, [elevation_deg, azimuth_deg], ev)| {
             let sun = formats::time_of_day::SunAngles {
                 elevation_deg,
                 azimuth_deg,
             };
-            (name, camera, Some(sun))
+            (name, camera, Some(sun), ev)
         });
-    for (name, camera, sun) in views.chain(sky_views) {
-        let settings = RenderSettings { sun, ..settings() };
+    for (name, camera, sun, ev) in views.chain(sky_views) {
+        let base = settings();
+        let settings = RenderSettings {
+            sun,
+            exposure_ev100: base.exposure_ev100 + ev,
+            ..base
+        };
         let frame = common::render_finite(gpu, &pack, settings, (name, camera), SIZE);
         let actual = rgb(&frame.rgba8);
         let reference_path = references().join(format!("{name}.png"));

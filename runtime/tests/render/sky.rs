@@ -147,3 +147,53 @@ fn extreme_skies_are_finite() {
         }
     }
 }
+
+/// Pixels brighter than their four neighbours by more than `margin` (of 255): star points.
+fn isolated_points(rgba: &[u8], (width, height): (u32, u32), margin: i32) -> usize {
+    let luma = |x: u32, y: u32| {
+        let i = ((y * width + x) * 4) as usize;
+        rgba[i] as i32 + rgba[i + 1] as i32 + rgba[i + 2] as i32
+    };
+    let mut count = 0;
+    for y in 1..height - 1 {
+        for x in 1..width - 1 {
+            let c = luma(x, y);
+            let around = [
+                luma(x - 1, y),
+                luma(x + 1, y),
+                luma(x, y - 1),
+                luma(x, y + 1),
+            ];
+            if around.iter().all(|&n| c > n + 3 * margin) {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+/// The demo's star map shows at night and the day's sky outshines it (no blend factor decides).
+#[test]
+fn stars_show_only_in_the_dark() {
+    let Some(gpu) = crate::common::gpu() else {
+        return;
+    };
+    let pack = crate::common::demo_pack();
+    let size = (128, 72);
+    let up = runtime::Camera::parse("0,1.7,5,0,70").unwrap();
+    let at = |elevation_deg: f32, ev_change: f32| {
+        let settings = runtime::RenderSettings {
+            sun: Some(formats::time_of_day::SunAngles {
+                elevation_deg,
+                azimuth_deg: 180.0,
+            }),
+            exposure_ev100: runtime::RenderSettings::default().exposure_ev100 + ev_change,
+            ..runtime::RenderSettings::default()
+        };
+        let frame = crate::common::render(gpu, &pack, settings, &up, size);
+        isolated_points(&frame.rgba8, size, 8)
+    };
+    let (day, night) = (at(40.0, 0.0), at(-18.0, -18.5));
+    assert!(night >= 10, "{night} stars at night");
+    assert_eq!(day, 0, "stars by day");
+}
