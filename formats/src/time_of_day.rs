@@ -82,6 +82,20 @@ impl SunSetting {
 }
 
 impl SunAngles {
+    /// The angles of a direction toward the sun (the inverse of [`SunAngles::toward_sun`]); straight up
+    /// or down has azimuth 0.
+    pub fn from_toward_sun(v: Vec3) -> Self {
+        let v = v.try_normalize().unwrap_or(Vec3::Y);
+        let azimuth = match v.x.abs().max(v.z.abs()) > 1e-7 {
+            true => (-v.x).atan2(-v.z).to_degrees(),
+            false => 0.0,
+        };
+        SunAngles {
+            elevation_deg: v.y.clamp(-1.0, 1.0).asin().to_degrees(),
+            azimuth_deg: wrap_degrees(azimuth),
+        }
+    }
+
     /// Unit vector toward the sun, world space.
     pub fn toward_sun(&self) -> Vec3 {
         let (el, az) = (
@@ -172,6 +186,22 @@ mod tests {
             azimuth_deg: 90.0,
         };
         assert!((west.toward_sun() - Vec3::NEG_X).length() < 1e-6);
+        for (elevation_deg, azimuth_deg) in
+            [(10.0, 0.0), (-20.0, 90.0), (45.0, 217.9), (89.0, 359.0)]
+        {
+            let back = SunAngles::from_toward_sun(
+                SunAngles {
+                    elevation_deg,
+                    azimuth_deg,
+                }
+                .toward_sun(),
+            );
+            assert!(
+                (back.elevation_deg - elevation_deg).abs() < 1e-3
+                    && near(back.azimuth_deg, azimuth_deg, 1e-3),
+                "{back:?}"
+            );
+        }
     }
 
     #[test]

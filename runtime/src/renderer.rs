@@ -296,6 +296,17 @@ impl Renderer {
         }
     }
 
+    /// Where the sun stands now (the settings' override, else the scene's).
+    pub fn sun(&self) -> formats::time_of_day::SunAngles {
+        let view = sky_view(&self.settings, self.scene_sun, &self.scene, None);
+        formats::time_of_day::SunAngles::from_toward_sun(view.sun_direction)
+    }
+
+    /// Moves the sun (the viewer's time-of-day keys).
+    pub fn set_sun(&mut self, sun: formats::time_of_day::SunAngles) {
+        self.settings.sun = Some(sun);
+    }
+
     /// Where the sky is seen from for `camera`.
     fn sky_view(&self, camera: &Camera) -> SkyView {
         sky_view(&self.settings, self.scene_sun, &self.scene, Some(camera))

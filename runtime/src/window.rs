@@ -13,6 +13,8 @@
 //! | Shift (held)                 | fly five times faster                                  |
 //! | right or left mouse (held)   | look around                                            |
 //! | mouse wheel                  | scale the flying speed (x1.25 a notch)                 |
+//! | [ / ]                        | lower / raise the sun by 2 degrees                     |
+//! | , / .                        | turn the sun by 10 degrees (azimuth)                   |
 //! | F1 or H                      | show / hide the overlay                                |
 //! | F12 or P                     | write `screenshot-<unix time>.png` (without overlay)   |
 //! | Esc                          | close                                                  |
@@ -312,6 +314,20 @@ impl Viewer {
         match code {
             KeyCode::Escape => return Flow::Exit,
             KeyCode::F1 | KeyCode::KeyH => self.overlay.visible = !self.overlay.visible,
+            KeyCode::BracketLeft | KeyCode::BracketRight | KeyCode::Comma | KeyCode::Period => {
+                let mut sun = self.renderer.sun();
+                match code {
+                    KeyCode::BracketLeft => {
+                        sun.elevation_deg = (sun.elevation_deg - 2.0).max(-90.0)
+                    }
+                    KeyCode::BracketRight => {
+                        sun.elevation_deg = (sun.elevation_deg + 2.0).min(90.0)
+                    }
+                    KeyCode::Comma => sun.azimuth_deg = (sun.azimuth_deg + 350.0) % 360.0,
+                    _ => sun.azimuth_deg = (sun.azimuth_deg + 10.0) % 360.0,
+                }
+                self.renderer.set_sun(sun);
+            }
             KeyCode::F12 | KeyCode::KeyP => match self.screenshot() {
                 Ok(path) => println!("wrote {}", path.display()),
                 Err(error) => eprintln!("screenshot failed: {error:#}"),
@@ -648,12 +664,14 @@ impl Controls {
 // The egui overlay.
 
 /// The key help shown in the overlay (the table in the module documentation).
-const KEY_HELP: [&str; 8] = [
+const KEY_HELP: [&str; 10] = [
     "W A S D: fly",
     "E / Space, Q / Ctrl: up, down",
     "Shift: x5 speed",
     "right or left mouse: look",
     "wheel: speed",
+    "[ / ]: sun lower, higher",
+    ", / .: sun azimuth",
     "F1 / H: overlay",
     "F12 / P: screenshot",
     "Esc: close",

@@ -2,8 +2,9 @@
 //! program as the sky pass reads it) against `reference::sky` (f64 quadrature for single scattering, path
 //! tracing for multiple scattering), over sun elevations, observer altitudes and view directions, at the
 //! default settings and sweeps of LUT size and sample counts. Metric `mean_rel_radiance`: the mean over
-//! cases and directions of |L - L_ref|_1 / |L_ref|_1 (RGB). From the ground, views below the horizon
-//! meet it at once and are left out.
+//! cases and directions of |L - L_ref|_1 / max(|L_ref|_1, 1% of the case's mean |L_ref|_1) (RGB; the
+//! floor keeps black space seen from 100 km from dividing by zero). From the ground, views below the
+//! horizon meet it at once and are left out.
 
 use std::time::Instant;
 
@@ -108,9 +109,17 @@ fn settings() -> Vec<(String, SkySettings)> {
     ]
 }
 
-fn relative(gpu: Vec3, reference: DVec3) -> f64 {
+/// |L - L_ref|_1 over |L_ref|_1, the latter no less than `floor` (where the reference is black, e.g.
+/// space seen from the top of the atmosphere, errors count against a dim sky instead of 0).
+fn relative(gpu: Vec3, reference: DVec3, floor: f64) -> f64 {
     let d = (gpu.as_dvec3() - reference).abs();
-    (d.x + d.y + d.z) / (reference.x + reference.y + reference.z).max(1e-12)
+    (d.x + d.y + d.z) / (reference.x + reference.y + reference.z).max(floor)
+}
+
+/// 1% of the case's mean reference radiance (|.|_1): the floor of [`relative`].
+fn floor_of(references: &[DVec3]) -> f64 {
+    let mean = references.iter().map(|r| r.x + r.y + r.z).sum::<f64>() / references.len() as f64;
+    (0.01 * mean).max(1e-12)
 }
 
 /// GPU and wall time of one sky-view LUT update, ms, the median of 7.
@@ -219,13 +228,16 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
         for (c, &case) in cases.iter().enumerate() {
             luts.set_view(&gpu.queue, &atmosphere, &view(case));
             let rendered = luts.probe(gpu, &directions);
+            let n = plan.directions.len();
+            let case_references = &references[c * n..(c + 1) * n];
+            let floor = floor_of(case_references);
             let mut errors = Vec::new();
             for (d, l) in rendered.iter().enumerate() {
                 if case.1 < 0.1 && plan.directions[d].y < 0.0 {
                     continue;
                 }
                 let error = match l.is_finite() {
-                    true => relative(*l, references[c * plan.directions.len() + d]),
+                    true => relative(*l, case_references[d], floor),
                     false => f64::INFINITY,
                 };
                 errors.push(error);

@@ -21,10 +21,10 @@ fn views() -> Vec<DVec3> {
     out
 }
 
-/// |a - b|_1 / |b|_1 over the three channels.
-fn relative(gpu: Vec3, reference: DVec3) -> f64 {
+/// |a - b|_1 / |b|_1 over the three channels, |b|_1 no less than `floor` (as the report measures).
+fn relative(gpu: Vec3, reference: DVec3, floor: f64) -> f64 {
     let d = (gpu.as_dvec3() - reference).abs();
-    (d.x + d.y + d.z) / (reference.x + reference.y + reference.z).max(1e-12)
+    (d.x + d.y + d.z) / (reference.x + reference.y + reference.z).max(floor)
 }
 
 /// Reference paths per direction (multiple scattering's standard error falls as 1/sqrt of it).
@@ -66,8 +66,8 @@ fn sky_radiance_matches_the_reference() {
             if altitude_km < 0.1 && v.y < 0.0 {
                 continue;
             }
-            errors.push(relative(l, r.total()));
-            single_errors.push(relative(single[k], r.single));
+            errors.push(relative(l, r.total(), 1e-12));
+            single_errors.push(relative(single[k], r.single, 1e-12));
             ms_share += r.multiple.element_sum() / r.total().element_sum().max(1e-12);
             if std::env::var_os("SKY_DETAIL").is_some() {
                 println!(
