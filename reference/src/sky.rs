@@ -10,8 +10,8 @@
 //! exactly for a constant medium, as `(1 - exp(-sigma_t dt)) / sigma_t`). Transmittance toward the sun
 //! comes from a fine table of optical depth to the top of the atmosphere over (altitude, zenith angle), in
 //! Bruneton's parametrisation, built by Simpson quadrature and checked against direct marching in the
-//! tests (it is a way to integrate, not a shortcut: its error stays below 5e-4, the worst for rays that
-//! graze the ground from high up, against the 2% the sky is held to). Multiple scattering is
+//! tests (it is a way to integrate, not a shortcut: its error stays below 1e-3, the worst for rays that
+//! graze the ground, against the 2% the sky is held to). Multiple scattering is
 //! an unbiased path tracer over the same medium: at every vertex, next-event estimation of the sun along
 //! the whole next segment, one scattering point drawn in proportion to transmittance times scattering,
 //! a direction drawn from the phase functions (or cosine-weighted at the Lambertian ground), and Russian

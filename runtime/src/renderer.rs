@@ -97,7 +97,7 @@ impl Renderer {
     ) -> Result<Self, formats::pack::PackError> {
         let size = (size.0.max(1), size.1.max(1));
         let start = Instant::now();
-        let scene = GpuScene::upload(gpu, pack, &settings)?;
+        let mut scene = GpuScene::upload(gpu, pack, &settings)?;
         let upload = start.elapsed();
 
         let start = Instant::now();
@@ -146,7 +146,6 @@ impl Renderer {
             .as_ref()
             .and_then(|s| s.sun)
             .map(|sun| sun.toward_sun());
-        let mut scene = scene;
         let sky = match pack.manifest().sky {
             None => None,
             Some(_) => {
@@ -266,7 +265,7 @@ impl Renderer {
                 view.altitude_km,
                 view.sun_direction,
             );
-            let illuminance = tint * SkySettings::default().sun_illuminance_lux * transmittance;
+            let illuminance = tint * sky.settings().sun_illuminance_lux * transmittance;
             directional[0] = frame_data::DirectionalLight {
                 to_light: view.sun_direction.extend(0.0).to_array(),
                 illuminance: illuminance.extend(0.0).to_array(),

@@ -147,6 +147,10 @@ impl SkyPass {
         }
     }
 
+    pub fn settings(&self) -> &SkySettings {
+        &self.luts.settings
+    }
+
     pub fn resize(
         &mut self,
         device: &wgpu::Device,
