@@ -95,7 +95,7 @@ fn sky_radiance_matches_the_reference() {
             single_mean < 0.005,
             "single scattering off by {single_mean}"
         );
-        // Measured at this commit: means 2.7 to 4.3%, maxima up to 14% (the sun's aureole, where the
+        // Measured at this commit: means 2.7 to 4.8%, maxima up to 14.4% (the sun's aureole, where the
         // isotropic multiple-scattering term falls short). The issue asks for 2% and 10%.
         assert!(mean < 0.05 && max < 0.16, "mean {mean}, max {max}");
     }
