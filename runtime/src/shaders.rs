@@ -432,6 +432,31 @@ impl Program {
         ]
     }
 
+    /// A compute pass of this one-group program: the pipeline of `entry` and its group bound to
+    /// `resources` (in binding order).
+    pub fn compute_stage(
+        &self,
+        device: &wgpu::Device,
+        entry: &str,
+        resources: &[wgpu::BindingResource<'_>],
+    ) -> (wgpu::ComputePipeline, wgpu::BindGroup) {
+        let [group] = &self.groups[..] else {
+            panic!(
+                "{} has {} bind groups, not one",
+                self.label,
+                self.groups.len()
+            )
+        };
+        let layout = group.create(device, wgpu::ShaderStages::COMPUTE);
+        let pipeline = self.compute_pipeline(device, &[&layout], entry);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(group.label),
+            layout: &layout,
+            entries: &group.bind(resources),
+        });
+        (pipeline, bind_group)
+    }
+
     /// A compute pipeline of this program's `entry`, its groups laid out as `groups`.
     pub fn compute_pipeline(
         &self,

@@ -13,7 +13,7 @@ use glam::Vec3;
 
 use crate::Gpu;
 use crate::frame_data;
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 
 mod pass;
 pub use pass::{SkyPass, star_map};
@@ -147,47 +147,37 @@ impl SkyLuts {
         let multiscattering = lut(device, "sky.multiscattering", (m, m));
         let skyview = lut(device, "sky.skyview", settings.skyview_size);
 
-        let layout = shaders::SKY_TRANSMITTANCE.create(device, wgpu::ShaderStages::COMPUTE);
-        let transmittance_pipeline =
-            Program::sky_transmittance().compute_pipeline(device, &[&layout], "cs_transmittance");
-        let transmittance_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("sky.transmittance"),
-            layout: &layout,
-            entries: &shaders::SKY_TRANSMITTANCE.bind(&[
-                uniform.as_entire_binding(),
-                wgpu::BindingResource::TextureView(&transmittance),
-            ]),
-        });
-        let layout = shaders::SKY_MULTISCATTERING.create(device, wgpu::ShaderStages::COMPUTE);
-        let multiscattering_pipeline = Program::sky_multiscattering().compute_pipeline(
+        let (transmittance_pipeline, transmittance_group) = Program::sky_transmittance()
+            .compute_stage(
+                device,
+                "cs_transmittance",
+                &[
+                    uniform.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(&transmittance),
+                ],
+            );
+        let (multiscattering_pipeline, multiscattering_group) = Program::sky_multiscattering()
+            .compute_stage(
+                device,
+                "cs_multiscattering",
+                &[
+                    uniform.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(&transmittance),
+                    wgpu::BindingResource::Sampler(&sampler),
+                    wgpu::BindingResource::TextureView(&multiscattering),
+                ],
+            );
+        let (skyview_pipeline, skyview_group) = Program::sky_view().compute_stage(
             device,
-            &[&layout],
-            "cs_multiscattering",
-        );
-        let multiscattering_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("sky.multiscattering"),
-            layout: &layout,
-            entries: &shaders::SKY_MULTISCATTERING.bind(&[
-                uniform.as_entire_binding(),
-                wgpu::BindingResource::TextureView(&transmittance),
-                wgpu::BindingResource::Sampler(&sampler),
-                wgpu::BindingResource::TextureView(&multiscattering),
-            ]),
-        });
-        let layout = shaders::SKY_VIEW.create(device, wgpu::ShaderStages::COMPUTE);
-        let skyview_pipeline =
-            Program::sky_view().compute_pipeline(device, &[&layout], "cs_skyview");
-        let skyview_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("sky.skyview"),
-            layout: &layout,
-            entries: &shaders::SKY_VIEW.bind(&[
+            "cs_skyview",
+            &[
                 uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&transmittance),
                 wgpu::BindingResource::TextureView(&multiscattering),
                 wgpu::BindingResource::Sampler(&sampler),
                 wgpu::BindingResource::TextureView(&skyview),
-            ]),
-        });
+            ],
+        );
 
         let mut encoder = device.create_command_encoder(&Default::default());
         {
@@ -270,19 +260,17 @@ impl SkyLuts {
             "sky.probe_readback",
             wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
         );
-        let layout = shaders::SKY_PROBE.create(device, wgpu::ShaderStages::COMPUTE);
-        let pipeline = Program::sky_probe().compute_pipeline(device, &[&layout], "cs_probe");
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("sky.probe"),
-            layout: &layout,
-            entries: &shaders::SKY_PROBE.bind(&[
+        let (pipeline, group) = Program::sky_probe().compute_stage(
+            device,
+            "cs_probe",
+            &[
                 self.uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&self.skyview),
                 wgpu::BindingResource::Sampler(&self.sampler),
                 directions_buffer.as_entire_binding(),
                 output.as_entire_binding(),
-            ]),
-        });
+            ],
+        );
         let mut encoder = device.create_command_encoder(&Default::default());
         self.record_skyview(&mut encoder, None);
         {

@@ -121,19 +121,16 @@ impl SkyPass {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
-        let ambient_layout = shaders::SKY_AMBIENT.create(device, wgpu::ShaderStages::COMPUTE);
-        let ambient =
-            Program::sky_ambient().compute_pipeline(device, &[&ambient_layout], "cs_ambient");
-        let ambient_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("sky.ambient"),
-            layout: &ambient_layout,
-            entries: &shaders::SKY_AMBIENT.bind(&[
+        let (ambient, ambient_group) = Program::sky_ambient().compute_stage(
+            device,
+            "cs_ambient",
+            &[
                 luts.uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&luts.skyview),
                 wgpu::BindingResource::Sampler(&luts.sampler),
                 ambient_buffer.as_entire_binding(),
-            ]),
-        });
+            ],
+        );
         SkyPass {
             luts,
             atmosphere,
