@@ -163,8 +163,8 @@ fn a_real_16_bit_height_map_keeps_its_range() {
     assert_eq!(pack.manifest().sky.as_ref().unwrap().skybox, None);
 }
 
-#[test]
-fn missing_folders_are_errors_or_listed_under_allow_missing() {
+/// A scene whose terrain folder is missing and whose skybox lacks its top face.
+fn scene_missing_heights_and_top() -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let sky_dir = dir.path().join("skybox");
     std::fs::create_dir_all(&sky_dir).unwrap();
@@ -172,6 +172,12 @@ fn missing_folders_are_errors_or_listed_under_allow_missing() {
         save_colour(&sky_dir.join(name), *rgb);
     }
     let input = scene(dir.path(), TERRAIN, SKY);
+    (dir, input)
+}
+
+#[test]
+fn missing_folders_are_errors_or_listed_under_allow_missing() {
+    let (dir, input) = scene_missing_heights_and_top();
     let out = dir.path().join("out.pack");
     let error = bake::bake(&input, &out, &options(false))
         .unwrap_err()
@@ -200,13 +206,7 @@ fn missing_folders_are_errors_or_listed_under_allow_missing() {
 
 #[test]
 fn check_follows_the_terrain_and_sky_files() {
-    let dir = tempfile::tempdir().unwrap();
-    let sky_dir = dir.path().join("skybox");
-    std::fs::create_dir_all(&sky_dir).unwrap();
-    for (name, rgb) in FACES.iter().filter(|(n, _)| *n != "top.png") {
-        save_colour(&sky_dir.join(name), *rgb);
-    }
-    let input = scene(dir.path(), TERRAIN, SKY);
+    let (_dir, input) = scene_missing_heights_and_top();
     let root = bake::resolve_root(&input, None).unwrap();
     let report = bake::check::check(&input, &root).unwrap();
     let text = report.to_string();
