@@ -387,56 +387,89 @@ impl Sky {
         let single = self.single_scattering(p, view, sun, SINGLE_STEPS);
         let mut rng = fastrand::Rng::with_seed(seed);
         let (mut sum, mut sum_sq) = (DVec3::ZERO, DVec3::ZERO);
-        for _ in 0..paths {
-            let sample = self.multiple_path(p, view, sun, max_order, &mut rng);
-            sum += sample;
-            sum_sq += sample * sample;
+        if let (Some(seg), true) = (self.segment(p, view), max_order >= 2) {
+            // The view ray is the same for every walk: its candidate vertices are marched once. The
+            // walks' first vertex and first direction are stratified (Latin hypercube over vertex,
+            // phase cosine and turn), which takes out most of the variance of where along the view
+            // ray the light is scattered last.
+            let mut candidates = Vec::with_capacity(PATH_STEPS);
+            self.march(&seg, sun, PATH_STEPS, |q, r, m| candidates.push((q, r, m)));
+            let cumulative: Vec<f64> = candidates
+                .iter()
+                .scan(0.0, |acc, (_, r, m)| {
+                    *acc += mean(*r + *m);
+                    Some(*acc)
+                })
+                .collect();
+            let total = cumulative.last().copied().unwrap_or(0.0);
+            let strata = |rng: &mut fastrand::Rng| {
+                let mut order: Vec<usize> = (0..paths).collect();
+                rng.shuffle(&mut order);
+                order
+            };
+            let (mu_strata, phi_strata) = (strata(&mut rng), strata(&mut rng));
+            let n = paths as f64;
+            for i in 0..paths {
+                if total <= 0.0 || !total.is_finite() {
+                    break;
+                }
+                let x = (i as f64 + rng.f64()) / n * total;
+                let k = cumulative
+                    .partition_point(|&c| c <= x)
+                    .min(candidates.len() - 1);
+                let (q, rayleigh, mie) = candidates[k];
+                let probability = mean(rayleigh + mie) / total;
+                let u_mu = (mu_strata[i] as f64 + rng.f64()) / n;
+                let u_phi = (phi_strata[i] as f64 + rng.f64()) / n;
+                let (dir, phase_ratio) = self.phase_sample(seg.dir, rayleigh, mie, u_mu, u_phi);
+                let sample = match self.segment(q, dir) {
+                    Some(next) => {
+                        self.walk(next, phase_ratio / probability, sun, max_order, &mut rng)
+                    }
+                    None => DVec3::ZERO,
+                };
+                sum += sample;
+                sum_sq += sample * sample;
+            }
         }
         let n = paths.max(1) as f64;
-        let mean = sum / n;
-        let variance = (sum_sq / n - mean * mean).max(DVec3::ZERO);
+        let average = sum / n;
+        let variance = (sum_sq / n - average * average).max(DVec3::ZERO);
         let error = match paths > 1 {
             true => (variance / (n - 1.0)).powf(0.5),
             false => DVec3::ZERO,
         };
         Estimate {
             single,
-            multiple: mean,
+            multiple: average,
             multiple_error: error,
         }
     }
 
-    /// One walk's estimate of the light scattered twice or more toward the observer along `view`.
-    fn multiple_path(
+    /// The rest of a walk that left its first (view-ray) vertex along `seg` with `throughput`: the
+    /// light of order 2 and up it gathers, through order `max_order`.
+    fn walk(
         &self,
-        p: DVec3,
-        view: DVec3,
+        mut seg: Segment,
+        mut throughput: DVec3,
         sun: DVec3,
         max_order: usize,
         rng: &mut fastrand::Rng,
     ) -> DVec3 {
-        let Some(mut seg) = self.segment(p, view) else {
-            return DVec3::ZERO;
-        };
-        // The view ray's ground end is not sky.
-        seg.hits_ground = false;
-        let mut throughput = DVec3::ONE;
         let mut total = DVec3::ZERO;
-        for bounce in 0.. {
-            // Next-event estimation along the segment (from the second segment on: the view ray's
-            // single scattering is computed apart), and the candidates for the next vertex.
-            let mut candidates: Vec<(DVec3, DVec3, DVec3)> = Vec::with_capacity(PATH_STEPS);
+        let mut candidates: Vec<(DVec3, DVec3, DVec3)> = Vec::with_capacity(PATH_STEPS);
+        for bounce in 1.. {
+            // Next-event estimation along the segment, and the candidates for the next vertex.
+            candidates.clear();
             let (single, transmittance) =
                 self.march(&seg, sun, PATH_STEPS, |q, r, m| candidates.push((q, r, m)));
-            if bounce > 0 {
-                total += throughput * single;
-            }
+            total += throughput * single;
             let ground_end = seg.start + seg.dir * seg.t_end;
             let ground_weight = match seg.hits_ground {
                 true => transmittance * self.medium.albedo,
                 false => DVec3::ZERO,
             };
-            if bounce > 0 && seg.hits_ground {
+            if seg.hits_ground {
                 let n = ground_end.normalize();
                 let lit = n.dot(sun).max(0.0) / PI;
                 total +=
@@ -447,7 +480,6 @@ impl Sky {
                 break;
             }
             // Pick the next vertex in proportion to the mean of the channels' weights.
-            let mean = |v: DVec3| (v.x + v.y + v.z) / 3.0;
             let weights: Vec<f64> = candidates.iter().map(|(_, r, m)| mean(*r + *m)).collect();
             let ground_pick = mean(ground_weight);
             let sum: f64 = weights.iter().sum::<f64>() + ground_pick;
@@ -463,7 +495,8 @@ impl Sky {
                 Some(i) => {
                     let (q, rayleigh, mie) = candidates[i];
                     let probability = weights[i] / sum;
-                    let (dir, phase_ratio) = self.sample_phase(seg.dir, rayleigh, mie, rng);
+                    let (dir, phase_ratio) =
+                        self.phase_sample(seg.dir, rayleigh, mie, rng.f64(), rng.f64());
                     (q, dir, phase_ratio / probability)
                 }
                 None => {
@@ -540,29 +573,35 @@ impl Sky {
 
     /// The next direction to look along from a scattering point reached looking along `dir`: drawn from
     /// a mixture of a uniform lobe (for Rayleigh) and a Henyey-Greenstein one (for Cornette-Shanks),
-    /// shared by the point's mean Rayleigh and Mie weights; with the per-channel
+    /// shared by the point's mean Rayleigh and Mie weights, from two uniforms (`u_mu` picks the lobe
+    /// and then its cosine, `u_phi` the turn about `dir`); with the per-channel
     /// `(rayleigh P_R + mie P_M) / pdf`. The mixture's pdf bounds the ratio (Cornette-Shanks is at
     /// most 1.5 times Henyey-Greenstein of the same g).
-    fn sample_phase(
+    fn phase_sample(
         &self,
         dir: DVec3,
         rayleigh: DVec3,
         mie: DVec3,
-        rng: &mut fastrand::Rng,
+        u_mu: f64,
+        u_phi: f64,
     ) -> (DVec3, DVec3) {
-        let mean = |v: DVec3| (v.x + v.y + v.z) / 3.0;
         let share = mean(rayleigh) / (mean(rayleigh) + mean(mie));
         let g = self.medium.g;
-        let mu = if rng.f64() < share {
-            2.0 * rng.f64() - 1.0
+        let mu = if u_mu < share {
+            2.0 * (u_mu / share) - 1.0
         } else {
-            sample_henyey_greenstein(g, rng.f64())
+            sample_henyey_greenstein(g, ((u_mu - share) / (1.0 - share)).min(1.0))
         };
-        let new_dir = around(dir, mu, 2.0 * PI * rng.f64());
+        let new_dir = around(dir, mu, 2.0 * PI * u_phi);
         let pdf = share / (4.0 * PI) + (1.0 - share) * henyey_greenstein(mu, g);
         let f = rayleigh * rayleigh_phase(mu) + mie * mie_phase(mu, g);
         (new_dir, f / pdf)
     }
+}
+
+/// The mean of the three channels.
+fn mean(v: DVec3) -> f64 {
+    (v.x + v.y + v.z) / 3.0
 }
 
 /// `cos theta` of a Henyey-Greenstein lobe from a uniform `u`.

@@ -114,7 +114,9 @@ pub struct Sky {
     pub sun_angular_radius: f32,
     /// Nits of a star-map texel of 1.
     pub star_radiance: f32,
-    pub _pad: [f32; 3],
+    /// Legendre moments 1 and 2 of the Mie phase function.
+    pub mie_legendre: [f32; 2],
+    pub _pad: f32,
 }
 
 #[cfg(test)]

@@ -95,7 +95,10 @@ pub const SKY_MULTISCATTERING: GroupLayout = GroupLayout {
         binding("sky", Resource::Uniform("Sky")),
         binding("transmittance_lut", Resource::Texture),
         binding("lut_sampler", Resource::Sampler),
-        binding("multiscattering_out", Resource::StorageTexture),
+        binding("previous_order", Resource::Texture),
+        binding("previous_sum", Resource::Texture),
+        binding("order_out", Resource::StorageTexture),
+        binding("sum_out", Resource::StorageTexture),
     ],
 };
 pub const SKY_VIEW: GroupLayout = GroupLayout {
@@ -363,7 +366,12 @@ impl Program {
     pub fn sky_multiscattering() -> Self {
         Program {
             label: "sky.multiscattering",
-            files: vec![ATMOSPHERE, SKY_LOOKUP, MULTISCATTERING],
+            files: vec![
+                ATMOSPHERE,
+                SKY_LOOKUP,
+                MULTISCATTERING_LOOKUP,
+                MULTISCATTERING,
+            ],
             groups: vec![SKY_MULTISCATTERING],
         }
     }
@@ -440,6 +448,17 @@ impl Program {
         entry: &str,
         resources: &[wgpu::BindingResource<'_>],
     ) -> (wgpu::ComputePipeline, wgpu::BindGroup) {
+        let (pipeline, mut groups) = self.compute_stage_groups(device, entry, &[resources]);
+        (pipeline, groups.remove(0))
+    }
+
+    /// [`Program::compute_stage`] with one bind group per set of resources (e.g. ping-pong passes).
+    pub fn compute_stage_groups(
+        &self,
+        device: &wgpu::Device,
+        entry: &str,
+        sets: &[&[wgpu::BindingResource<'_>]],
+    ) -> (wgpu::ComputePipeline, Vec<wgpu::BindGroup>) {
         let [group] = &self.groups[..] else {
             panic!(
                 "{} has {} bind groups, not one",
@@ -449,12 +468,17 @@ impl Program {
         };
         let layout = group.create(device, wgpu::ShaderStages::COMPUTE);
         let pipeline = self.compute_pipeline(device, &[&layout], entry);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(group.label),
-            layout: &layout,
-            entries: &group.bind(resources),
-        });
-        (pipeline, bind_group)
+        let groups = sets
+            .iter()
+            .map(|resources| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(group.label),
+                    layout: &layout,
+                    entries: &group.bind(resources),
+                })
+            })
+            .collect();
+        (pipeline, groups)
     }
 
     /// A compute pipeline of this program's `entry`, its groups laid out as `groups`.

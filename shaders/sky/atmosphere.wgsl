@@ -29,9 +29,11 @@ struct Sky {
     sun_angular_radius: f32,
     // Nits of a star-map texel of 1.
     star_radiance: f32,
+    // Legendre moments 1 and 2 of the Mie phase (its mean cosine and <P2>), for scattering the
+    // multiple-scattering field.
+    mie_k1: f32,
+    mie_k2: f32,
     pad0: f32,
-    pad1: f32,
-    pad2: f32,
 }
 
 const PI: f32 = 3.14159265358979;

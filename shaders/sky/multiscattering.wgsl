@@ -1,69 +1,118 @@
-// Hillaire's multiple-scattering LUT: Psi_ms = L_2 / (1 - f_ms) over (sun zenith cosine, altitude),
-// from 64 directions (an 8 x 8 grid over the sphere), isotropic phase. Unlike the paper, the transfer
-// f_ms includes the ground's bounce (albedo times transmittance to it): against the f64 reference
-// this halves the error with the default albedo of 0.3.
+// The multiple-scattering LUT (multiscattering_lookup.wgsl): the field of light scattered once or
+// more that arrives at a point, over (sun zenith cosine, altitude).
+//
+// Hillaire 2020 keeps only the field's mean and sums the orders as a geometric series of the point's
+// own transfer, Psi = L_2 / (1 - f_ms). Against the f64 reference that is 10-20% high by day (the
+// ground's share) and twofold at twilight, where the light reaching the dark low air comes from the
+// sunlit air above. Here the orders are propagated instead, one dispatch each: order 1 marches the
+// sun's single scattering (true phase for Rayleigh, Mie's narrow lobe spread isotropically, the
+// sunlit ground) along 64 directions; order n + 1 marches the same directions through order n's field,
+// read back at each sample's own altitude and sun angle and scattered by its phase functions, and the
+// ground reflects the irradiance order n puts on it. `sum_out` holds the orders so far.
 
-struct Transfer {
-    second_order: vec3<f32>,
-    transfer: vec3<f32>,
-}
-
-fn integrate_transfer(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) -> Transfer {
+// Light of order `order` arriving at `origin` from along `dir` (it travels toward -dir).
+fn arriving(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, order: u32, steps: u32) -> vec3<f32> {
     let t_ground = ground_hit(origin, dir);
     let t_top = max(sphere_exit(origin, dir, sky.top_radius), 0.0);
     let t_end = select(t_top, t_ground, t_ground > 0.0);
     let dt = t_end / f32(steps);
+    let mu = dot(sun, dir);
+    let phase_r = rayleigh_phase(mu);
+    // Mie's lobe cut to the bands the field keeps (it dips below 0 sideways; only its projection
+    // is used).
+    let phase_m = (1.0 + 3.0 * sky.mie_k1 * mu + 2.5 * sky.mie_k2 * (3.0 * mu * mu - 1.0)) / (4.0 * PI);
     var transmittance = vec3<f32>(1.0);
-    var out: Transfer;
-    out.second_order = vec3<f32>(0.0);
-    out.transfer = vec3<f32>(0.0);
+    var radiance = vec3<f32>(0.0);
     for (var i = 0u; i < steps; i += 1u) {
         let q = origin + dir * ((f32(i) + 0.5) * dt);
         let m = medium_at(length(q));
-        let scattering = m.rayleigh + vec3<f32>(m.mie);
-        let weight = transmittance * step_length(m.extinction, dt);
-        out.second_order += weight * scattering * transmittance_to_space(q, sun) / (4.0 * PI);
-        out.transfer += weight * scattering;
+        var source: vec3<f32>;
+        if order == 1u {
+            source = (m.rayleigh * phase_r + vec3<f32>(m.mie * phase_m))
+                * transmittance_to_space(q, sun);
+        } else {
+            let field = field_from(previous_order, q, sun);
+            let local = field_direction(q, sun, dir);
+            source = m.rayleigh * field_scattered(field, local, 0.0, RAYLEIGH_K2)
+                + m.mie * field_scattered(field, local, sky.mie_k1, sky.mie_k2);
+        }
+        radiance += transmittance * source * step_length(m.extinction, dt);
         transmittance *= exp(-m.extinction * dt);
     }
     if t_ground > 0.0 {
         let g = origin + dir * t_ground;
         let n = normalize(g);
-        let lit = max(dot(n, sun), 0.0) * transmittance_to_space(g + n * GROUND_OFFSET_KM, sun);
-        out.second_order += transmittance * lit * sky.ground_albedo / PI;
-        // Unit isotropic radiance lights the ground with irradiance pi; it returns albedo.
-        out.transfer += transmittance * sky.ground_albedo;
+        let lifted = g + n * GROUND_OFFSET_KM;
+        var irradiance: vec3<f32>;
+        if order == 1u {
+            irradiance = max(dot(n, sun), 0.0) * transmittance_to_space(lifted, sun);
+        } else {
+            irradiance = field_irradiance(field_from(previous_order, lifted, sun));
+        }
+        radiance += transmittance * sky.ground_albedo * irradiance / PI;
     }
-    return out;
+    return radiance;
 }
 
-@compute @workgroup_size(8, 8)
-fn cs_multiscattering(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = textureDimensions(multiscattering_out);
-    if any(id.xy >= size) {
-        return;
-    }
-    let unit = unit_from_texel(id.xy, size);
-    let mu_s = unit.x * 2.0 - 1.0;
-    let r = sky.bottom_radius + max(unit.y * (sky.top_radius - sky.bottom_radius), GROUND_OFFSET_KM);
+// The field of order `order` at texel `id` of the (sun zenith cosine, altitude) grid, projected on the
+// basis over 64 equal solid angles (an 8 x 8 grid in cos(theta) and phi).
+fn field_of_order(id: vec2<u32>, size: vec2<u32>, order: u32) -> Field {
+    let params = field_params(unit_from_texel(id, size));
+    let mu_s = params.x;
+    let r = params.y;
     let origin = vec3<f32>(0.0, r, 0.0);
     let sun = vec3<f32>(sqrt(max(1.0 - mu_s * mu_s, 0.0)), mu_s, 0.0);
     let steps = max(sky.multiscattering_steps, 1u);
-    var second_order = vec3<f32>(0.0);
-    var transfer = vec3<f32>(0.0);
+    var field: Field;
+    for (var k = 0u; k < FIELD_TERMS; k += 1u) {
+        field.c[k] = vec3<f32>(0.0);
+    }
     for (var i = 0u; i < 8u; i += 1u) {
         for (var j = 0u; j < 8u; j += 1u) {
             let cos_theta = 1.0 - 2.0 * (f32(i) + 0.5) / 8.0;
             let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
             let phi = 2.0 * PI * (f32(j) + 0.5) / 8.0;
             let dir = vec3<f32>(cos(phi) * sin_theta, cos_theta, sin(phi) * sin_theta);
-            let t = integrate_transfer(origin, dir, sun, steps);
-            second_order += t.second_order;
-            transfer += t.transfer;
+            let radiance = arriving(origin, dir, sun, order, steps) * (4.0 * PI / 64.0);
+            let y = field_basis(dir);
+            for (var k = 0u; k < FIELD_TERMS; k += 1u) {
+                field.c[k] += radiance * y[k];
+            }
         }
     }
-    second_order /= 64.0;
-    transfer /= 64.0;
-    let psi = second_order / max(vec3<f32>(1.0) - transfer, vec3<f32>(1e-3));
-    textureStore(multiscattering_out, id.xy, vec4<f32>(psi, 1.0));
+    return field;
+}
+
+fn grid_size() -> vec2<u32> {
+    let size = textureDimensions(order_out);
+    return vec2<u32>(size.x / FIELD_TERMS, size.y);
+}
+
+@compute @workgroup_size(8, 8)
+fn cs_first_order(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = grid_size();
+    if any(id.xy >= size) {
+        return;
+    }
+    let field = field_of_order(id.xy, size, 1u);
+    for (var k = 0u; k < FIELD_TERMS; k += 1u) {
+        let texel = id.xy + vec2<u32>(k * size.x, 0u);
+        textureStore(order_out, texel, vec4<f32>(field.c[k], 1.0));
+        textureStore(sum_out, texel, vec4<f32>(field.c[k], 1.0));
+    }
+}
+
+@compute @workgroup_size(8, 8)
+fn cs_next_order(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = grid_size();
+    if any(id.xy >= size) {
+        return;
+    }
+    let field = field_of_order(id.xy, size, 2u);
+    for (var k = 0u; k < FIELD_TERMS; k += 1u) {
+        let texel = id.xy + vec2<u32>(k * size.x, 0u);
+        let sum = textureLoad(previous_sum, texel, 0).rgb + field.c[k];
+        textureStore(order_out, texel, vec4<f32>(field.c[k], 1.0));
+        textureStore(sum_out, texel, vec4<f32>(sum, 1.0));
+    }
 }

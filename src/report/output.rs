@@ -24,9 +24,12 @@ pub fn write(dir: &Path, sections: &[Section], adapter: &str, quick: bool) -> Re
         .with_context(|| format!("writing {}", path.display()))?;
 
     let mut md = format!(
-        "# Error against run time\n\nMeasured by `cargo run --release --bin report -- {}--out DIR` on \
+        "# Error against run time\n\nMeasured by `cargo run {}--bin report -- {}--out DIR` on \
          {adapter}. Each technique is compared with a reference that does not share its shortcuts; \
          `setting` = `default` rows are the shipped defaults.\n",
+        // A dev build (dependencies at opt-level 2, the reference at 3) measures the same errors; GPU
+        // times come from timestamp queries either way.
+        if cfg!(debug_assertions) { "" } else { "--release " },
         if quick { "--quick " } else { "" }
     );
     for section in sections {

@@ -4,7 +4,7 @@
 //! default settings and sweeps of LUT size and sample counts. Metric `mean_rel_radiance`: the mean over
 //! cases and directions of |L - L_ref|_1 / max(|L_ref|_1, 1% of the case's mean |L_ref|_1) (RGB; the
 //! floor keeps black space seen from 100 km from dividing by zero). From the ground, views below the
-//! horizon meet it at once and are left out.
+//! horizon meet it at once: there the directions cover the upper hemisphere.
 
 use std::time::Instant;
 
@@ -26,13 +26,26 @@ fn direction(elevation_deg: f64, azimuth_deg: f64) -> DVec3 {
 struct Plan {
     suns: Vec<f64>,
     altitudes: Vec<f64>,
+    /// Over the whole sphere, for observers above the ground.
     directions: Vec<DVec3>,
+    /// As many over the upper hemisphere, for observers on the ground (below the horizon they meet
+    /// it at once: no sky there).
+    sky_directions: Vec<DVec3>,
     paths: usize,
+}
+
+impl Plan {
+    fn directions_at(&self, altitude_km: f64) -> &[DVec3] {
+        match altitude_km < 0.1 {
+            true => &self.sky_directions,
+            false => &self.directions,
+        }
+    }
 }
 
 fn plan(quick: bool) -> Plan {
     let (suns, altitudes, rings, sectors, paths) = match quick {
-        true => (vec![10.0, 60.0], vec![0.0, 10.0], 8, 8, 96),
+        true => (vec![-4.0, 10.0, 60.0], vec![0.0, 10.0], 8, 8, 96),
         false => (
             vec![-4.0, 0.0, 2.0, 10.0, 30.0, 60.0, 90.0],
             vec![0.0, 1.0, 10.0, 100.0],
@@ -41,19 +54,24 @@ fn plan(quick: bool) -> Plan {
             256,
         ),
     };
-    // Rings uniform in sin(elevation) (equal solid angle), sectors offset so no view hits the sun.
-    let mut directions = Vec::new();
-    for i in 0..rings {
-        let s = -0.98 + 1.96 * (i as f64 + 0.5) / rings as f64;
-        for j in 0..sectors {
-            let azimuth = (j as f64 + 0.37) / sectors as f64 * 360.0;
-            directions.push(direction(s.asin().to_degrees(), azimuth));
+    // Rings uniform in sin(elevation) (equal solid angle) from `low` to 0.98, sectors offset so no
+    // view hits the sun.
+    let rings_from = |low: f64| {
+        let mut directions = Vec::new();
+        for i in 0..rings {
+            let s = low + (0.98 - low) * (i as f64 + 0.5) / rings as f64;
+            for j in 0..sectors {
+                let azimuth = (j as f64 + 0.37) / sectors as f64 * 360.0;
+                directions.push(direction(s.asin().to_degrees(), azimuth));
+            }
         }
-    }
+        directions
+    };
     Plan {
         suns,
         altitudes,
-        directions,
+        directions: rings_from(-0.98),
+        sky_directions: rings_from(0.0),
         paths,
     }
 }
@@ -96,6 +114,20 @@ fn settings() -> Vec<(String, SkySettings)> {
             SkySettings {
                 transmittance_size: (64, 16),
                 transmittance_steps: 10,
+                ..d
+            },
+        ),
+        (
+            "multiple-scattering LUT 32x32".into(),
+            SkySettings {
+                multiscattering_size: 32,
+                ..d
+            },
+        ),
+        (
+            "multiple scattering to order 4".into(),
+            SkySettings {
+                multiscattering_orders: 3,
                 ..d
             },
         ),
@@ -198,23 +230,31 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
     );
     let start = Instant::now();
     let sky = reference::sky::Sky::new(&atmosphere);
-    let jobs: Vec<(usize, usize)> = (0..cases.len())
-        .flat_map(|c| (0..plan.directions.len()).map(move |d| (c, d)))
+    let jobs: Vec<(usize, usize)> = cases
+        .iter()
+        .enumerate()
+        .flat_map(|(c, &(_, altitude))| {
+            (0..plan.directions_at(altitude).len()).map(move |d| (c, d))
+        })
         .collect();
-    let references: Vec<DVec3> = jobs
+    let flat: Vec<DVec3> = jobs
         .par_iter()
         .map(|&(c, d)| {
             let (sun, altitude) = cases[c];
             let seed = (c * 100_000 + d) as u64;
-            let view = plan.directions[d];
+            let view = plan.directions_at(altitude)[d];
             sky.radiance(altitude, view, direction(sun, 0.0), plan.paths, seed)
                 .total()
         })
         .collect();
+    // Per case, in direction order.
+    let mut references: Vec<Vec<DVec3>> = vec![Vec::new(); cases.len()];
+    for (&(c, _), r) in jobs.iter().zip(flat) {
+        references[c].push(r);
+    }
     let reference_s = start.elapsed().as_secs_f64();
     eprintln!("sky: reference took {reference_s:.1} s");
 
-    let directions: Vec<Vec3> = plan.directions.iter().map(|d| d.as_vec3()).collect();
     let mut rows = Vec::new();
     let mut case_table = String::new();
     for (name, setting) in settings() {
@@ -227,21 +267,22 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
         let mut per_case = Vec::new();
         for (c, &case) in cases.iter().enumerate() {
             luts.set_view(&gpu.queue, &atmosphere, &view(case));
+            let directions: Vec<Vec3> = plan
+                .directions_at(case.1)
+                .iter()
+                .map(|d| d.as_vec3())
+                .collect();
             let rendered = luts.probe(gpu, &directions);
-            let n = plan.directions.len();
-            let case_references = &references[c * n..(c + 1) * n];
+            let case_references = &references[c];
             let floor = floor_of(case_references);
-            let mut errors = Vec::new();
-            for (d, l) in rendered.iter().enumerate() {
-                if case.1 < 0.1 && plan.directions[d].y < 0.0 {
-                    continue;
-                }
-                let error = match l.is_finite() {
-                    true => relative(*l, case_references[d], floor),
+            let errors: Vec<f64> = rendered
+                .iter()
+                .zip(case_references)
+                .map(|(l, r)| match l.is_finite() {
+                    true => relative(*l, *r, floor),
                     false => f64::INFINITY,
-                };
-                errors.push(error);
-            }
+                })
+                .collect();
             let case_mean = errors.iter().sum::<f64>() / errors.len() as f64;
             let case_max = errors.iter().copied().fold(0.0, f64::max);
             sum += errors.iter().sum::<f64>();
@@ -299,8 +340,8 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
     }
     let intro = format!(
         "The sky's radiance as drawn (sky-view LUT) against `reference::sky`, over {} sun \
-         elevations x {} observer altitudes x {} view directions (below-horizon views left out on \
-         the ground). `gpu_ms` is one sky-view LUT update (per frame); the transmittance and \
+         elevations x {} observer altitudes x {} view directions (over the sphere; on the ground over \
+         the upper hemisphere, as below the horizon the ground is met at once). `gpu_ms` is one sky-view LUT update (per frame); the transmittance and \
          multiple-scattering LUTs are built once per atmosphere. The reference took {reference_s:.0} s.",
         plan.suns.len(),
         plan.altitudes.len(),

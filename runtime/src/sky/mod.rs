@@ -25,6 +25,8 @@ pub struct SkySettings {
     pub transmittance_steps: u32,
     pub multiscattering_size: u32,
     pub multiscattering_steps: u32,
+    /// Scattering orders the multiple-scattering LUT propagates (1: light scattered twice at most).
+    pub multiscattering_orders: u32,
     pub skyview_size: (u32, u32),
     pub skyview_steps: u32,
     /// Hillaire's multiple-scattering term (off only to measure what it adds).
@@ -42,8 +44,9 @@ impl Default for SkySettings {
         SkySettings {
             transmittance_size: (256, 64),
             transmittance_steps: 40,
-            multiscattering_size: 32,
+            multiscattering_size: 64,
             multiscattering_steps: 20,
+            multiscattering_orders: 8,
             skyview_size: (192, 108),
             skyview_steps: 30,
             multiple_scattering: true,
@@ -84,6 +87,46 @@ fn groups_of(size: (u32, u32), workgroup: u32) -> (u32, u32) {
     (size.0.div_ceil(workgroup), size.1.div_ceil(workgroup))
 }
 
+/// Spherical-harmonic terms per texel of the multiple-scattering LUT (`FIELD_TERMS` in
+/// `shaders/sky/multiscattering_lookup.wgsl`).
+const FIELD_TERMS: u32 = 6;
+
+/// Legendre moments 1 and 2, `2 pi * integral of p(mu) P_l(mu) dmu`, of the Cornette-Shanks phase of
+/// asymmetry `g` (`shaders/sky/atmosphere.wgsl`), by Simpson's rule in an angle that crowds the
+/// samples toward the forward peak (its width is about 1 - g radians).
+fn mie_legendre_moments(g: f32) -> [f32; 2] {
+    let g = f64::from(g);
+    let phase = |mu: f64| {
+        let g2 = g * g;
+        let denominator = (2.0 + g2) * (1.0 + g2 - 2.0 * g * mu).max(1e-12).powf(1.5);
+        3.0 / (8.0 * std::f64::consts::PI) * (1.0 - g2) * (1.0 + mu * mu) / denominator
+    };
+    let n = 20_000;
+    let mut moments = [0.0f64; 3];
+    for i in 0..=n {
+        let t = i as f64 / n as f64;
+        // theta = pi t^3, d(mu) = sin(theta) dtheta.
+        let theta = std::f64::consts::PI * t * t * t;
+        let jacobian = theta.sin() * 3.0 * std::f64::consts::PI * t * t / n as f64;
+        let weight = match i {
+            0 => 1.0,
+            i if i == n => 1.0,
+            i if i % 2 == 1 => 4.0,
+            _ => 2.0,
+        } / 3.0;
+        let mu = theta.cos();
+        let p = 2.0 * std::f64::consts::PI * phase(mu) * jacobian * weight;
+        moments[0] += p;
+        moments[1] += p * mu;
+        moments[2] += p * 0.5 * (3.0 * mu * mu - 1.0);
+    }
+    // moments[0] is 1 up to the quadrature; dividing keeps the moments those of a normalised lobe.
+    [
+        (moments[1] / moments[0]) as f32,
+        (moments[2] / moments[0]) as f32,
+    ]
+}
+
 /// The uniform for `atmosphere` seen as `view` with `settings`.
 fn uniform_data(
     atmosphere: &Atmosphere,
@@ -117,7 +160,8 @@ fn uniform_data(
         sun_illuminance: settings.sun_illuminance_lux,
         sun_angular_radius: atmosphere.sun_angular_radius_deg.to_radians(),
         star_radiance: settings.star_radiance_nits,
-        _pad: [0.0; 3],
+        mie_legendre: mie_legendre_moments(g),
+        _pad: 0.0,
     }
 }
 
@@ -144,7 +188,13 @@ impl SkyLuts {
         });
         let m = settings.multiscattering_size;
         let transmittance = lut(device, "sky.transmittance", settings.transmittance_size);
-        let multiscattering = lut(device, "sky.multiscattering", (m, m));
+        // Orders ping-pong between two pairs (this order, the sum so far); the last sum is the LUT.
+        // FIELD_TERMS coefficients side by side (multiscattering_lookup.wgsl).
+        let field = (FIELD_TERMS * m, m);
+        let orders = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_order{i}"), field));
+        let sums = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_sum{i}"), field));
+        let order_count = settings.multiscattering_orders.max(1) as usize;
+        let multiscattering = sums[(order_count - 1) % 2].clone();
         let skyview = lut(device, "sky.skyview", settings.skyview_size);
 
         let (transmittance_pipeline, transmittance_group) = Program::sky_transmittance()
@@ -156,17 +206,27 @@ impl SkyLuts {
                     wgpu::BindingResource::TextureView(&transmittance),
                 ],
             );
-        let (multiscattering_pipeline, multiscattering_group) = Program::sky_multiscattering()
-            .compute_stage(
-                device,
-                "cs_multiscattering",
-                &[
-                    uniform.as_entire_binding(),
-                    wgpu::BindingResource::TextureView(&transmittance),
-                    wgpu::BindingResource::Sampler(&sampler),
-                    wgpu::BindingResource::TextureView(&multiscattering),
-                ],
-            );
+        // Group i writes pair i % 2 and reads the other.
+        let order_resources = |i: usize| {
+            vec![
+                uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&transmittance),
+                wgpu::BindingResource::Sampler(&sampler),
+                wgpu::BindingResource::TextureView(&orders[1 - i]),
+                wgpu::BindingResource::TextureView(&sums[1 - i]),
+                wgpu::BindingResource::TextureView(&orders[i]),
+                wgpu::BindingResource::TextureView(&sums[i]),
+            ]
+        };
+        let (sets, program) = (
+            [order_resources(0), order_resources(1)],
+            Program::sky_multiscattering(),
+        );
+        let sets: Vec<&[wgpu::BindingResource]> = sets.iter().map(Vec::as_slice).collect();
+        let (first_pipeline, first_groups) =
+            program.compute_stage_groups(device, "cs_first_order", &sets[..1]);
+        let (next_pipeline, next_groups) =
+            program.compute_stage_groups(device, "cs_next_order", &sets);
         let (skyview_pipeline, skyview_group) = Program::sky_view().compute_stage(
             device,
             "cs_skyview",
@@ -189,10 +249,15 @@ impl SkyLuts {
             pass.set_bind_group(0, &transmittance_group, &[]);
             let (x, y) = groups_of(settings.transmittance_size, 8);
             pass.dispatch_workgroups(x, y, 1);
-            pass.set_pipeline(&multiscattering_pipeline);
-            pass.set_bind_group(0, &multiscattering_group, &[]);
             let (x, y) = groups_of((m, m), 8);
+            pass.set_pipeline(&first_pipeline);
+            pass.set_bind_group(0, &first_groups[0], &[]);
             pass.dispatch_workgroups(x, y, 1);
+            pass.set_pipeline(&next_pipeline);
+            for order in 1..order_count {
+                pass.set_bind_group(0, &next_groups[order % 2], &[]);
+                pass.dispatch_workgroups(x, y, 1);
+            }
         }
         gpu.queue.submit([encoder.finish()]);
         SkyLuts {
@@ -355,6 +420,25 @@ mod tests {
     }
 
     /// The sun's light is redder at sunset than at noon and gone once the sun is below the horizon.
+    /// The Mie moments against closed forms: isotropic-like at g = 0 (Cornette-Shanks is then
+    /// Rayleigh-shaped: k1 = 0, k2 = 1/10), near Henyey-Greenstein's g^l otherwise, and finite at the
+    /// stiff g = 0.999.
+    #[test]
+    fn mie_legendre_moments_match_known_values() {
+        let [k1, k2] = mie_legendre_moments(0.0);
+        assert!(k1.abs() < 1e-6 && (k2 - 0.1).abs() < 1e-5, "{k1} {k2}");
+        let [k1, k2] = mie_legendre_moments(0.8);
+        assert!(
+            (k1 - 0.8).abs() < 0.05 && (k2 - 0.64).abs() < 0.08,
+            "{k1} {k2}"
+        );
+        let [k1, k2] = mie_legendre_moments(0.999);
+        assert!(
+            k1.is_finite() && k2.is_finite() && k1 > 0.99 && k1 <= 1.0 && k2 <= 1.0,
+            "{k1} {k2}"
+        );
+    }
+
     #[test]
     fn sunset_light_is_redder_and_the_sun_can_set() {
         let atmosphere = Atmosphere::default();
