@@ -116,7 +116,8 @@ pub struct Sky {
     pub star_radiance: f32,
     /// Legendre moments 1 and 2 of the Mie phase function.
     pub mie_legendre: [f32; 2],
-    pub _pad: f32,
+    /// Depth of the aerial-perspective volume, km; 0 when it is off.
+    pub aerial_distance_km: f32,
 }
 
 #[cfg(test)]

@@ -20,6 +20,8 @@ pub struct Gpu {
     pub queue: wgpu::Queue,
     /// GPU timestamps around passes are available.
     pub timestamps: bool,
+    /// The sky's static LUTs built on this device.
+    pub(crate) sky_cache: crate::sky::StaticCache,
 }
 
 impl Gpu {
@@ -68,6 +70,7 @@ impl Gpu {
             device,
             queue,
             timestamps,
+            sky_cache: Default::default(),
         })
     }
 

@@ -18,7 +18,7 @@ use crate::lighting::Lighting;
 use crate::scene::{GpuScene, UploadStats};
 use crate::settings::RenderSettings;
 use crate::shaders;
-use crate::sky::{SkyPass, SkySettings, SkyView};
+use crate::sky::{SkyPass, SkyView};
 use crate::timing::GpuTimer;
 use crate::tonemap::Tonemap;
 
@@ -154,7 +154,7 @@ impl Renderer {
                 Some(SkyPass::new(
                     gpu,
                     formats::atmosphere::Atmosphere::default(),
-                    SkySettings::default(),
+                    settings.sky,
                     &view,
                     &frame_uniform,
                     &gbuffer.targets.depth,

@@ -55,6 +55,8 @@ pub struct RenderSettings {
     pub lobes: Lobes,
     /// Where the sun stands, over the scene's own time of day (the headless `--sun`).
     pub sun: Option<formats::time_of_day::SunAngles>,
+    /// The sky's LUT sizes, sample counts and switches (used when the pack has a sky).
+    pub sky: crate::sky::SkySettings,
 }
 
 impl Default for RenderSettings {
@@ -68,6 +70,7 @@ impl Default for RenderSettings {
             tonemapper: Tonemapper::AgX,
             lobes: Lobes::Both,
             sun: None,
+            sky: crate::sky::SkySettings::default(),
         }
     }
 }

@@ -20,8 +20,12 @@ pub enum Resource {
     TextureCube,
     /// A filtering `sampler`.
     Sampler,
+    /// `texture_3d<f32>`, filterable.
+    Texture3d,
     /// `texture_storage_2d<rgba16float, write>`.
     StorageTexture,
+    /// `texture_storage_3d<rgba16float, write>`.
+    StorageTexture3d,
     /// `var<storage, read_write>` of the named WGSL type.
     StorageReadWrite(&'static str),
 }
@@ -121,6 +125,18 @@ pub const SKY_BACKGROUND: GroupLayout = GroupLayout {
         binding("lut_sampler", Resource::Sampler),
         binding("gbuffer_depth", Resource::DepthTexture),
         binding("star_map", Resource::TextureCube),
+        binding("aerial_volume", Resource::Texture3d),
+    ],
+};
+pub const SKY_AERIAL: GroupLayout = GroupLayout {
+    label: "sky.aerial",
+    bindings: &[
+        binding("frame", Resource::Uniform("Frame")),
+        binding("sky", Resource::Uniform("Sky")),
+        binding("transmittance_lut", Resource::Texture),
+        binding("multiscattering_lut", Resource::Texture),
+        binding("lut_sampler", Resource::Sampler),
+        binding("aerial_out", Resource::StorageTexture3d),
     ],
 };
 pub const SKY_AMBIENT: GroupLayout = GroupLayout {
@@ -164,9 +180,13 @@ impl GroupLayout {
                 Resource::Texture => format!("var {}: texture_2d<f32>;", b.name),
                 Resource::DepthTexture => format!("var {}: texture_depth_2d;", b.name),
                 Resource::TextureCube => format!("var {}: texture_cube<f32>;", b.name),
+                Resource::Texture3d => format!("var {}: texture_3d<f32>;", b.name),
                 Resource::Sampler => format!("var {}: sampler;", b.name),
                 Resource::StorageTexture => {
                     format!("var {}: texture_storage_2d<rgba16float, write>;", b.name)
+                }
+                Resource::StorageTexture3d => {
+                    format!("var {}: texture_storage_3d<rgba16float, write>;", b.name)
                 }
                 Resource::StorageReadWrite(ty) => {
                     format!("var<storage, read_write> {}: {ty};", b.name)
@@ -211,6 +231,11 @@ impl GroupLayout {
                         view_dimension: wgpu::TextureViewDimension::Cube,
                         multisampled: false,
                     },
+                    Resource::Texture3d => wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D3,
+                        multisampled: false,
+                    },
                     Resource::Sampler => {
                         wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)
                     }
@@ -218,6 +243,11 @@ impl GroupLayout {
                         access: wgpu::StorageTextureAccess::WriteOnly,
                         format: wgpu::TextureFormat::Rgba16Float,
                         view_dimension: wgpu::TextureViewDimension::D2,
+                    },
+                    Resource::StorageTexture3d => wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format: wgpu::TextureFormat::Rgba16Float,
+                        view_dimension: wgpu::TextureViewDimension::D3,
                     },
                     Resource::StorageReadWrite(_) => {
                         buffer(wgpu::BufferBindingType::Storage { read_only: false })
@@ -290,6 +320,10 @@ const TRANSMITTANCE: (&str, &str) = shader_file!("sky/transmittance.wgsl");
 const MULTISCATTERING: (&str, &str) = shader_file!("sky/multiscattering.wgsl");
 const SKYVIEW_MAP: (&str, &str) = shader_file!("sky/skyview_map.wgsl");
 const SKYVIEW_LUT: (&str, &str) = shader_file!("sky/skyview_lut.wgsl");
+const IN_SCATTERING: (&str, &str) = shader_file!("sky/in_scattering.wgsl");
+const AERIAL_SLICES: (&str, &str) = shader_file!("sky/aerial_slices.wgsl");
+const AERIAL: (&str, &str) = shader_file!("sky/aerial.wgsl");
+const AERIAL_LOOKUP: (&str, &str) = shader_file!("sky/aerial_lookup.wgsl");
 const SKY_PROBE_WGSL: (&str, &str) = shader_file!("sky/probe.wgsl");
 const SKYVIEW_LOOKUP: (&str, &str) = shader_file!("sky/skyview_lookup.wgsl");
 const SKY_BACKGROUND_WGSL: (&str, &str) = shader_file!("sky/background.wgsl");
@@ -383,10 +417,28 @@ impl Program {
                 ATMOSPHERE,
                 SKY_LOOKUP,
                 MULTISCATTERING_LOOKUP,
+                IN_SCATTERING,
                 SKYVIEW_MAP,
                 SKYVIEW_LUT,
             ],
             groups: vec![SKY_VIEW],
+        }
+    }
+
+    pub fn sky_aerial() -> Self {
+        Program {
+            label: "sky.aerial",
+            files: vec![
+                FRAME_WGSL,
+                ATMOSPHERE,
+                SKY_LOOKUP,
+                MULTISCATTERING_LOOKUP,
+                IN_SCATTERING,
+                SKYVIEW_MAP,
+                AERIAL_SLICES,
+                AERIAL,
+            ],
+            groups: vec![SKY_AERIAL],
         }
     }
 
@@ -408,6 +460,8 @@ impl Program {
                 SKY_LOOKUP,
                 SKYVIEW_MAP,
                 SKYVIEW_LOOKUP,
+                AERIAL_SLICES,
+                AERIAL_LOOKUP,
                 SKY_BACKGROUND_WGSL,
             ],
             groups: vec![SKY_BACKGROUND],
@@ -434,6 +488,7 @@ impl Program {
             Self::sky_transmittance(),
             Self::sky_multiscattering(),
             Self::sky_view(),
+            Self::sky_aerial(),
             Self::sky_probe(),
             Self::sky_background(),
             Self::sky_ambient(),
@@ -527,6 +582,18 @@ impl Program {
         fragment: &str,
         target: wgpu::TextureFormat,
     ) -> wgpu::RenderPipeline {
+        self.fullscreen_pipeline_blended(device, groups, fragment, target, None)
+    }
+
+    /// [`Program::fullscreen_pipeline`] blending into the target with `blend`.
+    pub fn fullscreen_pipeline_blended(
+        &self,
+        device: &wgpu::Device,
+        groups: &[&wgpu::BindGroupLayout],
+        fragment: &str,
+        target: wgpu::TextureFormat,
+        blend: Option<wgpu::BlendState>,
+    ) -> wgpu::RenderPipeline {
         let module = self.module(device);
         let groups: Vec<Option<&wgpu::BindGroupLayout>> =
             groups.iter().copied().map(Some).collect();
@@ -551,7 +618,11 @@ impl Program {
                 module: &module,
                 entry_point: Some(fragment),
                 compilation_options: Default::default(),
-                targets: &[Some(target.into())],
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target,
+                    blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
             }),
             multiview_mask: None,
             cache: None,

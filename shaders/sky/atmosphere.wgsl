@@ -33,7 +33,8 @@ struct Sky {
     // multiple-scattering field.
     mie_k1: f32,
     mie_k2: f32,
-    pad0: f32,
+    // Depth of the aerial-perspective volume, km; 0 when it is off.
+    aerial_distance_km: f32,
 }
 
 const PI: f32 = 3.14159265358979;

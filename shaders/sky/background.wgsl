@@ -1,6 +1,6 @@
-// The sky behind everything: where the G-buffer holds no surface, the sky-view LUT's radiance, the
-// sun's disk and, below the horizon, the planet's ground, scaled to the sun's illuminance and
-// pre-exposed. World space here is the observer's
+// The sky behind everything and the air in front of every surface: where the G-buffer holds no
+// surface, the sky-view LUT's radiance, the sun's disk and, below the horizon, the planet's ground;
+// over surfaces, the aerial-perspective volume. Scaled to the sun's illuminance and pre-exposed. World space here is the observer's
 // frame (our +Y up), so view directions index the LUT directly.
 
 // Linear limb darkening of the sun's disk (intensity at the limb over the centre, 1 - u).
@@ -45,13 +45,24 @@ fn planet_ground(origin: vec3<f32>, view: vec3<f32>, t: f32) -> vec3<f32> {
     return lit * clamp(through, vec3<f32>(0.0), vec3<f32>(1.0));
 }
 
+// Over surfaces, their aerial perspective: the light the air scatters toward the camera on the way
+// (rgb) and the transmittance (alpha), which the pipeline's blend (One, SrcAlpha) lays over the lit
+// surface. Over the sky, the sky itself (alpha 0 replaces what was there).
 @fragment
 fn fs_sky(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     let depth = textureLoad(gbuffer_depth, vec2<i32>(coord.xy), 0);
-    if depth > 0.0 {
-        discard;
-    }
     let ndc = vec2<f32>(coord.x * frame.viewport.z * 2.0 - 1.0, 1.0 - coord.y * frame.viewport.w * 2.0);
+    if depth > 0.0 {
+        if sky.aerial_distance_km <= 0.0 {
+            // Aerial perspective off: nothing added, everything transmitted.
+            return vec4<f32>(0.0, 0.0, 0.0, 1.0);
+        }
+        let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
+        let km = length(p.xyz / p.w) / 1000.0;
+        let aerial = aerial_perspective(coord.xy * frame.viewport.zw, km);
+        let inscattered = aerial.rgb * sky.sun_illuminance * frame.exposure;
+        return vec4<f32>(min(inscattered, vec3<f32>(HDR_MAX)), aerial.a);
+    }
     let near = frame.world_from_clip * vec4<f32>(ndc, 1.0, 1.0);
     let view = normalize(near.xyz / near.w);
     var radiance = sky_radiance(view) * sky.sun_illuminance + sun_disk(view);
@@ -62,5 +73,5 @@ fn fs_sky(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     } else {
         radiance += stars(origin, view);
     }
-    return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
+    return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 0.0);
 }

@@ -55,7 +55,9 @@ fn arriving(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, order: u32, steps
 }
 
 // The field of order `order` at texel `id` of the (sun zenith cosine, altitude) grid, projected on the
-// basis over 64 equal solid angles (an 8 x 8 grid in cos(theta) and phi).
+// basis. Directions: 8-point Gauss-Legendre in cos(theta) on each hemisphere apart (crowding them
+// toward the horizon, where the field peaks, and the poles) times 8 turns over half a circle (the
+// field is symmetric about the sun's vertical plane, so the other half mirrors it).
 fn field_of_order(id: vec2<u32>, size: vec2<u32>, order: u32) -> Field {
     let params = field_params(unit_from_texel(id, size));
     let mu_s = params.x;
@@ -63,17 +65,24 @@ fn field_of_order(id: vec2<u32>, size: vec2<u32>, order: u32) -> Field {
     let origin = vec3<f32>(0.0, r, 0.0);
     let sun = vec3<f32>(sqrt(max(1.0 - mu_s * mu_s, 0.0)), mu_s, 0.0);
     let steps = max(sky.multiscattering_steps, 1u);
+    // Nodes and weights of Gauss-Legendre on [0, 1].
+    var nodes = array<f32, 8>(0.0198550718, 0.1016667613, 0.2372337950, 0.4082826788,
+        0.5917173212, 0.7627662050, 0.8983332387, 0.9801449282);
+    var weights = array<f32, 8>(0.0506142681, 0.1111905172, 0.1568533229, 0.1813418917,
+        0.1813418917, 0.1568533229, 0.1111905172, 0.0506142681);
     var field: Field;
     for (var k = 0u; k < FIELD_TERMS; k += 1u) {
         field.c[k] = vec3<f32>(0.0);
     }
-    for (var i = 0u; i < 8u; i += 1u) {
+    for (var i = 0u; i < 16u; i += 1u) {
+        let cos_theta = select(-nodes[i - 8u], nodes[i % 8u], i < 8u);
+        let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
+        // Solid angle: weight in cos(theta) times pi / 8 of turn, twice (the mirrored half).
+        let solid_angle = weights[i % 8u] * (PI / 8.0) * 2.0;
         for (var j = 0u; j < 8u; j += 1u) {
-            let cos_theta = 1.0 - 2.0 * (f32(i) + 0.5) / 8.0;
-            let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
-            let phi = 2.0 * PI * (f32(j) + 0.5) / 8.0;
+            let phi = PI * (f32(j) + 0.5) / 8.0;
             let dir = vec3<f32>(cos(phi) * sin_theta, cos_theta, sin(phi) * sin_theta);
-            let radiance = arriving(origin, dir, sun, order, steps) * (4.0 * PI / 64.0);
+            let radiance = arriving(origin, dir, sun, order, steps) * solid_angle;
             let y = field_basis(dir);
             for (var k = 0u; k < FIELD_TERMS; k += 1u) {
                 field.c[k] += radiance * y[k];

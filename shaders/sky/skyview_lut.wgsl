@@ -1,19 +1,6 @@
 // Hillaire's sky-view LUT: the sky's in-scattered radiance (per unit solar irradiance) seen from the
 // observer over the mapping of skyview_map.wgsl.
 
-// Light scattered twice or more at `position` toward the viewer who looks along `dir`, from the air
-// there (Rayleigh, Mie coefficients).
-fn multiple_scattering(position: vec3<f32>, sun: vec3<f32>, dir: vec3<f32>, rayleigh: vec3<f32>,
-    mie: f32) -> vec3<f32> {
-    if sky.multiscattering_enabled == 0u {
-        return vec3<f32>(0.0);
-    }
-    let field = field_from(multiscattering_lut, position, sun);
-    let local = field_direction(position, sun, dir);
-    return rayleigh * field_scattered(field, local, 0.0, RAYLEIGH_K2)
-        + mie * field_scattered(field, local, sky.mie_k1, sky.mie_k2);
-}
-
 // Radiance in-scattered along the ray from the observer at `origin` along `dir`, up to the ground or
 // space, for the sun toward `sun`.
 fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) -> vec3<f32> {
@@ -33,6 +20,7 @@ fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) 
     let mu = dot(dir, sun);
     let phase_r = rayleigh_phase(mu);
     let phase_m = mie_phase(mu, sky.mie_g);
+    let shadow = planet_shadow(start, dir, sun);
     var transmittance = vec3<f32>(1.0);
     var radiance = vec3<f32>(0.0);
     // Steps grow quadratically with distance: fine near the observer, where the air is densest.
@@ -43,9 +31,7 @@ fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) 
         let dt = t1 - t0;
         let q = start + dir * (t0 + 0.5 * dt);
         let m = medium_at(length(q));
-        let sun_light = transmittance_to_space(q, sun);
-        let source = (m.rayleigh * phase_r + vec3<f32>(m.mie * phase_m)) * sun_light
-            + multiple_scattering(q, sun, dir, m.rayleigh, m.mie);
+        let source = in_scattering(start, dir, t0, t1, sun, m, shadow, phase_r, phase_m);
         radiance += transmittance * source * step_length(m.extinction, dt);
         transmittance *= exp(-m.extinction * dt);
         t0 = t1;

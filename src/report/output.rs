@@ -29,7 +29,11 @@ pub fn write(dir: &Path, sections: &[Section], adapter: &str, quick: bool) -> Re
          `setting` = `default` rows are the shipped defaults.\n",
         // A dev build (dependencies at opt-level 2, the reference at 3) measures the same errors; GPU
         // times come from timestamp queries either way.
-        if cfg!(debug_assertions) { "" } else { "--release " },
+        if cfg!(debug_assertions) {
+            ""
+        } else {
+            "--release "
+        },
         if quick { "--quick " } else { "" }
     );
     for section in sections {

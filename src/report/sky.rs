@@ -51,7 +51,7 @@ fn plan(quick: bool) -> Plan {
             vec![0.0, 1.0, 10.0, 100.0],
             25,
             20,
-            256,
+            1024,
         ),
     };
     // Rings uniform in sin(elevation) (equal solid angle) from `low` to 0.98, sectors offset so no

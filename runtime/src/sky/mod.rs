@@ -29,6 +29,12 @@ pub struct SkySettings {
     pub multiscattering_orders: u32,
     pub skyview_size: (u32, u32),
     pub skyview_steps: u32,
+    /// Aerial-perspective volume: froxels across, down and in depth.
+    pub aerial_size: (u32, u32, u32),
+    /// How far the aerial-perspective volume reaches, km (beyond it, its last slice holds).
+    pub aerial_distance_km: f32,
+    /// The air between the camera and surfaces (off only to measure what it adds).
+    pub aerial_perspective: bool,
     /// Hillaire's multiple-scattering term (off only to measure what it adds).
     pub multiple_scattering: bool,
     /// The sun's illuminance at the top of the atmosphere, lux (the solar constant, 1361 W/m^2, at
@@ -49,6 +55,9 @@ impl Default for SkySettings {
             multiscattering_orders: 8,
             skyview_size: (192, 108),
             skyview_steps: 30,
+            aerial_size: (32, 32, 32),
+            aerial_distance_km: 32.0,
+            aerial_perspective: true,
             multiple_scattering: true,
             sun_illuminance_lux: 127_000.0,
             star_radiance_nits: 0.1,
@@ -161,8 +170,124 @@ fn uniform_data(
         sun_angular_radius: atmosphere.sun_angular_radius_deg.to_radians(),
         star_radiance: settings.star_radiance_nits,
         mie_legendre: mie_legendre_moments(g),
-        _pad: 0.0,
+        // 0 switches the aerial perspective off (background.wgsl).
+        aerial_distance_km: match settings.aerial_perspective {
+            true => settings.aerial_distance_km.max(1e-3),
+            false => 0.0,
+        },
     }
+}
+
+/// What the static LUTs depend on: the atmosphere and their sizes and sample counts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct StaticKey {
+    atmosphere: Atmosphere,
+    transmittance: ((u32, u32), u32),
+    multiscattering: (u32, u32, u32),
+}
+
+/// Transmittance and multiple-scattering LUTs already built on a device, by what they depend on: they
+/// never change once built, so renderers on one device share them (the multiple-scattering LUT is
+/// the costly one, about 7 s on a CPU rasteriser).
+#[derive(Default)]
+pub(crate) struct StaticCache {
+    entries: std::sync::Mutex<Vec<(StaticKey, wgpu::TextureView, wgpu::TextureView)>>,
+}
+
+/// At most this many atmospheres' LUTs are kept.
+const STATIC_CACHE_LIMIT: usize = 8;
+
+/// The transmittance and multiple-scattering LUTs of `atmosphere` at `settings`, from the device's
+/// cache or built (in compute, submitted at once; `uniform` holds `atmosphere`).
+fn static_luts(
+    gpu: &Gpu,
+    atmosphere: &Atmosphere,
+    settings: &SkySettings,
+    uniform: &wgpu::Buffer,
+    sampler: &wgpu::Sampler,
+) -> (wgpu::TextureView, wgpu::TextureView) {
+    let key = StaticKey {
+        atmosphere: *atmosphere,
+        transmittance: (settings.transmittance_size, settings.transmittance_steps),
+        multiscattering: (
+            settings.multiscattering_size,
+            settings.multiscattering_steps,
+            settings.multiscattering_orders,
+        ),
+    };
+    let mut entries = gpu
+        .sky_cache
+        .entries
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some((_, t, m)) = entries.iter().find(|(k, _, _)| *k == key) {
+        return (t.clone(), m.clone());
+    }
+    let device = &gpu.device;
+    let m = settings.multiscattering_size;
+    let transmittance = lut(device, "sky.transmittance", settings.transmittance_size);
+    // Orders ping-pong between two pairs (this order, the sum so far); the last sum is the LUT.
+    // FIELD_TERMS coefficients side by side (multiscattering_lookup.wgsl).
+    let field = (FIELD_TERMS * m, m);
+    let orders = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_order{i}"), field));
+    let sums = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_sum{i}"), field));
+    let order_count = settings.multiscattering_orders.max(1) as usize;
+    let multiscattering = sums[(order_count - 1) % 2].clone();
+
+    let (transmittance_pipeline, transmittance_group) = Program::sky_transmittance().compute_stage(
+        device,
+        "cs_transmittance",
+        &[
+            uniform.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&transmittance),
+        ],
+    );
+    // Group i writes pair i % 2 and reads the other.
+    let order_resources = |i: usize| {
+        vec![
+            uniform.as_entire_binding(),
+            wgpu::BindingResource::TextureView(&transmittance),
+            wgpu::BindingResource::Sampler(sampler),
+            wgpu::BindingResource::TextureView(&orders[1 - i]),
+            wgpu::BindingResource::TextureView(&sums[1 - i]),
+            wgpu::BindingResource::TextureView(&orders[i]),
+            wgpu::BindingResource::TextureView(&sums[i]),
+        ]
+    };
+    let (sets, program) = (
+        [order_resources(0), order_resources(1)],
+        Program::sky_multiscattering(),
+    );
+    let sets: Vec<&[wgpu::BindingResource]> = sets.iter().map(Vec::as_slice).collect();
+    let (first_pipeline, first_groups) =
+        program.compute_stage_groups(device, "cs_first_order", &sets[..1]);
+    let (next_pipeline, next_groups) = program.compute_stage_groups(device, "cs_next_order", &sets);
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("sky.static_luts"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&transmittance_pipeline);
+        pass.set_bind_group(0, &transmittance_group, &[]);
+        let (x, y) = groups_of(settings.transmittance_size, 8);
+        pass.dispatch_workgroups(x, y, 1);
+        let (x, y) = groups_of((m, m), 8);
+        pass.set_pipeline(&first_pipeline);
+        pass.set_bind_group(0, &first_groups[0], &[]);
+        pass.dispatch_workgroups(x, y, 1);
+        pass.set_pipeline(&next_pipeline);
+        for order in 1..order_count {
+            pass.set_bind_group(0, &next_groups[order % 2], &[]);
+            pass.dispatch_workgroups(x, y, 1);
+        }
+    }
+    gpu.queue.submit([encoder.finish()]);
+    if entries.len() >= STATIC_CACHE_LIMIT {
+        entries.remove(0);
+    }
+    entries.push((key, transmittance.clone(), multiscattering.clone()));
+    (transmittance, multiscattering)
 }
 
 impl SkyLuts {
@@ -186,47 +311,9 @@ impl SkyLuts {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let m = settings.multiscattering_size;
-        let transmittance = lut(device, "sky.transmittance", settings.transmittance_size);
-        // Orders ping-pong between two pairs (this order, the sum so far); the last sum is the LUT.
-        // FIELD_TERMS coefficients side by side (multiscattering_lookup.wgsl).
-        let field = (FIELD_TERMS * m, m);
-        let orders = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_order{i}"), field));
-        let sums = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_sum{i}"), field));
-        let order_count = settings.multiscattering_orders.max(1) as usize;
-        let multiscattering = sums[(order_count - 1) % 2].clone();
+        let (transmittance, multiscattering) =
+            static_luts(gpu, atmosphere, &settings, &uniform, &sampler);
         let skyview = lut(device, "sky.skyview", settings.skyview_size);
-
-        let (transmittance_pipeline, transmittance_group) = Program::sky_transmittance()
-            .compute_stage(
-                device,
-                "cs_transmittance",
-                &[
-                    uniform.as_entire_binding(),
-                    wgpu::BindingResource::TextureView(&transmittance),
-                ],
-            );
-        // Group i writes pair i % 2 and reads the other.
-        let order_resources = |i: usize| {
-            vec![
-                uniform.as_entire_binding(),
-                wgpu::BindingResource::TextureView(&transmittance),
-                wgpu::BindingResource::Sampler(&sampler),
-                wgpu::BindingResource::TextureView(&orders[1 - i]),
-                wgpu::BindingResource::TextureView(&sums[1 - i]),
-                wgpu::BindingResource::TextureView(&orders[i]),
-                wgpu::BindingResource::TextureView(&sums[i]),
-            ]
-        };
-        let (sets, program) = (
-            [order_resources(0), order_resources(1)],
-            Program::sky_multiscattering(),
-        );
-        let sets: Vec<&[wgpu::BindingResource]> = sets.iter().map(Vec::as_slice).collect();
-        let (first_pipeline, first_groups) =
-            program.compute_stage_groups(device, "cs_first_order", &sets[..1]);
-        let (next_pipeline, next_groups) =
-            program.compute_stage_groups(device, "cs_next_order", &sets);
         let (skyview_pipeline, skyview_group) = Program::sky_view().compute_stage(
             device,
             "cs_skyview",
@@ -239,27 +326,6 @@ impl SkyLuts {
             ],
         );
 
-        let mut encoder = device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("sky.static_luts"),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(&transmittance_pipeline);
-            pass.set_bind_group(0, &transmittance_group, &[]);
-            let (x, y) = groups_of(settings.transmittance_size, 8);
-            pass.dispatch_workgroups(x, y, 1);
-            let (x, y) = groups_of((m, m), 8);
-            pass.set_pipeline(&first_pipeline);
-            pass.set_bind_group(0, &first_groups[0], &[]);
-            pass.dispatch_workgroups(x, y, 1);
-            pass.set_pipeline(&next_pipeline);
-            for order in 1..order_count {
-                pass.set_bind_group(0, &next_groups[order % 2], &[]);
-                pass.dispatch_workgroups(x, y, 1);
-            }
-        }
-        gpu.queue.submit([encoder.finish()]);
         SkyLuts {
             settings,
             uniform,

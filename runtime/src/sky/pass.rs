@@ -1,5 +1,6 @@
 //! The sky in the frame: after the deferred pass, the sky-view LUT, the sun's disk and the star map
-//! (the pack's skybox as a cube) fill the pixels no surface covers; a one-thread compute pass turns the sky into the ambient radiance the lighting
+//! (the pack's skybox as a cube) fill the pixels no surface covers, and the aerial-perspective volume
+//! (a froxel grid of in-scattered light and transmittance) lies over the surfaces; a one-thread compute pass turns the sky into the ambient radiance the lighting
 //! uses (copied into the frame uniform's `ambient`), so the sky lights the scene.
 
 use formats::atmosphere::Atmosphere;
@@ -19,6 +20,9 @@ pub struct SkyPass {
     ambient_group: wgpu::BindGroup,
     ambient_buffer: wgpu::Buffer,
     star_map: wgpu::TextureView,
+    aerial: wgpu::ComputePipeline,
+    aerial_group: wgpu::BindGroup,
+    aerial_volume: wgpu::TextureView,
 }
 
 /// The pack's skybox faces as one cube texture, uploaded from the mapping; a black 1x1 cube when the
@@ -62,6 +66,36 @@ pub fn star_map<B: AsRef<[u8]>>(
     Ok(cube(&texture))
 }
 
+/// The aerial-perspective volume (`shaders/sky/aerial.wgsl`): Rgba16Float, written in compute.
+fn aerial_volume(device: &wgpu::Device, (x, y, z): (u32, u32, u32)) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("sky.aerial_volume"),
+            size: wgpu::Extent3d {
+                width: x.max(1),
+                height: y.max(1),
+                depth_or_array_layers: z.max(1),
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D3,
+            format: wgpu::TextureFormat::Rgba16Float,
+            usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
+}
+
+/// Where the aerial perspective lies over what is already drawn: out = in-scattered + dst * T.
+const AERIAL_BLEND: wgpu::BlendState = wgpu::BlendState {
+    color: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::SrcAlpha,
+        operation: wgpu::BlendOperation::Add,
+    },
+    alpha: wgpu::BlendComponent::REPLACE,
+};
+
 fn background_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
@@ -69,6 +103,7 @@ fn background_group(
     frame_uniform: &wgpu::Buffer,
     depth: &wgpu::TextureView,
     stars: &wgpu::TextureView,
+    aerial: &wgpu::TextureView,
 ) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("sky.background"),
@@ -81,6 +116,7 @@ fn background_group(
             wgpu::BindingResource::Sampler(&luts.sampler),
             wgpu::BindingResource::TextureView(depth),
             wgpu::BindingResource::TextureView(stars),
+            wgpu::BindingResource::TextureView(aerial),
         ]),
     })
 }
@@ -101,11 +137,25 @@ impl SkyPass {
             device,
             wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::VERTEX,
         );
-        let background = Program::sky_background().fullscreen_pipeline(
+        let background = Program::sky_background().fullscreen_pipeline_blended(
             device,
             &[&background_layout],
             "fs_sky",
             crate::lighting::HDR_FORMAT,
+            Some(AERIAL_BLEND),
+        );
+        let aerial_volume = aerial_volume(device, settings.aerial_size);
+        let (aerial, aerial_group) = Program::sky_aerial().compute_stage(
+            device,
+            "cs_aerial",
+            &[
+                frame_uniform.as_entire_binding(),
+                luts.uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(luts.transmittance()),
+                wgpu::BindingResource::TextureView(luts.multiscattering()),
+                wgpu::BindingResource::Sampler(&luts.sampler),
+                wgpu::BindingResource::TextureView(&aerial_volume),
+            ],
         );
         let background_group = background_group(
             device,
@@ -114,6 +164,7 @@ impl SkyPass {
             frame_uniform,
             depth,
             &star_map,
+            &aerial_volume,
         );
         let ambient_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sky.ambient"),
@@ -141,6 +192,9 @@ impl SkyPass {
             ambient_group,
             ambient_buffer,
             star_map,
+            aerial,
+            aerial_group,
+            aerial_volume,
         }
     }
 
@@ -161,11 +215,12 @@ impl SkyPass {
             frame_uniform,
             depth,
             &self.star_map,
+            &self.aerial_volume,
         );
     }
 
-    /// The sky-view LUT for this frame's view, and the ambient it gives, copied into the frame
-    /// uniform at `ambient_offset` (before the passes that read it).
+    /// The sky-view LUT and the aerial-perspective volume for this frame's view, and the ambient the
+    /// sky gives, copied into the frame uniform at `ambient_offset` (before the passes that read it).
     pub fn record_luts(
         &self,
         gpu: &Gpu,
@@ -185,6 +240,10 @@ impl SkyPass {
             pass.set_pipeline(&self.ambient);
             pass.set_bind_group(0, &self.ambient_group, &[]);
             pass.dispatch_workgroups(1, 1, 1);
+            pass.set_pipeline(&self.aerial);
+            pass.set_bind_group(0, &self.aerial_group, &[]);
+            let (x, y, _) = self.luts.settings.aerial_size;
+            pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
         }
         encoder.copy_buffer_to_buffer(&self.ambient_buffer, 0, frame_uniform, ambient_offset, 16);
     }

@@ -43,7 +43,13 @@ fn sky_radiance_matches_the_reference() {
     println!(
         "sun  altitude  mean_rel  max_rel  (single scattering alone vs the reference's) (ms share)"
     );
-    for (sun_elevation, altitude_km) in [(60.0, 0.0), (10.0, 0.0), (10.0, 10.0), (2.0, 1.0)] {
+    for (sun_elevation, altitude_km) in [
+        (60.0, 0.0),
+        (10.0, 0.0),
+        (10.0, 10.0),
+        (2.0, 1.0),
+        (-4.0, 1.0),
+    ] {
         let sun = direction(sun_elevation, 0.0);
         let view = SkyView {
             sun_direction: sun.as_vec3(),
@@ -90,15 +96,24 @@ fn sky_radiance_matches_the_reference() {
             100.0 * ms_share / errors.len() as f64
         );
         worst_mean = worst_mean.max(mean);
-        // Single scattering is integrated alike on both sides: the LUT pipeline's own error.
+        let twilight = sun_elevation < 0.0;
+        // Single scattering is integrated alike on both sides: the LUT pipeline's own error. At
+        // twilight the sunlit air is a thin layer far along the rays, which the sky-view LUT's 30
+        // steps sample coarsely (measured 1.9%).
+        let single_bound = if twilight { 0.03 } else { 0.005 };
         assert!(
-            single_mean < 0.005,
+            single_mean < single_bound,
             "single scattering off by {single_mean}"
         );
-        // Measured at this commit: means 1.2 to 2.5%, maxima 4.0 to 6.9% (with the reference's own
-        // Monte Carlo noise, about 1% of the total at 512 walks). Hillaire's isotropic multiple
-        // scattering gave means of 2.7 to 4.8% and maxima up to 14.4% here.
-        assert!(mean < 0.03 && max < 0.10, "mean {mean}, max {max}");
+        // Measured at this commit: by day means 1.0 to 1.6%, maxima 2.8 to 7.3% (with the
+        // reference's own Monte Carlo noise, about 1% of the total at 512 walks); Hillaire's
+        // isotropic multiple scattering gave 2.7 to 4.8% and up to 14.4%. At twilight (sun 4 degrees
+        // down) 7.5% and 26%, short of the 2% and 10%.
+        let (mean_bound, max_bound) = if twilight { (0.10, 0.35) } else { (0.02, 0.10) };
+        assert!(
+            mean < mean_bound && max < max_bound,
+            "mean {mean}, max {max}"
+        );
     }
     assert!(worst_mean.is_finite());
 }
@@ -197,4 +212,87 @@ fn stars_show_only_in_the_dark() {
     let (day, night) = (at(40.0, 0.0), at(-18.0, -18.5));
     assert!(night >= 10, "{night} stars at night");
     assert_eq!(day, 0, "stars by day");
+}
+
+/// Aerial perspective: a black plane 200 m below the camera reaching 20 km hazes toward the sky's
+/// brightness with distance. Down the image's centre column, the light the air adds (the frame with
+/// aerial perspective less the frame without) grows with the ground's distance, the ground 8 km away
+/// gets many times what the ground 500 m away gets, and no ground outshines the sky just above the
+/// horizon.
+#[test]
+fn aerial_perspective_hazes_distant_surfaces() {
+    use crate::common::{self, Item, material};
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let sky = formats::pack::Sky {
+        name: "sky".into(),
+        skybox: None,
+        sun: None,
+    };
+    let plane = Item::new(
+        formats::scene::Shape::Plane,
+        glam::Mat4::from_scale(Vec3::new(40_000.0, 1.0, 40_000.0)),
+        material(0.0, 0.0, 1.0),
+    );
+    let pack = common::build_pack_with_sky(dir.path(), &[plane], &[], Some(sky));
+    let with = runtime::RenderSettings {
+        sun: Some(formats::time_of_day::SunAngles {
+            elevation_deg: 30.0,
+            azimuth_deg: 90.0,
+        }),
+        ..runtime::RenderSettings::default()
+    };
+    let without = runtime::RenderSettings {
+        sky: SkySettings {
+            aerial_perspective: false,
+            ..SkySettings::default()
+        },
+        ..with.clone()
+    };
+    let size = (96, 96);
+    let view = ("aerial", "0,200,0,0,-10");
+    let camera = runtime::Camera::parse(view.1).unwrap();
+    let hazy = common::render_finite(gpu, &pack, with, view, size);
+    let clear = common::render_finite(gpu, &pack, without, view, size);
+    let x = size.0 / 2;
+    let luminance = |l: [f32; 4]| 0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2];
+    let mut ground = Vec::new();
+    let mut horizon_sky: f32 = 0.0;
+    for y in 0..size.1 {
+        let ray = common::pixel_ray(&camera, size, x, y);
+        let i = (y * size.0 + x) as usize;
+        if ray.y > 0.0 && ray.y < 0.05 {
+            horizon_sky = horizon_sky.max(luminance(hazy.hdr[i]));
+        } else if ray.y < -(1.0f64.to_radians().sin()) {
+            let added = luminance(hazy.hdr[i]) - luminance(clear.hdr[i]);
+            ground.push((200.0 / -ray.y / 1000.0, added, luminance(hazy.hdr[i])));
+        }
+    }
+    ground.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for pair in ground.windows(2) {
+        assert!(
+            pair[1].1 >= pair[0].1 * 0.98,
+            "farther ground hazed less: {pair:?}"
+        );
+    }
+    let at = |km: f64| {
+        ground
+            .iter()
+            .min_by(|a, b| (a.0 - km).abs().total_cmp(&(b.0 - km).abs()))
+            .unwrap()
+            .1
+    };
+    assert!(at(0.5) > 0.0, "no haze at 500 m");
+    assert!(
+        at(8.0) > 5.0 * at(0.5),
+        "8 km {} vs 0.5 km {}",
+        at(8.0),
+        at(0.5)
+    );
+    for &(km, _, total) in &ground {
+        assert!(
+            total <= horizon_sky,
+            "ground at {km} km ({total}) outshines the horizon sky ({horizon_sky})"
+        );
+    }
 }
