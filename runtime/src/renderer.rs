@@ -321,11 +321,8 @@ impl Renderer {
         read_timings: bool,
     ) -> FrameStats {
         let queue = &gpu.queue;
-        queue.write_buffer(
-            &self.frame_uniform,
-            0,
-            bytemuck::bytes_of(&self.frame_data(camera)),
-        );
+        let frame = self.frame_data(camera);
+        queue.write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
         queue.write_buffer(
             &self.objects,
             0,
@@ -351,6 +348,7 @@ impl Renderer {
                 gpu,
                 &mut encoder,
                 &self.sky_view(camera),
+                frame.world_from_clip,
                 &self.frame_uniform,
                 std::mem::offset_of!(frame_data::Frame, ambient) as u64,
                 timer.and_then(|t| t.compute_pass("sky.luts")),

@@ -354,6 +354,11 @@ impl SkyLuts {
             label: Some("sky.skyview"),
             timestamp_writes: timestamps,
         });
+        self.dispatch_skyview(&mut pass);
+    }
+
+    /// Recomputes the sky-view LUT within `pass`.
+    pub fn dispatch_skyview(&self, pass: &mut wgpu::ComputePass<'_>) {
         pass.set_pipeline(&self.skyview_pipeline);
         pass.set_bind_group(0, &self.skyview_group, &[]);
         let (x, y) = groups_of(self.settings.skyview_size, 8);

@@ -23,6 +23,9 @@ pub struct SkyPass {
     aerial: wgpu::ComputePipeline,
     aerial_group: wgpu::BindGroup,
     aerial_volume: wgpu::TextureView,
+    /// What the view-dependent LUTs were last computed for (the view and the camera's
+    /// world-from-clip matrix): while it holds, they are not recomputed.
+    computed_for: std::cell::Cell<Option<(SkyView, [[f32; 4]; 4])>>,
 }
 
 /// The pack's skybox faces as one cube texture, uploaded from the mapping; a black 1x1 cube when the
@@ -195,6 +198,7 @@ impl SkyPass {
             aerial,
             aerial_group,
             aerial_volume,
+            computed_for: std::cell::Cell::new(None),
         }
     }
 
@@ -219,31 +223,43 @@ impl SkyPass {
         );
     }
 
-    /// The sky-view LUT and the aerial-perspective volume for this frame's view, and the ambient the
-    /// sky gives, copied into the frame uniform at `ambient_offset` (before the passes that read it).
+    /// The sky-view LUT and the aerial-perspective volume for this frame's view (`world_from_clip` is
+    /// the frame's camera), and the ambient the sky gives, copied into the frame uniform at
+    /// `ambient_offset` (before the passes that read it). When neither the view nor the camera moved
+    /// since the last call, only the copy is recorded.
+    #[allow(clippy::too_many_arguments)]
     pub fn record_luts(
         &self,
         gpu: &Gpu,
         encoder: &mut wgpu::CommandEncoder,
         view: &SkyView,
+        world_from_clip: [[f32; 4]; 4],
         frame_uniform: &wgpu::Buffer,
         ambient_offset: u64,
         timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
     ) {
-        self.luts.set_view(&gpu.queue, &self.atmosphere, view);
-        self.luts.record_skyview(encoder, timestamps);
+        let key = (*view, world_from_clip);
+        let stale = self.computed_for.get() != Some(key);
+        if stale {
+            self.computed_for.set(Some(key));
+            self.luts.set_view(&gpu.queue, &self.atmosphere, view);
+        }
         {
+            // Recorded even when nothing is stale, so a timer's queries are always written.
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("sky.ambient"),
-                timestamp_writes: None,
+                label: Some("sky.view_luts"),
+                timestamp_writes: timestamps,
             });
-            pass.set_pipeline(&self.ambient);
-            pass.set_bind_group(0, &self.ambient_group, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
-            pass.set_pipeline(&self.aerial);
-            pass.set_bind_group(0, &self.aerial_group, &[]);
-            let (x, y, _) = self.luts.settings.aerial_size;
-            pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
+            if stale {
+                self.luts.dispatch_skyview(&mut pass);
+                pass.set_pipeline(&self.ambient);
+                pass.set_bind_group(0, &self.ambient_group, &[]);
+                pass.dispatch_workgroups(1, 1, 1);
+                pass.set_pipeline(&self.aerial);
+                pass.set_bind_group(0, &self.aerial_group, &[]);
+                let (x, y, _) = self.luts.settings.aerial_size;
+                pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
+            }
         }
         encoder.copy_buffer_to_buffer(&self.ambient_buffer, 0, frame_uniform, ambient_offset, 16);
     }

@@ -296,3 +296,53 @@ fn aerial_perspective_hazes_distant_surfaces() {
         );
     }
 }
+
+/// The sky-view LUT and the aerial-perspective volume are recomputed only when the view or the camera
+/// moves: a renderer that rendered the sun at 30 degrees and then moves it to 5 draws exactly what a
+/// fresh renderer with the sun at 5 draws, and a second frame with nothing moved draws the same.
+#[test]
+fn view_luts_follow_the_sun_and_camera() {
+    use crate::common::{self, Item, material};
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let sky = formats::pack::Sky {
+        name: "sky".into(),
+        skybox: None,
+        sun: None,
+    };
+    let ball = Item::new(
+        formats::scene::Shape::Sphere,
+        glam::Mat4::IDENTITY,
+        material(0.8, 0.0, 0.5),
+    );
+    let pack = common::build_pack_with_sky(dir.path(), &[ball], &[], Some(sky));
+    let at = |elevation_deg| formats::time_of_day::SunAngles {
+        elevation_deg,
+        azimuth_deg: 150.0,
+    };
+    let settings = |elevation| runtime::RenderSettings {
+        sun: Some(at(elevation)),
+        ..runtime::RenderSettings::default()
+    };
+    let size = (64, 36);
+    let (near, far) = (
+        runtime::Camera::parse("0,1,4,0,5").unwrap(),
+        runtime::Camera::parse("0,1,6,20,5").unwrap(),
+    );
+    let mut renderer = runtime::Renderer::new(
+        gpu,
+        &pack,
+        settings(30.0),
+        runtime::headless::OUTPUT_FORMAT,
+        size,
+    )
+    .unwrap();
+    let first = runtime::headless::render(gpu, &mut renderer, &near, 1).hdr;
+    let again = runtime::headless::render(gpu, &mut renderer, &near, 1).hdr;
+    assert_eq!(first, again, "a frame with nothing moved differs");
+    renderer.set_sun(at(5.0));
+    let moved = runtime::headless::render(gpu, &mut renderer, &far, 1).hdr;
+    let fresh = common::render(gpu, &pack, settings(5.0), &far, size).hdr;
+    assert_ne!(first, moved);
+    assert_eq!(moved, fresh, "the moved sun or camera left stale LUTs");
+}
