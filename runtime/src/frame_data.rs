@@ -19,7 +19,8 @@ pub struct DirectionalLight {
 pub struct Frame {
     pub clip_from_world: [[f32; 4]; 4],
     pub world_from_clip: [[f32; 4]; 4],
-    pub ambient: [f32; 4],
+    /// Ambient radiance as 9 spherical-harmonic coefficients (RGB, w unused).
+    pub ambient: [[f32; 4]; 9],
     pub viewport: [f32; 4],
     pub exposure: f32,
     pub directional_count: u32,
@@ -28,7 +29,7 @@ pub struct Frame {
     pub lobes: u32,
     pub directional: [DirectionalLight; MAX_DIRECTIONAL_LIGHTS],
 }
-const _: () = assert!(std::mem::size_of::<Frame>() == 304);
+const _: () = assert!(std::mem::size_of::<Frame>() == 432);
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]

@@ -144,8 +144,12 @@ pub const SKY_AMBIENT: GroupLayout = GroupLayout {
     bindings: &[
         binding("sky", Resource::Uniform("Sky")),
         binding("skyview_lut", Resource::Texture),
+        binding("transmittance_lut", Resource::Texture),
         binding("lut_sampler", Resource::Sampler),
-        binding("sky_ambient", Resource::StorageReadWrite("vec4<f32>")),
+        binding(
+            "sky_ambient",
+            Resource::StorageReadWrite("array<vec4<f32>, 9>"),
+        ),
     ],
 };
 pub const SKY_PROBE: GroupLayout = GroupLayout {
@@ -302,6 +306,7 @@ macro_rules! shader_file {
 }
 
 const FRAME_WGSL: (&str, &str) = shader_file!("common/frame.wgsl");
+const SH_WGSL: (&str, &str) = shader_file!("common/sh.wgsl");
 const OCTAHEDRAL: (&str, &str) = shader_file!("common/octahedral.wgsl");
 const BRDF: (&str, &str) = shader_file!("common/brdf.wgsl");
 const FULLSCREEN: (&str, &str) = shader_file!("common/fullscreen.wgsl");
@@ -341,7 +346,14 @@ impl Program {
     pub fn gbuffer() -> Self {
         Program {
             label: "gbuffer",
-            files: vec![FRAME_WGSL, OCTAHEDRAL, BRDF, MATERIAL_WGSL, GBUFFER_WGSL],
+            files: vec![
+                SH_WGSL,
+                FRAME_WGSL,
+                OCTAHEDRAL,
+                BRDF,
+                MATERIAL_WGSL,
+                GBUFFER_WGSL,
+            ],
             groups: vec![FRAME, MATERIAL],
         }
     }
@@ -358,7 +370,7 @@ impl Program {
         Program {
             label: "lighting.deferred",
             files: vec![
-                FRAME_WGSL, OCTAHEDRAL, BRDF, FULLSCREEN, SHADE, lights, DEFERRED,
+                SH_WGSL, FRAME_WGSL, OCTAHEDRAL, BRDF, FULLSCREEN, SHADE, lights, DEFERRED,
             ],
             groups: vec![frame, GBUFFER],
         }
@@ -369,6 +381,7 @@ impl Program {
         Program {
             label: "lighting.forward",
             files: vec![
+                SH_WGSL,
                 FRAME_WGSL,
                 OCTAHEDRAL,
                 BRDF,
@@ -429,6 +442,7 @@ impl Program {
         Program {
             label: "sky.aerial",
             files: vec![
+                SH_WGSL,
                 FRAME_WGSL,
                 ATMOSPHERE,
                 SKY_LOOKUP,
@@ -454,6 +468,7 @@ impl Program {
         Program {
             label: "sky.background",
             files: vec![
+                SH_WGSL,
                 FRAME_WGSL,
                 FULLSCREEN,
                 ATMOSPHERE,
@@ -471,7 +486,14 @@ impl Program {
     pub fn sky_ambient() -> Self {
         Program {
             label: "sky.ambient",
-            files: vec![ATMOSPHERE, SKYVIEW_MAP, SKYVIEW_LOOKUP, SKY_AMBIENT_WGSL],
+            files: vec![
+                SH_WGSL,
+                ATMOSPHERE,
+                SKY_LOOKUP,
+                SKYVIEW_MAP,
+                SKYVIEW_LOOKUP,
+                SKY_AMBIENT_WGSL,
+            ],
             groups: vec![SKY_AMBIENT],
         }
     }

@@ -14,8 +14,9 @@ struct Frame {
     clip_from_world: mat4x4<f32>,
     /// The inverse of `clip_from_world`.
     world_from_clip: mat4x4<f32>,
-    /// Uniform ambient radiance, nits, RGB (w unused).
-    ambient: vec4<f32>,
+    /// Ambient radiance around the camera as order-2 real spherical harmonics (9 coefficients, nits,
+    /// RGB; w unused): the sky's, or a uniform one without a sky.
+    ambient: array<vec4<f32>, 9>,
     /// Target size in pixels (xy) and its reciprocal (zw).
     viewport: vec4<f32>,
     /// Scale from nits to the values stored in the HDR target (pre-exposure): 1 / (1.2 * 2^EV100).
@@ -25,6 +26,19 @@ struct Frame {
     /// Which reflection lobes are shaded: `LOBE_DIFFUSE | LOBE_SPECULAR` normally, one alone for a debug view.
     lobes: u32,
     directional: array<DirectionalLight, 4>,
+}
+
+/// Irradiance from the frame's ambient on a surface facing unit `n`, over pi: the radiance a white
+/// Lambertian surface returns (Ramamoorthi and Hanrahan's clamped-cosine convolution, per band:
+/// pi, 2 pi / 3, pi / 4). A uniform ambient of L gives L.
+fn ambient_irradiance(n: vec3<f32>) -> vec3<f32> {
+    let y = sh_basis(n);
+    let band = array<f32, 9>(1.0, 2.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0, 0.25, 0.25, 0.25, 0.25, 0.25);
+    var e = vec3<f32>(0.0);
+    for (var k = 0u; k < 9u; k += 1u) {
+        e += frame.ambient[k].rgb * (band[k] * y[k]);
+    }
+    return max(e, vec3<f32>(0.0));
 }
 
 struct Object {

@@ -13,7 +13,8 @@ fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     let depth = textureLoad(gbuffer_depth, pixel, 0);
     if depth <= 0.0 {
         // Nothing drawn: the background is the ambient radiance until the sky arrives.
-        return vec4<f32>(min(frame.ambient.rgb * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
+        let radiance = frame.ambient[0].rgb * 0.282095;
+        return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
     }
     let position = reconstruct(coord.xy, depth);
     var s: Surface;

@@ -10,7 +10,7 @@ fn weigh(l: Lobes) -> vec3<f32> {
 /// Radiance leaving `s` at camera-relative `position` towards the camera (`v`, unit, pointing away from
 /// the surface).
 fn shade(s: Surface, position: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
-    var radiance = weigh(ambient(s, v, frame.ambient.rgb));
+    var radiance = weigh(ambient(s, v));
     for (var i = 0u; i < min(frame.directional_count, 4u); i++) {
         let light = frame.directional[i];
         radiance += weigh(brdf_cos(s, v, light.to_light.xyz)) * light.illuminance.rgb;

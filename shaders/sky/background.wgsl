@@ -31,13 +31,13 @@ fn stars(origin: vec3<f32>, view: vec3<f32>) -> vec3<f32> {
 }
 
 // The planet's Lambertian ground where no geometry covers it, lit by the sun and by the sky's ambient
-// (frame.ambient, the sky's light on an upward surface), seen through the air in between.
+// (the frame's ambient on an upward surface), seen through the air in between.
 fn planet_ground(origin: vec3<f32>, view: vec3<f32>, t: f32) -> vec3<f32> {
     let g = origin + view * t;
     let n = normalize(g);
     let sun = sky.sun_illuminance * max(dot(n, sky.sun_direction), 0.0) / PI
         * transmittance_to_space(g + n * GROUND_OFFSET_KM, sky.sun_direction);
-    let lit = sky.ground_albedo * (sun + frame.ambient.rgb);
+    let lit = sky.ground_albedo * (sun + ambient_irradiance(vec3<f32>(0.0, 1.0, 0.0)));
     // T(origin -> g) from two transmittances to space along the reversed ray.
     let up = -view;
     let through = transmittance_to_space(g + n * GROUND_OFFSET_KM, up)

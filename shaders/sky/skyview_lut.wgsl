@@ -21,22 +21,44 @@ fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) 
     let phase_r = rayleigh_phase(mu);
     let phase_m = mie_phase(mu, sky.mie_g);
     let shadow = planet_shadow(start, dir, sun);
-    var transmittance = vec3<f32>(1.0);
-    var radiance = vec3<f32>(0.0);
-    // Steps grow quadratically with distance: fine near the observer, where the air is densest.
-    var t0 = 0.0;
+    var march: March;
+    march.transmittance = vec3<f32>(1.0);
+    march.radiance = vec3<f32>(0.0);
+    let exit = shadow.y;
+    if shadow.x <= 0.0 && exit > 0.0 && exit < t_end && steps >= 4u {
+        // Twilight: the ray starts in the planet's shadow and leaves it. The sunlit air past the exit
+        // gets half the steps, so its thin layer is not left to a few long ones.
+        let half = steps / 2u;
+        march_span(&march, start, dir, 0.0, exit, half, sun, shadow, phase_r, phase_m);
+        march_span(&march, start, dir, exit, t_end, steps - half, sun, shadow, phase_r, phase_m);
+    } else {
+        march_span(&march, start, dir, 0.0, t_end, steps, sun, shadow, phase_r, phase_m);
+    }
+    return march.radiance;
+}
+
+struct March {
+    transmittance: vec3<f32>,
+    radiance: vec3<f32>,
+}
+
+// Marches [t_from, t_to] of the ray from `start` in `steps` steps that grow quadratically from
+// t_from (fine where the span begins: near the observer, where the air is densest, or at the
+// shadow's exit), adding to `march`.
+fn march_span(march: ptr<function, March>, start: vec3<f32>, dir: vec3<f32>, t_from: f32, t_to: f32,
+    steps: u32, sun: vec3<f32>, shadow: vec2<f32>, phase_r: f32, phase_m: f32) {
+    var t0 = t_from;
     for (var i = 0u; i < steps; i += 1u) {
         let s = (f32(i) + 1.0) / f32(steps);
-        let t1 = t_end * s * s;
+        let t1 = t_from + (t_to - t_from) * s * s;
         let dt = t1 - t0;
         let q = start + dir * (t0 + 0.5 * dt);
         let m = medium_at(length(q));
         let source = in_scattering(start, dir, t0, t1, sun, m, shadow, phase_r, phase_m);
-        radiance += transmittance * source * step_length(m.extinction, dt);
-        transmittance *= exp(-m.extinction * dt);
+        (*march).radiance += (*march).transmittance * source * step_length(m.extinction, dt);
+        (*march).transmittance *= exp(-m.extinction * dt);
         t0 = t1;
     }
-    return radiance;
 }
 
 @compute @workgroup_size(8, 8)

@@ -1,7 +1,8 @@
 //! The sky in the frame: after the deferred pass, the sky-view LUT, the sun's disk and the star map
 //! (the pack's skybox as a cube) fill the pixels no surface covers, and the aerial-perspective volume
-//! (a froxel grid of in-scattered light and transmittance) lies over the surfaces; a one-thread compute pass turns the sky into the ambient radiance the lighting
-//! uses (copied into the frame uniform's `ambient`), so the sky lights the scene.
+//! (a froxel grid of in-scattered light and transmittance) lies over the surfaces; a one-thread compute pass turns the sky (and the ground below the horizon) into
+//! the spherical harmonics of the ambient radiance the lighting uses (copied into the frame uniform's
+//! `ambient`), so the sky lights the scene.
 
 use formats::atmosphere::Atmosphere;
 use formats::pack::Pack;
@@ -89,6 +90,9 @@ fn aerial_volume(device: &wgpu::Device, (x, y, z): (u32, u32, u32)) -> wgpu::Tex
         .create_view(&Default::default())
 }
 
+/// The frame's ambient: 9 spherical-harmonic coefficients of vec4.
+const AMBIENT_BYTES: u64 = 9 * 16;
+
 /// Where the aerial perspective lies over what is already drawn: out = in-scattered + dst * T.
 const AERIAL_BLEND: wgpu::BlendState = wgpu::BlendState {
     color: wgpu::BlendComponent {
@@ -171,7 +175,7 @@ impl SkyPass {
         );
         let ambient_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sky.ambient"),
-            size: 16,
+            size: AMBIENT_BYTES,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
@@ -181,6 +185,7 @@ impl SkyPass {
             &[
                 luts.uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&luts.skyview),
+                wgpu::BindingResource::TextureView(luts.transmittance()),
                 wgpu::BindingResource::Sampler(&luts.sampler),
                 ambient_buffer.as_entire_binding(),
             ],
@@ -261,7 +266,13 @@ impl SkyPass {
                 pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
             }
         }
-        encoder.copy_buffer_to_buffer(&self.ambient_buffer, 0, frame_uniform, ambient_offset, 16);
+        encoder.copy_buffer_to_buffer(
+            &self.ambient_buffer,
+            0,
+            frame_uniform,
+            ambient_offset,
+            AMBIENT_BYTES,
+        );
     }
 
     /// The sky behind the scene, into `hdr` (loaded, not cleared).

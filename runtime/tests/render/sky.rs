@@ -346,3 +346,89 @@ fn view_luts_follow_the_sun_and_camera() {
     assert_ne!(first, moved);
     assert_eq!(moved, fresh, "the moved sun or camera left stale LUTs");
 }
+
+/// The sky's ambient is directional (spherical harmonics of the sky and the ground below it): with the
+/// sun just set, so only the sky lights the scene, a white floor seen from above returns the sky's
+/// irradiance on it (the cosine integral of the sky-view LUT over the upper hemisphere, as probed) and
+/// a white ceiling seen from below returns about the ground's share, the albedo's 0.3 of it.
+#[test]
+fn ambient_follows_the_sky_and_the_ground() {
+    use crate::common::{self, Item, material};
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let sky = formats::pack::Sky {
+        name: "sky".into(),
+        skybox: None,
+        sun: None,
+    };
+    let floor = Item::new(
+        formats::scene::Shape::Plane,
+        glam::Mat4::from_scale(Vec3::splat(20.0)),
+        material(1.0, 0.0, 1.0),
+    );
+    let ceiling = Item::new(
+        formats::scene::Shape::Plane,
+        glam::Mat4::from_translation(Vec3::new(0.0, 3.0, 0.0))
+            * glam::Mat4::from_rotation_x(std::f32::consts::PI)
+            * glam::Mat4::from_scale(Vec3::splat(20.0)),
+        material(1.0, 0.0, 1.0),
+    );
+    let pack = common::build_pack_with_sky(dir.path(), &[floor, ceiling], &[], Some(sky));
+    let sun = formats::time_of_day::SunAngles {
+        elevation_deg: -1.0,
+        azimuth_deg: 120.0,
+    };
+    let settings = runtime::RenderSettings {
+        sun: Some(sun),
+        lobes: runtime::settings::Lobes::DiffuseOnly,
+        ..common::unit_exposure(0.0)
+    };
+    let size = (32, 32);
+    let centre = |view: &str| {
+        let frame = common::render_finite(gpu, &pack, settings.clone(), ("ambient", view), size);
+        let l = frame.hdr[((size.1 / 2) * size.0 + size.0 / 2) as usize];
+        Vec3::new(l[0], l[1], l[2])
+    };
+    let floor_light = centre("0,1.5,0,0,-89.9");
+    let ceiling_light = centre("0,1.5,0,0,89.9");
+
+    // The sky's irradiance on a floor, over pi, from the sky the renderer draws.
+    let atmosphere = formats::atmosphere::Atmosphere::default();
+    let view = SkyView {
+        sun_direction: sun.toward_sun(),
+        altitude_km: 0.0015,
+    };
+    let luts = SkyLuts::new(gpu, &atmosphere, SkySettings::default(), &view);
+    let (rings, sectors) = (24, 48);
+    let mut directions = Vec::new();
+    for i in 0..rings {
+        let c = 1.0 - (i as f32 + 0.5) / rings as f32;
+        for j in 0..sectors {
+            let phi = (j as f32 + 0.5) / sectors as f32 * std::f32::consts::TAU;
+            let s = (1.0 - c * c).sqrt();
+            directions.push(Vec3::new(phi.cos() * s, c, phi.sin() * s));
+        }
+    }
+    let cell = std::f32::consts::TAU / (rings * sectors) as f32;
+    let irradiance: Vec3 = luts
+        .probe(gpu, &directions)
+        .iter()
+        .zip(&directions)
+        .map(|(l, d)| *l * d.y * cell)
+        .sum();
+    let expected = irradiance * SkySettings::default().sun_illuminance_lux / std::f32::consts::PI;
+    println!("floor {floor_light}, ceiling {ceiling_light}, sky irradiance / pi {expected}");
+    // The diffuse lobe keeps 1 - F of the light (a few % go to the specular lobe at F0 0.04), and
+    // order-2 harmonics hold a twilight sky's irradiance to a few % (its bright horizon over a dark
+    // ground is the hard case): measured 0.98 to 1.05 per channel.
+    let floor_ratio = floor_light / expected;
+    assert!(
+        floor_ratio.min_element() > 0.9 && floor_ratio.max_element() < 1.1,
+        "floor {floor_light} against {expected}"
+    );
+    let ceiling_ratio = ceiling_light.element_sum() / floor_light.element_sum();
+    assert!(
+        (0.25..0.45).contains(&ceiling_ratio),
+        "ceiling over floor {ceiling_ratio}"
+    );
+}
