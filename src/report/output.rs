@@ -61,7 +61,8 @@ pub fn write(dir: &Path, sections: &[Section], adapter: &str, quick: bool) -> Re
     Ok(())
 }
 
-/// Error (%) against GPU time (wall time without timestamps), one labelled point per setting.
+/// Error (%, on a log axis: the settings that matter and the ones switched off differ by orders of
+/// magnitude) against GPU time (wall time without timestamps), one labelled point per setting.
 fn plot_section(path: &Path, section: &Section) -> Result<()> {
     use plotters::prelude::*;
     let font = register_font();
@@ -73,7 +74,14 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
         .filter(|(t, e, _)| t.is_finite() && e.is_finite())
         .collect();
     let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.15 + 1e-6;
-    let y_max = points.iter().map(|p| p.1).fold(0.0, f64::max) * 1.15 + 1e-6;
+    let y_max = points.iter().map(|p| p.1).fold(0.0, f64::max).max(1e-3) * 1.6;
+    let y_min = points
+        .iter()
+        .map(|p| p.1)
+        .filter(|&e| e > 0.0)
+        .fold(f64::INFINITY, f64::min)
+        .min(y_max / 2.0)
+        * 0.6;
     let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
     let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
@@ -85,7 +93,7 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
                 ("sans-serif", 22),
             );
         }
-        let mut chart = builder.build_cartesian_2d(0.0..x_max, 0.0..y_max)?;
+        let mut chart = builder.build_cartesian_2d(0.0..x_max, (y_min..y_max).log_scale())?;
         let mut mesh = chart.configure_mesh();
         if font {
             mesh.x_desc("GPU time per frame (ms)").y_desc("error (%)");
@@ -96,16 +104,17 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
         chart.draw_series(
             points
                 .iter()
-                .map(|&(x, y, _)| Circle::new((x, y), 5, BLUE.filled())),
+                .map(|&(x, y, _)| Circle::new((x, y.max(y_min)), 5, BLUE.filled())),
         )?;
         if font {
-            // Labels to the right of their points, staggered so neighbours do not overprint.
-            let dy = y_max / 28.0;
+            // Labels to the right of their points, staggered (by factors, on the log axis) so
+            // neighbours do not overprint.
+            let step = (y_max / y_min).powf(1.0 / 28.0);
             chart.draw_series(points.iter().enumerate().map(|(i, &(x, y, label))| {
-                let offset = (i % 3) as f64 * dy;
+                let offset = step.powf((i % 3) as f64 + 0.5);
                 Text::new(
                     label.to_string(),
-                    (x + x_max * 0.01, y + offset + dy * 0.5),
+                    (x + x_max * 0.01, y.max(y_min) * offset),
                     ("sans-serif", 14).into_font(),
                 )
             }))?;

@@ -34,7 +34,17 @@ struct Plan {
     paths: usize,
 }
 
+/// Twilight skies are lit by a thin sunlit layer few walks reach: they get this many times the walks.
+const TWILIGHT_PATHS: usize = 3;
+
 impl Plan {
+    fn paths_at(&self, sun_elevation_deg: f64) -> usize {
+        match sun_elevation_deg < 0.0 {
+            true => self.paths * TWILIGHT_PATHS,
+            false => self.paths,
+        }
+    }
+
     fn directions_at(&self, altitude_km: f64) -> &[DVec3] {
         match altitude_km < 0.1 {
             true => &self.sky_directions,
@@ -243,8 +253,14 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
             let (sun, altitude) = cases[c];
             let seed = (c * 100_000 + d) as u64;
             let view = plan.directions_at(altitude)[d];
-            sky.radiance(altitude, view, direction(sun, 0.0), plan.paths, seed)
-                .total()
+            sky.radiance(
+                altitude,
+                view,
+                direction(sun, 0.0),
+                plan.paths_at(sun),
+                seed,
+            )
+            .total()
         })
         .collect();
     // Per case, in direction order.
@@ -332,8 +348,10 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
             error,
             metric: "mean_rel_radiance",
             reference: format!(
-                "reference::sky (f64; {} path-traced walks per direction for multiple scattering)",
-                plan.paths
+                "reference::sky (f64; {} path-traced walks per direction for multiple scattering, \
+                 {} with the sun below the horizon)",
+                plan.paths,
+                plan.paths * TWILIGHT_PATHS
             ),
             details,
         });
@@ -353,7 +371,7 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
     );
     Ok(Section {
         technique: "sky",
-        title: "Sky (Hillaire 2020)",
+        title: "Sky (after Hillaire 2020)",
         intro,
         rows,
         tables: vec![table],
