@@ -97,31 +97,34 @@ fn grid_size() -> vec2<u32> {
     return vec2<u32>(size.x / FIELD_TERMS, size.y);
 }
 
-@compute @workgroup_size(8, 8)
-fn cs_first_order(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = grid_size();
-    if any(id.xy >= size) {
-        return;
-    }
-    let field = field_of_order(id.xy, size, 1u);
+// Writes the field of order `order` at texel `id` into `order_out`, and the sum of orders 1 to `order`
+// (the previous sum plus it) into `sum_out`.
+fn write_order(id: vec2<u32>, size: vec2<u32>, order: u32) {
+    let field = field_of_order(id, size, order);
     for (var k = 0u; k < FIELD_TERMS; k += 1u) {
-        let texel = id.xy + vec2<u32>(k * size.x, 0u);
+        let texel = id + vec2<u32>(k * size.x, 0u);
+        var sum = field.c[k];
+        if order > 1u {
+            sum += textureLoad(previous_sum, texel, 0).rgb;
+        }
         textureStore(order_out, texel, vec4<f32>(field.c[k], 1.0));
-        textureStore(sum_out, texel, vec4<f32>(field.c[k], 1.0));
+        textureStore(sum_out, texel, vec4<f32>(sum, 1.0));
     }
 }
 
 @compute @workgroup_size(8, 8)
+fn cs_first_order(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = grid_size();
+    if all(id.xy < size) {
+        write_order(id.xy, size, 1u);
+    }
+}
+
+// Any order after the first (the field marched is `previous_order`'s).
+@compute @workgroup_size(8, 8)
 fn cs_next_order(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = grid_size();
-    if any(id.xy >= size) {
-        return;
-    }
-    let field = field_of_order(id.xy, size, 2u);
-    for (var k = 0u; k < FIELD_TERMS; k += 1u) {
-        let texel = id.xy + vec2<u32>(k * size.x, 0u);
-        let sum = textureLoad(previous_sum, texel, 0).rgb + field.c[k];
-        textureStore(order_out, texel, vec4<f32>(field.c[k], 1.0));
-        textureStore(sum_out, texel, vec4<f32>(sum, 1.0));
+    if all(id.xy < size) {
+        write_order(id.xy, size, 2u);
     }
 }

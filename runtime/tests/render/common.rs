@@ -118,6 +118,15 @@ pub fn build_pack_with_sky(
     Pack::open(&path).unwrap()
 }
 
+/// A sky file's pack entry with no star map and the sun left to the scene (or the settings).
+pub fn plain_sky() -> formats::pack::Sky {
+    formats::pack::Sky {
+        name: "sky".into(),
+        skybox: None,
+        sun: None,
+    }
+}
+
 /// A plain material: base colour, metallic and roughness factors, no textures.
 pub fn material(base: f32, metallic: f32, roughness: f32) -> Material {
     Material {

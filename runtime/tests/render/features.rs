@@ -44,11 +44,7 @@ fn features_follow_the_pack() {
     );
 
     // A sky brings its passes (and a sun) even without a directional light; without one, nothing.
-    let sky = formats::pack::Sky {
-        name: "sky".into(),
-        skybox: None,
-        sun: None,
-    };
+    let sky = common::plain_sky();
     let with_sky = common::build_pack_with_sky(dir.path(), &[sphere()], &[], Some(sky));
     assert_eq!(
         features(&with_sky),

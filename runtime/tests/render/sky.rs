@@ -4,6 +4,8 @@
 use glam::{DVec3, Vec3};
 use runtime::sky::{SkyLuts, SkySettings, SkyView};
 
+use crate::common::{self, Item, material};
+
 /// A unit vector at `elevation` above the horizon and `azimuth` (0 toward -Z, 90 toward -X).
 fn direction(elevation_deg: f64, azimuth_deg: f64) -> DVec3 {
     let (e, a) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
@@ -221,14 +223,9 @@ fn stars_show_only_in_the_dark() {
 /// horizon.
 #[test]
 fn aerial_perspective_hazes_distant_surfaces() {
-    use crate::common::{self, Item, material};
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let sky = formats::pack::Sky {
-        name: "sky".into(),
-        skybox: None,
-        sun: None,
-    };
+    let sky = common::plain_sky();
     let plane = Item::new(
         formats::scene::Shape::Plane,
         glam::Mat4::from_scale(Vec3::new(40_000.0, 1.0, 40_000.0)),
@@ -302,14 +299,9 @@ fn aerial_perspective_hazes_distant_surfaces() {
 /// fresh renderer with the sun at 5 draws, and a second frame with nothing moved draws the same.
 #[test]
 fn view_luts_follow_the_sun_and_camera() {
-    use crate::common::{self, Item, material};
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let sky = formats::pack::Sky {
-        name: "sky".into(),
-        skybox: None,
-        sun: None,
-    };
+    let sky = common::plain_sky();
     let ball = Item::new(
         formats::scene::Shape::Sphere,
         glam::Mat4::IDENTITY,
@@ -353,14 +345,9 @@ fn view_luts_follow_the_sun_and_camera() {
 /// a white ceiling seen from below returns about the ground's share, the albedo's 0.3 of it.
 #[test]
 fn ambient_follows_the_sky_and_the_ground() {
-    use crate::common::{self, Item, material};
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let sky = formats::pack::Sky {
-        name: "sky".into(),
-        skybox: None,
-        sun: None,
-    };
+    let sky = common::plain_sky();
     let floor = Item::new(
         formats::scene::Shape::Plane,
         glam::Mat4::from_scale(Vec3::splat(20.0)),

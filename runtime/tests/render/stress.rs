@@ -33,11 +33,7 @@ fn demo_hdr_stays_finite_in_stress_views() {
 fn skies_stay_finite_at_the_extremes() {
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let sky = formats::pack::Sky {
-        name: "sky".into(),
-        skybox: None,
-        sun: None,
-    };
+    let sky = common::plain_sky();
     let ball = Item::new(Shape::Sphere, Mat4::IDENTITY, material(0.8, 0.0, 0.5));
     let pack = common::build_pack_with_sky(dir.path(), &[ball], &[], Some(sky));
     let cameras = [
