@@ -5,8 +5,8 @@
 // own transfer, Psi = L_2 / (1 - f_ms). Against the f64 reference that is 10-20% high by day (the
 // ground's share) and twofold at twilight, where the light reaching the dark low air comes from the
 // sunlit air above. Here the orders are propagated instead, one dispatch each: order 1 marches the
-// sun's single scattering (true phase for Rayleigh, Mie's narrow lobe spread isotropically, the
-// sunlit ground) along 64 directions; order n + 1 marches the same directions through order n's field,
+// sun's single scattering (true phase for Rayleigh, Mie's lobe cut to the field's bands, the sunlit
+// ground) along 128 directions; order n + 1 marches the same directions through order n's field,
 // read back at each sample's own altitude and sun angle and scattered by its phase functions, and the
 // ground reflects the irradiance order n puts on it. `sum_out` holds the orders so far.
 

@@ -1,10 +1,13 @@
-//! The sky after Hillaire 2020: compute passes fill a transmittance LUT (once per atmosphere), a
-//! multiple-scattering LUT (once per atmosphere) and a sky-view LUT (when the sun or the observer's
-//! altitude moves), all Rgba16Float, per unit of solar irradiance at the top of the atmosphere.
-//! The atmosphere is `formats::atmosphere` (kilometres); `SkySettings` holds LUT sizes and sample counts.
+//! The sky after Hillaire 2020: compute passes fill a transmittance LUT and a multiple-scattering LUT
+//! (once per atmosphere, cached per device; the latter holds the multiply scattered light's field as
+//! spherical harmonics, see `shaders/sky/multiscattering.wgsl`) and a sky-view LUT (when the sun or
+//! the observer's altitude moves), all Rgba16Float, per unit of solar irradiance at the top of the
+//! atmosphere. The atmosphere is `formats::atmosphere` (kilometres); `SkySettings` holds LUT sizes and
+//! sample counts.
 //!
 //! The shaders are `shaders/sky/`: `atmosphere.wgsl` (medium, phase functions, LUT mappings),
-//! `lookup.wgsl` (reading transmittance and multiple scattering), one file per LUT, and `probe.wgsl`,
+//! `lookup.wgsl` (reading transmittance), `multiscattering_lookup.wgsl` (reading the field),
+//! `in_scattering.wgsl` (what the air sends toward a viewer), one file per LUT, and `probe.wgsl`,
 //! which reads the sky-view LUT for a list of directions exactly as the sky is drawn, so tests and the
 //! report measure what ships.
 
@@ -18,7 +21,8 @@ use crate::shaders::Program;
 mod pass;
 pub use pass::{SkyPass, star_map};
 
-/// LUT sizes and sample counts (the defaults are Hillaire's, and the original's).
+/// LUT sizes and sample counts (transmittance and sky-view defaults are Hillaire's; the
+/// multiple-scattering ones were chosen against the report's error).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SkySettings {
     pub transmittance_size: (u32, u32),

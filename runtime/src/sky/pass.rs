@@ -1,8 +1,9 @@
 //! The sky in the frame: after the deferred pass, the sky-view LUT, the sun's disk and the star map
 //! (the pack's skybox as a cube) fill the pixels no surface covers, and the aerial-perspective volume
-//! (a froxel grid of in-scattered light and transmittance) lies over the surfaces; a one-thread compute pass turns the sky (and the ground below the horizon) into
-//! the spherical harmonics of the ambient radiance the lighting uses (copied into the frame uniform's
-//! `ambient`), so the sky lights the scene.
+//! (a froxel grid of in-scattered light and transmittance) lies over the surfaces; a one-thread
+//! compute pass turns the sky (and the ground below the horizon) into the spherical harmonics of the
+//! ambient radiance the lighting uses (copied into the frame uniform's `ambient`), so the sky lights
+//! the scene.
 
 use formats::atmosphere::Atmosphere;
 use formats::pack::Pack;
