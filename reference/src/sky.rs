@@ -14,8 +14,9 @@
 //! graze the ground, against the 2% the sky is held to). Multiple scattering is
 //! an unbiased path tracer over the same medium: at every vertex, next-event estimation of the sun along
 //! the whole next segment, one scattering point drawn in proportion to transmittance times scattering,
-//! a direction drawn from the phase functions (or cosine-weighted at the Lambertian ground), and Russian
-//! roulette after the third bounce. [`Estimate`] reports the standard error of that part.
+//! a direction drawn from the phase functions mixed with a lobe about the sun (or cosine-weighted at the
+//! Lambertian ground), and Russian roulette after the third bounce, against the walk's own starting
+//! throughput. [`Estimate`] reports the standard error of that part.
 //!
 //! Geometry: the planet's centre is the origin, the observer stands at `(0, R + altitude, 0)`, so
 //! `+Y` is the local zenith; an altitude below the ground is clamped to it.
@@ -421,7 +422,8 @@ impl Sky {
                 let probability = mean(rayleigh + mie) / total;
                 let u_mu = (mu_strata[i] as f64 + rng.f64()) / n;
                 let u_phi = (phi_strata[i] as f64 + rng.f64()) / n;
-                let (dir, phase_ratio) = self.phase_sample(seg.dir, rayleigh, mie, u_mu, u_phi);
+                let (dir, phase_ratio) =
+                    self.phase_sample(seg.dir, sun, rayleigh, mie, u_mu, u_phi);
                 let sample = match self.segment(q, dir) {
                     Some(next) => {
                         self.walk(next, phase_ratio / probability, sun, max_order, &mut rng)
@@ -457,6 +459,9 @@ impl Sky {
         rng: &mut fastrand::Rng,
     ) -> DVec3 {
         let mut total = DVec3::ZERO;
+        // Russian roulette weighs the throughput against the walk's own start (a short view ray
+        // starts it small; against 1, most walks would die early and the survivors turn into spikes).
+        let start = mean(throughput).max(1e-300);
         let mut candidates: Vec<(DVec3, DVec3, DVec3)> = Vec::with_capacity(PATH_STEPS);
         for bounce in 1.. {
             // Next-event estimation along the segment, and the candidates for the next vertex.
@@ -496,7 +501,7 @@ impl Sky {
                     let (q, rayleigh, mie) = candidates[i];
                     let probability = weights[i] / sum;
                     let (dir, phase_ratio) =
-                        self.phase_sample(seg.dir, rayleigh, mie, rng.f64(), rng.f64());
+                        self.phase_sample(seg.dir, sun, rayleigh, mie, rng.f64(), rng.f64());
                     (q, dir, phase_ratio / probability)
                 }
                 None => {
@@ -508,7 +513,7 @@ impl Sky {
             };
             throughput *= factor;
             if bounce >= 3 {
-                let survive = mean(throughput).clamp(0.05, 1.0);
+                let survive = (mean(throughput) / start).clamp(0.05, 1.0);
                 if rng.f64() >= survive {
                     break;
                 }
@@ -572,32 +577,49 @@ impl Sky {
     }
 
     /// The next direction to look along from a scattering point reached looking along `dir`: drawn from
-    /// a mixture of a uniform lobe (for Rayleigh) and a Henyey-Greenstein one (for Cornette-Shanks),
-    /// shared by the point's mean Rayleigh and Mie weights, from two uniforms (`u_mu` picks the lobe
-    /// and then its cosine, `u_phi` the turn about `dir`); with the per-channel
-    /// `(rayleigh P_R + mie P_M) / pdf`. The mixture's pdf bounds the ratio (Cornette-Shanks is at
-    /// most 1.5 times Henyey-Greenstein of the same g).
+    /// a mixture of a uniform lobe (for Rayleigh), a Henyey-Greenstein one about `dir` (for
+    /// Cornette-Shanks) and a Henyey-Greenstein one about the sun (the next segment's own Mie peak in
+    /// its single scattering, which the first two find only by chance: rare, bright walks), from two
+    /// uniforms (`u_mu` picks the lobe and then its cosine, `u_phi` the turn about its axis); with the
+    /// per-channel `(rayleigh P_R + mie P_M) / pdf`. The mixture's pdf bounds the ratio (Cornette-Shanks
+    /// is at most 1.5 times Henyey-Greenstein of the same g).
     fn phase_sample(
         &self,
         dir: DVec3,
+        sun: DVec3,
         rayleigh: DVec3,
         mie: DVec3,
         u_mu: f64,
         u_phi: f64,
     ) -> (DVec3, DVec3) {
-        let share = mean(rayleigh) / (mean(rayleigh) + mean(mie));
         let g = self.medium.g;
-        let mu = if u_mu < share {
-            2.0 * (u_mu / share) - 1.0
+        let air = mean(rayleigh) / (mean(rayleigh) + mean(mie));
+        let shares = [
+            air * (1.0 - SUN_LOBE),
+            (1.0 - air) * (1.0 - SUN_LOBE),
+            SUN_LOBE,
+        ];
+        let uniform = |u: f64| 2.0 * u - 1.0;
+        let new_dir = if u_mu < shares[0] {
+            around(dir, uniform(u_mu / shares[0]), 2.0 * PI * u_phi)
+        } else if u_mu < shares[0] + shares[1] {
+            let u = ((u_mu - shares[0]) / shares[1]).min(1.0);
+            around(dir, sample_henyey_greenstein(g, u), 2.0 * PI * u_phi)
         } else {
-            sample_henyey_greenstein(g, ((u_mu - share) / (1.0 - share)).min(1.0))
+            let u = ((u_mu - shares[0] - shares[1]) / shares[2]).min(1.0);
+            around(sun, sample_henyey_greenstein(g, u), 2.0 * PI * u_phi)
         };
-        let new_dir = around(dir, mu, 2.0 * PI * u_phi);
-        let pdf = share / (4.0 * PI) + (1.0 - share) * henyey_greenstein(mu, g);
+        let mu = new_dir.dot(dir).clamp(-1.0, 1.0);
+        let pdf = shares[0] / (4.0 * PI)
+            + shares[1] * henyey_greenstein(mu, g)
+            + shares[2] * henyey_greenstein(new_dir.dot(sun).clamp(-1.0, 1.0), g);
         let f = rayleigh * rayleigh_phase(mu) + mie * mie_phase(mu, g);
         (new_dir, f / pdf)
     }
 }
+
+/// The share of the phase samples drawn about the sun (see [`Sky::phase_sample`]).
+const SUN_LOBE: f64 = 0.25;
 
 /// The mean of the three channels.
 fn mean(v: DVec3) -> f64 {

@@ -119,6 +119,9 @@ pub struct Sky {
     pub mie_legendre: [f32; 2],
     /// Depth of the aerial-perspective volume, km; 0 when it is off.
     pub aerial_distance_km: f32,
+    /// The Mie lobe's forward fraction past the field's bands (its Legendre moment 3; delta-M).
+    pub mie_forward: f32,
+    pub _pad: [u32; 3],
 }
 
 #[cfg(test)]
@@ -197,7 +200,7 @@ mod tests {
                 size_of::<Sky>(),
                 vec![
                     0, 12, 16, 28, 32, 44, 48, 52, 56, 60, 64, 68, 72, 76, 80, 92, 96, 100, 104,
-                    108, 112, 116, 120, 124,
+                    108, 112, 116, 120, 124, 128, 132, 136, 140,
                 ],
             ),
         ]

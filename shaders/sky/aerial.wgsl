@@ -33,7 +33,9 @@ fn cs_aerial(@builtin(global_invocation_id) id: vec3<u32>) {
         for (var i = 0u; i < AERIAL_SUBSTEPS; i += 1u) {
             let q = origin + dir * (t + 0.5 * dt);
             let m = medium_at(length(q));
-            let source = in_scattering(origin, dir, t, t + dt, sun, m, shadow, phase_r, phase_m);
+            // What lies past the froxel is not known here: the field's bands alone.
+            let source = in_scattering(origin, dir, t, t + dt, sun, m, shadow, phase_r, phase_m,
+                vec4<f32>(0.0));
             radiance += transmittance * source * step_length(m.extinction, dt);
             transmittance *= exp(-m.extinction * dt);
             t += dt;

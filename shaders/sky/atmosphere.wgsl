@@ -35,6 +35,12 @@ struct Sky {
     mie_k2: f32,
     // Depth of the aerial-perspective volume, km; 0 when it is off.
     aerial_distance_km: f32,
+    // Legendre moment 3 of the Mie phase: the share of its lobe taken as straight ahead when the
+    // field is scattered (delta-M; in_scattering.wgsl).
+    mie_forward: f32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 const PI: f32 = 3.14159265358979;

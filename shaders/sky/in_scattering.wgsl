@@ -2,16 +2,24 @@
 // `multiscattering_lut` and `lut_sampler`): the sun's, once, and the multiple-scattering field's.
 
 // Light scattered twice or more at `position` toward the viewer who looks along `dir`, from the air
-// there (Rayleigh, Mie coefficients).
+// there (Rayleigh, Mie coefficients). Where the caller knows the radiance arriving at `position` from
+// along `dir` (the rest of the view ray and what lies behind it: `beyond.rgb`, with `beyond.a` = 1),
+// Mie's lobe past the field's bands is taken as a forward spike of weight `mie_forward` that passes
+// that radiance on (delta-M): the bands cannot hold the step from a bright sky to a dim ground, and the
+// narrow lobe looking across it would otherwise see the sky's light smeared below the horizon.
 fn multiple_scattering(position: vec3<f32>, sun: vec3<f32>, dir: vec3<f32>, rayleigh: vec3<f32>,
-    mie: f32) -> vec3<f32> {
+    mie: f32, beyond: vec4<f32>) -> vec3<f32> {
     if sky.multiscattering_enabled == 0u {
         return vec3<f32>(0.0);
     }
     let field = field_from(multiscattering_lut, position, sun);
     let local = field_direction(position, sun, dir);
+    var mie_scattered = field_convolved(field, local, sky.mie_k1, sky.mie_k2);
+    if beyond.a > 0.0 {
+        mie_scattered += sky.mie_forward * (beyond.rgb - field_value(field, local));
+    }
     return rayleigh * field_scattered(field, local, 0.0, RAYLEIGH_K2)
-        + mie * field_scattered(field, local, sky.mie_k1, sky.mie_k2);
+        + mie * max(mie_scattered, vec3<f32>(0.0));
 }
 
 // The part of the ray `origin + t dir` in the planet's shadow (the cylinder of the planet's radius
@@ -54,9 +62,10 @@ fn planet_shadow(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>) -> vec2<f32>
 // length, over the step [t0, t1] of the ray from `start`, whose middle holds the medium `m`: the
 // sun's light scattered once, over the part of the step out of the planet's `shadow` (so the
 // shadow's edge, which twilight rays cross, falls where it is and not on a sample), and the
-// multiple-scattering field's. The phase functions are of the angle between `dir` and the sun.
+// multiple-scattering field's (`beyond` as in multiple_scattering). The phase functions are of the
+// angle between `dir` and the sun.
 fn in_scattering(start: vec3<f32>, dir: vec3<f32>, t0: f32, t1: f32, sun: vec3<f32>, m: Medium,
-    shadow: vec2<f32>, phase_r: f32, phase_m: f32) -> vec3<f32> {
+    shadow: vec2<f32>, phase_r: f32, phase_m: f32, beyond: vec4<f32>) -> vec3<f32> {
     let dt = max(t1 - t0, 1e-9);
     let q = start + dir * (0.5 * (t0 + t1));
     let s0 = max(shadow.x, t0);
@@ -76,5 +85,5 @@ fn in_scattering(start: vec3<f32>, dir: vec3<f32>, t0: f32, t1: f32, sun: vec3<f
         single = (ml.rayleigh * phase_r + vec3<f32>(ml.mie * phase_m))
             * transmittance_to_space(p, sun) * (lit / dt);
     }
-    return single + multiple_scattering(q, sun, dir, m.rayleigh, m.mie);
+    return single + multiple_scattering(q, sun, dir, m.rayleigh, m.mie, beyond);
 }

@@ -22,42 +22,65 @@ fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) 
     let phase_m = mie_phase(mu, sky.mie_g);
     let shadow = planet_shadow(start, dir, sun);
     var march: March;
-    march.transmittance = vec3<f32>(1.0);
     march.radiance = vec3<f32>(0.0);
+    march.transmittance = vec3<f32>(1.0);
+    march.behind = vec3<f32>(0.0);
+    if t_ground > 0.0 {
+        march.behind = ground_radiance(start + dir * t_ground, sun);
+    }
     let exit = shadow.y;
     if shadow.x <= 0.0 && exit > 0.0 && exit < t_end && steps >= 4u {
         // Twilight: the ray starts in the planet's shadow and leaves it. The sunlit air past the exit
         // gets half the steps, so its thin layer is not left to a few long ones.
         let half = steps / 2u;
-        march_span(&march, start, dir, 0.0, exit, half, sun, shadow, phase_r, phase_m);
         march_span(&march, start, dir, exit, t_end, steps - half, sun, shadow, phase_r, phase_m);
+        march_span(&march, start, dir, 0.0, exit, half, sun, shadow, phase_r, phase_m);
     } else {
         march_span(&march, start, dir, 0.0, t_end, steps, sun, shadow, phase_r, phase_m);
     }
     return march.radiance;
 }
 
-struct March {
-    transmittance: vec3<f32>,
-    radiance: vec3<f32>,
+// The sunlit ground's radiance at `g` (on the ground, planet-centred): Lambertian under the sun and
+// the multiple-scattering field.
+fn ground_radiance(g: vec3<f32>, sun: vec3<f32>) -> vec3<f32> {
+    let n = normalize(g);
+    let lifted = g + n * GROUND_OFFSET_KM;
+    var irradiance = max(dot(n, sun), 0.0) * transmittance_to_space(lifted, sun);
+    if sky.multiscattering_enabled != 0u {
+        irradiance += field_irradiance(field_from(multiscattering_lut, lifted, sun));
+    }
+    return sky.ground_albedo * irradiance / PI;
 }
 
-// Marches [t_from, t_to] of the ray from `start` in `steps` steps that grow quadratically from
-// t_from (fine where the span begins: near the observer, where the air is densest, or at the
-// shadow's exit), adding to `march`.
+// A ray marched from its far end back toward the observer: the air's radiance from the current point
+// on, the transmittance from there to the far end, and the radiance of what lies at the far end (the
+// ground, or nothing). Back to front, each step knows the light arriving from beyond it.
+struct March {
+    radiance: vec3<f32>,
+    transmittance: vec3<f32>,
+    behind: vec3<f32>,
+}
+
+// Marches [t_from, t_to] of the ray from `start`, back to front, in `steps` steps that grow
+// quadratically from t_from (fine where the span begins: near the observer, where the air is
+// densest, or at the shadow's exit), adding to `march`.
 fn march_span(march: ptr<function, March>, start: vec3<f32>, dir: vec3<f32>, t_from: f32, t_to: f32,
     steps: u32, sun: vec3<f32>, shadow: vec2<f32>, phase_r: f32, phase_m: f32) {
-    var t0 = t_from;
-    for (var i = 0u; i < steps; i += 1u) {
-        let s = (f32(i) + 1.0) / f32(steps);
-        let t1 = t_from + (t_to - t_from) * s * s;
+    for (var i = steps; i > 0u; i -= 1u) {
+        let s0 = f32(i - 1u) / f32(steps);
+        let s1 = f32(i) / f32(steps);
+        let t0 = t_from + (t_to - t_from) * s0 * s0;
+        let t1 = t_from + (t_to - t_from) * s1 * s1;
         let dt = t1 - t0;
         let q = start + dir * (t0 + 0.5 * dt);
         let m = medium_at(length(q));
-        let source = in_scattering(start, dir, t0, t1, sun, m, shadow, phase_r, phase_m);
-        (*march).radiance += (*march).transmittance * source * step_length(m.extinction, dt);
-        (*march).transmittance *= exp(-m.extinction * dt);
-        t0 = t1;
+        let beyond = (*march).radiance + (*march).transmittance * (*march).behind;
+        let source = in_scattering(start, dir, t0, t1, sun, m, shadow, phase_r, phase_m,
+            vec4<f32>(beyond, 1.0));
+        let step = exp(-m.extinction * dt);
+        (*march).radiance = source * step_length(m.extinction, dt) + step * (*march).radiance;
+        (*march).transmittance *= step;
     }
 }
 

@@ -137,18 +137,20 @@ fn extremes_are_finite() {
 }
 
 /// The walks' second order against deterministic quadrature of the same integral: the path tracer's
-/// vertex choice, phase sampling and ground bounce are right.
+/// vertex choice, phase sampling and ground bounce are right, by day and at twilight (the sun 4 degrees
+/// below the horizon, seen from 1 km looking down toward it).
 #[test]
 fn second_order_walks_match_quadrature() {
     let sky = Sky::new(&Atmosphere::default());
-    for (view, sun) in [
-        (direction(20.0, 120.0), direction(30.0, 0.0)),
-        (direction(3.0, 20.0), direction(8.0, 0.0)),
+    for (altitude, view, sun) in [
+        (0.0, direction(20.0, 120.0), direction(30.0, 0.0)),
+        (0.0, direction(3.0, 20.0), direction(8.0, 0.0)),
+        (1.0, direction(-23.1, 43.0), direction(-4.0, 0.0)),
     ] {
-        let walked = sky.radiance_to_order(0.0, view, sun, 4000, 5, 2);
-        let quadrature = sky.second_order_quadrature(0.0, view, sun, 32, 96, 32);
+        let walked = sky.radiance_to_order(altitude, view, sun, 4000, 5, 2);
+        let quadrature = sky.second_order_quadrature(altitude, view, sun, 32, 96, 32);
         println!(
-            "walks {:.5} +- {:.5}, quadrature {quadrature:.5}",
+            "walks {:?} +- {:?}, quadrature {quadrature:?}",
             walked.multiple, walked.multiple_error
         );
         for c in 0..3 {
@@ -161,5 +163,21 @@ fn second_order_walks_match_quadrature() {
                 quadrature[c]
             );
         }
+    }
+}
+
+/// Looking steeply down from 1 km with the sun on the horizon, a few walks used to carry most of the
+/// estimate (a standard error of 19% over 1024 walks): Russian roulette against the walk's own start
+/// and phase samples drawn about the sun keep it to a few percent.
+#[test]
+fn walks_looking_down_have_no_spikes() {
+    let sky = Sky::new(&Atmosphere::default());
+    let e = sky.radiance(1.0, direction(-70.2, 7.0), direction(0.0, 0.0), 1024, 3);
+    for c in 0..3 {
+        let relative = e.multiple_error[c] / e.multiple[c];
+        assert!(
+            relative < 0.08,
+            "channel {c}: standard error {relative} of {e:?}"
+        );
     }
 }

@@ -104,10 +104,10 @@ fn groups_of(size: (u32, u32), workgroup: u32) -> (u32, u32) {
 /// `shaders/sky/multiscattering_lookup.wgsl`).
 const FIELD_TERMS: u32 = 6;
 
-/// Legendre moments 1 and 2, `2 pi * integral of p(mu) P_l(mu) dmu`, of the Cornette-Shanks phase of
+/// Legendre moments 1 to 3, `2 pi * integral of p(mu) P_l(mu) dmu`, of the Cornette-Shanks phase of
 /// asymmetry `g` (`shaders/sky/atmosphere.wgsl`), by Simpson's rule in an angle that crowds the
 /// samples toward the forward peak (its width is about 1 - g radians).
-fn mie_legendre_moments(g: f32) -> [f32; 2] {
+fn mie_legendre_moments(g: f32) -> [f32; 3] {
     let g = f64::from(g);
     let phase = |mu: f64| {
         let g2 = g * g;
@@ -115,7 +115,7 @@ fn mie_legendre_moments(g: f32) -> [f32; 2] {
         3.0 / (8.0 * std::f64::consts::PI) * (1.0 - g2) * (1.0 + mu * mu) / denominator
     };
     let n = 20_000;
-    let mut moments = [0.0f64; 3];
+    let mut moments = [0.0f64; 4];
     for i in 0..=n {
         let t = i as f64 / n as f64;
         // theta = pi t^3, d(mu) = sin(theta) dtheta.
@@ -129,15 +129,19 @@ fn mie_legendre_moments(g: f32) -> [f32; 2] {
         } / 3.0;
         let mu = theta.cos();
         let p = 2.0 * std::f64::consts::PI * phase(mu) * jacobian * weight;
+        // P_0 to P_3 by Bonnet's recursion.
+        let (mut previous, mut current) = (1.0, mu);
         moments[0] += p;
         moments[1] += p * mu;
-        moments[2] += p * 0.5 * (3.0 * mu * mu - 1.0);
+        for l in 1..3 {
+            let l_f = l as f64;
+            let next = ((2.0 * l_f + 1.0) * mu * current - l_f * previous) / (l_f + 1.0);
+            (previous, current) = (current, next);
+            moments[l + 1] += p * current;
+        }
     }
     // moments[0] is 1 up to the quadrature; dividing keeps the moments those of a normalised lobe.
-    [
-        (moments[1] / moments[0]) as f32,
-        (moments[2] / moments[0]) as f32,
-    ]
+    std::array::from_fn(|l| (moments[l + 1] / moments[0]) as f32)
 }
 
 /// The uniform for `atmosphere` seen as `view` with `settings`.
@@ -151,6 +155,7 @@ fn uniform_data(
         formats::atmosphere::MAX_MIE_G,
     );
     let sun = view.sun_direction.try_normalize().unwrap_or(Vec3::Y);
+    let mie = mie_legendre_moments(g);
     frame_data::Sky {
         rayleigh_scattering: atmosphere.rayleigh_scattering,
         bottom_radius: atmosphere.bottom_radius_km,
@@ -173,7 +178,9 @@ fn uniform_data(
         sun_illuminance: settings.sun_illuminance_lux,
         sun_angular_radius: atmosphere.sun_angular_radius_deg.to_radians(),
         star_radiance: settings.star_radiance_nits,
-        mie_legendre: mie_legendre_moments(g),
+        mie_legendre: [mie[0], mie[1]],
+        mie_forward: mie[2],
+        _pad: [0; 3],
         // 0 switches the aerial perspective off (background.wgsl).
         aerial_distance_km: match settings.aerial_perspective {
             true => settings.aerial_distance_km.max(1e-3),
@@ -494,26 +501,30 @@ mod tests {
         Vec3::new(0.0, e.sin(), -e.cos())
     }
 
-    /// The sun's light is redder at sunset than at noon and gone once the sun is below the horizon.
     /// The Mie moments against closed forms: isotropic-like at g = 0 (Cornette-Shanks is then
-    /// Rayleigh-shaped: k1 = 0, k2 = 1/10), near Henyey-Greenstein's g^l otherwise, and finite at the
-    /// stiff g = 0.999.
+    /// Rayleigh-shaped: k1 = k3 = 0, k2 = 1/10), near Henyey-Greenstein's g^l otherwise, and finite at
+    /// the stiff g = 0.999.
     #[test]
     fn mie_legendre_moments_match_known_values() {
-        let [k1, k2] = mie_legendre_moments(0.0);
-        assert!(k1.abs() < 1e-6 && (k2 - 0.1).abs() < 1e-5, "{k1} {k2}");
-        let [k1, k2] = mie_legendre_moments(0.8);
+        let k = mie_legendre_moments(0.0);
+        let rayleigh = [0.0, 0.1, 0.0];
         assert!(
-            (k1 - 0.8).abs() < 0.05 && (k2 - 0.64).abs() < 0.08,
-            "{k1} {k2}"
+            k.iter().zip(rayleigh).all(|(a, b)| (a - b).abs() < 1e-5),
+            "{k:?}"
         );
-        let [k1, k2] = mie_legendre_moments(0.999);
+        let k = mie_legendre_moments(0.8);
         assert!(
-            k1.is_finite() && k2.is_finite() && k1 > 0.99 && k1 <= 1.0 && k2 <= 1.0,
-            "{k1} {k2}"
+            (1..=3).all(|l| (k[l - 1] - 0.8f32.powi(l as i32)).abs() < 0.1),
+            "{k:?}"
+        );
+        let k = mie_legendre_moments(0.999);
+        assert!(
+            k.iter().all(|k| k.is_finite() && *k <= 1.0) && k[2] > 0.98,
+            "{k:?}"
         );
     }
 
+    /// The sun's light is redder at sunset than at noon and gone once the sun is below the horizon.
     #[test]
     fn sunset_light_is_redder_and_the_sun_can_set() {
         let atmosphere = Atmosphere::default();
