@@ -35,7 +35,7 @@ struct Plan {
 }
 
 /// Twilight skies are lit by a thin sunlit layer few walks reach: they get this many times the walks.
-const TWILIGHT_PATHS: usize = 3;
+const TWILIGHT_PATHS: usize = 8;
 
 impl Plan {
     fn paths_at(&self, sun_elevation_deg: f64) -> usize {

@@ -110,8 +110,8 @@ fn sky_radiance_matches_the_reference() {
         // Measured at this commit: by day means 0.9 to 1.5%, maxima 2.4 to 5.5% (with the
         // reference's own Monte Carlo noise, about 1% of the total at 512 walks); Hillaire's
         // isotropic multiple scattering gave 2.7 to 4.8% and up to 14.4%. At twilight (sun 4 degrees
-        // down) 5.5% and 28% (half of it this test's reference noise: the report's 3072 walks give
-        // 4.2% and 18%), short of the 2% and 10%.
+        // down) 5.5% and 28% (much of it this test's reference noise: the report's 8192 walks give
+        // 3.9% and 19%), short of the 2% and 10%.
         let (mean_bound, max_bound) = if twilight { (0.10, 0.35) } else { (0.02, 0.10) };
         assert!(
             mean < mean_bound && max < max_bound,
