@@ -13,12 +13,12 @@ fn multiple_scattering(position: vec3<f32>, sun: vec3<f32>, dir: vec3<f32>, rayl
         return vec3<f32>(0.0);
     }
     let field = field_from(multiscattering_lut, position, sun);
-    let local = field_direction(position, sun, dir);
-    var mie_scattered = field_convolved(field, local, sky.mie_k1, sky.mie_k2);
+    let y = field_basis(field_direction(position, sun, dir));
+    var mie_scattered = field_convolved(field, y, sky.mie_k1, sky.mie_k2);
     if beyond.a > 0.0 {
-        mie_scattered += sky.mie_forward * (beyond.rgb - field_value(field, local));
+        mie_scattered += sky.mie_forward * (beyond.rgb - field_value(field, y));
     }
-    return rayleigh * field_scattered(field, local, 0.0, RAYLEIGH_K2)
+    return rayleigh * field_scattered(field, y, 0.0, RAYLEIGH_K2)
         + mie * max(mie_scattered, vec3<f32>(0.0));
 }
 

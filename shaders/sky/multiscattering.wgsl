@@ -32,9 +32,9 @@ fn arriving(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, order: u32, steps
                 * transmittance_to_space(q, sun);
         } else {
             let field = field_from(previous_order, q, sun);
-            let local = field_direction(q, sun, dir);
-            source = m.rayleigh * field_scattered(field, local, 0.0, RAYLEIGH_K2)
-                + m.mie * field_scattered(field, local, sky.mie_k1, sky.mie_k2);
+            let y = field_basis(field_direction(q, sun, dir));
+            source = m.rayleigh * field_scattered(field, y, 0.0, RAYLEIGH_K2)
+                + m.mie * field_scattered(field, y, sky.mie_k1, sky.mie_k2);
         }
         radiance += transmittance * source * step_length(m.extinction, dt);
         transmittance *= exp(-m.extinction * dt);

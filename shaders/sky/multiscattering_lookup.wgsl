@@ -70,23 +70,23 @@ fn field_direction(position: vec3<f32>, sun: vec3<f32>, dir: vec3<f32>) -> vec3<
     return vec3<f32>(dot(dir, x), dot(dir, up), dot(dir, z));
 }
 
-// Light of the field scattered toward -`local_dir` (so arriving from `local_dir` downstream), per unit
-// scattering coefficient, by a phase with Legendre moments (1, k1, k2) (Funk-Hecke); may ring below 0
-// where the field has sharp edges.
-fn field_convolved(field: Field, local_dir: vec3<f32>, k1: f32, k2: f32) -> vec3<f32> {
-    let y = field_basis(local_dir);
+// Light of the field scattered toward -d (so arriving from d downstream), per unit scattering
+// coefficient, by a phase with Legendre moments (1, k1, k2) (Funk-Hecke), from `y` =
+// field_basis(d) of a direction d in the point's frame (field_direction); may ring below 0 where the
+// field has sharp edges.
+fn field_convolved(field: Field, y: array<f32, 6>, k1: f32, k2: f32) -> vec3<f32> {
     return field.c[0] * y[0] + k1 * (field.c[1] * y[1] + field.c[2] * y[2])
         + k2 * (field.c[3] * y[3] + field.c[4] * y[4] + field.c[5] * y[5]);
 }
 
 // field_convolved, never negative.
-fn field_scattered(field: Field, local_dir: vec3<f32>, k1: f32, k2: f32) -> vec3<f32> {
-    return max(field_convolved(field, local_dir, k1, k2), vec3<f32>(0.0));
+fn field_scattered(field: Field, y: array<f32, 6>, k1: f32, k2: f32) -> vec3<f32> {
+    return max(field_convolved(field, y, k1, k2), vec3<f32>(0.0));
 }
 
-// The field's own radiance arriving from `local_dir`, as its bands hold it.
-fn field_value(field: Field, local_dir: vec3<f32>) -> vec3<f32> {
-    return field_convolved(field, local_dir, 1.0, 1.0);
+// The field's own radiance arriving from d (`y` = field_basis(d)), as its bands hold it.
+fn field_value(field: Field, y: array<f32, 6>) -> vec3<f32> {
+    return field_convolved(field, y, 1.0, 1.0);
 }
 
 // Irradiance the field puts on a horizontal surface at its point (clamped-cosine convolution).
