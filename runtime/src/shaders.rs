@@ -26,6 +26,11 @@ pub enum Resource {
     StorageTexture,
     /// `texture_storage_3d<rgba16float, write>`.
     StorageTexture3d,
+    /// A sky LUT: `texture_2d<f32>` of Rgba32Float, unfilterable (read with `lut_sample`,
+    /// `shaders/sky/atmosphere.wgsl`).
+    Lut,
+    /// `texture_storage_2d<rgba32float, write>`: a sky LUT written in compute.
+    LutStorage,
     /// `var<storage, read_write>` of the named WGSL type.
     StorageReadWrite(&'static str),
 }
@@ -90,29 +95,48 @@ pub const SKY_TRANSMITTANCE: GroupLayout = GroupLayout {
     label: "sky.transmittance",
     bindings: &[
         binding("sky", Resource::Uniform("Sky")),
-        binding("transmittance_out", Resource::StorageTexture),
+        binding("transmittance_out", Resource::LutStorage),
     ],
 };
 pub const SKY_MULTISCATTERING: GroupLayout = GroupLayout {
     label: "sky.multiscattering",
     bindings: &[
         binding("sky", Resource::Uniform("Sky")),
-        binding("transmittance_lut", Resource::Texture),
-        binding("lut_sampler", Resource::Sampler),
-        binding("previous_order", Resource::Texture),
-        binding("previous_sum", Resource::Texture),
-        binding("order_out", Resource::StorageTexture),
-        binding("sum_out", Resource::StorageTexture),
+        binding("transmittance_lut", Resource::Lut),
+        binding("previous_order", Resource::Lut),
+        binding("previous_sum", Resource::Lut),
+        binding("order_out", Resource::LutStorage),
+        binding("sum_out", Resource::LutStorage),
     ],
 };
 pub const SKY_VIEW: GroupLayout = GroupLayout {
     label: "sky.skyview",
     bindings: &[
         binding("sky", Resource::Uniform("Sky")),
-        binding("transmittance_lut", Resource::Texture),
-        binding("multiscattering_lut", Resource::Texture),
-        binding("lut_sampler", Resource::Sampler),
-        binding("skyview_out", Resource::StorageTexture),
+        binding("transmittance_lut", Resource::Lut),
+        binding("multiscattering_lut", Resource::Lut),
+        binding("skyview_out", Resource::LutStorage),
+        binding("skyview_gain_out", Resource::LutStorage),
+        binding("skyview_arriving_out", Resource::LutStorage),
+    ],
+};
+pub const SKY_VIEW_RESIDUAL: GroupLayout = GroupLayout {
+    label: "sky.skyview_residual",
+    bindings: &[
+        binding("sky", Resource::Uniform("Sky")),
+        binding("transmittance_lut", Resource::Lut),
+        binding("multiscattering_lut", Resource::Lut),
+        binding("skyview_arriving", Resource::Lut),
+        binding("residual_out", Resource::LutStorage),
+    ],
+};
+pub const SKY_VIEW_RESOLVE: GroupLayout = GroupLayout {
+    label: "sky.skyview_resolve",
+    bindings: &[
+        binding("skyview_raw", Resource::Lut),
+        binding("skyview_gain", Resource::Lut),
+        binding("skyview_residual", Resource::Lut),
+        binding("skyview_out", Resource::LutStorage),
     ],
 };
 pub const SKY_BACKGROUND: GroupLayout = GroupLayout {
@@ -120,8 +144,8 @@ pub const SKY_BACKGROUND: GroupLayout = GroupLayout {
     bindings: &[
         binding("frame", Resource::Uniform("Frame")),
         binding("sky", Resource::Uniform("Sky")),
-        binding("skyview_lut", Resource::Texture),
-        binding("transmittance_lut", Resource::Texture),
+        binding("skyview_lut", Resource::Lut),
+        binding("transmittance_lut", Resource::Lut),
         binding("lut_sampler", Resource::Sampler),
         binding("gbuffer_depth", Resource::DepthTexture),
         binding("star_map", Resource::TextureCube),
@@ -133,9 +157,8 @@ pub const SKY_AERIAL: GroupLayout = GroupLayout {
     bindings: &[
         binding("frame", Resource::Uniform("Frame")),
         binding("sky", Resource::Uniform("Sky")),
-        binding("transmittance_lut", Resource::Texture),
-        binding("multiscattering_lut", Resource::Texture),
-        binding("lut_sampler", Resource::Sampler),
+        binding("transmittance_lut", Resource::Lut),
+        binding("multiscattering_lut", Resource::Lut),
         binding("aerial_out", Resource::StorageTexture3d),
     ],
 };
@@ -143,9 +166,8 @@ pub const SKY_AMBIENT: GroupLayout = GroupLayout {
     label: "sky.ambient",
     bindings: &[
         binding("sky", Resource::Uniform("Sky")),
-        binding("skyview_lut", Resource::Texture),
-        binding("transmittance_lut", Resource::Texture),
-        binding("lut_sampler", Resource::Sampler),
+        binding("skyview_lut", Resource::Lut),
+        binding("transmittance_lut", Resource::Lut),
         binding(
             "sky_ambient",
             Resource::StorageReadWrite("array<vec4<f32>, 9>"),
@@ -156,8 +178,7 @@ pub const SKY_PROBE: GroupLayout = GroupLayout {
     label: "sky.probe",
     bindings: &[
         binding("sky", Resource::Uniform("Sky")),
-        binding("skyview_lut", Resource::Texture),
-        binding("lut_sampler", Resource::Sampler),
+        binding("skyview_lut", Resource::Lut),
         binding("probe_directions", Resource::Storage("array<vec4<f32>>")),
         binding(
             "probe_radiance",
@@ -191,6 +212,10 @@ impl GroupLayout {
                 }
                 Resource::StorageTexture3d => {
                     format!("var {}: texture_storage_3d<rgba16float, write>;", b.name)
+                }
+                Resource::Lut => format!("var {}: texture_2d<f32>;", b.name),
+                Resource::LutStorage => {
+                    format!("var {}: texture_storage_2d<rgba32float, write>;", b.name)
                 }
                 Resource::StorageReadWrite(ty) => {
                     format!("var<storage, read_write> {}: {ty};", b.name)
@@ -252,6 +277,16 @@ impl GroupLayout {
                         access: wgpu::StorageTextureAccess::WriteOnly,
                         format: wgpu::TextureFormat::Rgba16Float,
                         view_dimension: wgpu::TextureViewDimension::D3,
+                    },
+                    Resource::Lut => wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    Resource::LutStorage => wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format: wgpu::TextureFormat::Rgba32Float,
+                        view_dimension: wgpu::TextureViewDimension::D2,
                     },
                     Resource::StorageReadWrite(_) => {
                         buffer(wgpu::BufferBindingType::Storage { read_only: false })
@@ -319,6 +354,7 @@ const DEFERRED: (&str, &str) = shader_file!("lighting/deferred.wgsl");
 const FORWARD: (&str, &str) = shader_file!("lighting/forward.wgsl");
 const TONEMAP_WGSL: (&str, &str) = shader_file!("tonemap/tonemap.wgsl");
 const ATMOSPHERE: (&str, &str) = shader_file!("sky/atmosphere.wgsl");
+const LUT_SAMPLE: (&str, &str) = shader_file!("sky/lut_sample.wgsl");
 const SKY_LOOKUP: (&str, &str) = shader_file!("sky/lookup.wgsl");
 const MULTISCATTERING_LOOKUP: (&str, &str) = shader_file!("sky/multiscattering_lookup.wgsl");
 const TRANSMITTANCE: (&str, &str) = shader_file!("sky/transmittance.wgsl");
@@ -326,6 +362,8 @@ const MULTISCATTERING: (&str, &str) = shader_file!("sky/multiscattering.wgsl");
 const SKYVIEW_MAP: (&str, &str) = shader_file!("sky/skyview_map.wgsl");
 const SKYVIEW_LUT: (&str, &str) = shader_file!("sky/skyview_lut.wgsl");
 const IN_SCATTERING: (&str, &str) = shader_file!("sky/in_scattering.wgsl");
+const SKYVIEW_RESIDUAL: (&str, &str) = shader_file!("sky/skyview_residual.wgsl");
+const SKYVIEW_RESOLVE: (&str, &str) = shader_file!("sky/skyview_resolve.wgsl");
 const AERIAL_SLICES: (&str, &str) = shader_file!("sky/aerial_slices.wgsl");
 const AERIAL: (&str, &str) = shader_file!("sky/aerial.wgsl");
 const AERIAL_LOOKUP: (&str, &str) = shader_file!("sky/aerial_lookup.wgsl");
@@ -405,7 +443,7 @@ impl Program {
     pub fn sky_transmittance() -> Self {
         Program {
             label: "sky.transmittance",
-            files: vec![ATMOSPHERE, TRANSMITTANCE],
+            files: vec![ATMOSPHERE, LUT_SAMPLE, TRANSMITTANCE],
             groups: vec![SKY_TRANSMITTANCE],
         }
     }
@@ -415,6 +453,7 @@ impl Program {
             label: "sky.multiscattering",
             files: vec![
                 ATMOSPHERE,
+                LUT_SAMPLE,
                 SKY_LOOKUP,
                 MULTISCATTERING_LOOKUP,
                 MULTISCATTERING,
@@ -428,6 +467,7 @@ impl Program {
             label: "sky.skyview",
             files: vec![
                 ATMOSPHERE,
+                LUT_SAMPLE,
                 SKY_LOOKUP,
                 MULTISCATTERING_LOOKUP,
                 IN_SCATTERING,
@@ -438,6 +478,30 @@ impl Program {
         }
     }
 
+    pub fn sky_view_residual() -> Self {
+        Program {
+            label: "sky.skyview_residual",
+            files: vec![
+                ATMOSPHERE,
+                LUT_SAMPLE,
+                SKY_LOOKUP,
+                MULTISCATTERING_LOOKUP,
+                IN_SCATTERING,
+                SKYVIEW_MAP,
+                SKYVIEW_RESIDUAL,
+            ],
+            groups: vec![SKY_VIEW_RESIDUAL],
+        }
+    }
+
+    pub fn sky_view_resolve() -> Self {
+        Program {
+            label: "sky.skyview_resolve",
+            files: vec![LUT_SAMPLE, SKYVIEW_RESOLVE],
+            groups: vec![SKY_VIEW_RESOLVE],
+        }
+    }
+
     pub fn sky_aerial() -> Self {
         Program {
             label: "sky.aerial",
@@ -445,6 +509,7 @@ impl Program {
                 SH_WGSL,
                 FRAME_WGSL,
                 ATMOSPHERE,
+                LUT_SAMPLE,
                 SKY_LOOKUP,
                 MULTISCATTERING_LOOKUP,
                 IN_SCATTERING,
@@ -459,7 +524,13 @@ impl Program {
     pub fn sky_probe() -> Self {
         Program {
             label: "sky.probe",
-            files: vec![ATMOSPHERE, SKYVIEW_MAP, SKYVIEW_LOOKUP, SKY_PROBE_WGSL],
+            files: vec![
+                ATMOSPHERE,
+                LUT_SAMPLE,
+                SKYVIEW_MAP,
+                SKYVIEW_LOOKUP,
+                SKY_PROBE_WGSL,
+            ],
             groups: vec![SKY_PROBE],
         }
     }
@@ -472,6 +543,7 @@ impl Program {
                 FRAME_WGSL,
                 FULLSCREEN,
                 ATMOSPHERE,
+                LUT_SAMPLE,
                 SKY_LOOKUP,
                 SKYVIEW_MAP,
                 SKYVIEW_LOOKUP,
@@ -489,6 +561,7 @@ impl Program {
             files: vec![
                 SH_WGSL,
                 ATMOSPHERE,
+                LUT_SAMPLE,
                 SKY_LOOKUP,
                 SKYVIEW_MAP,
                 SKYVIEW_LOOKUP,
@@ -510,6 +583,8 @@ impl Program {
             Self::sky_transmittance(),
             Self::sky_multiscattering(),
             Self::sky_view(),
+            Self::sky_view_residual(),
+            Self::sky_view_resolve(),
             Self::sky_aerial(),
             Self::sky_probe(),
             Self::sky_background(),

@@ -1,5 +1,5 @@
-// The light the air at a point scatters toward a viewer (programs that bind `transmittance_lut`,
-// `multiscattering_lut` and `lut_sampler`): the sun's, once, and the multiple-scattering field's.
+// The light the air at a point scatters toward a viewer (programs that bind `transmittance_lut` and
+// `multiscattering_lut`): the sun's, once, and the multiple-scattering field's.
 
 // Light scattered twice or more at `position` toward the viewer who looks along `dir`, from the air
 // there (Rayleigh, Mie coefficients). Where the caller knows the radiance arriving at `position` from
@@ -14,12 +14,18 @@ fn multiple_scattering(position: vec3<f32>, sun: vec3<f32>, dir: vec3<f32>, rayl
     }
     let field = field_from(multiscattering_lut, position, sun);
     let y = field_basis(field_direction(position, sun, dir));
-    var mie_scattered = field_convolved(field, y, sky.mie_k1, sky.mie_k2);
-    if beyond.a > 0.0 {
-        mie_scattered += sky.mie_forward * (beyond.rgb - field_value(field, y));
-    }
     return rayleigh * field_scattered(field, y, 0.0, RAYLEIGH_K2)
-        + mie * max(mie_scattered, vec3<f32>(0.0));
+        + mie * field_mie_scattered(field, y, beyond);
+}
+
+// The field's light Mie-scattered toward the viewer, per unit Mie scattering coefficient, as
+// multiple_scattering has it (`y` = field_basis of the view direction in the point's frame).
+fn field_mie_scattered(field: Field, y: array<f32, 6>, beyond: vec4<f32>) -> vec3<f32> {
+    var scattered = field_convolved(field, y, sky.mie_k1, sky.mie_k2);
+    if beyond.a > 0.0 {
+        scattered += sky.mie_forward * (beyond.rgb - field_value(field, y));
+    }
+    return max(scattered, vec3<f32>(0.0));
 }
 
 // The part of the ray `origin + t dir` in the planet's shadow (the cylinder of the planet's radius

@@ -1,4 +1,4 @@
-// Reading the transmittance LUT (programs that bind `transmittance_lut` and `lut_sampler`).
+// Reading the transmittance LUT (programs that bind `transmittance_lut`).
 
 // Transmittance from `position` (km, planet centre at the origin) toward `dir` to space; 0 when the
 // ground is in the way.
@@ -9,7 +9,7 @@ fn transmittance_to_space(position: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
     let r = length(position);
     let unit = transmittance_uv(r, dot(position, dir) / r);
     let uv = uv_from_unit(unit, vec2<f32>(textureDimensions(transmittance_lut)));
-    return textureSampleLevel(transmittance_lut, lut_sampler, uv, 0.0).rgb;
+    return lut_sample(transmittance_lut, uv).rgb;
 }
 
 // (1 - exp(-sigma_t dt)) / sigma_t per channel, dt where sigma_t vanishes.

@@ -101,14 +101,23 @@ fn grid_size() -> vec2<u32> {
 // (the previous sum plus it) into `sum_out`.
 fn write_order(id: vec2<u32>, size: vec2<u32>, order: u32) {
     let field = field_of_order(id, size, order);
+    var sum = field;
+    if order > 1u {
+        var previous: Field;
+        for (var k = 0u; k < FIELD_TERMS; k += 1u) {
+            previous.c[k] = textureLoad(previous_sum, id + vec2<u32>(k * size.x, 0u), 0).rgb;
+        }
+        previous = field_decode(previous);
+        for (var k = 0u; k < FIELD_TERMS; k += 1u) {
+            sum.c[k] += previous.c[k];
+        }
+    }
+    let encoded_order = field_encode(field);
+    let encoded_sum = field_encode(sum);
     for (var k = 0u; k < FIELD_TERMS; k += 1u) {
         let texel = id + vec2<u32>(k * size.x, 0u);
-        var sum = field.c[k];
-        if order > 1u {
-            sum += textureLoad(previous_sum, texel, 0).rgb;
-        }
-        textureStore(order_out, texel, vec4<f32>(field.c[k], 1.0));
-        textureStore(sum_out, texel, vec4<f32>(sum, 1.0));
+        textureStore(order_out, texel, vec4<f32>(encoded_order.c[k], 1.0));
+        textureStore(sum_out, texel, vec4<f32>(encoded_sum.c[k], 1.0));
     }
 }
 

@@ -1,4 +1,4 @@
-// The multiple-scattering LUT (programs that bind `lut_sampler`): per (sun zenith cosine, altitude),
+// The multiple-scattering LUT: per (sun zenith cosine, altitude),
 // the radiance field of light scattered at least once that arrives at a point, as real spherical
 // harmonics of bands 0-2 in the point's own frame (+Y up, the sun in the XY plane toward +X). Of the
 // nine terms the six even across the sun's vertical plane are kept (the field is symmetric about it);
@@ -40,6 +40,31 @@ fn field_params(unit: vec2<f32>) -> vec2<f32> {
     return vec2<f32>(sign(s) * s * s, sky.bottom_radius + max(h, GROUND_OFFSET_KM));
 }
 
+// How the texels hold a field: band 0 as its logarithm, the other terms as fractions of band 0. At
+// twilight the field falls by orders of magnitude over a few degrees of sun angle; interpolated
+// linearly between texels it came out several percent too bright, interpolated in its logarithm
+// (and the field's shape apart) it follows the fall.
+const FIELD_FLOOR: f32 = 1e-30;
+
+fn field_encode(field: Field) -> Field {
+    var encoded: Field;
+    let c0 = max(field.c[0], vec3<f32>(FIELD_FLOOR));
+    encoded.c[0] = log(c0);
+    for (var k = 1u; k < FIELD_TERMS; k += 1u) {
+        encoded.c[k] = field.c[k] / c0;
+    }
+    return encoded;
+}
+
+fn field_decode(encoded: Field) -> Field {
+    var field: Field;
+    field.c[0] = exp(encoded.c[0]);
+    for (var k = 1u; k < FIELD_TERMS; k += 1u) {
+        field.c[k] = encoded.c[k] * field.c[0];
+    }
+    return field;
+}
+
 // The field stored in `lut` at `position` (km, planet-centred) for the sun toward `sun`.
 fn field_from(lut: texture_2d<f32>, position: vec3<f32>, sun: vec3<f32>) -> Field {
     let r = length(position);
@@ -48,12 +73,12 @@ fn field_from(lut: texture_2d<f32>, position: vec3<f32>, sun: vec3<f32>) -> Fiel
     let tile = vec2<f32>(size.x / f32(FIELD_TERMS), size.y);
     // Texel centres of one tile only, so filtering never reaches a neighbouring coefficient.
     let texel = unit * (tile - 1.0) + 0.5;
-    var field: Field;
+    var encoded: Field;
     for (var k = 0u; k < FIELD_TERMS; k += 1u) {
         let uv = (texel + vec2<f32>(f32(k) * tile.x, 0.0)) / size;
-        field.c[k] = textureSampleLevel(lut, lut_sampler, uv, 0.0).rgb;
+        encoded.c[k] = lut_sample(lut, uv).rgb;
     }
-    return field;
+    return field_decode(encoded);
 }
 
 // `dir` in the frame of the point at `position` with the sun toward `sun`.

@@ -3,14 +3,14 @@
 
 // Radiance in-scattered along the ray from the observer at `origin` along `dir`, up to the ground or
 // space, for the sun toward `sun`.
-fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) -> vec3<f32> {
+fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) -> March {
     var start = origin;
     if length(origin) > sky.top_radius {
         // From space: start where the ray enters the atmosphere, if it does.
         let b = dot(origin, dir);
         let disc = b * b - (dot(origin, origin) - sky.top_radius * sky.top_radius);
         if disc < 0.0 || -b - sqrt(disc) < 0.0 {
-            return vec3<f32>(0.0);
+            return empty_march();
         }
         start = origin + dir * (-b - sqrt(disc));
     }
@@ -21,10 +21,7 @@ fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) 
     let phase_r = rayleigh_phase(mu);
     let phase_m = mie_phase(mu, sky.mie_g);
     let shadow = planet_shadow(start, dir, sun);
-    var march: March;
-    march.radiance = vec3<f32>(0.0);
-    march.transmittance = vec3<f32>(1.0);
-    march.behind = vec3<f32>(0.0);
+    var march = empty_march();
     if t_ground > 0.0 {
         march.behind = ground_radiance(start + dir * t_ground, sun);
     }
@@ -38,7 +35,7 @@ fn integrate_sky(origin: vec3<f32>, dir: vec3<f32>, sun: vec3<f32>, steps: u32) 
     } else {
         march_span(&march, start, dir, 0.0, t_end, steps, sun, shadow, phase_r, phase_m);
     }
-    return march.radiance;
+    return march;
 }
 
 // The sunlit ground's radiance at `g` (on the ground, planet-centred): Lambertian under the sun and
@@ -56,10 +53,35 @@ fn ground_radiance(g: vec3<f32>, sun: vec3<f32>) -> vec3<f32> {
 // A ray marched from its far end back toward the observer: the air's radiance from the current point
 // on, the transmittance from there to the far end, and the radiance of what lies at the far end (the
 // ground, or nothing). Back to front, each step knows the light arriving from beyond it.
+// `near_mie` integrates the Mie scattering coefficient, weighted by nearness to the observer's
+// altitude, against the transmittance to the current point: the gain of the observer's field
+// correction (skyview_refine.wgsl).
 struct March {
     radiance: vec3<f32>,
     transmittance: vec3<f32>,
     behind: vec3<f32>,
+    near_mie: vec3<f32>,
+}
+
+// Weight of the observer's field correction at radius `r`: 1 at the observer's altitude, falling
+// off with the height between (the field the observer sees holds for the air around it).
+fn observer_nearness(r: f32) -> f32 {
+    let observer = length(observer_position());
+    if observer > sky.top_radius {
+        return 0.0;
+    }
+    return exp(-abs(r - observer) / OBSERVER_FIELD_HEIGHT_KM);
+}
+
+const OBSERVER_FIELD_HEIGHT_KM: f32 = 5.0;
+
+fn empty_march() -> March {
+    var march: March;
+    march.radiance = vec3<f32>(0.0);
+    march.transmittance = vec3<f32>(1.0);
+    march.behind = vec3<f32>(0.0);
+    march.near_mie = vec3<f32>(0.0);
+    return march;
 }
 
 // Marches [t_from, t_to] of the ray from `start`, back to front, in `steps` steps that grow
@@ -79,7 +101,10 @@ fn march_span(march: ptr<function, March>, start: vec3<f32>, dir: vec3<f32>, t_f
         let source = in_scattering(start, dir, t0, t1, sun, m, shadow, phase_r, phase_m,
             vec4<f32>(beyond, 1.0));
         let step = exp(-m.extinction * dt);
-        (*march).radiance = source * step_length(m.extinction, dt) + step * (*march).radiance;
+        let along = step_length(m.extinction, dt);
+        (*march).radiance = source * along + step * (*march).radiance;
+        (*march).near_mie = m.mie * observer_nearness(length(q)) * along
+            + step * (*march).near_mie;
         (*march).transmittance *= step;
     }
 }
@@ -92,15 +117,10 @@ fn cs_skyview(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let uv = (vec2<f32>(id.xy) + 0.5) / vec2<f32>(size);
     let origin = observer_position();
-    let params = skyview_params(uv, length(origin));
-    let cos_zenith = params.x;
-    let sin_zenith = sqrt(max(1.0 - cos_zenith * cos_zenith, 0.0));
-    let cos_azimuth = params.y;
-    let sin_azimuth = sqrt(max(1.0 - cos_azimuth * cos_azimuth, 0.0));
-    // The sun in the XY plane, +X toward it; views on the +Z side (the sky is symmetric).
-    let mu_s = sky.sun_direction.y;
-    let sun = vec3<f32>(sqrt(max(1.0 - mu_s * mu_s, 0.0)), mu_s, 0.0);
-    let view = vec3<f32>(cos_azimuth * sin_zenith, cos_zenith, sin_azimuth * sin_zenith);
-    let radiance = integrate_sky(origin, view, sun, max(sky.skyview_steps, 1u));
-    textureStore(skyview_out, id.xy, vec4<f32>(radiance, 1.0));
+    let view = skyview_direction(uv, length(origin));
+    let march = integrate_sky(origin, view, skyview_sun(), max(sky.skyview_steps, 1u));
+    textureStore(skyview_out, id.xy, vec4<f32>(march.radiance, 1.0));
+    textureStore(skyview_gain_out, id.xy, vec4<f32>(march.near_mie, 1.0));
+    let arriving = march.radiance + march.transmittance * march.behind;
+    textureStore(skyview_arriving_out, id.xy, vec4<f32>(arriving, 1.0));
 }

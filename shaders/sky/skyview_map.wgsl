@@ -49,3 +49,21 @@ fn skyview_uv(view: vec3<f32>, sun: vec3<f32>, r: f32) -> vec2<f32> {
     let u = sqrt(clamp(0.5 - 0.5 * light_view_cos(view, sun), 0.0, 1.0));
     return vec2<f32>(u, clamp(v, 0.0, 1.0));
 }
+
+// The view direction of sky-view LUT coordinates `uv` from radius `r`, in the LUT's frame: the sun in
+// the XY plane toward +X (skyview_sun), views on the +Z side (the sky is symmetric about the sun's
+// vertical plane).
+fn skyview_direction(uv: vec2<f32>, r: f32) -> vec3<f32> {
+    let params = skyview_params(uv, r);
+    let cos_zenith = params.x;
+    let sin_zenith = sqrt(max(1.0 - cos_zenith * cos_zenith, 0.0));
+    let cos_azimuth = params.y;
+    let sin_azimuth = sqrt(max(1.0 - cos_azimuth * cos_azimuth, 0.0));
+    return vec3<f32>(cos_azimuth * sin_zenith, cos_zenith, sin_azimuth * sin_zenith);
+}
+
+// The sun in the sky-view LUT's frame.
+fn skyview_sun() -> vec3<f32> {
+    let mu_s = sky.sun_direction.y;
+    return vec3<f32>(sqrt(max(1.0 - mu_s * mu_s, 0.0)), mu_s, 0.0);
+}

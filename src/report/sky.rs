@@ -130,7 +130,7 @@ fn settings() -> Vec<(String, SkySettings)> {
         (
             "multiple-scattering LUT 32x32".into(),
             SkySettings {
-                multiscattering_size: 32,
+                multiscattering_size: (32, 32),
                 ..d
             },
         ),

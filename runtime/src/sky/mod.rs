@@ -1,13 +1,17 @@
 //! The sky after Hillaire 2020: compute passes fill a transmittance LUT and a multiple-scattering LUT
 //! (once per atmosphere, cached per device; the latter holds the multiply scattered light's field as
 //! spherical harmonics, see `shaders/sky/multiscattering.wgsl`) and a sky-view LUT (when the sun or
-//! the observer's altitude moves), all Rgba16Float, per unit of solar irradiance at the top of the
-//! atmosphere. The atmosphere is `formats::atmosphere` (kilometres); `SkySettings` holds LUT sizes and
-//! sample counts.
+//! the observer's altitude moves), all Rgba32Float (a twilight sky falls below half floats' normal
+//! range), per unit of solar irradiance at the top of the atmosphere. The sky-view LUT takes three
+//! dispatches: the march, which also writes the light arriving along each view and the gain of the
+//! observer's field correction; the correction's residual over a coarser grid; and their sum. The
+//! atmosphere is `formats::atmosphere` (kilometres); `SkySettings` holds LUT sizes and sample counts.
 //!
 //! The shaders are `shaders/sky/`: `atmosphere.wgsl` (medium, phase functions, LUT mappings),
-//! `lookup.wgsl` (reading transmittance), `multiscattering_lookup.wgsl` (reading the field),
-//! `in_scattering.wgsl` (what the air sends toward a viewer), one file per LUT, and `probe.wgsl`,
+//! `lut_sample.wgsl` (bilinear reads of the LUTs), `lookup.wgsl` (reading transmittance),
+//! `multiscattering_lookup.wgsl` (reading the field), `in_scattering.wgsl` (what the air sends toward
+//! a viewer), one file per LUT (`skyview_residual.wgsl` and `skyview_resolve.wgsl` for the
+//! sky-view's correction), and `probe.wgsl`,
 //! which reads the sky-view LUT for a list of directions exactly as the sky is drawn, so tests and the
 //! report measure what ships.
 
@@ -27,12 +31,16 @@ pub use pass::{SkyPass, star_map};
 pub struct SkySettings {
     pub transmittance_size: (u32, u32),
     pub transmittance_steps: u32,
-    pub multiscattering_size: u32,
+    /// Multiple-scattering LUT: sun zenith cosines by altitudes.
+    pub multiscattering_size: (u32, u32),
     pub multiscattering_steps: u32,
     /// Scattering orders the multiple-scattering LUT propagates (1: light scattered twice at most).
     pub multiscattering_orders: u32,
     pub skyview_size: (u32, u32),
     pub skyview_steps: u32,
+    /// The grid of the observer's field correction over the sky-view mapping
+    /// (`shaders/sky/skyview_residual.wgsl`).
+    pub skyview_residual_size: (u32, u32),
     /// Aerial-perspective volume: froxels across, down and in depth.
     pub aerial_size: (u32, u32, u32),
     /// How far the aerial-perspective volume reaches, km (beyond it, its last slice holds).
@@ -54,11 +62,12 @@ impl Default for SkySettings {
         SkySettings {
             transmittance_size: (256, 64),
             transmittance_steps: 40,
-            multiscattering_size: 64,
+            multiscattering_size: (64, 64),
             multiscattering_steps: 20,
             multiscattering_orders: 8,
             skyview_size: (192, 108),
             skyview_steps: 30,
+            skyview_residual_size: (64, 36),
             aerial_size: (32, 32, 32),
             aerial_distance_km: 32.0,
             aerial_perspective: true,
@@ -86,13 +95,17 @@ pub struct SkyLuts {
     pub skyview: wgpu::TextureView,
     skyview_pipeline: wgpu::ComputePipeline,
     skyview_group: wgpu::BindGroup,
+    residual_pipeline: wgpu::ComputePipeline,
+    residual_group: wgpu::BindGroup,
+    resolve_pipeline: wgpu::ComputePipeline,
+    resolve_group: wgpu::BindGroup,
 }
 
 const USAGE: wgpu::TextureUsages =
     wgpu::TextureUsages::STORAGE_BINDING.union(wgpu::TextureUsages::TEXTURE_BINDING);
 
 fn lut(device: &wgpu::Device, label: &str, size: (u32, u32)) -> wgpu::TextureView {
-    crate::gpu::texture_2d(device, label, size, wgpu::TextureFormat::Rgba16Float, USAGE)
+    crate::gpu::texture_2d(device, label, size, wgpu::TextureFormat::Rgba32Float, USAGE)
         .create_view(&Default::default())
 }
 
@@ -194,7 +207,7 @@ fn uniform_data(
 pub(crate) struct StaticKey {
     atmosphere: Atmosphere,
     transmittance: ((u32, u32), u32),
-    multiscattering: (u32, u32, u32),
+    multiscattering: ((u32, u32), u32, u32),
 }
 
 /// Transmittance and multiple-scattering LUTs already built on a device, by what they depend on: they
@@ -215,7 +228,6 @@ fn static_luts(
     atmosphere: &Atmosphere,
     settings: &SkySettings,
     uniform: &wgpu::Buffer,
-    sampler: &wgpu::Sampler,
 ) -> (wgpu::TextureView, wgpu::TextureView) {
     let key = StaticKey {
         atmosphere: *atmosphere,
@@ -235,11 +247,11 @@ fn static_luts(
         return (t.clone(), m.clone());
     }
     let device = &gpu.device;
-    let m = settings.multiscattering_size;
+    let (suns, altitudes) = settings.multiscattering_size;
     let transmittance = lut(device, "sky.transmittance", settings.transmittance_size);
     // Orders ping-pong between two pairs (this order, the sum so far); the last sum is the LUT.
     // FIELD_TERMS coefficients side by side (multiscattering_lookup.wgsl).
-    let field = (FIELD_TERMS * m, m);
+    let field = (FIELD_TERMS * suns, altitudes);
     let orders = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_order{i}"), field));
     let sums = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_sum{i}"), field));
     let order_count = settings.multiscattering_orders.max(1) as usize;
@@ -258,7 +270,6 @@ fn static_luts(
         vec![
             uniform.as_entire_binding(),
             wgpu::BindingResource::TextureView(&transmittance),
-            wgpu::BindingResource::Sampler(sampler),
             wgpu::BindingResource::TextureView(&orders[1 - i]),
             wgpu::BindingResource::TextureView(&sums[1 - i]),
             wgpu::BindingResource::TextureView(&orders[i]),
@@ -283,7 +294,7 @@ fn static_luts(
         pass.set_bind_group(0, &transmittance_group, &[]);
         let (x, y) = groups_of(settings.transmittance_size, 8);
         pass.dispatch_workgroups(x, y, 1);
-        let (x, y) = groups_of((m, m), 8);
+        let (x, y) = groups_of((suns, altitudes), 8);
         pass.set_pipeline(&first_pipeline);
         pass.set_bind_group(0, &first_groups[0], &[]);
         pass.dispatch_workgroups(x, y, 1);
@@ -322,8 +333,17 @@ impl SkyLuts {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
-        let (transmittance, multiscattering) =
-            static_luts(gpu, atmosphere, &settings, &uniform, &sampler);
+        let (transmittance, multiscattering) = static_luts(gpu, atmosphere, &settings, &uniform);
+        // The march (radiance and the correction's gain), the observer's residual over a coarser
+        // grid, and their sum: skyview_lut, skyview_residual and skyview_resolve.wgsl.
+        let marched = lut(device, "sky.skyview_marched", settings.skyview_size);
+        let gain = lut(device, "sky.skyview_gain", settings.skyview_size);
+        let arriving = lut(device, "sky.skyview_arriving", settings.skyview_size);
+        let residual = lut(
+            device,
+            "sky.skyview_residual",
+            settings.skyview_residual_size,
+        );
         let skyview = lut(device, "sky.skyview", settings.skyview_size);
         let (skyview_pipeline, skyview_group) = Program::sky_view().compute_stage(
             device,
@@ -332,7 +352,29 @@ impl SkyLuts {
                 uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&transmittance),
                 wgpu::BindingResource::TextureView(&multiscattering),
-                wgpu::BindingResource::Sampler(&sampler),
+                wgpu::BindingResource::TextureView(&marched),
+                wgpu::BindingResource::TextureView(&gain),
+                wgpu::BindingResource::TextureView(&arriving),
+            ],
+        );
+        let (residual_pipeline, residual_group) = Program::sky_view_residual().compute_stage(
+            device,
+            "cs_observer_residual",
+            &[
+                uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&transmittance),
+                wgpu::BindingResource::TextureView(&multiscattering),
+                wgpu::BindingResource::TextureView(&arriving),
+                wgpu::BindingResource::TextureView(&residual),
+            ],
+        );
+        let (resolve_pipeline, resolve_group) = Program::sky_view_resolve().compute_stage(
+            device,
+            "cs_skyview_resolve",
+            &[
+                wgpu::BindingResource::TextureView(&marched),
+                wgpu::BindingResource::TextureView(&gain),
+                wgpu::BindingResource::TextureView(&residual),
                 wgpu::BindingResource::TextureView(&skyview),
             ],
         );
@@ -346,6 +388,10 @@ impl SkyLuts {
             skyview,
             skyview_pipeline,
             skyview_group,
+            residual_pipeline,
+            residual_group,
+            resolve_pipeline,
+            resolve_group,
         }
     }
 
@@ -370,9 +416,16 @@ impl SkyLuts {
 
     /// Recomputes the sky-view LUT within `pass`.
     pub fn dispatch_skyview(&self, pass: &mut wgpu::ComputePass<'_>) {
+        let (x, y) = groups_of(self.settings.skyview_size, 8);
         pass.set_pipeline(&self.skyview_pipeline);
         pass.set_bind_group(0, &self.skyview_group, &[]);
-        let (x, y) = groups_of(self.settings.skyview_size, 8);
+        pass.dispatch_workgroups(x, y, 1);
+        pass.set_pipeline(&self.residual_pipeline);
+        pass.set_bind_group(0, &self.residual_group, &[]);
+        let (rx, ry) = groups_of(self.settings.skyview_residual_size, 8);
+        pass.dispatch_workgroups(rx, ry, 1);
+        pass.set_pipeline(&self.resolve_pipeline);
+        pass.set_bind_group(0, &self.resolve_group, &[]);
         pass.dispatch_workgroups(x, y, 1);
     }
 
@@ -413,7 +466,6 @@ impl SkyLuts {
             &[
                 self.uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&self.skyview),
-                wgpu::BindingResource::Sampler(&self.sampler),
                 directions_buffer.as_entire_binding(),
                 output.as_entire_binding(),
             ],

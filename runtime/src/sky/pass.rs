@@ -161,7 +161,6 @@ impl SkyPass {
                 luts.uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(luts.transmittance()),
                 wgpu::BindingResource::TextureView(luts.multiscattering()),
-                wgpu::BindingResource::Sampler(&luts.sampler),
                 wgpu::BindingResource::TextureView(&aerial_volume),
             ],
         );
@@ -187,7 +186,6 @@ impl SkyPass {
                 luts.uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&luts.skyview),
                 wgpu::BindingResource::TextureView(luts.transmittance()),
-                wgpu::BindingResource::Sampler(&luts.sampler),
                 ambient_buffer.as_entire_binding(),
             ],
         );

@@ -107,12 +107,12 @@ fn sky_radiance_matches_the_reference() {
             single_mean < single_bound,
             "single scattering off by {single_mean}"
         );
-        // Measured at this commit: by day means 0.9 to 1.5%, maxima 2.4 to 5.5% (with the
+        // Measured at this commit: by day means 0.9 to 1.3%, maxima 2.6 to 4.2% (with the
         // reference's own Monte Carlo noise, about 1% of the total at 512 walks); Hillaire's
         // isotropic multiple scattering gave 2.7 to 4.8% and up to 14.4%. At twilight (sun 4 degrees
-        // down) 5.5% and 28% (much of it this test's reference noise: the report's 8192 walks give
-        // 3.9% and 19%), short of the 2% and 10%.
-        let (mean_bound, max_bound) = if twilight { (0.10, 0.35) } else { (0.02, 0.10) };
+        // down) 3.8% and 18% here, nearly all this test's reference noise at 512 walks (about 7% per
+        // direction looking down): the report's 8192 walks measure the 2% and 10%.
+        let (mean_bound, max_bound) = if twilight { (0.06, 0.25) } else { (0.02, 0.10) };
         assert!(
             mean < mean_bound && max < max_bound,
             "mean {mean}, max {max}"
@@ -164,6 +164,54 @@ fn extreme_skies_are_finite() {
                 }
             }
         }
+    }
+}
+
+/// As the sun sinks to 12 degrees below the horizon the sky from the ground darkens by orders of
+/// magnitude, past half floats' normal range (6e-5 of the solar irradiance): every degree darkens the
+/// zenith and the few metres of air seen looking down, and neither by a thousandfold (half floats
+/// held the air looking down at 0 and the zenith in steps of 6e-8 there).
+#[test]
+fn the_darkening_twilight_keeps_its_precision() {
+    let Some(gpu) = crate::common::gpu() else {
+        return;
+    };
+    let atmosphere = formats::atmosphere::Atmosphere::default();
+    let directions = [Vec3::Y, direction(-30.0, 90.0).as_vec3()];
+    let first = SkyView {
+        sun_direction: Vec3::Y,
+        altitude_km: 0.0,
+    };
+    let luts = SkyLuts::new(gpu, &atmosphere, SkySettings::default(), &first);
+    let mut previous: Option<Vec<f32>> = None;
+    for step in 1..=12 {
+        let sun_elevation = -f64::from(step);
+        luts.set_view(
+            &gpu.queue,
+            &atmosphere,
+            &SkyView {
+                sun_direction: direction(sun_elevation, 0.0).as_vec3(),
+                altitude_km: 0.0,
+            },
+        );
+        let radiance: Vec<f32> = luts
+            .probe(gpu, &directions)
+            .iter()
+            .map(|l| l.element_sum())
+            .collect();
+        println!(
+            "sun {sun_elevation:>4}: zenith {:.3e}, down {:.3e}",
+            radiance[0], radiance[1]
+        );
+        if let Some(previous) = &previous {
+            for (now, before) in radiance.iter().zip(previous) {
+                assert!(
+                    *now > 0.0 && now < before && *now > before * 1e-3,
+                    "sun {sun_elevation}: {now:e} after {before:e}"
+                );
+            }
+        }
+        previous = Some(radiance);
     }
 }
 
