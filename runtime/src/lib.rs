@@ -16,6 +16,7 @@ pub mod renderer;
 pub mod scene;
 pub mod settings;
 pub mod shaders;
+pub mod shadows;
 pub mod sky;
 mod stats;
 pub mod timing;

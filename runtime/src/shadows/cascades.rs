@@ -1,0 +1,295 @@
+//! Cascaded shadow maps for the sun: where the cascades split the view, and each cascade's
+//! light-space projection.
+//!
+//! Each cascade covers one slice of the view frustum with the smallest sphere around the slice, whose
+//! radius depends only on the field of view, the aspect and the split depths: turning the camera
+//! neither grows nor shrinks a cascade, so its texels keep their world size. The sphere's centre is
+//! snapped to whole texels of a grid fixed in the world (in f64, absolute coordinates, since rendering
+//! is camera-relative), so moving the camera by less than a texel moves no texel of the map, and shadow
+//! edges do not shimmer. Light clip space: x and y in [-1, 1] across the sphere, depth 0 nearest the sun
+//! and 1 at the far side of the slice's sphere.
+
+use glam::{DVec3, Mat4, Vec3};
+
+use crate::Camera;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CascadeSettings {
+    /// Cascades (1 to 8).
+    pub count: u32,
+    /// The practical split scheme's blend, 0 (uniform) to 1 (logarithmic).
+    pub lambda: f32,
+    /// View depth where the last cascade, and the sun's shadows, end, metres.
+    pub max_distance: f32,
+    /// Texels across each cascade's map.
+    pub resolution: u32,
+    /// Fraction of each cascade's depth range, at its far end, blended into the next.
+    pub blend: f32,
+    /// How far toward the sun beyond a cascade's sphere casters are kept, metres (a tower outside
+    /// the view still shadows it).
+    pub caster_margin: f32,
+}
+
+impl Default for CascadeSettings {
+    fn default() -> Self {
+        CascadeSettings {
+            count: 4,
+            lambda: 0.8,
+            max_distance: 300.0,
+            resolution: 2048,
+            blend: 0.1,
+            caster_margin: 200.0,
+        }
+    }
+}
+
+/// One cascade of a frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cascade {
+    /// Light clip space from camera-relative world space.
+    pub clip_from_world: Mat4,
+    /// The view depths of the slice it covers, metres.
+    pub near: f32,
+    pub far: f32,
+    /// World size of one texel of its map, metres.
+    pub texel_size: f32,
+}
+
+/// The `count + 1` split depths from `near` to `far` by the practical scheme (Zhang et al. 2006):
+/// `lambda` of the logarithmic split plus `1 - lambda` of the uniform one.
+pub fn split_distances(near: f32, far: f32, count: u32, lambda: f32) -> Vec<f32> {
+    let count = count.max(1);
+    let lambda = lambda.clamp(0.0, 1.0);
+    let near = near.max(1e-4);
+    let far = far.max(near * 1.001);
+    (0..=count)
+        .map(|i| {
+            let t = i as f32 / count as f32;
+            let logarithmic = near * (far / near).powf(t);
+            let uniform = near + (far - near) * t;
+            lambda * logarithmic + (1.0 - lambda) * uniform
+        })
+        .collect()
+}
+
+/// The smallest sphere around the frustum slice between view depths `d0` and `d1` whose corners lie
+/// `k * depth` from the view axis: (its centre's view depth, its radius).
+fn slice_sphere(d0: f64, d1: f64, k: f64) -> (f64, f64) {
+    let (a, b) = (d0 * k, d1 * k);
+    // Equidistant from the near and far corners, unless the far corners alone set the sphere.
+    let z = ((d1 * d1 + b * b - d0 * d0 - a * a) / (2.0 * (d1 - d0))).clamp(d0, d1);
+    let radius = ((z - d0).powi(2) + a * a)
+        .sqrt()
+        .max(((d1 - z).powi(2) + b * b).sqrt());
+    (z, radius)
+}
+
+/// A right-handed basis looking along `forward` (unit): (right, up). The sun straight overhead or
+/// below has no up of its own; +Z stands in.
+fn light_basis(forward: DVec3) -> (DVec3, DVec3) {
+    let reference = if forward.y.abs() > 0.99 {
+        DVec3::Z
+    } else {
+        DVec3::Y
+    };
+    let right = forward.cross(reference).normalize();
+    (right, right.cross(forward))
+}
+
+/// The cascades of a frame seen by `camera` (view aspect `aspect`) under a sun toward `to_sun`.
+pub fn fit_cascades(
+    camera: &Camera,
+    aspect: f32,
+    to_sun: Vec3,
+    settings: &CascadeSettings,
+) -> Vec<Cascade> {
+    let to_sun = to_sun.as_dvec3().try_normalize().unwrap_or(DVec3::Y);
+    let forward = -to_sun;
+    let (right, up) = light_basis(forward);
+    let half_fov = (f64::from(camera.fov_y).to_radians() * 0.5).tan();
+    // Distance of a slice corner from the view axis per metre of depth.
+    let k = half_fov * (1.0 + f64::from(aspect).powi(2)).sqrt();
+    let view_axis = camera.forward().as_dvec3();
+    let resolution = f64::from(settings.resolution.max(1));
+    let splits = split_distances(
+        camera.near,
+        settings.max_distance,
+        settings.count.clamp(1, 8),
+        settings.lambda,
+    );
+    splits
+        .windows(2)
+        .map(|w| {
+            let (z, radius) = slice_sphere(f64::from(w[0]), f64::from(w[1]), k);
+            let texel = 2.0 * radius / resolution;
+            // Snap the centre, in absolute coordinates, to whole texels across the light's view.
+            let centre = camera.position + view_axis * z;
+            let snap = |axis: DVec3| {
+                let along = centre.dot(axis);
+                ((along / texel).round() * texel - along) * axis
+            };
+            let snapped = centre + snap(right) + snap(up) - camera.position;
+            let depth = 2.0 * radius + f64::from(settings.caster_margin.max(0.0));
+            let eye = snapped + to_sun * (radius + f64::from(settings.caster_margin.max(0.0)));
+            let view = Mat4::look_to_rh(eye.as_vec3(), forward.as_vec3(), up.as_vec3());
+            let r = radius as f32;
+            let projection = Mat4::orthographic_rh(-r, r, -r, r, 0.0, depth as f32);
+            Cascade {
+                clip_from_world: projection * view,
+                near: w[0],
+                far: w[1],
+                texel_size: texel as f32,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera() -> Camera {
+        Camera {
+            position: DVec3::new(1234.5, 20.0, -5678.25),
+            yaw: 30.0,
+            pitch: -10.0,
+            ..Camera::default()
+        }
+    }
+
+    fn sun(elevation_deg: f32, azimuth_deg: f32) -> Vec3 {
+        let (e, a) = (elevation_deg.to_radians(), azimuth_deg.to_radians());
+        Vec3::new(-a.sin() * e.cos(), e.sin(), -a.cos() * e.cos())
+    }
+
+    #[test]
+    fn splits_run_from_near_to_far_between_uniform_and_logarithmic() {
+        let uniform = split_distances(1.0, 100.0, 4, 0.0);
+        let logarithmic = split_distances(1.0, 100.0, 4, 1.0);
+        let practical = split_distances(1.0, 100.0, 4, 0.5);
+        for (i, expected) in [1.0, 25.75, 50.5, 75.25, 100.0].iter().enumerate() {
+            assert!((uniform[i] - expected).abs() < 1e-3, "{uniform:?}");
+        }
+        for (i, expected) in [1.0, 3.1623, 10.0, 31.623, 100.0].iter().enumerate() {
+            assert!((logarithmic[i] - expected).abs() < 1e-2, "{logarithmic:?}");
+        }
+        for i in 0..5 {
+            let mid = 0.5 * (uniform[i] + logarithmic[i]);
+            assert!((practical[i] - mid).abs() < 1e-3);
+            if i > 0 {
+                assert!(practical[i] > practical[i - 1]);
+            }
+        }
+    }
+
+    /// The corners of view slice `cascade` in camera-relative world space.
+    fn slice_corners(camera: &Camera, aspect: f32, cascade: &Cascade) -> Vec<Vec3> {
+        let h = (camera.fov_y.to_radians() * 0.5).tan();
+        let mut corners = Vec::new();
+        for d in [cascade.near, cascade.far] {
+            for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+                let view = Vec3::new(sx * d * h * aspect, sy * d * h, -d);
+                corners.push(camera.world_from_view().transform_vector3(view));
+            }
+        }
+        corners
+    }
+
+    #[test]
+    fn every_slice_lies_inside_its_cascade() {
+        let camera = camera();
+        for elevation in [90.0, 60.0, 5.0, 0.0, -10.0] {
+            let cascades = fit_cascades(
+                &camera,
+                16.0 / 9.0,
+                sun(elevation, 40.0),
+                &Default::default(),
+            );
+            assert_eq!(cascades.len(), 4);
+            for cascade in &cascades {
+                for corner in slice_corners(&camera, 16.0 / 9.0, cascade) {
+                    let clip = cascade.clip_from_world.project_point3(corner);
+                    assert!(clip.is_finite(), "sun {elevation}: {clip}");
+                    assert!(
+                        clip.x.abs() <= 1.0 && clip.y.abs() <= 1.0 && (0.0..=1.0).contains(&clip.z),
+                        "sun {elevation}, cascade {:.1}-{:.1}: corner at {clip}",
+                        cascade.near,
+                        cascade.far
+                    );
+                }
+            }
+        }
+    }
+
+    /// Where a fixed world point falls on cascade `i`'s map, in texels.
+    fn texel_of(camera: &Camera, to_sun: Vec3, point: DVec3, i: usize) -> (f64, f64) {
+        let settings = CascadeSettings::default();
+        let cascade = fit_cascades(camera, 1.5, to_sun, &settings)[i];
+        let clip = cascade
+            .clip_from_world
+            .as_dmat4()
+            .project_point3(point - camera.position);
+        let half = f64::from(settings.resolution) / 2.0;
+        (clip.x * half, clip.y * half)
+    }
+
+    #[test]
+    fn sub_texel_camera_moves_and_turns_move_no_texel() {
+        let to_sun = sun(35.0, 120.0);
+        let start = camera();
+        let point = start.position + DVec3::new(3.0, -20.0, -8.0);
+        for i in 0..4 {
+            let (x0, y0) = texel_of(&start, to_sun, point, i);
+            let texel =
+                f64::from(fit_cascades(&start, 1.5, to_sun, &Default::default())[i].texel_size);
+            for (step, turn) in [(0.3, 0.0), (0.05, 7.0), (0.45, -3.0)] {
+                let moved = Camera {
+                    position: start.position + DVec3::new(step, -step, 0.5 * step) * texel,
+                    yaw: start.yaw + turn,
+                    ..start
+                };
+                let (x1, y1) = texel_of(&moved, to_sun, point, i);
+                // The point may land on another texel (the map moved by whole texels) but at the same
+                // place within it.
+                for (a, b) in [(x0, x1), (y0, y1)] {
+                    let phase = (b - a) - (b - a).round();
+                    assert!(phase.abs() < 2e-3, "cascade {i}: {a} -> {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn turning_the_camera_keeps_the_texel_size() {
+        let to_sun = sun(50.0, 0.0);
+        let a = fit_cascades(&camera(), 1.5, to_sun, &Default::default());
+        let turned = Camera {
+            yaw: 170.0,
+            pitch: 60.0,
+            ..camera()
+        };
+        let b = fit_cascades(&turned, 1.5, to_sun, &Default::default());
+        for (a, b) in a.iter().zip(&b) {
+            assert_eq!(a.texel_size, b.texel_size);
+        }
+    }
+
+    #[test]
+    fn degenerate_suns_give_finite_cascades() {
+        for to_sun in [
+            Vec3::Y,
+            Vec3::NEG_Y,
+            sun(0.0, 0.0),
+            sun(89.9999, 10.0),
+            Vec3::ZERO,
+            Vec3::new(0.0, 1e-30, 0.0),
+        ] {
+            for cascade in fit_cascades(&camera(), 1.0, to_sun, &Default::default()) {
+                assert!(
+                    cascade.clip_from_world.is_finite() && cascade.texel_size > 0.0,
+                    "sun {to_sun}: {cascade:?}"
+                );
+            }
+        }
+    }
+}
