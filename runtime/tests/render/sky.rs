@@ -29,8 +29,11 @@ fn relative(gpu: Vec3, reference: DVec3, floor: f64) -> f64 {
     (d.x + d.y + d.z) / (reference.x + reference.y + reference.z).max(floor)
 }
 
-/// Reference paths per direction (multiple scattering's standard error falls as 1/sqrt of it).
+/// Reference paths per direction (multiple scattering's standard error falls as 1/sqrt of it): at
+/// twilight, looking down, 512 walks leave about 7% per direction, so twilight gets eight times as
+/// many.
 const PATHS: usize = 512;
+const TWILIGHT_PATHS: usize = 4096;
 
 #[test]
 fn sky_radiance_matches_the_reference() {
@@ -69,7 +72,12 @@ fn sky_radiance_matches_the_reference() {
         let mut ms_share = 0.0;
         for (k, (&v, &l)) in views.iter().zip(&rendered).enumerate() {
             assert!(l.is_finite() && l.min_element() >= 0.0, "{v}: {l}");
-            let r = reference.radiance(altitude_km, v, sun, PATHS, k as u64);
+            let paths = if sun_elevation < 0.0 {
+                TWILIGHT_PATHS
+            } else {
+                PATHS
+            };
+            let r = reference.radiance(altitude_km, v, sun, paths, k as u64);
             // From the ground, views below the horizon meet it at once: no sky there.
             if altitude_km < 0.1 && v.y < 0.0 {
                 continue;
@@ -110,9 +118,9 @@ fn sky_radiance_matches_the_reference() {
         // Measured at this commit: by day means 0.9 to 1.3%, maxima 2.6 to 4.2% (with the
         // reference's own Monte Carlo noise, about 1% of the total at 512 walks); Hillaire's
         // isotropic multiple scattering gave 2.7 to 4.8% and up to 14.4%. At twilight (sun 4 degrees
-        // down) 3.8% and 18% here, nearly all this test's reference noise at 512 walks (about 7% per
-        // direction looking down): the report's 8192 walks measure the 2% and 10%.
-        let (mean_bound, max_bound) = if twilight { (0.06, 0.25) } else { (0.02, 0.10) };
+        // down, 4096 walks) 1.4% and 5.7%; before the twilight fixes 3.9% and 19% (the report, 8192
+        // walks).
+        let (mean_bound, max_bound) = (0.02, 0.10);
         assert!(
             mean < mean_bound && max < max_bound,
             "mean {mean}, max {max}"
