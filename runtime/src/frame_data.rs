@@ -121,7 +121,9 @@ pub struct Sky {
     pub aerial_distance_km: f32,
     /// The Mie lobe's forward fraction past the field's bands (its Legendre moment 3; delta-M).
     pub mie_forward: f32,
-    pub _pad: [u32; 3],
+    /// Henyey-Greenstein samples per texel of the observer's field correction.
+    pub skyview_residual_samples: u32,
+    pub _pad: [u32; 2],
 }
 
 #[cfg(test)]

@@ -38,9 +38,11 @@ struct Sky {
     // Legendre moment 3 of the Mie phase: the share of its lobe taken as straight ahead when the
     // field is scattered (delta-M; in_scattering.wgsl).
     mie_forward: f32,
+    // Henyey-Greenstein samples per texel of the observer's field correction
+    // (skyview_residual.wgsl).
+    skyview_residual_samples: u32,
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
 }
 
 const PI: f32 = 3.14159265358979;

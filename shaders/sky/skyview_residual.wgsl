@@ -28,8 +28,6 @@ fn arriving_light(dir: vec3<f32>, r: f32) -> vec3<f32> {
     return lut_sample(skyview_arriving, uv).rgb;
 }
 
-const RESIDUAL_SAMPLES: u32 = 256u;
-
 @compute @workgroup_size(8, 8)
 fn cs_observer_residual(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = textureDimensions(residual_out);
@@ -57,13 +55,14 @@ fn cs_observer_residual(@builtin(global_invocation_id) id: vec3<u32>) {
     t1 = normalize(t1);
     let t2 = cross(view, t1);
     var scattered = vec3<f32>(0.0);
-    for (var i = 0u; i < RESIDUAL_SAMPLES; i += 1u) {
-        let mu = hg_cosine((f32(i) + 0.5) / f32(RESIDUAL_SAMPLES), sky.mie_g);
+    let samples = max(sky.skyview_residual_samples, 1u);
+    for (var i = 0u; i < samples; i += 1u) {
+        let mu = hg_cosine((f32(i) + 0.5) / f32(samples), sky.mie_g);
         let phi = 2.0 * PI * fract(f32(i) * 0.618034);
         let sin_theta = sqrt(max(1.0 - mu * mu, 0.0));
         let dir = view * mu + (t1 * cos(phi) + t2 * sin(phi)) * sin_theta;
         scattered += arriving_light(dir, r) * (mie_phase(mu, sky.mie_g) / hg_phase(mu, sky.mie_g));
     }
-    scattered /= f32(RESIDUAL_SAMPLES);
+    scattered /= f32(samples);
     textureStore(residual_out, id.xy, vec4<f32>(scattered - modelled, 1.0));
 }

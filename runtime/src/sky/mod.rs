@@ -41,6 +41,8 @@ pub struct SkySettings {
     /// The grid of the observer's field correction over the sky-view mapping
     /// (`shaders/sky/skyview_residual.wgsl`).
     pub skyview_residual_size: (u32, u32),
+    /// Henyey-Greenstein samples of the arriving light per texel of that grid.
+    pub skyview_residual_samples: u32,
     /// Aerial-perspective volume: froxels across, down and in depth.
     pub aerial_size: (u32, u32, u32),
     /// How far the aerial-perspective volume reaches, km (beyond it, its last slice holds).
@@ -68,6 +70,7 @@ impl Default for SkySettings {
             skyview_size: (192, 108),
             skyview_steps: 30,
             skyview_residual_size: (64, 36),
+            skyview_residual_samples: 256,
             aerial_size: (32, 32, 32),
             aerial_distance_km: 32.0,
             aerial_perspective: true,
@@ -193,7 +196,8 @@ fn uniform_data(
         star_radiance: settings.star_radiance_nits,
         mie_legendre: [mie[0], mie[1]],
         mie_forward: mie[2],
-        _pad: [0; 3],
+        skyview_residual_samples: settings.skyview_residual_samples,
+        _pad: [0; 2],
         // 0 switches the aerial perspective off (background.wgsl).
         aerial_distance_km: match settings.aerial_perspective {
             true => settings.aerial_distance_km.max(1e-3),
