@@ -1,5 +1,8 @@
-//! Shadows (issue 6, under way): so far the sun's cascade layout, [`cascades`], computed on the CPU
-//! each frame from the camera and the sun. The shadow passes, PCSS filtering, point and spot shadows
-//! and their debug views are not built yet; nothing here allocates GPU resources.
+//! Shadows (issue 6, under way), so far on the CPU alone: the sun's cascade layout ([`cascades`],
+//! computed each frame from the camera and the sun) and PCSS's taps and penumbra, with the analytic
+//! penumbra measured renders will be checked against ([`pcss`]). The shadow passes, the filtering in
+//! the lighting shader, point and spot shadows and their debug views are not built yet; nothing here
+//! allocates GPU resources.
 
 pub mod cascades;
+pub mod pcss;
