@@ -27,7 +27,7 @@ pub enum Resource {
     /// `texture_storage_3d<rgba16float, write>`.
     StorageTexture3d,
     /// A sky LUT: `texture_2d<f32>` of Rgba32Float, unfilterable (read with `lut_sample`,
-    /// `shaders/sky/atmosphere.wgsl`).
+    /// `shaders/sky/lut_sample.wgsl`).
     Lut,
     /// `texture_storage_2d<rgba32float, write>`: a sky LUT written in compute.
     LutStorage,
@@ -443,7 +443,7 @@ impl Program {
     pub fn sky_transmittance() -> Self {
         Program {
             label: "sky.transmittance",
-            files: vec![ATMOSPHERE, LUT_SAMPLE, TRANSMITTANCE],
+            files: vec![ATMOSPHERE, TRANSMITTANCE],
             groups: vec![SKY_TRANSMITTANCE],
         }
     }

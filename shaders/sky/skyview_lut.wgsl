@@ -55,7 +55,7 @@ fn ground_radiance(g: vec3<f32>, sun: vec3<f32>) -> vec3<f32> {
 // ground, or nothing). Back to front, each step knows the light arriving from beyond it.
 // `near_mie` integrates the Mie scattering coefficient, weighted by nearness to the observer's
 // altitude, against the transmittance to the current point: the gain of the observer's field
-// correction (skyview_refine.wgsl).
+// correction (skyview_residual.wgsl, skyview_resolve.wgsl).
 struct March {
     radiance: vec3<f32>,
     transmittance: vec3<f32>,

@@ -3,9 +3,10 @@
 // sharp features: at twilight, low air is lit by a glow a few degrees above the horizon toward the
 // set sun, and the lobe of a view near it takes in more of the glow, or of the dark ground, than
 // the bands hold. At the observer the whole field is known: it is what the sky-view march just
-// found arriving along each view (the air's light, orders 1 and up, and the ground's). This pass scatters that by the true Mie phase and
-// keeps the difference from what the bands and spike give, per view direction, over the sky-view
-// mapping at a coarser grid: the residual the air near the observer's altitude is then corrected by.
+// found arriving along each view (the air's light, orders 1 and up, and the ground's). This pass
+// scatters that by the true Mie phase and keeps the difference from what the bands and spike give,
+// per view direction, over the sky-view mapping at a coarser grid: the residual the air near the
+// observer's altitude is then corrected by.
 
 // Henyey-Greenstein's phase of asymmetry g, and the cosine it puts at the cumulative fraction `xi`.
 fn hg_phase(mu: f32, g: f32) -> f32 {
@@ -46,7 +47,7 @@ fn cs_observer_residual(@builtin(global_invocation_id) id: vec3<u32>) {
     let field = field_from(multiscattering_lut, origin, sun);
     let y = field_basis(field_direction(origin, sun, view));
     let modelled = field_mie_scattered(field, y, vec4<f32>(arriving_light(view, r), 1.0));
-    // The true phase against the marched sky, by Henyey-Greenstein importance samples about the
+    // The true phase against the arriving light, by Henyey-Greenstein importance samples about the
     // view (a Fibonacci spiral: stratified in the lobe's cumulative fraction and in turn).
     var t1 = cross(view, vec3<f32>(0.0, 0.0, 1.0));
     if dot(t1, t1) < 1e-6 {
