@@ -78,9 +78,9 @@ pub fn to_json<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> Value {
                 .lights
                 .iter()
                 .map(|l| match &l.kind {
-                    LightKind::Point => json!({ "kind": "point", "color": l.color }),
-                    LightKind::Directional { direction } => json!({ "kind": "directional", "color": l.color, "direction": direction }),
-                    LightKind::Spot { direction, cos_inner, cos_outer } => json!({ "kind": "spot", "color": l.color, "direction": direction, "cos_inner": cos_inner, "cos_outer": cos_outer }),
+                    LightKind::Point => json!({ "kind": "point", "color": l.color, "cast_shadows": l.cast_shadows }),
+                    LightKind::Directional { direction } => json!({ "kind": "directional", "color": l.color, "direction": direction, "cast_shadows": l.cast_shadows }),
+                    LightKind::Spot { direction, cos_inner, cos_outer } => json!({ "kind": "spot", "color": l.color, "direction": direction, "cos_inner": cos_inner, "cos_outer": cos_outer, "cast_shadows": l.cast_shadows }),
                 })
                 .collect();
             json!({

@@ -15,6 +15,7 @@ pub mod paths;
 pub mod plan;
 mod progress;
 pub mod settings;
+pub mod shapes;
 pub mod texture;
 mod write;
 

@@ -251,6 +251,7 @@ fn plan_object(
         lights.push(Light {
             color: l.color,
             kind: LightKind::Point,
+            cast_shadows: l.cast_shadows.unwrap_or(false),
         });
     }
     if let Some(l) = &object.direction_light {
@@ -260,6 +261,7 @@ fn plan_object(
         lights.push(Light {
             color: l.color,
             kind: LightKind::Directional { direction },
+            cast_shadows: l.cast_shadows.unwrap_or(true),
         });
     }
     if let Some(l) = &object.spot_light {
@@ -274,6 +276,7 @@ fn plan_object(
                 cos_inner,
                 cos_outer,
             },
+            cast_shadows: l.cast_shadows.unwrap_or(false),
         });
     }
     let mesh = match &object.mesh {

@@ -16,6 +16,9 @@
 //!   the headless `--sun` reads it: 0 toward Unity's +Z, north, and 90 toward Unity's -X, west) or
 //!   `"time": {"hour": local solar time 0..24, "dayOfYear": 1..366, "latitude": degrees, north
 //!   positive}`; see [`crate::time_of_day`]. `sun` wins when both are given (with a warning).
+//! - `"castShadows": bool` on `PointLight`, `SpotLight` and `DirectionLight`. Absent, the sun casts
+//!   (the original always shadowed it) and point and spot lights do not (a lamp costs nothing unless
+//!   asked for).
 //!
 //! Paths are kept exactly as written (relative to the project root, often `.\\asset\\...`);
 //! [`normalize_path`] cleans them. Rotations are Euler angles in degrees; this module does not interpret
@@ -169,6 +172,8 @@ pub struct MeshRenderer {
 pub struct PointLight {
     /// Linear RGB, no intensity (the original had none).
     pub color: [f32; 3],
+    /// Our addition, `castShadows`; absent means the kind's default (see [`crate::pack::Light`]).
+    pub cast_shadows: Option<bool>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -178,6 +183,7 @@ pub struct SpotLight {
     /// As exported (the real data holds Unity angles such as 9 and 90).
     pub cut_off: Option<f32>,
     pub outer_cut_off: Option<f32>,
+    pub cast_shadows: Option<bool>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -185,6 +191,7 @@ pub struct DirectionLight {
     pub color: [f32; 3],
     /// Direction the light travels in.
     pub direction: [f32; 3],
+    pub cast_shadows: Option<bool>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -259,7 +266,11 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
                 renderer: c.section(cx, "MeshRenderer", mesh_renderer)?,
                 point_light: c.section(cx, "PointLight", |cx, f| {
                     let color = f.req(cx, "color", vec3)?;
-                    Ok(PointLight { color })
+                    let cast_shadows = f.opt(cx, "castShadows", boolean)?;
+                    Ok(PointLight {
+                        color,
+                        cast_shadows,
+                    })
                 })?,
                 spot_light: c.section(cx, "SpotLight", |cx, f| {
                     Ok(SpotLight {
@@ -267,12 +278,18 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
                         direction: f.req(cx, "direction", vec3)?,
                         cut_off: f.opt(cx, "cutOff", number)?,
                         outer_cut_off: f.opt(cx, "outerCutOff", number)?,
+                        cast_shadows: f.opt(cx, "castShadows", boolean)?,
                     })
                 })?,
                 direction_light: c.section(cx, "DirectionLight", |cx, f| {
                     let color = f.req(cx, "color", vec3)?;
                     let direction = f.req(cx, "direction", vec3)?;
-                    Ok(DirectionLight { color, direction })
+                    let cast_shadows = f.opt(cx, "castShadows", boolean)?;
+                    Ok(DirectionLight {
+                        color,
+                        direction,
+                        cast_shadows,
+                    })
                 })?,
                 camera: c.section(cx, "Camera", |cx, f| {
                     let field_of_view = f
@@ -880,7 +897,8 @@ mod tests {
         assert_eq!(
             point.point_light,
             Some(PointLight {
-                color: [1.0, 1.0, 1.0]
+                color: [1.0, 1.0, 1.0],
+                cast_shadows: None,
             })
         );
         assert_eq!(point.transform.position, [-4.922, 1.8, 4.45]);
@@ -893,6 +911,7 @@ mod tests {
             direction: [0.0, -1.0, 2.497435e-5],
             cut_off: Some(9.0),
             outer_cut_off: Some(90.0),
+            cast_shadows: None,
         };
         assert_eq!(spot.spot_light, Some(expected));
 

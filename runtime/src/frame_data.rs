@@ -49,6 +49,54 @@ pub struct LocalLight {
 }
 const _: () = assert!(std::mem::size_of::<LocalLight>() == 64);
 
+/// Cascades the sun's shadows can have.
+pub const MAX_CASCADES: usize = 8;
+/// Point and spot shadow-map layers (six per point light, one per spot light).
+pub const MAX_LOCAL_SHADOW_LAYERS: usize = 32;
+/// Poisson-disk taps the shadow filters can use.
+pub const MAX_SHADOW_TAPS: usize = 64;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ShadowCascade {
+    pub clip_from_world: [[f32; 4]; 4],
+    pub far: f32,
+    pub uv_per_metre: f32,
+    pub metres_per_depth: f32,
+    pub texel_size: f32,
+}
+const _: () = assert!(std::mem::size_of::<ShadowCascade>() == 80);
+
+/// The shadows' uniform (`shaders/shadows/sample.wgsl` documents each field).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct Shadows {
+    pub cascades: [ShadowCascade; MAX_CASCADES],
+    pub view_forward: [f32; 4],
+    pub cascade_count: u32,
+    pub blocker_taps: u32,
+    pub filter_taps: u32,
+    pub local_taps: u32,
+    pub sun_tan_radius: f32,
+    pub blocker_range: f32,
+    pub min_filter_texels: f32,
+    pub normal_offset_texels: f32,
+    pub local_filter_texels: f32,
+    pub local_resolution: f32,
+    pub debug: u32,
+    pub sun_casts: u32,
+    pub local_from_world: [[[f32; 4]; 4]; MAX_LOCAL_SHADOW_LAYERS],
+    pub local_params: [[f32; 4]; MAX_LOCAL_SHADOW_LAYERS],
+    pub taps: [[f32; 4]; MAX_SHADOW_TAPS / 2],
+}
+
+/// One shadow-map layer's view (`shaders/shadows/caster.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ShadowView {
+    pub clip_from_world: [[f32; 4]; 4],
+}
+
 pub const LOBE_DIFFUSE: u32 = 1;
 pub const LOBE_SPECULAR: u32 = 2;
 
@@ -198,6 +246,41 @@ mod tests {
             ),
             ("Tonemap", size_of::<Tonemap>(), vec![0, 4, 8, 12]),
             (
+                "ShadowCascade",
+                size_of::<ShadowCascade>(),
+                vec![
+                    offset_of!(ShadowCascade, clip_from_world),
+                    offset_of!(ShadowCascade, far),
+                    offset_of!(ShadowCascade, uv_per_metre),
+                    offset_of!(ShadowCascade, metres_per_depth),
+                    offset_of!(ShadowCascade, texel_size),
+                ],
+            ),
+            (
+                "Shadows",
+                size_of::<Shadows>(),
+                vec![
+                    offset_of!(Shadows, cascades),
+                    offset_of!(Shadows, view_forward),
+                    offset_of!(Shadows, cascade_count),
+                    offset_of!(Shadows, blocker_taps),
+                    offset_of!(Shadows, filter_taps),
+                    offset_of!(Shadows, local_taps),
+                    offset_of!(Shadows, sun_tan_radius),
+                    offset_of!(Shadows, blocker_range),
+                    offset_of!(Shadows, min_filter_texels),
+                    offset_of!(Shadows, normal_offset_texels),
+                    offset_of!(Shadows, local_filter_texels),
+                    offset_of!(Shadows, local_resolution),
+                    offset_of!(Shadows, debug),
+                    offset_of!(Shadows, sun_casts),
+                    offset_of!(Shadows, local_from_world),
+                    offset_of!(Shadows, local_params),
+                    offset_of!(Shadows, taps),
+                ],
+            ),
+            ("ShadowView", size_of::<ShadowView>(), vec![0]),
+            (
                 "Sky",
                 size_of::<Sky>(),
                 vec![
@@ -210,9 +293,10 @@ mod tests {
 
     #[test]
     fn rust_structs_match_the_wgsl_layouts() {
-        let mut checked = 0;
+        let mut checked = std::collections::BTreeSet::new();
         for program in [
-            Program::forward(true),
+            Program::forward(true, true),
+            Program::shadow_caster(),
             Program::tonemap(),
             Program::sky_transmittance(),
         ] {
@@ -235,11 +319,11 @@ mod tests {
                 );
                 let wgsl: Vec<usize> = members.iter().map(|m| m.offset as usize).collect();
                 assert_eq!(wgsl, offsets, "{name}: field offsets differ");
-                checked += 1;
+                checked.insert(name);
             }
         }
         assert_eq!(
-            checked,
+            checked.len(),
             rust_layouts().len(),
             "every struct was found in a program"
         );

@@ -2,7 +2,7 @@
 //! and renders frames through one readable frame function ([`renderer::Renderer::render`]).
 //!
 //! Features, one module each with a shader folder of the same name: [`gbuffer`], [`lighting`],
-//! [`tonemap`]; shared GPU structs in [`frame_data`], shader sources and bind-group layouts in
+//! [`shadows`], [`sky`], [`tonemap`]; shared GPU structs in [`frame_data`], shader sources and bind-group layouts in
 //! [`shaders`]. [`headless`] renders without a window; the `viewer` binary opens one.
 
 pub mod camera;

@@ -2,7 +2,8 @@
 //! that wires a frame:
 //!
 //! ```text
-//! frame data -> gbuffer -> lighting.deferred -> lighting.forward (if any) -> tonemap -> output
+//! frame data -> sky LUTs (if a sky) -> shadow maps (if a light casts) -> gbuffer -> lighting.deferred
+//!   -> sky background (if a sky) -> lighting.forward (if any) -> tonemap -> output
 //! ```
 
 use std::time::{Duration, Instant};
@@ -18,6 +19,7 @@ use crate::lighting::Lighting;
 use crate::scene::{GpuScene, UploadStats};
 use crate::settings::RenderSettings;
 use crate::shaders;
+use crate::shadows::Shadows;
 use crate::sky::{SkyPass, SkyView};
 use crate::timing::GpuTimer;
 use crate::tonemap::Tonemap;
@@ -70,6 +72,8 @@ pub struct Renderer {
     tonemap: Tonemap,
     /// Only when the pack has a sky.
     sky: Option<SkyPass>,
+    /// Only when some light casts shadows.
+    shadows: Option<Shadows>,
     /// The scene's own sun, when its sky places it.
     scene_sun: Option<Vec3>,
     timer: Option<GpuTimer>,
@@ -137,8 +141,24 @@ impl Renderer {
             layout: &frame_layout,
             entries: &frame_layout_desc.bind(&resources),
         });
+        let atmosphere = formats::atmosphere::Atmosphere::default();
+        let shadows = Shadows::new(
+            device,
+            &scene,
+            &settings.shadows,
+            pack.manifest().sky.is_some(),
+            atmosphere.sun_angular_radius_deg.to_radians(),
+            &objects,
+        );
         let gbuffer = GBuffer::new(device, &frame_layout, &scene, size);
-        let lighting = Lighting::new(device, &frame_layout, &scene, &gbuffer.targets, size);
+        let lighting = Lighting::new(
+            device,
+            &frame_layout,
+            &scene,
+            &gbuffer.targets,
+            size,
+            shadows.as_ref().map(|s| &s.layout),
+        );
         let tonemap = Tonemap::new(gpu, output_format, &lighting.hdr_view, settings.tonemapper);
         let scene_sun = pack
             .manifest()
@@ -153,7 +173,7 @@ impl Renderer {
                 let stars = crate::sky::star_map(gpu, pack, &mut scene.stats)?;
                 Some(SkyPass::new(
                     gpu,
-                    formats::atmosphere::Atmosphere::default(),
+                    atmosphere,
                     settings.sky,
                     &view,
                     &frame_uniform,
@@ -175,6 +195,7 @@ impl Renderer {
             lighting,
             tonemap,
             sky,
+            shadows,
             scene_sun,
             timer,
             size,
@@ -184,7 +205,8 @@ impl Renderer {
 
     /// The features this pack made the renderer create, in frame order.
     pub fn features(&self) -> Vec<&'static str> {
-        let mut out = vec!["gbuffer", "lighting.deferred"];
+        let mut out: Vec<&'static str> = self.shadows.iter().flat_map(Shadows::features).collect();
+        out.extend(["gbuffer", "lighting.deferred"]);
         if !self.scene.directional.is_empty() {
             out.push("lighting.directional");
         }
@@ -214,6 +236,19 @@ impl Renderer {
 
     pub fn settings(&self) -> &RenderSettings {
         &self.settings
+    }
+
+    /// Bytes of shadow maps allocated (0 when no light casts).
+    pub fn shadow_map_bytes(&self) -> u64 {
+        self.shadows.as_ref().map_or(0, Shadows::map_bytes)
+    }
+
+    /// Switches the shadow debug view (the viewer's F6).
+    pub fn set_shadow_debug(&mut self, debug: crate::shadows::ShadowDebug) {
+        self.settings.shadows.debug = debug;
+        if let Some(shadows) = &mut self.shadows {
+            shadows.set_debug(debug);
+        }
     }
 
     /// The HDR target (Rgba16Float, pre-exposed radiance) of the last frame.
@@ -323,11 +358,23 @@ impl Renderer {
             0,
             bytemuck::cast_slice(&self.scene.object_data(camera.position)),
         );
+        // The sun casts while it lights the scene (the first directional light, the sky's sun).
+        let sun = frame.directional[0];
+        let sun_lit = frame.directional_count > 0 && sun.illuminance[..3].iter().any(|&c| c > 0.0);
+        let to_sun = sun_lit.then(|| Vec3::from_slice(&sun.to_light[..3]));
+        let aspect = self.size.0 as f32 / self.size.1 as f32;
+        let local_layers = match &mut self.shadows {
+            Some(shadows) => shadows
+                .prepare(queue, camera, aspect, to_sun, &self.scene)
+                .local_layers
+                .clone(),
+            None => Vec::new(),
+        };
         if let Some(buffer) = &self.local_lights {
             queue.write_buffer(
                 buffer,
                 0,
-                bytemuck::cast_slice(&self.scene.local_light_data(camera.position)),
+                bytemuck::cast_slice(&self.scene.local_light_data(camera.position, &local_layers)),
             );
         }
 
@@ -349,14 +396,22 @@ impl Renderer {
                 timer.and_then(|t| t.compute_pass("sky.luts")),
             );
         }
+        if let Some(shadows) = &self.shadows {
+            shadows.record(&mut encoder, &self.scene, span("shadows"));
+        }
+        let shadow_group = self.shadows.as_ref().map(|s| &s.group);
         self.gbuffer.record(
             &mut encoder,
             &self.frame_group,
             &self.scene,
             span("gbuffer"),
         );
-        self.lighting
-            .record_deferred(&mut encoder, &self.frame_group, span("lighting.deferred"));
+        self.lighting.record_deferred(
+            &mut encoder,
+            &self.frame_group,
+            shadow_group,
+            span("lighting.deferred"),
+        );
         if let Some(sky) = &self.sky {
             sky.record_background(
                 &mut encoder,
@@ -367,6 +422,7 @@ impl Renderer {
         self.lighting.record_forward(
             &mut encoder,
             &self.frame_group,
+            shadow_group,
             &self.scene,
             &self.gbuffer.targets.depth,
             span("lighting.forward"),

@@ -41,6 +41,7 @@ pub struct Directional {
     pub to_light: Vec3,
     /// Lux per RGB channel.
     pub illuminance: Vec3,
+    pub cast_shadows: bool,
 }
 
 /// A point or spot light in physical units.
@@ -54,6 +55,7 @@ pub struct Local {
     pub range: f32,
     /// Spot: unit direction the light travels, cos(outer), cos(inner).
     pub spot: Option<(Vec3, f32, f32)>,
+    pub cast_shadows: bool,
 }
 
 pub struct GpuScene {
@@ -62,6 +64,8 @@ pub struct GpuScene {
     pub textures: Vec<Option<wgpu::Texture>>,
     pub material_layout: wgpu::BindGroupLayout,
     pub materials: Vec<wgpu::BindGroup>,
+    /// By pack material: how it blends (shadow casters skip `Blend` and cut `Mask`).
+    pub alpha_modes: Vec<pack::AlphaMode>,
     pub deferred_draws: Vec<Draw>,
     pub forward_draws: Vec<Draw>,
     /// World from object, per pack object, in f64 so camera-relative matrices stay exact far away.
@@ -354,6 +358,7 @@ impl GpuScene {
             textures,
             material_layout,
             materials,
+            alpha_modes: m.materials.iter().map(|m| m.alpha_mode).collect(),
             deferred_draws: Vec::new(),
             forward_draws: Vec::new(),
             objects: Vec::with_capacity(m.objects.len()),
@@ -388,11 +393,13 @@ impl GpuScene {
                     intensity: color * local_intensity,
                     range: RenderSettings::local_light_range(color.max_element() * local_intensity),
                     spot,
+                    cast_shadows: light.cast_shadows,
                 };
                 match light.kind {
                     LightKind::Directional { direction } => scene.directional.push(Directional {
                         to_light: -Vec3::from(direction),
                         illuminance: color * settings.sun_illuminance,
+                        cast_shadows: light.cast_shadows,
                     }),
                     LightKind::Point => scene.local.push(local(None)),
                     LightKind::Spot {
@@ -442,11 +449,17 @@ impl GpuScene {
             .collect()
     }
 
-    /// Local lights relative to `camera`, in the shader's layout.
-    pub fn local_light_data(&self, camera: DVec3) -> Vec<frame_data::LocalLight> {
+    /// Local lights relative to `camera`, in the shader's layout; `shadow_layers[i]` is light `i`'s
+    /// first shadow-map layer this frame and whether it has six (a cube), if it casts.
+    pub fn local_light_data(
+        &self,
+        camera: DVec3,
+        shadow_layers: &[Option<(u32, bool)>],
+    ) -> Vec<frame_data::LocalLight> {
         self.local
             .iter()
-            .map(|l| {
+            .enumerate()
+            .map(|(i, l)| {
                 let p = (l.position - camera).as_vec3();
                 let (direction, spot, cone) = match l.spot {
                     Some((d, cos_outer, cos_inner)) => (
@@ -456,6 +469,11 @@ impl GpuScene {
                     ),
                     None => (Vec3::ZERO, 0.0, [0.0; 4]),
                 };
+                let (layer, cube) = match shadow_layers.get(i).copied().flatten() {
+                    Some((layer, cube)) => (layer as f32, if cube { 1.0 } else { 0.0 }),
+                    None => (-1.0, 0.0),
+                };
+                let cone = [cone[0], cone[1], layer, cube];
                 frame_data::LocalLight {
                     position_range: [p.x, p.y, p.z, l.range],
                     intensity: l.intensity.extend(0.0).to_array(),

@@ -57,6 +57,8 @@ pub struct RenderSettings {
     pub sun: Option<formats::time_of_day::SunAngles>,
     /// The sky's LUT sizes, sample counts and switches (used when the pack has a sky).
     pub sky: crate::sky::SkySettings,
+    /// Cascades, filters, budgets and biases of the shadows (used when some light casts).
+    pub shadows: crate::shadows::ShadowSettings,
 }
 
 impl Default for RenderSettings {
@@ -71,6 +73,7 @@ impl Default for RenderSettings {
             lobes: Lobes::Both,
             sun: None,
             sky: crate::sky::SkySettings::default(),
+            shadows: crate::shadows::ShadowSettings::default(),
         }
     }
 }

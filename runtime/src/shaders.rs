@@ -33,6 +33,10 @@ pub enum Resource {
     LutStorage,
     /// `var<storage, read_write>` of the named WGSL type.
     StorageReadWrite(&'static str),
+    /// `texture_depth_2d_array`: shadow maps, compared with `ComparisonSampler` or read with `textureLoad`.
+    DepthTextureArray,
+    /// A `sampler_comparison` (shadow maps' hardware 2x2 PCF).
+    ComparisonSampler,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -186,6 +190,24 @@ pub const SKY_PROBE: GroupLayout = GroupLayout {
         ),
     ],
 };
+/// What the lighting reads of the shadows (only when some light casts).
+pub const SHADOWS: GroupLayout = GroupLayout {
+    label: "shadows",
+    bindings: &[
+        binding("shadows", Resource::Uniform("Shadows")),
+        binding("sun_shadow_maps", Resource::DepthTextureArray),
+        binding("local_shadow_maps", Resource::DepthTextureArray),
+        binding("shadow_sampler", Resource::ComparisonSampler),
+    ],
+};
+/// One shadow map layer's view and the objects' transforms, for the caster pass.
+pub const SHADOW_CASTER: GroupLayout = GroupLayout {
+    label: "shadows.caster",
+    bindings: &[
+        binding("shadow_view", Resource::Uniform("ShadowView")),
+        binding("objects", Resource::Storage("array<Object>")),
+    ],
+};
 pub const TONEMAP: GroupLayout = GroupLayout {
     label: "tonemap",
     bindings: &[
@@ -220,6 +242,10 @@ impl GroupLayout {
                 Resource::StorageReadWrite(ty) => {
                     format!("var<storage, read_write> {}: {ty};", b.name)
                 }
+                Resource::DepthTextureArray => {
+                    format!("var {}: texture_depth_2d_array;", b.name)
+                }
+                Resource::ComparisonSampler => format!("var {}: sampler_comparison;", b.name),
             };
             out.push_str(&format!(
                 "@group({group}) @binding({index}) {declaration}\n"
@@ -291,6 +317,14 @@ impl GroupLayout {
                     Resource::StorageReadWrite(_) => {
                         buffer(wgpu::BufferBindingType::Storage { read_only: false })
                     }
+                    Resource::DepthTextureArray => wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                        multisampled: false,
+                    },
+                    Resource::ComparisonSampler => {
+                        wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)
+                    }
                 },
                 count: None,
             })
@@ -342,10 +376,15 @@ macro_rules! shader_file {
 
 const FRAME_WGSL: (&str, &str) = shader_file!("common/frame.wgsl");
 const SH_WGSL: (&str, &str) = shader_file!("common/sh.wgsl");
+const OBJECT_WGSL: (&str, &str) = shader_file!("common/object.wgsl");
 const OCTAHEDRAL: (&str, &str) = shader_file!("common/octahedral.wgsl");
 const BRDF: (&str, &str) = shader_file!("common/brdf.wgsl");
 const FULLSCREEN: (&str, &str) = shader_file!("common/fullscreen.wgsl");
+const MATERIAL_TYPES: (&str, &str) = shader_file!("common/material_types.wgsl");
 const MATERIAL_WGSL: (&str, &str) = shader_file!("gbuffer/material.wgsl");
+const SHADOW_CASTER_WGSL: (&str, &str) = shader_file!("shadows/caster.wgsl");
+const SHADOW_SAMPLE: (&str, &str) = shader_file!("shadows/sample.wgsl");
+const NO_SHADOWS: (&str, &str) = shader_file!("shadows/none.wgsl");
 const GBUFFER_WGSL: (&str, &str) = shader_file!("gbuffer/gbuffer.wgsl");
 const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
 const LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/local_lights.wgsl");
@@ -387,12 +426,31 @@ impl Program {
             files: vec![
                 SH_WGSL,
                 FRAME_WGSL,
+                OBJECT_WGSL,
                 OCTAHEDRAL,
                 BRDF,
+                MATERIAL_TYPES,
                 MATERIAL_WGSL,
                 GBUFFER_WGSL,
             ],
             groups: vec![FRAME, MATERIAL],
+        }
+    }
+
+    /// Depth from a light's view (`vs_caster`; `fs_caster_masked` for alpha-masked materials).
+    pub fn shadow_caster() -> Self {
+        Program {
+            label: "shadows.caster",
+            files: vec![OBJECT_WGSL, MATERIAL_TYPES, SHADOW_CASTER_WGSL],
+            groups: vec![SHADOW_CASTER, MATERIAL],
+        }
+    }
+
+    /// The shadow functions and, with `shadows`, their group.
+    fn shadow_files(shadows: bool) -> ((&'static str, &'static str), Option<GroupLayout>) {
+        match shadows {
+            true => (SHADOW_SAMPLE, Some(SHADOWS)),
+            false => (NO_SHADOWS, None),
         }
     }
 
@@ -403,32 +461,48 @@ impl Program {
         }
     }
 
-    pub fn deferred(local_lights: bool) -> Self {
+    /// The deferred lighting; its groups are frame, G-buffer and, with `shadows`, the shadows.
+    pub fn deferred(local_lights: bool, shadows: bool) -> Self {
         let (frame, lights) = Self::frame_group(local_lights);
+        let (shadow_file, shadow_group) = Self::shadow_files(shadows);
         Program {
             label: "lighting.deferred",
             files: vec![
-                SH_WGSL, FRAME_WGSL, OCTAHEDRAL, BRDF, FULLSCREEN, SHADE, lights, DEFERRED,
+                SH_WGSL,
+                FRAME_WGSL,
+                OBJECT_WGSL,
+                OCTAHEDRAL,
+                BRDF,
+                FULLSCREEN,
+                shadow_file,
+                SHADE,
+                lights,
+                DEFERRED,
             ],
-            groups: vec![frame, GBUFFER],
+            groups: [frame, GBUFFER].into_iter().chain(shadow_group).collect(),
         }
     }
 
-    pub fn forward(local_lights: bool) -> Self {
+    /// The forward lighting; its groups are frame, material and, with `shadows`, the shadows.
+    pub fn forward(local_lights: bool, shadows: bool) -> Self {
         let (frame, lights) = Self::frame_group(local_lights);
+        let (shadow_file, shadow_group) = Self::shadow_files(shadows);
         Program {
             label: "lighting.forward",
             files: vec![
                 SH_WGSL,
                 FRAME_WGSL,
+                OBJECT_WGSL,
                 OCTAHEDRAL,
                 BRDF,
+                MATERIAL_TYPES,
                 MATERIAL_WGSL,
+                shadow_file,
                 SHADE,
                 lights,
                 FORWARD,
             ],
-            groups: vec![frame, MATERIAL],
+            groups: [frame, MATERIAL].into_iter().chain(shadow_group).collect(),
         }
     }
 
@@ -575,10 +649,15 @@ impl Program {
     pub fn all() -> Vec<Program> {
         vec![
             Self::gbuffer(),
-            Self::deferred(false),
-            Self::deferred(true),
-            Self::forward(false),
-            Self::forward(true),
+            Self::shadow_caster(),
+            Self::deferred(false, false),
+            Self::deferred(true, false),
+            Self::deferred(false, true),
+            Self::deferred(true, true),
+            Self::forward(false, false),
+            Self::forward(true, false),
+            Self::forward(false, true),
+            Self::forward(true, true),
             Self::tonemap(),
             Self::sky_transmittance(),
             Self::sky_multiscattering(),

@@ -1,8 +1,9 @@
 //! GPU timestamps around every pass, labelled as the pass, when the adapter has `TIMESTAMP_QUERY`.
 
 /// The passes of a frame, in order; each gets a begin and an end query.
-pub const PASSES: [&str; 6] = [
+pub const PASSES: [&str; 7] = [
     "sky.luts",
+    "shadows",
     "gbuffer",
     "lighting.deferred",
     "sky.background",

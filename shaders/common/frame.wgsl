@@ -41,15 +41,6 @@ fn ambient_irradiance(n: vec3<f32>) -> vec3<f32> {
     return max(e, vec3<f32>(0.0));
 }
 
-struct Object {
-    /// Camera-relative world space from object space, metres.
-    world_from_object: mat4x4<f32>,
-    /// Inverse transpose of the upper 3x3 of `world_from_object` (for normals), and in `[3][3]` the
-    /// handedness: 1, or -1 when `world_from_object` mirrors (negative determinant), which swaps the
-    /// rasteriser's front and back faces and the tangent frame's handedness.
-    normal_from_object: mat4x4<f32>,
-}
-
 struct LocalLight {
     /// Camera-relative world position, metres (xyz); range where its window reaches zero, metres (w).
     position_range: vec4<f32>,
@@ -57,7 +48,8 @@ struct LocalLight {
     intensity: vec4<f32>,
     /// Unit direction the light travels (xyz); w = 1 for a spot, 0 for a point light.
     direction_spot: vec4<f32>,
-    /// Spot cone: cos(outer half-angle) (x) and 1 / (cos(inner) - cos(outer)) (y).
+    /// Spot cone: cos(outer half-angle) (x) and 1 / (cos(inner) - cos(outer)) (y); the first shadow-map
+    /// layer this frame, or -1 when it casts none (z); 1 when its shadow is a cube of six layers (w).
     cone: vec4<f32>,
 }
 

@@ -1,34 +1,5 @@
 // Materials as every mesh pass reads them: the vertex stage and the surface at a fragment.
 
-struct Material {
-    /// Linear RGBA multiplier of the base colour texture.
-    base_color_factor: vec4<f32>,
-    /// Emissive colour (xyz), relative to the exposure: 1 reaches the tonemapper as 1 (w unused).
-    emissive_factor: vec4<f32>,
-    metallic_factor: f32,
-    roughness_factor: f32,
-    normal_scale: f32,
-    occlusion_strength: f32,
-    /// Alpha-mask threshold, [0, 1]; 0 when the material is opaque.
-    alpha_cutoff: f32,
-    /// Bit set of MATERIAL_HAS_* flags.
-    flags: u32,
-    /// Which channel (0 = R .. 3 = A) of its texture holds metallic, roughness, occlusion.
-    metallic_channel: u32,
-    roughness_channel: u32,
-    occlusion_channel: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
-}
-
-const MATERIAL_HAS_BASE_COLOR: u32 = 1u;
-const MATERIAL_HAS_NORMAL: u32 = 2u;
-const MATERIAL_HAS_METALLIC: u32 = 4u;
-const MATERIAL_HAS_ROUGHNESS: u32 = 8u;
-const MATERIAL_HAS_OCCLUSION: u32 = 16u;
-const MATERIAL_HAS_EMISSIVE: u32 = 32u;
-
 struct VertexIn {
     @builtin(instance_index) object: u32,
     @location(0) position: vec3<f32>,

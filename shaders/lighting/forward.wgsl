@@ -4,6 +4,6 @@
 @fragment
 fn fs_forward(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     let s = material_surface(in, front);
-    let radiance = shade(s, in.position, normalize(-in.position)) * frame.exposure + material_emissive(in);
-    return vec4<f32>(min(radiance, vec3<f32>(HDR_MAX)), 1.0);
+    let radiance = shade(s, in.position, normalize(-in.position), in.clip.xy) * frame.exposure + material_emissive(in);
+    return vec4<f32>(min(shadow_debug(radiance, in.position, in.clip.xy), vec3<f32>(HDR_MAX)), 1.0);
 }

@@ -7,7 +7,7 @@ fn distance_window(distance: f32, range: f32) -> f32 {
     return w * w;
 }
 
-fn local_lights_radiance(s: Surface, position: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
+fn local_lights_radiance(s: Surface, position: vec3<f32>, v: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
     var radiance = vec3<f32>(0.0);
     for (var i = 0u; i < frame.local_count; i++) {
         let light = local_lights[i];
@@ -20,6 +20,9 @@ fn local_lights_radiance(s: Surface, position: vec3<f32>, v: vec3<f32>) -> vec3<
             let cd = dot(-l, light.direction_spot.xyz);
             let t = clamp((cd - light.cone.x) * light.cone.y, 0.0, 1.0);
             attenuation *= t * t;
+        }
+        if attenuation > 0.0 {
+            attenuation *= local_shadow(light, position, s.normal, pixel);
         }
         radiance += weigh(brdf_cos(s, v, l)) * light.intensity.rgb * attenuation;
     }

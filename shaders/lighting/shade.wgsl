@@ -8,12 +8,17 @@ fn weigh(l: Lobes) -> vec3<f32> {
 }
 
 /// Radiance leaving `s` at camera-relative `position` towards the camera (`v`, unit, pointing away from
-/// the surface).
-fn shade(s: Surface, position: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
+/// the surface), seen at `pixel` (which rotates the shadow filters' taps). The first directional light
+/// (the sun) is the one that casts shadows.
+fn shade(s: Surface, position: vec3<f32>, v: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
     var radiance = weigh(ambient(s, v));
     for (var i = 0u; i < min(frame.directional_count, 4u); i++) {
         let light = frame.directional[i];
-        radiance += weigh(brdf_cos(s, v, light.to_light.xyz)) * light.illuminance.rgb;
+        var direct = weigh(brdf_cos(s, v, light.to_light.xyz)) * light.illuminance.rgb;
+        if i == 0u && any(direct > vec3<f32>(0.0)) {
+            direct *= sun_shadow(position, s.normal, pixel);
+        }
+        radiance += direct;
     }
-    return radiance + local_lights_radiance(s, position, v);
+    return radiance + local_lights_radiance(s, position, v, pixel);
 }

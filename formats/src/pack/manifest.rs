@@ -295,6 +295,10 @@ pub struct Light {
     /// Linear RGB as written in the scene file.
     pub color: [f32; 3],
     pub kind: LightKind,
+    /// Whether it casts shadows: the scene's `castShadows`, else true for directional lights and false
+    /// for point and spot lights (packs written before shadows read as false).
+    #[serde(default)]
+    pub cast_shadows: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

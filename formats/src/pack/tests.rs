@@ -47,6 +47,7 @@ fn sample_pack() -> Vec<u8> {
                 kind: LightKind::Directional {
                     direction: [0.0, -1.0, 0.0],
                 },
+                cast_shadows: true,
             }],
             deferred: true,
         }],

@@ -158,10 +158,28 @@ pub fn mesh_pipeline(
     fragment: &str,
     targets: &[Option<wgpu::ColorTargetState>],
 ) -> wgpu::RenderPipeline {
+    mesh_pipeline_with(
+        device,
+        program,
+        &[frame_layout, material_layout],
+        fragment,
+        targets,
+    )
+}
+
+/// [`mesh_pipeline`] with groups after the material's (`groups` starts with frame and material).
+pub fn mesh_pipeline_with(
+    device: &wgpu::Device,
+    program: &Program,
+    groups: &[&wgpu::BindGroupLayout],
+    fragment: &str,
+    targets: &[Option<wgpu::ColorTargetState>],
+) -> wgpu::RenderPipeline {
     let module = program.module(device);
+    let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().copied().map(Some).collect();
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(program.label),
-        bind_group_layouts: &[Some(frame_layout), Some(material_layout)],
+        bind_group_layouts: &groups,
         immediate_size: 0,
     });
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {

@@ -60,20 +60,29 @@ impl Lighting {
         scene: &GpuScene,
         targets: &Targets,
         size: (u32, u32),
+        shadow_layout: Option<&wgpu::BindGroupLayout>,
     ) -> Self {
         let local_lights = !scene.local.is_empty();
+        let shadows = shadow_layout.is_some();
         let gbuffer_layout = shaders::GBUFFER.create(device, wgpu::ShaderStages::FRAGMENT);
-        let deferred = Program::deferred(local_lights).fullscreen_pipeline(
+        let groups: Vec<&wgpu::BindGroupLayout> = [frame_layout, &gbuffer_layout]
+            .into_iter()
+            .chain(shadow_layout)
+            .collect();
+        let deferred = Program::deferred(local_lights, shadows).fullscreen_pipeline(
             device,
-            &[frame_layout, &gbuffer_layout],
+            &groups,
             "fs_deferred",
             HDR_FORMAT,
         );
         let forward = (!scene.forward_draws.is_empty()).then(|| {
-            gbuffer::mesh_pipeline(
+            gbuffer::mesh_pipeline_with(
                 device,
-                &Program::forward(local_lights),
-                [frame_layout, &scene.material_layout],
+                &Program::forward(local_lights, shadows),
+                &[frame_layout, &scene.material_layout]
+                    .into_iter()
+                    .chain(shadow_layout)
+                    .collect::<Vec<_>>(),
                 "fs_forward",
                 &[Some(HDR_FORMAT.into())],
             )
@@ -101,11 +110,12 @@ impl Lighting {
         self.gbuffer_group = gbuffer_group(device, &self.gbuffer_layout, targets);
     }
 
-    /// The deferred pass over the whole target.
+    /// The deferred pass over the whole target (`shadows`: the shadows' group, when it exists).
     pub fn record_deferred(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         frame_group: &wgpu::BindGroup,
+        shadows: Option<&wgpu::BindGroup>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -122,6 +132,9 @@ impl Lighting {
         pass.set_pipeline(&self.deferred);
         pass.set_bind_group(0, frame_group, &[]);
         pass.set_bind_group(1, &self.gbuffer_group, &[]);
+        if let Some(group) = shadows {
+            pass.set_bind_group(2, group, &[]);
+        }
         pass.draw(0..3, 0..1);
     }
 
@@ -130,6 +143,7 @@ impl Lighting {
         &self,
         encoder: &mut wgpu::CommandEncoder,
         frame_group: &wgpu::BindGroup,
+        shadows: Option<&wgpu::BindGroup>,
         scene: &GpuScene,
         depth: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
@@ -157,6 +171,9 @@ impl Lighting {
         });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, frame_group, &[]);
+        if let Some(group) = shadows {
+            pass.set_bind_group(2, group, &[]);
+        }
         gbuffer::draw_meshes(&mut pass, scene, &scene.forward_draws);
     }
 }

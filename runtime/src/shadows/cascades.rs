@@ -6,8 +6,8 @@
 //! neither grows nor shrinks a cascade, so its texels keep their world size. The sphere's centre is
 //! snapped to whole texels of a grid fixed in the world (in f64, absolute coordinates, since rendering
 //! is camera-relative), so moving the camera by less than a texel moves no texel of the map, and shadow
-//! edges do not shimmer. Light clip space: x and y in [-1, 1] across the sphere, depth 0 nearest the sun
-//! and 1 at the far side of the slice's sphere.
+//! edges do not shimmer. Light clip space: x and y in [-1, 1] across the sphere, reversed depth like
+//! every map here: 1 nearest the sun (`caster_margin` beyond the sphere) and 0 at its far side.
 
 use glam::{DVec3, Mat4, Vec3};
 
@@ -53,6 +53,10 @@ pub struct Cascade {
     pub far: f32,
     /// World size of one texel of its map, metres.
     pub texel_size: f32,
+    /// The map's width (and height), metres.
+    pub width: f32,
+    /// The map's depth range along the sun, metres.
+    pub depth_range: f32,
 }
 
 /// The `count + 1` split depths from `near` to `far` by the practical scheme (Zhang et al. 2006):
@@ -133,12 +137,15 @@ pub fn fit_cascades(
             let eye = snapped + to_sun * (radius + f64::from(settings.caster_margin.max(0.0)));
             let view = Mat4::look_to_rh(eye.as_vec3(), forward.as_vec3(), up.as_vec3());
             let r = radius as f32;
-            let projection = Mat4::orthographic_rh(-r, r, -r, r, 0.0, depth as f32);
+            // Near and far swapped: depth 1 at the eye (toward the sun), 0 at the far side.
+            let projection = Mat4::orthographic_rh(-r, r, -r, r, depth as f32, 0.0);
             Cascade {
                 clip_from_world: projection * view,
                 near: w[0],
                 far: w[1],
                 texel_size: texel as f32,
+                width: 2.0 * r,
+                depth_range: depth as f32,
             }
         })
         .collect()

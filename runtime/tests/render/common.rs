@@ -4,12 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use formats::pack::{
-    self, Light, LightKind, Manifest, Material, Mesh, MeshInstance, Object, Pack, PackWriter,
-    Vertex,
-};
-use formats::scene::Shape;
-use glam::{Mat4, Vec3};
+use formats::pack::{Light, LightKind, Material, Pack};
+use glam::Vec3;
 use runtime::{Camera, Gpu, RenderSettings, Renderer, headless};
 
 /// The GPU shared by the tests of this process, or `None` (with a note) when there is none and we are
@@ -28,13 +24,7 @@ pub fn gpu() -> Option<&'static Gpu> {
     }
 }
 
-/// An object of a test scene: a procedural shape with a material.
-pub struct Item {
-    pub shape: Shape,
-    pub world_from_object: Mat4,
-    pub material: Material,
-    pub deferred: bool,
-}
+pub use bake::shapes::Item;
 
 /// Writes a pack of `items` and `lights` (each light at a world position) into `dir`.
 pub fn build_pack(dir: &Path, items: &[Item], lights: &[(Vec3, Light)]) -> Pack<memmap2::Mmap> {
@@ -53,68 +43,7 @@ pub fn build_pack_with_sky(
         "test-{}.pack",
         COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     ));
-    let mut writer = PackWriter::create(&path).unwrap();
-    let mut manifest = Manifest {
-        generator: "runtime tests".into(),
-        ..Manifest::default()
-    };
-    for (i, item) in items.iter().enumerate() {
-        let primitive = bake::mesh::shapes::primitive(item.shape).expect("a shape with triangles");
-        let built = bake::mesh::build(vec![primitive]).unwrap();
-        let sub = &built[0];
-        let vertex_blob = writer
-            .add_blob(bytemuck::cast_slice::<Vertex, u8>(&sub.vertices))
-            .unwrap();
-        let indices: Vec<u32> = sub.indices.clone();
-        let index_blob = writer.add_blob(bytemuck::cast_slice(&indices)).unwrap();
-        let (lo, hi) = sub
-            .vertices
-            .iter()
-            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), v| {
-                (lo.min(v.position.into()), hi.max(v.position.into()))
-            });
-        manifest.meshes.push(Mesh {
-            name: format!("mesh{i}"),
-            vertex_blob,
-            index_blob,
-            index_format: pack::IndexFormat::U32,
-            submeshes: vec![pack::SubMesh {
-                base_vertex: 0,
-                vertex_count: sub.vertices.len() as u32,
-                first_index: 0,
-                index_count: indices.len() as u32,
-                aabb_min: lo.into(),
-                aabb_max: hi.into(),
-            }],
-            aabb_min: lo.into(),
-            aabb_max: hi.into(),
-        });
-        manifest.materials.push(Material {
-            name: format!("material{i}"),
-            ..item.material.clone()
-        });
-        manifest.objects.push(Object {
-            name: format!("item{i}"),
-            world_from_object: item.world_from_object.to_cols_array(),
-            mesh: Some(MeshInstance {
-                mesh: i as u32,
-                materials: vec![i as u32],
-            }),
-            lights: Vec::new(),
-            deferred: item.deferred,
-        });
-    }
-    for (i, (position, light)) in lights.iter().enumerate() {
-        manifest.objects.push(Object {
-            name: format!("light{i}"),
-            world_from_object: Mat4::from_translation(*position).to_cols_array(),
-            mesh: None,
-            lights: vec![light.clone()],
-            deferred: false,
-        });
-    }
-    manifest.sky = sky;
-    writer.finish(manifest).unwrap();
+    bake::shapes::write(&path, items, lights, sky).unwrap();
     Pack::open(&path).unwrap()
 }
 
@@ -193,19 +122,7 @@ pub fn demo_pack() -> Pack<memmap2::Mmap> {
     Pack::open(path).unwrap()
 }
 
-impl Item {
-    /// A deferred object.
-    pub fn new(shape: Shape, world_from_object: Mat4, material: Material) -> Self {
-        Item {
-            shape,
-            world_from_object,
-            material,
-            deferred: true,
-        }
-    }
-}
-
-/// A directional light of colour (1, 1, 1) travelling along `direction`.
+/// A directional light of colour (1, 1, 1) travelling along `direction`, casting no shadows.
 pub fn sun(direction: Vec3) -> (Vec3, Light) {
     (
         Vec3::ZERO,
@@ -214,17 +131,43 @@ pub fn sun(direction: Vec3) -> (Vec3, Light) {
             kind: LightKind::Directional {
                 direction: direction.normalize().to_array(),
             },
+            cast_shadows: false,
         },
     )
 }
 
-/// A point light of colour (1, 1, 1) at `position`.
+/// [`sun`], casting shadows.
+pub fn shadowing_sun(direction: Vec3) -> (Vec3, Light) {
+    let (at, light) = sun(direction);
+    (
+        at,
+        Light {
+            cast_shadows: true,
+            ..light
+        },
+    )
+}
+
+/// A point light of colour (1, 1, 1) at `position`, casting no shadows.
 pub fn point_light(position: Vec3) -> (Vec3, Light) {
     (
         position,
         Light {
             color: [1.0; 3],
             kind: LightKind::Point,
+            cast_shadows: false,
+        },
+    )
+}
+
+/// [`point_light`], casting shadows.
+pub fn shadowing_point_light(position: Vec3) -> (Vec3, Light) {
+    let (at, light) = point_light(position);
+    (
+        at,
+        Light {
+            cast_shadows: true,
+            ..light
         },
     )
 }

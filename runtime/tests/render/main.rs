@@ -5,5 +5,6 @@ mod common;
 mod energy;
 mod features;
 mod golden;
+mod shadows;
 mod sky;
 mod stress;

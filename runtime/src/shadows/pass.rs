@@ -1,0 +1,512 @@
+//! The shadows on the GPU: the depth maps, the caster passes that fill them each frame, and the group the
+//! lighting reads. Created only when some light casts; a kind of map the scene lacks (no casting sun, or
+//! no casting point or spot light) is a single 1x1 layer the shader never reads, so the group's layout
+//! stays one.
+
+use glam::Vec3;
+
+use crate::camera::Camera;
+use crate::frame_data::{
+    self, MAX_CASCADES, MAX_LOCAL_SHADOW_LAYERS, MAX_SHADOW_TAPS, ShadowCascade, ShadowView,
+};
+use crate::gbuffer;
+use crate::scene::{Draw, GpuScene};
+use crate::shaders::{self, Program};
+
+use super::{ShadowSettings, cascades, local, pcss};
+
+pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// The Poisson disk's seed (any fixed one; the taps are part of the build).
+const TAP_SEED: u64 = 0x5AD0;
+
+/// One array of depth maps: the whole array for the lighting, a view, uniform and caster group per layer.
+struct Maps {
+    texture: wgpu::Texture,
+    array_view: wgpu::TextureView,
+    layers: Vec<Layer>,
+}
+
+struct Layer {
+    view: wgpu::TextureView,
+    uniform: wgpu::Buffer,
+    group: wgpu::BindGroup,
+}
+
+impl Maps {
+    fn new(
+        device: &wgpu::Device,
+        label: &str,
+        resolution: u32,
+        layers: u32,
+        caster_layout: &wgpu::BindGroupLayout,
+        objects: &wgpu::Buffer,
+    ) -> Self {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: resolution,
+                height: resolution,
+                depth_or_array_layers: layers,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: SHADOW_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let array_view = texture.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        let layers = (0..layers)
+            .map(|layer| {
+                let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(&format!("{label}.view{layer}")),
+                    size: std::mem::size_of::<ShadowView>() as u64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(shaders::SHADOW_CASTER.label),
+                    layout: caster_layout,
+                    entries: &shaders::SHADOW_CASTER
+                        .bind(&[uniform.as_entire_binding(), objects.as_entire_binding()]),
+                });
+                Layer {
+                    view: texture.create_view(&wgpu::TextureViewDescriptor {
+                        dimension: Some(wgpu::TextureViewDimension::D2),
+                        base_array_layer: layer,
+                        array_layer_count: Some(1),
+                        ..Default::default()
+                    }),
+                    uniform,
+                    group,
+                }
+            })
+            .collect();
+        Maps {
+            texture,
+            array_view,
+            layers,
+        }
+    }
+
+    /// A 1x1 map of one layer, bound where the scene has no map of a kind.
+    fn unused(device: &wgpu::Device, label: &str) -> wgpu::TextureView {
+        crate::gpu::texture_2d(
+            device,
+            label,
+            (1, 1),
+            SHADOW_FORMAT,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        })
+    }
+}
+
+/// What this frame's maps hold, as [`Shadows::prepare`] laid them out.
+#[derive(Clone, Debug, Default)]
+pub struct ShadowFrame {
+    /// Sun layers to fill (0 when the sun does not cast this frame).
+    pub cascades: usize,
+    /// Per local light: its first layer and whether it is a cube.
+    pub local_layers: Vec<Option<(u32, bool)>>,
+    /// Local layers to fill.
+    pub local_used: usize,
+}
+
+pub struct Shadows {
+    settings: ShadowSettings,
+    uniform: wgpu::Buffer,
+    pub layout: wgpu::BindGroupLayout,
+    pub group: wgpu::BindGroup,
+    sun: Option<Maps>,
+    local: Option<Maps>,
+    opaque: wgpu::RenderPipeline,
+    masked: wgpu::RenderPipeline,
+    opaque_draws: Vec<Draw>,
+    masked_draws: Vec<Draw>,
+    sun_tan_radius: f32,
+    frame: ShadowFrame,
+}
+
+/// Whether the scene's sun casts: its first directional light says so, or, without one, the sky's sun
+/// does (the original always shadowed it).
+pub fn sun_casts(scene: &GpuScene, has_sky: bool) -> bool {
+    match scene.directional.first() {
+        Some(light) => light.cast_shadows,
+        None => has_sky,
+    }
+}
+
+fn caster_pipeline(
+    device: &wgpu::Device,
+    layouts: [&wgpu::BindGroupLayout; 2],
+    slope_bias: f32,
+    masked: bool,
+) -> wgpu::RenderPipeline {
+    let program = Program::shadow_caster();
+    let module = program.module(device);
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(program.label),
+        bind_group_layouts: &[Some(layouts[0]), Some(layouts[1])],
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(match masked {
+            true => "shadows.caster.masked",
+            false => "shadows.caster",
+        }),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_caster"),
+            compilation_options: Default::default(),
+            buffers: &[Some(gbuffer::vertex_layout())],
+        },
+        primitive: gbuffer::mesh_primitive(),
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: SHADOW_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
+            stencil: Default::default(),
+            // Reversed depth: away from the light is smaller, so the bias is negative.
+            bias: wgpu::DepthBiasState {
+                constant: 0,
+                slope_scale: -slope_bias,
+                clamp: 0.0,
+            },
+        }),
+        multisample: Default::default(),
+        fragment: masked.then_some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_caster_masked"),
+            compilation_options: Default::default(),
+            targets: &[],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+impl Shadows {
+    /// The shadows of `scene`, or `None` when no light casts (or nothing is drawn to cast).
+    /// `objects` is the frame's per-object buffer; `sun_angular_radius` the sky's sun disk, radians.
+    pub fn new(
+        device: &wgpu::Device,
+        scene: &GpuScene,
+        settings: &ShadowSettings,
+        has_sky: bool,
+        sun_angular_radius: f32,
+        objects: &wgpu::Buffer,
+    ) -> Option<Self> {
+        let settings = ShadowSettings {
+            blocker_taps: settings.blocker_taps.clamp(1, MAX_SHADOW_TAPS as u32),
+            filter_taps: settings.filter_taps.clamp(1, MAX_SHADOW_TAPS as u32),
+            local_taps: settings.local_taps.clamp(1, MAX_SHADOW_TAPS as u32),
+            cascades: cascades::CascadeSettings {
+                count: settings.cascades.count.clamp(1, MAX_CASCADES as u32),
+                resolution: settings.cascades.resolution.clamp(16, 8192),
+                ..settings.cascades
+            },
+            local_resolution: settings.local_resolution.clamp(16, 4096),
+            ..*settings
+        };
+        let (opaque_draws, masked_draws): (Vec<Draw>, Vec<Draw>) = scene
+            .deferred_draws
+            .iter()
+            .chain(&scene.forward_draws)
+            .filter(|d| scene.alpha_modes[d.material as usize] != formats::pack::AlphaMode::Blend)
+            .partition(|d| {
+                !matches!(
+                    scene.alpha_modes[d.material as usize],
+                    formats::pack::AlphaMode::Mask { .. }
+                )
+            });
+        if opaque_draws.is_empty() && masked_draws.is_empty() {
+            return None;
+        }
+        let local_layers = local::capacity(
+            &scene.local,
+            settings.max_point_lights,
+            settings.max_spot_lights,
+        );
+        let sun = sun_casts(scene, has_sky);
+        if !sun && local_layers == 0 {
+            return None;
+        }
+
+        let caster_layout = shaders::SHADOW_CASTER.create(device, wgpu::ShaderStages::VERTEX);
+        let sun_maps = sun.then(|| {
+            Maps::new(
+                device,
+                "shadows.sun_maps",
+                settings.cascades.resolution,
+                settings.cascades.count,
+                &caster_layout,
+                objects,
+            )
+        });
+        let local_maps = (local_layers > 0).then(|| {
+            Maps::new(
+                device,
+                "shadows.local_maps",
+                settings.local_resolution,
+                local_layers,
+                &caster_layout,
+                objects,
+            )
+        });
+        let unused_sun;
+        let unused_local;
+        let sun_view = match &sun_maps {
+            Some(maps) => &maps.array_view,
+            None => {
+                unused_sun = Maps::unused(device, "shadows.sun_maps.unused");
+                &unused_sun
+            }
+        };
+        let local_view = match &local_maps {
+            Some(maps) => &maps.array_view,
+            None => {
+                unused_local = Maps::unused(device, "shadows.local_maps.unused");
+                &unused_local
+            }
+        };
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadows.uniform"),
+            size: std::mem::size_of::<frame_data::Shadows>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadows.sampler"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::GreaterEqual),
+            ..Default::default()
+        });
+        let layout = shaders::SHADOWS.create(device, wgpu::ShaderStages::FRAGMENT);
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(shaders::SHADOWS.label),
+            layout: &layout,
+            entries: &shaders::SHADOWS.bind(&[
+                uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(sun_view),
+                wgpu::BindingResource::TextureView(local_view),
+                wgpu::BindingResource::Sampler(&sampler),
+            ]),
+        });
+        let layouts = [&caster_layout, &scene.material_layout];
+        let sun_tan_radius = settings
+            .sun_angular_radius_deg
+            .map_or(sun_angular_radius, f32::to_radians)
+            .clamp(0.0, 0.5)
+            .tan();
+        Some(Shadows {
+            opaque: caster_pipeline(device, layouts, settings.slope_bias, false),
+            masked: caster_pipeline(device, layouts, settings.slope_bias, true),
+            settings,
+            uniform,
+            layout,
+            group,
+            sun: sun_maps,
+            local: local_maps,
+            opaque_draws,
+            masked_draws,
+            sun_tan_radius,
+            frame: ShadowFrame::default(),
+        })
+    }
+
+    /// The kinds of map this scene has, for the feature list.
+    pub fn features(&self) -> Vec<&'static str> {
+        let mut out = Vec::new();
+        if self.sun.is_some() {
+            out.push("shadows.sun");
+        }
+        if self.local.is_some() {
+            out.push("shadows.local");
+        }
+        out
+    }
+
+    /// Bytes of shadow maps allocated (the unused 1x1 stand-ins not counted).
+    pub fn map_bytes(&self) -> u64 {
+        [&self.sun, &self.local]
+            .into_iter()
+            .flatten()
+            .map(|m| {
+                let size = m.texture.size();
+                u64::from(size.width)
+                    * u64::from(size.height)
+                    * u64::from(size.depth_or_array_layers)
+                    * 4
+            })
+            .sum()
+    }
+
+    pub fn settings(&self) -> &ShadowSettings {
+        &self.settings
+    }
+
+    pub fn set_debug(&mut self, debug: super::ShadowDebug) {
+        self.settings.debug = debug;
+    }
+
+    /// Lays out this frame's maps and writes their views: the sun's cascades for `camera` (aspect
+    /// `aspect`) when `to_sun` is given (the sun casts and is up), and the most important point and spot
+    /// lights. Returns each local light's layer, for the light buffer.
+    pub fn prepare(
+        &mut self,
+        queue: &wgpu::Queue,
+        camera: &Camera,
+        aspect: f32,
+        to_sun: Option<Vec3>,
+        scene: &GpuScene,
+    ) -> &ShadowFrame {
+        let s = &self.settings;
+        let mut data = frame_data::Shadows {
+            cascades: [ShadowCascade::default(); MAX_CASCADES],
+            view_forward: camera
+                .forward()
+                .extend(s.cascades.blend.clamp(0.0, 1.0))
+                .to_array(),
+            cascade_count: 0,
+            blocker_taps: s.blocker_taps,
+            filter_taps: s.filter_taps,
+            local_taps: s.local_taps,
+            sun_tan_radius: self.sun_tan_radius,
+            blocker_range: s.blocker_range.max(0.0),
+            min_filter_texels: s.min_filter_texels.max(0.0),
+            normal_offset_texels: s.normal_offset_texels.max(0.0),
+            local_filter_texels: s.local_filter_texels.max(0.0),
+            local_resolution: s.local_resolution as f32,
+            debug: s.debug.code(),
+            sun_casts: 0,
+            local_from_world: [[[0.0; 4]; 4]; MAX_LOCAL_SHADOW_LAYERS],
+            local_params: [[0.0; 4]; MAX_LOCAL_SHADOW_LAYERS],
+            taps: [[0.0; 4]; MAX_SHADOW_TAPS / 2],
+        };
+        for (pair, taps) in data
+            .taps
+            .iter_mut()
+            .zip(pcss::poisson_disk(MAX_SHADOW_TAPS, TAP_SEED).chunks(2))
+        {
+            *pair = [taps[0].x, taps[0].y, taps[1].x, taps[1].y];
+        }
+
+        let mut frame = ShadowFrame::default();
+        if let (Some(maps), Some(to_sun)) = (&self.sun, to_sun) {
+            let fitted = cascades::fit_cascades(camera, aspect, to_sun, &s.cascades);
+            for ((slot, cascade), layer) in data.cascades.iter_mut().zip(&fitted).zip(&maps.layers)
+            {
+                *slot = ShadowCascade {
+                    clip_from_world: cascade.clip_from_world.to_cols_array_2d(),
+                    far: cascade.far,
+                    uv_per_metre: 1.0 / cascade.width,
+                    metres_per_depth: cascade.depth_range,
+                    texel_size: cascade.texel_size,
+                };
+                let view = ShadowView {
+                    clip_from_world: slot.clip_from_world,
+                };
+                queue.write_buffer(&layer.uniform, 0, bytemuck::bytes_of(&view));
+            }
+            data.cascade_count = fitted.len() as u32;
+            data.sun_casts = 1;
+            frame.cascades = fitted.len();
+        }
+        if let Some(maps) = &self.local {
+            frame.local_layers = local::assign(
+                &scene.local,
+                camera.position,
+                s.max_point_lights,
+                s.max_spot_lights,
+                maps.layers.len() as u32,
+                s.cascades.max_distance,
+            );
+            let margin = s.local_filter_texels + 1.5;
+            for (light, assigned) in scene.local.iter().zip(&frame.local_layers) {
+                let Some((first, _)) = *assigned else {
+                    continue;
+                };
+                let relative = (light.position - camera.position).as_vec3();
+                let views = local::views(light, relative, s.local_resolution, margin, s.local_near);
+                for (k, (clip_from_world, tan_half)) in views.into_iter().enumerate() {
+                    let layer = first as usize + k;
+                    data.local_from_world[layer] = clip_from_world.to_cols_array_2d();
+                    data.local_params[layer] = [tan_half, 0.0, 0.0, 0.0];
+                    let view = ShadowView {
+                        clip_from_world: data.local_from_world[layer],
+                    };
+                    queue.write_buffer(&maps.layers[layer].uniform, 0, bytemuck::bytes_of(&view));
+                    frame.local_used = frame.local_used.max(layer + 1);
+                }
+            }
+        }
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
+        self.frame = frame;
+        &self.frame
+    }
+
+    /// Fills this frame's maps (as [`Shadows::prepare`] laid them out): every caster, once per layer.
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let sun = self
+            .sun
+            .iter()
+            .flat_map(|m| &m.layers[..self.frame.cascades]);
+        let local = self
+            .local
+            .iter()
+            .flat_map(|m| &m.layers[..self.frame.local_used]);
+        let layers: Vec<&Layer> = sun.chain(local).collect();
+        for (k, layer) in layers.iter().enumerate() {
+            // One span over all the layers' passes: it begins with the first and ends with the last.
+            let (first, last) = (k == 0, k + 1 == layers.len());
+            let span = timestamps.as_ref().filter(|_| first || last).map(|t| {
+                wgpu::RenderPassTimestampWrites {
+                    query_set: t.query_set,
+                    beginning_of_pass_write_index: t
+                        .beginning_of_pass_write_index
+                        .filter(|_| first),
+                    end_of_pass_write_index: t.end_of_pass_write_index.filter(|_| last),
+                }
+            });
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadows"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &layer.view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(0.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: span,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &layer.group, &[]);
+            if !self.opaque_draws.is_empty() {
+                pass.set_pipeline(&self.opaque);
+                gbuffer::draw_meshes(&mut pass, scene, &self.opaque_draws);
+            }
+            if !self.masked_draws.is_empty() {
+                pass.set_pipeline(&self.masked);
+                gbuffer::draw_meshes(&mut pass, scene, &self.masked_draws);
+            }
+        }
+    }
+}

@@ -1,0 +1,241 @@
+// Shadows as the lighting reads them: the sun's cascaded maps filtered by PCSS (a blocker search, then a
+// filter as wide as the penumbra the sun's disk casts from that blocker distance), and point and spot
+// lights' maps filtered by PCF. Taps are a Poisson disk (runtime/src/shadows/pcss.rs) rotated per pixel.
+// Every map stores reversed depth: nearer the light is greater, and a receiver is lit where its depth is
+// at least the map's.
+// Layouts mirror runtime/src/shadows/mod.rs (checked by a test against naga's layout).
+
+struct ShadowCascade {
+    /// The light's clip space from camera-relative world space (orthographic; depth 1 nearest the sun).
+    clip_from_world: mat4x4<f32>,
+    /// View depth where the cascade ends, metres.
+    far: f32,
+    /// Map UV per metre across the light's view.
+    uv_per_metre: f32,
+    /// Metres along the light per unit of map depth.
+    metres_per_depth: f32,
+    /// World size of one texel, metres.
+    texel_size: f32,
+}
+
+struct Shadows {
+    cascades: array<ShadowCascade, 8>,
+    /// The camera's forward, unit, world space (xyz); the blend band's fraction of a cascade (w).
+    view_forward: vec4<f32>,
+    cascade_count: u32,
+    blocker_taps: u32,
+    filter_taps: u32,
+    local_taps: u32,
+    /// tan of the sun's angular radius.
+    sun_tan_radius: f32,
+    /// How far toward the sun blockers are searched for, metres.
+    blocker_range: f32,
+    /// The smallest filter radius, texels.
+    min_filter_texels: f32,
+    /// Normal offset at grazing incidence, texels (times the sine of the incidence angle).
+    normal_offset_texels: f32,
+    /// PCF radius of point and spot lights' maps, texels.
+    local_filter_texels: f32,
+    /// Texels across a point or spot light's map.
+    local_resolution: f32,
+    /// 0 normal, 1 cascade colours, 2 the sun's maps inset, 3 the local maps inset.
+    debug: u32,
+    /// 1 when the sun casts (its maps hold this frame's cascades).
+    sun_casts: u32,
+    /// Clip space of each point or spot map layer (perspective, reversed depth, infinite far plane).
+    local_from_world: array<mat4x4<f32>, 32>,
+    /// Per layer: tan of half its field of view (x); y, z, w unused.
+    local_params: array<vec4<f32>, 32>,
+    /// Poisson-disk taps in the unit disk, two per element (xy, zw); any prefix is well spread.
+    taps: array<vec4<f32>, 32>,
+}
+
+/// Relative depth bias of point and spot maps (reversed depth grows toward the light).
+const LOCAL_DEPTH_BIAS: f32 = 0.002;
+
+fn shadow_tap(k: u32) -> vec2<f32> {
+    let t = shadows.taps[k >> 1u];
+    return select(t.xy, t.zw, (k & 1u) == 1u);
+}
+
+/// A rotation of the taps per pixel (interleaved gradient noise, Jimenez 2014): the filter's error
+/// becomes fine noise instead of banding.
+fn tap_rotation(pixel: vec2<f32>) -> mat2x2<f32> {
+    let a = 6.2831853 * fract(52.9829189 * fract(dot(pixel, vec2<f32>(0.06711056, 0.00583715))));
+    let c = cos(a);
+    let s = sin(a);
+    return mat2x2<f32>(c, s, -s, c);
+}
+
+/// Map depth per unit of map UV along the receiver's plane (unit normal `n`) in orthographic clip space
+/// `m`: each tap of a wide filter is compared with the plane's own depth there, not the centre's, so a
+/// surface at grazing incidence does not shadow itself. The plane's slope is capped at 20:1.
+fn receiver_plane_gradient(m: mat4x4<f32>, n: vec3<f32>) -> vec2<f32> {
+    let a = vec3<f32>(m[0][0], m[1][0], m[2][0]);
+    let b = vec3<f32>(m[0][1], m[1][1], m[2][1]);
+    let c = vec3<f32>(m[0][2], m[1][2], m[2][2]);
+    let cos_axis = dot(n, c) / length(c);
+    let capped = select(-1.0, 1.0, cos_axis >= 0.0) * max(abs(cos_axis), 0.05);
+    let scale = -length(c) / capped;
+    let dz_dx = scale * dot(n, a) / dot(a, a);
+    let dz_dy = scale * dot(n, b) / dot(b, b);
+    // uv = (x, -y) / 2 + 1 / 2.
+    return vec2<f32>(2.0 * dz_dx, -2.0 * dz_dy);
+}
+
+/// The sun's visibility in cascade `i`, PCSS.
+fn sun_cascade_shadow(i: u32, position: vec3<f32>, normal: vec3<f32>, rotation: mat2x2<f32>) -> f32 {
+    let c = shadows.cascades[i];
+    let n_dot_l = dot(normal, frame.directional[0].to_light.xyz);
+    if n_dot_l <= 0.0 {
+        return 0.0;
+    }
+    let sine = sqrt(max(1.0 - n_dot_l * n_dot_l, 0.0));
+    let p = position + normal * (shadows.normal_offset_texels * c.texel_size * sine);
+    let clip = c.clip_from_world * vec4<f32>(p, 1.0);
+    let uv = clip.xy * vec2<f32>(0.5, -0.5) + 0.5;
+    let gradient = receiver_plane_gradient(c.clip_from_world, normal);
+    // Half a texel along the light, in map depth.
+    let z = clip.z + 0.5 * c.texel_size / c.metres_per_depth;
+    let texel_uv = c.texel_size * c.uv_per_metre;
+    let size = vec2<i32>(textureDimensions(sun_shadow_maps).xy);
+    let search = max(shadows.sun_tan_radius * shadows.blocker_range * c.uv_per_metre, 2.0 * texel_uv);
+
+    var blockers = 0.0;
+    var blocker_depth = 0.0;
+    for (var k = 0u; k < shadows.blocker_taps; k++) {
+        let o = rotation * shadow_tap(k) * search;
+        let texel = clamp(vec2<i32>((uv + o) * vec2<f32>(size)), vec2<i32>(0), size - 1);
+        let d = textureLoad(sun_shadow_maps, texel, i32(i), 0);
+        if d > z + dot(gradient, o) {
+            blockers += 1.0;
+            blocker_depth += d;
+        }
+    }
+    if blockers == 0.0 {
+        return 1.0;
+    }
+    // The penumbra's half-width where the blockers stand: distance times tan(the sun's radius).
+    let distance = max(blocker_depth / blockers - clip.z, 0.0) * c.metres_per_depth;
+    let radius = clamp(distance * shadows.sun_tan_radius * c.uv_per_metre, shadows.min_filter_texels * texel_uv, search);
+    var lit = 0.0;
+    for (var k = 0u; k < shadows.filter_taps; k++) {
+        let o = rotation * shadow_tap(k) * radius;
+        lit += textureSampleCompareLevel(sun_shadow_maps, shadow_sampler, uv + o, i32(i), z + dot(gradient, o));
+    }
+    return lit / f32(max(shadows.filter_taps, 1u));
+}
+
+/// The cascade holding view depth `depth` (`cascade_count` past the last).
+fn cascade_at(depth: f32) -> u32 {
+    var i = 0u;
+    while i < shadows.cascade_count && depth >= shadows.cascades[i].far {
+        i++;
+    }
+    return i;
+}
+
+/// The sun's visibility at camera-relative `position` with unit normal `normal` (1 lit, 0 shadowed), seen
+/// at `pixel`: from its cascade, blended into the next (or into no shadow past the last) over the
+/// blend band at the cascade's far end.
+fn sun_shadow(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
+    if shadows.sun_casts == 0u {
+        return 1.0;
+    }
+    let depth = dot(position, shadows.view_forward.xyz);
+    let i = cascade_at(depth);
+    if i >= shadows.cascade_count {
+        return 1.0;
+    }
+    let rotation = tap_rotation(pixel);
+    var visible = sun_cascade_shadow(i, position, normal, rotation);
+    let far = shadows.cascades[i].far;
+    let near = select(0.0, shadows.cascades[max(i, 1u) - 1u].far, i > 0u);
+    let band = shadows.view_forward.w * (far - near);
+    let t = (depth - (far - band)) / max(band, 1e-6);
+    if t > 0.0 {
+        var next = 1.0;
+        if i + 1u < shadows.cascade_count {
+            next = sun_cascade_shadow(i + 1u, position, normal, rotation);
+        }
+        visible = mix(visible, next, clamp(t, 0.0, 1.0));
+    }
+    return visible;
+}
+
+/// A point or spot light's visibility (PCF). `light.cone.z` is its first map layer (-1 when it casts
+/// none this frame); `light.cone.w` is 1 for six cube faces (+X, -X, +Y, -Y, +Z, -Z), 0 for one spot map.
+fn local_shadow(light: LocalLight, position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
+    var layer = i32(light.cone.z);
+    if layer < 0 {
+        return 1.0;
+    }
+    let d = position - light.position_range.xyz;
+    if light.cone.w > 0.5 {
+        let a = abs(d);
+        if a.x >= a.y && a.x >= a.z {
+            layer += select(1, 0, d.x > 0.0);
+        } else if a.y >= a.z {
+            layer += select(3, 2, d.y > 0.0);
+        } else {
+            layer += select(5, 4, d.z > 0.0);
+        }
+    }
+    let distance = max(length(d), 1e-6);
+    let n_dot_l = -dot(normal, d) / distance;
+    if n_dot_l <= 0.0 {
+        return 0.0;
+    }
+    let sine = sqrt(max(1.0 - n_dot_l * n_dot_l, 0.0));
+    let texel = 2.0 * distance * shadows.local_params[layer].x / shadows.local_resolution;
+    let p = position + normal * (shadows.normal_offset_texels * texel * sine);
+    let clip = shadows.local_from_world[layer] * vec4<f32>(p, 1.0);
+    if clip.w <= 1e-6 {
+        return 1.0;
+    }
+    let ndc = clip.xyz / clip.w;
+    let uv = ndc.xy * vec2<f32>(0.5, -0.5) + 0.5;
+    let z = ndc.z * (1.0 + LOCAL_DEPTH_BIAS);
+    let rotation = tap_rotation(pixel);
+    let radius = shadows.local_filter_texels / shadows.local_resolution;
+    var lit = 0.0;
+    for (var k = 0u; k < shadows.local_taps; k++) {
+        let o = rotation * shadow_tap(k) * radius;
+        lit += textureSampleCompareLevel(local_shadow_maps, shadow_sampler, uv + o, layer, z);
+    }
+    return lit / f32(max(shadows.local_taps, 1u));
+}
+
+/// The debug views over pre-exposed `radiance`: each cascade tinted its own colour, or the maps inset
+/// along the bottom of the view (one square per layer, depth as grey).
+fn shadow_debug(radiance: vec3<f32>, position: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
+    if shadows.debug == 1u && shadows.sun_casts != 0u {
+        let colours = array<vec3<f32>, 8>(
+            vec3<f32>(1.0, 0.3, 0.3), vec3<f32>(0.3, 1.0, 0.3), vec3<f32>(0.3, 0.3, 1.0), vec3<f32>(1.0, 1.0, 0.3),
+            vec3<f32>(1.0, 0.3, 1.0), vec3<f32>(0.3, 1.0, 1.0), vec3<f32>(1.0, 0.6, 0.2), vec3<f32>(0.6, 0.6, 0.6),
+        );
+        let i = cascade_at(dot(position, shadows.view_forward.xyz));
+        if i < shadows.cascade_count {
+            return radiance * colours[i];
+        }
+        return radiance;
+    }
+    if shadows.debug == 2u || shadows.debug == 3u {
+        let side = floor(frame.viewport.y / 4.0);
+        let cell = vec2<i32>(floor(vec2<f32>(pixel.x, pixel.y - (frame.viewport.y - side)) / side));
+        if pixel.y < frame.viewport.y - side || cell.x < 0 {
+            return radiance;
+        }
+        let inner = (vec2<f32>(pixel.x, pixel.y - (frame.viewport.y - side)) - vec2<f32>(cell) * side) / side;
+        if shadows.debug == 2u && u32(cell.x) < shadows.cascade_count && shadows.sun_casts != 0u {
+            let size = vec2<f32>(textureDimensions(sun_shadow_maps).xy);
+            return vec3<f32>(textureLoad(sun_shadow_maps, vec2<i32>(inner * size), cell.x, 0));
+        }
+        if shadows.debug == 3u && cell.x < i32(textureNumLayers(local_shadow_maps)) {
+            let size = vec2<f32>(textureDimensions(local_shadow_maps).xy);
+            // Perspective depth is n / distance: its square root spreads the near range.
+            return vec3<f32>(sqrt(textureLoad(local_shadow_maps, vec2<i32>(inner * size), cell.x, 0)));
+        }
+    }
+    return radiance;
+}
