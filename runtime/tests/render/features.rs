@@ -43,12 +43,36 @@ fn features_follow_the_pack() {
         ]
     );
 
-    // A sky brings its passes (and a sun) even without a directional light; without one, nothing.
+    // A sky brings its passes and a sun (casting, as the scene's sun does unless it says otherwise)
+    // even without a directional light; without one, nothing.
     let sky = common::plain_sky();
-    let with_sky = common::build_pack_with_sky(dir.path(), &[sphere()], &[], Some(sky));
+    let with_sky = common::build_pack_with_sky(dir.path(), &[sphere()], &[], Some(sky.clone()));
     assert_eq!(
         features(&with_sky),
-        ["gbuffer", "lighting.deferred", "sky", "tonemap"]
+        [
+            "shadows.sun",
+            "gbuffer",
+            "lighting.deferred",
+            "sky",
+            "tonemap"
+        ]
+    );
+    // The scene's own sun decides for the sky's.
+    let quiet_sky = common::build_pack_with_sky(
+        dir.path(),
+        &[sphere()],
+        std::slice::from_ref(&sun),
+        Some(sky),
+    );
+    assert_eq!(
+        features(&quiet_sky),
+        [
+            "gbuffer",
+            "lighting.deferred",
+            "lighting.directional",
+            "sky",
+            "tonemap"
+        ]
     );
 
     let unlit = common::build_pack(dir.path(), &[sphere()], &[]);
@@ -60,7 +84,7 @@ fn features_follow_the_pack() {
     let lamp = common::build_pack(
         dir.path(),
         &[sphere()],
-        &[sun, common::point_light(Vec3::new(0.0, 2.0, 0.0))],
+        &[sun.clone(), common::point_light(Vec3::new(0.0, 2.0, 0.0))],
     );
     assert_eq!(
         features(&lamp),
@@ -72,6 +96,25 @@ fn features_follow_the_pack() {
             "tonemap"
         ]
     );
+
+    // Casting lights bring their maps, each kind alone.
+    let casting_sun = common::build_pack(
+        dir.path(),
+        &[sphere()],
+        &[common::shadowing_sun(Vec3::new(0.0, -1.0, -0.3))],
+    );
+    assert_eq!(features(&casting_sun)[0], "shadows.sun");
+    assert!(!features(&casting_sun).contains(&"shadows.local"));
+    let casting_lamp = common::build_pack(
+        dir.path(),
+        &[sphere()],
+        &[
+            sun.clone(),
+            common::shadowing_point_light(Vec3::new(0.0, 2.0, 0.0)),
+        ],
+    );
+    assert_eq!(features(&casting_lamp)[0], "shadows.local");
+    assert!(!features(&casting_lamp).contains(&"shadows.sun"));
 
     let forward = Item {
         deferred: false,
@@ -87,4 +130,64 @@ fn features_follow_the_pack() {
             "tonemap"
         ]
     );
+}
+
+/// Lights that do not cast (a sun saying so, point and spot lights by default) make no shadow map,
+/// pipeline or pass; a casting light with nothing to shadow makes none either.
+#[test]
+fn scenes_without_casting_lights_allocate_no_shadow_maps() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let sphere = Item::new(Shape::Sphere, Mat4::IDENTITY, material(0.5, 0.0, 0.5));
+    let spot = (
+        Vec3::new(0.0, 2.0, 0.0),
+        formats::pack::Light {
+            color: [1.0; 3],
+            kind: formats::pack::LightKind::Spot {
+                direction: [0.0, -1.0, 0.0],
+                cos_inner: 0.9,
+                cos_outer: 0.8,
+            },
+            cast_shadows: false,
+        },
+    );
+    let quiet = common::build_pack(
+        dir.path(),
+        std::slice::from_ref(&sphere),
+        &[
+            common::sun(Vec3::new(0.0, -1.0, -0.3)),
+            common::point_light(Vec3::new(1.0, 2.0, 0.0)),
+            spot,
+        ],
+    );
+    let empty_with_sun = common::build_pack(dir.path(), &[], &[common::shadowing_sun(Vec3::NEG_Y)]);
+    let casting = common::build_pack(
+        dir.path(),
+        &[sphere],
+        &[common::shadowing_point_light(Vec3::new(1.0, 2.0, 0.0))],
+    );
+    let renderer = |pack| {
+        Renderer::new(
+            gpu,
+            pack,
+            common::unit_exposure(1.0),
+            headless::OUTPUT_FORMAT,
+            (64, 64),
+        )
+        .unwrap()
+    };
+    for (name, pack) in [
+        ("non-casting lights", &quiet),
+        ("nothing to shadow", &empty_with_sun),
+    ] {
+        let r = renderer(pack);
+        assert_eq!(r.shadow_map_bytes(), 0, "{name}");
+        assert!(
+            !r.features().iter().any(|f| f.starts_with("shadows")),
+            "{name}: {:?}",
+            r.features()
+        );
+    }
+    // One casting point light: six 512-texel layers of 4 bytes.
+    assert_eq!(renderer(&casting).shadow_map_bytes(), 6 * 512 * 512 * 4);
 }

@@ -168,3 +168,390 @@ fn a_grazing_sun_gives_no_acne_and_a_contact_shadow() {
         c.farthest_lit_behind_base
     );
 }
+
+/// A plane with a row of boxes under a sun at 40 degrees, seen from above at an angle.
+fn boxes_pack(dir: &std::path::Path, to_sun: Vec3) -> runtime::Pack<memmap2::Mmap> {
+    let mut items = vec![Item::new(
+        Shape::Plane,
+        Mat4::from_scale(Vec3::new(40.0, 1.0, 40.0)),
+        material(0.5, 0.0, 1.0),
+    )];
+    for k in 0..5 {
+        let x = -6.0 + 3.0 * k as f32;
+        let height = 0.5 + 0.4 * k as f32;
+        items.push(Item::new(
+            Shape::Cube,
+            Mat4::from_translation(Vec3::new(x, height, -4.0 - k as f32))
+                * Mat4::from_scale(Vec3::new(0.5, height, 0.5)),
+            material(0.5, 0.0, 1.0),
+        ));
+    }
+    common::build_pack(dir, &items, &[common::shadowing_sun(-to_sun)])
+}
+
+/// Each pixel's class: shadowed (below half the lit plane's value) or not.
+fn shadowed_pixels(frame: &runtime::headless::Frame, lit: f32) -> Vec<bool> {
+    frame.hdr.iter().map(|p| p[1] < 0.5 * lit).collect()
+}
+
+/// Moving the camera by fractions of the first cascade's texel changes which pixels are shadowed only
+/// within 2 pixels of a shadow edge of the first frame, and leaves the sun's maps (seen through the
+/// debug inset) texel for texel as they were: the cascades are snapped to a grid fixed in the world.
+#[test]
+fn sub_texel_camera_moves_change_shadows_only_at_their_edges() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let to_sun = Vec3::new(0.4, 0.64, 0.3).normalize();
+    let pack = boxes_pack(dir.path(), to_sun);
+    let settings = diffuse_settings();
+    let start = Camera::parse("0.37,6,6.21,0,-40").unwrap();
+    let aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    let texel = runtime::shadows::cascades::fit_cascades(
+        &start,
+        aspect,
+        to_sun,
+        &settings.shadows.cascades,
+    )[0]
+    .texel_size;
+    let lit = 0.5 / std::f32::consts::PI * settings.sun_illuminance * to_sun.y;
+    let mut renderer = runtime::Renderer::new(
+        gpu,
+        &pack,
+        settings.clone(),
+        runtime::headless::OUTPUT_FORMAT,
+        SIZE,
+    )
+    .unwrap();
+    let first = runtime::headless::render(gpu, &mut renderer, &start, 1);
+    let a = shadowed_pixels(&first, lit);
+    let (w, h) = (SIZE.0 as i32, SIZE.1 as i32);
+    let edge = |x: i32, y: i32| {
+        let here = a[(y * w + x) as usize];
+        (-2..=2).any(|dy| {
+            (-2..=2).any(|dx| {
+                let (u, v) = (x + dx, y + dy);
+                u >= 0 && v >= 0 && u < w && v < h && a[(v * w + u) as usize] != here
+            })
+        })
+    };
+    let shadowed = a.iter().filter(|&&s| s).count();
+    assert!(
+        shadowed > 1000,
+        "the boxes' shadows are in view ({shadowed} pixels)"
+    );
+    for step in [0.3f64, 0.45, -0.2] {
+        let moved = Camera {
+            position: start.position + DVec3::new(step, 0.0, 0.7 * step) * f64::from(texel),
+            ..start
+        };
+        let b = shadowed_pixels(
+            &runtime::headless::render(gpu, &mut renderer, &moved, 1),
+            lit,
+        );
+        let (mut changed, mut inside) = (0, 0);
+        for y in 0..h {
+            for x in 0..w {
+                let i = (y * w + x) as usize;
+                if a[i] != b[i] {
+                    changed += 1;
+                    inside += usize::from(!edge(x, y));
+                }
+            }
+        }
+        eprintln!(
+            "step {step} texel ({texel:.4} m): {changed} pixels changed, {inside} away from edges"
+        );
+        assert_eq!(
+            inside, 0,
+            "step {step}: {inside} pixels changed away from shadow edges"
+        );
+    }
+
+    // The maps themselves: the debug inset along the bottom shows them texel for texel.
+    renderer.set_shadow_debug(runtime::shadows::ShadowDebug::SunMaps);
+    let inset = |frame: &runtime::headless::Frame| -> Vec<f32> {
+        let side = SIZE.1 / 4;
+        (SIZE.1 - side..SIZE.1)
+            .flat_map(|y| (0..4 * side).map(move |x| (y * SIZE.0 + x) as usize))
+            .map(|i| frame.hdr[i][0])
+            .collect()
+    };
+    let before = inset(&runtime::headless::render(gpu, &mut renderer, &start, 1));
+    // A move that keeps every cascade on the same texel of the world's grid (a move across a grid line
+    // shifts the map by one whole texel, as it should).
+    let grid_origins = |camera: &Camera| -> Vec<DVec3> {
+        runtime::shadows::cascades::fit_cascades(camera, aspect, to_sun, &settings.shadows.cascades)
+            .iter()
+            .map(|c| {
+                camera.position
+                    + c.clip_from_world
+                        .as_dmat4()
+                        .inverse()
+                        .transform_point3(DVec3::ZERO)
+            })
+            .collect()
+    };
+    let moved = (1..40)
+        .map(|k| Camera {
+            position: start.position
+                + DVec3::new(0.3, 0.0, 0.2) * f64::from(texel) * (k as f64 / 40.0),
+            ..start
+        })
+        .find(|c| {
+            grid_origins(c)
+                .iter()
+                .zip(grid_origins(&start))
+                .all(|(p, q)| {
+                    // Across the light; along it the map's depth origin follows the camera.
+                    let d = *p - q;
+                    let along = to_sun.as_dvec3();
+                    (d - along * d.dot(along)).length() < 1e-3 * f64::from(texel)
+                })
+        })
+        .expect("some sub-texel move stays within the texels");
+    assert_ne!(moved.position, start.position);
+    let after = inset(&runtime::headless::render(gpu, &mut renderer, &moved, 1));
+    let differing = before
+        .iter()
+        .zip(&after)
+        .filter(|(p, q)| (*p - *q).abs() > 1e-4)
+        .count();
+    let distinct = before
+        .iter()
+        .map(|v| (v * 1000.0) as i32)
+        .collect::<std::collections::BTreeSet<_>>();
+    assert!(
+        distinct.len() > 10,
+        "the inset shows the maps ({} distinct values)",
+        distinct.len()
+    );
+    assert_eq!(
+        differing, 0,
+        "{differing} inset pixels of the sun's maps changed"
+    );
+}
+
+/// The sun straight overhead (the light's basis has no up of its own), exactly at the horizon, below
+/// it, and with a sky: every frame is finite, and the overhead sun's shadow lies under each box.
+#[test]
+fn degenerate_suns_give_finite_shadows() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let view = ("boxes", "0,6,6,0,-40");
+    for (name, to_sun) in [
+        ("overhead", Vec3::Y),
+        ("horizon", Vec3::new(0.0, 0.0, 1.0)),
+        ("below the horizon", Vec3::new(0.3, -0.2, 1.0).normalize()),
+        ("overhead, nearly", Vec3::new(1e-7, 1.0, 0.0).normalize()),
+    ] {
+        let pack = boxes_pack(dir.path(), to_sun);
+        let frame = common::render_finite(gpu, &pack, diffuse_settings(), (name, view.1), SIZE);
+        if name == "overhead" {
+            let lit = 0.5 / std::f32::consts::PI * diffuse_settings().sun_illuminance;
+            let dark = frame.hdr.iter().filter(|p| p[1] < 0.1 * lit).count();
+            assert!(dark > 200, "{name}: {dark} shadowed pixels");
+        }
+    }
+    let sky = common::build_pack_with_sky(
+        dir.path(),
+        &[Item::new(
+            Shape::Cube,
+            Mat4::IDENTITY,
+            material(0.5, 0.0, 0.5),
+        )],
+        &[],
+        Some(common::plain_sky()),
+    );
+    for (name, elevation) in [
+        ("sky, overhead", 90.0),
+        ("sky, horizon", 0.0),
+        ("sky, night", -30.0),
+    ] {
+        let settings = RenderSettings {
+            sun: Some(formats::time_of_day::SunAngles {
+                elevation_deg: elevation,
+                azimuth_deg: 30.0,
+            }),
+            ..RenderSettings::default()
+        };
+        common::render_finite(gpu, &sky, settings, (name, "0,3,6,0,-20"), SIZE);
+    }
+}
+
+/// Where the ray from `origin` along unit `dir` enters box `[lo, hi]` within `max_t`, if it does.
+fn ray_box(origin: DVec3, dir: DVec3, lo: DVec3, hi: DVec3, max_t: f64) -> Option<f64> {
+    let (mut t0, mut t1) = (0.0f64, max_t);
+    for axis in 0..3 {
+        if dir[axis].abs() < 1e-12 {
+            if origin[axis] < lo[axis] || origin[axis] > hi[axis] {
+                return None;
+            }
+            continue;
+        }
+        let (a, b) = (
+            (lo[axis] - origin[axis]) / dir[axis],
+            (hi[axis] - origin[axis]) / dir[axis],
+        );
+        t0 = t0.max(a.min(b));
+        t1 = t1.min(a.max(b));
+    }
+    (t0 <= t1).then_some(t0)
+}
+
+/// A point light at the centre of a closed 6 m room, with a 0.4 m box between it and each of the six
+/// walls (each off the axis in its own direction, so a face flipped or swapped puts the shadow in the
+/// wrong place). Seen from six views, every wall pixel well inside a box's shadow is dark and every one
+/// well outside is lit, with at least 100 of each per wall.
+#[test]
+fn a_point_light_in_a_room_shadows_all_six_directions() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let half = 3.0f32;
+    let wall = |rotation: Mat4, offset: Vec3| {
+        Item::new(
+            Shape::Plane,
+            Mat4::from_translation(offset)
+                * rotation
+                * Mat4::from_scale(Vec3::new(half, 1.0, half)),
+            material(0.5, 0.0, 1.0),
+        )
+    };
+    use std::f32::consts::FRAC_PI_2;
+    let mut items = vec![
+        wall(Mat4::IDENTITY, Vec3::new(0.0, -half, 0.0)),
+        wall(Mat4::IDENTITY, Vec3::new(0.0, half, 0.0)),
+        wall(Mat4::from_rotation_z(FRAC_PI_2), Vec3::new(half, 0.0, 0.0)),
+        wall(Mat4::from_rotation_z(FRAC_PI_2), Vec3::new(-half, 0.0, 0.0)),
+        wall(Mat4::from_rotation_x(FRAC_PI_2), Vec3::new(0.0, 0.0, half)),
+        wall(Mat4::from_rotation_x(FRAC_PI_2), Vec3::new(0.0, 0.0, -half)),
+    ];
+    // Axis, and the lateral offset of its box.
+    let sides = [
+        (DVec3::X, DVec3::new(0.0, 0.3, 0.0)),
+        (DVec3::NEG_X, DVec3::new(0.0, 0.0, 0.3)),
+        (DVec3::Y, DVec3::new(0.3, 0.0, 0.0)),
+        (DVec3::NEG_Y, DVec3::new(0.0, 0.0, -0.3)),
+        (DVec3::Z, DVec3::new(-0.3, 0.0, 0.0)),
+        (DVec3::NEG_Z, DVec3::new(0.0, -0.3, 0.0)),
+    ];
+    let boxes: Vec<(DVec3, DVec3)> = sides
+        .iter()
+        .map(|&(axis, offset)| {
+            let centre = axis * 1.5 + offset;
+            (centre - 0.2, centre + 0.2)
+        })
+        .collect();
+    for (lo, hi) in &boxes {
+        let centre = ((*lo + *hi) * 0.5).as_vec3();
+        items.push(Item::new(
+            Shape::Cube,
+            Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(0.2)),
+            material(0.5, 0.0, 1.0),
+        ));
+    }
+    let light = DVec3::ZERO;
+    let pack = common::build_pack(
+        dir.path(),
+        &items,
+        &[common::shadowing_point_light(light.as_vec3())],
+    );
+    let settings = diffuse_settings();
+    let intensity = f64::from(settings.local_light_intensity());
+    let mut renderer =
+        runtime::Renderer::new(gpu, &pack, settings, runtime::headless::OUTPUT_FORMAT, SIZE)
+            .unwrap();
+    assert!(renderer.features().contains(&"shadows.local"));
+    let room = (
+        DVec3::splat(-f64::from(half)),
+        DVec3::splat(f64::from(half)),
+    );
+    let margin = 0.05;
+
+    for (side, &(axis, offset)) in sides.iter().enumerate() {
+        // Behind the light and to the other side of the box's offset, looking at the wall.
+        let position = light - axis * 1.0 - offset.normalize() * 2.0;
+        let (yaw, pitch) = match side {
+            0 => (-90.0, 0.0),
+            1 => (90.0, 0.0),
+            2 => (0.0, 90.0),
+            3 => (0.0, -90.0),
+            4 => (180.0, 0.0),
+            _ => (0.0, 0.0),
+        };
+        let camera = Camera {
+            position,
+            yaw,
+            pitch,
+            fov_y: 90.0,
+            near: 0.05,
+        };
+        let frame = runtime::headless::render(gpu, &mut renderer, &camera, 1);
+        let (mut dark, mut dark_ok, mut lit, mut lit_ok) = (0, 0, 0, 0);
+        for y in 0..SIZE.1 {
+            for x in 0..SIZE.0 {
+                let ray = common::pixel_ray(&camera, SIZE, x, y);
+                // The wall this pixel sees: where the ray leaves the room, unless a box is in the way.
+                let exit = (0..3)
+                    .map(|a| {
+                        let bound = if ray[a] > 0.0 { room.1[a] } else { room.0[a] };
+                        (bound - position[a]) / ray[a]
+                    })
+                    .filter(|t| t.is_finite() && *t > 0.0)
+                    .fold(f64::INFINITY, f64::min);
+                if boxes
+                    .iter()
+                    .any(|(lo, hi)| ray_box(position, ray, *lo, *hi, exit).is_some())
+                {
+                    continue;
+                }
+                let p = position + ray * exit;
+                let normal = {
+                    let a = p.abs();
+                    let k = if a.x >= a.y && a.x >= a.z {
+                        0
+                    } else if a.y >= a.z {
+                        1
+                    } else {
+                        2
+                    };
+                    let mut n = DVec3::ZERO;
+                    n[k] = -p[k].signum();
+                    n
+                };
+                let to_light = light - p;
+                let d = to_light.length();
+                let unshadowed =
+                    0.5 / std::f64::consts::PI * intensity * normal.dot(to_light / d).max(0.0)
+                        / (d * d);
+                let value = f64::from(frame.hdr[(y * SIZE.0 + x) as usize][1]);
+                let seg = to_light / d;
+                let hit = |grow: f64| {
+                    boxes
+                        .iter()
+                        .any(|(lo, hi)| ray_box(p, seg, *lo - grow, *hi + grow, d).is_some())
+                };
+                if hit(-margin) {
+                    dark += 1;
+                    dark_ok += usize::from(value < 0.02 * unshadowed);
+                } else if !hit(margin) && unshadowed > 0.0 {
+                    lit += 1;
+                    lit_ok += usize::from((value - unshadowed).abs() < 0.05 * unshadowed);
+                }
+            }
+        }
+        eprintln!("side {side}: shadowed {dark_ok}/{dark}, lit {lit_ok}/{lit}");
+        assert!(
+            dark >= 100 && lit >= 100,
+            "side {side}: {dark} shadow and {lit} lit pixels in view"
+        );
+        assert_eq!(
+            dark_ok, dark,
+            "side {side}: shadow pixels that are not dark"
+        );
+        assert!(
+            lit_ok as f64 >= 0.999 * lit as f64,
+            "side {side}: {} of {lit} lit pixels off the unshadowed value",
+            lit - lit_ok
+        );
+    }
+}
