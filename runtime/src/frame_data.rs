@@ -87,7 +87,8 @@ pub struct Shadows {
     pub sun_casts: u32,
     pub local_from_world: [[[f32; 4]; 4]; MAX_LOCAL_SHADOW_LAYERS],
     pub local_params: [[f32; 4]; MAX_LOCAL_SHADOW_LAYERS],
-    pub taps: [[f32; 4]; MAX_SHADOW_TAPS / 2],
+    pub taps: [[f32; 4]; MAX_SHADOW_TAPS],
+    pub local_tap_pairs: [[f32; 4]; MAX_SHADOW_TAPS / 2],
 }
 
 /// One shadow-map layer's view (`shaders/shadows/caster.wgsl`).
@@ -277,6 +278,7 @@ mod tests {
                     offset_of!(Shadows, local_from_world),
                     offset_of!(Shadows, local_params),
                     offset_of!(Shadows, taps),
+                    offset_of!(Shadows, local_tap_pairs),
                 ],
             ),
             ("ShadowView", size_of::<ShadowView>(), vec![0]),

@@ -91,6 +91,23 @@ impl Gpu {
         }
     }
 
+    /// The headless GPU shared by the tests of one process, or `None` (with a note on stderr) when
+    /// there is none: unless `CI` is set, where a missing adapter panics, so GPU tests fail rather than
+    /// pass without running.
+    pub fn for_tests() -> Option<&'static Gpu> {
+        static GPU: std::sync::OnceLock<Result<Gpu, String>> = std::sync::OnceLock::new();
+        match GPU.get_or_init(|| Gpu::headless().map_err(|e| e.to_string())) {
+            Ok(gpu) => Some(gpu),
+            Err(e) if std::env::var_os("CI").is_some() => {
+                panic!("CI must have a GPU adapter (lavapipe): {e}")
+            }
+            Err(e) => {
+                eprintln!("no GPU, test not run: {e}");
+                None
+            }
+        }
+    }
+
     pub fn describe(&self) -> String {
         let info = self.adapter.get_info();
         format!(

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use anyhow::{Result, anyhow};
 use clap::Parser;
+use runtime::shadows::ShadowDebug;
 use runtime::window::{self, ViewerError};
 use runtime::{Camera, Pack, RenderSettings, headless};
 
@@ -49,6 +50,22 @@ struct Args {
     /// time of day.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_sun)]
     sun: Option<formats::time_of_day::SunAngles>,
+    /// A shadow debug view (the window's F6): `cascades` (each cascade tinted), `sun-maps` or
+    /// `local-maps` (the maps inset along the bottom).
+    #[arg(long, value_parser = parse_shadow_debug)]
+    shadow_debug: Option<ShadowDebug>,
+}
+
+fn parse_shadow_debug(text: &str) -> Result<ShadowDebug, String> {
+    match text {
+        "cascades" => Ok(ShadowDebug::Cascades),
+        "sun-maps" => Ok(ShadowDebug::SunMaps),
+        "local-maps" => Ok(ShadowDebug::LocalMaps),
+        "off" => Ok(ShadowDebug::Off),
+        _ => Err(format!(
+            "shadow debug view \"{text}\": expected cascades, sun-maps, local-maps or off"
+        )),
+    }
 }
 
 fn parse_sun(text: &str) -> Result<formats::time_of_day::SunAngles, String> {
@@ -93,6 +110,9 @@ fn main() -> Result<()> {
         settings.exposure_ev100 = ev;
     }
     settings.sun = args.sun;
+    if let Some(debug) = args.shadow_debug {
+        settings.shadows.debug = debug;
+    }
 
     let start = Instant::now();
     let pack = Pack::open(&args.pack)?;

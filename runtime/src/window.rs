@@ -328,6 +328,11 @@ impl Viewer {
                 }
                 self.renderer.set_sun(sun);
             }
+            KeyCode::F6 => {
+                let debug = self.renderer.settings().shadows.debug.next();
+                self.renderer.set_shadow_debug(debug);
+                println!("shadow debug view: {debug:?}");
+            }
             KeyCode::F12 | KeyCode::KeyP => match self.screenshot() {
                 Ok(path) => println!("wrote {}", path.display()),
                 Err(error) => eprintln!("screenshot failed: {error:#}"),

@@ -1,6 +1,6 @@
 // Shadows as the lighting reads them: the sun's cascaded maps filtered by PCSS (a blocker search, then a
 // filter as wide as the penumbra the sun's disk casts from that blocker distance), and point and spot
-// lights' maps filtered by PCF. Taps are a Poisson disk (runtime/src/shadows/pcss.rs) rotated per pixel.
+// lights' maps filtered by PCF. Taps are Poisson disks (runtime/src/shadows/pcss.rs) rotated per pixel.
 // Every map stores reversed depth: nearer the light is greater, and a receiver is lit where its depth is
 // at least the map's.
 // Layouts mirror runtime/src/shadows/mod.rs (checked by a test against naga's layout).
@@ -46,15 +46,18 @@ struct Shadows {
     local_from_world: array<mat4x4<f32>, 32>,
     /// Per layer: tan of half its field of view (x); y, z, w unused.
     local_params: array<vec4<f32>, 32>,
-    /// Poisson-disk taps in the unit disk, two per element (xy, zw); any prefix is well spread.
-    taps: array<vec4<f32>, 32>,
+    /// Poisson-disk taps in the unit disk, each set made for its count with radii equalised to the
+    /// disk's area: the sun's filter taps (xy) and blocker-search taps (zw).
+    taps: array<vec4<f32>, 64>,
+    /// Point and spot lights' PCF taps, two per element (xy, zw).
+    local_tap_pairs: array<vec4<f32>, 32>,
 }
 
 /// Relative depth bias of point and spot maps (reversed depth grows toward the light).
 const LOCAL_DEPTH_BIAS: f32 = 0.002;
 
-fn shadow_tap(k: u32) -> vec2<f32> {
-    let t = shadows.taps[k >> 1u];
+fn local_tap(k: u32) -> vec2<f32> {
+    let t = shadows.local_tap_pairs[k >> 1u];
     return select(t.xy, t.zw, (k & 1u) == 1u);
 }
 
@@ -104,7 +107,7 @@ fn sun_cascade_shadow(i: u32, position: vec3<f32>, normal: vec3<f32>, rotation: 
     var blockers = 0.0;
     var blocker_depth = 0.0;
     for (var k = 0u; k < shadows.blocker_taps; k++) {
-        let o = rotation * shadow_tap(k) * search;
+        let o = rotation * shadows.taps[k].zw * search;
         let texel = clamp(vec2<i32>((uv + o) * vec2<f32>(size)), vec2<i32>(0), size - 1);
         let d = textureLoad(sun_shadow_maps, texel, i32(i), 0);
         if d > z + dot(gradient, o) {
@@ -120,7 +123,7 @@ fn sun_cascade_shadow(i: u32, position: vec3<f32>, normal: vec3<f32>, rotation: 
     let radius = clamp(distance * shadows.sun_tan_radius * c.uv_per_metre, shadows.min_filter_texels * texel_uv, search);
     var lit = 0.0;
     for (var k = 0u; k < shadows.filter_taps; k++) {
-        let o = rotation * shadow_tap(k) * radius;
+        let o = rotation * shadows.taps[k].xy * radius;
         lit += textureSampleCompareLevel(sun_shadow_maps, shadow_sampler, uv + o, i32(i), z + dot(gradient, o));
     }
     return lit / f32(max(shadows.filter_taps, 1u));
@@ -200,7 +203,7 @@ fn local_shadow(light: LocalLight, position: vec3<f32>, normal: vec3<f32>, pixel
     let radius = shadows.local_filter_texels / shadows.local_resolution;
     var lit = 0.0;
     for (var k = 0u; k < shadows.local_taps; k++) {
-        let o = rotation * shadow_tap(k) * radius;
+        let o = rotation * local_tap(k) * radius;
         lit += textureSampleCompareLevel(local_shadow_maps, shadow_sampler, uv + o, layer, z);
     }
     return lit / f32(max(shadows.local_taps, 1u));

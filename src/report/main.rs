@@ -6,9 +6,11 @@
 //! writes `DIR/report.json` (`{"rows": [...]}`: `technique`, `setting`, `gpu_ms`, `cpu_ms`, `error`,
 //! `metric`, `reference`, and per technique its own details; the rows at the shipped defaults have
 //! `setting` = `"default"`), `DIR/REPORT.md` (a table per technique) and a plot of error against GPU
-//! time per technique (`DIR/<technique>.png`). `--quick` measures fewer cases, for CI.
+//! time per technique (`DIR/<technique>.png`). `--quick` measures fewer cases, for CI; `--only
+//! shadows` (a comma-separated list) measures only those techniques.
 
 mod output;
+mod shadows;
 mod sky;
 
 use std::path::PathBuf;
@@ -29,6 +31,9 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long)]
     out: PathBuf,
+    /// Measure only these techniques (`sky`, `shadows`), e.g. while working on one.
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
 }
 
 /// One measurement: a technique at one setting against its reference.
@@ -57,7 +62,24 @@ fn main() -> Result<()> {
     let adapter = format!("{} ({:?})", info.name, info.backend);
     eprintln!("report on {adapter}");
     // Later techniques add their sections here.
-    let sections = vec![sky::measure(&gpu, args.quick)?];
+    let scratch = args.out.join("scratch");
+    std::fs::create_dir_all(&scratch).with_context(|| format!("creating {}", scratch.display()))?;
+    let wanted = |technique: &str| args.only.is_empty() || args.only.iter().any(|o| o == technique);
+    if let Some(unknown) = args
+        .only
+        .iter()
+        .find(|o| !["sky", "shadows"].contains(&o.as_str()))
+    {
+        anyhow::bail!("--only {unknown}: no such technique (sky, shadows)");
+    }
+    let mut sections = Vec::new();
+    if wanted("sky") {
+        sections.push(sky::measure(&gpu, args.quick)?);
+    }
+    if wanted("shadows") {
+        sections.push(shadows::measure(&gpu, &scratch, args.quick)?);
+    }
+    std::fs::remove_dir_all(&scratch).with_context(|| format!("removing {}", scratch.display()))?;
     output::write(&args.out, &sections, &adapter, args.quick)?;
     eprintln!(
         "wrote {} in {:.0} s",

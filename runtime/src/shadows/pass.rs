@@ -132,6 +132,9 @@ pub struct Shadows {
     opaque_draws: Vec<Draw>,
     masked_draws: Vec<Draw>,
     sun_tan_radius: f32,
+    /// The uniform's tap arrays, made once for the settings' counts.
+    taps: [[f32; 4]; MAX_SHADOW_TAPS],
+    local_tap_pairs: [[f32; 4]; MAX_SHADOW_TAPS / 2],
     frame: ShadowFrame,
 }
 
@@ -192,6 +195,27 @@ fn caster_pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// The taps of `settings`' counts: the sun's (filter xy, blocker zw) and the local lights' (in pairs).
+fn tap_arrays(
+    settings: &ShadowSettings,
+) -> ([[f32; 4]; MAX_SHADOW_TAPS], [[f32; 4]; MAX_SHADOW_TAPS / 2]) {
+    let filter = pcss::equal_area_taps(settings.filter_taps as usize, TAP_SEED);
+    let blocker = pcss::equal_area_taps(settings.blocker_taps as usize, TAP_SEED + 1);
+    let local = pcss::equal_area_taps(settings.local_taps as usize, TAP_SEED + 2);
+    let mut sun = [[0.0; 4]; MAX_SHADOW_TAPS];
+    for (k, slot) in sun.iter_mut().enumerate() {
+        let f = filter.get(k).copied().unwrap_or_default();
+        let b = blocker.get(k).copied().unwrap_or_default();
+        *slot = [f.x, f.y, b.x, b.y];
+    }
+    let mut pairs = [[0.0; 4]; MAX_SHADOW_TAPS / 2];
+    for (slot, pair) in pairs.iter_mut().zip(local.chunks(2)) {
+        let second = pair.get(1).copied().unwrap_or_default();
+        *slot = [pair[0].x, pair[0].y, second.x, second.y];
+    }
+    (sun, pairs)
 }
 
 impl Shadows {
@@ -320,6 +344,8 @@ impl Shadows {
             opaque_draws,
             masked_draws,
             sun_tan_radius,
+            taps: tap_arrays(&settings).0,
+            local_tap_pairs: tap_arrays(&settings).1,
             frame: ShadowFrame::default(),
         })
     }
@@ -391,15 +417,9 @@ impl Shadows {
             sun_casts: 0,
             local_from_world: [[[0.0; 4]; 4]; MAX_LOCAL_SHADOW_LAYERS],
             local_params: [[0.0; 4]; MAX_LOCAL_SHADOW_LAYERS],
-            taps: [[0.0; 4]; MAX_SHADOW_TAPS / 2],
+            taps: self.taps,
+            local_tap_pairs: self.local_tap_pairs,
         };
-        for (pair, taps) in data
-            .taps
-            .iter_mut()
-            .zip(pcss::poisson_disk(MAX_SHADOW_TAPS, TAP_SEED).chunks(2))
-        {
-            *pair = [taps[0].x, taps[0].y, taps[1].x, taps[1].y];
-        }
 
         let mut frame = ShadowFrame::default();
         if let (Some(maps), Some(to_sun)) = (&self.sun, to_sun) {

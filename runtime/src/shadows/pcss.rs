@@ -36,6 +36,26 @@ pub fn poisson_disk(count: usize, seed: u64) -> Vec<Vec2> {
     points
 }
 
+/// `count` filter taps: [`poisson_disk`]'s points with their radii equalised to the disk's area (the
+/// point of rank j by radius moves, along its own direction, to radius sqrt((j + 1/2) / count)), so each
+/// tap stands for an equal share of the disk. Best-candidate points crowd the rim (it has no neighbours
+/// outside); unequalised, a PCF over them is a wider kernel than the disk it means and the penumbra comes
+/// out about 15% too wide.
+pub fn equal_area_taps(count: usize, seed: u64) -> Vec<Vec2> {
+    let mut taps = poisson_disk(count, seed);
+    let mut order: Vec<usize> = (0..count).collect();
+    order.sort_by(|&a, &b| {
+        taps[a]
+            .length_squared()
+            .total_cmp(&taps[b].length_squared())
+    });
+    for (rank, &i) in order.iter().enumerate() {
+        let radius = ((rank as f32 + 0.5) / count as f32).sqrt();
+        taps[i] = taps[i].normalize_or(Vec2::X) * radius;
+    }
+    taps
+}
+
 /// Width, metres, of the penumbra a blocker's straight edge casts on a receiver `distance` metres
 /// behind it along the light, under a disk light of angular radius `angular_radius` radians (the sun:
 /// about 0.00465): from where the disk is wholly hidden to where it is wholly seen. PCSS's
@@ -85,6 +105,34 @@ mod tests {
             let centroid = taps.iter().copied().sum::<Vec2>() / count as f32;
             assert!(centroid.length() < 0.2, "{count}: centroid {centroid}");
         }
+    }
+
+    #[test]
+    fn equal_area_taps_weigh_the_disk_evenly() {
+        for count in [8, 16, 32, 64] {
+            let taps = equal_area_taps(count, 3);
+            // The fraction of taps within radius r is r^2 within one tap, at every r.
+            for k in 1..10 {
+                let r = k as f32 / 10.0;
+                let inside = taps.iter().filter(|t| t.length() <= r).count() as f32;
+                assert!(
+                    (inside - r * r * count as f32).abs() <= 1.0,
+                    "{count} taps, r {r}: {inside}"
+                );
+            }
+            // Still spread: no two closer than a third of the ideal spacing.
+            let spacing = (std::f32::consts::PI / count as f32).sqrt();
+            for (i, a) in taps.iter().enumerate() {
+                for b in &taps[i + 1..] {
+                    assert!(a.distance(*b) > 0.3 * spacing, "{count}: {a} {b}");
+                }
+            }
+        }
+        // Unequalised best-candidate points lean to the rim: their mean squared radius is above the
+        // disk's 1/2.
+        let raw = poisson_disk(32, 3);
+        let mean_square = raw.iter().map(|t| t.length_squared()).sum::<f32>() / 32.0;
+        assert!(mean_square > 0.52, "{mean_square}");
     }
 
     #[test]

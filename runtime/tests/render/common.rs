@@ -8,20 +8,10 @@ use formats::pack::{Light, LightKind, Material, Pack};
 use glam::Vec3;
 use runtime::{Camera, Gpu, RenderSettings, Renderer, headless};
 
-/// The GPU shared by the tests of this process, or `None` (with a note) when there is none and we are
-/// not under CI: under CI a missing adapter fails the test.
+/// The GPU shared by the tests of this process (see [`Gpu::for_tests`]: under CI a missing adapter
+/// fails the test).
 pub fn gpu() -> Option<&'static Gpu> {
-    static GPU: std::sync::OnceLock<Result<Gpu, String>> = std::sync::OnceLock::new();
-    match GPU.get_or_init(|| Gpu::headless().map_err(|e| e.to_string())) {
-        Ok(gpu) => Some(gpu),
-        Err(e) if std::env::var_os("CI").is_some() => {
-            panic!("CI must have a GPU adapter (lavapipe): {e}")
-        }
-        Err(e) => {
-            eprintln!("no GPU, test not run: {e}");
-            None
-        }
-    }
+    Gpu::for_tests()
 }
 
 pub use bake::shapes::Item;

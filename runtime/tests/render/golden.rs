@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use runtime::RenderSettings;
+use runtime::shadows::ShadowDebug;
 
 use crate::common;
 
@@ -38,6 +39,32 @@ pub const SKY_VIEWS: [(&str, &str, [f32; 2], f32); 4] = [
     ("sky_sunset", "0,1.7,5,180,6", [1.5, 180.0], 0.0),
     ("sky_night_stars", "0,1.7,5,180,25", [-18.0, 180.0], -18.5),
     ("sky_from_100km", "0,100000,0,0,-25", [30.0, 90.0], 0.0),
+];
+
+/// Shadow views: as the sky views, with a shadow debug view. The sun low over the objects (cascades
+/// and PCSS), the same with each cascade tinted, and the night lit by the lamps (point and spot maps).
+pub const SHADOW_VIEWS: [(&str, &str, [f32; 2], f32, ShadowDebug); 3] = [
+    (
+        "shadows_sun_low",
+        "2.5,2.5,6,20,-18",
+        [20.0, 300.0],
+        0.0,
+        ShadowDebug::Off,
+    ),
+    (
+        "shadows_cascades",
+        "-1,6,12,0,-25",
+        [40.0, 150.0],
+        0.0,
+        ShadowDebug::Cascades,
+    ),
+    (
+        "shadows_lamps_night",
+        "-5,2,2,-50.2,-17.7",
+        [-18.0, 180.0],
+        -12.5,
+        ShadowDebug::Off,
+    ),
 ];
 
 /// Mean FLIP error allowed against a reference. Identical renders give 0; a different software
@@ -82,7 +109,7 @@ fn demo_views_match_their_references() {
     let mut failures = Vec::new();
     let views = VIEWS
         .iter()
-        .map(|&(name, camera)| (name, camera, None, 0.0));
+        .map(|&(name, camera)| (name, camera, None, 0.0, ShadowDebug::Off));
     let sky_views = SKY_VIEWS
         .iter()
         .map(|&(name, camera, [elevation_deg, azimuth_deg], ev)| {
@@ -90,15 +117,26 @@ fn demo_views_match_their_references() {
                 elevation_deg,
                 azimuth_deg,
             };
-            (name, camera, Some(sun), ev)
+            (name, camera, Some(sun), ev, ShadowDebug::Off)
         });
-    for (name, camera, sun, ev) in views.chain(sky_views) {
+    let shadow_views =
+        SHADOW_VIEWS
+            .iter()
+            .map(|&(name, camera, [elevation_deg, azimuth_deg], ev, debug)| {
+                let sun = formats::time_of_day::SunAngles {
+                    elevation_deg,
+                    azimuth_deg,
+                };
+                (name, camera, Some(sun), ev, debug)
+            });
+    for (name, camera, sun, ev, debug) in views.chain(sky_views).chain(shadow_views) {
         let base = settings();
-        let settings = RenderSettings {
+        let mut settings = RenderSettings {
             sun,
             exposure_ev100: base.exposure_ev100 + ev,
             ..base
         };
+        settings.shadows.debug = debug;
         let frame = common::render_finite(gpu, &pack, settings, (name, camera), SIZE);
         let actual = rgb(&frame.rgba8);
         let reference_path = references().join(format!("{name}.png"));

@@ -1,0 +1,28 @@
+//! Issue 6's acceptance 1: the analytic penumbra. A square occluder over a plane under a disk light of
+//! 2 degrees' angular radius: the rendered 10%-90% penumbra width is within 15% of the analytic one at
+//! three heights, with the shipped shadow settings (the report's `shadows` section measures the same).
+
+use runtime::{Gpu, RenderSettings};
+use scenes::penumbra;
+
+#[test]
+fn penumbrae_match_the_analytic_width_at_three_heights() {
+    let Some(gpu) = Gpu::for_tests() else { return };
+    let scratch = tempfile::tempdir().unwrap();
+    let settings = penumbra::experiment_settings(RenderSettings::default(), 2.0);
+    for height in [1.0, 2.0, 4.0] {
+        let p = penumbra::measure(gpu, scratch.path(), height, &settings).unwrap();
+        eprintln!(
+            "height {height} m: measured {:.4} m, analytic {:.4} m, error {:.1}%",
+            p.measured,
+            p.analytic,
+            100.0 * p.relative_error()
+        );
+        assert!(
+            p.relative_error() < 0.15,
+            "height {height} m: penumbra {:.4} m against {:.4} m analytic",
+            p.measured,
+            p.analytic
+        );
+    }
+}
