@@ -29,6 +29,8 @@ use crate::tonemap::Tonemap;
 pub struct FrameStats {
     pub draws: usize,
     pub triangles: u64,
+    /// Shadow-caster draws, every map layer together (each layer draws the casters in its view).
+    pub shadow_draws: usize,
     /// Milliseconds per pass, when timestamps are available.
     pub gpu_passes: Vec<(&'static str, f32)>,
 }
@@ -37,8 +39,8 @@ impl std::fmt::Display for FrameStats {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{} draws, {} triangles; GPU: ",
-            self.draws, self.triangles
+            "{} draws, {} triangles, {} shadow draws; GPU: ",
+            self.draws, self.triangles, self.shadow_draws
         )?;
         if self.gpu_passes.is_empty() {
             return write!(f, "no timestamps");
@@ -363,12 +365,12 @@ impl Renderer {
         let sun_lit = frame.directional_count > 0 && sun.illuminance[..3].iter().any(|&c| c > 0.0);
         let to_sun = sun_lit.then(|| Vec3::from_slice(&sun.to_light[..3]));
         let aspect = self.size.0 as f32 / self.size.1 as f32;
-        let local_layers = match &mut self.shadows {
-            Some(shadows) => shadows
-                .prepare(queue, camera, aspect, to_sun, &self.scene)
-                .local_layers
-                .clone(),
-            None => Vec::new(),
+        let (local_layers, shadow_draws) = match &mut self.shadows {
+            Some(shadows) => {
+                let frame = shadows.prepare(queue, camera, aspect, to_sun, &self.scene);
+                (frame.local_layers.clone(), frame.draws())
+            }
+            None => (Vec::new(), 0),
         };
         if let Some(buffer) = &self.local_lights {
             queue.write_buffer(
@@ -438,6 +440,7 @@ impl Renderer {
             draws: scene.deferred_draws.len() + scene.forward_draws.len(),
             triangles: scene.triangles(&scene.deferred_draws)
                 + scene.triangles(&scene.forward_draws),
+            shadow_draws,
             gpu_passes: match (timer, read_timings) {
                 (Some(timer), true) => timer.read(&gpu.device),
                 _ => Vec::new(),

@@ -118,6 +118,77 @@ pub struct ShadowFrame {
     pub local_layers: Vec<Option<(u32, bool)>>,
     /// Local layers to fill.
     pub local_used: usize,
+    /// Per layer filled (sun layers first, then local ones): the casters inside its view, by index
+    /// into the opaque and masked lists.
+    pub casters: Vec<(Vec<usize>, Vec<usize>)>,
+}
+
+impl ShadowFrame {
+    /// Caster draws recorded this frame, all layers together.
+    pub fn draws(&self) -> usize {
+        self.casters.iter().map(|(o, m)| o.len() + m.len()).sum()
+    }
+}
+
+/// A caster draw and its world bounds (f64, absolute), for culling against each layer's view.
+#[derive(Clone, Copy, Debug)]
+struct Caster {
+    draw: Draw,
+    lo: glam::DVec3,
+    hi: glam::DVec3,
+}
+
+impl Caster {
+    fn new(draw: Draw, scene: &GpuScene) -> Self {
+        let sub = &scene.meshes[draw.mesh as usize].submeshes[draw.submesh as usize];
+        let world = scene.objects[draw.object as usize];
+        let (lo, hi) = (
+            glam::Vec3::from(sub.aabb_min).as_dvec3(),
+            glam::Vec3::from(sub.aabb_max).as_dvec3(),
+        );
+        let mut bounds = (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY);
+        for k in 0..8 {
+            let corner = glam::DVec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            );
+            let p = world.transform_point3(corner);
+            bounds = (bounds.0.min(p), bounds.1.max(p));
+        }
+        Caster {
+            draw,
+            lo: bounds.0,
+            hi: bounds.1,
+        }
+    }
+
+    /// Whether any of the box can fall inside clip space `clip_from_world` (camera-relative, the
+    /// camera at `camera`): false when all eight corners are outside one of its planes (x and y in
+    /// [-w, w], depth in [0, w]; reversed depth keeps everything beyond a perspective's near plane).
+    fn visible(&self, clip_from_world: &glam::DMat4, camera: glam::DVec3) -> bool {
+        let corners: Vec<glam::DVec4> = (0..8)
+            .map(|k| {
+                let p = glam::DVec3::new(
+                    if k & 1 == 0 { self.lo.x } else { self.hi.x },
+                    if k & 2 == 0 { self.lo.y } else { self.hi.y },
+                    if k & 4 == 0 { self.lo.z } else { self.hi.z },
+                ) - camera;
+                *clip_from_world * p.extend(1.0)
+            })
+            .collect();
+        let planes: [fn(&glam::DVec4) -> bool; 5] = [
+            |c| c.x < -c.w,
+            |c| c.x > c.w,
+            |c| c.y < -c.w,
+            |c| c.y > c.w,
+            |c| c.z > c.w,
+        ];
+        // Depth below 0 (beyond an orthographic far side) culls only for the sun's cascades, whose
+        // w is 1; a perspective view's depth is never below 0 in front of it.
+        !planes.iter().any(|outside| corners.iter().all(outside))
+            && !corners.iter().all(|c| c.z < 0.0)
+    }
 }
 
 pub struct Shadows {
@@ -127,10 +198,10 @@ pub struct Shadows {
     pub group: wgpu::BindGroup,
     sun: Option<Maps>,
     local: Option<Maps>,
-    opaque: wgpu::RenderPipeline,
-    masked: wgpu::RenderPipeline,
-    opaque_draws: Vec<Draw>,
-    masked_draws: Vec<Draw>,
+    opaque_pipeline: wgpu::RenderPipeline,
+    masked_pipeline: wgpu::RenderPipeline,
+    opaque: Vec<Caster>,
+    masked: Vec<Caster>,
     sun_tan_radius: f32,
     /// The uniform's tap arrays, made once for the settings' counts.
     taps: [[f32; 4]; MAX_SHADOW_TAPS],
@@ -333,16 +404,22 @@ impl Shadows {
             .clamp(0.0, 0.5)
             .tan();
         Some(Shadows {
-            opaque: caster_pipeline(device, layouts, settings.slope_bias, false),
-            masked: caster_pipeline(device, layouts, settings.slope_bias, true),
+            opaque_pipeline: caster_pipeline(device, layouts, settings.slope_bias, false),
+            masked_pipeline: caster_pipeline(device, layouts, settings.slope_bias, true),
             settings,
             uniform,
             layout,
             group,
             sun: sun_maps,
             local: local_maps,
-            opaque_draws,
-            masked_draws,
+            opaque: opaque_draws
+                .into_iter()
+                .map(|d| Caster::new(d, scene))
+                .collect(),
+            masked: masked_draws
+                .into_iter()
+                .map(|d| Caster::new(d, scene))
+                .collect(),
             sun_tan_radius,
             taps: tap_arrays(&settings).0,
             local_tap_pairs: tap_arrays(&settings).1,
@@ -437,6 +514,9 @@ impl Shadows {
                     clip_from_world: slot.clip_from_world,
                 };
                 queue.write_buffer(&layer.uniform, 0, bytemuck::bytes_of(&view));
+                frame
+                    .casters
+                    .push(self.cull(&cascade.clip_from_world, camera.position));
             }
             data.cascade_count = fitted.len() as u32;
             data.sun_casts = 1;
@@ -452,6 +532,7 @@ impl Shadows {
                 s.cascades.max_distance,
             );
             let margin = s.local_filter_texels + 1.5;
+            let mut local_casters = vec![(Vec::new(), Vec::new()); maps.layers.len()];
             for (light, assigned) in scene.local.iter().zip(&frame.local_layers) {
                 let Some((first, _)) = *assigned else {
                     continue;
@@ -466,16 +547,31 @@ impl Shadows {
                         clip_from_world: data.local_from_world[layer],
                     };
                     queue.write_buffer(&maps.layers[layer].uniform, 0, bytemuck::bytes_of(&view));
+                    local_casters[layer] = self.cull(&clip_from_world, camera.position);
                     frame.local_used = frame.local_used.max(layer + 1);
                 }
             }
+            frame
+                .casters
+                .extend(local_casters.into_iter().take(frame.local_used));
         }
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
         self.frame = frame;
         &self.frame
     }
 
-    /// Fills this frame's maps (as [`Shadows::prepare`] laid them out): every caster, once per layer.
+    /// The casters inside clip space `clip_from_world` (camera-relative), by index into each list.
+    fn cull(&self, clip_from_world: &glam::Mat4, camera: glam::DVec3) -> (Vec<usize>, Vec<usize>) {
+        let m = clip_from_world.as_dmat4();
+        let inside = |list: &[Caster]| {
+            (0..list.len())
+                .filter(|&i| list[i].visible(&m, camera))
+                .collect()
+        };
+        (inside(&self.opaque), inside(&self.masked))
+    }
+
+    /// Fills this frame's maps (as [`Shadows::prepare`] laid them out): each layer's casters.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -491,7 +587,7 @@ impl Shadows {
             .iter()
             .flat_map(|m| &m.layers[..self.frame.local_used]);
         let layers: Vec<&Layer> = sun.chain(local).collect();
-        for (k, layer) in layers.iter().enumerate() {
+        for (k, (layer, (opaque, masked))) in layers.iter().zip(&self.frame.casters).enumerate() {
             // One span over all the layers' passes: it begins with the first and ends with the last.
             let (first, last) = (k == 0, k + 1 == layers.len());
             let span = timestamps.as_ref().filter(|_| first || last).map(|t| {
@@ -519,13 +615,16 @@ impl Shadows {
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &layer.group, &[]);
-            if !self.opaque_draws.is_empty() {
-                pass.set_pipeline(&self.opaque);
-                gbuffer::draw_meshes(&mut pass, scene, &self.opaque_draws);
-            }
-            if !self.masked_draws.is_empty() {
-                pass.set_pipeline(&self.masked);
-                gbuffer::draw_meshes(&mut pass, scene, &self.masked_draws);
+            for (pipeline, list, indices) in [
+                (&self.opaque_pipeline, &self.opaque, opaque),
+                (&self.masked_pipeline, &self.masked, masked),
+            ] {
+                if indices.is_empty() {
+                    continue;
+                }
+                let draws: Vec<Draw> = indices.iter().map(|&i| list[i].draw).collect();
+                pass.set_pipeline(pipeline);
+                gbuffer::draw_meshes(&mut pass, scene, &draws);
             }
         }
     }

@@ -401,7 +401,7 @@ fn ray_box(origin: DVec3, dir: DVec3, lo: DVec3, hi: DVec3, max_t: f64) -> Optio
 /// A point light at the centre of a closed 6 m room, with a 0.4 m box between it and each of the six
 /// walls (each off the axis in its own direction, so a face flipped or swapped puts the shadow in the
 /// wrong place). Seen from six views, every wall pixel well inside a box's shadow is dark and every one
-/// well outside is lit, with at least 100 of each per wall.
+/// well outside is lit, with at least 100 of each per wall; each face draws only the casters it sees.
 #[test]
 fn a_point_light_in_a_room_shadows_all_six_directions() {
     let Some(gpu) = common::gpu() else { return };
@@ -486,6 +486,12 @@ fn a_point_light_in_a_room_shadows_all_six_directions() {
             near: 0.05,
         };
         let frame = runtime::headless::render(gpu, &mut renderer, &camera, 1);
+        // Each face draws the casters in its view alone: five walls (not the one behind it) and its
+        // own box, 36 of the 72 draws six faces of all twelve casters would be.
+        assert_eq!(
+            frame.stats.shadow_draws, 36,
+            "caster draws over the six faces"
+        );
         let (mut dark, mut dark_ok, mut lit, mut lit_ok) = (0, 0, 0, 0);
         for y in 0..SIZE.1 {
             for x in 0..SIZE.0 {
@@ -554,4 +560,105 @@ fn a_point_light_in_a_room_shadows_all_six_directions() {
             lit - lit_ok
         );
     }
+}
+
+/// A spot light straight down over a box on a plane (its one perspective map): ground pixels well
+/// inside the box's shadow are dark and those well outside it, inside the cone, match the unshadowed
+/// value. Extremes stay finite: a casting point light on the plane itself and a spot pointing straight
+/// up (its view has no up of its own).
+#[test]
+fn a_spot_light_shadows_through_its_map_and_extremes_stay_finite() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let spot = |position: Vec3, direction: Vec3| {
+        (
+            position,
+            formats::pack::Light {
+                color: [1.0; 3],
+                kind: formats::pack::LightKind::Spot {
+                    direction: direction.to_array(),
+                    cos_inner: 35f32.to_radians().cos(),
+                    cos_outer: 45f32.to_radians().cos(),
+                },
+                cast_shadows: true,
+            },
+        )
+    };
+    let light = DVec3::new(0.0, 3.0, 0.0);
+    let (lo, hi) = (DVec3::new(0.2, 1.0, -0.2), DVec3::new(0.6, 1.4, 0.2));
+    let items = [
+        Item::new(
+            Shape::Plane,
+            Mat4::from_scale(Vec3::new(10.0, 1.0, 10.0)),
+            material(0.5, 0.0, 1.0),
+        ),
+        Item::new(
+            Shape::Cube,
+            Mat4::from_translation(((lo + hi) * 0.5).as_vec3())
+                * Mat4::from_scale(Vec3::splat(0.2)),
+            material(0.5, 0.0, 1.0),
+        ),
+    ];
+    let pack = common::build_pack(dir.path(), &items, &[spot(light.as_vec3(), Vec3::NEG_Y)]);
+    let settings = diffuse_settings();
+    let intensity = f64::from(settings.local_light_intensity());
+    let camera = Camera::parse("-1.5,2.2,1.5,-40,-50").unwrap();
+    let frame = common::render(gpu, &pack, settings.clone(), &camera, SIZE);
+    let (mut dark, mut dark_ok, mut lit, mut lit_ok) = (0, 0, 0, 0);
+    for y in 0..SIZE.1 {
+        for x in 0..SIZE.0 {
+            let Some(p) = ground_hit(&camera, x, y) else {
+                continue;
+            };
+            let ray = (p - camera.position).normalize();
+            if ray_box(camera.position, ray, lo, hi, (p - camera.position).length()).is_some() {
+                continue;
+            }
+            let to_light = light - p;
+            let d = to_light.length();
+            let l = to_light / d;
+            // Inside the inner cone only (the edge's smooth falloff is the cone's, not the shadow's).
+            if l.y < 34f64.to_radians().cos() {
+                continue;
+            }
+            let unshadowed = 0.5 / std::f64::consts::PI * intensity * l.y / (d * d);
+            let value = f64::from(frame.hdr[(y * SIZE.0 + x) as usize][1]);
+            let hit = |grow: f64| ray_box(p, l, lo - grow, hi + grow, d).is_some();
+            if hit(-0.03) {
+                dark += 1;
+                dark_ok += usize::from(value < 0.02 * unshadowed);
+            } else if !hit(0.03) {
+                lit += 1;
+                lit_ok += usize::from((value - unshadowed).abs() < 0.05 * unshadowed);
+            }
+        }
+    }
+    eprintln!("spot: shadowed {dark_ok}/{dark}, lit {lit_ok}/{lit}");
+    assert!(
+        dark >= 100 && lit >= 1000,
+        "{dark} shadow and {lit} lit pixels in view"
+    );
+    assert_eq!(dark_ok, dark, "shadow pixels that are not dark");
+    assert!(
+        lit_ok as f64 >= 0.999 * lit as f64,
+        "{} lit pixels off",
+        lit - lit_ok
+    );
+
+    let extremes = common::build_pack(
+        dir.path(),
+        &items,
+        &[
+            common::shadowing_point_light(Vec3::new(-1.0, 0.0, 0.5)),
+            spot(Vec3::new(1.0, 0.5, 1.0), Vec3::Y),
+            spot(Vec3::new(-1.0, 1.0, -1.0), Vec3::new(0.0, -1.0, 1e-7)),
+        ],
+    );
+    common::render_finite(
+        gpu,
+        &extremes,
+        settings,
+        ("extreme lights", "-1.5,2.2,1.5,-40,-50"),
+        SIZE,
+    );
 }
