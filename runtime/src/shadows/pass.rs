@@ -112,21 +112,30 @@ impl Maps {
 /// What this frame's maps hold, as [`Shadows::prepare`] laid them out.
 #[derive(Clone, Debug, Default)]
 pub struct ShadowFrame {
-    /// Sun layers to fill (0 when the sun does not cast this frame).
-    pub cascades: usize,
     /// Per local light: its first layer and whether it is a cube.
     pub local_layers: Vec<Option<(u32, bool)>>,
-    /// Local layers to fill.
-    pub local_used: usize,
-    /// Per layer filled (sun layers first, then local ones): the casters inside its view, by index
-    /// into the opaque and masked lists.
-    pub casters: Vec<(Vec<usize>, Vec<usize>)>,
+    /// The layers to draw this frame, in order.
+    pub passes: Vec<LayerPass>,
+}
+
+/// One layer drawn this frame: which, and the casters inside its view (by index into the opaque and
+/// masked lists).
+#[derive(Clone, Debug)]
+pub struct LayerPass {
+    /// A sun cascade (else a point or spot layer).
+    pub sun: bool,
+    pub layer: usize,
+    pub opaque: Vec<usize>,
+    pub masked: Vec<usize>,
 }
 
 impl ShadowFrame {
     /// Caster draws recorded this frame, all layers together.
     pub fn draws(&self) -> usize {
-        self.casters.iter().map(|(o, m)| o.len() + m.len()).sum()
+        self.passes
+            .iter()
+            .map(|p| p.opaque.len() + p.masked.len())
+            .sum()
     }
 }
 
@@ -206,6 +215,10 @@ pub struct Shadows {
     /// The uniform's tap arrays, made once for the settings' counts.
     taps: [[f32; 4]; MAX_SHADOW_TAPS],
     local_tap_pairs: [[f32; 4]; MAX_SHADOW_TAPS / 2],
+    /// Per local layer: the light and view whose depth it holds. The scene does not move and a local
+    /// map's depth does not depend on the camera, so a layer is drawn again only when the budget gives
+    /// it to another light.
+    local_contents: Vec<Option<(usize, usize)>>,
     frame: ShadowFrame,
 }
 
@@ -423,6 +436,7 @@ impl Shadows {
             sun_tan_radius,
             taps: tap_arrays(&settings).0,
             local_tap_pairs: tap_arrays(&settings).1,
+            local_contents: vec![None; local_layers as usize],
             frame: ShadowFrame::default(),
         })
     }
@@ -514,13 +528,15 @@ impl Shadows {
                     clip_from_world: slot.clip_from_world,
                 };
                 queue.write_buffer(&layer.uniform, 0, bytemuck::bytes_of(&view));
-                frame
-                    .casters
-                    .push(self.cull(&cascade.clip_from_world, camera.position));
+                frame.passes.push(self.cull(
+                    true,
+                    frame.passes.len(),
+                    &cascade.clip_from_world,
+                    camera.position,
+                ));
             }
             data.cascade_count = fitted.len() as u32;
             data.sun_casts = 1;
-            frame.cascades = fitted.len();
         }
         if let Some(maps) = &self.local {
             frame.local_layers = local::assign(
@@ -532,8 +548,10 @@ impl Shadows {
                 s.cascades.max_distance,
             );
             let margin = s.local_filter_texels + 1.5;
-            let mut local_casters = vec![(Vec::new(), Vec::new()); maps.layers.len()];
-            for (light, assigned) in scene.local.iter().zip(&frame.local_layers) {
+            let mut passes = Vec::new();
+            for (index, (light, assigned)) in
+                scene.local.iter().zip(&frame.local_layers).enumerate()
+            {
                 let Some((first, _)) = *assigned else {
                     continue;
                 };
@@ -546,29 +564,41 @@ impl Shadows {
                     let view = ShadowView {
                         clip_from_world: data.local_from_world[layer],
                     };
+                    if self.local_contents[layer] == Some((index, k)) {
+                        continue;
+                    }
+                    self.local_contents[layer] = Some((index, k));
                     queue.write_buffer(&maps.layers[layer].uniform, 0, bytemuck::bytes_of(&view));
-                    local_casters[layer] = self.cull(&clip_from_world, camera.position);
-                    frame.local_used = frame.local_used.max(layer + 1);
+                    passes.push(self.cull(false, layer, &clip_from_world, camera.position));
                 }
             }
-            frame
-                .casters
-                .extend(local_casters.into_iter().take(frame.local_used));
+            frame.passes.extend(passes);
         }
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
         self.frame = frame;
         &self.frame
     }
 
-    /// The casters inside clip space `clip_from_world` (camera-relative), by index into each list.
-    fn cull(&self, clip_from_world: &glam::Mat4, camera: glam::DVec3) -> (Vec<usize>, Vec<usize>) {
+    /// The pass of `layer` with the casters inside its clip space `clip_from_world` (camera-relative).
+    fn cull(
+        &self,
+        sun: bool,
+        layer: usize,
+        clip_from_world: &glam::Mat4,
+        camera: glam::DVec3,
+    ) -> LayerPass {
         let m = clip_from_world.as_dmat4();
         let inside = |list: &[Caster]| {
             (0..list.len())
                 .filter(|&i| list[i].visible(&m, camera))
                 .collect()
         };
-        (inside(&self.opaque), inside(&self.masked))
+        LayerPass {
+            sun,
+            layer,
+            opaque: inside(&self.opaque),
+            masked: inside(&self.masked),
+        }
     }
 
     /// Fills this frame's maps (as [`Shadows::prepare`] laid them out): each layer's casters.
@@ -578,18 +608,17 @@ impl Shadows {
         scene: &GpuScene,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let sun = self
-            .sun
-            .iter()
-            .flat_map(|m| &m.layers[..self.frame.cascades]);
-        let local = self
-            .local
-            .iter()
-            .flat_map(|m| &m.layers[..self.frame.local_used]);
-        let layers: Vec<&Layer> = sun.chain(local).collect();
-        for (k, (layer, (opaque, masked))) in layers.iter().zip(&self.frame.casters).enumerate() {
+        let passes = &self.frame.passes;
+        for (k, p) in passes.iter().enumerate() {
+            let maps = match p.sun {
+                true => &self.sun,
+                false => &self.local,
+            };
+            let Some(layer) = maps.as_ref().map(|m| &m.layers[p.layer]) else {
+                continue;
+            };
             // One span over all the layers' passes: it begins with the first and ends with the last.
-            let (first, last) = (k == 0, k + 1 == layers.len());
+            let (first, last) = (k == 0, k + 1 == passes.len());
             let span = timestamps.as_ref().filter(|_| first || last).map(|t| {
                 wgpu::RenderPassTimestampWrites {
                     query_set: t.query_set,
@@ -616,8 +645,8 @@ impl Shadows {
             });
             pass.set_bind_group(0, &layer.group, &[]);
             for (pipeline, list, indices) in [
-                (&self.opaque_pipeline, &self.opaque, opaque),
-                (&self.masked_pipeline, &self.masked, masked),
+                (&self.opaque_pipeline, &self.opaque, &p.opaque),
+                (&self.masked_pipeline, &self.masked, &p.masked),
             ] {
                 if indices.is_empty() {
                     continue;

@@ -401,7 +401,8 @@ fn ray_box(origin: DVec3, dir: DVec3, lo: DVec3, hi: DVec3, max_t: f64) -> Optio
 /// A point light at the centre of a closed 6 m room, with a 0.4 m box between it and each of the six
 /// walls (each off the axis in its own direction, so a face flipped or swapped puts the shadow in the
 /// wrong place). Seen from six views, every wall pixel well inside a box's shadow is dark and every one
-/// well outside is lit, with at least 100 of each per wall; each face draws only the casters it sees.
+/// well outside is lit, with at least 100 of each per wall; each face draws only the casters it sees,
+/// and only in the first frame.
 #[test]
 fn a_point_light_in_a_room_shadows_all_six_directions() {
     let Some(gpu) = common::gpu() else { return };
@@ -487,10 +488,12 @@ fn a_point_light_in_a_room_shadows_all_six_directions() {
         };
         let frame = runtime::headless::render(gpu, &mut renderer, &camera, 1);
         // Each face draws the casters in its view alone: five walls (not the one behind it) and its
-        // own box, 36 of the 72 draws six faces of all twelve casters would be.
+        // own box, 36 of the 72 draws six faces of all twelve casters would be; and only once, the
+        // light and the room standing still.
+        let expected_draws = if side == 0 { 36 } else { 0 };
         assert_eq!(
-            frame.stats.shadow_draws, 36,
-            "caster draws over the six faces"
+            frame.stats.shadow_draws, expected_draws,
+            "side {side}: caster draws"
         );
         let (mut dark, mut dark_ok, mut lit, mut lit_ok) = (0, 0, 0, 0);
         for y in 0..SIZE.1 {
@@ -660,5 +663,73 @@ fn a_spot_light_shadows_through_its_map_and_extremes_stay_finite() {
         settings,
         ("extreme lights", "-1.5,2.2,1.5,-40,-50"),
         SIZE,
+    );
+}
+
+/// With a budget of one point light, the map goes to the light nearer the camera, is drawn again when
+/// the camera moves to the other, and shades each light's own shadow there.
+#[test]
+fn the_budget_gives_the_map_to_the_nearer_light() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let mut items = vec![Item::new(
+        Shape::Plane,
+        Mat4::from_scale(Vec3::new(60.0, 1.0, 60.0)),
+        material(0.5, 0.0, 1.0),
+    )];
+    let lights = [Vec3::new(-20.0, 2.0, 0.0), Vec3::new(20.0, 2.0, 0.0)];
+    for light in lights {
+        items.push(Item::new(
+            Shape::Cube,
+            Mat4::from_translation(light - Vec3::new(0.0, 1.0, 0.0))
+                * Mat4::from_scale(Vec3::splat(0.3)),
+            material(0.5, 0.0, 1.0),
+        ));
+    }
+    let pack = common::build_pack(
+        dir.path(),
+        &items,
+        &lights.map(common::shadowing_point_light),
+    );
+    let mut settings = diffuse_settings();
+    settings.shadows.max_point_lights = 1;
+    let mut renderer =
+        runtime::Renderer::new(gpu, &pack, settings, runtime::headless::OUTPUT_FORMAT, SIZE)
+            .unwrap();
+    // Looking down past each light's box: the ground right under the box is in its shadow.
+    let near = |x: f64| Camera::parse(&format!("{x},4,3,0,-55")).unwrap();
+    let under =
+        |frame: &runtime::headless::Frame, camera: &Camera, light: Vec3| -> (usize, usize) {
+            let (mut shadowed, mut seen) = (0, 0);
+            for y in 0..SIZE.1 {
+                for x in 0..SIZE.0 {
+                    let Some(p) = ground_hit(camera, x, y) else {
+                        continue;
+                    };
+                    let d = p - light.as_dvec3();
+                    if d.x.abs() < 0.15 && d.z.abs() < 0.15 {
+                        seen += 1;
+                        shadowed += usize::from(frame.hdr[(y * SIZE.0 + x) as usize][1] < 1e-3);
+                    }
+                }
+            }
+            (shadowed, seen)
+        };
+    let mut draws = Vec::new();
+    for (step, &x) in [-20.0, -20.0, 20.0, -20.0].iter().enumerate() {
+        let camera = near(x);
+        let frame = runtime::headless::render(gpu, &mut renderer, &camera, 1);
+        draws.push(frame.stats.shadow_draws);
+        let light = if x < 0.0 { lights[0] } else { lights[1] };
+        let (shadowed, seen) = under(&frame, &camera, light);
+        assert!(
+            seen > 20 && shadowed == seen,
+            "step {step}: {shadowed} of {seen} pixels under the box dark"
+        );
+    }
+    // Drawn, kept, drawn for the other light, drawn again for the first.
+    assert!(
+        draws[0] > 0 && draws[1] == 0 && draws[2] > 0 && draws[3] > 0,
+        "caster draws {draws:?}"
     );
 }
