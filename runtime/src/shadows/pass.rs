@@ -219,6 +219,8 @@ pub struct Shadows {
     /// map's depth does not depend on the camera, so a layer is drawn again only when the budget gives
     /// it to another light.
     local_contents: Vec<Option<(usize, usize)>>,
+    /// The camera, aspect and sun the cascades were last drawn for: the same again draws nothing.
+    sun_contents: Option<(Camera, f32, Vec3)>,
     frame: ShadowFrame,
 }
 
@@ -437,6 +439,7 @@ impl Shadows {
             taps: tap_arrays(&settings).0,
             local_tap_pairs: tap_arrays(&settings).1,
             local_contents: vec![None; local_layers as usize],
+            sun_contents: None,
             frame: ShadowFrame::default(),
         })
     }
@@ -515,6 +518,8 @@ impl Shadows {
         let mut frame = ShadowFrame::default();
         if let (Some(maps), Some(to_sun)) = (&self.sun, to_sun) {
             let fitted = cascades::fit_cascades(camera, aspect, to_sun, &s.cascades);
+            let unchanged = self.sun_contents == Some((*camera, aspect, to_sun));
+            self.sun_contents = Some((*camera, aspect, to_sun));
             for ((slot, cascade), layer) in data.cascades.iter_mut().zip(&fitted).zip(&maps.layers)
             {
                 *slot = ShadowCascade {
@@ -527,6 +532,9 @@ impl Shadows {
                 let view = ShadowView {
                     clip_from_world: slot.clip_from_world,
                 };
+                if unchanged {
+                    continue;
+                }
                 queue.write_buffer(&layer.uniform, 0, bytemuck::bytes_of(&view));
                 frame.passes.push(self.cull(
                     true,

@@ -169,7 +169,7 @@ fn a_grazing_sun_gives_no_acne_and_a_contact_shadow() {
     );
 }
 
-/// A plane with a row of boxes under a sun at 40 degrees, seen from above at an angle.
+/// A plane with a row of boxes (the last one forward-shaded) under a sun toward `to_sun`.
 fn boxes_pack(dir: &std::path::Path, to_sun: Vec3) -> runtime::Pack<memmap2::Mmap> {
     let mut items = vec![Item::new(
         Shape::Plane,
@@ -179,12 +179,16 @@ fn boxes_pack(dir: &std::path::Path, to_sun: Vec3) -> runtime::Pack<memmap2::Mma
     for k in 0..5 {
         let x = -6.0 + 3.0 * k as f32;
         let height = 0.5 + 0.4 * k as f32;
-        items.push(Item::new(
-            Shape::Cube,
-            Mat4::from_translation(Vec3::new(x, height, -4.0 - k as f32))
-                * Mat4::from_scale(Vec3::new(0.5, height, 0.5)),
-            material(0.5, 0.0, 1.0),
-        ));
+        items.push(Item {
+            // The last box is drawn by the forward pass, which reads the same shadows.
+            deferred: k < 4,
+            ..Item::new(
+                Shape::Cube,
+                Mat4::from_translation(Vec3::new(x, height, -4.0 - k as f32))
+                    * Mat4::from_scale(Vec3::new(0.5, height, 0.5)),
+                material(0.5, 0.0, 1.0),
+            )
+        });
     }
     common::build_pack(dir, &items, &[common::shadowing_sun(-to_sun)])
 }
@@ -197,6 +201,7 @@ fn shadowed_pixels(frame: &runtime::headless::Frame, lit: f32) -> Vec<bool> {
 /// Moving the camera by fractions of the first cascade's texel changes which pixels are shadowed only
 /// within 2 pixels of a shadow edge of the first frame, and leaves the sun's maps (seen through the
 /// debug inset) texel for texel as they were: the cascades are snapped to a grid fixed in the world.
+/// Not moving at all draws no caster.
 #[test]
 fn sub_texel_camera_moves_change_shadows_only_at_their_edges() {
     let Some(gpu) = common::gpu() else { return };
@@ -223,6 +228,14 @@ fn sub_texel_camera_moves_change_shadows_only_at_their_edges() {
     )
     .unwrap();
     let first = runtime::headless::render(gpu, &mut renderer, &start, 1);
+    assert!(first.stats.shadow_draws > 0);
+    // The camera and the sun standing still, the cascades are not drawn again, and read the same.
+    let again = runtime::headless::render(gpu, &mut renderer, &start, 1);
+    assert_eq!(
+        again.stats.shadow_draws, 0,
+        "caster draws of an unchanged frame"
+    );
+    assert_eq!(again.hdr, first.hdr, "an unchanged frame renders the same");
     let a = shadowed_pixels(&first, lit);
     let (w, h) = (SIZE.0 as i32, SIZE.1 as i32);
     let edge = |x: i32, y: i32| {
