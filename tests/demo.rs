@@ -99,6 +99,10 @@ fn demo_pack_holds_the_scene() {
         "{direction:?}: Unity z 0.45 becomes -0.45"
     );
     assert_eq!(object("Lamp").lights[0].kind, LightKind::Point);
+    // castShadows as the scene says, else the kind's default (the sun casts, lamps do not).
+    let casts = |name| object(name).lights[0].cast_shadows;
+    assert!(casts("Sun") && casts("Lamp") && casts("Lamp_Living") && casts("Spot_Table"));
+    assert!(!casts("Lamp_Bedroom") && !casts("Spot_Porch"));
     assert!(
         !object("PlasticSphere").deferred && object("GoldSphere").deferred,
         "the plastic sphere exercises the forward pass"

@@ -94,6 +94,12 @@ fn seed_scene_bakes_with_placeholders_where_unity_had_them() {
         if *has_light {
             assert!(!object.lights.is_empty(), "{name} keeps its light");
             lights += 1;
+            // Without castShadows (the original has none) the sun casts and lamps do not.
+            for light in &object.lights {
+                let directional =
+                    matches!(light.kind, formats::pack::LightKind::Directional { .. });
+                assert_eq!(light.cast_shadows, directional, "{name}: {light:?}");
+            }
         }
         if *has_model {
             // The placeholder: a box 1 m across centred on the object's origin, in world space.
@@ -123,6 +129,8 @@ fn seed_scene_bakes_with_placeholders_where_unity_had_them() {
         return;
     };
     assert!(features.contains(&"lighting.local_lights"));
+    // Its sun casts; none of its lamps do, so they get no maps.
+    assert!(features.contains(&"shadows.sun") && !features.contains(&"shadows.local"));
     assert!(
         frame.stats.draws >= placeholders,
         "every placeholder is drawn"

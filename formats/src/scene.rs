@@ -1135,6 +1135,22 @@ mod tests {
             e.ends_with("`components.PointLight.color[1]` must be a number, found null"),
             "{e}"
         );
+        // Our castShadows: a boolean (or a boolean written as a string) on each kind; anything else
+        // names the key.
+        let (o, _) = inline(
+            r#"{"name":"l","components":{"PointLight":{"color":[1,1,1],"castShadows":true},"SpotLight":{"color":[1,1,1],"direction":[0,-1,0],"castShadows":"false"},"DirectionLight":{"color":[1,1,1],"direction":[0,-1,0]}}}"#,
+        )
+        .unwrap();
+        assert_eq!(o.point_light.unwrap().cast_shadows, Some(true));
+        assert_eq!(o.spot_light.unwrap().cast_shadows, Some(false));
+        assert_eq!(o.direction_light.unwrap().cast_shadows, None);
+        let e = err(
+            r#"{"name":"x","components":{"DirectionLight":{"color":[1,1,1],"direction":[0,-1,0],"castShadows":1}}}"#,
+        );
+        assert!(
+            e.contains("`components.DirectionLight.castShadows` must be a boolean"),
+            "{e}"
+        );
         let e = err(r#"{"name":"x","components":{"PointLight":{}}}"#);
         assert!(
             e.ends_with("missing required key `components.PointLight.color`"),
