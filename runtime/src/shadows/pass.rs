@@ -147,56 +147,51 @@ struct Caster {
     hi: glam::DVec3,
 }
 
+/// The eight corners of box `[lo, hi]`.
+fn corners(lo: glam::DVec3, hi: glam::DVec3) -> [glam::DVec3; 8] {
+    std::array::from_fn(|k| {
+        glam::DVec3::new(
+            if k & 1 == 0 { lo.x } else { hi.x },
+            if k & 2 == 0 { lo.y } else { hi.y },
+            if k & 4 == 0 { lo.z } else { hi.z },
+        )
+    })
+}
+
 impl Caster {
     fn new(draw: Draw, scene: &GpuScene) -> Self {
         let sub = &scene.meshes[draw.mesh as usize].submeshes[draw.submesh as usize];
         let world = scene.objects[draw.object as usize];
-        let (lo, hi) = (
+        let (lo, hi) = corners(
             glam::Vec3::from(sub.aabb_min).as_dvec3(),
             glam::Vec3::from(sub.aabb_max).as_dvec3(),
+        )
+        .iter()
+        .map(|&c| world.transform_point3(c))
+        .fold(
+            (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY),
+            |(lo, hi), p| (lo.min(p), hi.max(p)),
         );
-        let mut bounds = (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY);
-        for k in 0..8 {
-            let corner = glam::DVec3::new(
-                if k & 1 == 0 { lo.x } else { hi.x },
-                if k & 2 == 0 { lo.y } else { hi.y },
-                if k & 4 == 0 { lo.z } else { hi.z },
-            );
-            let p = world.transform_point3(corner);
-            bounds = (bounds.0.min(p), bounds.1.max(p));
-        }
-        Caster {
-            draw,
-            lo: bounds.0,
-            hi: bounds.1,
-        }
+        Caster { draw, lo, hi }
     }
 
     /// Whether any of the box can fall inside clip space `clip_from_world` (camera-relative, the
     /// camera at `camera`): false when all eight corners are outside one of its planes (x and y in
     /// [-w, w], depth in [0, w]; reversed depth keeps everything beyond a perspective's near plane).
     fn visible(&self, clip_from_world: &glam::DMat4, camera: glam::DVec3) -> bool {
-        let corners: Vec<glam::DVec4> = (0..8)
-            .map(|k| {
-                let p = glam::DVec3::new(
-                    if k & 1 == 0 { self.lo.x } else { self.hi.x },
-                    if k & 2 == 0 { self.lo.y } else { self.hi.y },
-                    if k & 4 == 0 { self.lo.z } else { self.hi.z },
-                ) - camera;
-                *clip_from_world * p.extend(1.0)
-            })
-            .collect();
-        let planes: [fn(&glam::DVec4) -> bool; 5] = [
+        let corners =
+            corners(self.lo, self.hi).map(|p| *clip_from_world * (p - camera).extend(1.0));
+        // Depth below 0 is past an orthographic view's far side; a perspective view (reversed, infinite
+        // far plane) has depth above 0 everywhere in front of it.
+        let planes: [fn(&glam::DVec4) -> bool; 6] = [
             |c| c.x < -c.w,
             |c| c.x > c.w,
             |c| c.y < -c.w,
             |c| c.y > c.w,
             |c| c.z > c.w,
+            |c| c.z < 0.0,
         ];
-        // Depth below 0 (beyond an orthographic far side) culls only for the sun's cascades, whose
-        // w is 1; a perspective view's depth is never below 0 in front of it.
         !planes.iter().any(|outside| corners.iter().all(outside))
-            && !corners.iter().all(|c| c.z < 0.0)
     }
 }
 
