@@ -746,3 +746,54 @@ fn the_budget_gives_the_map_to_the_nearer_light() {
         "caster draws {draws:?}"
     );
 }
+
+/// Shadow settings at their extremes render finite frames: one cascade and eight, one tap and the most,
+/// 16-texel maps, pure uniform and pure logarithmic splits, shadows ending before the near plane, no
+/// blocker search range, a point sun and a 30-degree one, no biases at all.
+#[test]
+fn extreme_shadow_settings_stay_finite() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let pack = boxes_pack(dir.path(), Vec3::new(0.4, 0.64, 0.3).normalize());
+    let cases: [(&str, fn(&mut runtime::shadows::ShadowSettings)); 10] = [
+        ("one cascade", |s| s.cascades.count = 1),
+        ("eight cascades, 16 texels", |s| {
+            s.cascades.count = 8;
+            s.cascades.resolution = 16;
+        }),
+        ("one tap", |s| {
+            s.blocker_taps = 1;
+            s.filter_taps = 1;
+            s.local_taps = 1;
+        }),
+        ("most taps", |s| {
+            s.blocker_taps = 1000;
+            s.filter_taps = 1000;
+            s.local_taps = 1000;
+        }),
+        ("uniform splits", |s| s.cascades.lambda = 0.0),
+        ("logarithmic splits, no blend", |s| {
+            s.cascades.lambda = 1.0;
+            s.cascades.blend = 0.0;
+        }),
+        ("shadows end before the near plane", |s| {
+            s.cascades.max_distance = 0.01
+        }),
+        ("no search range, a point sun", |s| {
+            s.blocker_range = 0.0;
+            s.sun_angular_radius_deg = Some(0.0);
+        }),
+        ("a 30 degree sun", |s| s.sun_angular_radius_deg = Some(30.0)),
+        ("no biases", |s| {
+            s.normal_offset_texels = 0.0;
+            s.slope_bias = 0.0;
+            s.min_filter_texels = 0.0;
+            s.cascades.caster_margin = 0.0;
+        }),
+    ];
+    for (name, change) in cases {
+        let mut settings = diffuse_settings();
+        change(&mut settings.shadows);
+        common::render_finite(gpu, &pack, settings, (name, "0.37,6,6.21,0,-40"), SIZE);
+    }
+}
