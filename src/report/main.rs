@@ -54,6 +54,14 @@ pub struct Row {
 
 fn main() -> Result<()> {
     let args = Args::parse();
+    if let Some(unknown) = args
+        .only
+        .iter()
+        .find(|o| !["sky", "shadows"].contains(&o.as_str()))
+    {
+        anyhow::bail!("--only {unknown}: no such technique (sky, shadows)");
+    }
+    let wanted = |technique: &str| args.only.is_empty() || args.only.iter().any(|o| o == technique);
     let start = Instant::now();
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
@@ -64,14 +72,6 @@ fn main() -> Result<()> {
     // Later techniques add their sections here.
     let scratch = args.out.join("scratch");
     std::fs::create_dir_all(&scratch).with_context(|| format!("creating {}", scratch.display()))?;
-    let wanted = |technique: &str| args.only.is_empty() || args.only.iter().any(|o| o == technique);
-    if let Some(unknown) = args
-        .only
-        .iter()
-        .find(|o| !["sky", "shadows"].contains(&o.as_str()))
-    {
-        anyhow::bail!("--only {unknown}: no such technique (sky, shadows)");
-    }
     let mut sections = Vec::new();
     if wanted("sky") {
         sections.push(sky::measure(&gpu, args.quick)?);
@@ -80,7 +80,17 @@ fn main() -> Result<()> {
         sections.push(shadows::measure(&gpu, &scratch, args.quick)?);
     }
     std::fs::remove_dir_all(&scratch).with_context(|| format!("removing {}", scratch.display()))?;
-    output::write(&args.out, &sections, &adapter, args.quick)?;
+    // A CPU rasteriser's timestamps do not bracket the work (lavapipe reports 7.5 ms for a sky-view
+    // update that takes 52 ms of wall time): keep them in the details, out of the table and plots.
+    let cpu_adapter = info.device_type == wgpu::DeviceType::Cpu;
+    if cpu_adapter {
+        for row in sections.iter_mut().flat_map(|s| &mut s.rows) {
+            if let Some(ms) = row.gpu_ms.take() {
+                row.details["timestamp_ms"] = serde_json::json!(ms);
+            }
+        }
+    }
+    output::write(&args.out, &sections, &adapter, args.quick, cpu_adapter)?;
     eprintln!(
         "wrote {} in {:.0} s",
         args.out.join("REPORT.md").display(),

@@ -16,9 +16,21 @@ pub struct Section {
     pub tables: Vec<String>,
 }
 
-pub fn write(dir: &Path, sections: &[Section], adapter: &str, quick: bool) -> Result<()> {
+/// `cpu_adapter`: the adapter is a CPU rasteriser, whose timestamps the rows leave out.
+pub fn write(
+    dir: &Path,
+    sections: &[Section],
+    adapter: &str,
+    quick: bool,
+    cpu_adapter: bool,
+) -> Result<()> {
     let rows: Vec<&Row> = sections.iter().flat_map(|s| &s.rows).collect();
-    let json = serde_json::json!({ "adapter": adapter, "quick": quick, "rows": rows });
+    let json = serde_json::json!({
+        "adapter": adapter,
+        "quick": quick,
+        "cpu_adapter": cpu_adapter,
+        "rows": rows,
+    });
     let path = dir.join("report.json");
     std::fs::write(&path, serde_json::to_string_pretty(&json)?)
         .with_context(|| format!("writing {}", path.display()))?;
@@ -36,6 +48,13 @@ pub fn write(dir: &Path, sections: &[Section], adapter: &str, quick: bool) -> Re
         },
         if quick { "--quick " } else { "" }
     );
+    if cpu_adapter {
+        md.push_str(
+            "\nThis adapter is a CPU rasteriser: its timestamp queries do not bracket the work (a \
+             pass of several dispatches reads a fraction of its wall time), so the tables leave GPU \
+             time out (`report.json` keeps it as `timestamp_ms`) and the plots use wall time.\n",
+        );
+    }
     for section in sections {
         md.push_str(&format!("\n## {}\n\n{}\n\n", section.title, section.intro));
         md.push_str("| setting | error | metric | GPU ms | wall ms |\n|---|---|---|---|---|\n");
@@ -96,7 +115,12 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
         let mut chart = builder.build_cartesian_2d(0.0..x_max, (y_min..y_max).log_scale())?;
         let mut mesh = chart.configure_mesh();
         if font {
-            mesh.x_desc("GPU time per frame (ms)").y_desc("error (%)");
+            mesh.x_desc(if section.rows.iter().all(|r| r.gpu_ms.is_none()) {
+                "wall time (ms)"
+            } else {
+                "GPU time per frame (ms)"
+            })
+            .y_desc("error (%)");
         } else {
             mesh.disable_x_axis().disable_y_axis();
         }
