@@ -755,7 +755,8 @@ fn extreme_shadow_settings_stay_finite() {
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
     let pack = boxes_pack(dir.path(), Vec3::new(0.4, 0.64, 0.3).normalize());
-    let cases: [(&str, fn(&mut runtime::shadows::ShadowSettings)); 10] = [
+    type Change = fn(&mut runtime::shadows::ShadowSettings);
+    let cases: [(&str, Change); 10] = [
         ("one cascade", |s| s.cascades.count = 1),
         ("eight cascades, 16 texels", |s| {
             s.cascades.count = 8;
