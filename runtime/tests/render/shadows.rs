@@ -798,3 +798,65 @@ fn extreme_shadow_settings_stay_finite() {
         common::render_finite(gpu, &pack, settings, (name, "0.37,6,6.21,0,-40"), SIZE);
     }
 }
+
+/// Alpha-masked casters go through the masked caster pass: a box whose alpha is under its cutoff casts
+/// nothing (it is cut away whole, as it is from the view), one above it casts like an opaque box, and a
+/// blended box casts nothing.
+#[test]
+fn masked_casters_cut_and_blended_ones_cast_nothing() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let to_sun = Vec3::Y;
+    let box_with = |alpha: f32, alpha_mode: formats::pack::AlphaMode| {
+        let plane = Item::new(
+            Shape::Plane,
+            Mat4::from_scale(Vec3::new(20.0, 1.0, 20.0)),
+            material(0.5, 0.0, 1.0),
+        );
+        let mut m = material(0.5, 0.0, 1.0);
+        m.base_color_factor[3] = alpha;
+        m.alpha_mode = alpha_mode;
+        let cube = Item::new(
+            Shape::Cube,
+            Mat4::from_translation(Vec3::new(0.0, 2.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.5)),
+            m,
+        );
+        common::build_pack(
+            dir.path(),
+            &[plane, cube],
+            &[common::shadowing_sun(-to_sun)],
+        )
+    };
+    // From below the box, looking down at the ground under it.
+    let camera = Camera::parse("0,1,0.8,0,-70").unwrap();
+    let lit = 0.5 / std::f32::consts::PI * diffuse_settings().sun_illuminance;
+    let dark_under_box = |pack| {
+        let frame = common::render(gpu, &pack, diffuse_settings(), &camera, SIZE);
+        let (mut dark, mut seen) = (0, 0);
+        for y in 0..SIZE.1 {
+            for x in 0..SIZE.0 {
+                let Some(p) = ground_hit(&camera, x, y) else {
+                    continue;
+                };
+                if p.x.abs() < 0.3 && p.z.abs() < 0.3 {
+                    seen += 1;
+                    dark += usize::from(frame.hdr[(y * SIZE.0 + x) as usize][1] < 0.05 * lit);
+                }
+            }
+        }
+        assert!(seen > 200, "{seen} pixels under the box");
+        dark as f64 / seen as f64
+    };
+    use formats::pack::AlphaMode;
+    let mask = AlphaMode::Mask { cutoff: 0.5 };
+    let kept = dark_under_box(box_with(0.8, mask));
+    let cut = dark_under_box(box_with(0.3, mask));
+    let blended = dark_under_box(box_with(0.8, AlphaMode::Blend));
+    eprintln!("dark under the box: mask kept {kept:.3}, mask cut {cut:.3}, blended {blended:.3}");
+    assert!(kept > 0.99, "a masked box above its cutoff casts ({kept})");
+    assert!(
+        cut < 0.01,
+        "a masked box under its cutoff casts nothing ({cut})"
+    );
+    assert!(blended < 0.01, "a blended box casts nothing ({blended})");
+}
