@@ -38,7 +38,7 @@ pub struct Penumbra {
     /// Root-mean-square difference of each pixel's lit fraction from the analytic fraction, over the
     /// pixels within 1.5 penumbra half-widths of the edge: the filter's noise and bias, pixel by pixel.
     pub rms_fraction_error: f64,
-    /// Wall time of one frame (submission to completion), ms.
+    /// Wall time of one frame with its cascades drawn (submission to read-back), ms.
     pub frame_ms: f64,
     /// The shadow and lighting passes' GPU time, ms, where the adapter has timestamps.
     pub gpu_ms: Option<f64>,
@@ -156,14 +156,24 @@ pub fn measure(
         pitch: -90.0,
         ..Camera::default()
     };
-    // A warm-up frame, then the measured one.
+    // A warm-up frame, then the measured one; then the timed ones, the camera moving by half a
+    // millimetre each time so the cascades are drawn again (a still camera would reuse them).
     headless::render(gpu, &mut renderer, &camera, 1);
-    let start = Instant::now();
     let frame = headless::render(gpu, &mut renderer, &camera, 1);
-    let frame_ms = start.elapsed().as_secs_f64() * 1e3;
+    const TIMED: u32 = 4;
+    let start = Instant::now();
+    let mut timed = None;
+    for k in 0..TIMED {
+        let moved = Camera {
+            position: camera.position + DVec3::new(0.0005 * f64::from(k % 2 + 1), 0.0, 0.0),
+            ..camera
+        };
+        timed = Some(headless::render(gpu, &mut renderer, &moved, 1).stats);
+    }
+    let frame_ms = start.elapsed().as_secs_f64() * 1e3 / f64::from(TIMED);
     let gpu_ms = {
-        let passes: Vec<f64> = frame
-            .stats
+        let passes: Vec<f64> = timed
+            .expect("timed frames")
             .gpu_passes
             .iter()
             .filter(|(label, _)| matches!(*label, "shadows" | "lighting.deferred"))

@@ -122,7 +122,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
          is the mean relative difference. The cascades span 300 m, so the first cascade's texel is \
          about 1.5 cm: with the sun's own 0.27 degrees, penumbrae narrower than that come out as wide \
          as the filter's one-texel floor (the table's last rows). `GPU ms` is the shadow and deferred \
-         lighting passes where the adapter has timestamps; `wall ms` a whole frame.",
+         lighting passes where the adapter has timestamps; `wall ms` a whole frame with its cascades drawn \
+         (the mean of 4).",
         penumbra::SIZE.0,
         penumbra::SIZE.1
     );
