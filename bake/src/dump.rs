@@ -3,9 +3,11 @@
 //! Objects come in pack order (itself deterministic) with, per sub-mesh, vertex and index counts, the
 //! material and the world-space AABB. Meshes and textures are identified by the blake3 of their data, and
 //! their source names appear only with `sources`, so the same content baked from different containers
-//! (`.gltf`, `.glb`, embedded) dumps identically.
+//! (`.gltf`, `.glb`, embedded) dumps identically. The terrain shows its size, tiles, placement and scale,
+//! LOD levels (`nodes_x x nodes_z`), short hashes of its tiles, LOD levels and normals, and its height
+//! range in metres (the root node's lowest and highest).
 
-use formats::pack::{LightKind, Material, Pack, TextureChannel};
+use formats::pack::{LightKind, Material, Pack, Terrain, TextureChannel};
 use glam::{Mat4, Vec3};
 use serde_json::{Value, json};
 
@@ -143,20 +145,60 @@ pub fn to_json<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> Value {
         doc["cameras"] = serde_json::to_value(&m.cameras).expect("cameras serialise");
     }
     if let Some(t) = &m.terrain {
-        let h = &t.height_map;
-        doc["terrain"] = json!([{
-            "name": t.name,
-            "height_map": format!("{}x{}", h.width, h.height),
-            "height_hash": short(&m.blobs[h.blob as usize].hash),
-            "normal_map": t.normal_map,
-            "material": t.material,
-            "grass": t.grass,
-        }]);
+        doc["terrain"] = json!([terrain_json(pack, t)]);
     }
     if let Some(sky) = &m.sky {
         doc["sky"] = json!([{"name": sky.name, "skybox": sky.skybox, "sun": sky.sun}]);
     }
     doc
+}
+
+/// One short hash over several blobs (the blake3 of their hashes in order).
+fn short_over<B: AsRef<[u8]>>(pack: &Pack<B>, blobs: impl IntoIterator<Item = u32>) -> String {
+    let mut hasher = blake3::Hasher::new();
+    for blob in blobs {
+        hasher.update(&pack.manifest().blobs[blob as usize].hash);
+    }
+    short(hasher.finalize().as_bytes())
+}
+
+/// A float as its shortest f32 text ("0.1", not 0.10000000149011612).
+fn float(v: f32) -> Value {
+    v.to_string()
+        .parse()
+        .map(Value::Number)
+        .unwrap_or(Value::Null)
+}
+
+fn terrain_json<B: AsRef<[u8]>>(pack: &Pack<B>, t: &Terrain) -> Value {
+    let h = &t.height_map;
+    let levels: Vec<String> = t
+        .lod
+        .levels
+        .iter()
+        .map(|l| format!("{}x{}", l.nodes_x, l.nodes_z))
+        .collect();
+    // The root node holds the whole map's range (the reader checked that the level exists).
+    let root = t.lod.levels.last().and_then(|l| pack.lod_nodes(l).ok());
+    let range = root.and_then(|nodes| nodes.first().map(|n| [float(n[0]), float(n[1])]));
+    json!({
+        "name": t.name,
+        "height_map": format!("{}x{}", h.width, h.height),
+        "tile_size": h.tile_size,
+        "tiles": h.tiles.len(),
+        "tiles_hash": short_over(pack, h.tiles.iter().copied()),
+        "spacing_m": float(t.spacing_m),
+        "height_scale_m": float(t.height_scale_m),
+        "height_offset_m": float(t.height_offset_m),
+        "origin_m": t.origin_m,
+        "patch_quads": t.lod.patch_quads,
+        "levels": levels,
+        "lod_hash": short_over(pack, t.lod.levels.iter().map(|l| l.blob)),
+        "normals_hash": short(&pack.manifest().blobs[t.normals as usize].hash),
+        "height_range_m": range,
+        "material": t.material,
+        "grass": t.grass,
+    })
 }
 
 fn text_value(v: &Value) -> String {

@@ -2,7 +2,8 @@
 //! one pack out.
 //!
 //! Stages ([`bake`]): **plan** (parse the scene and object files, resolve every path inside the root) ->
-//! **import** meshes (in parallel, one task per distinct source) -> **encode** textures (in parallel, one
+//! **import** meshes (in parallel, one task per distinct source) -> **terrain** (when the scene has one:
+//! height tiles, LOD pyramid and normals, see [`terrain`]) -> **encode** textures (in parallel, one
 //! task per distinct source and role; each also splits its BC work) -> **write** (blobs in a fixed order,
 //! then the manifest; a temporary file renamed into place). Everything the scene does not reference stays
 //! out, everything referenced twice is stored once, and the output is a pure function of the inputs and
@@ -16,6 +17,7 @@ pub mod plan;
 mod progress;
 pub mod settings;
 pub mod shapes;
+pub mod terrain;
 pub mod texture;
 mod write;
 
@@ -209,7 +211,11 @@ fn bake_in_pool(
         summary.missing.extend(mesh.missing.iter().cloned());
     }
     lap(&mut summary, "import");
-    let assembled = write::assemble(&plan, imported, &root)?;
+    let terrain = write::bake_terrain(&plan, &root, &progress)?;
+    if terrain.is_some() {
+        lap(&mut summary, "terrain");
+    }
+    let assembled = write::assemble(&plan, imported, terrain, &root)?;
     for warning in &assembled.warnings {
         progress.warn(warning);
     }

@@ -1,8 +1,10 @@
 //! The scene's terrain and sky files (the original's `settings/terrain.json` and `settings/sky.json`).
 //!
 //! Terrain: its `heightMap` folder holds `heightMap.png` (grey, 8 or 16 bits; stored as its 16-bit
-//! samples, see `formats::pack::HeightMap`) and, optionally, `normalMap.png` (a normal texture); its
-//! `material` slots are read like a MeshRenderer's; `grass` is the original's string flag. Sky: its
+//! samples, see `formats::pack::HeightMap`) and, optionally, `normalMap.png` (a normal texture), or
+//! `procedural` asks for a generated map (see [`crate::terrain`]); `sampleSpacing`, `heightScale`,
+//! `heightOffset` and `center` place it (see `formats::scene`); its `material` slots are read like a
+//! MeshRenderer's; `grass` is the original's string flag. Sky: its
 //! `skybox` folder holds six face images named `right`, `left`, `top`, `bottom`, `front`, `back` (the
 //! original's names, for +X, -X, +Y, -Y, +Z, -Z) or ending in `px`, `nx`/`mx`, `py`, `ny`/`my`, `pz`,
 //! `nz`/`mz` (as cube-map exports and the Tycho star map name them), any case.
@@ -18,16 +20,27 @@ use crate::BakeError;
 use crate::mesh::MaterialDesc;
 use crate::paths::Root;
 use crate::plan::{Plan, unity_material};
+use crate::terrain;
 use crate::texture::{self, Limits};
 
 #[derive(Clone, Debug)]
 pub struct PlannedTerrain {
     pub name: String,
     pub file: PathBuf,
-    pub height_map: PathBuf,
-    pub normal_map: Option<PathBuf>,
+    pub heights: HeightSource,
     pub material: MaterialDesc,
     pub grass: bool,
+    pub scale: terrain::Scale,
+    /// World x and z of the map's centre, metres.
+    pub center_m: [f64; 2],
+}
+
+/// Where a terrain's samples come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HeightSource {
+    /// `heightMap.png`.
+    Image(PathBuf),
+    Procedural(scene::ProceduralTerrain),
 }
 
 #[derive(Clone, Debug)]
@@ -91,6 +104,55 @@ pub fn plan_terrain(
         scene::parse_terrain(&bytes, &path).map_err(|e| BakeError::message(e.to_string()))?;
     plan.warnings
         .extend(warnings.iter().map(ToString::to_string));
+    let mut planned = PlannedTerrain {
+        name: file.name.clone(),
+        file: path.clone(),
+        heights: HeightSource::Procedural(file.procedural.unwrap_or_default()),
+        material: MaterialDesc::default(),
+        grass: file.grass,
+        scale: terrain::Scale {
+            spacing_m: file.sample_spacing_m,
+            height_scale_m: file.height_scale_m,
+            height_offset_m: file.height_offset_m,
+        },
+        center_m: file.center_m,
+    };
+    if file.procedural.is_none() {
+        match height_map_files(&file, &path, root, allow_missing, plan)? {
+            Some(height_map) => planned.heights = HeightSource::Image(height_map),
+            None => return Ok(None),
+        }
+    }
+    if file.shader.as_deref().is_some_and(|s| s != "pbr") {
+        plan.warnings.push(format!(
+            "{}: terrain shader \"{}\" is drawn as plain PBR",
+            root.display(&path),
+            file.shader.as_deref().unwrap_or_default()
+        ));
+    }
+    let mut missing = allow_missing.then(Vec::new);
+    planned.material = unity_material(
+        &file.name,
+        &file.material,
+        root,
+        &mut missing,
+        &mut plan.warnings,
+    )
+    .map_err(err)?;
+    plan.missing.extend(missing.into_iter().flatten());
+    Ok(Some(planned))
+}
+
+/// The terrain's `heightMap.png`; `None` when missing under `allow_missing`. A `normalMap.png` beside
+/// it is noted and left out: the runtime's normals come from the heights.
+fn height_map_files(
+    file: &scene::TerrainFile,
+    path: &Path,
+    root: &Root,
+    allow_missing: bool,
+    plan: &mut Plan,
+) -> Result<Option<PathBuf>, BakeError> {
+    let err = |message: String| BakeError::new(path, message).in_root(root);
     let height_map = folder(
         file.height_map.as_deref(),
         "heightMap",
@@ -109,7 +171,7 @@ pub fn plan_terrain(
         Err(problem) if allow_missing => {
             plan.missing.push(format!(
                 "terrain {}: {problem}; the terrain is left out",
-                root.display(&path)
+                root.display(path)
             ));
             return Ok(None);
         }
@@ -118,41 +180,14 @@ pub fn plan_terrain(
     let normal_map = root
         .resolve_any_case(&dir, "normalMap.png", &mut plan.warnings)
         .map_err(err)?;
-    let normal_map = match normal_map.is_file() {
-        true => Some(normal_map),
-        false => {
-            plan.warnings.push(format!(
-                "{}: no normalMap.png beside the height map; normals come from the heights",
-                root.display(&path)
-            ));
-            None
-        }
-    };
-    if file.shader.as_deref().is_some_and(|s| s != "pbr") {
+    if normal_map.is_file() {
         plan.warnings.push(format!(
-            "{}: terrain shader \"{}\" is drawn as plain PBR",
-            root.display(&path),
-            file.shader.as_deref().unwrap_or_default()
+            "{}: {} is not baked; the terrain's normals come from its heights",
+            root.display(path),
+            root.display(&normal_map)
         ));
     }
-    let mut missing = allow_missing.then(Vec::new);
-    let material = unity_material(
-        &file.name,
-        &file.material,
-        root,
-        &mut missing,
-        &mut plan.warnings,
-    )
-    .map_err(err)?;
-    plan.missing.extend(missing.into_iter().flatten());
-    Ok(Some(PlannedTerrain {
-        name: file.name,
-        file: path,
-        height_map,
-        normal_map,
-        material,
-        grass: file.grass,
-    }))
+    Ok(Some(height_map))
 }
 
 /// Plans the sky file `raw`. Under `allow_missing` a missing skybox is left out (the sky stays).
@@ -239,9 +274,8 @@ pub(crate) fn skybox_faces(dir: &Path, root: &Root) -> Result<[PathBuf; 6], Stri
     Ok(faces.try_into().expect("six faces"))
 }
 
-/// A height map's samples as `formats::pack::HeightMap` stores them: (width, height, little-endian
-/// u16 bytes).
-pub fn read_height_map(path: &Path) -> Result<(u32, u32, Vec<u8>), String> {
+/// A height map image's samples: 16-bit grey as it is, 8-bit grey widened by 257 (255 -> 65535).
+pub fn read_height_map(path: &Path) -> Result<terrain::Samples, String> {
     let bytes = crate::mesh::read_limited(path)?;
     let image = texture::decode(&bytes, &Limits::default()).map_err(|e| e.to_string())?;
     let (width, height) = (image.width(), image.height());
@@ -250,7 +284,7 @@ pub fn read_height_map(path: &Path) -> Result<(u32, u32, Vec<u8>), String> {
             "a {width}x{height} height map; at least 2x2 samples are needed"
         ));
     }
-    let samples = match image {
+    let data = match image {
         image::DynamicImage::ImageLuma16(grey) => grey.into_raw(),
         image::DynamicImage::ImageLuma8(grey) => grey
             .into_raw()
@@ -265,11 +299,11 @@ pub fn read_height_map(path: &Path) -> Result<(u32, u32, Vec<u8>), String> {
         }
         other => other.into_luma16().into_raw(),
     };
-    Ok((
+    Ok(terrain::Samples {
         width,
         height,
-        samples.into_iter().flat_map(u16::to_le_bytes).collect(),
-    ))
+        data,
+    })
 }
 
 #[cfg(test)]

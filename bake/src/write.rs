@@ -1,11 +1,13 @@
-//! The bake stages after planning: import meshes, assemble the manifest (materials and textures interned
-//! in order of first use, so only what objects, the terrain and the sky draw goes in), encode textures, write the pack.
+//! The bake stages after planning: import meshes, bake the terrain, assemble the manifest (materials and
+//! textures interned in order of first use, so only what objects, the terrain and the sky draw goes in),
+//! encode textures, write the pack.
 
 use std::path::PathBuf;
 
 use formats::pack::{
-    Camera, HeightMap, IndexFormat, Manifest, Material, Mesh, MeshInstance, MipLevel, Object,
-    PackWriter, Sky, SubMesh, Terrain, Texture, TextureChannel, TextureFormat, Vertex,
+    Camera, HeightMap, IndexFormat, LodLevel, Manifest, Material, Mesh, MeshInstance, MipLevel,
+    Object, PackWriter, Sky, SubMesh, Terrain, TerrainLod, Texture, TextureChannel, TextureFormat,
+    Vertex,
 };
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
@@ -18,7 +20,8 @@ use crate::mesh::{
 use crate::paths::Root;
 use crate::plan::{MeshKey, Plan};
 use crate::progress::Progress;
-use crate::settings;
+use crate::settings::{self, HeightSource};
+use crate::terrain;
 use crate::texture::{self, BcFormat, EncodedTexture, Quality, Role};
 
 /// Largest image file read (the decoder's own limits bound the decoded size).
@@ -140,6 +143,44 @@ pub fn import_meshes(
     results.into_iter().collect()
 }
 
+/// A terrain's samples as laid out in the pack (no blobs yet) and what was baked from them.
+pub struct BakedTerrain {
+    pub height_map: HeightMap,
+    pub baked: terrain::Baked,
+}
+
+/// Reads or generates the plan's height map and bakes its tiles, LOD pyramid and normals.
+pub fn bake_terrain(
+    plan: &Plan,
+    root: &Root,
+    progress: &Progress,
+) -> Result<Option<BakedTerrain>, BakeError> {
+    let Some(t) = &plan.terrain else {
+        return Ok(None);
+    };
+    progress.stage_items("terrain", 1);
+    let samples = match &t.heights {
+        HeightSource::Image(path) => settings::read_height_map(path).map_err(|e| {
+            BakeError::new(path, e)
+                .in_root(root)
+                .referenced_by(&[&root.display(&t.file)])
+        })?,
+        HeightSource::Procedural(recipe) => terrain::procedural(*recipe, t.scale.spacing_m),
+    };
+    let baked = terrain::bake(&samples, t.scale);
+    progress.item(&format!(
+        "terrain \"{}\": {}x{} samples, {} LOD levels",
+        t.name,
+        samples.width,
+        samples.height,
+        baked.lod.len()
+    ));
+    Ok(Some(BakedTerrain {
+        height_map: samples.layout(),
+        baked,
+    }))
+}
+
 /// The manifest without textures, the texture work list, and the mesh blobs.
 pub struct Assembled {
     pub manifest: Manifest,
@@ -147,8 +188,8 @@ pub struct Assembled {
     pub textures: Vec<(TextureUse, Vec<String>)>,
     /// (vertex bytes, index bytes) per manifest mesh.
     pub mesh_blobs: Vec<(Vec<u8>, Vec<u8>)>,
-    /// The terrain's height samples, when the scene has a terrain.
-    pub height_samples: Option<Vec<u8>>,
+    /// The terrain's tiles, LOD levels and normals, when the scene has a terrain.
+    pub terrain: Option<terrain::Baked>,
     pub warnings: Vec<String>,
     pub source_bytes: u64,
 }
@@ -276,6 +317,7 @@ fn intern<T: PartialEq>(list: &mut Vec<T>, item: T) -> u32 {
 pub fn assemble(
     plan: &Plan,
     imported: Vec<ImportedMesh>,
+    terrain: Option<BakedTerrain>,
     root: &Root,
 ) -> Result<Assembled, BakeError> {
     let mut warnings: Vec<String> = imported
@@ -410,25 +452,37 @@ pub fn assemble(
         source: TextureSource::File(path.clone()),
         role,
     };
-    let mut height_samples = None;
-    if let (Some(t), Some(material)) = (&plan.terrain, terrain_material) {
-        let (width, height, samples) = settings::read_height_map(&t.height_map)
-            .map_err(|e| BakeError::new(&t.height_map, e).in_root(root))?;
-        height_samples = Some(samples);
+    let mut terrain_blobs = None;
+    if let (Some(t), Some(material), Some(baked)) = (&plan.terrain, terrain_material, terrain) {
+        let h = &baked.height_map;
+        let spacing = f64::from(t.scale.spacing_m);
+        let corner = |center: f64, samples: u32| center - f64::from(samples - 1) / 2.0 * spacing;
+        let levels = baked.baked.lod.iter();
         manifest.terrain = Some(Terrain {
             name: t.name.clone(),
-            height_map: HeightMap {
-                width,
-                height,
-                blob: 0,
-            },
-            normal_map: t
-                .normal_map
-                .as_ref()
-                .map(|p| texture_index(&file_texture(p, Role::Normal))),
+            height_map: baked.height_map.clone(),
             material,
             grass: t.grass,
+            spacing_m: t.scale.spacing_m,
+            height_scale_m: t.scale.height_scale_m,
+            height_offset_m: t.scale.height_offset_m,
+            origin_m: [
+                corner(t.center_m[0], h.width),
+                corner(t.center_m[1], h.height),
+            ],
+            lod: TerrainLod {
+                patch_quads: terrain::PATCH_QUADS,
+                levels: levels
+                    .map(|l| LodLevel {
+                        nodes_x: l.nodes_x,
+                        nodes_z: l.nodes_z,
+                        blob: 0,
+                    })
+                    .collect(),
+            },
+            normals: 0,
         });
+        terrain_blobs = Some(baked.baked);
     }
     manifest.sky = plan.sky.as_ref().map(|sky| Sky {
         name: sky.name.clone(),
@@ -448,7 +502,7 @@ pub fn assemble(
     };
     if let Some(t) = &manifest.terrain {
         let material = &manifest.materials[t.material as usize];
-        for texture in t.normal_map.into_iter().chain(material_textures(material)) {
+        for texture in material_textures(material) {
             user(texture, format!("terrain \"{}\"", t.name));
         }
     }
@@ -470,7 +524,7 @@ pub fn assemble(
         manifest,
         textures,
         mesh_blobs,
-        height_samples,
+        terrain: terrain_blobs,
         warnings,
         source_bytes,
     })
@@ -544,7 +598,8 @@ pub fn encode_textures(
     results.into_iter().collect()
 }
 
-/// Writes blobs (meshes, then textures) and the manifest; returns the pack's size.
+/// Writes blobs (meshes, the terrain's tiles, LOD levels and normals, then textures) and the manifest;
+/// returns the pack's size.
 pub fn write_pack(
     output: &std::path::Path,
     assembled: &Assembled,
@@ -557,8 +612,15 @@ pub fn write_pack(
         mesh.vertex_blob = writer.add_blob(vertices).map_err(fail)?;
         mesh.index_blob = writer.add_blob(indices).map_err(fail)?;
     }
-    if let (Some(terrain), Some(samples)) = (&mut manifest.terrain, &assembled.height_samples) {
-        terrain.height_map.blob = writer.add_blob(samples).map_err(fail)?;
+    if let (Some(terrain), Some(baked)) = (&mut manifest.terrain, &assembled.terrain) {
+        for tile in &baked.tiles {
+            let blob = writer.add_blob(tile).map_err(fail)?;
+            terrain.height_map.tiles.push(blob);
+        }
+        for (level, nodes) in terrain.lod.levels.iter_mut().zip(&baked.lod) {
+            level.blob = writer.add_blob(&nodes.to_bytes()).map_err(fail)?;
+        }
+        terrain.normals = writer.add_blob(&baked.normals).map_err(fail)?;
     }
     for out in encoded {
         let mut data = Vec::new();

@@ -1,6 +1,6 @@
 //! The scene's terrain and sky files (the original's `settings/terrain.json` and `settings/sky.json`)
-//! go into the pack: the height samples unchanged (the real Puget Sound map among them), the normal map
-//! and material as textures, the grass flag, and the six skybox faces in cube order; missing folders are
+//! go into the pack: the height samples unchanged (the real Puget Sound map is in `terrain.rs`), the
+//! material's textures (not the source's normal map: normals come from the heights), the grass flag, and the six skybox faces in cube order; missing folders are
 //! errors naming the file, or, under `--allow-missing`, left out and listed.
 
 use std::path::Path;
@@ -98,16 +98,14 @@ fn terrain_and_sky_go_into_the_pack() {
     assert_eq!((terrain.name.as_str(), terrain.grass), ("terrain", true));
     let h = &terrain.height_map;
     assert_eq!((h.width, h.height), (33, 17));
-    let expected: Vec<u8> = (0..17)
+    let expected: Vec<u16> = (0..17)
         .flat_map(|y| (0..33).map(move |x| heights(x, y)))
-        .flat_map(u16::to_le_bytes)
         .collect();
     assert!(
-        pack.blob(h.blob).unwrap() == expected,
+        pack.height_samples(terrain).unwrap() == expected,
         "height samples unchanged"
     );
-    let normal = &m.textures[terrain.normal_map.expect("a normal map") as usize];
-    assert_eq!(normal.format, TextureFormat::Bc5RgUnorm);
+    assert_eq!((h.tile_size, h.tiles.len()), (256, 1));
     let material = &m.materials[terrain.material as usize];
     let albedo = &m.textures[material.base_color.expect("the terrain's albedo") as usize];
     assert!(albedo.name.ends_with("albedo.png"), "{}", albedo.name);
@@ -121,46 +119,13 @@ fn terrain_and_sky_go_into_the_pack() {
             (8, TextureFormat::Bc7RgbaUnormSrgb)
         );
     }
-    // The terrain's and sky's textures, the normal map and five more faces, are all in the pack.
-    assert_eq!(m.textures.len(), 1 + 1 + 6, "albedo, normal map, six faces");
-}
-
-#[test]
-fn a_real_16_bit_height_map_keeps_its_range() {
-    let dir = tempfile::tempdir().unwrap();
-    let heights_dir = dir.path().join("heights");
-    std::fs::create_dir_all(&heights_dir).unwrap();
-    let puget = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/testdata/terrain/Tutorials/Tutorial08_Tessellation/assets/ps_height_1k.png"
-    );
-    std::fs::copy(puget, heights_dir.join("heightMap.png")).unwrap();
-    let terrain = r#"{"name":"puget","heightMap":"heights","grass":"false"}"#;
-    let sky = r#"{"name":"sky"}"#;
-    let out = dir.path().join("out.pack");
-    let summary = bake::bake(&scene(dir.path(), terrain, sky), &out, &options(false)).unwrap();
+    // The terrain's and sky's textures are in the pack; the source's normal map is not (the runtime
+    // derives normals from the heights).
+    assert_eq!(m.textures.len(), 1 + 6, "albedo, six faces");
     assert!(
-        summary.warnings.iter().any(|w| w.contains("normalMap.png")),
-        "a missing normal map is a warning: {:?}",
-        summary.warnings
+        m.textures.iter().all(|t| !t.name.contains("normalMap")),
+        "no normal map"
     );
-    let pack = Pack::open(&out).unwrap();
-    let terrain = pack.manifest().terrain.as_ref().unwrap();
-    assert_eq!(
-        (terrain.height_map.width, terrain.height_map.height),
-        (1025, 1025)
-    );
-    assert!(!terrain.grass && terrain.normal_map.is_none());
-    let samples: Vec<u16> = pack
-        .blob(terrain.height_map.blob)
-        .unwrap()
-        .chunks_exact(2)
-        .map(|b| u16::from_le_bytes([b[0], b[1]]))
-        .collect();
-    let (min, max) = (samples.iter().min(), samples.iter().max());
-    // 0.1 m per unit: sea level and Mount Rainier's 4379.8 m.
-    assert_eq!((min, max), (Some(&0), Some(&43798)));
-    assert_eq!(pack.manifest().sky.as_ref().unwrap().skybox, None);
 }
 
 /// A scene whose terrain folder is missing and whose skybox lacks its top face.

@@ -19,6 +19,17 @@
 //! - `"castShadows": bool` on `PointLight`, `SpotLight` and `DirectionLight`. Absent, the sun casts
 //!   (the original always shadowed it) and point and spot lights do not (a lamp costs nothing unless
 //!   asked for).
+//! - The terrain's placement and scale: `"sampleSpacing"` (metres between adjacent samples, default 1),
+//!   `"heightScale"` (metres per unit of a 16-bit sample, default 70 / 65535: the original's 70 m over
+//!   the full 16-bit range), `"heightOffset"` (metres of sample value 0, default 0) and `"center"`
+//!   (`[x, z]`, world metres of the map's centre, default `[0, 0]`). Spacing and scale must be finite
+//!   and > 0, offset and centre finite.
+//! - `"procedural": {"seed": u32 (default 1), "samples": n (a power of two plus one in [3, 8193],
+//!   default 2049)}` instead of `heightMap`: bake generates an `n x n` height map from a documented
+//!   recipe (see `bake::terrain`). The recipe stores heights at [`PROCEDURAL_HEIGHT_SCALE_M`] per unit
+//!   from [`PROCEDURAL_HEIGHT_OFFSET_M`] (so 0 m is a sample value exactly); a `heightScale` or
+//!   `heightOffset` that says otherwise is an error, and so is giving both `procedural` and
+//!   `heightMap`.
 //!
 //! Paths are kept exactly as written (relative to the project root, often `.\\asset\\...`);
 //! [`normalize_path`] cleans them. Rotations are Euler angles in degrees; this module does not interpret
@@ -225,7 +236,45 @@ pub struct TerrainFile {
     pub material: BTreeMap<TextureSlot, String>,
     pub shader: Option<String>,
     pub grass: bool,
+    /// Our addition, `sampleSpacing`: metres between adjacent samples along x and z, > 0.
+    pub sample_spacing_m: f32,
+    /// Our addition, `heightScale`: metres per unit of a 16-bit sample, > 0.
+    pub height_scale_m: f32,
+    /// Our addition, `heightOffset`: height of sample value 0, metres.
+    pub height_offset_m: f32,
+    /// Our addition, `center`: world x and z of the map's centre, metres.
+    pub center_m: [f64; 2],
+    /// Our addition: a generated height map instead of `height_map`.
+    pub procedural: Option<ProceduralTerrain>,
 }
+
+/// The parameters of bake's procedural height map (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ProceduralTerrain {
+    /// Any value; each gives another landscape.
+    pub seed: u32,
+    /// Samples along each side: a power of two plus one in [3, `PROCEDURAL_MAX_SAMPLES`].
+    pub samples: u32,
+}
+
+impl Default for ProceduralTerrain {
+    fn default() -> Self {
+        ProceduralTerrain {
+            seed: 1,
+            samples: 2049,
+        }
+    }
+}
+
+/// The original's height scale: 70 m over the full 16-bit range, metres per unit.
+pub const DEFAULT_HEIGHT_SCALE_M: f32 = 70.0 / 65535.0;
+/// Metres per unit of the procedural height map's samples (1/64 m: 1.6 cm steps, exact in binary).
+pub const PROCEDURAL_HEIGHT_SCALE_M: f32 = 1.0 / 64.0;
+/// Height of the procedural height map's sample value 0, metres: 0 m is sample 4096 exactly, and the
+/// 16-bit range reaches from -64 m to 959.98 m.
+pub const PROCEDURAL_HEIGHT_OFFSET_M: f32 = -64.0;
+/// Largest procedural map side, samples (2^13 + 1: 134 M samples, 268 MB).
+pub const PROCEDURAL_MAX_SAMPLES: u32 = 8193;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SkyFile {
@@ -312,16 +361,83 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
 
 pub fn parse_terrain(bytes: &[u8], file: &Path) -> Result<(TerrainFile, Vec<Warning>)> {
     read(bytes, file, |cx, top| {
+        let name = top.req(cx, "name", string)?;
+        let height_map = top.opt(cx, "heightMap", string)?;
+        let material = top
+            .section(cx, "material", texture_map)?
+            .unwrap_or_default();
+        let shader = top.opt(cx, "shader", string)?;
+        let grass = top.opt(cx, "grass", boolean)?.unwrap_or(false);
+        let positive = |cx: &mut Ctx, key: &str, value: f32| match value > 0.0 {
+            true => Ok(value),
+            false => Err(cx.invalid(key, format!("is {value}; it must be > 0"))),
+        };
+        let sample_spacing_m = top.opt(cx, "sampleSpacing", number)?.unwrap_or(1.0);
+        let sample_spacing_m = positive(cx, "sampleSpacing", sample_spacing_m)?;
+        let height_scale = top.opt(cx, "heightScale", number)?;
+        if let Some(scale) = height_scale {
+            positive(cx, "heightScale", scale)?;
+        }
+        let height_offset = top.opt(cx, "heightOffset", number)?;
+        let center_m = top.opt(cx, "center", vec2_f64)?.unwrap_or([0.0; 2]);
+        let procedural = top.section(cx, "procedural", procedural)?;
+        let (height_scale_m, height_offset_m) = match procedural {
+            None => (
+                height_scale.unwrap_or(DEFAULT_HEIGHT_SCALE_M),
+                height_offset.unwrap_or(0.0),
+            ),
+            Some(_) => {
+                if height_map.is_some() {
+                    return Err(cx.invalid(
+                        "procedural",
+                        "and `heightMap` are both given; a terrain has one height map".into(),
+                    ));
+                }
+                for (key, given, recipe) in [
+                    ("heightScale", height_scale, PROCEDURAL_HEIGHT_SCALE_M),
+                    ("heightOffset", height_offset, PROCEDURAL_HEIGHT_OFFSET_M),
+                ] {
+                    if let Some(value) = given.filter(|v| *v != recipe) {
+                        return Err(cx.invalid(
+                            key,
+                            format!(
+                                "is {value}, but a `procedural` height map is stored with {key} {recipe}; leave it out"
+                            ),
+                        ));
+                    }
+                }
+                (PROCEDURAL_HEIGHT_SCALE_M, PROCEDURAL_HEIGHT_OFFSET_M)
+            }
+        };
         Ok(TerrainFile {
-            name: top.req(cx, "name", string)?,
-            height_map: top.opt(cx, "heightMap", string)?,
-            material: top
-                .section(cx, "material", texture_map)?
-                .unwrap_or_default(),
-            shader: top.opt(cx, "shader", string)?,
-            grass: top.opt(cx, "grass", boolean)?.unwrap_or(false),
+            name,
+            height_map,
+            material,
+            shader,
+            grass,
+            sample_spacing_m,
+            height_scale_m,
+            height_offset_m,
+            center_m,
+            procedural,
         })
     })
+}
+
+fn procedural(cx: &mut Ctx, f: &mut Fields) -> Result<ProceduralTerrain> {
+    let defaults = ProceduralTerrain::default();
+    let seed = f.opt(cx, "seed", unsigned)?.unwrap_or(defaults.seed);
+    let samples = f.opt(cx, "samples", unsigned)?.unwrap_or(defaults.samples);
+    let power_of_two_plus_one = samples >= 3 && (samples - 1).is_power_of_two();
+    if !power_of_two_plus_one || samples > PROCEDURAL_MAX_SAMPLES {
+        return Err(cx.invalid(
+            &join(&f.path, "samples"),
+            format!(
+                "is {samples}; it must be a power of two plus one (e.g. 1025, 2049) in [3, {PROCEDURAL_MAX_SAMPLES}]"
+            ),
+        ));
+    }
+    Ok(ProceduralTerrain { seed, samples })
 }
 
 pub fn parse_sky(bytes: &[u8], file: &Path) -> Result<(SkyFile, Vec<Warning>)> {
@@ -468,6 +584,15 @@ fn boolean(cx: &mut Ctx, key: &str, v: &Json) -> Result<bool> {
 }
 
 fn number(cx: &mut Ctx, key: &str, v: &Json) -> Result<f32> {
+    let value = number_f64(cx, key, v)?;
+    if value.abs() > f64::from(f32::MAX) {
+        return Err(cx.invalid(key, format!("is {value:e}, outside the f32 range")));
+    }
+    Ok(value as f32)
+}
+
+/// A finite number, kept in f64 (world positions far from the origin).
+fn number_f64(cx: &mut Ctx, key: &str, v: &Json) -> Result<f64> {
     let value = match v {
         Json::Num(n) => *n,
         Json::Str(s) => {
@@ -481,10 +606,29 @@ fn number(cx: &mut Ctx, key: &str, v: &Json) -> Result<f32> {
     if !value.is_finite() {
         return Err(cx.invalid(key, format!("must be a finite number, found {value}")));
     }
-    if value.abs() > f64::from(f32::MAX) {
-        return Err(cx.invalid(key, format!("is {value:e}, outside the f32 range")));
+    Ok(value)
+}
+
+/// A whole number in the u32 range.
+fn unsigned(cx: &mut Ctx, key: &str, v: &Json) -> Result<u32> {
+    let value = number_f64(cx, key, v)?;
+    match value >= 0.0 && value <= f64::from(u32::MAX) && value.fract() == 0.0 {
+        true => Ok(value as u32),
+        false => Err(cx.invalid(
+            key,
+            format!("is {value}; it must be a whole number in [0, {}]", u32::MAX),
+        )),
     }
-    Ok(value as f32)
+}
+
+fn vec2_f64(cx: &mut Ctx, key: &str, v: &Json) -> Result<[f64; 2]> {
+    match v {
+        Json::Arr(items) if items.len() == 2 => Ok([
+            number_f64(cx, &format!("{key}[0]"), &items[0])?,
+            number_f64(cx, &format!("{key}[1]"), &items[1])?,
+        ]),
+        other => Err(cx.wrong_type(key, "an array of 2 numbers", other.describe())),
+    }
 }
 
 /// Reads what C#'s `ToString()` and hand edits produce: "1.5", "1.5f", "-2E-05", and "1,5" from a
@@ -1005,6 +1149,90 @@ mod tests {
 
         let (t, _) = parse_terrain(br#"{"name":"t","grass":"FALSE"}"#, &path).unwrap();
         assert!(!t.grass && t.material.is_empty());
+    }
+
+    #[test]
+    fn terrain_settings_and_their_defaults() {
+        let path = Path::new("asset/terrain.json");
+        let parse = |json: &str| parse_terrain(json.as_bytes(), path).map(|(t, _)| t);
+        let t = parse(r#"{"name":"t","heightMap":"h"}"#).unwrap();
+        assert_eq!(
+            (t.sample_spacing_m, t.height_scale_m, t.height_offset_m),
+            (1.0, 70.0 / 65535.0, 0.0)
+        );
+        assert_eq!((t.center_m, t.procedural), ([0.0; 2], None));
+        let t = parse(
+            r#"{"name":"t","heightMap":"h","sampleSpacing":160,"heightScale":0.1,
+                "heightOffset":-12.5,"center":[1e7,-250.25]}"#,
+        )
+        .unwrap();
+        assert_eq!(
+            (t.sample_spacing_m, t.height_scale_m, t.height_offset_m),
+            (160.0, 0.1, -12.5)
+        );
+        assert_eq!(t.center_m, [1e7, -250.25]);
+
+        let t = parse(r#"{"name":"t","procedural":{}}"#).unwrap();
+        assert_eq!(t.procedural, Some(ProceduralTerrain::default()));
+        assert_eq!(
+            (t.height_scale_m, t.height_offset_m),
+            (PROCEDURAL_HEIGHT_SCALE_M, PROCEDURAL_HEIGHT_OFFSET_M)
+        );
+        let t = parse(r#"{"name":"t","procedural":{"seed":7,"samples":129},"heightOffset":-64}"#)
+            .unwrap();
+        assert_eq!(
+            t.procedural,
+            Some(ProceduralTerrain {
+                seed: 7,
+                samples: 129
+            })
+        );
+
+        for (json, expected) in [
+            (
+                r#"{"name":"t","sampleSpacing":0}"#,
+                "asset/terrain.json: `sampleSpacing` is 0; it must be > 0",
+            ),
+            (
+                r#"{"name":"t","sampleSpacing":-2}"#,
+                "asset/terrain.json: `sampleSpacing` is -2; it must be > 0",
+            ),
+            (
+                r#"{"name":"t","sampleSpacing":"wide"}"#,
+                "asset/terrain.json: `sampleSpacing` must be a number, found the string \"wide\"",
+            ),
+            (
+                r#"{"name":"t","heightScale":0}"#,
+                "asset/terrain.json: `heightScale` is 0; it must be > 0",
+            ),
+            (
+                r#"{"name":"t","center":[0]}"#,
+                "asset/terrain.json: `center` must be an array of 2 numbers, found an array of 1 items",
+            ),
+            (
+                r#"{"name":"t","procedural":{"samples":2048}}"#,
+                "asset/terrain.json: `procedural.samples` is 2048; it must be a power of two plus one (e.g. 1025, 2049) in [3, 8193]",
+            ),
+            (
+                r#"{"name":"t","procedural":{"samples":16385}}"#,
+                "`procedural.samples` is 16385",
+            ),
+            (
+                r#"{"name":"t","procedural":{"seed":-1}}"#,
+                "`procedural.seed` is -1; it must be a whole number in [0, 4294967295]",
+            ),
+            (
+                r#"{"name":"t","procedural":{},"heightMap":"h"}"#,
+                "`procedural` and `heightMap` are both given",
+            ),
+            (
+                r#"{"name":"t","procedural":{},"heightScale":0.1}"#,
+                "`heightScale` is 0.1, but a `procedural` height map is stored with heightScale 0.015625",
+            ),
+        ] {
+            let error = parse(json).unwrap_err().to_string();
+            assert!(error.contains(expected), "{json}: {error}");
+        }
     }
 
     #[test]

@@ -175,6 +175,67 @@ pub struct Sky {
     pub _pad: [u32; 2],
 }
 
+/// Levels the terrain's quadtree can have (`shaders/terrain/common.wgsl`).
+pub const MAX_TERRAIN_LEVELS: usize = 16;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Terrain {
+    pub camera_cell: [i32; 4],
+    pub camera_offset: [f32; 4],
+    pub scale: [f32; 4],
+    pub lod: [f32; 4],
+    pub counts: [u32; 4],
+    pub frustum: [[f32; 4]; 5],
+    pub material: [f32; 4],
+    pub tile_offset: [f32; 4],
+    pub levels: [[u32; 4]; MAX_TERRAIN_LEVELS],
+}
+const _: () = assert!(std::mem::size_of::<Terrain>() == 448);
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Grass {
+    pub first_cell: [i32; 4],
+    pub grid: [f32; 4],
+    pub blade: [f32; 4],
+    pub wind: [f32; 4],
+    pub shading: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<Grass>() == 80);
+
+/// One grass blade in the blade buffer (`shaders/grass/common.wgsl`).
+pub const BLADE_BYTES: u64 = 32;
+
+/// `wgpu::util::DrawIndirectArgs`: vertices, instances, first vertex, first instance.
+pub type GrassDraw = [u32; 4];
+
+/// `wgpu::util::DrawIndexedIndirectArgs`, padded to 32 bytes.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct DrawArgs {
+    pub index_count: u32,
+    pub instance_count: u32,
+    pub first_index: u32,
+    pub base_vertex: i32,
+    pub first_instance: u32,
+    pub _pad: [u32; 3],
+}
+
+/// The terrain's two indirect draws (`shaders/terrain/state.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct LodDraws {
+    pub visible: DrawArgs,
+    pub all: DrawArgs,
+}
+const _: () = assert!(std::mem::size_of::<LodDraws>() == 64);
+
+/// The LOD selection's counters: nodes in list 0 and 1, final nodes, the list the next pass reads.
+pub type LodCounts = [u32; 4];
+/// Workgroups (x, y, z, unused) over list 0, list 1, the final nodes in 64s, the final nodes one each.
+pub type LodDispatch = [[u32; 4]; 4];
+
 #[cfg(test)]
 mod tests {
     use crate::shaders::Program;
@@ -283,6 +344,40 @@ mod tests {
             ),
             ("ShadowView", size_of::<ShadowView>(), vec![0]),
             (
+                "Grass",
+                size_of::<Grass>(),
+                vec![
+                    offset_of!(Grass, first_cell),
+                    offset_of!(Grass, grid),
+                    offset_of!(Grass, blade),
+                    offset_of!(Grass, wind),
+                    offset_of!(Grass, shading),
+                ],
+            ),
+            ("Blade", BLADE_BYTES as usize, vec![0, 16]),
+            ("GrassDraw", size_of::<GrassDraw>(), vec![0, 4, 8, 12]),
+            (
+                "DrawArgs",
+                size_of::<DrawArgs>(),
+                vec![0, 4, 8, 12, 16, 20, 24, 28],
+            ),
+            ("LodDraws", size_of::<LodDraws>(), vec![0, 32]),
+            (
+                "Terrain",
+                size_of::<Terrain>(),
+                vec![
+                    offset_of!(Terrain, camera_cell),
+                    offset_of!(Terrain, camera_offset),
+                    offset_of!(Terrain, scale),
+                    offset_of!(Terrain, lod),
+                    offset_of!(Terrain, counts),
+                    offset_of!(Terrain, frustum),
+                    offset_of!(Terrain, material),
+                    offset_of!(Terrain, tile_offset),
+                    offset_of!(Terrain, levels),
+                ],
+            ),
+            (
                 "Sky",
                 size_of::<Sky>(),
                 vec![
@@ -299,6 +394,9 @@ mod tests {
         for program in [
             Program::forward(true, true),
             Program::shadow_caster(),
+            Program::terrain(),
+            Program::terrain_lod(),
+            Program::grass_generate(),
             Program::tonemap(),
             Program::sky_transmittance(),
         ] {

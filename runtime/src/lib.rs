@@ -1,8 +1,8 @@
 //! The lean runtime: maps a pack, uploads straight from the mapping, creates only what the pack needs,
 //! and renders frames through one readable frame function ([`renderer::Renderer::render`]).
 //!
-//! Features, one module each with a shader folder of the same name: [`gbuffer`], [`lighting`],
-//! [`shadows`], [`sky`], [`tonemap`]; shared GPU structs in [`frame_data`], shader sources and bind-group layouts in
+//! Features, one module each with a shader folder of the same name: [`gbuffer`], [`grass`], [`lighting`],
+//! [`shadows`], [`sky`], [`terrain`], [`tonemap`]; shared GPU structs in [`frame_data`], shader sources and bind-group layouts in
 //! [`shaders`]. [`headless`] renders without a window; the `viewer` binary opens one.
 
 pub mod camera;
@@ -10,6 +10,7 @@ pub mod capture;
 pub mod frame_data;
 pub mod gbuffer;
 pub mod gpu;
+pub mod grass;
 pub mod headless;
 pub mod lighting;
 pub mod renderer;
@@ -19,6 +20,7 @@ pub mod shaders;
 pub mod shadows;
 pub mod sky;
 mod stats;
+pub mod terrain;
 pub mod timing;
 pub mod tonemap;
 pub mod window;

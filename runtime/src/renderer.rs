@@ -2,7 +2,8 @@
 //! that wires a frame:
 //!
 //! ```text
-//! frame data -> sky LUTs (if a sky) -> shadow maps (if a light casts) -> gbuffer -> lighting.deferred
+//! frame data -> sky LUTs (if a sky) -> terrain LOD (if a terrain) -> grass blades (if it grows)
+//!   -> shadow maps (if a light casts) -> gbuffer (meshes, terrain, grass) -> lighting.deferred
 //!   -> sky background (if a sky) -> lighting.forward (if any) -> tonemap -> output
 //! ```
 
@@ -14,13 +15,16 @@ use glam::Vec3;
 use crate::Gpu;
 use crate::camera::Camera;
 use crate::frame_data::{self, MAX_DIRECTIONAL_LIGHTS};
-use crate::gbuffer::GBuffer;
+use crate::gbuffer::{GBuffer, GBufferDraw};
+use crate::grass::Grass;
 use crate::lighting::Lighting;
 use crate::scene::{GpuScene, UploadStats};
 use crate::settings::RenderSettings;
 use crate::shaders;
 use crate::shadows::Shadows;
+use crate::shadows::pass::SunCaster;
 use crate::sky::{SkyPass, SkyView};
+use crate::terrain::Terrain;
 use crate::timing::GpuTimer;
 use crate::tonemap::Tonemap;
 
@@ -76,6 +80,12 @@ pub struct Renderer {
     sky: Option<SkyPass>,
     /// Only when some light casts shadows.
     shadows: Option<Shadows>,
+    /// Only when the pack has a terrain.
+    pub terrain: Option<Terrain>,
+    /// Only when the terrain grows grass.
+    pub grass: Option<Grass>,
+    /// Seconds since the start, for what moves (the wind in the grass); 0 unless the viewer sets it.
+    time_s: f32,
     /// The scene's own sun, when its sky places it.
     scene_sun: Option<Vec3>,
     timer: Option<GpuTimer>,
@@ -152,6 +162,27 @@ impl Renderer {
             atmosphere.sun_angular_radius_deg.to_radians(),
             &objects,
         );
+        let mut terrain = match &pack.manifest().terrain {
+            Some(t) => Some(Terrain::new(
+                gpu,
+                pack,
+                t,
+                &scene,
+                &frame_layout,
+                &settings.terrain,
+            )?),
+            None => None,
+        };
+        if let (Some(terrain), Some(shadows)) = (&mut terrain, &shadows) {
+            let views = shadows.sun_layer_views();
+            terrain.attach_sun_shadows(device, &views, shadows.settings().slope_bias);
+        }
+        let grass = match (&terrain, &pack.manifest().terrain) {
+            (Some(terrain), Some(t)) if t.grass && settings.grass.enabled => {
+                Some(Grass::new(device, terrain, &frame_layout, &settings.grass))
+            }
+            _ => None,
+        };
         let gbuffer = GBuffer::new(device, &frame_layout, &scene, size);
         let lighting = Lighting::new(
             device,
@@ -198,6 +229,9 @@ impl Renderer {
             tonemap,
             sky,
             shadows,
+            terrain,
+            grass,
+            time_s: 0.0,
             scene_sun,
             timer,
             size,
@@ -207,7 +241,9 @@ impl Renderer {
 
     /// The features this pack made the renderer create, in frame order.
     pub fn features(&self) -> Vec<&'static str> {
-        let mut out: Vec<&'static str> = self.shadows.iter().flat_map(Shadows::features).collect();
+        let mut out: Vec<&'static str> = self.terrain.iter().map(|_| "terrain").collect();
+        out.extend(self.grass.iter().map(|_| "grass"));
+        out.extend(self.shadows.iter().flat_map(Shadows::features));
         out.extend(["gbuffer", "lighting.deferred"]);
         if !self.scene.directional.is_empty() {
             out.push("lighting.directional");
@@ -245,12 +281,32 @@ impl Renderer {
         self.shadows.as_ref().map_or(0, Shadows::map_bytes)
     }
 
+    /// Sets the time (seconds) of what moves: the wind in the grass.
+    pub fn set_time(&mut self, seconds: f32) {
+        self.time_s = seconds;
+    }
+
+    /// What writes the G-buffer besides the meshes, in drawing order.
+    fn gbuffer_draws(&self) -> Vec<&dyn GBufferDraw> {
+        let mut out: Vec<&dyn GBufferDraw> = Vec::new();
+        out.extend(self.terrain.iter().map(|t| t as &dyn GBufferDraw));
+        out.extend(self.grass.iter().map(|g| g as &dyn GBufferDraw));
+        out
+    }
+
     /// Switches the shadow debug view (the viewer's F6).
     pub fn set_shadow_debug(&mut self, debug: crate::shadows::ShadowDebug) {
         self.settings.shadows.debug = debug;
         if let Some(shadows) = &mut self.shadows {
             shadows.set_debug(debug);
         }
+    }
+
+    /// The last frame's G-buffer depth (reversed Z, 0 where nothing was drawn), row-major (waits for
+    /// the GPU).
+    pub fn read_depth(&self, gpu: &Gpu) -> Vec<f32> {
+        let bytes = crate::capture::read_texture(gpu, &self.gbuffer.targets.depth_texture, 4);
+        bytemuck::pod_collect_to_vec(&bytes)
     }
 
     /// The HDR target (Rgba16Float, pre-exposed radiance) of the last frame.
@@ -365,6 +421,12 @@ impl Renderer {
         let sun_lit = frame.directional_count > 0 && sun.illuminance[..3].iter().any(|&c| c > 0.0);
         let to_sun = sun_lit.then(|| Vec3::from_slice(&sun.to_light[..3]));
         let aspect = self.size.0 as f32 / self.size.1 as f32;
+        if let Some(terrain) = &self.terrain {
+            terrain.prepare(queue, camera, &camera.clip_from_world(aspect), self.size.1);
+            if let Some(grass) = &self.grass {
+                grass.prepare(queue, camera, &terrain.placement, self.time_s);
+            }
+        }
         let (local_layers, shadow_draws) = match &mut self.shadows {
             Some(shadows) => {
                 let frame = shadows.prepare(queue, camera, aspect, to_sun, &self.scene);
@@ -398,14 +460,29 @@ impl Renderer {
                 timer.and_then(|t| t.compute_pass("sky.luts")),
             );
         }
+        if let Some(terrain) = &self.terrain {
+            terrain.record_lod(
+                &mut encoder,
+                timer.and_then(|t| t.compute_pass("terrain.lod")),
+            );
+        }
+        if let Some(grass) = &self.grass {
+            grass.record_generate(
+                &mut encoder,
+                timer.and_then(|t| t.compute_pass("grass.generate")),
+            );
+        }
         if let Some(shadows) = &self.shadows {
-            shadows.record(&mut encoder, &self.scene, span("shadows"));
+            let casters: Vec<&dyn SunCaster> =
+                self.terrain.iter().map(|t| t as &dyn SunCaster).collect();
+            shadows.record(&mut encoder, &self.scene, &casters, span("shadows"));
         }
         let shadow_group = self.shadows.as_ref().map(|s| &s.group);
         self.gbuffer.record(
             &mut encoder,
             &self.frame_group,
             &self.scene,
+            &self.gbuffer_draws(),
             span("gbuffer"),
         );
         self.lighting.record_deferred(

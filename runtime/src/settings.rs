@@ -59,6 +59,10 @@ pub struct RenderSettings {
     pub sky: crate::sky::SkySettings,
     /// Cascades, filters, budgets and biases of the shadows (used when some light casts).
     pub shadows: crate::shadows::ShadowSettings,
+    /// LOD threshold, list sizes and material heights of the terrain (used when the pack has one).
+    pub terrain: crate::terrain::TerrainSettings,
+    /// Blades, density and wind of the grass (used when the pack's terrain grows grass).
+    pub grass: crate::grass::GrassSettings,
 }
 
 impl Default for RenderSettings {
@@ -74,6 +78,8 @@ impl Default for RenderSettings {
             sun: None,
             sky: crate::sky::SkySettings::default(),
             shadows: crate::shadows::ShadowSettings::default(),
+            terrain: crate::terrain::TerrainSettings::default(),
+            grass: crate::grass::GrassSettings::default(),
         }
     }
 }

@@ -37,6 +37,10 @@ pub enum Resource {
     DepthTextureArray,
     /// A `sampler_comparison` (shadow maps' hardware 2x2 PCF).
     ComparisonSampler,
+    /// `texture_2d<u32>`, read with `textureLoad` (terrain heights, the LOD map).
+    UintTexture,
+    /// `texture_storage_2d<r32uint, write>` (the terrain's LOD map, written in compute).
+    UintStorageTexture,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -208,6 +212,102 @@ pub const SHADOW_CASTER: GroupLayout = GroupLayout {
         binding("objects", Resource::Storage("array<Object>")),
     ],
 };
+/// The terrain's LOD selection and patch generation (compute).
+pub const TERRAIN_LOD: GroupLayout = GroupLayout {
+    label: "terrain.lod",
+    bindings: &[
+        binding("terrain", Resource::Uniform("Terrain")),
+        binding("terrain_nodes", Resource::Storage("array<vec4<f32>>")),
+        binding(
+            "lod_counts",
+            Resource::StorageReadWrite("array<atomic<u32>, 4>"),
+        ),
+        binding(
+            "lod_lists",
+            Resource::StorageReadWrite("array<TerrainNode>"),
+        ),
+        binding(
+            "lod_final",
+            Resource::StorageReadWrite("array<TerrainNode>"),
+        ),
+        binding(
+            "patches_visible",
+            Resource::StorageReadWrite("array<TerrainNode>"),
+        ),
+        binding(
+            "patches_all",
+            Resource::StorageReadWrite("array<TerrainNode>"),
+        ),
+        binding("lod_draws", Resource::StorageReadWrite("LodDraws")),
+    ],
+};
+/// Between the selection's passes: the counters and the dispatches they size.
+pub const TERRAIN_LOD_FINISH: GroupLayout = GroupLayout {
+    label: "terrain.lod_finish",
+    bindings: &[
+        binding("terrain", Resource::Uniform("Terrain")),
+        binding(
+            "lod_counts",
+            Resource::StorageReadWrite("array<atomic<u32>, 4>"),
+        ),
+        binding(
+            "lod_dispatch",
+            Resource::StorageReadWrite("array<vec4<u32>, 4>"),
+        ),
+    ],
+};
+/// The LOD map as the selection writes it.
+pub const TERRAIN_LOD_MAP_OUT: GroupLayout = GroupLayout {
+    label: "terrain.lod_map_out",
+    bindings: &[binding("lod_map_out", Resource::UintStorageTexture)],
+};
+/// The LOD map as patch generation reads it.
+pub const TERRAIN_LOD_MAP_IN: GroupLayout = GroupLayout {
+    label: "terrain.lod_map_in",
+    bindings: &[binding("lod_map_in", Resource::UintTexture)],
+};
+/// What the terrain's draw reads after the frame and material groups.
+pub const TERRAIN_DRAW: GroupLayout = GroupLayout {
+    label: "terrain.draw",
+    bindings: &[
+        binding("terrain", Resource::Uniform("Terrain")),
+        binding("terrain_heights", Resource::UintTexture),
+        binding("terrain_normals", Resource::Texture),
+        binding("patches", Resource::Storage("array<TerrainNode>")),
+        binding("terrain_sampler", Resource::Sampler),
+    ],
+};
+/// The terrain's draw into one sun shadow-map layer.
+pub const TERRAIN_CASTER: GroupLayout = GroupLayout {
+    label: "terrain.caster",
+    bindings: &[
+        binding("shadow_view", Resource::Uniform("ShadowView")),
+        binding("terrain", Resource::Uniform("Terrain")),
+        binding("terrain_heights", Resource::UintTexture),
+        binding("patches", Resource::Storage("array<TerrainNode>")),
+    ],
+};
+/// Grass blades generated around the camera (compute).
+pub const GRASS_GENERATE: GroupLayout = GroupLayout {
+    label: "grass.generate",
+    bindings: &[
+        binding("grass", Resource::Uniform("Grass")),
+        binding("terrain", Resource::Uniform("Terrain")),
+        binding("terrain_heights", Resource::UintTexture),
+        binding("terrain_normals", Resource::Texture),
+        binding("blades_out", Resource::StorageReadWrite("array<Blade>")),
+        binding("grass_draw", Resource::StorageReadWrite("GrassDraw")),
+    ],
+};
+/// What the blades' draw reads after the frame group.
+pub const GRASS_DRAW: GroupLayout = GroupLayout {
+    label: "grass.draw",
+    bindings: &[
+        binding("grass", Resource::Uniform("Grass")),
+        binding("terrain", Resource::Uniform("Terrain")),
+        binding("blades", Resource::Storage("array<Blade>")),
+    ],
+};
 pub const TONEMAP: GroupLayout = GroupLayout {
     label: "tonemap",
     bindings: &[
@@ -246,6 +346,10 @@ impl GroupLayout {
                     format!("var {}: texture_depth_2d_array;", b.name)
                 }
                 Resource::ComparisonSampler => format!("var {}: sampler_comparison;", b.name),
+                Resource::UintTexture => format!("var {}: texture_2d<u32>;", b.name),
+                Resource::UintStorageTexture => {
+                    format!("var {}: texture_storage_2d<r32uint, write>;", b.name)
+                }
             };
             out.push_str(&format!(
                 "@group({group}) @binding({index}) {declaration}\n"
@@ -325,6 +429,16 @@ impl GroupLayout {
                     Resource::ComparisonSampler => {
                         wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)
                     }
+                    Resource::UintTexture => wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Uint,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    Resource::UintStorageTexture => wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format: wgpu::TextureFormat::R32Uint,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                    },
                 },
                 count: None,
             })
@@ -382,10 +496,23 @@ const BRDF: (&str, &str) = shader_file!("common/brdf.wgsl");
 const FULLSCREEN: (&str, &str) = shader_file!("common/fullscreen.wgsl");
 const MATERIAL_TYPES: (&str, &str) = shader_file!("common/material_types.wgsl");
 const MATERIAL_WGSL: (&str, &str) = shader_file!("gbuffer/material.wgsl");
+const SHADOW_VIEW: (&str, &str) = shader_file!("shadows/view.wgsl");
 const SHADOW_CASTER_WGSL: (&str, &str) = shader_file!("shadows/caster.wgsl");
 const SHADOW_SAMPLE: (&str, &str) = shader_file!("shadows/sample.wgsl");
 const NO_SHADOWS: (&str, &str) = shader_file!("shadows/none.wgsl");
+const GBUFFER_TARGETS: (&str, &str) = shader_file!("gbuffer/targets.wgsl");
 const GBUFFER_WGSL: (&str, &str) = shader_file!("gbuffer/gbuffer.wgsl");
+const TERRAIN_COMMON: (&str, &str) = shader_file!("terrain/common.wgsl");
+const TERRAIN_STATE: (&str, &str) = shader_file!("terrain/state.wgsl");
+const TERRAIN_SELECT: (&str, &str) = shader_file!("terrain/select.wgsl");
+const TERRAIN_FINISH: (&str, &str) = shader_file!("terrain/finish.wgsl");
+const TERRAIN_PATCHES: (&str, &str) = shader_file!("terrain/patches.wgsl");
+const TERRAIN_PATCH: (&str, &str) = shader_file!("terrain/patch.wgsl");
+const TERRAIN_WGSL: (&str, &str) = shader_file!("terrain/terrain.wgsl");
+const TERRAIN_CASTER_WGSL: (&str, &str) = shader_file!("terrain/caster.wgsl");
+const GRASS_COMMON: (&str, &str) = shader_file!("grass/common.wgsl");
+const GRASS_GENERATE_WGSL: (&str, &str) = shader_file!("grass/generate.wgsl");
+const GRASS_BLADE: (&str, &str) = shader_file!("grass/blade.wgsl");
 const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
 const LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/local_lights.wgsl");
 const NO_LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/no_local_lights.wgsl");
@@ -431,6 +558,7 @@ impl Program {
                 BRDF,
                 MATERIAL_TYPES,
                 MATERIAL_WGSL,
+                GBUFFER_TARGETS,
                 GBUFFER_WGSL,
             ],
             groups: vec![FRAME, MATERIAL],
@@ -441,8 +569,95 @@ impl Program {
     pub fn shadow_caster() -> Self {
         Program {
             label: "shadows.caster",
-            files: vec![OBJECT_WGSL, MATERIAL_TYPES, SHADOW_CASTER_WGSL],
+            files: vec![OBJECT_WGSL, MATERIAL_TYPES, SHADOW_VIEW, SHADOW_CASTER_WGSL],
             groups: vec![SHADOW_CASTER, MATERIAL],
+        }
+    }
+
+    /// Between the terrain's LOD passes: `lod_finish`.
+    pub fn terrain_lod_finish() -> Self {
+        Program {
+            label: "terrain.lod_finish",
+            files: vec![TERRAIN_COMMON, TERRAIN_STATE, TERRAIN_FINISH],
+            groups: vec![TERRAIN_LOD_FINISH],
+        }
+    }
+
+    /// The terrain's LOD selection: `lod_select`, `lod_map`.
+    pub fn terrain_lod() -> Self {
+        Program {
+            label: "terrain.lod",
+            files: vec![TERRAIN_COMMON, TERRAIN_STATE, TERRAIN_SELECT],
+            groups: vec![TERRAIN_LOD, TERRAIN_LOD_MAP_OUT],
+        }
+    }
+
+    /// The terrain's patch generation: `lod_patches`.
+    pub fn terrain_patches() -> Self {
+        Program {
+            label: "terrain.patches",
+            files: vec![TERRAIN_COMMON, TERRAIN_STATE, TERRAIN_PATCHES],
+            groups: vec![TERRAIN_LOD, TERRAIN_LOD_MAP_IN],
+        }
+    }
+
+    /// The terrain into the G-buffer (`vs_terrain`, `fs_terrain`): frame, material, terrain groups.
+    pub fn terrain() -> Self {
+        Program {
+            label: "terrain",
+            files: vec![
+                SH_WGSL,
+                FRAME_WGSL,
+                OBJECT_WGSL,
+                OCTAHEDRAL,
+                MATERIAL_TYPES,
+                GBUFFER_TARGETS,
+                TERRAIN_COMMON,
+                TERRAIN_PATCH,
+                TERRAIN_WGSL,
+            ],
+            groups: vec![FRAME, MATERIAL, TERRAIN_DRAW],
+        }
+    }
+
+    /// Grass blades around the camera: `grass_generate`.
+    pub fn grass_generate() -> Self {
+        Program {
+            label: "grass.generate",
+            files: vec![TERRAIN_COMMON, GRASS_COMMON, GRASS_GENERATE_WGSL],
+            groups: vec![GRASS_GENERATE],
+        }
+    }
+
+    /// Grass blades into the G-buffer (`vs_blade`, `fs_blade`): frame and grass groups.
+    pub fn grass() -> Self {
+        Program {
+            label: "grass",
+            files: vec![
+                SH_WGSL,
+                FRAME_WGSL,
+                OBJECT_WGSL,
+                OCTAHEDRAL,
+                GBUFFER_TARGETS,
+                TERRAIN_COMMON,
+                GRASS_COMMON,
+                GRASS_BLADE,
+            ],
+            groups: vec![FRAME, GRASS_DRAW],
+        }
+    }
+
+    /// The terrain into a sun shadow-map layer (`vs_terrain_caster`, depth alone).
+    pub fn terrain_caster() -> Self {
+        Program {
+            label: "terrain.caster",
+            files: vec![
+                SHADOW_VIEW,
+                TERRAIN_COMMON,
+                TERRAIN_PATCH,
+                TERRAIN_CASTER_WGSL,
+            ],
+            groups: vec![TERRAIN_CASTER],
         }
     }
 
@@ -650,6 +865,13 @@ impl Program {
         vec![
             Self::gbuffer(),
             Self::shadow_caster(),
+            Self::terrain_lod(),
+            Self::terrain_lod_finish(),
+            Self::terrain_patches(),
+            Self::terrain(),
+            Self::terrain_caster(),
+            Self::grass_generate(),
+            Self::grass(),
             Self::deferred(false, false),
             Self::deferred(true, false),
             Self::deferred(false, true),

@@ -17,13 +17,14 @@ pub struct SceneStats {
     pub texture_bytes: u64,
 }
 
-/// The textures the frame samples: those of the materials that objects draw with. The terrain's and
-/// the sky's textures wait for the passes that draw them.
+/// The textures the frame samples: those of the materials that objects and the terrain draw with. The
+/// sky's star faces are uploaded by the sky itself.
 pub fn drawn_textures(m: &formats::pack::Manifest) -> std::collections::BTreeSet<u32> {
     let materials: std::collections::BTreeSet<u32> = m
         .objects
         .iter()
         .flat_map(|o| o.mesh.iter().flat_map(|i| i.materials.iter().copied()))
+        .chain(m.terrain.iter().map(|t| t.material))
         .collect();
     materials
         .into_iter()
@@ -94,7 +95,8 @@ impl std::fmt::Display for SceneStats {
 mod tests {
     use formats::pack::{HeightMap, Manifest, Material, MeshInstance, Object, Sky, Terrain};
 
-    /// Textures only the terrain or the sky use are not uploaded (nothing draws them yet).
+    /// The objects' and the terrain's material textures are uploaded here, the star faces (uploaded by
+    /// the sky) are not.
     #[test]
     fn only_drawn_materials_textures_are_uploaded() {
         let material = |base_color| Material {
@@ -112,17 +114,26 @@ mod tests {
                 lights: Vec::new(),
                 deferred: true,
             }],
-            materials: vec![material(0), material(1)],
+            materials: vec![material(0), material(1), material(9)],
             terrain: Some(Terrain {
                 name: "terrain".into(),
                 height_map: HeightMap {
                     width: 2,
                     height: 2,
-                    blob: 0,
+                    tile_size: 256,
+                    tiles: vec![0],
                 },
-                normal_map: Some(2),
                 material: 1,
                 grass: false,
+                spacing_m: 1.0,
+                height_scale_m: 1.0,
+                height_offset_m: 0.0,
+                origin_m: [0.0; 2],
+                lod: formats::pack::TerrainLod {
+                    patch_quads: 16,
+                    levels: Vec::new(),
+                },
+                normals: 0,
             }),
             sky: Some(Sky {
                 name: "sky".into(),
@@ -135,7 +146,7 @@ mod tests {
             super::drawn_textures(&manifest)
                 .into_iter()
                 .collect::<Vec<_>>(),
-            [0]
+            [0, 1]
         );
     }
 }

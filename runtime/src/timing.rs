@@ -1,8 +1,10 @@
 //! GPU timestamps around every pass, labelled as the pass, when the adapter has `TIMESTAMP_QUERY`.
 
 /// The passes of a frame, in order; each gets a begin and an end query.
-pub const PASSES: [&str; 7] = [
+pub const PASSES: [&str; 9] = [
     "sky.luts",
+    "terrain.lod",
+    "grass.generate",
     "shadows",
     "gbuffer",
     "lighting.deferred",

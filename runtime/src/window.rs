@@ -217,6 +217,8 @@ struct Viewer {
     /// The last frame's counts, with the last GPU times read.
     stats: FrameStats,
     presented: u32,
+    /// Seconds of frames so far (what moves, the wind in the grass, follows it).
+    elapsed_s: f32,
     minimised: bool,
     options: Options,
     /// Start-up times, reported once the first frame is presented.
@@ -275,6 +277,7 @@ impl Viewer {
             clock: FrameClock::new(),
             stats: FrameStats::default(),
             presented: 0,
+            elapsed_s: 0.0,
             minimised: false,
             options,
             launch: Some(Launch {
@@ -378,6 +381,8 @@ impl Viewer {
     fn redraw(&mut self) -> anyhow::Result<Flow> {
         let dt = self.clock.tick();
         self.controls.fly(&mut self.camera, dt);
+        self.elapsed_s += dt;
+        self.renderer.set_time(self.elapsed_s);
         if self.minimised {
             return Ok(Flow::Continue);
         }

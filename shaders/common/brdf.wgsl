@@ -21,6 +21,9 @@ struct Surface {
     occlusion: f32,
     /// Unit, the same space as the light and view vectors.
     normal: vec3<f32>,
+    /// Share of the light arriving on the back that passes through to the front, diffusely, [0, 1]
+    /// (thin leaves and blades; 0 for everything else).
+    translucency: f32,
 }
 
 fn d_ggx(n_dot_h: f32, a: f32) -> f32 {

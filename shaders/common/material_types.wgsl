@@ -28,3 +28,13 @@ const MATERIAL_HAS_METALLIC: u32 = 4u;
 const MATERIAL_HAS_ROUGHNESS: u32 = 8u;
 const MATERIAL_HAS_OCCLUSION: u32 = 16u;
 const MATERIAL_HAS_EMISSIVE: u32 = 32u;
+
+/// Channel `index` (0 = R .. 3 = A) of a texel.
+fn channel(texel: vec4<f32>, index: u32) -> f32 {
+    return texel[min(index, 3u)];
+}
+
+/// Whether the bound material has `flag` (a MATERIAL_HAS_* bit).
+fn has(flag: u32) -> bool {
+    return (material.flags & flag) != 0u;
+}

@@ -1,14 +1,6 @@
 // G-buffer pass: every deferred sub-mesh writes its surface; lighting reads it back per pixel.
 //
-// Targets: base colour (sRGB), octahedral normal (camera-relative world space), metallic / roughness /
-// occlusion, emissive (pre-exposed), and reversed-Z depth.
-
-struct GBufferOut {
-    @location(0) base_color: vec4<f32>,
-    @location(1) normal: vec4<f32>,
-    @location(2) material: vec4<f32>,
-    @location(3) emissive: vec4<f32>,
-}
+// Targets: see gbuffer/targets.wgsl.
 
 @fragment
 fn fs_gbuffer(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
@@ -16,7 +8,7 @@ fn fs_gbuffer(in: VertexOut, @builtin(front_facing) front: bool) -> GBufferOut {
     var out: GBufferOut;
     out.base_color = vec4<f32>(s.base_color, 1.0);
     out.normal = vec4<f32>(oct_encode(s.normal), 0.0, 0.0);
-    out.material = vec4<f32>(s.metallic, s.roughness, s.occlusion, 1.0);
+    out.material = vec4<f32>(s.metallic, s.roughness, s.occlusion, s.translucency);
     out.emissive = vec4<f32>(material_emissive(in), 1.0);
     return out;
 }

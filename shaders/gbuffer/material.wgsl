@@ -33,14 +33,6 @@ fn vs_main(in: VertexIn) -> VertexOut {
     return out;
 }
 
-fn channel(texel: vec4<f32>, index: u32) -> f32 {
-    return texel[min(index, 3u)];
-}
-
-fn has(flag: u32) -> bool {
-    return (material.flags & flag) != 0u;
-}
-
 /// The material's surface at a fragment; `front` (the rasteriser's, undone for mirroring transforms)
 /// flips the normal of back faces (double-sided).
 fn material_surface(in: VertexOut, rasterised_front: bool) -> Surface {
@@ -66,6 +58,7 @@ fn material_surface(in: VertexOut, rasterised_front: bool) -> Surface {
         n = select(n, normalize(mapped), dot(mapped, mapped) > 1e-12);
     }
     var s: Surface;
+    s.translucency = 0.0;
     s.base_color = base.rgb;
     s.normal = n;
     s.metallic = material.metallic_factor;

@@ -24,6 +24,7 @@ fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     s.metallic = m.x;
     s.roughness = m.y;
     s.occlusion = m.z;
+    s.translucency = m.w;
     let v = normalize(-position);
     let radiance = shade(s, position, v, coord.xy) * frame.exposure + textureLoad(gbuffer_emissive, pixel, 0).rgb;
     return vec4<f32>(min(shadow_debug(radiance, position, coord.xy), vec3<f32>(HDR_MAX)), 1.0);

@@ -7,6 +7,22 @@ fn weigh(l: Lobes) -> vec3<f32> {
     return l.diffuse * diffuse + l.specular * specular;
 }
 
+/// Radiance a translucent surface passes through from `light` behind it: Lambertian transmission of
+/// `translucency` of the light on its back, coloured by its base colour (reflection and transmission
+/// together stay at most the incoming light while translucency <= 1 - base colour), shadowed as a
+/// surface facing the other way.
+fn translucent(s: Surface, position: vec3<f32>, light: DirectionalLight, casts: bool, pixel: vec2<f32>) -> vec3<f32> {
+    let behind = max(-dot(s.normal, light.to_light.xyz), 0.0);
+    if s.translucency <= 0.0 || behind <= 0.0 || (frame.lobes & LOBE_DIFFUSE) == 0u {
+        return vec3<f32>(0.0);
+    }
+    var through = s.base_color * (s.translucency * behind / PI) * light.illuminance.rgb;
+    if casts {
+        through *= sun_shadow(position, -s.normal, pixel);
+    }
+    return through;
+}
+
 /// Radiance leaving `s` at camera-relative `position` towards the camera (`v`, unit, pointing away from
 /// the surface), seen at `pixel` (which rotates the shadow filters' taps). The first directional light
 /// (the sun) is the one that casts shadows.
@@ -18,7 +34,7 @@ fn shade(s: Surface, position: vec3<f32>, v: vec3<f32>, pixel: vec2<f32>) -> vec
         if i == 0u && any(direct > vec3<f32>(0.0)) {
             direct *= sun_shadow(position, s.normal, pixel);
         }
-        radiance += direct;
+        radiance += direct + translucent(s, position, light, i == 0u, pixel);
     }
     return radiance + local_lights_radiance(s, position, v, pixel);
 }

@@ -1,11 +1,6 @@
 // Shadow casters: depth alone, from one light's view (a sun cascade, a spot light, or one face of a point
 // light's cube). Alpha-masked materials cut their holes here too, so foliage casts leaf-shaped shadows.
 
-struct ShadowView {
-    /// The light's clip space from camera-relative world space; depth reversed (nearer the light is greater).
-    clip_from_world: mat4x4<f32>,
-}
-
 struct CasterIn {
     @builtin(instance_index) object: u32,
     @location(0) position: vec3<f32>,

@@ -27,34 +27,138 @@ pub struct Manifest {
     pub blobs: Vec<Blob>,
 }
 
-/// The scene's terrain as its file describes it (the original's `settings/terrain.json`).
+/// The scene's terrain: its file (the original's `settings/terrain.json`) and what bake derived from its
+/// height map for the runtime's quadtree LOD.
+///
+/// Placement: sample (column `i`, row `j`) of the height map stands at world `x = origin_m[0] + i *
+/// spacing_m`, `z = origin_m[1] + j * spacing_m` (row 0, the image's top row, at the smallest z), at height
+/// `y = height_offset_m + height_scale_m * sample` metres. Between samples the surface is the grid of quads
+/// each split along the diagonal from (i, j) to (i + 1, j + 1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Terrain {
     pub name: String,
     pub height_map: HeightMap,
-    /// The source's normal map (`normalMap.png`), a texture in the source's tangent space.
-    pub normal_map: Option<u32>,
     /// Index into `materials`: the surface's textures, as for a mesh.
     pub material: u32,
     /// Whether grass grows on it (the original's `"grass": "true"`).
     pub grass: bool,
+    /// Metres between adjacent samples along x and z, > 0.
+    pub spacing_m: f32,
+    /// Metres per unit of a 16-bit sample, > 0.
+    pub height_scale_m: f32,
+    /// Height of sample value 0, metres.
+    pub height_offset_m: f32,
+    /// World x and z of sample (0, 0), metres.
+    pub origin_m: [f64; 2],
+    pub lod: TerrainLod,
+    /// Blob of unit normals (world space, from the heights) as a full mip chain of `Rg8Snorm` texels
+    /// (x, z; y = sqrt(1 - x^2 - z^2) >= 0), level 0 `width x height`, each next level
+    /// `max(1, w >> 1) x max(1, h >> 1)`, row-major, row 0 first, levels one after another.
+    pub normals: u32,
 }
 
-/// Height samples as the source image holds them: `width * height` unsigned 16-bit little-endian
-/// values, row-major, the image's top row first. 8-bit sources are widened by 257 (255 -> 65535).
-/// Metres per unit and the spacing between samples are terrain settings, not part of the image.
+/// Height samples as the source image holds them: `width x height` unsigned 16-bit values, cut into
+/// square tiles of `tile_size` samples (the last column and row of tiles narrower), no overlap.
+/// `tiles` holds one blob per tile, row-major over the tile grid (`ceil(width / tile_size)` tiles a row),
+/// each tile's samples little-endian, row-major, its top row first. 8-bit sources are widened by 257
+/// (255 -> 65535).
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct HeightMap {
     pub width: u32,
     pub height: u32,
-    pub blob: u32,
+    /// Samples along a tile's side, a power of two.
+    pub tile_size: u32,
+    pub tiles: Vec<u32>,
 }
 
 impl HeightMap {
     pub fn byte_len(&self) -> u64 {
         u64::from(self.width) * u64::from(self.height) * 2
     }
+
+    /// Tiles across (x) and down (z).
+    pub fn tile_grid(&self) -> (u32, u32) {
+        (
+            self.width.div_ceil(self.tile_size),
+            self.height.div_ceil(self.tile_size),
+        )
+    }
+
+    /// The first sample (column, row) and size of tile `index`.
+    pub fn tile_rect(&self, index: u32) -> ([u32; 2], [u32; 2]) {
+        let across = self.tile_grid().0;
+        let (tx, tz) = (index % across, index / across);
+        let origin = [tx * self.tile_size, tz * self.tile_size];
+        let size = [
+            self.tile_size.min(self.width - origin[0]),
+            self.tile_size.min(self.height - origin[1]),
+        ];
+        (origin, size)
+    }
+
+    /// `(nodes_x, nodes_z)` of each level of the LOD quadtree over this map (see `TerrainLod`), finest
+    /// first, down to the first level of one node. `patch_quads` must be at least 1.
+    pub fn lod_grid(&self, patch_quads: u32) -> Vec<(u32, u32)> {
+        let quads = [u64::from(self.width) - 1, u64::from(self.height) - 1];
+        let mut levels = Vec::new();
+        for level in 0.. {
+            let side = u64::from(patch_quads) << level;
+            let nodes = quads.map(|q| q.div_ceil(side).max(1) as u32);
+            levels.push((nodes[0], nodes[1]));
+            if nodes == [1, 1] {
+                break;
+            }
+        }
+        levels
+    }
+
+    /// `(width, height)` of each level of the normals' mip chain (see `Terrain::normals`), level 0 first.
+    pub fn mip_sizes(&self) -> Vec<(u32, u32)> {
+        let mut size = (self.width.max(1), self.height.max(1));
+        let mut levels = vec![size];
+        while size != (1, 1) {
+            size = ((size.0 >> 1).max(1), (size.1 >> 1).max(1));
+            levels.push(size);
+        }
+        levels
+    }
+
+    /// Bytes of the normals' blob: two bytes a texel over the whole mip chain.
+    pub fn normals_byte_len(&self) -> u64 {
+        self.mip_sizes()
+            .iter()
+            .map(|&(w, h)| u64::from(w) * u64::from(h) * 2)
+            .sum()
+    }
 }
+
+/// The quadtree the runtime selects LOD over. A node at level `l` (0 the finest) covers
+/// `patch_quads << l` quads (sample intervals) a side, starting at a multiple of that in samples, and is
+/// drawn as a patch of `patch_quads x patch_quads` quads whose vertices stand every `1 << l` samples
+/// (clamped to the last sample at the map's far edges). The coarsest level is the first whose nodes cover
+/// the whole map alone: `nodes_x = nodes_z = 1`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TerrainLod {
+    /// Quads along a patch's side, a power of two.
+    pub patch_quads: u32,
+    /// Finest first.
+    pub levels: Vec<LodLevel>,
+}
+
+/// One level of the quadtree: `nodes_x = ceil((width - 1) / (patch_quads << l))` by `nodes_z` likewise.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct LodLevel {
+    pub nodes_x: u32,
+    pub nodes_z: u32,
+    /// Blob of `nodes_x * nodes_z` nodes, row-major, each four little-endian f32: the lowest and highest
+    /// height of the samples it covers (metres, world y), its geometric error (metres: the largest
+    /// vertical distance between the full-resolution surface and the node's patch, never less than any
+    /// of its children's), and 0.
+    pub blob: u32,
+}
+
+/// Bytes of one node in `LodLevel::blob`.
+pub const LOD_NODE_BYTES: u64 = 16;
 
 /// The scene's sky settings (the original's `settings/sky.json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -5,8 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use super::{
-    BLOB_ALIGN, FORMAT_VERSION, HEADER_SIZE, Header, IndexFormat, MAGIC, MAX_MANIFEST_BYTES,
-    Manifest, Mesh, Texture, TextureChannel, TextureFormat, Vertex, short_hash,
+    BLOB_ALIGN, FORMAT_VERSION, HEADER_SIZE, Header, IndexFormat, LodLevel, MAGIC,
+    MAX_MANIFEST_BYTES, Manifest, Mesh, Terrain, Texture, TextureChannel, TextureFormat, Vertex,
+    short_hash,
 };
 
 /// Largest texture side a pack may declare, in texels (wgpu's guaranteed 2D limit is 8192; BC data of
@@ -144,6 +145,38 @@ impl<B: AsRef<[u8]>> Pack<B> {
         Ok(&blob[mip.offset as usize..(mip.offset + mip.length) as usize])
     }
 
+    /// The terrain's height samples as one row-major `width x height` grid, put together from its tiles
+    /// (for tools and tests; the runtime uploads the tiles as they are).
+    pub fn height_samples(&self, terrain: &Terrain) -> Result<Vec<u16>> {
+        let h = &terrain.height_map;
+        let mut samples = vec![0u16; h.width as usize * h.height as usize];
+        for (i, &blob) in h.tiles.iter().enumerate() {
+            let (origin, size) = h.tile_rect(i as u32);
+            let bytes = self.blob(blob)?;
+            for (row, chunk) in bytes.chunks_exact(size[0] as usize * 2).enumerate() {
+                let start = (origin[1] as usize + row) * h.width as usize + origin[0] as usize;
+                for (sample, b) in samples[start..].iter_mut().zip(chunk.chunks_exact(2)) {
+                    *sample = u16::from_le_bytes([b[0], b[1]]);
+                }
+            }
+        }
+        Ok(samples)
+    }
+
+    /// The nodes of one LOD level: `[lowest, highest, geometric error, 0]` (see `LodLevel`), decoded
+    /// (for tools and tests; the runtime uploads the blob as it is).
+    pub fn lod_nodes(&self, level: &LodLevel) -> Result<Vec<[f32; 4]>> {
+        Ok(self
+            .blob(level.blob)?
+            .chunks_exact(super::LOD_NODE_BYTES as usize)
+            .map(|node| {
+                std::array::from_fn(|k| {
+                    f32::from_le_bytes(node[4 * k..4 * k + 4].try_into().expect("4 bytes"))
+                })
+            })
+            .collect())
+    }
+
     /// Reads every blob: checks its hash, that every index stays inside its sub-mesh and that vertex
     /// data is finite. `from_bytes` does not do this because it touches the whole file.
     pub fn verify_contents(&self) -> Result<()> {
@@ -274,7 +307,7 @@ fn validate_manifest(m: &Manifest, blob_limit: u64) -> Result<()> {
             .map_err(|e| invalid(format!("object {i} ({}): {e}", object.name)))?;
     }
     if let Some(terrain) = &m.terrain {
-        validate_terrain(m, terrain, blob_len(terrain.height_map.blob, "terrain")?)
+        validate_terrain(m, terrain)
             .map_err(|e| invalid(format!("terrain ({}): {e}", terrain.name)))?;
     }
     if let Some(sky) = &m.sky {
@@ -293,25 +326,101 @@ fn validate_manifest(m: &Manifest, blob_limit: u64) -> Result<()> {
     Ok(())
 }
 
-fn validate_terrain(
-    m: &Manifest,
-    t: &super::Terrain,
-    height_bytes: u64,
-) -> std::result::Result<(), String> {
+/// Largest height map side, samples: a quadtree of 2^16 quads a side.
+const MAX_HEIGHT_MAP_SIDE: u32 = (1 << 16) + 1;
+
+fn validate_terrain(m: &Manifest, t: &super::Terrain) -> std::result::Result<(), String> {
+    let blob_len = |index: u32, what: &str| -> std::result::Result<u64, String> {
+        m.blobs
+            .get(index as usize)
+            .map(|b| b.length)
+            .ok_or_else(|| format!("{what}: blob {index} does not exist"))
+    };
     let h = &t.height_map;
-    if h.width < 2 || h.height < 2 || h.byte_len() != height_bytes {
+    let sides = 2..=MAX_HEIGHT_MAP_SIDE;
+    if !sides.contains(&h.width) || !sides.contains(&h.height) {
         return Err(format!(
-            "a {}x{} height map in a blob of {height_bytes} bytes (at least 2x2, 2 bytes a sample)",
+            "a {}x{} height map (each side 2 to {MAX_HEIGHT_MAP_SIDE} samples)",
             h.width, h.height
         ));
+    }
+    if !h.tile_size.is_power_of_two() || !(16..=1 << 16).contains(&h.tile_size) {
+        return Err(format!(
+            "tile size {} is not a power of two in [16, 65536]",
+            h.tile_size
+        ));
+    }
+    let (across, down) = h.tile_grid();
+    if h.tiles.len() as u64 != u64::from(across) * u64::from(down) {
+        return Err(format!(
+            "{} height tiles for a grid of {across}x{down}",
+            h.tiles.len()
+        ));
+    }
+    for (i, &blob) in h.tiles.iter().enumerate() {
+        let (origin, size) = h.tile_rect(i as u32);
+        let expected = u64::from(size[0]) * u64::from(size[1]) * 2;
+        let actual = blob_len(blob, &format!("height tile {i}"))?;
+        if actual != expected {
+            return Err(format!(
+                "height tile {i} ({}x{} samples at {}, {}) is a blob of {actual} bytes, expected {expected}",
+                size[0], size[1], origin[0], origin[1]
+            ));
+        }
+    }
+    let p = t.lod.patch_quads;
+    if !p.is_power_of_two() || !(2..=256).contains(&p) {
+        return Err(format!(
+            "LOD patch of {p} quads is not a power of two in [2, 256]"
+        ));
+    }
+    let grid = h.lod_grid(p);
+    if t.lod.levels.len() != grid.len() {
+        return Err(format!(
+            "{} LOD levels, expected {} for a {}x{} map in patches of {p} quads",
+            t.lod.levels.len(),
+            grid.len(),
+            h.width,
+            h.height
+        ));
+    }
+    for (l, (level, &(nodes_x, nodes_z))) in t.lod.levels.iter().zip(&grid).enumerate() {
+        if (level.nodes_x, level.nodes_z) != (nodes_x, nodes_z) {
+            return Err(format!(
+                "LOD level {l} has {}x{} nodes, expected {nodes_x}x{nodes_z}",
+                level.nodes_x, level.nodes_z
+            ));
+        }
+        let expected = u64::from(nodes_x) * u64::from(nodes_z) * super::LOD_NODE_BYTES;
+        let actual = blob_len(level.blob, &format!("LOD level {l}"))?;
+        if actual != expected {
+            return Err(format!(
+                "LOD level {l} is a blob of {actual} bytes, expected {expected} ({nodes_x}x{nodes_z} nodes)"
+            ));
+        }
+    }
+    let expected = h.normals_byte_len();
+    let actual = blob_len(t.normals, "normals")?;
+    if actual != expected {
+        return Err(format!(
+            "normals are a blob of {actual} bytes, expected {expected} (a full Rg8Snorm mip chain)"
+        ));
+    }
+    let positive = [t.spacing_m, t.height_scale_m];
+    if !positive.iter().all(|v| v.is_finite() && *v > 0.0) {
+        return Err(format!(
+            "spacing {} m and height scale {} m must be finite and > 0",
+            t.spacing_m, t.height_scale_m
+        ));
+    }
+    finite(&[t.height_offset_m], "height offset")?;
+    if !t.origin_m.iter().all(|v| v.is_finite()) {
+        return Err("origin is not finite".into());
     }
     if t.material as usize >= m.materials.len() {
         return Err(format!("material {} does not exist", t.material));
     }
-    match t.normal_map {
-        Some(n) if n as usize >= m.textures.len() => Err(format!("texture {n} does not exist")),
-        _ => Ok(()),
-    }
+    Ok(())
 }
 
 fn validate_sky(m: &Manifest, sky: &super::Sky) -> std::result::Result<(), String> {

@@ -31,6 +31,7 @@ fn sample_pack() -> Vec<u8> {
         texels.extend((0..length).map(|b| b as u8));
     }
     let texture_blob = writer.add_blob(&texels).unwrap();
+    let terrain = sample_terrain(&mut writer);
     let manifest = Manifest {
         generator: "test".into(),
         objects: vec![Object {
@@ -85,18 +86,7 @@ fn sample_pack() -> Vec<u8> {
             mips,
         }],
         cameras: vec![camera("sample")],
-        // Heights 2 x (vertex bytes / 4): the vertex blob doubles as 16-bit samples.
-        terrain: Some(Terrain {
-            name: "t".into(),
-            height_map: HeightMap {
-                width: 2,
-                height: (3 * std::mem::size_of::<Vertex>() / 4) as u32,
-                blob: vertex_blob,
-            },
-            normal_map: None,
-            material: 0,
-            grass: true,
-        }),
+        terrain: Some(terrain),
         sky: Some(Sky {
             name: "s".into(),
             skybox: None,
@@ -109,6 +99,50 @@ fn sample_pack() -> Vec<u8> {
     };
     writer.finish(manifest).unwrap();
     std::fs::read(&path).unwrap()
+}
+
+/// A 17x5 terrain in tiles of 16 samples (a 16x5 tile and a 1x5 one), one LOD level of one node, and
+/// its normals' mip chain (17x5, 8x2, 4x1, 2x1, 1x1); its blobs are added after the others.
+fn sample_terrain(writer: &mut PackWriter) -> Terrain {
+    let samples = |w: usize, h: usize| -> Vec<u8> {
+        (0..w * h)
+            .flat_map(|i| (i as u16 * 7).to_le_bytes())
+            .collect()
+    };
+    let tiles = vec![
+        writer.add_blob(&samples(16, 5)).unwrap(),
+        writer.add_blob(&samples(1, 5)).unwrap(),
+    ];
+    let node: Vec<u8> = [0.0f32, 0.6, 0.01, 0.0]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let lod_blob = writer.add_blob(&node).unwrap();
+    let normals = writer.add_blob(&[0u8; (85 + 16 + 4 + 2 + 1) * 2]).unwrap();
+    Terrain {
+        name: "t".into(),
+        height_map: HeightMap {
+            width: 17,
+            height: 5,
+            tile_size: 16,
+            tiles,
+        },
+        material: 0,
+        grass: true,
+        spacing_m: 2.0,
+        height_scale_m: 0.001,
+        height_offset_m: -1.0,
+        origin_m: [-16.0, -4.0],
+        lod: TerrainLod {
+            patch_quads: 16,
+            levels: vec![LodLevel {
+                nodes_x: 1,
+                nodes_z: 1,
+                blob: lod_blob,
+            }],
+        },
+        normals,
+    }
 }
 
 /// Rewrites the manifest of a valid pack (keeping a correct hash) to reach the semantic checks.
@@ -132,7 +166,7 @@ fn round_trip_keeps_manifest_and_blobs() {
     let pack = Pack::from_bytes(bytes.as_slice()).unwrap();
     pack.verify_contents().unwrap();
     let m = pack.manifest();
-    assert_eq!(m.blobs.len(), 3);
+    assert_eq!(m.blobs.len(), 3 + 4, "mesh, texture and terrain blobs");
     assert!(m.blobs.iter().all(|b| b.offset % BLOB_ALIGN == 0));
     let mesh = &m.meshes[0];
     assert_eq!(pack.indices_u32(mesh).unwrap(), vec![0, 1, 2, 0]);
@@ -144,6 +178,14 @@ fn round_trip_keeps_manifest_and_blobs() {
         &[0, 1, 2, 3, 4, 5, 6, 7]
     );
     assert!(pack.mip(&m.textures[0], 4).is_err());
+    let terrain = m.terrain.as_ref().unwrap();
+    let samples = pack.height_samples(terrain).unwrap();
+    // Sample (16, 2) is the third of the narrow tile; (3, 1) the 20th of the wide one.
+    assert_eq!((samples[2 * 17 + 16], samples[17 + 3]), (2 * 7, 19 * 7));
+    assert_eq!(
+        pack.lod_nodes(&terrain.lod.levels[0]).unwrap(),
+        [[0.0, 0.6, 0.01, 0.0]]
+    );
 }
 
 #[test]
@@ -215,6 +257,12 @@ fn random_byte_flips_never_panic() {
                 for texture in &pack.manifest().textures {
                     for level in 0..texture.mips.len() {
                         pack.mip(texture, level).unwrap();
+                    }
+                }
+                if let Some(terrain) = &pack.manifest().terrain {
+                    pack.height_samples(terrain).unwrap();
+                    for level in &terrain.lod.levels {
+                        pack.lod_nodes(level).unwrap();
                     }
                 }
             }
@@ -353,16 +401,84 @@ fn semantic_errors_name_the_problem() {
             "\"a\" is used twice",
         ),
         (
-            Box::new(|m| m.terrain.as_mut().unwrap().height_map.width = 3),
-            "a 3x",
+            Box::new(|m| m.terrain.as_mut().unwrap().height_map.width = 1),
+            "terrain (t): a 1x5 height map (each side 2 to 65537 samples)",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().height_map.width = 33),
+            "terrain (t): 2 height tiles for a grid of 3x1",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().height_map.tile_size = 24),
+            "tile size 24 is not a power of two in [16, 65536]",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().height_map.tiles.push(0)),
+            "3 height tiles for a grid of 2x1",
+        ),
+        (
+            Box::new(|m| {
+                let tile = m.terrain.as_ref().unwrap().height_map.tiles[1];
+                m.blobs[tile as usize].length -= 2;
+            }),
+            "height tile 1 (1x5 samples at 16, 0) is a blob of 8 bytes, expected 10",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().height_map.tiles[0] = 99),
+            "height tile 0: blob 99 does not exist",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().lod.patch_quads = 12),
+            "LOD patch of 12 quads is not a power of two in [2, 256]",
+        ),
+        (
+            Box::new(|m| {
+                let lod = &mut m.terrain.as_mut().unwrap().lod;
+                lod.levels.push(lod.levels[0].clone());
+            }),
+            "terrain (t): 2 LOD levels, expected 1 for a 17x5 map in patches of 16 quads",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().lod.patch_quads = 4),
+            "1 LOD levels, expected 3 for a 17x5 map in patches of 4 quads",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().lod.levels[0].nodes_x = 2),
+            "LOD level 0 has 2x1 nodes, expected 1x1",
+        ),
+        (
+            Box::new(|m| {
+                let blob = m.terrain.as_ref().unwrap().lod.levels[0].blob;
+                m.blobs[blob as usize].length = 32;
+            }),
+            "LOD level 0 is a blob of 32 bytes, expected 16 (1x1 nodes)",
+        ),
+        (
+            Box::new(|m| {
+                let blob = m.terrain.as_ref().unwrap().normals;
+                m.blobs[blob as usize].length -= 2;
+            }),
+            "normals are a blob of 214 bytes, expected 216",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().spacing_m = 0.0),
+            "spacing 0 m and height scale 0.001 m must be finite and > 0",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().height_scale_m = f32::NAN),
+            "height scale NaN m must be finite",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().height_offset_m = f32::INFINITY),
+            "height offset is not finite",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().origin_m[1] = f64::NAN),
+            "origin is not finite",
         ),
         (
             Box::new(|m| m.terrain.as_mut().unwrap().material = 5),
             "terrain (t): material 5 does not exist",
-        ),
-        (
-            Box::new(|m| m.terrain.as_mut().unwrap().normal_map = Some(9)),
-            "texture 9 does not exist",
         ),
         (
             Box::new(|m| m.sky.as_mut().unwrap().skybox = Some([4, 0, 0, 0, 0, 0])),

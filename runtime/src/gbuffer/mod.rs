@@ -1,4 +1,4 @@
-//! The G-buffer: every deferred sub-mesh writes its surface into four colour targets and a reversed-Z
+//! The G-buffer: every deferred sub-mesh (and the terrain) writes its surface into four colour targets and a reversed-Z
 //! depth buffer (cleared to 0 = infinitely far, compare `Greater`).
 //!
 //! | target | format | contents |
@@ -36,6 +36,8 @@ pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
 pub struct Targets {
     pub color: Vec<wgpu::TextureView>,
     pub depth: wgpu::TextureView,
+    /// The depth target itself (copyable, for tests and measurements).
+    pub depth_texture: wgpu::Texture,
 }
 
 impl Targets {
@@ -46,16 +48,19 @@ impl Targets {
                 label,
                 (width, height),
                 format,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::COPY_SRC,
             )
-            .create_view(&Default::default())
         };
+        let depth_texture = make("gbuffer.depth", DEPTH_FORMAT);
         Targets {
             color: COLOR_FORMATS
                 .iter()
-                .map(|&(label, format)| make(label, format))
+                .map(|&(label, format)| make(label, format).create_view(&Default::default()))
                 .collect(),
-            depth: make("gbuffer.depth", DEPTH_FORMAT),
+            depth: depth_texture.create_view(&Default::default()),
+            depth_texture,
         }
     }
 }
@@ -75,6 +80,17 @@ pub fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, scene: &GpuScene, draws: &[D
             draw.object..draw.object + 1,
         );
     }
+}
+
+/// Something beyond the pack's meshes that writes the G-buffer (the terrain, grass): it draws into the
+/// G-buffer pass, binding what it needs (`frame_group` is the frame's group 0).
+pub trait GBufferDraw {
+    fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        scene: &GpuScene,
+        frame_group: &wgpu::BindGroup,
+    );
 }
 
 pub struct GBuffer {
@@ -115,6 +131,7 @@ impl GBuffer {
         encoder: &mut wgpu::CommandEncoder,
         frame_group: &wgpu::BindGroup,
         scene: &GpuScene,
+        extra: &[&dyn GBufferDraw],
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = self
@@ -146,6 +163,9 @@ impl GBuffer {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame_group, &[]);
         draw_meshes(&mut pass, scene, &scene.deferred_draws);
+        for draw in extra {
+            draw.draw(&mut pass, scene, frame_group);
+        }
     }
 }
 
@@ -199,6 +219,52 @@ pub fn mesh_pipeline_with(
             entry_point: Some(fragment),
             compilation_options: Default::default(),
             targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// A pipeline into the G-buffer's targets whose vertex stage `vertex` builds its vertices from
+/// `vertex_index` / `instance_index` alone (no vertex buffers), drawn as `topology` with no culling.
+pub fn generated_pipeline(
+    device: &wgpu::Device,
+    program: &Program,
+    layouts: &[&wgpu::BindGroupLayout],
+    (vertex, fragment): (&str, &str),
+    topology: wgpu::PrimitiveTopology,
+) -> wgpu::RenderPipeline {
+    let module = program.module(device);
+    let layouts: Vec<Option<&wgpu::BindGroupLayout>> = layouts.iter().copied().map(Some).collect();
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(program.label),
+        bind_group_layouts: &layouts,
+        immediate_size: 0,
+    });
+    let targets: Vec<Option<wgpu::ColorTargetState>> = COLOR_FORMATS
+        .iter()
+        .map(|&(_, format)| Some(format.into()))
+        .collect();
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(program.label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some(vertex),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology,
+            ..mesh_primitive()
+        },
+        depth_stencil: Some(depth_state(true)),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some(fragment),
+            compilation_options: Default::default(),
+            targets: &targets,
         }),
         multiview_mask: None,
         cache: None,

@@ -228,30 +228,45 @@ pub fn sun_casts(scene: &GpuScene, has_sky: bool) -> bool {
     }
 }
 
-fn caster_pipeline(
+/// Something beyond the pack's meshes that casts into the sun's shadow maps (the terrain).
+pub trait SunCaster {
+    /// Draws into sun map layer `layer` (its pass begun, nothing bound).
+    fn draw_sun_layer(&self, pass: &mut wgpu::RenderPass<'_>, layer: usize);
+}
+
+/// What a shadow caster pipeline draws: its program's vertex entry (and vertex buffers) and, for
+/// alpha-masked casters, a fragment entry.
+pub struct CasterStages<'a> {
+    pub label: &'a str,
+    pub program: &'a Program,
+    pub layouts: &'a [&'a wgpu::BindGroupLayout],
+    pub vertex: &'a str,
+    pub buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    pub fragment: Option<&'a str>,
+}
+
+/// A depth-only pipeline into a shadow map layer, biased by `slope_bias` along the depth slope.
+pub fn caster_pipeline(
     device: &wgpu::Device,
-    layouts: [&wgpu::BindGroupLayout; 2],
+    stages: CasterStages<'_>,
     slope_bias: f32,
-    masked: bool,
 ) -> wgpu::RenderPipeline {
-    let program = Program::shadow_caster();
-    let module = program.module(device);
+    let module = stages.program.module(device);
+    let layouts: Vec<Option<&wgpu::BindGroupLayout>> =
+        stages.layouts.iter().copied().map(Some).collect();
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(program.label),
-        bind_group_layouts: &[Some(layouts[0]), Some(layouts[1])],
+        label: Some(stages.label),
+        bind_group_layouts: &layouts,
         immediate_size: 0,
     });
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(match masked {
-            true => "shadows.caster.masked",
-            false => "shadows.caster",
-        }),
+        label: Some(stages.label),
         layout: Some(&layout),
         vertex: wgpu::VertexState {
             module: &module,
-            entry_point: Some("vs_caster"),
+            entry_point: Some(stages.vertex),
             compilation_options: Default::default(),
-            buffers: &[Some(gbuffer::vertex_layout())],
+            buffers: stages.buffers,
         },
         primitive: gbuffer::mesh_primitive(),
         depth_stencil: Some(wgpu::DepthStencilState {
@@ -267,15 +282,36 @@ fn caster_pipeline(
             },
         }),
         multisample: Default::default(),
-        fragment: masked.then_some(wgpu::FragmentState {
+        fragment: stages.fragment.map(|entry| wgpu::FragmentState {
             module: &module,
-            entry_point: Some("fs_caster_masked"),
+            entry_point: Some(entry),
             compilation_options: Default::default(),
             targets: &[],
         }),
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// The pack's meshes into a shadow map layer (`masked`: with alpha-masked materials' holes).
+fn mesh_caster_pipeline(
+    device: &wgpu::Device,
+    layouts: [&wgpu::BindGroupLayout; 2],
+    slope_bias: f32,
+    masked: bool,
+) -> wgpu::RenderPipeline {
+    let stages = CasterStages {
+        label: match masked {
+            true => "shadows.caster.masked",
+            false => "shadows.caster",
+        },
+        program: &Program::shadow_caster(),
+        layouts: &layouts,
+        vertex: "vs_caster",
+        buffers: &[Some(gbuffer::vertex_layout())],
+        fragment: masked.then_some("fs_caster_masked"),
+    };
+    caster_pipeline(device, stages, slope_bias)
 }
 
 /// The taps of `settings`' counts: the sun's (filter xy, blocker zw) and the local lights' (in pairs).
@@ -414,8 +450,8 @@ impl Shadows {
             .clamp(0.0, 0.5)
             .tan();
         Some(Shadows {
-            opaque_pipeline: caster_pipeline(device, layouts, settings.slope_bias, false),
-            masked_pipeline: caster_pipeline(device, layouts, settings.slope_bias, true),
+            opaque_pipeline: mesh_caster_pipeline(device, layouts, settings.slope_bias, false),
+            masked_pipeline: mesh_caster_pipeline(device, layouts, settings.slope_bias, true),
             settings,
             uniform,
             layout,
@@ -605,10 +641,19 @@ impl Shadows {
     }
 
     /// Fills this frame's maps (as [`Shadows::prepare`] laid them out): each layer's casters.
+    /// The view uniform of each sun map layer (for other casters' groups).
+    pub fn sun_layer_views(&self) -> Vec<&wgpu::Buffer> {
+        self.sun
+            .iter()
+            .flat_map(|maps| maps.layers.iter().map(|l| &l.uniform))
+            .collect()
+    }
+
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         scene: &GpuScene,
+        sun_casters: &[&dyn SunCaster],
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let passes = &self.frame.passes;
@@ -657,6 +702,11 @@ impl Shadows {
                 let draws: Vec<Draw> = indices.iter().map(|&i| list[i].draw).collect();
                 pass.set_pipeline(pipeline);
                 gbuffer::draw_meshes(&mut pass, scene, &draws);
+            }
+            if p.sun {
+                for caster in sun_casters {
+                    caster.draw_sun_layer(&mut pass, p.layer);
+                }
             }
         }
     }

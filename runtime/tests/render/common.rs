@@ -174,3 +174,72 @@ pub fn pixel_ray(camera: &Camera, size: (u32, u32), x: u32, y: u32) -> glam::DVe
     let far = clip_from_world.inverse().project_point3(ndc.extend(0.5));
     far.normalize()
 }
+
+/// A terrain scene for tests: a height map (16-bit grey), its placement, and whether grass grows.
+pub struct TerrainScene<'a> {
+    pub heights: &'a image::ImageBuffer<image::Luma<u16>, Vec<u16>>,
+    /// Metres between samples.
+    pub spacing: f32,
+    /// Metres per 16-bit unit.
+    pub height_scale: f32,
+    pub grass: bool,
+    /// Whether the scene has a shadow-casting sun (travelling along (-0.4, -0.6, 0.5)) and a sky.
+    pub sun_and_sky: bool,
+}
+
+/// Bakes `scene` (see [`terrain_pack_file`]) and opens the pack.
+pub fn terrain_pack(dir: &Path, scene: &TerrainScene<'_>) -> Pack<memmap2::Mmap> {
+    Pack::open(&terrain_pack_file(dir, scene)).unwrap()
+}
+
+/// Bakes `scene` (the original's scene format: `scene.json`, `terrain.json`, `heightMap/heightMap.png`)
+/// in a fresh folder under `dir`; returns the pack's path.
+pub fn terrain_pack_file(dir: &Path, scene: &TerrainScene<'_>) -> PathBuf {
+    static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let root = dir.join(format!("terrain-{n}"));
+    std::fs::create_dir_all(root.join("heightMap")).unwrap();
+    scene
+        .heights
+        .save(root.join("heightMap/heightMap.png"))
+        .unwrap();
+    let terrain = serde_json::json!({
+        "name": "terrain",
+        "heightMap": "./heightMap/",
+        "material": {},
+        "shader": "pbr",
+        "grass": if scene.grass { "true" } else { "false" },
+        "sampleSpacing": scene.spacing,
+        "heightScale": scene.height_scale,
+    });
+    std::fs::write(root.join("terrain.json"), terrain.to_string()).unwrap();
+    let mut top = serde_json::json!({"objects": {}, "terrain": "./terrain.json"});
+    if scene.sun_and_sky {
+        let sun = serde_json::json!({"name": "Sun", "components": {
+            "Transform": {"position": [0, 10, 0], "rotation": [0, 0, 0], "scale": [1, 1, 1]},
+            "DirectionLight": {"color": [1, 1, 1], "direction": [-0.4, -0.6, 0.5], "castShadows": true}
+        }, "isDeferred": false});
+        std::fs::write(root.join("sun.json"), sun.to_string()).unwrap();
+        std::fs::write(root.join("sky.json"), r#"{"name":"sky"}"#).unwrap();
+        top["objects"]["Sun"] = "./sun.json".into();
+        top["sky"] = "./sky.json".into();
+    }
+    std::fs::write(root.join("scene.json"), top.to_string()).unwrap();
+    let out = root.join("terrain.pack");
+    let options = bake::BakeOptions {
+        quality: bake::Quality::Fast,
+        ..Default::default()
+    };
+    bake::bake(&root.join("scene.json"), &out, &options).unwrap();
+    out
+}
+
+/// The Puget Sound height map of the shared test data (1025 x 1025; 0.1 m a unit, 160 m apart).
+pub fn puget_sound() -> image::ImageBuffer<image::Luma<u16>, Vec<u16>> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(
+        "../../shared/testdata/terrain/Tutorials/Tutorial08_Tessellation/assets/ps_height_1k.png",
+    );
+    image::open(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .into_luma16()
+}

@@ -8,3 +8,4 @@ mod golden;
 mod shadows;
 mod sky;
 mod stress;
+mod terrain;

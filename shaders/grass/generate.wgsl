@@ -1,0 +1,88 @@
+// Blades near the camera, generated every frame: one thread a cell of a camera-centred grid (cells fixed
+// in the world, so a blade stays where it grew as the camera moves). A cell keeps its blade with a
+// probability falling with distance past `blade.z` (blades there widen to cover as much ground), not on
+// sand, rock, snow or under water, and only inside the frustum; kept blades are appended to the blade
+// buffer and counted into the indirect draw.
+
+struct GrassDraw {
+    vertex_count: u32,
+    instance_count: atomic<u32>,
+    first_vertex: u32,
+    first_instance: u32,
+}
+
+/// Terrain height (metres, world) at camera-relative x and z, on the full-resolution surface.
+fn terrain_height(xz: vec2<f32>) -> f32 {
+    let s = vec2<f32>(terrain.camera_cell.xy) + (xz + terrain.camera_offset.xy) / terrain.scale.x;
+    let last = vec2<f32>(terrain.camera_cell.zw);
+    let p = clamp(s, vec2<f32>(0.0), last);
+    let base = vec2<u32>(min(floor(p), max(last - 1.0, vec2<f32>(0.0))));
+    let f = p - vec2<f32>(base);
+    let top = vec2<u32>(last);
+    let a = height_metres(textureLoad(terrain_heights, base, 0).x);
+    let b = height_metres(textureLoad(terrain_heights, min(base + vec2<u32>(1u, 0u), top), 0).x);
+    let c = height_metres(textureLoad(terrain_heights, min(base + vec2<u32>(0u, 1u), top), 0).x);
+    let d = height_metres(textureLoad(terrain_heights, min(base + vec2<u32>(1u, 1u), top), 0).x);
+    // The quads' split, as the terrain is drawn (see terrain/patch.wgsl).
+    if f.x >= f.y {
+        return a + f.x * (b - a) + f.y * (d - b);
+    }
+    return a + f.y * (c - a) + f.x * (d - c);
+}
+
+/// Whether the terrain at camera-relative `xz` (world height `height`) grows grass.
+fn grows(xz: vec2<f32>, height: f32) -> bool {
+    let s = vec2<f32>(terrain.camera_cell.xy) + (xz + terrain.camera_offset.xy) / terrain.scale.x;
+    let texel = vec2<i32>(clamp(round(s), vec2<f32>(0.0), vec2<f32>(terrain.camera_cell.zw)));
+    let n = textureLoad(terrain_normals, texel, 0).xy;
+    let up = sqrt(max(1.0 - dot(n, n), 0.0));
+    let m = terrain.material;
+    return height > m.x + 1.0 && height < m.y - 40.0 && up > m.z + 0.1;
+}
+
+@compute @workgroup_size(8, 8)
+fn grass_generate(@builtin(global_invocation_id) id: vec3<u32>) {
+    let side = u32(grass.first_cell.z);
+    if id.x >= side || id.y >= side {
+        return;
+    }
+    let cell = grass.first_cell.xy + vec2<i32>(id.xy);
+    let jitter = vec2<f32>(hash(cell.x, cell.y, 1u), hash(cell.x, cell.y, 2u));
+    let xz = grass.grid.xy + (vec2<f32>(id.xy) + jitter) * grass.grid.z;
+    let distance = length(xz);
+    let radius = grass.grid.w;
+    if distance >= radius {
+        return;
+    }
+    // Density: all cells within `blade.z`, then falling as 1 / d^2 (a constant count per screen area).
+    let full = grass.blade.z;
+    let keep = min(1.0, (full * full) / max(distance * distance, 1e-6));
+    if hash(cell.x, cell.y, 3u) >= keep {
+        return;
+    }
+    let height = terrain_height(xz);
+    if !grows(xz, height) {
+        return;
+    }
+    // Blades shrink to nothing at the radius, so the edge of the grass never pops.
+    let fade = 1.0 - smoothstep(0.7 * radius, radius, distance);
+    let blade_height = grass.blade.x * (0.6 + 0.8 * hash(cell.x, cell.y, 4u)) * fade;
+    let root = vec3<f32>(xz.x, height - terrain.camera_offset.z, xz.y);
+    let centre = root + vec3<f32>(0.0, 0.5 * blade_height, 0.0);
+    var box: Box;
+    box.lo = centre - vec3<f32>(blade_height);
+    box.hi = centre + vec3<f32>(blade_height);
+    if outside_frustum(box) || blade_height <= 0.0 {
+        return;
+    }
+    let slot = atomicAdd(&grass_draw.instance_count, 1u);
+    if slot >= u32(grass.first_cell.w) {
+        atomicSub(&grass_draw.instance_count, 1u);
+        return;
+    }
+    var blade: Blade;
+    blade.root = vec4<f32>(root, 6.2831853 * hash(cell.x, cell.y, 5u));
+    let width = grass.blade.y * inverseSqrt(keep);
+    blade.shape = vec4<f32>(blade_height, width, 0.15 + 0.35 * hash(cell.x, cell.y, 6u), hash(cell.x, cell.y, 7u));
+    blades_out[slot] = blade;
+}
