@@ -201,8 +201,9 @@ pub struct Grass {
     pub blade: [f32; 4],
     pub wind: [f32; 4],
     pub shading: [f32; 4],
+    pub exclusions: [u32; 4],
 }
-const _: () = assert!(std::mem::size_of::<Grass>() == 80);
+const _: () = assert!(std::mem::size_of::<Grass>() == 96);
 
 /// One grass blade in the blade buffer (`shaders/grass/common.wgsl`).
 pub const BLADE_BYTES: u64 = 32;
@@ -352,6 +353,7 @@ mod tests {
                     offset_of!(Grass, blade),
                     offset_of!(Grass, wind),
                     offset_of!(Grass, shading),
+                    offset_of!(Grass, exclusions),
                 ],
             ),
             ("Blade", BLADE_BYTES as usize, vec![0, 16]),

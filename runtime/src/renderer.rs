@@ -179,7 +179,7 @@ impl Renderer {
         }
         let grass = match (&terrain, &pack.manifest().terrain) {
             (Some(terrain), Some(t)) if t.grass && settings.grass.enabled => {
-                Some(Grass::new(device, terrain, &frame_layout, &settings.grass))
+                Some(Grass::new(gpu, terrain, &scene, &frame_layout, &settings.grass))
             }
             _ => None,
         };

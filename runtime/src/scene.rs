@@ -424,6 +424,22 @@ impl GpuScene {
         Ok(scene)
     }
 
+    /// World-space bounds (lowest and highest corner, metres) of `draw`'s sub-mesh as placed.
+    pub fn world_bounds(&self, draw: &Draw) -> (glam::DVec3, glam::DVec3) {
+        let sub = &self.meshes[draw.mesh as usize].submeshes[draw.submesh as usize];
+        let world = self.objects[draw.object as usize];
+        corners(
+            glam::Vec3::from(sub.aabb_min).as_dvec3(),
+            glam::Vec3::from(sub.aabb_max).as_dvec3(),
+        )
+        .iter()
+        .map(|&c| world.transform_point3(c))
+        .fold(
+            (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY),
+            |(lo, hi), p| (lo.min(p), hi.max(p)),
+        )
+    }
+
     /// Per-object data relative to `camera` (metres): translation subtracted in f64, then narrowed.
     pub fn object_data(&self, camera: DVec3) -> Vec<frame_data::Object> {
         self.objects
@@ -494,4 +510,15 @@ impl GpuScene {
             })
             .sum()
     }
+}
+
+/// The eight corners of box `[lo, hi]`.
+pub fn corners(lo: glam::DVec3, hi: glam::DVec3) -> [glam::DVec3; 8] {
+    std::array::from_fn(|k| {
+        glam::DVec3::new(
+            if k & 1 == 0 { lo.x } else { hi.x },
+            if k & 2 == 0 { lo.y } else { hi.y },
+            if k & 4 == 0 { lo.z } else { hi.z },
+        )
+    })
 }

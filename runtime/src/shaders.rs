@@ -297,6 +297,7 @@ pub const GRASS_GENERATE: GroupLayout = GroupLayout {
         binding("terrain_normals", Resource::Texture),
         binding("blades_out", Resource::StorageReadWrite("array<Blade>")),
         binding("grass_draw", Resource::StorageReadWrite("GrassDraw")),
+        binding("grass_exclusions", Resource::Storage("array<vec4<f32>>")),
     ],
 };
 /// What the blades' draw reads after the frame group.

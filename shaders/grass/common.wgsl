@@ -17,6 +17,8 @@ struct Grass {
     /// Translucency of a blade (x, 0 .. 1: the share of light from behind it that passes through);
     /// unused (yzw).
     shading: vec4<f32>,
+    /// Footprints in `grass_exclusions` (x), where nothing grows; unused (yzw).
+    exclusions: vec4<u32>,
 }
 
 /// One blade: its root, camera-relative metres (xyz), and the direction it faces, radians (w); height

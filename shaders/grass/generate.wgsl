@@ -1,7 +1,7 @@
 // Blades near the camera, generated every frame: one thread a cell of a camera-centred grid (cells fixed
 // in the world, so a blade stays where it grew as the camera moves). A cell keeps its blade with a
 // probability falling with distance past `blade.z` (blades there widen to cover as much ground), not on
-// sand, rock, snow or under water, and only inside the frustum; kept blades are appended to the blade
+// sand, rock, snow or under water, nor under the scene's objects, and only inside the frustum; kept blades are appended to the blade
 // buffer and counted into the indirect draw.
 
 struct GrassDraw {
@@ -30,6 +30,18 @@ fn terrain_height(xz: vec2<f32>) -> f32 {
     return a + f.y * (c - a) + f.x * (d - c);
 }
 
+/// Whether a footprint of the scene's objects covers world `world_xz` (metres from the terrain's first
+/// sample): no grass grows under buildings and through floors.
+fn excluded(world_xz: vec2<f32>) -> bool {
+    for (var k = 0u; k < grass.exclusions.x; k += 1u) {
+        let r = grass_exclusions[k];
+        if all(world_xz >= r.xy) && all(world_xz <= r.zw) {
+            return true;
+        }
+    }
+    return false;
+}
+
 /// Whether the terrain at camera-relative `xz` (world height `height`) grows grass.
 fn grows(xz: vec2<f32>, height: f32) -> bool {
     let s = vec2<f32>(terrain.camera_cell.xy) + (xz + terrain.camera_offset.xy) / terrain.scale.x;
@@ -37,7 +49,7 @@ fn grows(xz: vec2<f32>, height: f32) -> bool {
     let n = textureLoad(terrain_normals, texel, 0).xy;
     let up = sqrt(max(1.0 - dot(n, n), 0.0));
     let m = terrain.material;
-    return height > m.x + 1.0 && height < m.y - 40.0 && up > m.z + 0.1;
+    return height > m.x && height < m.y - 40.0 && up > m.z + 0.1;
 }
 
 @compute @workgroup_size(8, 8)
@@ -61,7 +73,8 @@ fn grass_generate(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let height = terrain_height(xz);
-    if !grows(xz, height) {
+    let world_xz = (vec2<f32>(cell) + jitter) * grass.grid.z;
+    if !grows(xz, height) || excluded(world_xz) {
         return;
     }
     // Blades shrink to nothing at the radius, so the edge of the grass never pops.

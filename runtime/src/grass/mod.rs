@@ -71,17 +71,21 @@ pub struct Grass {
     draw_group: wgpu::BindGroup,
     /// Cells along the grid's side.
     side: u32,
+    /// Footprints where no grass grows.
+    exclusion_count: u32,
     /// Bytes of buffers grass holds.
     pub gpu_bytes: u64,
 }
 
 impl Grass {
     pub fn new(
-        device: &wgpu::Device,
+        gpu: &Gpu,
         terrain: &Terrain,
+        scene: &GpuScene,
         frame_layout: &wgpu::BindGroupLayout,
         settings: &GrassSettings,
     ) -> Self {
+        let device = &gpu.device;
         let settings = GrassSettings {
             cell_m: settings.cell_m.max(0.01),
             radius_m: settings.radius_m.clamp(0.0, 2000.0),
@@ -114,6 +118,15 @@ impl Grass {
                 | wgpu::BufferUsages::COPY_DST
                 | wgpu::BufferUsages::COPY_SRC,
         );
+        let footprints = exclusions(scene, &terrain.placement);
+        let exclusion_buffer = terrain::buffer(
+            device,
+            "grass.exclusions",
+            (footprints.len() * 16) as u64,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        );
+        gpu.queue
+            .write_buffer(&exclusion_buffer, 0, bytemuck::cast_slice(&footprints));
         let program = Program::grass_generate();
         let (generate, generate_group) = program.compute_stage(
             device,
@@ -125,6 +138,7 @@ impl Grass {
                 wgpu::BindingResource::TextureView(&terrain.normals_view),
                 blades.as_entire_binding(),
                 draw_args.as_entire_binding(),
+                exclusion_buffer.as_entire_binding(),
             ],
         );
         let draw_layout = shaders::GRASS_DRAW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
@@ -152,7 +166,8 @@ impl Grass {
             generate_group,
             draw_group,
             side,
-            gpu_bytes: blade_bytes + 16 + 80,
+            exclusion_count: footprints.len() as u32,
+            gpu_bytes: blade_bytes + (footprints.len() * 16) as u64 + 16 + 96,
         }
     }
 
@@ -193,6 +208,7 @@ impl Grass {
             ],
             wind: [-yaw.sin(), -yaw.cos(), s.wind_strength, s.gust_speed],
             shading: [s.translucency, 0.0, 0.0, 0.0],
+            exclusions: [self.exclusion_count, 0, 0, 0],
         }
     }
 
@@ -241,4 +257,25 @@ impl GBufferDraw for Grass {
         pass.set_bind_group(1, &self.draw_group, &[]);
         pass.draw_indirect(&self.draw_args, 0);
     }
+}
+
+/// The objects' footprints (world x and z bounds of every drawn sub-mesh, widened by 10 cm) as
+/// `[min x, min z, max x, max z]` in metres from the terrain's first sample.
+fn exclusions(scene: &GpuScene, placement: &terrain::Placement) -> Vec<[f32; 4]> {
+    const MARGIN: f64 = 0.1;
+    let (ox, oz) = placement.origin_m;
+    scene
+        .deferred_draws
+        .iter()
+        .chain(&scene.forward_draws)
+        .map(|draw| {
+            let (lo, hi) = scene.world_bounds(draw);
+            [
+                (lo.x - ox - MARGIN) as f32,
+                (lo.z - oz - MARGIN) as f32,
+                (hi.x - ox + MARGIN) as f32,
+                (hi.z - oz + MARGIN) as f32,
+            ]
+        })
+        .collect()
 }

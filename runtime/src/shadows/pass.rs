@@ -147,31 +147,9 @@ struct Caster {
     hi: glam::DVec3,
 }
 
-/// The eight corners of box `[lo, hi]`.
-fn corners(lo: glam::DVec3, hi: glam::DVec3) -> [glam::DVec3; 8] {
-    std::array::from_fn(|k| {
-        glam::DVec3::new(
-            if k & 1 == 0 { lo.x } else { hi.x },
-            if k & 2 == 0 { lo.y } else { hi.y },
-            if k & 4 == 0 { lo.z } else { hi.z },
-        )
-    })
-}
-
 impl Caster {
     fn new(draw: Draw, scene: &GpuScene) -> Self {
-        let sub = &scene.meshes[draw.mesh as usize].submeshes[draw.submesh as usize];
-        let world = scene.objects[draw.object as usize];
-        let (lo, hi) = corners(
-            glam::Vec3::from(sub.aabb_min).as_dvec3(),
-            glam::Vec3::from(sub.aabb_max).as_dvec3(),
-        )
-        .iter()
-        .map(|&c| world.transform_point3(c))
-        .fold(
-            (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY),
-            |(lo, hi), p| (lo.min(p), hi.max(p)),
-        );
+        let (lo, hi) = scene.world_bounds(&draw);
         Caster { draw, lo, hi }
     }
 
@@ -180,7 +158,7 @@ impl Caster {
     /// [-w, w], depth in [0, w]; reversed depth keeps everything beyond a perspective's near plane).
     fn visible(&self, clip_from_world: &glam::DMat4, camera: glam::DVec3) -> bool {
         let corners =
-            corners(self.lo, self.hi).map(|p| *clip_from_world * (p - camera).extend(1.0));
+            crate::scene::corners(self.lo, self.hi).map(|p| *clip_from_world * (p - camera).extend(1.0));
         // Depth below 0 is past an orthographic view's far side; a perspective view (reversed, infinite
         // far plane) has depth above 0 everywhere in front of it.
         let planes: [fn(&glam::DVec4) -> bool; 6] = [

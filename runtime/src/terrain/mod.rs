@@ -34,7 +34,7 @@ pub struct TerrainSettings {
     pub pixel_error: f32,
     /// Nodes each of the two selection lists holds; a full list stops splitting (never a hole).
     pub list_capacity: u32,
-    /// Sand up to this height above y = 0, metres.
+    /// Sand up to this height, metres: the shore (the demo's sea lies below -1 m, its house at 0 m).
     pub sand_top_m: f32,
     /// Snow from this height, metres (on slopes gentler than `rock_normal_y`).
     pub snow_line_m: f32,
@@ -49,7 +49,7 @@ impl Default for TerrainSettings {
         TerrainSettings {
             pixel_error: 1.0,
             list_capacity: 4096,
-            sand_top_m: 1.5,
+            sand_top_m: -1.0,
             snow_line_m: 2500.0,
             rock_normal_y: 0.7,
             tile_m: 4.0,

@@ -290,3 +290,47 @@ fn degenerate_and_stiff_maps_render_finite() {
         }
     }
 }
+
+/// A terrain brings its passes; grass only where the terrain grows it (and the settings allow), with
+/// blades generated near the camera; a pack without a terrain has neither (`features.rs`).
+#[test]
+fn terrain_and_grass_resources_follow_the_pack() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let meadow = image::ImageBuffer::from_fn(129, 129, |x, y| {
+        image::Luma([10_000 + ((x * 7 + y * 3) % 50) as u16])
+    });
+    let camera = Camera::parse("0,102,0,0,-20").unwrap();
+    for grass in [false, true] {
+        let pack = common::terrain_pack(
+            dir.path(),
+            &TerrainScene {
+                heights: &meadow,
+                spacing: 1.0,
+                height_scale: 0.01,
+                grass,
+                sun_and_sky: false,
+            },
+        );
+        for enabled in [true, false] {
+            let mut settings = settings(TerrainSettings::default());
+            settings.grass.enabled = enabled;
+            let mut renderer =
+                Renderer::new(gpu, &pack, settings, headless::OUTPUT_FORMAT, SIZE).unwrap();
+            let features = renderer.features();
+            assert!(features.contains(&"terrain"), "{features:?}");
+            assert_eq!(
+                features.contains(&"grass"),
+                grass && enabled,
+                "grass {grass}, enabled {enabled}: {features:?}"
+            );
+            let frame = headless::render(gpu, &mut renderer, &camera, 1);
+            assert_eq!(frame.first_non_finite(), None);
+            if let Some(grass) = &renderer.grass {
+                let blades = grass.read_blade_count(gpu);
+                assert!(blades > 1000, "only {blades} blades near the camera");
+                assert!(blades <= grass.settings().max_blades);
+            }
+        }
+    }
+}
