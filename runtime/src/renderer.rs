@@ -178,9 +178,13 @@ impl Renderer {
             terrain.attach_sun_shadows(device, &views, shadows.settings().slope_bias);
         }
         let grass = match (&terrain, &pack.manifest().terrain) {
-            (Some(terrain), Some(t)) if t.grass && settings.grass.enabled => {
-                Some(Grass::new(gpu, terrain, &scene, &frame_layout, &settings.grass))
-            }
+            (Some(terrain), Some(t)) if t.grass && settings.grass.enabled => Some(Grass::new(
+                gpu,
+                terrain,
+                &scene,
+                &frame_layout,
+                &settings.grass,
+            )),
             _ => None,
         };
         let gbuffer = GBuffer::new(device, &frame_layout, &scene, size);

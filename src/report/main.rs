@@ -12,6 +12,7 @@
 mod output;
 mod shadows;
 mod sky;
+mod terrain;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -31,7 +32,7 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long)]
     out: PathBuf,
-    /// Measure only these techniques (`sky`, `shadows`), e.g. while working on one.
+    /// Measure only these techniques (`sky`, `shadows`, `terrain`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
 }
@@ -57,9 +58,9 @@ fn main() -> Result<()> {
     if let Some(unknown) = args
         .only
         .iter()
-        .find(|o| !["sky", "shadows"].contains(&o.as_str()))
+        .find(|o| !["sky", "shadows", "terrain"].contains(&o.as_str()))
     {
-        anyhow::bail!("--only {unknown}: no such technique (sky, shadows)");
+        anyhow::bail!("--only {unknown}: no such technique (sky, shadows, terrain)");
     }
     let wanted = |technique: &str| args.only.is_empty() || args.only.iter().any(|o| o == technique);
     let start = Instant::now();
@@ -78,6 +79,9 @@ fn main() -> Result<()> {
     }
     if wanted("shadows") {
         sections.push(shadows::measure(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("terrain") {
+        sections.push(terrain::measure(&gpu, &scratch, args.quick)?);
     }
     std::fs::remove_dir_all(&scratch).with_context(|| format!("removing {}", scratch.display()))?;
     // A CPU rasteriser's timestamps do not bracket the work (lavapipe reports 7.5 ms for a sky-view

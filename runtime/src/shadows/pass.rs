@@ -157,8 +157,8 @@ impl Caster {
     /// camera at `camera`): false when all eight corners are outside one of its planes (x and y in
     /// [-w, w], depth in [0, w]; reversed depth keeps everything beyond a perspective's near plane).
     fn visible(&self, clip_from_world: &glam::DMat4, camera: glam::DVec3) -> bool {
-        let corners =
-            crate::scene::corners(self.lo, self.hi).map(|p| *clip_from_world * (p - camera).extend(1.0));
+        let corners = crate::scene::corners(self.lo, self.hi)
+            .map(|p| *clip_from_world * (p - camera).extend(1.0));
         // Depth below 0 is past an orthographic view's far side; a perspective view (reversed, infinite
         // far plane) has depth above 0 everywhere in front of it.
         let planes: [fn(&glam::DVec4) -> bool; 6] = [

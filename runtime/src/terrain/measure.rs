@@ -47,6 +47,33 @@ impl Reference<'_> {
         }
     }
 
+    /// The highest point of the surface within `radius` metres (a square) of world (`x`, `z`), on a
+    /// 41 x 41 grid of probes.
+    pub fn highest_near(&self, (x, z): (f64, f64), radius: f64) -> f64 {
+        let mut top = f64::MIN;
+        for k in 0..=40 {
+            for l in 0..=40 {
+                let (dx, dz) = (
+                    (f64::from(k) / 20.0 - 1.0) * radius,
+                    (f64::from(l) / 20.0 - 1.0) * radius,
+                );
+                top = top.max(self.height(x + dx, z + dz));
+            }
+        }
+        top
+    }
+
+    /// A camera `above` metres over the highest point within 3 km of (`x`, `z`), looking along `yaw`
+    /// and `pitch` (degrees).
+    pub fn camera_over(&self, at: (f64, f64), above: f64, yaw: f32, pitch: f32) -> Camera {
+        Camera {
+            position: glam::DVec3::new(at.0, self.highest_near(at, 3000.0) + above, at.1),
+            yaw,
+            pitch,
+            ..Camera::default()
+        }
+    }
+
     /// World x and z extents (lowest, highest) of the map.
     pub fn extent(&self) -> ([f64; 2], [f64; 2]) {
         let p = self.placement;

@@ -36,9 +36,16 @@ pub const VIEWS: [(&str, &str); 5] = [
 /// exposure change, EV (the night needs 18.5 EV more than the day).
 pub const SKY_VIEWS: [(&str, &str, [f32; 2], f32); 4] = [
     ("sky_noon", "-1,2.2,7,10,-5", [65.0, 200.0], 0.0),
-    ("sky_sunset", "0,1.7,5,180,6", [1.5, 180.0], 0.0),
+    ("sky_sunset", "0,400,0,160,3", [1.5, 160.0], 0.0),
     ("sky_night_stars", "0,1.7,5,180,25", [-18.0, 180.0], -18.5),
     ("sky_from_100km", "0,100000,0,0,-25", [30.0, 90.0], 0.0),
+];
+
+/// Terrain views, as the sky views: the meadow beside the house close up (grass), and the hills from
+/// 400 m under a low sun (their shadows on each other, LOD into the distance).
+pub const TERRAIN_VIEWS: [(&str, &str, [f32; 2], f32); 2] = [
+    ("terrain_grass_close", "6,0.9,12,150,-6", [35.0, 200.0], 0.0),
+    ("terrain_wide_shadows", "0,400,0,0,-15", [15.0, 120.0], 0.0),
 ];
 
 /// Shadow views: as the sky views, with a shadow debug view. The sun low over the objects (cascades
@@ -110,15 +117,15 @@ fn demo_views_match_their_references() {
     let views = VIEWS
         .iter()
         .map(|&(name, camera)| (name, camera, None, 0.0, ShadowDebug::Off));
-    let sky_views = SKY_VIEWS
-        .iter()
-        .map(|&(name, camera, [elevation_deg, azimuth_deg], ev)| {
+    let sky_views = SKY_VIEWS.iter().chain(&TERRAIN_VIEWS).map(
+        |&(name, camera, [elevation_deg, azimuth_deg], ev)| {
             let sun = formats::time_of_day::SunAngles {
                 elevation_deg,
                 azimuth_deg,
             };
             (name, camera, Some(sun), ev, ShadowDebug::Off)
-        });
+        },
+    );
     let shadow_views =
         SHADOW_VIEWS
             .iter()

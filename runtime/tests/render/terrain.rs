@@ -1,7 +1,6 @@
 //! The terrain: no cracks from any view (LOD boundaries seen at grazing angles, far from the origin), the
 //! LOD's screen-space error within its threshold, and extreme settings and maps that stay finite.
 
-use glam::DVec3;
 use runtime::terrain::measure::{self, Reference};
 use runtime::terrain::{Placement, TerrainSettings};
 use runtime::{Camera, RenderSettings, Renderer, headless};
@@ -89,33 +88,6 @@ fn settings(terrain: TerrainSettings) -> RenderSettings {
     }
 }
 
-/// A camera `above` metres over the highest sample within `radius` metres of (x, z).
-fn camera_over(
-    reference: &Reference<'_>,
-    (x, z): (f64, f64),
-    above: f64,
-    yaw: f32,
-    pitch: f32,
-) -> Camera {
-    let radius = 3000.0;
-    let mut top = f64::MIN;
-    for k in 0..=40 {
-        for l in 0..=40 {
-            let (dx, dz) = (
-                (f64::from(k) / 20.0 - 1.0) * radius,
-                (f64::from(l) / 20.0 - 1.0) * radius,
-            );
-            top = top.max(reference.height(x + dx, z + dz));
-        }
-    }
-    Camera {
-        position: DVec3::new(x, top + above, z),
-        yaw,
-        pitch,
-        ..Camera::default()
-    }
-}
-
 #[test]
 fn no_cracks_from_grazing_high_and_distant_views() {
     let Some(gpu) = common::gpu() else { return };
@@ -160,7 +132,7 @@ fn no_cracks_from_grazing_high_and_distant_views() {
         ),
     ];
     for (name, at, above, yaw, pitch) in views {
-        let camera = camera_over(&reference, at, above, yaw, pitch);
+        let camera = reference.camera_over(at, above, yaw, pitch);
         let (depth, renderer) = depth_of(gpu, &pack, settings(TerrainSettings::default()), &camera);
         let (holes, checked) = holes(&depth, &camera, &reference, lowest);
         let counts = renderer.terrain.as_ref().unwrap().read_counts(gpu);
@@ -186,7 +158,7 @@ fn screen_error_stays_within_the_threshold() {
         samples: &samples,
     };
     for threshold in [1.0, 4.0] {
-        let camera = camera_over(&reference, (30_000.0, -20_000.0), 300.0, 200.0, -10.0);
+        let camera = reference.camera_over((30_000.0, -20_000.0), 300.0, 200.0, -10.0);
         let terrain = TerrainSettings {
             pixel_error: threshold,
             ..TerrainSettings::default()
@@ -216,7 +188,7 @@ fn overflowing_lists_and_extreme_thresholds_leave_no_hole() {
         placement: &placement,
         samples: &samples,
     };
-    let camera = camera_over(&reference, (0.0, 0.0), 40.0, 30.0, -5.0);
+    let camera = reference.camera_over((0.0, 0.0), 40.0, 30.0, -5.0);
     for (name, pixel_error, list_capacity) in [
         ("lists overflow", 0.01, 64),
         ("root alone", 1e9, 4096),
