@@ -59,10 +59,10 @@ pub fn write(
         md.push_str(&format!("\n## {}\n\n{}\n\n", section.title, section.intro));
         md.push_str("| setting | error | metric | GPU ms | wall ms |\n|---|---|---|---|---|\n");
         for row in &section.rows {
+            let (error, unit) = shown_error(row);
             md.push_str(&format!(
-                "| {} | {:.2}% | {} | {} | {:.2} |\n",
+                "| {} | {error:.2}{unit} | {} | {} | {:.2} |\n",
                 row.setting,
-                100.0 * row.error,
                 row.metric,
                 row.gpu_ms.map_or("-".into(), |ms| format!("{ms:.3}")),
                 row.cpu_ms
@@ -89,7 +89,7 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
     let points: Vec<(f64, f64, &str)> = section
         .rows
         .iter()
-        .map(|r| (time(r), 100.0 * r.error, r.setting.as_str()))
+        .map(|r| (time(r), shown_error(r).0, r.setting.as_str()))
         .filter(|(t, e, _)| t.is_finite() && e.is_finite())
         .collect();
     let x_max = points.iter().map(|p| p.0).fold(0.0, f64::max) * 1.15 + 1e-6;
@@ -120,7 +120,10 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
             } else {
                 "GPU time per frame (ms)"
             })
-            .y_desc("error (%)");
+            .y_desc(match section.rows.first().map(|r| shown_error(r).1) {
+                Some(" px") => "error (px)",
+                _ => "error (%)",
+            });
         } else {
             mesh.disable_x_axis().disable_y_axis();
         }
@@ -166,4 +169,13 @@ fn register_font() -> bool {
         plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes)
             .is_ok()
     })
+}
+
+/// A row's error as the tables and plots show it: pixels for `*_px` metrics, else a percentage of the
+/// relative error.
+fn shown_error(row: &Row) -> (f64, &'static str) {
+    match row.metric.ends_with("_px") {
+        true => (row.error, " px"),
+        false => (100.0 * row.error, "%"),
+    }
 }
