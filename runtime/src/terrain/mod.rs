@@ -746,3 +746,62 @@ fn upload_normals<B: AsRef<[u8]>>(
     }
     Ok(texture)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn patch_triangles_split_every_quad_along_its_main_diagonal() {
+        let indices = patch_indices(4);
+        assert_eq!(indices.len(), 4 * 4 * 6);
+        assert!(indices.iter().all(|&v| v < 25));
+        // The first quad: corners 0, 1, 5, 6; both triangles share the (0, 0)-(1, 1) diagonal.
+        assert_eq!(&indices[..6], &[0, 1, 6, 0, 6, 5]);
+    }
+
+    #[test]
+    fn frustum_planes_keep_what_is_ahead_and_drop_what_is_behind() {
+        let camera = Camera::default();
+        let clip_from_world = camera.clip_from_world(16.0 / 9.0);
+        let planes = frustum_planes(&clip_from_world);
+        let inside = |p: glam::Vec3| {
+            planes
+                .iter()
+                .all(|q| glam::Vec3::from_slice(&q[..3]).dot(p) + q[3] >= 0.0)
+        };
+        let ahead = camera.forward() * 100.0;
+        assert!(inside(ahead));
+        assert!(
+            inside(camera.forward() * 1e7),
+            "the far plane is at infinity"
+        );
+        assert!(!inside(-ahead), "behind the camera");
+        assert!(
+            !inside(camera.right() * 100.0),
+            "beside it, outside the field of view"
+        );
+        for q in planes {
+            let n = glam::Vec3::from_slice(&q[..3]);
+            assert!((n.length() - 1.0).abs() < 1e-5 && q.iter().all(|v| v.is_finite()));
+        }
+    }
+
+    #[test]
+    fn the_camera_cell_is_exact_far_from_the_origin() {
+        let placement = Placement {
+            size: (1025, 1025),
+            spacing_m: 160.0,
+            height_scale_m: 0.1,
+            height_offset_m: 0.0,
+            origin_m: (-81_920.0, -81_920.0),
+            patch_quads: 16,
+            levels: vec![[64, 64, 0]],
+        };
+        let camera = glam::DVec3::new(80_000.123, 10.0, -81_919.5);
+        let (cell, offset) = placement.camera_cell(camera);
+        assert_eq!(cell, [1012, 0]);
+        assert!((f64::from(offset[0]) - (80_000.123 - (1012.0 * 160.0 - 81_920.0))).abs() < 1e-3);
+        assert!((f64::from(offset[1]) - 0.5).abs() < 1e-6);
+    }
+}
