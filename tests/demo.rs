@@ -45,9 +45,12 @@ fn demo_pack_holds_the_scene() {
         3,
         "plane, cube and sphere, each stored once however many objects use it"
     );
-    // Every object with a mesh has a material of its own (named after it); textures are shared.
+    // Every object with a mesh has a material of its own (named after it), and so has the terrain;
+    // textures are shared.
     let drawn = m.objects.iter().filter(|o| o.mesh.is_some()).count();
-    assert_eq!(m.materials.len(), drawn);
+    let terrain = m.terrain.as_ref().expect("the demo has a terrain");
+    assert!(terrain.grass, "grass grows on it");
+    assert_eq!(m.materials.len(), drawn + 1);
     assert_eq!(
         m.textures.len(),
         scenes::demo::textures().len(),
