@@ -1,5 +1,6 @@
 //! The bundled demo scene: its committed textures are what the generator makes, and its pack holds what
-//! the scene describes, stored once, with the original project's conventions mapped as documented.
+//! the scene describes (objects, terrain, sky and ocean), stored once, with the original project's
+//! conventions mapped as documented.
 
 mod common;
 
@@ -152,6 +153,22 @@ fn demo_pack_holds_the_scene() {
         .angle_between(-glam::Vec3::from(direction))
         .to_degrees();
     assert!(angle < 0.5, "sun {sun:?} is {angle} degrees off the light");
+
+    // The ocean's settings come through as its file writes them (`settings/ocean.json`).
+    let ocean = m.ocean.as_ref().expect("the demo has an ocean");
+    assert_eq!(
+        ocean.spectrum,
+        formats::ocean::Spectrum::Jonswap {
+            fetch_m: 100_000.0,
+            gamma: 3.3
+        }
+    );
+    assert_eq!(
+        (ocean.wind_speed_ms, ocean.wind_direction_deg, ocean.depth_m),
+        (7.0, 30.0, 60.0)
+    );
+    assert_eq!((ocean.sea_level_m, ocean.seed), (-2.5, 7));
+    assert_eq!(ocean.patch_sizes_m, [256.0, 41.0, 7.3]);
 
     let stats = runtime::SceneStats::of(&pack);
     assert_eq!(

@@ -242,10 +242,15 @@ pub fn check(scene_path: &Path, root: &Root) -> Result<CheckReport, BakeError> {
             Err(e) => report.add(key, Kind::Texture, || Status::Invalid(e), "skybox"),
         }
     }
+    if let Some(raw) = &scene_file.ocean
+        && let Some(path) = reference(&mut report, raw, Kind::Settings, "scene")
+    {
+        parse_settings(&mut report, raw, &path, scene::parse_ocean);
+    }
     Ok(report)
 }
 
-/// A terrain or sky file's contents; one that does not parse is marked invalid.
+/// A terrain, sky or ocean file's contents; one that does not parse is marked invalid.
 fn parse_settings<T, W>(
     report: &mut CheckReport,
     raw: &str,

@@ -5,8 +5,10 @@
 //! their source names appear only with `sources`, so the same content baked from different containers
 //! (`.gltf`, `.glb`, embedded) dumps identically. The terrain shows its size, tiles, placement and scale,
 //! LOD levels (`nodes_x x nodes_z`), short hashes of its tiles, LOD levels and normals, and its height
-//! range in metres (the root node's lowest and highest).
+//! range in metres (the root node's lowest and highest). The ocean shows its settings, the spectrum by
+//! the ocean file's word with its own parameters only.
 
+use formats::ocean::{Ocean, Spectrum};
 use formats::pack::{LightKind, Material, Pack, Terrain, TextureChannel};
 use glam::{Mat4, Vec3};
 use serde_json::{Value, json};
@@ -150,6 +152,9 @@ pub fn to_json<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> Value {
     if let Some(sky) = &m.sky {
         doc["sky"] = json!([{"name": sky.name, "skybox": sky.skybox, "sun": sky.sun}]);
     }
+    if let Some(ocean) = &m.ocean {
+        doc["ocean"] = json!([ocean_json(ocean)]);
+    }
     doc
 }
 
@@ -201,6 +206,31 @@ fn terrain_json<B: AsRef<[u8]>>(pack: &Pack<B>, t: &Terrain) -> Value {
     })
 }
 
+fn ocean_json(o: &Ocean) -> Value {
+    let mut v = json!({
+        "name": o.name,
+        "spectrum": formats::scene::spectrum_name(&o.spectrum),
+        "wind_speed_ms": o.wind_speed_ms,
+        "wind_direction_deg": o.wind_direction_deg,
+        "depth_m": o.depth_m,
+        "choppiness": o.choppiness,
+        "sea_level_m": o.sea_level_m,
+        "patch_sizes_m": o.patch_sizes_m,
+        "seed": o.seed,
+        "absorption_per_m": o.absorption_per_m,
+        "scattering_per_m": o.scattering_per_m,
+    });
+    match o.spectrum {
+        Spectrum::Phillips { amplitude } => v["amplitude"] = json!(amplitude),
+        Spectrum::Jonswap { fetch_m, gamma } => {
+            v["fetch_m"] = json!(fetch_m);
+            v["gamma"] = json!(gamma);
+        }
+        Spectrum::PiersonMoskowitz => {}
+    }
+    v
+}
+
 fn text_value(v: &Value) -> String {
     match v {
         Value::Array(items) => format!(
@@ -235,6 +265,7 @@ pub fn to_text<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> String {
         "cameras",
         "terrain",
         "sky",
+        "ocean",
     ];
     for section in sections {
         let Some(items) = doc.get(section).and_then(Value::as_array) else {

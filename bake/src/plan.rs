@@ -53,6 +53,7 @@ pub struct Plan {
     pub missing: Vec<String>,
     pub terrain: Option<PlannedTerrain>,
     pub sky: Option<PlannedSky>,
+    pub ocean: Option<formats::ocean::Ocean>,
     /// The scene's own viewpoints: its main camera first, then objects with a Camera, in scene order.
     pub cameras: Vec<PlannedCamera>,
 }
@@ -178,6 +179,12 @@ pub fn plan_scene(scene_path: &Path, root: &Root, allow_missing: bool) -> Result
     if let Some(raw) = &scene_file.sky {
         match settings::plan_sky(raw, root, allow_missing, &mut plan) {
             Ok(sky) => plan.sky = Some(sky),
+            Err(e) => errors.push(e),
+        }
+    }
+    if let Some(raw) = &scene_file.ocean {
+        match settings::plan_ocean(raw, root, &mut plan) {
+            Ok(ocean) => plan.ocean = Some(ocean),
             Err(e) => errors.push(e),
         }
     }

@@ -1,4 +1,5 @@
-//! The scene's terrain and sky files (the original's `settings/terrain.json` and `settings/sky.json`).
+//! The scene's terrain and sky files (the original's `settings/terrain.json` and `settings/sky.json`),
+//! and our ocean file.
 //!
 //! Terrain: its `heightMap` folder holds `heightMap.png` (grey, 8 or 16 bits; stored as its 16-bit
 //! samples, see `formats::pack::HeightMap`) and, optionally, `normalMap.png` (a normal texture), or
@@ -9,8 +10,11 @@
 //! original's names, for +X, -X, +Y, -Y, +Z, -Z) or ending in `px`, `nx`/`mx`, `py`, `ny`/`my`, `pz`,
 //! `nz`/`mz` (as cube-map exports and the Tycho star map name them), any case.
 //!
+//! Ocean: its settings go into the manifest as they are (see `formats::scene`); it names no other files.
+//!
 //! A missing folder or image is an error naming the file that refers to it; under `--allow-missing` the
-//! terrain or skybox is left out instead and listed as missing.
+//! terrain or skybox is left out instead and listed as missing. A missing settings file is an error
+//! either way.
 
 use std::path::{Path, PathBuf};
 
@@ -225,6 +229,20 @@ pub fn plan_sky(
         skybox,
         sun: file.sun.map(|s| s.angles()),
     })
+}
+
+/// Plans the ocean file `raw`: its settings, checked (`formats::ocean::Ocean::problems`).
+pub fn plan_ocean(
+    raw: &str,
+    root: &Root,
+    plan: &mut Plan,
+) -> Result<formats::ocean::Ocean, BakeError> {
+    let (path, bytes) = read_settings(raw, root, plan)?;
+    let (ocean, warnings) =
+        scene::parse_ocean(&bytes, &path).map_err(|e| BakeError::message(e.to_string()))?;
+    plan.warnings
+        .extend(warnings.iter().map(ToString::to_string));
+    Ok(ocean)
 }
 
 /// Whether a lower-case file stem names the face `(word, suffixes)`.

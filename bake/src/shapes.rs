@@ -38,6 +38,17 @@ pub fn write(
     lights: &[(Vec3, Light)],
     sky: Option<pack::Sky>,
 ) -> anyhow::Result<()> {
+    write_with_ocean(path, items, lights, sky, None)
+}
+
+/// [`write`] with the scene's ocean.
+pub fn write_with_ocean(
+    path: &Path,
+    items: &[Item],
+    lights: &[(Vec3, Light)],
+    sky: Option<pack::Sky>,
+    ocean: Option<formats::ocean::Ocean>,
+) -> anyhow::Result<()> {
     let mut writer = PackWriter::create(path)?;
     let mut manifest = Manifest {
         generator: "bake::shapes".into(),
@@ -97,6 +108,7 @@ pub fn write(
         });
     }
     manifest.sky = sky;
+    manifest.ocean = ocean;
     writer.finish(manifest)?;
     Ok(())
 }

@@ -493,6 +493,7 @@ pub fn assemble(
         }),
         sun: sky.sun,
     });
+    manifest.ocean = plan.ocean.clone();
     // Who uses each texture, for error messages.
     let mut user = |texture: u32, name: String| {
         let users = &mut textures[texture as usize].1;

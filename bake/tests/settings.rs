@@ -1,10 +1,12 @@
 //! The scene's terrain and sky files (the original's `settings/terrain.json` and `settings/sky.json`)
 //! go into the pack: the height samples unchanged (the real Puget Sound map is in `terrain.rs`), the
 //! material's textures (not the source's normal map: normals come from the heights), the grass flag, and the six skybox faces in cube order; missing folders are
-//! errors naming the file, or, under `--allow-missing`, left out and listed.
+//! errors naming the file, or, under `--allow-missing`, left out and listed. The ocean file's settings go
+//! into the manifest as written; a bad one is an error naming the file and the key.
 
 use std::path::Path;
 
+use formats::ocean::{Ocean, Spectrum};
 use formats::pack::{Pack, TextureFormat};
 
 fn options(allow_missing: bool) -> bake::BakeOptions {
@@ -126,6 +128,107 @@ fn terrain_and_sky_go_into_the_pack() {
         m.textures.iter().all(|t| !t.name.contains("normalMap")),
         "no normal map"
     );
+    assert_eq!(m.ocean, None, "no ocean key, no ocean");
+}
+
+/// A scene folder: `scene.json` naming one cube object and `settings/ocean.json` holding `ocean`.
+fn ocean_scene(dir: &Path, ocean: &str) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir.join("settings")).unwrap();
+    std::fs::write(dir.join("settings/ocean.json"), ocean).unwrap();
+    std::fs::write(
+        dir.join("cube.json"),
+        r#"{"name":"Cube","components":{"MeshFilter":{"shape":"cube"}}}"#,
+    )
+    .unwrap();
+    let scene = dir.join("scene.json");
+    std::fs::write(
+        &scene,
+        r#"{"objects":{"Cube":"cube.json"},"ocean":".\\settings\\ocean.json"}"#,
+    )
+    .unwrap();
+    scene
+}
+
+#[test]
+fn the_ocean_goes_into_the_pack() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = ocean_scene(
+        dir.path(),
+        r#"{"name":"sea","spectrum":"jonswap","windSpeed":7,"windDirection":30,"fetch":"100000",
+            "depth":60,"choppiness":1.0,"seaLevel":-2.5,"patchSizes":[256,41,7.3],"seed":7}"#,
+    );
+    let out = dir.path().join("out.pack");
+    let summary = bake::bake(&input, &out, &options(false)).unwrap();
+    assert!(
+        summary
+            .warnings
+            .iter()
+            .any(|w| w.contains("ocean.json")
+                && w.contains("`fetch` is a number written as a string")),
+        "{:?}",
+        summary.warnings
+    );
+    let pack = Pack::open(&out).unwrap();
+    let expected = Ocean {
+        name: "sea".into(),
+        spectrum: Spectrum::Jonswap {
+            fetch_m: 100_000.0,
+            gamma: 3.3,
+        },
+        wind_speed_ms: 7.0,
+        wind_direction_deg: 30.0,
+        depth_m: 60.0,
+        choppiness: 1.0,
+        sea_level_m: -2.5,
+        patch_sizes_m: vec![256.0, 41.0, 7.3],
+        seed: 7,
+        ..Ocean::default()
+    };
+    assert_eq!(pack.manifest().ocean, Some(expected));
+    let dump = bake::dump::to_text(&pack, false);
+    let line = dump.lines().find(|l| l.contains("ocean[0]")).unwrap();
+    assert_eq!(
+        line,
+        "  ocean[0] absorption_per_m=[0.45 0.065 0.05] choppiness=1.0 depth_m=60.0 fetch_m=100000.0 \
+         gamma=3.3 name=\"sea\" patch_sizes_m=[256.0 41.0 7.3] scattering_per_m=[0.0008 0.0025 0.0025] \
+         sea_level_m=-2.5 seed=7 spectrum=\"jonswap\" wind_direction_deg=30.0 wind_speed_ms=7.0"
+    );
+}
+
+#[test]
+fn a_bad_or_missing_ocean_file_fails_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = ocean_scene(dir.path(), r#"{"windSpeed":-3,"patchSizes":[10,20]}"#);
+    let out = dir.path().join("out.pack");
+    let error = bake::bake(&input, &out, &options(false))
+        .unwrap_err()
+        .to_string();
+    for needle in [
+        "settings/ocean.json",
+        "windSpeed -3 is not within 0 to 60 m/s",
+        "patchSizes [10.0, 20.0] are not positive and decreasing",
+    ] {
+        assert!(error.contains(needle), "{needle} in: {error}");
+    }
+    assert!(!out.exists(), "nothing written");
+
+    let root = bake::resolve_root(&input, None).unwrap();
+    let report = bake::check::check(&input, &root).unwrap().to_string();
+    let line = report.lines().find(|l| l.contains("ocean.json")).unwrap();
+    assert!(
+        line.starts_with("INVALID") && line.contains("windSpeed"),
+        "{report}"
+    );
+
+    // A missing ocean file is an error like a missing sky file, under --allow-missing too.
+    std::fs::remove_file(dir.path().join("settings/ocean.json")).unwrap();
+    for allow_missing in [false, true] {
+        let error = bake::bake(&input, &out, &options(allow_missing))
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("ocean.json"), "{error}");
+        assert!(!out.exists(), "nothing written");
+    }
 }
 
 /// A scene whose terrain folder is missing and whose skybox lacks its top face.

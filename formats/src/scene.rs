@@ -1,11 +1,13 @@
 //! Reader for the scene description of the original (Unity-exported) project.
 //!
-//! Three kinds of file, all JSON objects:
-//! - the scene, `{"objects": {name: path}, "terrain": path, "sky": path, "main_camera": path}`;
+//! Four kinds of file, all JSON objects:
+//! - the scene, `{"objects": {name: path}, "terrain": path, "sky": path, "ocean": path, "main_camera":
+//!   path}`;
 //! - an object, `{"name", "components": {"Transform", "MeshFilter", "MeshRenderer", "PointLight",
 //!   "SpotLight", "DirectionLight", "Camera"}, "isDeferred"}`;
 //! - the terrain `{"name", "heightMap": folder, "material": {slot: path}, "shader", "grass"}` and the sky
-//!   `{"name", "skybox": folder, "sun", "time"}`.
+//!   `{"name", "skybox": folder, "sun", "time"}`;
+//! - the ocean (ours, see below).
 //!
 //! Our additions, all optional, so every file of the original still loads:
 //! - `main_camera` (which the original never read) names an object file whose Transform places the
@@ -30,6 +32,19 @@
 //!   from [`PROCEDURAL_HEIGHT_OFFSET_M`] (so 0 m is a sample value exactly); a `heightScale` or
 //!   `heightOffset` that says otherwise is an error, and so is giving both `procedural` and
 //!   `heightMap`.
+//! - The scene's `"ocean"` file, read into [`crate::ocean::Ocean`]; every key is optional and a missing
+//!   one takes `Ocean::default()`'s value: `"name"` (default `"ocean"`),
+//!   `"spectrum"` (`"jonswap"`, the default, `"phillips"` or `"pierson-moskowitz"`), `"windSpeed"`
+//!   (m/s at 10 m, 0 to 60, default 10), `"windDirection"` (degrees of yaw the wind blows toward, 0
+//!   toward -Z and 90 toward -X, default 30), `"fetch"` (m, JONSWAP only, default 100000), `"gamma"`
+//!   (JONSWAP only, 1 to 10, default 3.3), `"amplitude"` (Phillips only, >= 0, default 1.75e-3),
+//!   `"depth"` (m, > 0, default 200), `"choppiness"` (0 to 4, default 1), `"seaLevel"` (world y, m,
+//!   default 0), `"patchSizes"` (one to four cascades' patch sides in m, largest first and decreasing,
+//!   default `[256, 41, 7.3]`), `"seed"` (a whole number up to 2^53, default 1), `"absorption"` and
+//!   `"scattering"` (`[r, g, b]` in 1/m, >= 0, defaults `[0.45, 0.065, 0.05]` and `[0.0008, 0.0025,
+//!   0.0025]`). `fetch` or `gamma` with another spectrum than JONSWAP, or `amplitude` with another
+//!   than Phillips, is ignored with a warning. Values out of range are errors naming the key
+//!   (`Ocean::problems`).
 //!
 //! Paths are kept exactly as written (relative to the project root, often `.\\asset\\...`);
 //! [`normalize_path`] cleans them. Rotations are Euler angles in degrees; this module does not interpret
@@ -51,6 +66,8 @@ use std::path::{Path, PathBuf};
 
 use serde::de::{Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
+
+use crate::ocean::{Ocean, Spectrum};
 
 /// Something in a file that was ignored or repaired; loading went on.
 #[derive(Debug, Clone, PartialEq)]
@@ -93,6 +110,12 @@ pub enum SceneError {
         key: String,
         problem: String,
     },
+    /// Settings that read well but do not fit together or are out of range; each problem names its key.
+    #[error("{}: {}", .file.display(), .problems.join("; "))]
+    Settings {
+        file: PathBuf,
+        problems: Vec<String>,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -101,6 +124,8 @@ pub struct SceneFile {
     pub objects: Vec<(String, String)>,
     pub terrain: Option<String>,
     pub sky: Option<String>,
+    /// Our addition: the ocean's settings file.
+    pub ocean: Option<String>,
     /// Never read by the original; kept so nothing is lost.
     pub main_camera: Option<String>,
 }
@@ -298,6 +323,7 @@ pub fn parse_scene(bytes: &[u8], file: &Path) -> Result<(SceneFile, Vec<Warning>
             objects: objects.ok_or_else(|| cx.missing("objects"))?,
             terrain: top.opt(cx, "terrain", string)?,
             sky: top.opt(cx, "sky", string)?,
+            ocean: top.opt(cx, "ocean", string)?,
             main_camera: top.opt(cx, "main_camera", string)?,
         })
     })
@@ -471,6 +497,121 @@ pub fn parse_sky(bytes: &[u8], file: &Path) -> Result<(SkyFile, Vec<Warning>)> {
     })
 }
 
+/// Reads an ocean file (see the module docs): missing keys take [`Ocean::default`]'s values, and the
+/// result has no [`Ocean::problems`].
+pub fn parse_ocean(bytes: &[u8], file: &Path) -> Result<(Ocean, Vec<Warning>)> {
+    read(bytes, file, |cx, top| {
+        let d = Ocean::default();
+        let name = top.opt(cx, "name", string)?.unwrap_or(d.name);
+        let spectrum = top.opt(cx, "spectrum", spectrum_kind)?;
+        let fetch = top.opt(cx, "fetch", number_f64)?;
+        let gamma = top.opt(cx, "gamma", number_f64)?;
+        let amplitude = top.opt(cx, "amplitude", number_f64)?;
+        let Spectrum::Jonswap {
+            fetch_m: default_fetch,
+            gamma: default_gamma,
+        } = d.spectrum
+        else {
+            unreachable!("the default ocean is JONSWAP")
+        };
+        let spectrum = match spectrum.unwrap_or(SpectrumKind::Jonswap) {
+            SpectrumKind::Jonswap => Spectrum::Jonswap {
+                fetch_m: fetch.unwrap_or(default_fetch),
+                gamma: gamma.unwrap_or(default_gamma),
+            },
+            SpectrumKind::Phillips => Spectrum::Phillips {
+                amplitude: amplitude.unwrap_or(DEFAULT_PHILLIPS_AMPLITUDE),
+            },
+            SpectrumKind::PiersonMoskowitz => Spectrum::PiersonMoskowitz,
+        };
+        let jonswap = matches!(spectrum, Spectrum::Jonswap { .. });
+        let phillips = matches!(spectrum, Spectrum::Phillips { .. });
+        for (key, given, used) in [
+            ("fetch", fetch.is_some(), jonswap),
+            ("gamma", gamma.is_some(), jonswap),
+            ("amplitude", amplitude.is_some(), phillips),
+        ] {
+            if given && !used {
+                cx.warn(format!(
+                    "`{key}` is ignored: the spectrum is {}",
+                    spectrum_name(&spectrum)
+                ));
+            }
+        }
+        let ocean = Ocean {
+            name,
+            spectrum,
+            wind_speed_ms: top
+                .opt(cx, "windSpeed", number_f64)?
+                .unwrap_or(d.wind_speed_ms),
+            wind_direction_deg: top
+                .opt(cx, "windDirection", number_f64)?
+                .unwrap_or(d.wind_direction_deg),
+            depth_m: top.opt(cx, "depth", number_f64)?.unwrap_or(d.depth_m),
+            choppiness: top
+                .opt(cx, "choppiness", number_f64)?
+                .unwrap_or(d.choppiness),
+            sea_level_m: top
+                .opt(cx, "seaLevel", number_f64)?
+                .unwrap_or(d.sea_level_m),
+            patch_sizes_m: top
+                .opt(cx, "patchSizes", numbers_f64)?
+                .unwrap_or(d.patch_sizes_m),
+            seed: top.opt(cx, "seed", seed)?.unwrap_or(d.seed),
+            absorption_per_m: top
+                .opt(cx, "absorption", rgb_f64)?
+                .unwrap_or(d.absorption_per_m),
+            scattering_per_m: top
+                .opt(cx, "scattering", rgb_f64)?
+                .unwrap_or(d.scattering_per_m),
+        };
+        let problems = ocean.problems();
+        match problems.is_empty() {
+            true => Ok(ocean),
+            false => Err(SceneError::Settings {
+                file: cx.file.clone(),
+                problems,
+            }),
+        }
+    })
+}
+
+/// Tessendorf's Phillips amplitude `A` when the file gives none: the fully developed sea's height
+/// (see `formats::ocean`'s tests).
+pub const DEFAULT_PHILLIPS_AMPLITUDE: f64 = 1.75e-3;
+
+/// The spectrum an ocean file names, before its parameters are read.
+#[derive(Clone, Copy)]
+enum SpectrumKind {
+    Jonswap,
+    Phillips,
+    PiersonMoskowitz,
+}
+
+fn spectrum_kind(cx: &mut Ctx, key: &str, v: &Json) -> Result<SpectrumKind> {
+    let name = string(cx, key, v)?;
+    match name.to_ascii_lowercase().as_str() {
+        "jonswap" => Ok(SpectrumKind::Jonswap),
+        "phillips" => Ok(SpectrumKind::Phillips),
+        "pierson-moskowitz" => Ok(SpectrumKind::PiersonMoskowitz),
+        _ => Err(cx.invalid(
+            key,
+            format!(
+                "names an unknown spectrum {name:?} (expected jonswap, phillips or pierson-moskowitz)"
+            ),
+        )),
+    }
+}
+
+/// The word an ocean file uses for `spectrum`.
+pub fn spectrum_name(spectrum: &Spectrum) -> &'static str {
+    match spectrum {
+        Spectrum::Jonswap { .. } => "jonswap",
+        Spectrum::Phillips { .. } => "phillips",
+        Spectrum::PiersonMoskowitz => "pierson-moskowitz",
+    }
+}
+
 /// Turns a path as written by the original project into a clean relative path with '/' separators:
 /// backslashes -> '/', leading "./" (repeated) removed, "//" collapsed, trailing '/' kept off. Does NOT resolve "..".
 pub fn normalize_path(raw: &str) -> String {
@@ -618,6 +759,44 @@ fn unsigned(cx: &mut Ctx, key: &str, v: &Json) -> Result<u32> {
             key,
             format!("is {value}; it must be a whole number in [0, {}]", u32::MAX),
         )),
+    }
+}
+
+/// The largest whole number every f64 below it holds exactly (2^53): JSON numbers are read as f64.
+const MAX_SEED: f64 = 9_007_199_254_740_992.0;
+
+/// A whole number in [0, 2^53].
+fn seed(cx: &mut Ctx, key: &str, v: &Json) -> Result<u64> {
+    let value = number_f64(cx, key, v)?;
+    match (0.0..=MAX_SEED).contains(&value) && value.fract() == 0.0 {
+        true => Ok(value as u64),
+        false => Err(cx.invalid(
+            key,
+            format!("is {value}; it must be a whole number in [0, 2^53]"),
+        )),
+    }
+}
+
+/// An array of finite numbers, any length.
+fn numbers_f64(cx: &mut Ctx, key: &str, v: &Json) -> Result<Vec<f64>> {
+    match v {
+        Json::Arr(items) => items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| number_f64(cx, &format!("{key}[{i}]"), item))
+            .collect(),
+        other => Err(cx.wrong_type(key, "an array of numbers", other.describe())),
+    }
+}
+
+fn rgb_f64(cx: &mut Ctx, key: &str, v: &Json) -> Result<[f64; 3]> {
+    match v {
+        Json::Arr(items) if items.len() == 3 => Ok([
+            number_f64(cx, &format!("{key}[0]"), &items[0])?,
+            number_f64(cx, &format!("{key}[1]"), &items[1])?,
+            number_f64(cx, &format!("{key}[2]"), &items[2])?,
+        ]),
+        other => Err(cx.wrong_type(key, "an array of 3 numbers", other.describe())),
     }
 }
 
@@ -1294,6 +1473,162 @@ mod tests {
         assert!(
             error.contains("fieldOfView") && error.contains("outside"),
             "{error}"
+        );
+    }
+
+    fn ocean(json: &str) -> Result<(Ocean, Vec<Warning>)> {
+        parse_ocean(json.as_bytes(), Path::new("settings/ocean.json"))
+    }
+
+    #[test]
+    fn ocean_file_with_every_key() {
+        let (o, warnings) = ocean(
+            r#"{"name":"sea","spectrum":"JONSWAP","windSpeed":7,"windDirection":-45.5,
+                "fetch":50000,"gamma":2,"depth":60,"choppiness":0.5,"seaLevel":-2.5,
+                "patchSizes":[256,41,7.3],"seed":7,"absorption":[0.5,0.1,0.05],
+                "scattering":[0.001,0.002,0.003]}"#,
+        )
+        .unwrap();
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(
+            o,
+            Ocean {
+                name: "sea".into(),
+                spectrum: Spectrum::Jonswap {
+                    fetch_m: 50_000.0,
+                    gamma: 2.0
+                },
+                wind_speed_ms: 7.0,
+                wind_direction_deg: -45.5,
+                depth_m: 60.0,
+                choppiness: 0.5,
+                sea_level_m: -2.5,
+                patch_sizes_m: vec![256.0, 41.0, 7.3],
+                seed: 7,
+                absorption_per_m: [0.5, 0.1, 0.05],
+                scattering_per_m: [0.001, 0.002, 0.003],
+            }
+        );
+        let (o, _) = ocean(r#"{"spectrum":"phillips","amplitude":2e-3}"#).unwrap();
+        assert_eq!(o.spectrum, Spectrum::Phillips { amplitude: 2e-3 });
+        let (o, _) = ocean(r#"{"spectrum":"pierson-moskowitz","seed":9007199254740992}"#).unwrap();
+        assert_eq!((o.spectrum, o.seed), (Spectrum::PiersonMoskowitz, 1 << 53));
+    }
+
+    #[test]
+    fn ocean_defaults_and_quirks() {
+        let (o, warnings) = ocean("{}").unwrap();
+        assert_eq!(o, Ocean::default());
+        assert!(warnings.is_empty());
+        let (o, _) = ocean(r#"{"spectrum":"phillips"}"#).unwrap();
+        assert_eq!(
+            o.spectrum,
+            Spectrum::Phillips {
+                amplitude: DEFAULT_PHILLIPS_AMPLITUDE
+            }
+        );
+        // A C#-style float, a parameter of another spectrum and an unknown key are warnings.
+        let (o, warnings) = ocean(
+            r#"{"windSpeed":"7,5","spectrum":"pierson-moskowitz","fetch":1000,"amplitude":1,"swell":3}"#,
+        )
+        .unwrap();
+        assert_eq!(o.wind_speed_ms, 7.5);
+        let messages: Vec<_> = warnings.iter().map(|w| w.to_string()).collect();
+        assert_eq!(
+            messages,
+            [
+                "settings/ocean.json: `fetch` is ignored: the spectrum is pierson-moskowitz",
+                "settings/ocean.json: `amplitude` is ignored: the spectrum is pierson-moskowitz",
+                "settings/ocean.json: `windSpeed` is a number written as a string (\"7,5\")",
+                "settings/ocean.json: unknown key \"swell\" ignored",
+            ]
+        );
+        let (_, warnings) = ocean(r#"{"spectrum":"phillips","gamma":3}"#).unwrap();
+        assert_eq!(
+            warnings[0].message,
+            "`gamma` is ignored: the spectrum is phillips"
+        );
+    }
+
+    #[test]
+    fn bad_ocean_values_name_file_and_key() {
+        for (json, expected) in [
+            (
+                r#"{"windSpeed":-3}"#,
+                "settings/ocean.json: windSpeed -3 is not within 0 to 60 m/s",
+            ),
+            (
+                r#"{"patchSizes":[10,20]}"#,
+                "settings/ocean.json: patchSizes [10.0, 20.0] are not positive and decreasing",
+            ),
+            (
+                r#"{"patchSizes":[]}"#,
+                "settings/ocean.json: patchSizes has 0 entries, not 1 to 4",
+            ),
+            (
+                r#"{"depth":0,"choppiness":5}"#,
+                "settings/ocean.json: depth 0 is not a positive number; choppiness 5 is not within 0 to 4",
+            ),
+            (
+                r#"{"gamma":0.5}"#,
+                "settings/ocean.json: gamma 0.5 is not within 1 to 10",
+            ),
+            (
+                r#"{"spectrum":"phillips","amplitude":-1}"#,
+                "settings/ocean.json: amplitude -1 is not a number >= 0",
+            ),
+            (
+                r#"{"scattering":[0,-1,0]}"#,
+                "settings/ocean.json: scattering [0.0, -1.0, 0.0] is not three numbers >= 0",
+            ),
+            (
+                r#"{"windSpeed":"fast"}"#,
+                "settings/ocean.json: `windSpeed` must be a number, found the string \"fast\"",
+            ),
+            (
+                r#"{"patchSizes":256}"#,
+                "settings/ocean.json: `patchSizes` must be an array of numbers, found a number",
+            ),
+            (
+                r#"{"patchSizes":[256,"x"]}"#,
+                "settings/ocean.json: `patchSizes[1]` must be a number, found the string \"x\"",
+            ),
+            (
+                r#"{"absorption":[1,1]}"#,
+                "settings/ocean.json: `absorption` must be an array of 3 numbers, found an array of 2 items",
+            ),
+            (
+                r#"{"seed":1.5}"#,
+                "settings/ocean.json: `seed` is 1.5; it must be a whole number in [0, 2^53]",
+            ),
+            (
+                r#"{"seed":-1}"#,
+                "settings/ocean.json: `seed` is -1; it must be a whole number",
+            ),
+            (
+                r#"{"spectrum":"tma"}"#,
+                "settings/ocean.json: `spectrum` names an unknown spectrum \"tma\"",
+            ),
+            (
+                r#"{"name":7}"#,
+                "settings/ocean.json: `name` must be a string, found a number",
+            ),
+        ] {
+            let error = ocean(json).unwrap_err().to_string();
+            assert!(error.starts_with(expected), "{json}: {error}");
+        }
+        let (scene, _) = parse_scene(
+            br#"{"objects":{},"ocean":".\\settings\\ocean.json"}"#,
+            Path::new("s.json"),
+        )
+        .unwrap();
+        assert_eq!(scene.ocean.as_deref(), Some(".\\settings\\ocean.json"));
+        let e = parse_scene(br#"{"objects":{},"ocean":[]}"#, Path::new("s.json"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "s.json: `ocean` must be a string, found an array of 0 items"
         );
     }
 

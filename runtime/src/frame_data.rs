@@ -205,6 +205,29 @@ pub struct Grass {
 }
 const _: () = assert!(std::mem::size_of::<Grass>() == 96);
 
+/// The ocean's uniform (`shaders/ocean/common.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Ocean {
+    pub sizes: [u32; 4],
+    pub patch_m: [f32; 4],
+    pub slope_variance: [f32; 4],
+    pub camera_uv: [[f32; 4]; 2],
+    pub time: [f32; 4],
+    pub grid: [f32; 4],
+    pub absorption: [f32; 4],
+    pub scattering: [f32; 4],
+}
+const _: () = assert!(std::mem::size_of::<Ocean>() == 144);
+
+/// One mode of an ocean cascade (`Mode` in `shaders/ocean/common.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct OceanMode {
+    pub h0: [f32; 4],
+    pub k_omega: [f32; 4],
+}
+
 /// One grass blade in the blade buffer (`shaders/grass/common.wgsl`).
 pub const BLADE_BYTES: u64 = 32;
 
@@ -380,6 +403,25 @@ mod tests {
                 ],
             ),
             (
+                "Ocean",
+                size_of::<Ocean>(),
+                vec![
+                    offset_of!(Ocean, sizes),
+                    offset_of!(Ocean, patch_m),
+                    offset_of!(Ocean, slope_variance),
+                    offset_of!(Ocean, camera_uv),
+                    offset_of!(Ocean, time),
+                    offset_of!(Ocean, grid),
+                    offset_of!(Ocean, absorption),
+                    offset_of!(Ocean, scattering),
+                ],
+            ),
+            (
+                "Mode",
+                size_of::<OceanMode>(),
+                vec![offset_of!(OceanMode, h0), offset_of!(OceanMode, k_omega)],
+            ),
+            (
                 "Sky",
                 size_of::<Sky>(),
                 vec![
@@ -399,6 +441,7 @@ mod tests {
             Program::terrain(),
             Program::terrain_lod(),
             Program::grass_generate(),
+            Program::ocean_simulate(),
             Program::tonemap(),
             Program::sky_transmittance(),
         ] {

@@ -2,7 +2,7 @@
 //! and renders frames through one readable frame function ([`renderer::Renderer::render`]).
 //!
 //! Features, one module each with a shader folder of the same name: [`gbuffer`], [`grass`], [`lighting`],
-//! [`shadows`], [`sky`], [`terrain`], [`tonemap`]; shared GPU structs in [`frame_data`], shader sources and bind-group layouts in
+//! [`ocean`], [`shadows`], [`sky`], [`terrain`], [`tonemap`]; shared GPU structs in [`frame_data`], shader sources and bind-group layouts in
 //! [`shaders`]. [`headless`] renders without a window; the `viewer` binary opens one.
 
 pub mod camera;
@@ -13,6 +13,7 @@ pub mod gpu;
 pub mod grass;
 pub mod headless;
 pub mod lighting;
+pub mod ocean;
 pub mod renderer;
 pub mod scene;
 pub mod settings;

@@ -2,9 +2,10 @@
 //! that wires a frame:
 //!
 //! ```text
-//! frame data -> sky LUTs (if a sky) -> terrain LOD (if a terrain) -> grass blades (if it grows)
-//!   -> shadow maps (if a light casts) -> gbuffer (meshes, terrain, grass) -> lighting.deferred
-//!   -> sky background (if a sky) -> lighting.forward (if any) -> tonemap -> output
+//! frame data -> sky LUTs (if a sky) -> ocean FFT (if an ocean) -> terrain LOD (if a terrain)
+//!   -> grass blades (if it grows) -> shadow maps (if a light casts) -> gbuffer (meshes, terrain, grass)
+//!   -> lighting.deferred -> ocean surface (if an ocean) -> sky background and aerial perspective (if a
+//!   sky) -> lighting.forward (if any) -> tonemap -> output
 //! ```
 
 use std::time::{Duration, Instant};
@@ -18,6 +19,7 @@ use crate::frame_data::{self, MAX_DIRECTIONAL_LIGHTS};
 use crate::gbuffer::{GBuffer, GBufferDraw};
 use crate::grass::Grass;
 use crate::lighting::Lighting;
+use crate::ocean::Ocean;
 use crate::scene::{GpuScene, UploadStats};
 use crate::settings::RenderSettings;
 use crate::shaders;
@@ -84,7 +86,10 @@ pub struct Renderer {
     pub terrain: Option<Terrain>,
     /// Only when the terrain grows grass.
     pub grass: Option<Grass>,
-    /// Seconds since the start, for what moves (the wind in the grass); 0 unless the viewer sets it.
+    /// Only when the pack has an ocean.
+    pub ocean: Option<Ocean>,
+    /// Seconds since the start, for what moves (the wind in the grass, the waves); 0 unless the viewer
+    /// sets it.
     time_s: f32,
     /// The scene's own sun, when its sky places it.
     scene_sun: Option<Vec3>,
@@ -196,6 +201,19 @@ impl Renderer {
             size,
             shadows.as_ref().map(|s| &s.layout),
         );
+        let ocean = match &pack.manifest().ocean {
+            Some(file) if settings.ocean.enabled => Some(Ocean::new(
+                gpu,
+                file,
+                &settings.ocean,
+                &frame_layout,
+                shadows.as_ref().map(|s| &s.layout),
+                size,
+                lighting.hdr.format(),
+                gbuffer.targets.depth_texture.format(),
+            )),
+            _ => None,
+        };
         let tonemap = Tonemap::new(gpu, output_format, &lighting.hdr_view, settings.tonemapper);
         let scene_sun = pack
             .manifest()
@@ -235,6 +253,7 @@ impl Renderer {
             shadows,
             terrain,
             grass,
+            ocean,
             time_s: 0.0,
             scene_sun,
             timer,
@@ -247,6 +266,7 @@ impl Renderer {
     pub fn features(&self) -> Vec<&'static str> {
         let mut out: Vec<&'static str> = self.terrain.iter().map(|_| "terrain").collect();
         out.extend(self.grass.iter().map(|_| "grass"));
+        out.extend(self.ocean.iter().map(|_| "ocean"));
         out.extend(self.shadows.iter().flat_map(Shadows::features));
         out.extend(["gbuffer", "lighting.deferred"]);
         if !self.scene.directional.is_empty() {
@@ -285,7 +305,7 @@ impl Renderer {
         self.shadows.as_ref().map_or(0, Shadows::map_bytes)
     }
 
-    /// Sets the time (seconds) of what moves: the wind in the grass.
+    /// Sets the time (seconds) of what moves: the wind in the grass, the waves.
     pub fn set_time(&mut self, seconds: f32) {
         self.time_s = seconds;
     }
@@ -328,6 +348,9 @@ impl Renderer {
         self.lighting
             .resize(&gpu.device, &self.gbuffer.targets, size);
         self.tonemap.resize(&gpu.device, &self.lighting.hdr_view);
+        if let Some(ocean) = &mut self.ocean {
+            ocean.resize(&gpu.device, size);
+        }
         if let Some(sky) = &mut self.sky {
             sky.resize(
                 &gpu.device,
@@ -425,6 +448,9 @@ impl Renderer {
         let sun_lit = frame.directional_count > 0 && sun.illuminance[..3].iter().any(|&c| c > 0.0);
         let to_sun = sun_lit.then(|| Vec3::from_slice(&sun.to_light[..3]));
         let aspect = self.size.0 as f32 / self.size.1 as f32;
+        if let Some(ocean) = &self.ocean {
+            ocean.prepare(queue, camera, f64::from(self.time_s));
+        }
         if let Some(terrain) = &self.terrain {
             terrain.prepare(queue, camera, &camera.clip_from_world(aspect), self.size.1);
             if let Some(grass) = &self.grass {
@@ -464,6 +490,12 @@ impl Renderer {
                 timer.and_then(|t| t.compute_pass("sky.luts")),
             );
         }
+        if let Some(ocean) = &self.ocean {
+            ocean.record_simulation(
+                &mut encoder,
+                timer.and_then(|t| t.compute_pass("ocean.simulate")),
+            );
+        }
         if let Some(terrain) = &self.terrain {
             terrain.record_lod(
                 &mut encoder,
@@ -495,6 +527,19 @@ impl Renderer {
             shadow_group,
             span("lighting.deferred"),
         );
+        if let Some(ocean) = &self.ocean {
+            ocean.record_surface(
+                &mut encoder,
+                &self.frame_group,
+                shadow_group,
+                (&self.lighting.hdr, &self.lighting.hdr_view),
+                (
+                    &self.gbuffer.targets.depth_texture,
+                    &self.gbuffer.targets.depth,
+                ),
+                span("ocean.surface"),
+            );
+        }
         if let Some(sky) = &self.sky {
             sky.record_background(
                 &mut encoder,

@@ -63,6 +63,8 @@ pub struct RenderSettings {
     pub terrain: crate::terrain::TerrainSettings,
     /// Blades, density and wind of the grass (used when the pack's terrain grows grass).
     pub grass: crate::grass::GrassSettings,
+    /// FFT size, cascades and surface grid of the ocean (used when the pack has one).
+    pub ocean: crate::ocean::OceanSettings,
 }
 
 impl Default for RenderSettings {
@@ -80,6 +82,7 @@ impl Default for RenderSettings {
             shadows: crate::shadows::ShadowSettings::default(),
             terrain: crate::terrain::TerrainSettings::default(),
             grass: crate::grass::GrassSettings::default(),
+            ocean: crate::ocean::OceanSettings::default(),
         }
     }
 }

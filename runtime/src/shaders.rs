@@ -41,6 +41,10 @@ pub enum Resource {
     UintTexture,
     /// `texture_storage_2d<r32uint, write>` (the terrain's LOD map, written in compute).
     UintStorageTexture,
+    /// `texture_2d_array<f32>`, filterable (the ocean's cascades).
+    TextureArray,
+    /// `texture_storage_2d_array<rgba16float, write>`.
+    StorageTextureArray,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -309,6 +313,30 @@ pub const GRASS_DRAW: GroupLayout = GroupLayout {
         binding("blades", Resource::Storage("array<Blade>")),
     ],
 };
+/// The ocean's simulation: modes to spectra, spectra to fields (`shaders/ocean/spectrum.wgsl`, `fft.wgsl`).
+pub const OCEAN_SIMULATE: GroupLayout = GroupLayout {
+    label: "ocean.simulate",
+    bindings: &[
+        binding("ocean", Resource::Uniform("Ocean")),
+        binding("modes", Resource::Storage("array<Mode>")),
+        binding("twiddles", Resource::Storage("array<vec2<f32>>")),
+        binding("fft", Resource::StorageReadWrite("array<vec4<f32>>")),
+        binding("displacement_out", Resource::StorageTextureArray),
+        binding("derivatives_out", Resource::StorageTextureArray),
+    ],
+};
+/// The ocean's surface: its fields, and the scene it lies over (copies of the HDR target and depth).
+pub const OCEAN_SURFACE: GroupLayout = GroupLayout {
+    label: "ocean.surface",
+    bindings: &[
+        binding("ocean", Resource::Uniform("Ocean")),
+        binding("ocean_displacement", Resource::TextureArray),
+        binding("ocean_derivatives", Resource::TextureArray),
+        binding("ocean_sampler", Resource::Sampler),
+        binding("ocean_scene_color", Resource::Texture),
+        binding("ocean_scene_depth", Resource::DepthTexture),
+    ],
+};
 pub const TONEMAP: GroupLayout = GroupLayout {
     label: "tonemap",
     bindings: &[
@@ -350,6 +378,13 @@ impl GroupLayout {
                 Resource::UintTexture => format!("var {}: texture_2d<u32>;", b.name),
                 Resource::UintStorageTexture => {
                     format!("var {}: texture_storage_2d<r32uint, write>;", b.name)
+                }
+                Resource::TextureArray => format!("var {}: texture_2d_array<f32>;", b.name),
+                Resource::StorageTextureArray => {
+                    format!(
+                        "var {}: texture_storage_2d_array<rgba16float, write>;",
+                        b.name
+                    )
                 }
             };
             out.push_str(&format!(
@@ -440,6 +475,16 @@ impl GroupLayout {
                         format: wgpu::TextureFormat::R32Uint,
                         view_dimension: wgpu::TextureViewDimension::D2,
                     },
+                    Resource::TextureArray => wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                        multisampled: false,
+                    },
+                    Resource::StorageTextureArray => wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format: wgpu::TextureFormat::Rgba16Float,
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                    },
                 },
                 count: None,
             })
@@ -514,6 +559,10 @@ const TERRAIN_CASTER_WGSL: (&str, &str) = shader_file!("terrain/caster.wgsl");
 const GRASS_COMMON: (&str, &str) = shader_file!("grass/common.wgsl");
 const GRASS_GENERATE_WGSL: (&str, &str) = shader_file!("grass/generate.wgsl");
 const GRASS_BLADE: (&str, &str) = shader_file!("grass/blade.wgsl");
+const OCEAN_COMMON: (&str, &str) = shader_file!("ocean/common.wgsl");
+const OCEAN_SPECTRUM: (&str, &str) = shader_file!("ocean/spectrum.wgsl");
+const OCEAN_FFT: (&str, &str) = shader_file!("ocean/fft.wgsl");
+const OCEAN_SURFACE_WGSL: (&str, &str) = shader_file!("ocean/surface.wgsl");
 const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
 const LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/local_lights.wgsl");
 const NO_LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/no_local_lights.wgsl");
@@ -659,6 +708,38 @@ impl Program {
                 TERRAIN_CASTER_WGSL,
             ],
             groups: vec![TERRAIN_CASTER],
+        }
+    }
+
+    /// The ocean's simulation: `ocean_spectrum`, `ocean_fft_rows`, `ocean_fft_columns`.
+    pub fn ocean_simulate() -> Self {
+        Program {
+            label: "ocean.simulate",
+            files: vec![OCEAN_COMMON, OCEAN_SPECTRUM, OCEAN_FFT],
+            groups: vec![OCEAN_SIMULATE],
+        }
+    }
+
+    /// The ocean's surface (`vs_ocean`, `fs_ocean`); its groups are frame, ocean and, with `shadows`,
+    /// the shadows.
+    pub fn ocean_surface(shadows: bool) -> Self {
+        let (shadow_file, shadow_group) = Self::shadow_files(shadows);
+        Program {
+            label: "ocean.surface",
+            files: vec![
+                SH_WGSL,
+                FRAME_WGSL,
+                OBJECT_WGSL,
+                OCTAHEDRAL,
+                BRDF,
+                shadow_file,
+                OCEAN_COMMON,
+                OCEAN_SURFACE_WGSL,
+            ],
+            groups: [FRAME, OCEAN_SURFACE]
+                .into_iter()
+                .chain(shadow_group)
+                .collect(),
         }
     }
 
@@ -873,6 +954,9 @@ impl Program {
             Self::terrain_caster(),
             Self::grass_generate(),
             Self::grass(),
+            Self::ocean_simulate(),
+            Self::ocean_surface(false),
+            Self::ocean_surface(true),
             Self::deferred(false, false),
             Self::deferred(true, false),
             Self::deferred(false, true),

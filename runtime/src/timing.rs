@@ -1,13 +1,15 @@
 //! GPU timestamps around every pass, labelled as the pass, when the adapter has `TIMESTAMP_QUERY`.
 
 /// The passes of a frame, in order; each gets a begin and an end query.
-pub const PASSES: [&str; 9] = [
+pub const PASSES: [&str; 11] = [
     "sky.luts",
+    "ocean.simulate",
     "terrain.lod",
     "grass.generate",
     "shadows",
     "gbuffer",
     "lighting.deferred",
+    "ocean.surface",
     "sky.background",
     "lighting.forward",
     "tonemap",

@@ -23,6 +23,9 @@ pub struct Manifest {
     /// The scene's sky settings, when it has any.
     #[serde(default)]
     pub sky: Option<Sky>,
+    /// The scene's ocean, when it has one (settings only: the runtime simulates it).
+    #[serde(default)]
+    pub ocean: Option<crate::ocean::Ocean>,
     /// Filled by the writer.
     pub blobs: Vec<Blob>,
 }

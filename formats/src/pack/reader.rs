@@ -313,6 +313,16 @@ fn validate_manifest(m: &Manifest, blob_limit: u64) -> Result<()> {
     if let Some(sky) = &m.sky {
         validate_sky(m, sky).map_err(|e| invalid(format!("sky ({}): {e}", sky.name)))?;
     }
+    if let Some(ocean) = &m.ocean {
+        let problems = ocean.problems();
+        if !problems.is_empty() {
+            return Err(invalid(format!(
+                "ocean ({}): {}",
+                ocean.name,
+                problems.join("; ")
+            )));
+        }
+    }
     for (i, camera) in m.cameras.iter().enumerate() {
         validate_camera(camera)
             .map_err(|e| invalid(format!("camera {i} ({}): {e}", camera.name)))?;

@@ -95,6 +95,7 @@ fn sample_pack() -> Vec<u8> {
                 azimuth_deg: 200.0,
             }),
         }),
+        ocean: Some(crate::ocean::Ocean::default()),
         blobs: Vec::new(),
     };
     writer.finish(manifest).unwrap();
@@ -178,6 +179,7 @@ fn round_trip_keeps_manifest_and_blobs() {
         &[0, 1, 2, 3, 4, 5, 6, 7]
     );
     assert!(pack.mip(&m.textures[0], 4).is_err());
+    assert_eq!(m.ocean, Some(crate::ocean::Ocean::default()));
     let terrain = m.terrain.as_ref().unwrap();
     let samples = pack.height_samples(terrain).unwrap();
     // Sample (16, 2) is the third of the narrow tile; (3, 1) the 20th of the wide one.
@@ -491,6 +493,14 @@ fn semantic_errors_name_the_problem() {
         (
             Box::new(|m| m.sky.as_mut().unwrap().sun.as_mut().unwrap().elevation_deg = f32::NAN),
             "sun: elevation NaN",
+        ),
+        (
+            Box::new(|m| m.ocean.as_mut().unwrap().wind_speed_ms = -3.0),
+            "ocean (ocean): windSpeed -3 is not within 0 to 60 m/s",
+        ),
+        (
+            Box::new(|m| m.ocean.as_mut().unwrap().patch_sizes_m = vec![10.0, 20.0]),
+            "patchSizes [10.0, 20.0] are not positive and decreasing",
         ),
     ];
     for (edit, expected) in cases {

@@ -28,13 +28,53 @@ pub fn build_pack_with_sky(
     lights: &[(Vec3, Light)],
     sky: Option<formats::pack::Sky>,
 ) -> Pack<memmap2::Mmap> {
-    static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let path = dir.join(format!(
-        "test-{}.pack",
-        COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
-    ));
+    let path = dir.join(format!("test-{}.pack", next_pack_number()));
     bake::shapes::write(&path, items, lights, sky).unwrap();
     Pack::open(&path).unwrap()
+}
+
+/// [`build_pack_with_sky`] with the scene's ocean.
+pub fn build_pack_with_ocean(
+    dir: &Path,
+    items: &[Item],
+    lights: &[(Vec3, Light)],
+    sky: Option<formats::pack::Sky>,
+    ocean: formats::ocean::Ocean,
+) -> Pack<memmap2::Mmap> {
+    let path = dir.join(format!("ocean-{}.pack", next_pack_number()));
+    bake::shapes::write_with_ocean(&path, items, lights, sky, Some(ocean)).unwrap();
+    Pack::open(&path).unwrap()
+}
+
+fn next_pack_number() -> usize {
+    static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
+/// A shore for the ocean: a sea floor 400 m across, 6.5 m down at (0, 0, 10) and rising 4 degrees
+/// toward -z out of the water 85 m on, a column standing in the water 20 m toward -z, with `sky` and
+/// `ocean`.
+pub fn ocean_pack(
+    dir: &Path,
+    sky: Option<formats::pack::Sky>,
+    ocean: formats::ocean::Ocean,
+) -> Pack<memmap2::Mmap> {
+    use formats::scene::Shape;
+    use glam::Mat4;
+    let floor = Item::new(
+        Shape::Plane,
+        Mat4::from_translation(Vec3::new(0.0, -3.0, -40.0))
+            * Mat4::from_rotation_x(4f32.to_radians())
+            * Mat4::from_scale(Vec3::splat(400.0)),
+        material(0.6, 0.0, 0.9),
+    );
+    let column = Item::new(
+        Shape::Cube,
+        Mat4::from_translation(Vec3::new(0.0, 0.0, -20.0))
+            * Mat4::from_scale(Vec3::new(2.0, 12.0, 2.0)),
+        material(0.8, 0.0, 0.5),
+    );
+    build_pack_with_ocean(dir, &[floor, column], &[], sky, ocean)
 }
 
 /// A sky file's pack entry with no star map and the sun left to the scene (or the settings).

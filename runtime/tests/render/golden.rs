@@ -74,6 +74,15 @@ pub const SHADOW_VIEWS: [(&str, &str, [f32; 2], f32, ShadowDebug); 3] = [
     ),
 ];
 
+/// Ocean views of a shore built in code (`common::ocean_pack`): name, camera, the sun's "elevation,
+/// azimuth", the wind (m/s at 10 m) and the choppiness. A calm and a rough sea at noon over the shallows,
+/// the column and the sea floor rising out of the water; the sun's glint on the sea at sunset.
+pub const OCEAN_VIEWS: [(&str, &str, [f32; 2], f64, f64); 3] = [
+    ("ocean_calm_noon", "0,4,12,0,-12", [65.0, 200.0], 3.0, 1.0),
+    ("ocean_rough_noon", "0,4,12,0,-12", [65.0, 200.0], 16.0, 1.3),
+    ("ocean_sunset_glint", "0,6,12,0,-3", [3.0, 0.0], 7.0, 1.0),
+];
+
 /// Mean FLIP error allowed against a reference. Identical renders give 0; a different software
 /// rasteriser or encoder build moves a few edge pixels (a few thousandths), a broken feature far more.
 const FLIP_MEAN_MAX: f32 = 0.01;
@@ -145,42 +154,78 @@ fn demo_views_match_their_references() {
         };
         settings.shadows.debug = debug;
         let frame = common::render_finite(gpu, &pack, settings, (name, camera), SIZE);
-        let actual = rgb(&frame.rgba8);
-        let reference_path = references().join(format!("{name}.png"));
-        if update {
-            std::fs::create_dir_all(references()).unwrap();
-            save_rgb(&reference_path, SIZE, actual);
-            eprintln!("wrote {}", reference_path.display());
-            continue;
-        }
-        let reference = image::open(&reference_path)
-            .unwrap_or_else(|e| {
-                panic!(
-                    "reading {} (UPDATE_GOLDEN=1 writes it): {e}",
-                    reference_path.display()
-                )
-            })
-            .to_rgb8();
-        assert_eq!(
-            reference.dimensions(),
-            SIZE,
-            "{}: wrong size",
-            reference_path.display()
-        );
-        let (mean, diff) = flip(reference.as_raw(), &actual, SIZE);
-        eprintln!("{name}: FLIP mean {mean:.5}");
-        if mean > FLIP_MEAN_MAX {
-            std::fs::create_dir_all(failures_dir()).unwrap();
-            let actual_path = failures_dir().join(format!("{name}-actual.png"));
-            let diff_path = failures_dir().join(format!("{name}-diff.png"));
-            save_rgb(&actual_path, SIZE, actual);
-            save_rgb(&diff_path, SIZE, diff);
-            failures.push(format!(
-                "{name}: FLIP mean {mean:.4} > {FLIP_MEAN_MAX} (see {} and {})",
-                actual_path.display(),
-                diff_path.display()
-            ));
-        }
+        compare(name, &frame, update, &mut failures);
+    }
+    assert!(
+        failures.is_empty(),
+        "golden images differ:\n{}",
+        failures.join("\n")
+    );
+}
+
+/// Compares `frame` with the reference `name` (or rewrites it with `update`), adding a line to
+/// `failures` when they differ.
+fn compare(name: &str, frame: &runtime::headless::Frame, update: bool, failures: &mut Vec<String>) {
+    let actual = rgb(&frame.rgba8);
+    let reference_path = references().join(format!("{name}.png"));
+    if update {
+        std::fs::create_dir_all(references()).unwrap();
+        save_rgb(&reference_path, SIZE, actual);
+        eprintln!("wrote {}", reference_path.display());
+        return;
+    }
+    let reference = image::open(&reference_path)
+        .unwrap_or_else(|e| {
+            panic!(
+                "reading {} (UPDATE_GOLDEN=1 writes it): {e}",
+                reference_path.display()
+            )
+        })
+        .to_rgb8();
+    assert_eq!(
+        reference.dimensions(),
+        SIZE,
+        "{}: wrong size",
+        reference_path.display()
+    );
+    let (mean, diff) = flip(reference.as_raw(), &actual, SIZE);
+    eprintln!("{name}: FLIP mean {mean:.5}");
+    if mean > FLIP_MEAN_MAX {
+        std::fs::create_dir_all(failures_dir()).unwrap();
+        let actual_path = failures_dir().join(format!("{name}-actual.png"));
+        let diff_path = failures_dir().join(format!("{name}-diff.png"));
+        save_rgb(&actual_path, SIZE, actual);
+        save_rgb(&diff_path, SIZE, diff);
+        failures.push(format!(
+            "{name}: FLIP mean {mean:.4} > {FLIP_MEAN_MAX} (see {} and {})",
+            actual_path.display(),
+            diff_path.display()
+        ));
+    }
+}
+
+#[test]
+fn ocean_views_match_their_references() {
+    let Some(gpu) = common::gpu() else { return };
+    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let dir = tempfile::tempdir().unwrap();
+    let mut failures = Vec::new();
+    for (name, camera, [elevation_deg, azimuth_deg], wind, choppiness) in OCEAN_VIEWS {
+        let ocean = formats::ocean::Ocean {
+            wind_speed_ms: wind,
+            choppiness,
+            ..formats::ocean::Ocean::default()
+        };
+        let pack = common::ocean_pack(dir.path(), Some(common::plain_sky()), ocean);
+        let settings = RenderSettings {
+            sun: Some(formats::time_of_day::SunAngles {
+                elevation_deg,
+                azimuth_deg,
+            }),
+            ..settings()
+        };
+        let frame = common::render_finite(gpu, &pack, settings, (name, camera), SIZE);
+        compare(name, &frame, update, &mut failures);
     }
     assert!(
         failures.is_empty(),

@@ -5,6 +5,7 @@ mod common;
 mod energy;
 mod features;
 mod golden;
+mod ocean;
 mod shadows;
 mod sky;
 mod stress;

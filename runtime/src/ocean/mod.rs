@@ -1,0 +1,571 @@
+//! The ocean: Tessendorf's FFT waves on the GPU and their surface.
+//!
+//! At start the modes of every cascade (`formats::ocean::modes`, in f64, rounded to f32) go to a storage
+//! buffer. Each frame, in compute (`shaders/ocean/`): `ocean.spectrum` turns them into the spectra of
+//! eight fields at the frame's time, two real fields to a complex number; `ocean.fft` runs the inverse
+//! FFT over rows, then columns, storing the fields in two texture arrays (a layer a cascade). After the
+//! deferred lighting, the surface pass copies the HDR target and depth, then draws a warped grid around
+//! the camera over them, displaced by the fields and shaded forward (`ocean.surface`); the sky's aerial
+//! perspective then lies over it as over any surface.
+//!
+//! Created only when the pack has an ocean and the settings do not turn it off.
+
+use glam::DVec3;
+
+use crate::Gpu;
+use crate::camera::Camera;
+use crate::frame_data::{self, OceanMode};
+use crate::shaders::{self, Program};
+use crate::terrain::{buffer, read_buffer};
+use formats::ocean::{self as physics, Cascade, MAX_FFT_SIZE, Ocean as OceanFile};
+
+/// The planet's radius (m), for the surface's curvature (the sky's Earth).
+const PLANET_RADIUS_M: f32 = 6_360_000.0;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OceanSettings {
+    /// False: no ocean even where the pack has one.
+    pub enabled: bool,
+    /// FFT size N: samples along each cascade's patch (rounded up to a power of two, 16 to 512).
+    pub fft_size: u32,
+    /// At most this many of the pack's cascades (its largest first), 1 to 4.
+    pub max_cascades: u32,
+    /// Quads along the side of the surface's grid.
+    pub grid_quads: u32,
+    /// Metres between the grid's vertices under the camera.
+    pub grid_spacing_m: f32,
+    /// Metres from the camera to the grid's edge (the sea's horizon lies within it below ~500 m).
+    pub grid_extent_m: f32,
+    /// GGX alpha of the water where every wave is drawn (the glint's smallest spread).
+    pub min_roughness: f32,
+    /// Draw foam, the Jacobian and the normal's length as colours (tests).
+    pub debug_jacobian: bool,
+}
+
+impl Default for OceanSettings {
+    fn default() -> Self {
+        OceanSettings {
+            enabled: true,
+            fft_size: 256,
+            max_cascades: 4,
+            grid_quads: 256,
+            grid_spacing_m: 0.5,
+            grid_extent_m: 80_000.0,
+            min_roughness: 0.03,
+            debug_jacobian: false,
+        }
+    }
+}
+
+pub struct Ocean {
+    pub file: OceanFile,
+    pub settings: OceanSettings,
+    pub cascades: Vec<Cascade>,
+    uniform: wgpu::Buffer,
+    /// The FFT's working buffer: per cascade two planes of `N x N` vec4 (the fields after a frame).
+    fft: wgpu::Buffer,
+    spectrum: wgpu::ComputePipeline,
+    rows: wgpu::ComputePipeline,
+    columns: wgpu::ComputePipeline,
+    simulate_group: wgpu::BindGroup,
+    displacement: wgpu::TextureView,
+    derivatives: wgpu::TextureView,
+    sampler: wgpu::Sampler,
+    surface_layout: wgpu::BindGroupLayout,
+    surface_group: wgpu::BindGroup,
+    pipeline: wgpu::RenderPipeline,
+    /// Copies of the HDR target and the depth under the surface.
+    copies: SceneCopies,
+    /// Each cascade's mean square slope (for the roughness of what is too fine to draw).
+    slope_variance: [f32; 4],
+    /// The grid's warp, from its spacing and extent.
+    warp: f32,
+    /// Bytes of buffers and textures the ocean holds.
+    pub gpu_bytes: u64,
+}
+
+fn field_array(device: &wgpu::Device, label: &str, n: u32, layers: u32) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: n,
+                height: n,
+                depth_or_array_layers: layers,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba16Float,
+            usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&wgpu::TextureViewDescriptor {
+            label: Some(label),
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        })
+}
+
+/// Copies of the frame's HDR target and depth, which the surface reads while it draws over them.
+struct SceneCopies {
+    color: wgpu::Texture,
+    depth: wgpu::Texture,
+}
+
+impl SceneCopies {
+    fn new(
+        device: &wgpu::Device,
+        size: (u32, u32),
+        hdr: wgpu::TextureFormat,
+        depth: wgpu::TextureFormat,
+    ) -> Self {
+        let usage = wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::TEXTURE_BINDING;
+        SceneCopies {
+            color: crate::gpu::texture_2d(device, "ocean.scene_color", size, hdr, usage),
+            depth: crate::gpu::texture_2d(device, "ocean.scene_depth", size, depth, usage),
+        }
+    }
+}
+
+/// What the surface pass reads: the uniform, the fields (displacement, derivatives) and their sampler,
+/// and the scene's copies.
+fn surface_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniform: &wgpu::Buffer,
+    fields: [&wgpu::TextureView; 2],
+    sampler: &wgpu::Sampler,
+    copies: &SceneCopies,
+) -> wgpu::BindGroup {
+    let color = copies.color.create_view(&Default::default());
+    let depth = copies.depth.create_view(&Default::default());
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(shaders::OCEAN_SURFACE.label),
+        layout,
+        entries: &shaders::OCEAN_SURFACE.bind(&[
+            uniform.as_entire_binding(),
+            wgpu::BindingResource::TextureView(fields[0]),
+            wgpu::BindingResource::TextureView(fields[1]),
+            wgpu::BindingResource::Sampler(sampler),
+            wgpu::BindingResource::TextureView(&color),
+            wgpu::BindingResource::TextureView(&depth),
+        ]),
+    })
+}
+
+/// The warp `b` of the grid: `half sinh(b s) / sinh(b)` reaches `extent` at `s = 1` with steps of
+/// `spacing` at the centre, i.e. `b / sinh(b) = spacing quads / (2 extent)` (bisection); an even grid
+/// (b near 0) when even spacing already reaches the extent.
+fn grid_warp(spacing: f64, extent: f64, quads: u32) -> f64 {
+    let target = spacing * quads as f64 / (2.0 * extent);
+    if target >= 1.0 {
+        return 1e-3;
+    }
+    let (mut lo, mut hi) = (1e-3_f64, 50.0_f64);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if mid / mid.sinh() > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The FFT's twiddles `exp(2 pi i j / n)` for `j < n / 2`, computed in f64.
+pub fn twiddles(n: u32) -> Vec<[f32; 2]> {
+    (0..n / 2)
+        .map(|j| {
+            let (s, c) = (std::f64::consts::TAU * j as f64 / n as f64).sin_cos();
+            [c as f32, s as f32]
+        })
+        .collect()
+}
+
+/// The mean square slope `integral of k^2 Psi` over `cascade`'s band at size `n`.
+fn slope_variance(file: &OceanFile, cascade: &Cascade, n: u32) -> f64 {
+    let dk = std::f64::consts::TAU / cascade.patch_m;
+    let half = n as i64 / 2;
+    let mut sum = 0.0;
+    for nz in (1 - half)..half {
+        for nx in (1 - half)..half {
+            let k = [nx as f64 * dk, nz as f64 * dk];
+            let k2 = k[0] * k[0] + k[1] * k[1];
+            let kl = k2.sqrt();
+            if kl > 0.0 && kl >= cascade.min_k && kl < cascade.max_k {
+                sum += k2 * file.psi(k) * dk * dk;
+            }
+        }
+    }
+    sum
+}
+
+impl Ocean {
+    /// The ocean of the pack's `file` at `settings`, over a frame of `size` whose HDR target and depth
+    /// have these formats.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        gpu: &Gpu,
+        file: &OceanFile,
+        settings: &OceanSettings,
+        frame_layout: &wgpu::BindGroupLayout,
+        shadow_layout: Option<&wgpu::BindGroupLayout>,
+        size: (u32, u32),
+        hdr_format: wgpu::TextureFormat,
+        depth_format: wgpu::TextureFormat,
+    ) -> Self {
+        let device = &gpu.device;
+        let settings = &OceanSettings {
+            fft_size: settings
+                .fft_size
+                .clamp(16, MAX_FFT_SIZE)
+                .next_power_of_two(),
+            ..*settings
+        };
+        let n = settings.fft_size;
+        let count = (settings.max_cascades.clamp(1, 4) as usize).min(file.patch_sizes_m.len());
+        let cascades: Vec<Cascade> = physics::cascades(&file.patch_sizes_m[..count], n);
+        let layers = cascades.len() as u32;
+        let texels = u64::from(n) * u64::from(n);
+
+        let mut modes: Vec<OceanMode> = Vec::with_capacity((texels * u64::from(layers)) as usize);
+        let mut variances = [0.0f32; 4];
+        for (index, cascade) in cascades.iter().enumerate() {
+            modes.extend(
+                physics::modes(file, index, cascade, n)
+                    .iter()
+                    .map(|m| OceanMode {
+                        h0: [
+                            m.h0[0] as f32,
+                            m.h0[1] as f32,
+                            m.h0_minus_conj[0] as f32,
+                            m.h0_minus_conj[1] as f32,
+                        ],
+                        k_omega: [m.k[0] as f32, m.k[1] as f32, m.omega as f32, 0.0],
+                    }),
+            );
+            variances[index] = slope_variance(file, cascade, n) as f32;
+        }
+        let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+        let mode_buffer = buffer(
+            device,
+            "ocean.modes",
+            (modes.len() * std::mem::size_of::<OceanMode>()) as u64,
+            storage,
+        );
+        gpu.queue
+            .write_buffer(&mode_buffer, 0, bytemuck::cast_slice(&modes));
+        let twiddle_buffer = buffer(device, "ocean.twiddles", u64::from(n / 2) * 8, storage);
+        gpu.queue
+            .write_buffer(&twiddle_buffer, 0, bytemuck::cast_slice(&twiddles(n)));
+        let fft_bytes = texels * 2 * u64::from(layers) * 16;
+        let fft = buffer(
+            device,
+            "ocean.fft",
+            fft_bytes,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        );
+        let uniform = buffer(
+            device,
+            "ocean.uniform",
+            std::mem::size_of::<frame_data::Ocean>() as u64,
+            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        );
+        let displacement = field_array(device, "ocean.displacement", n, layers);
+        let derivatives = field_array(device, "ocean.derivatives", n, layers);
+
+        let program = Program::ocean_simulate();
+        let simulate_layout = shaders::OCEAN_SIMULATE.create(device, wgpu::ShaderStages::COMPUTE);
+        let simulate_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(shaders::OCEAN_SIMULATE.label),
+            layout: &simulate_layout,
+            entries: &shaders::OCEAN_SIMULATE.bind(&[
+                uniform.as_entire_binding(),
+                mode_buffer.as_entire_binding(),
+                twiddle_buffer.as_entire_binding(),
+                fft.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&displacement),
+                wgpu::BindingResource::TextureView(&derivatives),
+            ]),
+        });
+        let stage = |entry| program.compute_pipeline(device, &[&simulate_layout], entry);
+
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("ocean.sampler"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let surface_layout =
+            shaders::OCEAN_SURFACE.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
+        let copies = SceneCopies::new(device, size, hdr_format, depth_format);
+        let mut groups: Vec<&wgpu::BindGroupLayout> = vec![frame_layout, &surface_layout];
+        groups.extend(shadow_layout);
+        let pipeline = surface_pipeline(
+            device,
+            &Program::ocean_surface(shadow_layout.is_some()),
+            &groups,
+            hdr_format,
+            depth_format,
+        );
+        let surface_group = surface_group(
+            device,
+            &surface_layout,
+            &uniform,
+            [&displacement, &derivatives],
+            &sampler,
+            &copies,
+        );
+        Ocean {
+            file: file.clone(),
+            settings: *settings,
+            cascades,
+            spectrum: stage("ocean_spectrum"),
+            rows: stage("ocean_fft_rows"),
+            columns: stage("ocean_fft_columns"),
+            simulate_group,
+            surface_group,
+            surface_layout,
+            pipeline,
+            copies,
+            displacement,
+            derivatives,
+            sampler,
+            uniform,
+            fft,
+            slope_variance: variances,
+            warp: grid_warp(
+                f64::from(settings.grid_spacing_m.max(1e-3)),
+                f64::from(settings.grid_extent_m.max(1.0)),
+                settings.grid_quads.max(1),
+            ) as f32,
+            gpu_bytes: (modes.len() * std::mem::size_of::<OceanMode>()) as u64
+                + fft_bytes
+                + 2 * texels * u64::from(layers) * 8,
+        }
+    }
+
+    /// Follows the frame's new size (the copies of what lies under the surface).
+    pub fn resize(&mut self, device: &wgpu::Device, size: (u32, u32)) {
+        self.copies = SceneCopies::new(
+            device,
+            size,
+            self.copies.color.format(),
+            self.copies.depth.format(),
+        );
+        self.surface_group = surface_group(
+            device,
+            &self.surface_layout,
+            &self.uniform,
+            [&self.displacement, &self.derivatives],
+            &self.sampler,
+            &self.copies,
+        );
+    }
+
+    /// The frame's uniform for `camera` at `time_s`.
+    pub fn uniform_data(&self, camera: DVec3, time_s: f64) -> frame_data::Ocean {
+        let n = self.settings.fft_size;
+        let mut patch = [1.0f32; 4];
+        let mut uv = [0.0f32; 8];
+        for (c, cascade) in self.cascades.iter().enumerate() {
+            patch[c] = cascade.patch_m as f32;
+            uv[2 * c] = (camera.x / cascade.patch_m).rem_euclid(1.0) as f32;
+            uv[2 * c + 1] = (camera.z / cascade.patch_m).rem_euclid(1.0) as f32;
+        }
+        // The grid's centre snaps to twice its spacing so its inner vertices stay put in the world.
+        let snap = 2.0 * f64::from(self.settings.grid_spacing_m.max(1e-3));
+        let centre = |v: f64| ((v / snap).round() * snap - v) as f32;
+        let s = &self.settings;
+        frame_data::Ocean {
+            sizes: [
+                n,
+                self.cascades.len() as u32,
+                n.trailing_zeros(),
+                s.grid_quads.max(1),
+            ],
+            patch_m: patch,
+            slope_variance: self.slope_variance,
+            camera_uv: [[uv[0], uv[1], uv[2], uv[3]], [uv[4], uv[5], uv[6], uv[7]]],
+            time: [
+                time_s.rem_euclid(physics::REPEAT_S) as f32,
+                self.file.choppiness as f32,
+                (self.file.sea_level_m - camera.y) as f32,
+                PLANET_RADIUS_M,
+            ],
+            grid: [
+                centre(camera.x),
+                centre(camera.z),
+                s.grid_extent_m.max(1.0),
+                self.warp,
+            ],
+            absorption: [
+                self.file.absorption_per_m[0] as f32,
+                self.file.absorption_per_m[1] as f32,
+                self.file.absorption_per_m[2] as f32,
+                if s.debug_jacobian { 1.0 } else { 0.0 },
+            ],
+            scattering: [
+                self.file.scattering_per_m[0] as f32,
+                self.file.scattering_per_m[1] as f32,
+                self.file.scattering_per_m[2] as f32,
+                s.min_roughness.clamp(1e-3, 1.0),
+            ],
+        }
+    }
+
+    pub fn prepare(&self, queue: &wgpu::Queue, camera: &Camera, time_s: f64) {
+        let data = self.uniform_data(camera.position, time_s);
+        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
+    }
+
+    /// Records the simulation: spectra, then the inverse FFT of rows and of columns.
+    pub fn record_simulation(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        let n = self.settings.fft_size;
+        let layers = self.cascades.len() as u32;
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("ocean.simulate"),
+            timestamp_writes: timestamps,
+        });
+        pass.set_bind_group(0, &self.simulate_group, &[]);
+        pass.set_pipeline(&self.spectrum);
+        pass.dispatch_workgroups(n.div_ceil(8), n.div_ceil(8), layers);
+        pass.set_pipeline(&self.rows);
+        pass.dispatch_workgroups(n, 2, layers);
+        pass.set_pipeline(&self.columns);
+        pass.dispatch_workgroups(n, 2, layers);
+    }
+
+    /// Records the surface over the lit scene: copies `hdr` and `depth` (whose views `hdr_view` and
+    /// `depth_view` it then draws into, depth-tested and writing depth).
+    #[allow(clippy::too_many_arguments)]
+    pub fn record_surface(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame_group: &wgpu::BindGroup,
+        shadow_group: Option<&wgpu::BindGroup>,
+        (hdr, hdr_view): (&wgpu::Texture, &wgpu::TextureView),
+        (depth, depth_view): (&wgpu::Texture, &wgpu::TextureView),
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        encoder.copy_texture_to_texture(
+            hdr.as_image_copy(),
+            self.copies.color.as_image_copy(),
+            hdr.size(),
+        );
+        encoder.copy_texture_to_texture(
+            depth.as_image_copy(),
+            self.copies.depth.as_image_copy(),
+            depth.size(),
+        );
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("ocean.surface"),
+            color_attachments: &[Some(crate::gpu::attachment(hdr_view, wgpu::LoadOp::Load))],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, frame_group, &[]);
+        pass.set_bind_group(1, &self.surface_group, &[]);
+        if let Some(group) = shadow_group {
+            pass.set_bind_group(2, group, &[]);
+        }
+        let quads = self.settings.grid_quads.max(1);
+        pass.draw(0..6 * quads * quads, 0..1);
+    }
+
+    /// The fields of every cascade after the last submitted frame, as the FFT left them (f32; per
+    /// cascade, plane 0 then plane 1, each `N x N` vec4 row-major; waits for the GPU).
+    pub fn read_fields(&self, gpu: &Gpu) -> Vec<[f32; 4]> {
+        bytemuck::pod_collect_to_vec(&read_buffer(gpu, &self.fft))
+    }
+}
+
+fn surface_pipeline(
+    device: &wgpu::Device,
+    program: &Program,
+    groups: &[&wgpu::BindGroupLayout],
+    color: wgpu::TextureFormat,
+    depth: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    let module = program.module(device);
+    let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().copied().map(Some).collect();
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(program.label),
+        bind_group_layouts: &groups,
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(program.label),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_ocean"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: depth,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Greater),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_ocean"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: color,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_grid_warp_gives_its_spacing_and_extent() {
+        for (spacing, extent, quads) in
+            [(0.5, 80_000.0, 256), (0.25, 30_000.0, 64), (0.5, 100.0, 64)]
+        {
+            let b = grid_warp(spacing, extent, quads);
+            let offset = |s: f64| extent * (b * s).sinh() / b.sinh();
+            // The step at the centre: the warp's slope there over one quad.
+            let step = (offset(1e-6) / 1e-6) * 2.0 / quads as f64;
+            assert!(
+                (step / spacing - 1.0).abs() < 1e-3,
+                "{spacing} {extent}: {step}"
+            );
+            assert!((offset(1.0) - extent).abs() < 1e-6 * extent);
+        }
+    }
+}

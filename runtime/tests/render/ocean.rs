@@ -1,0 +1,259 @@
+//! The ocean: its GPU FFT against the f64 Fourier sum, the simulated sea's statistics against its
+//! spectrum, calm and storm, every FFT size, folds and foam, and what a pack without one allocates.
+
+use formats::ocean::{self as physics, Mode, Ocean as OceanFile, Spectrum};
+use formats::scene::Shape;
+use glam::Mat4;
+use runtime::{Camera, Renderer, headless};
+
+use crate::common::{self, Item, material};
+
+const VIEW: &str = "0,12,0,0,-25";
+
+fn settings(fft_size: u32) -> runtime::RenderSettings {
+    let mut settings = runtime::RenderSettings::default();
+    settings.ocean.fft_size = fft_size;
+    // The surface's grid is not what these tests are about: keep it small for the software rasteriser.
+    settings.ocean.grid_quads = 64;
+    settings
+}
+
+/// A renderer of `pack` that has drawn one frame at `time_s`.
+fn rendered(
+    pack: &runtime::Pack<memmap2::Mmap>,
+    settings: runtime::RenderSettings,
+    time_s: f32,
+    size: (u32, u32),
+) -> (Renderer, headless::Frame) {
+    let gpu = common::gpu().expect("checked by the caller");
+    let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, size).unwrap();
+    renderer.set_time(time_s);
+    let frame = headless::render(gpu, &mut renderer, &Camera::parse(VIEW).unwrap(), 1);
+    assert_eq!(
+        frame.first_non_finite(),
+        None,
+        "non-finite HDR (x, y, channel)"
+    );
+    (renderer, frame)
+}
+
+/// The modes the GPU was given: f64 physics rounded to f32, as the runtime uploads them.
+fn uploaded_modes(file: &OceanFile, cascade: usize, n: u32) -> Vec<Mode> {
+    let c = physics::cascades(&file.patch_sizes_m, n)[cascade];
+    let round = |v: f64| v as f32 as f64;
+    physics::modes(file, cascade, &c, n)
+        .into_iter()
+        .map(|m| Mode {
+            h0: m.h0.map(round),
+            h0_minus_conj: m.h0_minus_conj.map(round),
+            k: m.k.map(round),
+            omega: round(m.omega),
+        })
+        .collect()
+}
+
+/// Field `f` (of `reference::ocean::FIELDS`) of `cascade` from the GPU's read-back.
+fn gpu_field(fields: &[[f32; 4]], n: usize, cascade: usize, f: usize) -> Vec<f64> {
+    let plane = cascade * 2 + f / 4;
+    fields[plane * n * n..(plane + 1) * n * n]
+        .iter()
+        .map(|v| f64::from(v[f % 4]))
+        .collect()
+}
+
+#[test]
+fn gpu_fft_matches_the_f64_dft() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = OceanFile::default();
+    let pack = common::ocean_pack(dir.path(), Some(common::plain_sky()), file.clone());
+    let t = 1.7;
+    for n in [16u32, 64, 256] {
+        let (renderer, _) = rendered(&pack, settings(n), t as f32, (32, 18));
+        let ocean = renderer.ocean.as_ref().expect("the pack has an ocean");
+        let fields = ocean.read_fields(common::gpu().unwrap());
+        let n = n as usize;
+        for cascade in 0..ocean.cascades.len() {
+            let modes = uploaded_modes(&file, cascade, n as u32);
+            let (reference, _) = reference::ocean::fields(&modes, n, t, file.choppiness);
+            for (f, name) in reference::ocean::FIELDS.iter().enumerate() {
+                let error = reference::ocean::relative_l2(
+                    gpu_field(&fields, n, cascade, f),
+                    reference.iter().map(|r| r[f]),
+                );
+                eprintln!("N {n} cascade {cascade} {name}: relative L2 {error:.2e}");
+                assert!(
+                    error <= 1e-5,
+                    "N {n} cascade {cascade} {name}: relative L2 {error:.3e} > 1e-5"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_simulated_sea_has_the_height_of_its_spectrum() {
+    if common::gpu().is_none() {
+        return;
+    }
+    // One cascade 1024 m across (about 17 peak wavelengths of this sea), N = 512.
+    let dir = tempfile::tempdir().unwrap();
+    let file = OceanFile {
+        patch_sizes_m: vec![1024.0],
+        ..OceanFile::default()
+    };
+    let pack = common::ocean_pack(dir.path(), Some(common::plain_sky()), file.clone());
+    let n = 512;
+    let (renderer, _) = rendered(&pack, settings(n), 3.0, (32, 18));
+    let ocean = renderer.ocean.as_ref().unwrap();
+    let fields = ocean.read_fields(common::gpu().unwrap());
+    let heights = gpu_field(&fields, n as usize, 0, 1);
+    let mean = heights.iter().sum::<f64>() / heights.len() as f64;
+    let variance = heights.iter().map(|h| (h - mean).powi(2)).sum::<f64>() / heights.len() as f64;
+    let simulated = 4.0 * variance.sqrt();
+    let expected = 4.0 * physics::band_variance(&file, &ocean.cascades[0], n, 4).sqrt();
+    let error = simulated / expected - 1.0;
+    eprintln!("Hs simulated {simulated:.4} m, from the spectrum {expected:.4} m: {error:+.4}");
+    assert!(error.abs() < 0.05, "Hs {simulated} m against {expected} m");
+    assert!(mean.abs() < 1e-3 * simulated, "mean level {mean} m");
+}
+
+#[test]
+fn calm_and_storm_stay_finite_at_every_fft_size() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let calm = common::ocean_pack(
+        dir.path(),
+        Some(common::plain_sky()),
+        OceanFile {
+            wind_speed_ms: 0.0,
+            ..OceanFile::default()
+        },
+    );
+    let (renderer, _) = rendered(&calm, settings(64), 5.0, (64, 36));
+    let fields = renderer
+        .ocean
+        .as_ref()
+        .unwrap()
+        .read_fields(common::gpu().unwrap());
+    assert!(
+        fields.iter().flatten().all(|&v| v == 0.0),
+        "wind 0 leaves a flat sea"
+    );
+
+    for spectrum in [
+        Spectrum::Jonswap {
+            fetch_m: 100_000.0,
+            gamma: 3.3,
+        },
+        Spectrum::Phillips { amplitude: 1.75e-3 },
+        Spectrum::PiersonMoskowitz,
+    ] {
+        let storm = common::ocean_pack(
+            dir.path(),
+            Some(common::plain_sky()),
+            OceanFile {
+                spectrum,
+                wind_speed_ms: 40.0,
+                choppiness: 2.0,
+                ..OceanFile::default()
+            },
+        );
+        for n in [16, 32, 64, 128, 256, 512] {
+            let (renderer, _) = rendered(&storm, settings(n), 1e5, (64, 36));
+            let fields = renderer
+                .ocean
+                .as_ref()
+                .unwrap()
+                .read_fields(common::gpu().unwrap());
+            assert!(
+                fields.iter().flatten().all(|v| v.is_finite()),
+                "{spectrum:?} N {n}: a non-finite field"
+            );
+        }
+    }
+}
+
+#[test]
+fn folds_keep_sound_normals_and_foam_marks_compression() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    // No sky: its aerial perspective would lie over the debug view's values.
+    let pack = common::ocean_pack(
+        dir.path(),
+        None,
+        OceanFile {
+            wind_speed_ms: 25.0,
+            choppiness: 2.5,
+            ..OceanFile::default()
+        },
+    );
+    let mut settings = settings(128);
+    settings.ocean.debug_jacobian = true;
+    let size = (128, 72);
+    let (_, frame) = rendered(&pack, settings, 2.0, size);
+    let (mut water, mut compressed, mut folded) = (0, 0, 0);
+    for (i, px) in frame.hdr.iter().enumerate() {
+        let (x, y) = (i as u32 % size.0, i as u32 / size.0);
+        // The debug view marks the sea's pixels with alpha 2.
+        if px[3] != 2.0 {
+            continue;
+        }
+        let [foam, jacobian, normal, _] = *px;
+        water += 1;
+        assert!(
+            (normal - 1.0).abs() < 2e-3,
+            "pixel ({x}, {y}): normal length {normal}"
+        );
+        if jacobian < 0.95 {
+            compressed += 1;
+            assert!(foam > 0.0, "pixel ({x}, {y}): J {jacobian} but no foam");
+        } else if jacobian >= 1.0 {
+            assert_eq!(foam, 0.0, "pixel ({x}, {y}): J {jacobian} with foam {foam}");
+        }
+        if jacobian < 0.0 {
+            folded += 1;
+        }
+    }
+    eprintln!("{water} sea pixels, {compressed} compressed, {folded} folded");
+    assert!(water > 2000, "only {water} sea pixels");
+    assert!(
+        compressed > water / 10,
+        "{compressed} compressed of {water}"
+    );
+    assert!(folded > 0, "a storm at choppiness 2.5 folds somewhere");
+}
+
+#[test]
+fn only_a_pack_with_an_ocean_simulates_one() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let gpu = common::gpu().unwrap();
+    let make = |pack: &runtime::Pack<memmap2::Mmap>, settings| {
+        Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, (32, 18)).unwrap()
+    };
+    let with = common::ocean_pack(dir.path(), Some(common::plain_sky()), OceanFile::default());
+    let renderer = make(&with, settings(64));
+    assert!(renderer.features().contains(&"ocean"));
+    let bytes = renderer.ocean.as_ref().unwrap().gpu_bytes;
+    assert!(bytes > 64 * 64 * 16, "{bytes} bytes");
+
+    let mut off = settings(64);
+    off.ocean.enabled = false;
+    let renderer = make(&with, off);
+    assert!(!renderer.features().contains(&"ocean") && renderer.ocean.is_none());
+
+    let sphere = Item::new(Shape::Sphere, Mat4::IDENTITY, material(0.5, 0.0, 0.5));
+    let without =
+        common::build_pack_with_sky(dir.path(), &[sphere], &[], Some(common::plain_sky()));
+    let renderer = make(&without, settings(64));
+    assert!(!renderer.features().contains(&"ocean") && renderer.ocean.is_none());
+}

@@ -1,0 +1,47 @@
+// The spectra of the ocean's eight fields at the frame's time, from each mode's initial amplitudes:
+// h^(k, t) = h0(k) exp(-i w t) + conj(h0(-k)) exp(i w t), the choppy displacement i lambda k / |k| h^, its
+// derivatives -lambda k_a k_b / |k| h^ and the slopes i k h^. Two real fields share one complex number
+// (A + iB: the inverse transform of a real field's spectrum is real, so a + ib comes back).
+
+fn cmul(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x);
+}
+
+/// A + iB for the spectra A and B.
+fn pack(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(a.x - b.y, a.y + b.x);
+}
+
+/// i s z.
+fn i_times(s: f32, z: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(-s * z.y, s * z.x);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn ocean_spectrum(@builtin(global_invocation_id) id: vec3<u32>) {
+    let n = ocean.sizes.x;
+    if id.x >= n || id.y >= n {
+        return;
+    }
+    let cascade = id.z;
+    let texel = id.y * n + id.x;
+    let mode = modes[cascade * n * n + texel];
+    let phase = mode.k_omega.z * ocean.time.x;
+    let turn = vec2<f32>(cos(phase), sin(phase));
+    let h = cmul(mode.h0.xy, vec2<f32>(turn.x, -turn.y)) + cmul(mode.h0.zw, turn);
+    let k = mode.k_omega.xy;
+    let kl = length(k);
+    // k = 0 carries nothing: no direction, so no displacement.
+    let unit = select(vec2<f32>(0.0), k / max(kl, 1e-30), kl > 0.0);
+    let lambda = ocean.time.y;
+    let dx = i_times(lambda * unit.x, h);
+    let dz = i_times(lambda * unit.y, h);
+    let jxz = -lambda * unit.x * k.y * h;
+    let slope_x = i_times(k.x, h);
+    let slope_z = i_times(k.y, h);
+    let jxx = -lambda * unit.x * k.x * h;
+    let jzz = -lambda * unit.y * k.y * h;
+    let base = cascade * 2u * n * n + texel;
+    fft[base] = vec4<f32>(pack(dx, h), pack(dz, jxz));
+    fft[base + n * n] = vec4<f32>(pack(slope_x, slope_z), pack(jxx, jzz));
+}

@@ -1,0 +1,210 @@
+// The ocean's surface, drawn after the deferred lighting over its HDR result and depth: a camera-centred
+// grid warped to reach the horizon, displaced by every cascade, curving with the planet; shaded with the
+// Fresnel split between the sky's reflection (the frame's ambient radiance) with the sun's glint, and
+// what lies under the water (the lit scene, absorbed along the path through the water and on the sun's
+// way down to it), the water's own in-scattered light, and foam where the surface compresses or folds.
+
+const WATER_F0: f32 = 0.02;
+const FOAM_ALBEDO: f32 = 0.8;
+/// Screen-space shift of what is seen through the surface, per unit of the normal's tilt (UV units).
+const REFRACTION_SHIFT: f32 = 0.03;
+
+struct SurfaceOut {
+    @builtin(position) clip: vec4<f32>,
+    /// Camera-relative world position of the displaced surface, metres.
+    @location(0) position: vec3<f32>,
+    /// Camera-relative x, z of the undisplaced grid point, metres (where the textures are read).
+    @location(1) plane: vec2<f32>,
+}
+
+/// Texels per metre of cascade `c`.
+fn texel_m(c: u32) -> f32 {
+    return ocean.patch_m[c] / f32(ocean.sizes.x);
+}
+
+/// How much of cascade `c` to draw where a sample spans `footprint` metres: all while it resolves the
+/// cascade's texels, fading out by three texels a sample.
+fn cascade_weight(c: u32, footprint: f32) -> f32 {
+    return clamp(1.5 - 0.5 * footprint / texel_m(c), 0.0, 1.0);
+}
+
+@vertex
+fn vs_ocean(@builtin(vertex_index) index: u32) -> SurfaceOut {
+    let quads = ocean.sizes.w;
+    let corners = array<vec2<u32>, 6>(
+        vec2<u32>(0u, 0u), vec2<u32>(0u, 1u), vec2<u32>(1u, 0u),
+        vec2<u32>(1u, 0u), vec2<u32>(0u, 1u), vec2<u32>(1u, 1u),
+    );
+    let quad = index / 6u;
+    let ij = vec2<u32>(quad % quads, quad / quads) + corners[index % 6u];
+    let s = vec2<f32>(ij) / f32(quads) * 2.0 - 1.0;
+    let plane = ocean.grid.xy + vec2<f32>(grid_offset(s.x), grid_offset(s.y));
+    // The grid's spacing here: the warp's derivative over one quad.
+    let b = ocean.grid.w;
+    let spacing = ocean.grid.z * b * cosh(b * max(abs(s.x), abs(s.y))) / sinh(b) * 2.0 / f32(quads);
+    var d = vec3<f32>(0.0);
+    for (var c = 0u; c < ocean.sizes.y; c += 1u) {
+        let sample = textureSampleLevel(ocean_displacement, ocean_sampler, cascade_uv(c, plane), c, 0.0);
+        d += sample.xyz * cascade_weight(c, 0.25 * spacing);
+    }
+    let radius = ocean.time.w;
+    let drop = dot(plane, plane) / (2.0 * radius);
+    var out: SurfaceOut;
+    out.position = vec3<f32>(plane.x + d.x, ocean.time.z + d.y - drop, plane.y + d.z);
+    out.plane = plane;
+    out.clip = frame.clip_from_world * vec4<f32>(out.position, 1.0);
+    return out;
+}
+
+/// What the surface's sum of cascades gives at a point: the slopes, the Jacobian's terms, and the
+/// slope variance of the cascades too fine to draw there (for the glint's roughness).
+struct Waves {
+    slope: vec2<f32>,
+    /// dD_x/dx, dD_z/dz, dD_x/dz.
+    jacobian: vec3<f32>,
+    hidden_slope_variance: f32,
+    /// Height of the finest drawn cascade (m), for the shore's foam.
+    fine_height: f32,
+}
+
+fn waves_at(plane: vec2<f32>, footprint: f32) -> Waves {
+    var w: Waves;
+    for (var c = 0u; c < ocean.sizes.y; c += 1u) {
+        let weight = cascade_weight(c, footprint);
+        let uv = cascade_uv(c, plane);
+        let derivatives = textureSampleLevel(ocean_derivatives, ocean_sampler, uv, c, 0.0);
+        let displacement = textureSampleLevel(ocean_displacement, ocean_sampler, uv, c, 0.0);
+        w.slope += derivatives.xy * weight;
+        w.jacobian += vec3<f32>(derivatives.zw, displacement.w) * weight;
+        w.hidden_slope_variance += ocean.slope_variance[c] * (1.0 - weight);
+        if weight > 0.0 {
+            w.fine_height = displacement.y;
+        }
+    }
+    return w;
+}
+
+fn jacobian_determinant(j: vec3<f32>) -> f32 {
+    return (1.0 + j.x) * (1.0 + j.y) - j.z * j.z;
+}
+
+/// The displaced surface's unit normal: the cross product of its tangents, kept facing up where the
+/// surface folds (there the determinant, its y, turns negative) so it never degenerates.
+fn surface_normal(w: Waves) -> vec3<f32> {
+    let j = w.jacobian;
+    let n = vec3<f32>(
+        w.slope.y * j.z - (1.0 + j.y) * w.slope.x,
+        jacobian_determinant(j),
+        j.z * w.slope.x - w.slope.y * (1.0 + j.x),
+    );
+    let up = max(n.y, 0.05 * length(n.xz) + 1e-4);
+    return normalize(vec3<f32>(n.x, up, n.z));
+}
+
+/// Radiance of the frame's ambient (the sky's, as spherical harmonics) arriving from direction `d`.
+fn ambient_radiance(d: vec3<f32>) -> vec3<f32> {
+    let y = sh_basis(d);
+    var l = vec3<f32>(0.0);
+    for (var k = 0u; k < 9u; k += 1u) {
+        l += frame.ambient[k].rgb * y[k];
+    }
+    return max(l, vec3<f32>(0.0));
+}
+
+/// Camera-relative world position of the scene's surface at pixel `pixel` (none when its depth is 0).
+fn scene_position(pixel: vec2<i32>, depth: f32) -> vec3<f32> {
+    let ndc = vec2<f32>(
+        (f32(pixel.x) + 0.5) * frame.viewport.z * 2.0 - 1.0,
+        1.0 - (f32(pixel.y) + 0.5) * frame.viewport.w * 2.0,
+    );
+    let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
+    return p.xyz / p.w;
+}
+
+@fragment
+fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let distance = max(length(in.position), 1e-3);
+    let v = -in.position / distance;
+    // A pixel's footprint on the surface, metres (the projection's y scale is 1 / tan(fov / 2)).
+    let footprint = distance * 2.0 * frame.viewport.w / max(frame.clip_from_world[1][1], 1e-6);
+    let w = waves_at(in.plane, footprint);
+    var n = surface_normal(w);
+    let j = jacobian_determinant(w.jacobian);
+    // Seen from below the surface, its other side.
+    if dot(n, v) < 0.0 && !front {
+        n = -n;
+    }
+    let n_dot_v = clamp(dot(n, v), 1e-4, 1.0);
+    let fresnel = WATER_F0 + (1.0 - WATER_F0) * pow(1.0 - n_dot_v, 5.0);
+
+    // The sky's reflection, from above the horizon.
+    var r = reflect(-v, n);
+    r = normalize(vec3<f32>(r.x, max(r.y, 0.0), r.z));
+    var reflected = ambient_radiance(r);
+
+    // The sun: its glint (GGX, rougher where the finer waves are too small to draw) and its light in
+    // the water and on the foam.
+    var sun_in_water = vec3<f32>(0.0);
+    var sun_on_foam = vec3<f32>(0.0);
+    var to_sun = vec3<f32>(0.0, 1.0, 0.0);
+    if frame.directional_count > 0u {
+        let sun = frame.directional[0];
+        to_sun = sun.to_light.xyz;
+        let visible = sun_shadow(in.position, n, in.clip.xy);
+        let e = sun.illuminance.rgb * visible;
+        let n_dot_l = dot(n, to_sun);
+        if n_dot_l > 0.0 {
+            let alpha2 = ocean.scattering.w * ocean.scattering.w + 2.0 * w.hidden_slope_variance;
+            let alpha = sqrt(min(alpha2, 1.0));
+            let h = normalize(v + to_sun);
+            let spec = d_ggx(max(dot(n, h), 0.0), alpha) * v_smith_ggx_correlated(n_dot_v, n_dot_l, alpha)
+                * f_schlick(vec3<f32>(WATER_F0), max(dot(v, h), 0.0)).x;
+            reflected += e * spec * n_dot_l;
+        }
+        sun_in_water = e * max(to_sun.y, 0.0) * (1.0 - WATER_F0);
+        sun_on_foam = e * max(n_dot_l, 0.0) / PI;
+    }
+
+    // What lies beneath, shifted by the surface's tilt, where that stays behind the surface.
+    let pixel = vec2<i32>(in.clip.xy);
+    let size = vec2<i32>(frame.viewport.xy);
+    let shift = vec2<i32>(n.xz * REFRACTION_SHIFT * frame.viewport.xy * clamp(4.0 / distance, 0.0, 1.0));
+    var under = clamp(pixel + shift, vec2<i32>(0), size - 1);
+    var depth = textureLoad(ocean_scene_depth, under, 0);
+    if depth > in.clip.z {
+        under = pixel;
+        depth = textureLoad(ocean_scene_depth, under, 0);
+    }
+    let extinction = ocean.absorption.rgb + ocean.scattering.rgb;
+    var behind = vec3<f32>(0.0);
+    var through = vec3<f32>(0.0);
+    var water_depth = 1e9;
+    if depth > 0.0 {
+        let floor = scene_position(under, depth);
+        let path = max(length(floor) - distance, 0.0);
+        // The floor's light came down through the water too (from the sun's height).
+        let below = max(ocean.time.z - floor.y, 0.0);
+        let down = exp(-extinction * below / max(to_sun.y, 0.1));
+        through = exp(-extinction * path);
+        behind = textureLoad(ocean_scene_color, under, 0).rgb * through * down;
+        water_depth = max(in.position.y - floor.y, 0.0);
+    }
+    // Single scattering in the water, lit from above by the sun and the sky (isotropic phase).
+    let albedo = ocean.scattering.rgb / max(extinction, vec3<f32>(1e-6));
+    let light = (sun_in_water + PI * ambient_irradiance(vec3<f32>(0.0, 1.0, 0.0))) / (4.0 * PI);
+    let water = albedo * light * (vec3<f32>(1.0) - through);
+    var radiance = (1.0 - fresnel) * (behind / max(frame.exposure, 1e-30) + water) + fresnel * reflected;
+
+    // Foam where the waves compress and fold, and along the shore.
+    let shore = (1.0 - smoothstep(0.0, 0.6, water_depth)) * clamp(0.5 + 4.0 * w.fine_height, 0.0, 1.0);
+    let foam = max(foam_from_jacobian(j), shore);
+    let foam_light = FOAM_ALBEDO * (sun_on_foam + ambient_irradiance(n));
+    radiance = mix(radiance, foam_light, foam);
+
+    if ocean.absorption.w > 0.5 {
+        // Debug view: foam, the Jacobian's determinant, the normal's length (1 where it is sound), and
+        // alpha 2 to tell the sea's pixels.
+        return vec4<f32>(foam_from_jacobian(j), j, length(n), 2.0);
+    }
+    return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
+}
