@@ -424,29 +424,30 @@ pub fn band_variance(ocean: &Ocean, cascade: &Cascade, n: u32, sub: u32) -> f64 
     sum
 }
 
+/// The height variance of `ocean`'s whole spectrum (m^2): the integral of `psi` over the wavenumber
+/// plane, in polar coordinates (k log-spaced from 1e-4 to 1e3 rad/m in 4000 steps, 360 directions).
+pub fn full_band_variance(ocean: &Ocean) -> f64 {
+    let (k_lo, k_hi, steps) = (1e-4_f64, 1e3_f64, 4_000);
+    let ratio = (k_hi / k_lo).ln() / steps as f64;
+    let thetas = 360;
+    let mut sum = 0.0;
+    for i in 0..steps {
+        let k = k_lo * ((i as f64 + 0.5) * ratio).exp();
+        let dk = k * ratio;
+        let mut ring = 0.0;
+        for j in 0..thetas {
+            let theta = (j as f64 + 0.5) / thetas as f64 * std::f64::consts::TAU;
+            ring += ocean.psi([k * theta.cos(), k * theta.sin()]);
+        }
+        sum += ring * (std::f64::consts::TAU / thetas as f64) * k * dk;
+    }
+    sum
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::f64::consts::PI;
-
-    /// The full-band integral of `psi` in polar coordinates (log-spaced k, fine theta).
-    fn full_band_variance(ocean: &Ocean) -> f64 {
-        let (k_lo, k_hi, steps) = (1e-4_f64, 1e3_f64, 4_000);
-        let ratio = (k_hi / k_lo).ln() / steps as f64;
-        let thetas = 360;
-        let mut sum = 0.0;
-        for i in 0..steps {
-            let k = k_lo * ((i as f64 + 0.5) * ratio).exp();
-            let dk = k * ratio;
-            let mut ring = 0.0;
-            for j in 0..thetas {
-                let theta = (j as f64 + 0.5) / thetas as f64 * 2.0 * PI;
-                ring += ocean.psi([k * theta.cos(), k * theta.sin()]);
-            }
-            sum += ring * (2.0 * PI / thetas as f64) * k * dk;
-        }
-        sum
-    }
 
     #[test]
     fn pierson_moskowitz_gives_its_significant_wave_height() {

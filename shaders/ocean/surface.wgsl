@@ -47,8 +47,10 @@ fn vs_ocean(@builtin(vertex_index) index: u32) -> SurfaceOut {
         let sample = textureSampleLevel(ocean_displacement, ocean_sampler, cascade_uv(c, plane), c, 0.0);
         d += sample.xyz * cascade_weight(c, 0.25 * spacing);
     }
+    // The sphere's drop below its tangent plane, r^2 / (R + sqrt(R^2 - r^2)) (no cancellation).
     let radius = ocean.time.w;
-    let drop = dot(plane, plane) / (2.0 * radius);
+    let r2 = min(dot(plane, plane), radius * radius);
+    let drop = r2 / (radius + sqrt(radius * radius - r2));
     var out: SurfaceOut;
     out.position = vec3<f32>(plane.x + d.x, ocean.time.z + d.y - drop, plane.y + d.z);
     out.plane = plane;

@@ -38,11 +38,18 @@ fn planet_ground(origin: vec3<f32>, view: vec3<f32>, t: f32) -> vec3<f32> {
     let sun = sky.sun_illuminance * max(dot(n, sky.sun_direction), 0.0) / PI
         * transmittance_to_space(g + n * GROUND_OFFSET_KM, sky.sun_direction);
     let lit = sky.ground_albedo * (sun + ambient_irradiance(vec3<f32>(0.0, 1.0, 0.0)));
-    // T(origin -> g) from two transmittances to space along the reversed ray.
+    return lit * ground_transmittance(origin, view, t);
+}
+
+/// Transmittance from `origin` along `view` to the ground `t` km on: T(origin -> g) from two
+/// transmittances to space along the reversed ray.
+fn ground_transmittance(origin: vec3<f32>, view: vec3<f32>, t: f32) -> vec3<f32> {
+    let g = origin + view * t;
+    let n = normalize(g);
     let up = -view;
     let through = transmittance_to_space(g + n * GROUND_OFFSET_KM, up)
         / max(transmittance_to_space(origin, up), vec3<f32>(1e-6));
-    return lit * clamp(through, vec3<f32>(0.0), vec3<f32>(1.0));
+    return clamp(through, vec3<f32>(0.0), vec3<f32>(1.0));
 }
 
 // Over surfaces, their aerial perspective: the light the air scatters toward the camera on the way
@@ -59,6 +66,17 @@ fn fs_sky(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
         }
         let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
         let km = length(p.xyz / p.w) / 1000.0;
+        let origin = observer_position();
+        let toward = normalize(p.xyz / p.w);
+        let t_ground = ground_hit(origin, toward);
+        if km > sky.aerial_distance_km && t_ground > 0.0 {
+            // Past the volume's reach (a sea seen from space), on a ray that meets the planet: the
+            // sky-view LUT's light, scattered along the whole way down, and the transmittance to
+            // the ground (surfaces there lie at the ground, to the air).
+            let through = ground_transmittance(origin, toward, t_ground);
+            let inscattered = sky_radiance(toward) * sky.sun_illuminance * frame.exposure;
+            return vec4<f32>(min(inscattered, vec3<f32>(HDR_MAX)), dot(through, vec3<f32>(1.0 / 3.0)));
+        }
         let aerial = aerial_perspective(coord.xy * frame.viewport.zw, km);
         let inscattered = aerial.rgb * sky.sun_illuminance * frame.exposure;
         return vec4<f32>(min(inscattered, vec3<f32>(HDR_MAX)), aerial.a);

@@ -60,8 +60,13 @@ pub fn write(
         md.push_str("| setting | error | metric | GPU ms | wall ms |\n|---|---|---|---|---|\n");
         for row in &section.rows {
             let (error, unit) = shown_error(row);
+            // Errors far below a hundredth of the unit in scientific notation, not as 0.00.
+            let error = match error != 0.0 && error.abs() < 0.01 {
+                true => format!("{error:.2e}"),
+                false => format!("{error:.2}"),
+            };
             md.push_str(&format!(
-                "| {} | {error:.2}{unit} | {} | {} | {:.2} |\n",
+                "| {} | {error}{unit} | {} | {} | {:.2} |\n",
                 row.setting,
                 row.metric,
                 row.gpu_ms.map_or("-".into(), |ms| format!("{ms:.3}")),

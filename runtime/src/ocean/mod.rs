@@ -34,7 +34,8 @@ pub struct OceanSettings {
     pub grid_quads: u32,
     /// Metres between the grid's vertices under the camera.
     pub grid_spacing_m: f32,
-    /// Metres from the camera to the grid's edge (the sea's horizon lies within it below ~500 m).
+    /// Metres from the camera to the grid's edge at least; higher up it reaches past the horizon
+    /// (1.5 times its distance, `sqrt(2 h R)`), so the sea covers the planet below a camera in space.
     pub grid_extent_m: f32,
     /// GGX alpha of the water where every wave is drawn (the glint's smallest spread).
     pub min_roughness: f32,
@@ -78,8 +79,6 @@ pub struct Ocean {
     copies: SceneCopies,
     /// Each cascade's mean square slope (for the roughness of what is too fine to draw).
     slope_variance: [f32; 4],
-    /// The grid's warp, from its spacing and extent.
-    warp: f32,
     /// Bytes of buffers and textures the ocean holds.
     pub gpu_bytes: u64,
 }
@@ -174,6 +173,36 @@ fn grid_warp(spacing: f64, extent: f64, quads: u32) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// The modes of `cascade` as the GPU gets them: `formats::ocean::modes` rounded to f32 (kept in f64,
+/// so a reference can start from exactly what the GPU starts from).
+pub fn uploaded_modes(
+    file: &OceanFile,
+    cascade_index: usize,
+    cascade: &Cascade,
+    n: u32,
+) -> Vec<physics::Mode> {
+    let round = |v: f64| v as f32 as f64;
+    physics::modes(file, cascade_index, cascade, n)
+        .into_iter()
+        .map(|m| physics::Mode {
+            h0: m.h0.map(round),
+            h0_minus_conj: m.h0_minus_conj.map(round),
+            k: m.k.map(round),
+            omega: round(m.omega),
+        })
+        .collect()
+}
+
+/// Field `field` (in the order of `reference::ocean::FIELDS`: plane 0's four, then plane 1's) of
+/// `cascade` from [`Ocean::read_fields`], row-major.
+pub fn field(fields: &[[f32; 4]], n: usize, cascade: usize, field: usize) -> Vec<f64> {
+    let plane = cascade * 2 + field / 4;
+    fields[plane * n * n..(plane + 1) * n * n]
+        .iter()
+        .map(|v| f64::from(v[field % 4]))
+        .collect()
+}
+
 /// The FFT's twiddles `exp(2 pi i j / n)` for `j < n / 2`, computed in f64.
 pub fn twiddles(n: u32) -> Vec<[f32; 2]> {
     (0..n / 2)
@@ -234,15 +263,11 @@ impl Ocean {
         let mut variances = [0.0f32; 4];
         for (index, cascade) in cascades.iter().enumerate() {
             modes.extend(
-                physics::modes(file, index, cascade, n)
+                uploaded_modes(file, index, cascade, n)
                     .iter()
                     .map(|m| OceanMode {
-                        h0: [
-                            m.h0[0] as f32,
-                            m.h0[1] as f32,
-                            m.h0_minus_conj[0] as f32,
-                            m.h0_minus_conj[1] as f32,
-                        ],
+                        h0: [m.h0[0], m.h0[1], m.h0_minus_conj[0], m.h0_minus_conj[1]]
+                            .map(|v| v as f32),
                         k_omega: [m.k[0] as f32, m.k[1] as f32, m.omega as f32, 0.0],
                     }),
             );
@@ -338,11 +363,6 @@ impl Ocean {
             uniform,
             fft,
             slope_variance: variances,
-            warp: grid_warp(
-                f64::from(settings.grid_spacing_m.max(1e-3)),
-                f64::from(settings.grid_extent_m.max(1.0)),
-                settings.grid_quads.max(1),
-            ) as f32,
             gpu_bytes: (modes.len() * std::mem::size_of::<OceanMode>()) as u64
                 + fft_bytes
                 + 2 * texels * u64::from(layers) * 8,
@@ -381,6 +401,14 @@ impl Ocean {
         let snap = 2.0 * f64::from(self.settings.grid_spacing_m.max(1e-3));
         let centre = |v: f64| ((v / snap).round() * snap - v) as f32;
         let s = &self.settings;
+        let height = (camera.y - self.file.sea_level_m).max(0.0);
+        let horizon = (2.0 * height * f64::from(PLANET_RADIUS_M)).sqrt();
+        let extent = f64::from(s.grid_extent_m.max(1.0)).max(1.5 * horizon);
+        let warp = grid_warp(
+            f64::from(s.grid_spacing_m.max(1e-3)),
+            extent,
+            s.grid_quads.max(1),
+        );
         frame_data::Ocean {
             sizes: [
                 n,
@@ -400,8 +428,8 @@ impl Ocean {
             grid: [
                 centre(camera.x),
                 centre(camera.z),
-                s.grid_extent_m.max(1.0),
-                self.warp,
+                extent as f32,
+                warp as f32,
             ],
             absorption: [
                 self.file.absorption_per_m[0] as f32,

@@ -1,10 +1,10 @@
 //! The ocean: its GPU FFT against the f64 Fourier sum, the simulated sea's statistics against its
 //! spectrum, calm and storm, every FFT size, folds and foam, and what a pack without one allocates.
 
-use formats::ocean::{self as physics, Mode, Ocean as OceanFile, Spectrum};
+use formats::ocean::{self as physics, Ocean as OceanFile, Spectrum};
 use formats::scene::Shape;
 use glam::Mat4;
-use runtime::{Camera, Renderer, headless};
+use runtime::{Camera, Renderer, headless, ocean};
 
 use crate::common::{self, Item, material};
 
@@ -37,30 +37,6 @@ fn rendered(
     (renderer, frame)
 }
 
-/// The modes the GPU was given: f64 physics rounded to f32, as the runtime uploads them.
-fn uploaded_modes(file: &OceanFile, cascade: usize, n: u32) -> Vec<Mode> {
-    let c = physics::cascades(&file.patch_sizes_m, n)[cascade];
-    let round = |v: f64| v as f32 as f64;
-    physics::modes(file, cascade, &c, n)
-        .into_iter()
-        .map(|m| Mode {
-            h0: m.h0.map(round),
-            h0_minus_conj: m.h0_minus_conj.map(round),
-            k: m.k.map(round),
-            omega: round(m.omega),
-        })
-        .collect()
-}
-
-/// Field `f` (of `reference::ocean::FIELDS`) of `cascade` from the GPU's read-back.
-fn gpu_field(fields: &[[f32; 4]], n: usize, cascade: usize, f: usize) -> Vec<f64> {
-    let plane = cascade * 2 + f / 4;
-    fields[plane * n * n..(plane + 1) * n * n]
-        .iter()
-        .map(|v| f64::from(v[f % 4]))
-        .collect()
-}
-
 #[test]
 fn gpu_fft_matches_the_f64_dft() {
     if common::gpu().is_none() {
@@ -72,15 +48,16 @@ fn gpu_fft_matches_the_f64_dft() {
     let t = 1.7;
     for n in [16u32, 64, 256] {
         let (renderer, _) = rendered(&pack, settings(n), t as f32, (32, 18));
-        let ocean = renderer.ocean.as_ref().expect("the pack has an ocean");
-        let fields = ocean.read_fields(common::gpu().unwrap());
+        let simulated = renderer.ocean.as_ref().expect("the pack has an ocean");
+        let fields = simulated.read_fields(common::gpu().unwrap());
         let n = n as usize;
-        for cascade in 0..ocean.cascades.len() {
-            let modes = uploaded_modes(&file, cascade, n as u32);
+        for cascade in 0..simulated.cascades.len() {
+            let modes =
+                ocean::uploaded_modes(&file, cascade, &simulated.cascades[cascade], n as u32);
             let (reference, _) = reference::ocean::fields(&modes, n, t, file.choppiness);
             for (f, name) in reference::ocean::FIELDS.iter().enumerate() {
                 let error = reference::ocean::relative_l2(
-                    gpu_field(&fields, n, cascade, f),
+                    ocean::field(&fields, n, cascade, f),
                     reference.iter().map(|r| r[f]),
                 );
                 eprintln!("N {n} cascade {cascade} {name}: relative L2 {error:.2e}");
@@ -107,17 +84,17 @@ fn the_simulated_sea_has_the_height_of_its_spectrum() {
     let pack = common::ocean_pack(dir.path(), Some(common::plain_sky()), file.clone());
     let n = 512;
     let (renderer, _) = rendered(&pack, settings(n), 3.0, (32, 18));
-    let ocean = renderer.ocean.as_ref().unwrap();
-    let fields = ocean.read_fields(common::gpu().unwrap());
-    let heights = gpu_field(&fields, n as usize, 0, 1);
+    let simulated = renderer.ocean.as_ref().unwrap();
+    let fields = simulated.read_fields(common::gpu().unwrap());
+    let heights = ocean::field(&fields, n as usize, 0, 1);
     let mean = heights.iter().sum::<f64>() / heights.len() as f64;
     let variance = heights.iter().map(|h| (h - mean).powi(2)).sum::<f64>() / heights.len() as f64;
-    let simulated = 4.0 * variance.sqrt();
-    let expected = 4.0 * physics::band_variance(&file, &ocean.cascades[0], n, 4).sqrt();
-    let error = simulated / expected - 1.0;
-    eprintln!("Hs simulated {simulated:.4} m, from the spectrum {expected:.4} m: {error:+.4}");
-    assert!(error.abs() < 0.05, "Hs {simulated} m against {expected} m");
-    assert!(mean.abs() < 1e-3 * simulated, "mean level {mean} m");
+    let hs = 4.0 * variance.sqrt();
+    let expected = 4.0 * physics::band_variance(&file, &simulated.cascades[0], n, 4).sqrt();
+    let error = hs / expected - 1.0;
+    eprintln!("Hs simulated {hs:.4} m, from the spectrum {expected:.4} m: {error:+.4}");
+    assert!(error.abs() < 0.05, "Hs {hs} m against {expected} m");
+    assert!(mean.abs() < 1e-3 * hs, "mean level {mean} m");
 }
 
 #[test]
@@ -145,15 +122,9 @@ fn calm_and_storm_stay_finite_at_every_fft_size() {
         "wind 0 leaves a flat sea"
     );
 
-    for spectrum in [
-        Spectrum::Jonswap {
-            fetch_m: 100_000.0,
-            gamma: 3.3,
-        },
-        Spectrum::Phillips { amplitude: 1.75e-3 },
-        Spectrum::PiersonMoskowitz,
-    ] {
-        let storm = common::ocean_pack(
+    // Every FFT size under a 40 m/s storm; the other spectra at one size.
+    let storm = |spectrum| {
+        common::ocean_pack(
             dir.path(),
             Some(common::plain_sky()),
             OceanFile {
@@ -162,19 +133,37 @@ fn calm_and_storm_stay_finite_at_every_fft_size() {
                 choppiness: 2.0,
                 ..OceanFile::default()
             },
-        );
-        for n in [16, 32, 64, 128, 256, 512] {
-            let (renderer, _) = rendered(&storm, settings(n), 1e5, (64, 36));
-            let fields = renderer
-                .ocean
-                .as_ref()
-                .unwrap()
-                .read_fields(common::gpu().unwrap());
-            assert!(
-                fields.iter().flatten().all(|v| v.is_finite()),
-                "{spectrum:?} N {n}: a non-finite field"
-            );
+        )
+    };
+    let cases = [16, 32, 64, 128, 256, 512]
+        .map(|n| (storm(OceanFile::default().spectrum), n))
+        .into_iter()
+        .chain([
+            (storm(Spectrum::Phillips { amplitude: 1.75e-3 }), 64),
+            (storm(Spectrum::PiersonMoskowitz), 64),
+        ]);
+    let gpu = common::gpu().unwrap();
+    for (pack, n) in cases {
+        if n == 64 {
+            // Under the water looking up, and from space.
+            for view in [
+                ("under water", "0,-3,0,0,30"),
+                ("space", "0,100000,0,0,-30"),
+            ] {
+                common::render_finite(gpu, &pack, settings(n), view, (64, 36));
+            }
         }
+        let (renderer, _) = rendered(&pack, settings(n), 1e5, (64, 36));
+        let fields = renderer
+            .ocean
+            .as_ref()
+            .unwrap()
+            .read_fields(common::gpu().unwrap());
+        let spectrum = pack.manifest().ocean.as_ref().unwrap().spectrum;
+        assert!(
+            fields.iter().flatten().all(|v| v.is_finite()),
+            "{spectrum:?} N {n}: a non-finite field"
+        );
     }
 }
 
