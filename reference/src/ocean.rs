@@ -138,9 +138,8 @@ mod tests {
         let t = 0.7;
         let (f, imaginary) = fields(&grid, n, t, 1.0);
         assert!(imaginary < 1e-12);
-        for x in 0..n {
+        for (x, sample) in f.iter().take(n).enumerate() {
             let phase = k * x as f64 * patch / n as f64 - omega * t;
-            let sample = f[x];
             assert!((sample[1] - 2.0 * a * phase.cos()).abs() < 1e-12);
             assert!((sample[0] + 2.0 * a * phase.sin()).abs() < 1e-12);
             // The slope is the derivative of the height; the Jacobian's xx term that of D_x.
