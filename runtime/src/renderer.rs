@@ -201,19 +201,6 @@ impl Renderer {
             size,
             shadows.as_ref().map(|s| &s.layout),
         );
-        let ocean = match &pack.manifest().ocean {
-            Some(file) if settings.ocean.enabled => Some(Ocean::new(
-                gpu,
-                file,
-                &settings.ocean,
-                &frame_layout,
-                shadows.as_ref().map(|s| &s.layout),
-                size,
-                lighting.hdr.format(),
-                gbuffer.targets.depth_texture.format(),
-            )),
-            _ => None,
-        };
         let tonemap = Tonemap::new(gpu, output_format, &lighting.hdr_view, settings.tonemapper);
         let scene_sun = pack
             .manifest()
@@ -236,6 +223,22 @@ impl Renderer {
                     stars,
                 ))
             }
+        };
+        let ocean = match &pack.manifest().ocean {
+            Some(file) if settings.ocean.enabled => Some(Ocean::new(
+                gpu,
+                file,
+                &settings.ocean,
+                &frame_layout,
+                shadows.as_ref().map(|s| &s.layout),
+                sky.as_ref().map(|s| &s.luts),
+                size,
+                (
+                    lighting.hdr.format(),
+                    gbuffer.targets.depth_texture.format(),
+                ),
+            )),
+            _ => None,
         };
         let timer = GpuTimer::new(gpu);
         let pipelines = start.elapsed();

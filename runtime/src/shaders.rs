@@ -337,6 +337,14 @@ pub const OCEAN_SURFACE: GroupLayout = GroupLayout {
         binding("ocean_scene_depth", Resource::DepthTexture),
     ],
 };
+/// The sky the ocean reflects: its uniform and sky-view LUT.
+pub const OCEAN_SKY: GroupLayout = GroupLayout {
+    label: "ocean.sky",
+    bindings: &[
+        binding("sky", Resource::Uniform("Sky")),
+        binding("skyview_lut", Resource::Lut),
+    ],
+};
 pub const TONEMAP: GroupLayout = GroupLayout {
     label: "tonemap",
     bindings: &[
@@ -534,6 +542,8 @@ macro_rules! shader_file {
     };
 }
 
+/// First in every program (`Program::source`).
+const CONSTANTS: (&str, &str) = shader_file!("common/constants.wgsl");
 const FRAME_WGSL: (&str, &str) = shader_file!("common/frame.wgsl");
 const SH_WGSL: (&str, &str) = shader_file!("common/sh.wgsl");
 const OBJECT_WGSL: (&str, &str) = shader_file!("common/object.wgsl");
@@ -563,6 +573,8 @@ const OCEAN_COMMON: (&str, &str) = shader_file!("ocean/common.wgsl");
 const OCEAN_SPECTRUM: (&str, &str) = shader_file!("ocean/spectrum.wgsl");
 const OCEAN_FFT: (&str, &str) = shader_file!("ocean/fft.wgsl");
 const OCEAN_SURFACE_WGSL: (&str, &str) = shader_file!("ocean/surface.wgsl");
+const OCEAN_SKY_LIGHT: (&str, &str) = shader_file!("ocean/sky_light.wgsl");
+const OCEAN_AMBIENT_LIGHT: (&str, &str) = shader_file!("ocean/ambient_light.wgsl");
 const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
 const LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/local_lights.wgsl");
 const NO_LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/no_local_lights.wgsl");
@@ -720,25 +732,37 @@ impl Program {
         }
     }
 
-    /// The ocean's surface (`vs_ocean`, `fs_ocean`); its groups are frame, ocean and, with `shadows`,
-    /// the shadows.
-    pub fn ocean_surface(shadows: bool) -> Self {
+    /// The ocean's surface (`vs_ocean`, `fs_ocean`); its groups are frame, ocean, then with `shadows`
+    /// the shadows and with `sky` the sky's (whose sky-view LUT it reflects; without, the frame's
+    /// ambient harmonics).
+    pub fn ocean_surface(shadows: bool, sky: bool) -> Self {
         let (shadow_file, shadow_group) = Self::shadow_files(shadows);
+        let mut files = vec![
+            SH_WGSL,
+            FRAME_WGSL,
+            OBJECT_WGSL,
+            OCTAHEDRAL,
+            BRDF,
+            shadow_file,
+        ];
+        match sky {
+            true => files.extend([
+                ATMOSPHERE,
+                LUT_SAMPLE,
+                SKYVIEW_MAP,
+                SKYVIEW_LOOKUP,
+                OCEAN_SKY_LIGHT,
+            ]),
+            false => files.push(OCEAN_AMBIENT_LIGHT),
+        }
+        files.extend([OCEAN_COMMON, OCEAN_SURFACE_WGSL]);
         Program {
             label: "ocean.surface",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                OBJECT_WGSL,
-                OCTAHEDRAL,
-                BRDF,
-                shadow_file,
-                OCEAN_COMMON,
-                OCEAN_SURFACE_WGSL,
-            ],
+            files,
             groups: [FRAME, OCEAN_SURFACE]
                 .into_iter()
                 .chain(shadow_group)
+                .chain(sky.then_some(OCEAN_SKY))
                 .collect(),
         }
     }
@@ -955,8 +979,10 @@ impl Program {
             Self::grass_generate(),
             Self::grass(),
             Self::ocean_simulate(),
-            Self::ocean_surface(false),
-            Self::ocean_surface(true),
+            Self::ocean_surface(false, false),
+            Self::ocean_surface(true, false),
+            Self::ocean_surface(false, true),
+            Self::ocean_surface(true, true),
             Self::deferred(false, false),
             Self::deferred(true, false),
             Self::deferred(false, true),
@@ -1044,9 +1070,10 @@ impl Program {
         })
     }
 
+    /// The program's WGSL: the shared constants, its files, then its bindings' declarations.
     pub fn source(&self) -> String {
         let mut out = String::new();
-        for (path, text) in &self.files {
+        for (path, text) in std::iter::once(&CONSTANTS).chain(&self.files) {
             out.push_str(&format!("// ---- shaders/{path}\n{text}\n"));
         }
         out.push_str("// ---- bindings (generated from runtime/src/shaders.rs)\n");
@@ -1150,6 +1177,7 @@ mod tests {
         let used: std::collections::HashSet<&str> = Program::all()
             .iter()
             .flat_map(|p| p.files.iter().map(|f| f.0).collect::<Vec<_>>())
+            .chain([CONSTANTS.0])
             .collect();
         for folder in std::fs::read_dir(&dir)
             .unwrap()

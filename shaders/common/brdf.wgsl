@@ -4,7 +4,6 @@
 // mobile) with multiple-scattering energy compensation (Fdez-Aguera 2019), so a white surface under a
 // white uniform environment reflects exactly what it receives.
 
-const PI: f32 = 3.141592653589793;
 /// Perceptual roughness below this makes GGX a numerical spike (Filament's clamp).
 const MIN_ROUGHNESS: f32 = 0.045;
 /// Reflectance at normal incidence of dielectrics (4%, IOR 1.5).

@@ -1,6 +1,7 @@
 // The ocean's surface, drawn after the deferred lighting over its HDR result and depth: a camera-centred
 // grid warped to reach the horizon, displaced by every cascade, curving with the planet; shaded with the
-// Fresnel split between the sky's reflection (the frame's ambient radiance) with the sun's glint, and
+// Fresnel split between the sky's reflection (`sky_light`: the sky-view LUT, or the frame's ambient
+// harmonics without a sky) with the sun's glint, and
 // what lies under the water (the lit scene, absorbed along the path through the water and on the sun's
 // way down to it), the water's own in-scattered light, and foam where the surface compresses or folds.
 
@@ -103,16 +104,6 @@ fn surface_normal(w: Waves) -> vec3<f32> {
     return normalize(vec3<f32>(n.x, up, n.z));
 }
 
-/// Radiance of the frame's ambient (the sky's, as spherical harmonics) arriving from direction `d`.
-fn ambient_radiance(d: vec3<f32>) -> vec3<f32> {
-    let y = sh_basis(d);
-    var l = vec3<f32>(0.0);
-    for (var k = 0u; k < 9u; k += 1u) {
-        l += frame.ambient[k].rgb * y[k];
-    }
-    return max(l, vec3<f32>(0.0));
-}
-
 /// Camera-relative world position of the scene's surface at pixel `pixel` (none when its depth is 0).
 fn scene_position(pixel: vec2<i32>, depth: f32) -> vec3<f32> {
     let ndc = vec2<f32>(
@@ -142,7 +133,7 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
     // The sky's reflection, from above the horizon.
     var r = reflect(-v, n);
     r = normalize(vec3<f32>(r.x, max(r.y, 0.0), r.z));
-    var reflected = ambient_radiance(r);
+    var reflected = sky_light(r);
 
     // The sun: its glint (GGX, rougher where the finer waves are too small to draw) and its light in
     // the water and on the foam.

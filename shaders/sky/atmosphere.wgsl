@@ -45,8 +45,6 @@ struct Sky {
     _pad1: u32,
 }
 
-const PI: f32 = 3.14159265358979;
-
 struct Medium {
     rayleigh: vec3<f32>,
     mie: f32,

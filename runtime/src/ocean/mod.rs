@@ -74,6 +74,8 @@ pub struct Ocean {
     sampler: wgpu::Sampler,
     surface_layout: wgpu::BindGroupLayout,
     surface_group: wgpu::BindGroup,
+    /// The sky it reflects, when the scene has one.
+    sky_group: Option<wgpu::BindGroup>,
     pipeline: wgpu::RenderPipeline,
     /// Copies of the HDR target and the depth under the surface.
     copies: SceneCopies,
@@ -233,7 +235,7 @@ fn slope_variance(file: &OceanFile, cascade: &Cascade, n: u32) -> f64 {
 
 impl Ocean {
     /// The ocean of the pack's `file` at `settings`, over a frame of `size` whose HDR target and depth
-    /// have these formats.
+    /// have these formats, reflecting `sky`'s sky-view LUT when there is one.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         gpu: &Gpu,
@@ -241,10 +243,11 @@ impl Ocean {
         settings: &OceanSettings,
         frame_layout: &wgpu::BindGroupLayout,
         shadow_layout: Option<&wgpu::BindGroupLayout>,
+        sky: Option<&crate::sky::SkyLuts>,
         size: (u32, u32),
-        hdr_format: wgpu::TextureFormat,
-        depth_format: wgpu::TextureFormat,
+        formats: (wgpu::TextureFormat, wgpu::TextureFormat),
     ) -> Self {
+        let (hdr_format, depth_format) = formats;
         let device = &gpu.device;
         let settings = &OceanSettings {
             fft_size: settings
@@ -328,11 +331,25 @@ impl Ocean {
         let surface_layout =
             shaders::OCEAN_SURFACE.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
         let copies = SceneCopies::new(device, size, hdr_format, depth_format);
+        let sky_layout = shaders::OCEAN_SKY.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
+        let sky_group = sky.map(|luts| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(shaders::OCEAN_SKY.label),
+                layout: &sky_layout,
+                entries: &shaders::OCEAN_SKY.bind(&[
+                    luts.uniform.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(&luts.skyview),
+                ]),
+            })
+        });
         let mut groups: Vec<&wgpu::BindGroupLayout> = vec![frame_layout, &surface_layout];
         groups.extend(shadow_layout);
+        if sky.is_some() {
+            groups.push(&sky_layout);
+        }
         let pipeline = surface_pipeline(
             device,
-            &Program::ocean_surface(shadow_layout.is_some()),
+            &Program::ocean_surface(shadow_layout.is_some(), sky.is_some()),
             &groups,
             hdr_format,
             depth_format,
@@ -354,6 +371,7 @@ impl Ocean {
             columns: stage("ocean_fft_columns"),
             simulate_group,
             surface_group,
+            sky_group,
             surface_layout,
             pipeline,
             copies,
@@ -512,8 +530,10 @@ impl Ocean {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame_group, &[]);
         pass.set_bind_group(1, &self.surface_group, &[]);
-        if let Some(group) = shadow_group {
-            pass.set_bind_group(2, group, &[]);
+        let mut index = 2;
+        for group in shadow_group.into_iter().chain(&self.sky_group) {
+            pass.set_bind_group(index, group, &[]);
+            index += 1;
         }
         let quads = self.settings.grid_quads.max(1);
         pass.draw(0..6 * quads * quads, 0..1);
