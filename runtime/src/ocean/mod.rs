@@ -530,10 +530,8 @@ impl Ocean {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame_group, &[]);
         pass.set_bind_group(1, &self.surface_group, &[]);
-        let mut index = 2;
-        for group in shadow_group.into_iter().chain(&self.sky_group) {
+        for (index, group) in (2..).zip(shadow_group.into_iter().chain(&self.sky_group)) {
             pass.set_bind_group(index, group, &[]);
-            index += 1;
         }
         let quads = self.settings.grid_quads.max(1);
         pass.draw(0..6 * quads * quads, 0..1);
