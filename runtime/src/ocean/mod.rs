@@ -1,12 +1,13 @@
 //! The ocean: Tessendorf's FFT waves on the GPU and their surface.
 //!
 //! At start the modes of every cascade (`formats::ocean::modes`, in f64, rounded to f32) go to a storage
-//! buffer. Each frame, in compute (`shaders/ocean/`): `ocean.spectrum` turns them into the spectra of
-//! eight fields at the frame's time, two real fields to a complex number; `ocean.fft` runs the inverse
-//! FFT over rows, then columns, storing the fields in two texture arrays (a layer a cascade). After the
-//! deferred lighting, the surface pass copies the HDR target and depth, then draws a warped grid around
-//! the camera over them, displaced by the fields and shaded forward (`ocean.surface`); the sky's aerial
-//! perspective then lies over it as over any surface.
+//! buffer. Each frame, in one compute pass (`ocean.simulate`, `shaders/ocean/`): `ocean_spectrum` turns
+//! them into the spectra of eight fields at the frame's time, two real fields to a complex number;
+//! `ocean_fft_rows` and `ocean_fft_columns` run the inverse FFT, the second also storing the fields in
+//! two texture arrays (a layer a cascade). After the deferred lighting, the surface pass
+//! (`ocean.surface`) copies the HDR target and depth, then draws a warped grid around the camera over
+//! them, displaced by the fields and shaded forward, reflecting the sky-view LUT (or the frame's ambient
+//! without a sky); the sky's aerial perspective then lies over it as over any surface.
 //!
 //! Created only when the pack has an ocean and the settings do not turn it off.
 
