@@ -162,6 +162,21 @@ pub fn texture_2d(
     })
 }
 
+/// A depth attachment of `view` (no stencil), loaded as `load` says and stored.
+pub fn depth_attachment(
+    view: &wgpu::TextureView,
+    load: wgpu::LoadOp<f32>,
+) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+    wgpu::RenderPassDepthStencilAttachment {
+        view,
+        depth_ops: Some(wgpu::Operations {
+            load,
+            store: wgpu::StoreOp::Store,
+        }),
+        stencil_ops: None,
+    }
+}
+
 /// A colour attachment of `view`, loaded as `load` says and stored.
 pub fn attachment(
     view: &wgpu::TextureView,

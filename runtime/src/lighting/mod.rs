@@ -157,14 +157,7 @@ impl Lighting {
                 &self.hdr_view,
                 wgpu::LoadOp::Load,
             ))],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: Some(crate::gpu::depth_attachment(depth, wgpu::LoadOp::Load)),
             timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,

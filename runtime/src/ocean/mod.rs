@@ -516,14 +516,10 @@ impl Ocean {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("ocean.surface"),
             color_attachments: &[Some(crate::gpu::attachment(hdr_view, wgpu::LoadOp::Load))],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: Some(crate::gpu::depth_attachment(
+                depth_view,
+                wgpu::LoadOp::Load,
+            )),
             timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
