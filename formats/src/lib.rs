@@ -3,6 +3,7 @@
 //! - [`scene`]: the scene description of the original project (Unity-exported JSON), read with its quirks.
 //! - [`unity`]: what the scene's Unity values mean here (axes, Euler order, transforms, light angles).
 //! - [`atmosphere`]: the sky's atmosphere (Earth by default), in kilometres.
+//! - [`clouds`]: the cloud layer's settings and the density field its noise makes.
 //! - [`ocean`]: the ocean's settings and the physics of its waves (dispersion, spectra, initial amplitudes).
 //! - [`time_of_day`]: the sun's elevation and azimuth, given or from solar time, day and latitude.
 //! - [`pack`]: the baked pack: a fixed header, aligned blobs and a MessagePack manifest, with a reader that
@@ -12,6 +13,7 @@
 //! (see `pack::reader`), so the `unsafe` of memory mapping lives here too.
 
 pub mod atmosphere;
+pub mod clouds;
 pub mod ocean;
 pub mod pack;
 pub mod scene;
