@@ -247,10 +247,15 @@ pub fn check(scene_path: &Path, root: &Root) -> Result<CheckReport, BakeError> {
     {
         parse_settings(&mut report, raw, &path, scene::parse_ocean);
     }
+    if let Some(raw) = &scene_file.clouds
+        && let Some(path) = reference(&mut report, raw, Kind::Settings, "scene")
+    {
+        parse_settings(&mut report, raw, &path, scene::parse_clouds);
+    }
     Ok(report)
 }
 
-/// A terrain, sky or ocean file's contents; one that does not parse is marked invalid.
+/// A terrain, sky, ocean or clouds file's contents; one that does not parse is marked invalid.
 fn parse_settings<T, W>(
     report: &mut CheckReport,
     raw: &str,

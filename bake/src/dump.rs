@@ -6,10 +6,11 @@
 //! (`.gltf`, `.glb`, embedded) dumps identically. The terrain shows its size, tiles, placement and scale,
 //! LOD levels (`nodes_x x nodes_z`), short hashes of its tiles, LOD levels and normals, and its height
 //! range in metres (the root node's lowest and highest). The ocean shows its settings, the spectrum by
-//! the ocean file's word with its own parameters only.
+//! the ocean file's word with its own parameters only. The clouds show their settings and, for the shape
+//! volume, the detail volume and the weather map, the texels, the bytes and a short hash of each.
 
 use formats::ocean::{Ocean, Spectrum};
-use formats::pack::{LightKind, Material, Pack, Terrain, TextureChannel};
+use formats::pack::{CloudLayer, LightKind, Material, Pack, Terrain, TextureChannel};
 use glam::{Mat4, Vec3};
 use serde_json::{Value, json};
 
@@ -155,6 +156,9 @@ pub fn to_json<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> Value {
     if let Some(ocean) = &m.ocean {
         doc["ocean"] = json!([ocean_json(ocean)]);
     }
+    if let Some(clouds) = &m.clouds {
+        doc["clouds"] = json!([clouds_json(pack, clouds)]);
+    }
     doc
 }
 
@@ -231,6 +235,22 @@ fn ocean_json(o: &Ocean) -> Value {
     v
 }
 
+fn clouds_json<B: AsRef<[u8]>>(pack: &Pack<B>, c: &CloudLayer) -> Value {
+    let mut v = serde_json::to_value(&c.settings).expect("cloud settings serialise");
+    let s = &c.settings;
+    for (key, blob, texels) in [
+        ("shape", c.shape, format!("{0}x{0}x{0}", s.shape_size)),
+        ("detail", c.detail, format!("{0}x{0}x{0}", s.detail_size)),
+        ("weather", c.weather, format!("{0}x{0}", s.weather_size)),
+    ] {
+        let blob = &pack.manifest().blobs[blob as usize];
+        v[format!("{key}_texels")] = json!(texels);
+        v[format!("{key}_bytes")] = json!(blob.length);
+        v[format!("{key}_hash")] = json!(short(&blob.hash));
+    }
+    v
+}
+
 fn text_value(v: &Value) -> String {
     match v {
         Value::Array(items) => format!(
@@ -266,6 +286,7 @@ pub fn to_text<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> String {
         "terrain",
         "sky",
         "ocean",
+        "clouds",
     ];
     for section in sections {
         let Some(items) = doc.get(section).and_then(Value::as_array) else {

@@ -3,13 +3,15 @@
 //!
 //! Stages ([`bake`]): **plan** (parse the scene and object files, resolve every path inside the root) ->
 //! **import** meshes (in parallel, one task per distinct source) -> **terrain** (when the scene has one:
-//! height tiles, LOD pyramid and normals, see [`terrain`]) -> **encode** textures (in parallel, one
+//! height tiles, LOD pyramid and normals, see [`terrain`]) -> **clouds** (when the scene has them: the
+//! tiling noise volumes, see [`clouds`]) -> **encode** textures (in parallel, one
 //! task per distinct source and role; each also splits its BC work) -> **write** (blobs in a fixed order,
 //! then the manifest; a temporary file renamed into place). Everything the scene does not reference stays
 //! out, everything referenced twice is stored once, and the output is a pure function of the inputs and
 //! settings: the same bytes for any thread count.
 
 pub mod check;
+pub mod clouds;
 pub mod dump;
 pub mod mesh;
 pub mod paths;
@@ -215,7 +217,11 @@ fn bake_in_pool(
     if terrain.is_some() {
         lap(&mut summary, "terrain");
     }
-    let assembled = write::assemble(&plan, imported, terrain, &root)?;
+    let clouds = write::bake_clouds(&plan, &progress);
+    if clouds.is_some() {
+        lap(&mut summary, "clouds");
+    }
+    let assembled = write::assemble(&plan, imported, terrain, clouds, &root)?;
     for warning in &assembled.warnings {
         progress.warn(warning);
     }

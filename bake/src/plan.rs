@@ -54,6 +54,7 @@ pub struct Plan {
     pub terrain: Option<PlannedTerrain>,
     pub sky: Option<PlannedSky>,
     pub ocean: Option<formats::ocean::Ocean>,
+    pub clouds: Option<formats::clouds::Clouds>,
     /// The scene's own viewpoints: its main camera first, then objects with a Camera, in scene order.
     pub cameras: Vec<PlannedCamera>,
 }
@@ -185,6 +186,12 @@ pub fn plan_scene(scene_path: &Path, root: &Root, allow_missing: bool) -> Result
     if let Some(raw) = &scene_file.ocean {
         match settings::plan_ocean(raw, root, &mut plan) {
             Ok(ocean) => plan.ocean = Some(ocean),
+            Err(e) => errors.push(e),
+        }
+    }
+    if let Some(raw) = &scene_file.clouds {
+        match settings::plan_clouds(raw, root, &mut plan) {
+            Ok(clouds) => plan.clouds = Some(clouds),
             Err(e) => errors.push(e),
         }
     }

@@ -1,5 +1,5 @@
 //! The scene's terrain and sky files (the original's `settings/terrain.json` and `settings/sky.json`),
-//! and our ocean file.
+//! and our ocean and clouds files.
 //!
 //! Terrain: its `heightMap` folder holds `heightMap.png` (grey, 8 or 16 bits; stored as its 16-bit
 //! samples, see `formats::pack::HeightMap`) and, optionally, `normalMap.png` (a normal texture), or
@@ -11,6 +11,7 @@
 //! `nz`/`mz` (as cube-map exports and the Tycho star map name them), any case.
 //!
 //! Ocean: its settings go into the manifest as they are (see `formats::scene`); it names no other files.
+//! Clouds: likewise, and bake makes their noise (see [`crate::clouds`]).
 //!
 //! A missing folder or image is an error naming the file that refers to it; under `--allow-missing` the
 //! terrain or skybox is left out instead and listed as missing. A missing settings file is an error
@@ -243,6 +244,20 @@ pub fn plan_ocean(
     plan.warnings
         .extend(warnings.iter().map(ToString::to_string));
     Ok(ocean)
+}
+
+/// Plans the clouds file `raw`: its settings, checked (`formats::clouds::Clouds::problems`).
+pub fn plan_clouds(
+    raw: &str,
+    root: &Root,
+    plan: &mut Plan,
+) -> Result<formats::clouds::Clouds, BakeError> {
+    let (path, bytes) = read_settings(raw, root, plan)?;
+    let (clouds, warnings) =
+        scene::parse_clouds(&bytes, &path).map_err(|e| BakeError::message(e.to_string()))?;
+    plan.warnings
+        .extend(warnings.iter().map(ToString::to_string));
+    Ok(clouds)
 }
 
 /// Whether a lower-case file stem names the face `(word, suffixes)`.

@@ -3,8 +3,10 @@
 
 use std::path::Path;
 
+use formats::clouds::Clouds;
+use formats::ocean::Ocean;
 use formats::pack::{
-    self, Light, Manifest, Material, Mesh, MeshInstance, Object, PackWriter, Vertex,
+    self, CloudLayer, Light, Manifest, Material, Mesh, MeshInstance, Object, PackWriter, Vertex,
 };
 use formats::scene::Shape;
 use glam::{Mat4, Vec3};
@@ -31,6 +33,15 @@ impl Item {
     }
 }
 
+/// What a shapes pack holds besides its objects: the sky, the ocean and the cloud layer, each when given.
+#[derive(Clone, Debug, Default)]
+pub struct Environment {
+    pub sky: Option<pack::Sky>,
+    pub ocean: Option<Ocean>,
+    /// Its noise is baked when the pack is written (see [`crate::clouds`]).
+    pub clouds: Option<Clouds>,
+}
+
 /// Writes a pack of `items` and `lights` (each light at a world position) with `sky` to `path`.
 pub fn write(
     path: &Path,
@@ -38,7 +49,11 @@ pub fn write(
     lights: &[(Vec3, Light)],
     sky: Option<pack::Sky>,
 ) -> anyhow::Result<()> {
-    write_with_ocean(path, items, lights, sky, None)
+    let environment = Environment {
+        sky,
+        ..Environment::default()
+    };
+    write_with(path, items, lights, &environment)
 }
 
 /// [`write`] with the scene's ocean.
@@ -47,8 +62,33 @@ pub fn write_with_ocean(
     items: &[Item],
     lights: &[(Vec3, Light)],
     sky: Option<pack::Sky>,
-    ocean: Option<formats::ocean::Ocean>,
+    ocean: Option<Ocean>,
 ) -> anyhow::Result<()> {
+    let environment = Environment {
+        sky,
+        ocean,
+        ..Environment::default()
+    };
+    write_with(path, items, lights, &environment)
+}
+
+/// Writes a pack of `items` and `lights` (each light at a world position) in `environment` to `path`,
+/// baking the cloud layer's noise when it has one.
+pub fn write_with(
+    path: &Path,
+    items: &[Item],
+    lights: &[(Vec3, Light)],
+    environment: &Environment,
+) -> anyhow::Result<()> {
+    if let Some(clouds) = &environment.clouds {
+        let problems = clouds.problems();
+        anyhow::ensure!(
+            problems.is_empty(),
+            "clouds ({}): {}",
+            clouds.name,
+            problems.join("; ")
+        );
+    }
     let mut writer = PackWriter::create(path)?;
     let mut manifest = Manifest {
         generator: "bake::shapes".into(),
@@ -107,8 +147,17 @@ pub fn write_with_ocean(
             deferred: false,
         });
     }
-    manifest.sky = sky;
-    manifest.ocean = ocean;
+    manifest.sky = environment.sky.clone();
+    manifest.ocean = environment.ocean.clone();
+    if let Some(settings) = &environment.clouds {
+        let noise = crate::clouds::bake_noise(settings);
+        manifest.clouds = Some(CloudLayer {
+            settings: settings.clone(),
+            shape: writer.add_blob(&noise.shape)?,
+            detail: writer.add_blob(&noise.detail)?,
+            weather: writer.add_blob(&noise.weather)?,
+        });
+    }
     writer.finish(manifest)?;
     Ok(())
 }

@@ -1,13 +1,13 @@
-//! The bake stages after planning: import meshes, bake the terrain, assemble the manifest (materials and
-//! textures interned in order of first use, so only what objects, the terrain and the sky draw goes in),
-//! encode textures, write the pack.
+//! The bake stages after planning: import meshes, bake the terrain and the cloud noise, assemble the
+//! manifest (materials and textures interned in order of first use, so only what objects, the terrain
+//! and the sky draw goes in), encode textures, write the pack.
 
 use std::path::PathBuf;
 
 use formats::pack::{
-    Camera, HeightMap, IndexFormat, LodLevel, Manifest, Material, Mesh, MeshInstance, MipLevel,
-    Object, PackWriter, Sky, SubMesh, Terrain, TerrainLod, Texture, TextureChannel, TextureFormat,
-    Vertex,
+    Camera, CloudLayer, HeightMap, IndexFormat, LodLevel, Manifest, Material, Mesh, MeshInstance,
+    MipLevel, Object, PackWriter, Sky, SubMesh, Terrain, TerrainLod, Texture, TextureChannel,
+    TextureFormat, Vertex,
 };
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
@@ -181,6 +181,18 @@ pub fn bake_terrain(
     }))
 }
 
+/// Bakes the noise of the plan's cloud layer, when the scene has one.
+pub fn bake_clouds(plan: &Plan, progress: &Progress) -> Option<crate::clouds::Noise> {
+    let clouds = plan.clouds.as_ref()?;
+    progress.stage_items("clouds", 1);
+    let noise = crate::clouds::bake_noise(clouds);
+    progress.item(&format!(
+        "clouds \"{}\": {}^3 shape, {}^3 detail, {}^2 weather",
+        clouds.name, clouds.shape_size, clouds.detail_size, clouds.weather_size
+    ));
+    Some(noise)
+}
+
 /// The manifest without textures, the texture work list, and the mesh blobs.
 pub struct Assembled {
     pub manifest: Manifest,
@@ -190,6 +202,8 @@ pub struct Assembled {
     pub mesh_blobs: Vec<(Vec<u8>, Vec<u8>)>,
     /// The terrain's tiles, LOD levels and normals, when the scene has a terrain.
     pub terrain: Option<terrain::Baked>,
+    /// The cloud layer's noise, when the scene has clouds.
+    pub clouds: Option<crate::clouds::Noise>,
     pub warnings: Vec<String>,
     pub source_bytes: u64,
 }
@@ -318,6 +332,7 @@ pub fn assemble(
     plan: &Plan,
     imported: Vec<ImportedMesh>,
     terrain: Option<BakedTerrain>,
+    clouds: Option<crate::clouds::Noise>,
     root: &Root,
 ) -> Result<Assembled, BakeError> {
     let mut warnings: Vec<String> = imported
@@ -494,6 +509,16 @@ pub fn assemble(
         sun: sky.sun,
     });
     manifest.ocean = plan.ocean.clone();
+    let mut cloud_blobs = None;
+    if let (Some(settings), Some(noise)) = (&plan.clouds, clouds) {
+        manifest.clouds = Some(CloudLayer {
+            settings: settings.clone(),
+            shape: 0,
+            detail: 0,
+            weather: 0,
+        });
+        cloud_blobs = Some(noise);
+    }
     // Who uses each texture, for error messages.
     let mut user = |texture: u32, name: String| {
         let users = &mut textures[texture as usize].1;
@@ -526,6 +551,7 @@ pub fn assemble(
         textures,
         mesh_blobs,
         terrain: terrain_blobs,
+        clouds: cloud_blobs,
         warnings,
         source_bytes,
     })
@@ -599,8 +625,8 @@ pub fn encode_textures(
     results.into_iter().collect()
 }
 
-/// Writes blobs (meshes, the terrain's tiles, LOD levels and normals, then textures) and the manifest;
-/// returns the pack's size.
+/// Writes blobs (meshes, the terrain's tiles, LOD levels and normals, the cloud layer's shape volume,
+/// detail volume and weather map, then textures) and the manifest; returns the pack's size.
 pub fn write_pack(
     output: &std::path::Path,
     assembled: &Assembled,
@@ -622,6 +648,11 @@ pub fn write_pack(
             level.blob = writer.add_blob(&nodes.to_bytes()).map_err(fail)?;
         }
         terrain.normals = writer.add_blob(&baked.normals).map_err(fail)?;
+    }
+    if let (Some(layer), Some(noise)) = (&mut manifest.clouds, &assembled.clouds) {
+        layer.shape = writer.add_blob(&noise.shape).map_err(fail)?;
+        layer.detail = writer.add_blob(&noise.detail).map_err(fail)?;
+        layer.weather = writer.add_blob(&noise.weather).map_err(fail)?;
     }
     for out in encoded {
         let mut data = Vec::new();

@@ -2,10 +2,12 @@
 //! go into the pack: the height samples unchanged (the real Puget Sound map is in `terrain.rs`), the
 //! material's textures (not the source's normal map: normals come from the heights), the grass flag, and the six skybox faces in cube order; missing folders are
 //! errors naming the file, or, under `--allow-missing`, left out and listed. The ocean file's settings go
-//! into the manifest as written; a bad one is an error naming the file and the key.
+//! into the manifest as written; a bad one is an error naming the file and the key. So do the clouds
+//! file's, with three noise blobs that only a scene with clouds gets.
 
 use std::path::Path;
 
+use formats::clouds::Clouds;
 use formats::ocean::{Ocean, Spectrum};
 use formats::pack::{Pack, TextureFormat};
 
@@ -229,6 +231,209 @@ fn a_bad_or_missing_ocean_file_fails_and_writes_nothing() {
         assert!(error.contains("ocean.json"), "{error}");
         assert!(!out.exists(), "nothing written");
     }
+}
+
+/// A scene folder: `scene.json` naming one cube object and, when `clouds` is given, the clouds file
+/// `settings/clouds.json` holding it.
+fn clouds_scene(dir: &Path, clouds: Option<&str>) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir.join("settings")).unwrap();
+    std::fs::write(
+        dir.join("cube.json"),
+        r#"{"name":"Cube","components":{"MeshFilter":{"shape":"cube"}}}"#,
+    )
+    .unwrap();
+    let scene = dir.join("scene.json");
+    let key = match clouds {
+        Some(clouds) => {
+            std::fs::write(dir.join("settings/clouds.json"), clouds).unwrap();
+            r#","clouds":"settings/clouds.json""#
+        }
+        None => "",
+    };
+    std::fs::write(
+        &scene,
+        format!(r#"{{"objects":{{"Cube":"cube.json"}}{key}}}"#),
+    )
+    .unwrap();
+    scene
+}
+
+#[test]
+fn only_a_scene_with_clouds_gets_their_settings_and_noise() {
+    let dir = tempfile::tempdir().unwrap();
+    let without = dir.path().join("without.pack");
+    bake::bake(&clouds_scene(dir.path(), None), &without, &options(false)).unwrap();
+    let input = clouds_scene(
+        dir.path(),
+        Some(
+            r#"{"name":"cumulus","coverage":"0.6","shapeSize":16,"detailSize":8,"weatherSize":32,
+                "seed":3}"#,
+        ),
+    );
+    let with = dir.path().join("with.pack");
+    let summary = bake::bake(&input, &with, &options(false)).unwrap();
+    assert!(
+        summary.warnings.iter().any(|w| w.contains("clouds.json")
+            && w.contains("`coverage` is a number written as a string")),
+        "{:?}",
+        summary.warnings
+    );
+    assert!(summary.stages.iter().any(|(stage, _)| *stage == "clouds"));
+
+    let without = Pack::open(&without).unwrap();
+    let plain = without.manifest();
+    assert_eq!(plain.clouds, None, "no clouds key, no clouds");
+    let pack = Pack::open(&with).unwrap();
+    pack.verify_contents().unwrap();
+    let m = pack.manifest();
+    let layer = m.clouds.as_ref().expect("the scene has clouds");
+    let expected = Clouds {
+        name: "cumulus".into(),
+        coverage: 0.6,
+        shape_size: 16,
+        detail_size: 8,
+        weather_size: 32,
+        seed: 3,
+        ..Clouds::default()
+    };
+    assert_eq!(layer.settings, expected);
+    // Exactly three more blobs, of the settings' sizes, holding the noise bake makes for them; every
+    // other blob is as it was.
+    let noise_blobs = [layer.shape, layer.detail, layer.weather];
+    assert_eq!(m.blobs.len(), plain.blobs.len() + 3);
+    let lengths = noise_blobs.map(|b| m.blobs[b as usize].length);
+    assert_eq!(lengths, [16 * 16 * 16, 8 * 8 * 8, 32 * 32 * 2]);
+    assert_eq!(lengths, expected.noise_bytes());
+    let others: Vec<_> = (0..m.blobs.len() as u32)
+        .filter(|b| !noise_blobs.contains(b))
+        .map(|b| &m.blobs[b as usize].hash)
+        .collect();
+    let before: Vec<_> = plain.blobs.iter().map(|b| &b.hash).collect();
+    assert_eq!(others, before);
+    let total = |m: &formats::pack::Manifest| m.blobs.iter().map(|b| b.length).sum::<u64>();
+    assert_eq!(total(m), total(plain) + lengths.iter().sum::<u64>());
+    let baked = bake::clouds::bake_noise(&expected);
+    let stored = pack.cloud_noise(layer).unwrap();
+    assert!(
+        stored.shape == baked.shape.as_slice()
+            && stored.detail == baked.detail.as_slice()
+            && stored.weather == baked.weather.as_slice()
+    );
+
+    let dump = bake::dump::to_text(&pack, false);
+    let line = dump.lines().find(|l| l.contains("clouds[0]")).unwrap();
+    for field in [
+        "name=\"cumulus\"",
+        "coverage=0.6",
+        "seed=3",
+        "shape_size=16",
+        "shape_texels=\"16x16x16\"",
+        "shape_bytes=4096",
+        "detail_texels=\"8x8x8\"",
+        "detail_bytes=512",
+        "weather_texels=\"32x32\"",
+        "weather_bytes=2048",
+        "weather_hash=",
+    ] {
+        assert!(line.contains(field), "{field} in {line}");
+    }
+    assert!(!bake::dump::to_text(&without, false).contains("clouds"));
+}
+
+#[test]
+fn a_bad_or_missing_clouds_file_fails_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = clouds_scene(dir.path(), Some(r#"{"coverage":2,"shapeSize":100}"#));
+    let out = dir.path().join("out.pack");
+    let error = bake::bake(&input, &out, &options(false))
+        .unwrap_err()
+        .to_string();
+    for needle in [
+        "settings/clouds.json",
+        "coverage 2 is not within 0 to 1",
+        "shapeSize 100 is not a power of two from 4 to 512",
+    ] {
+        assert!(error.contains(needle), "{needle} in: {error}");
+    }
+    assert!(!out.exists(), "nothing written");
+
+    let root = bake::resolve_root(&input, None).unwrap();
+    let report = bake::check::check(&input, &root).unwrap().to_string();
+    let line = report.lines().find(|l| l.contains("clouds.json")).unwrap();
+    assert!(
+        line.starts_with("INVALID") && line.contains("coverage"),
+        "{report}"
+    );
+
+    // A missing clouds file is an error like a missing ocean file, under --allow-missing too.
+    std::fs::remove_file(dir.path().join("settings/clouds.json")).unwrap();
+    for allow_missing in [false, true] {
+        let error = bake::bake(&input, &out, &options(allow_missing))
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("clouds.json"), "{error}");
+        assert!(!out.exists(), "nothing written");
+    }
+    let report = bake::check::check(&input, &root).unwrap().to_string();
+    let line = report.lines().find(|l| l.contains("clouds.json")).unwrap();
+    assert!(line.starts_with("MISSING"), "{report}");
+}
+
+#[test]
+fn shapes_packs_bake_noise_only_with_clouds() {
+    let dir = tempfile::tempdir().unwrap();
+    let cube = bake::shapes::Item::new(
+        formats::scene::Shape::Cube,
+        glam::Mat4::IDENTITY,
+        formats::pack::Material::default(),
+    );
+    let plain = dir.path().join("plain.pack");
+    bake::shapes::write(&plain, std::slice::from_ref(&cube), &[], None).unwrap();
+    let clouds = Clouds {
+        shape_size: 8,
+        detail_size: 4,
+        weather_size: 16,
+        ..Clouds::default()
+    };
+    let environment = bake::shapes::Environment {
+        ocean: Some(Ocean::default()),
+        clouds: Some(clouds.clone()),
+        ..bake::shapes::Environment::default()
+    };
+    let cloudy = dir.path().join("cloudy.pack");
+    bake::shapes::write_with(&cloudy, &[cube], &[], &environment).unwrap();
+    let plain = Pack::open(&plain).unwrap();
+    let cloudy = Pack::open(&cloudy).unwrap();
+    cloudy.verify_contents().unwrap();
+    assert_eq!(plain.manifest().clouds, None);
+    assert_eq!(cloudy.manifest().ocean, Some(Ocean::default()));
+    let layer = cloudy.manifest().clouds.as_ref().unwrap();
+    assert_eq!(layer.settings, clouds);
+    assert_eq!(
+        cloudy.manifest().blobs.len(),
+        plain.manifest().blobs.len() + 3
+    );
+    let noise = cloudy.cloud_noise(layer).unwrap();
+    assert_eq!(
+        (noise.shape.len(), noise.detail.len(), noise.weather.len()),
+        (512, 64, 512)
+    );
+
+    let bad = bake::shapes::Environment {
+        clouds: Some(Clouds {
+            detail_size: 3,
+            ..clouds
+        }),
+        ..bake::shapes::Environment::default()
+    };
+    let error = bake::shapes::write_with(&dir.path().join("bad.pack"), &[], &[], &bad)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        error,
+        "clouds (clouds): detailSize 3 is not a power of two from 4 to 512"
+    );
+    assert!(!dir.path().join("bad.pack").exists());
 }
 
 /// A scene whose terrain folder is missing and whose skybox lacks its top face.

@@ -146,6 +146,15 @@ impl Clouds {
         self.wind_direction().map(|w| w * self.wind_speed_ms * t)
     }
 
+    /// Where a camera at world position `camera` (m) samples a noise tile of `scale_m` metres after
+    /// `t` seconds of wind: `(camera - wind offset) / scale_m` wrapped into [0, 1) per axis (the
+    /// clouds drift with the wind, so the field they carry is sampled upwind). The GPU adds
+    /// `p / scale_m` for a camera-relative point `p`, in f32, to this f64 origin.
+    pub fn noise_origin(&self, camera: [f64; 3], t: f64, scale_m: f64) -> [f64; 3] {
+        let [wx, wz] = self.wind_offset(t);
+        [camera[0] - wx, camera[1], camera[2] - wz].map(|v| (v / scale_m).rem_euclid(1.0))
+    }
+
     /// Bytes of the shape volume, the detail volume and the weather map bake makes for these settings.
     pub fn noise_bytes(&self) -> [u64; 3] {
         [

@@ -1,13 +1,13 @@
 //! Reader for the scene description of the original (Unity-exported) project.
 //!
 //! Four kinds of file, all JSON objects:
-//! - the scene, `{"objects": {name: path}, "terrain": path, "sky": path, "ocean": path, "main_camera":
-//!   path}`;
+//! - the scene, `{"objects": {name: path}, "terrain": path, "sky": path, "ocean": path, "clouds":
+//!   path, "main_camera": path}`;
 //! - an object, `{"name", "components": {"Transform", "MeshFilter", "MeshRenderer", "PointLight",
 //!   "SpotLight", "DirectionLight", "Camera"}, "isDeferred"}`;
 //! - the terrain `{"name", "heightMap": folder, "material": {slot: path}, "shader", "grass"}` and the sky
 //!   `{"name", "skybox": folder, "sun", "time"}`;
-//! - the ocean (ours, see below).
+//! - the ocean and the clouds (ours, see below).
 //!
 //! Our additions, all optional, so every file of the original still loads:
 //! - `main_camera` (which the original never read) names an object file whose Transform places the
@@ -45,6 +45,22 @@
 //!   0.0025]`). `fetch` or `gamma` with another spectrum than JONSWAP, or `amplitude` with another
 //!   than Phillips, is ignored with a warning. Values out of range are errors naming the key
 //!   (`Ocean::problems`).
+//! - The scene's `"clouds"` file, read into [`crate::clouds::Clouds`] (the density field those settings
+//!   make is documented there); every key is optional and a missing one takes `Clouds::default()`'s
+//!   value: `"name"` (default `"clouds"`), `"bottom"` and `"top"` (the layer's altitudes above the
+//!   ground, m, 0 to 50000 and up to 60000 with the top above the bottom, defaults 1500 and 4000),
+//!   `"coverage"` (0 clear to 1 overcast, 0.5 the weather map as baked, default 0.5), `"cloudType"` (0
+//!   stratus to 1 cumulus, default 0.6), `"extinction"` (1/m at density 1, 1e-6 to 10, default 0.04),
+//!   `"albedo"` (0 to 1, default 0.99), `"phaseForward"` and `"phaseBackward"` (the Henyey-Greenstein
+//!   lobes' asymmetries, 0 to 0.99 and -0.99 to 0, defaults 0.8 and -0.3), `"phaseBlend"` (the forward
+//!   lobe's weight, 0 to 1, default 0.7), `"windSpeed"` (m/s, 0 to 100, default 10), `"windDirection"`
+//!   (degrees of yaw the wind blows toward, as the ocean's, default 60), `"shapeScale"`,
+//!   `"detailScale"` and `"weatherScale"` (metres one tile of the shape volume, the detail volume and
+//!   the weather map covers, defaults 6000, 600 and 40000), `"detailStrength"` (how much the detail
+//!   erodes the shape, 0 to 0.9, default 0.35), `"shapeSize"`, `"detailSize"` and `"weatherSize"`
+//!   (texels along a side of what bake makes: powers of two from 4 to
+//!   [`crate::clouds::MAX_NOISE_SIZE`], defaults 128, 32 and 256) and `"seed"` (a whole number up to
+//!   2^53, default 1). Values out of range are errors naming the key (`Clouds::problems`).
 //!
 //! Paths are kept exactly as written (relative to the project root, often `.\\asset\\...`);
 //! [`normalize_path`] cleans them. Rotations are Euler angles in degrees; this module does not interpret
@@ -67,6 +83,7 @@ use std::path::{Path, PathBuf};
 use serde::de::{Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
+use crate::clouds::Clouds;
 use crate::ocean::{Ocean, Spectrum};
 
 /// Something in a file that was ignored or repaired; loading went on.
@@ -126,6 +143,8 @@ pub struct SceneFile {
     pub sky: Option<String>,
     /// Our addition: the ocean's settings file.
     pub ocean: Option<String>,
+    /// Our addition: the cloud layer's settings file.
+    pub clouds: Option<String>,
     /// Never read by the original; kept so nothing is lost.
     pub main_camera: Option<String>,
 }
@@ -324,6 +343,7 @@ pub fn parse_scene(bytes: &[u8], file: &Path) -> Result<(SceneFile, Vec<Warning>
             terrain: top.opt(cx, "terrain", string)?,
             sky: top.opt(cx, "sky", string)?,
             ocean: top.opt(cx, "ocean", string)?,
+            clouds: top.opt(cx, "clouds", string)?,
             main_camera: top.opt(cx, "main_camera", string)?,
         })
     })
@@ -568,6 +588,70 @@ pub fn parse_ocean(bytes: &[u8], file: &Path) -> Result<(Ocean, Vec<Warning>)> {
         let problems = ocean.problems();
         match problems.is_empty() {
             true => Ok(ocean),
+            false => Err(SceneError::Settings {
+                file: cx.file.clone(),
+                problems,
+            }),
+        }
+    })
+}
+
+/// Reads a clouds file (see the module docs): missing keys take [`Clouds::default`]'s values, and the
+/// result has no [`Clouds::problems`].
+pub fn parse_clouds(bytes: &[u8], file: &Path) -> Result<(Clouds, Vec<Warning>)> {
+    read(bytes, file, |cx, top| {
+        let d = Clouds::default();
+        let clouds = Clouds {
+            name: top.opt(cx, "name", string)?.unwrap_or(d.name),
+            bottom_m: top.opt(cx, "bottom", number_f64)?.unwrap_or(d.bottom_m),
+            top_m: top.opt(cx, "top", number_f64)?.unwrap_or(d.top_m),
+            coverage: top.opt(cx, "coverage", number_f64)?.unwrap_or(d.coverage),
+            cloud_type: top
+                .opt(cx, "cloudType", number_f64)?
+                .unwrap_or(d.cloud_type),
+            extinction_per_m: top
+                .opt(cx, "extinction", number_f64)?
+                .unwrap_or(d.extinction_per_m),
+            albedo: top.opt(cx, "albedo", number_f64)?.unwrap_or(d.albedo),
+            phase_forward: top
+                .opt(cx, "phaseForward", number_f64)?
+                .unwrap_or(d.phase_forward),
+            phase_backward: top
+                .opt(cx, "phaseBackward", number_f64)?
+                .unwrap_or(d.phase_backward),
+            phase_blend: top
+                .opt(cx, "phaseBlend", number_f64)?
+                .unwrap_or(d.phase_blend),
+            wind_speed_ms: top
+                .opt(cx, "windSpeed", number_f64)?
+                .unwrap_or(d.wind_speed_ms),
+            wind_direction_deg: top
+                .opt(cx, "windDirection", number_f64)?
+                .unwrap_or(d.wind_direction_deg),
+            shape_scale_m: top
+                .opt(cx, "shapeScale", number_f64)?
+                .unwrap_or(d.shape_scale_m),
+            detail_scale_m: top
+                .opt(cx, "detailScale", number_f64)?
+                .unwrap_or(d.detail_scale_m),
+            weather_scale_m: top
+                .opt(cx, "weatherScale", number_f64)?
+                .unwrap_or(d.weather_scale_m),
+            detail_strength: top
+                .opt(cx, "detailStrength", number_f64)?
+                .unwrap_or(d.detail_strength),
+            shape_size: top.opt(cx, "shapeSize", unsigned)?.unwrap_or(d.shape_size),
+            detail_size: top
+                .opt(cx, "detailSize", unsigned)?
+                .unwrap_or(d.detail_size),
+            weather_size: top
+                .opt(cx, "weatherSize", unsigned)?
+                .unwrap_or(d.weather_size),
+            seed: top.opt(cx, "seed", seed)?.unwrap_or(d.seed),
+        };
+        let problems = clouds.problems();
+        match problems.is_empty() {
+            true => Ok(clouds),
             false => Err(SceneError::Settings {
                 file: cx.file.clone(),
                 problems,
@@ -1630,6 +1714,140 @@ mod tests {
             e,
             "s.json: `ocean` must be a string, found an array of 0 items"
         );
+    }
+
+    fn clouds(json: &str) -> Result<(Clouds, Vec<Warning>)> {
+        parse_clouds(json.as_bytes(), Path::new("settings/clouds.json"))
+    }
+
+    #[test]
+    fn clouds_file_with_every_key() {
+        let (c, warnings) = clouds(
+            r#"{"name":"sky","bottom":800,"top":2500.5,"coverage":0.4,"cloudType":0.2,
+                "extinction":0.02,"albedo":0.95,"phaseForward":0.6,"phaseBackward":-0.2,
+                "phaseBlend":0.5,"windSpeed":25,"windDirection":-90,"shapeScale":5000,
+                "detailScale":450,"weatherScale":30000,"detailStrength":0.5,"shapeSize":64,
+                "detailSize":16,"weatherSize":128,"seed":9007199254740992}"#,
+        )
+        .unwrap();
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(
+            c,
+            Clouds {
+                name: "sky".into(),
+                bottom_m: 800.0,
+                top_m: 2500.5,
+                coverage: 0.4,
+                cloud_type: 0.2,
+                extinction_per_m: 0.02,
+                albedo: 0.95,
+                phase_forward: 0.6,
+                phase_backward: -0.2,
+                phase_blend: 0.5,
+                wind_speed_ms: 25.0,
+                wind_direction_deg: -90.0,
+                shape_scale_m: 5000.0,
+                detail_scale_m: 450.0,
+                weather_scale_m: 30_000.0,
+                detail_strength: 0.5,
+                shape_size: 64,
+                detail_size: 16,
+                weather_size: 128,
+                seed: 1 << 53,
+            }
+        );
+    }
+
+    #[test]
+    fn clouds_defaults_and_quirks() {
+        let (c, warnings) = clouds("{}").unwrap();
+        assert_eq!(c, Clouds::default());
+        assert!(warnings.is_empty());
+        // C#-style floats and an unknown key are warnings.
+        let (c, warnings) =
+            clouds(r#"{"coverage":"0,75","top":"5000f","shapeSize":"64","rain":1}"#).unwrap();
+        assert_eq!((c.coverage, c.top_m, c.shape_size), (0.75, 5000.0, 64));
+        let messages: Vec<_> = warnings.iter().map(|w| w.to_string()).collect();
+        assert_eq!(
+            messages,
+            [
+                "settings/clouds.json: `top` is a number written as a string (\"5000f\")",
+                "settings/clouds.json: `coverage` is a number written as a string (\"0,75\")",
+                "settings/clouds.json: `shapeSize` is a number written as a string (\"64\")",
+                "settings/clouds.json: unknown key \"rain\" ignored",
+            ]
+        );
+    }
+
+    #[test]
+    fn bad_clouds_values_name_file_and_key() {
+        for (json, expected) in [
+            (
+                r#"{"coverage":1.5}"#,
+                "settings/clouds.json: coverage 1.5 is not within 0 to 1",
+            ),
+            (
+                r#"{"bottom":3000,"top":2000}"#,
+                "settings/clouds.json: top 2000 is not above bottom 3000",
+            ),
+            (
+                r#"{"phaseForward":1,"phaseBackward":0.5}"#,
+                "settings/clouds.json: phaseForward 1 is not within 0 to 0.99; phaseBackward 0.5 is not within -0.99 to 0",
+            ),
+            (
+                r#"{"extinction":0}"#,
+                "settings/clouds.json: extinction 0 is not within 0.000001 to 10",
+            ),
+            (
+                r#"{"windSpeed":-1}"#,
+                "settings/clouds.json: windSpeed -1 is not within 0 to 100",
+            ),
+            (
+                r#"{"detailStrength":0.95}"#,
+                "settings/clouds.json: detailStrength 0.95 is not within 0 to 0.9",
+            ),
+            (
+                r#"{"shapeSize":100}"#,
+                "settings/clouds.json: shapeSize 100 is not a power of two from 4 to 512",
+            ),
+            (
+                r#"{"weatherSize":1024}"#,
+                "settings/clouds.json: weatherSize 1024 is not a power of two from 4 to 512",
+            ),
+            (
+                r#"{"detailSize":2.5}"#,
+                "settings/clouds.json: `detailSize` is 2.5; it must be a whole number in [0, 4294967295]",
+            ),
+            (
+                r#"{"albedo":"white"}"#,
+                "settings/clouds.json: `albedo` must be a number, found the string \"white\"",
+            ),
+            (
+                r#"{"shapeScale":[6000]}"#,
+                "settings/clouds.json: `shapeScale` must be a number, found an array of 1 items",
+            ),
+            (
+                r#"{"seed":-1}"#,
+                "settings/clouds.json: `seed` is -1; it must be a whole number",
+            ),
+            (
+                r#"{"name":false}"#,
+                "settings/clouds.json: `name` must be a string, found a boolean",
+            ),
+        ] {
+            let error = clouds(json).unwrap_err().to_string();
+            assert!(error.starts_with(expected), "{json}: {error}");
+        }
+        let (scene, _) = parse_scene(
+            br#"{"objects":{},"clouds":".\\settings\\clouds.json"}"#,
+            Path::new("s.json"),
+        )
+        .unwrap();
+        assert_eq!(scene.clouds.as_deref(), Some(".\\settings\\clouds.json"));
+        let e = parse_scene(br#"{"objects":{},"clouds":true}"#, Path::new("s.json"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, "s.json: `clouds` must be a string, found a boolean");
     }
 
     #[test]

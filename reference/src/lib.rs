@@ -3,7 +3,10 @@
 //!
 //! - [`sky`]: radiance of the atmosphere (single scattering by quadrature, multiple scattering by path
 //!   tracing) for the runtime's Hillaire 2020 sky.
+//! - [`clouds`]: transmittance and radiance of the cloud layer along rays, by a fine f64 march over the
+//!   same baked noise the GPU samples.
 //! - [`ocean`]: the ocean's height, displacement, slope and Jacobian fields by a direct f64 Fourier sum.
 
+pub mod clouds;
 pub mod ocean;
 pub mod sky;

@@ -221,6 +221,23 @@ pub struct Ocean {
 const _: () = assert!(std::mem::size_of::<Ocean>() == 144);
 
 /// One mode of an ocean cascade (`Mode` in `shaders/ocean/common.wgsl`).
+/// The cloud layer's frame uniform (`shaders/clouds/uniform.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Clouds {
+    pub layer: [f32; 4],
+    pub medium: [f32; 4],
+    pub phase: [f32; 4],
+    pub scales: [f32; 4],
+    pub shape_origin: [f32; 4],
+    pub detail_origin: [f32; 4],
+    pub weather_origin: [f32; 4],
+    pub counts: [u32; 4],
+    pub flags: [u32; 4],
+    pub previous_clip_from_world: [[f32; 4]; 4],
+    pub camera_delta: [f32; 4],
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct OceanMode {
@@ -417,6 +434,23 @@ mod tests {
                 ],
             ),
             (
+                "Clouds",
+                size_of::<Clouds>(),
+                vec![
+                    offset_of!(Clouds, layer),
+                    offset_of!(Clouds, medium),
+                    offset_of!(Clouds, phase),
+                    offset_of!(Clouds, scales),
+                    offset_of!(Clouds, shape_origin),
+                    offset_of!(Clouds, detail_origin),
+                    offset_of!(Clouds, weather_origin),
+                    offset_of!(Clouds, counts),
+                    offset_of!(Clouds, flags),
+                    offset_of!(Clouds, previous_clip_from_world),
+                    offset_of!(Clouds, camera_delta),
+                ],
+            ),
+            (
                 "Mode",
                 size_of::<OceanMode>(),
                 vec![offset_of!(OceanMode, h0), offset_of!(OceanMode, k_omega)],
@@ -442,6 +476,7 @@ mod tests {
             Program::terrain_lod(),
             Program::grass_generate(),
             Program::ocean_simulate(),
+            Program::clouds_resolve(),
             Program::tonemap(),
             Program::sky_transmittance(),
         ] {

@@ -5,7 +5,8 @@
 //! frame data -> sky LUTs (if a sky) -> ocean FFT (if an ocean) -> terrain LOD (if a terrain)
 //!   -> grass blades (if it grows) -> shadow maps (if a light casts) -> gbuffer (meshes, terrain, grass)
 //!   -> lighting.deferred -> ocean surface (if an ocean) -> sky background and aerial perspective (if a
-//!   sky) -> lighting.forward (if any) -> tonemap -> output
+//!   sky) -> clouds march, resolve and composite (if clouds) -> lighting.forward (if any) -> tonemap
+//!   -> output
 //! ```
 
 use std::time::{Duration, Instant};
@@ -15,6 +16,7 @@ use glam::Vec3;
 
 use crate::Gpu;
 use crate::camera::Camera;
+use crate::clouds::{CloudLayerPass, CloudSky};
 use crate::frame_data::{self, MAX_DIRECTIONAL_LIGHTS};
 use crate::gbuffer::{GBuffer, GBufferDraw};
 use crate::grass::Grass;
@@ -88,6 +90,8 @@ pub struct Renderer {
     pub grass: Option<Grass>,
     /// Only when the pack has an ocean.
     pub ocean: Option<Ocean>,
+    /// Only when the pack has a cloud layer.
+    pub clouds: Option<CloudLayerPass>,
     /// Seconds since the start, for what moves (the wind in the grass, the waves); 0 unless the viewer
     /// sets it.
     time_s: f32,
@@ -240,6 +244,24 @@ impl Renderer {
             )),
             _ => None,
         };
+        let clouds = match &pack.manifest().clouds {
+            Some(layer) if settings.clouds.enabled => Some(CloudLayerPass::new(
+                gpu,
+                layer,
+                &pack.cloud_noise(layer)?,
+                &settings.clouds,
+                f64::from(atmosphere.bottom_radius_km) * 1000.0,
+                &frame_uniform,
+                &gbuffer.targets.depth,
+                sky.as_ref().map(|s| CloudSky {
+                    luts: &s.luts,
+                    aerial_volume: s.aerial_volume(),
+                }),
+                size,
+                lighting.hdr.format(),
+            )),
+            _ => None,
+        };
         let timer = GpuTimer::new(gpu);
         let pipelines = start.elapsed();
         Ok(Renderer {
@@ -257,6 +279,7 @@ impl Renderer {
             terrain,
             grass,
             ocean,
+            clouds,
             time_s: 0.0,
             scene_sun,
             timer,
@@ -280,6 +303,9 @@ impl Renderer {
         }
         if self.sky.is_some() {
             out.push("sky");
+        }
+        if self.clouds.is_some() {
+            out.push("clouds");
         }
         if self.lighting.has_forward() {
             out.push("lighting.forward");
@@ -357,6 +383,14 @@ impl Renderer {
         if let Some(sky) = &mut self.sky {
             sky.resize(
                 &gpu.device,
+                &self.frame_uniform,
+                &self.gbuffer.targets.depth,
+            );
+        }
+        if let Some(clouds) = &mut self.clouds {
+            clouds.resize(
+                &gpu.device,
+                size,
                 &self.frame_uniform,
                 &self.gbuffer.targets.depth,
             );
@@ -454,6 +488,10 @@ impl Renderer {
         if let Some(ocean) = &self.ocean {
             ocean.prepare(queue, camera, f64::from(self.time_s));
         }
+        if let Some(clouds) = &mut self.clouds {
+            let clip_from_world = camera.clip_from_world(aspect);
+            clouds.prepare(queue, camera, clip_from_world, f64::from(self.time_s));
+        }
         if let Some(terrain) = &self.terrain {
             terrain.prepare(queue, camera, &camera.clip_from_world(aspect), self.size.1);
             if let Some(grass) = &self.grass {
@@ -548,6 +586,14 @@ impl Renderer {
                 &mut encoder,
                 &self.lighting.hdr_view,
                 span("sky.background"),
+            );
+        }
+        if let Some(clouds) = &self.clouds {
+            clouds.record(
+                &mut encoder,
+                &self.lighting.hdr_view,
+                timer.and_then(|t| t.compute_pass("clouds.march")),
+                span("clouds.composite"),
             );
         }
         self.lighting.record_forward(

@@ -65,6 +65,8 @@ pub struct RenderSettings {
     pub grass: crate::grass::GrassSettings,
     /// FFT size, cascades and surface grid of the ocean (used when the pack has one).
     pub ocean: crate::ocean::OceanSettings,
+    /// Steps, resolution and history of the clouds (used when the pack has a cloud layer).
+    pub clouds: crate::clouds::CloudSettings,
 }
 
 impl Default for RenderSettings {
@@ -83,6 +85,7 @@ impl Default for RenderSettings {
             terrain: crate::terrain::TerrainSettings::default(),
             grass: crate::grass::GrassSettings::default(),
             ocean: crate::ocean::OceanSettings::default(),
+            clouds: crate::clouds::CloudSettings::default(),
         }
     }
 }

@@ -345,6 +345,76 @@ pub const OCEAN_SKY: GroupLayout = GroupLayout {
         binding("skyview_lut", Resource::Lut),
     ],
 };
+/// The clouds' march: the layer's noise, the scene's depth, and the low-resolution targets it writes.
+pub const CLOUDS_MARCH: GroupLayout = GroupLayout {
+    label: "clouds.march",
+    bindings: &[
+        binding("clouds", Resource::Uniform("Clouds")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("cloud_shape", Resource::Texture3d),
+        binding("cloud_detail", Resource::Texture3d),
+        binding("cloud_weather_map", Resource::Texture),
+        binding("cloud_sampler", Resource::Sampler),
+        binding("cloud_scene_depth", Resource::DepthTexture),
+        binding("cloud_march_out", Resource::StorageTexture),
+        binding("cloud_depth_out", Resource::StorageTexture),
+    ],
+};
+/// The sky the clouds are lit by and seen through.
+pub const CLOUDS_SKY: GroupLayout = GroupLayout {
+    label: "clouds.sky",
+    bindings: &[
+        binding("sky", Resource::Uniform("Sky")),
+        binding("transmittance_lut", Resource::Lut),
+        binding("skyview_lut", Resource::Lut),
+        binding("aerial_volume", Resource::Texture3d),
+        binding("lut_sampler", Resource::Sampler),
+    ],
+};
+/// The clouds' temporal resolve: this frame's march and the history it reprojects (one group per
+/// direction of the ping-pong).
+pub const CLOUDS_RESOLVE: GroupLayout = GroupLayout {
+    label: "clouds.resolve",
+    bindings: &[
+        binding("clouds", Resource::Uniform("Clouds")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("cloud_current", Resource::Texture),
+        binding("cloud_current_depth", Resource::Texture),
+        binding("cloud_history", Resource::Texture),
+        binding("cloud_history_depth", Resource::Texture),
+        binding("cloud_history_sampler", Resource::Sampler),
+        binding("cloud_history_out", Resource::StorageTexture),
+        binding("cloud_history_depth_out", Resource::StorageTexture),
+    ],
+};
+/// The clouds over the frame: the resolved low-resolution clouds, upsampled against the scene's depth.
+pub const CLOUDS_COMPOSITE: GroupLayout = GroupLayout {
+    label: "clouds.composite",
+    bindings: &[
+        binding("clouds", Resource::Uniform("Clouds")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("cloud_scene_depth", Resource::DepthTexture),
+        binding("cloud_depth", Resource::Texture),
+        binding("cloud_resolved", Resource::Texture),
+    ],
+};
+/// The march along given rays (the measurement against the f64 reference).
+pub const CLOUDS_MEASURE: GroupLayout = GroupLayout {
+    label: "clouds.measure",
+    bindings: &[
+        binding("clouds", Resource::Uniform("Clouds")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("cloud_shape", Resource::Texture3d),
+        binding("cloud_detail", Resource::Texture3d),
+        binding("cloud_weather_map", Resource::Texture),
+        binding("cloud_sampler", Resource::Sampler),
+        binding("cloud_rays", Resource::Storage("array<vec4<f32>>")),
+        binding(
+            "cloud_results",
+            Resource::StorageReadWrite("array<vec4<f32>>"),
+        ),
+    ],
+};
 pub const TONEMAP: GroupLayout = GroupLayout {
     label: "tonemap",
     bindings: &[
@@ -575,6 +645,14 @@ const OCEAN_FFT: (&str, &str) = shader_file!("ocean/fft.wgsl");
 const OCEAN_SURFACE_WGSL: (&str, &str) = shader_file!("ocean/surface.wgsl");
 const OCEAN_SKY_LIGHT: (&str, &str) = shader_file!("ocean/sky_light.wgsl");
 const OCEAN_AMBIENT_LIGHT: (&str, &str) = shader_file!("ocean/ambient_light.wgsl");
+const CLOUDS_UNIFORM: (&str, &str) = shader_file!("clouds/uniform.wgsl");
+const CLOUDS_COMMON: (&str, &str) = shader_file!("clouds/common.wgsl");
+const CLOUDS_SKY_LIGHT: (&str, &str) = shader_file!("clouds/sky_light.wgsl");
+const CLOUDS_PLAIN_LIGHT: (&str, &str) = shader_file!("clouds/plain_light.wgsl");
+const CLOUDS_MARCH_WGSL: (&str, &str) = shader_file!("clouds/march.wgsl");
+const CLOUDS_RESOLVE_WGSL: (&str, &str) = shader_file!("clouds/resolve.wgsl");
+const CLOUDS_COMPOSITE_WGSL: (&str, &str) = shader_file!("clouds/composite.wgsl");
+const CLOUDS_MEASURE_WGSL: (&str, &str) = shader_file!("clouds/measure.wgsl");
 const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
 const LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/local_lights.wgsl");
 const NO_LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/no_local_lights.wgsl");
@@ -764,6 +842,74 @@ impl Program {
                 .chain(shadow_group)
                 .chain(sky.then_some(OCEAN_SKY))
                 .collect(),
+        }
+    }
+
+    /// The clouds' march (`cs_march`); its groups are the march's and, with `sky`, the sky's (the sun
+    /// through the atmosphere, the air in front); without, the frame's first light and ambient.
+    pub fn clouds_march(sky: bool) -> Self {
+        let mut files = vec![SH_WGSL, FRAME_WGSL];
+        match sky {
+            true => files.extend([
+                ATMOSPHERE,
+                LUT_SAMPLE,
+                SKY_LOOKUP,
+                SKYVIEW_MAP,
+                SKYVIEW_LOOKUP,
+                AERIAL_SLICES,
+                AERIAL_LOOKUP,
+                CLOUDS_SKY_LIGHT,
+            ]),
+            false => files.push(CLOUDS_PLAIN_LIGHT),
+        }
+        files.extend([CLOUDS_UNIFORM, CLOUDS_COMMON, CLOUDS_MARCH_WGSL]);
+        Program {
+            label: "clouds.march",
+            files,
+            groups: [CLOUDS_MARCH]
+                .into_iter()
+                .chain(sky.then_some(CLOUDS_SKY))
+                .collect(),
+        }
+    }
+
+    /// The clouds' temporal resolve (`cs_resolve`).
+    pub fn clouds_resolve() -> Self {
+        Program {
+            label: "clouds.resolve",
+            files: vec![SH_WGSL, FRAME_WGSL, CLOUDS_UNIFORM, CLOUDS_RESOLVE_WGSL],
+            groups: vec![CLOUDS_RESOLVE],
+        }
+    }
+
+    /// The clouds' upsample over the frame (`vs_fullscreen`, `fs_clouds`).
+    pub fn clouds_composite() -> Self {
+        Program {
+            label: "clouds.composite",
+            files: vec![
+                SH_WGSL,
+                FRAME_WGSL,
+                FULLSCREEN,
+                CLOUDS_UNIFORM,
+                CLOUDS_COMPOSITE_WGSL,
+            ],
+            groups: vec![CLOUDS_COMPOSITE],
+        }
+    }
+
+    /// The clouds' march along given rays under the frame's plain light (`cs_measure`).
+    pub fn clouds_measure() -> Self {
+        Program {
+            label: "clouds.measure",
+            files: vec![
+                SH_WGSL,
+                FRAME_WGSL,
+                CLOUDS_PLAIN_LIGHT,
+                CLOUDS_UNIFORM,
+                CLOUDS_COMMON,
+                CLOUDS_MEASURE_WGSL,
+            ],
+            groups: vec![CLOUDS_MEASURE],
         }
     }
 
@@ -983,6 +1129,11 @@ impl Program {
             Self::ocean_surface(true, false),
             Self::ocean_surface(false, true),
             Self::ocean_surface(true, true),
+            Self::clouds_march(false),
+            Self::clouds_march(true),
+            Self::clouds_resolve(),
+            Self::clouds_composite(),
+            Self::clouds_measure(),
             Self::deferred(false, false),
             Self::deferred(true, false),
             Self::deferred(false, true),

@@ -1,7 +1,7 @@
 //! GPU timestamps around every pass, labelled as the pass, when the adapter has `TIMESTAMP_QUERY`.
 
 /// The passes of a frame, in order; each gets a begin and an end query.
-pub const PASSES: [&str; 11] = [
+pub const PASSES: [&str; 13] = [
     "sky.luts",
     "ocean.simulate",
     "terrain.lod",
@@ -11,6 +11,8 @@ pub const PASSES: [&str; 11] = [
     "lighting.deferred",
     "ocean.surface",
     "sky.background",
+    "clouds.march",
+    "clouds.composite",
     "lighting.forward",
     "tonemap",
 ];

@@ -9,6 +9,7 @@
 //! time per technique (`DIR/<technique>.png`). `--quick` measures fewer cases, for CI; `--only
 //! shadows` (a comma-separated list) measures only those techniques.
 
+mod clouds;
 mod ocean;
 mod output;
 mod shadows;
@@ -33,7 +34,7 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long)]
     out: PathBuf,
-    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`), e.g. while working on one.
+    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
 }
@@ -59,9 +60,9 @@ fn main() -> Result<()> {
     if let Some(unknown) = args
         .only
         .iter()
-        .find(|o| !["sky", "shadows", "terrain", "ocean"].contains(&o.as_str()))
+        .find(|o| !["sky", "shadows", "terrain", "ocean", "clouds"].contains(&o.as_str()))
     {
-        anyhow::bail!("--only {unknown}: no such technique (sky, shadows, terrain, ocean)");
+        anyhow::bail!("--only {unknown}: no such technique (sky, shadows, terrain, ocean, clouds)");
     }
     let wanted = |technique: &str| args.only.is_empty() || args.only.iter().any(|o| o == technique);
     let start = Instant::now();
@@ -86,6 +87,9 @@ fn main() -> Result<()> {
     }
     if wanted("ocean") {
         sections.push(ocean::measure(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("clouds") {
+        sections.push(clouds::measure(&gpu, &scratch, args.quick)?);
     }
     std::fs::remove_dir_all(&scratch).with_context(|| format!("removing {}", scratch.display()))?;
     // A CPU rasteriser's timestamps do not bracket the work (lavapipe reports 7.5 ms for a sky-view

@@ -26,6 +26,9 @@ pub struct Manifest {
     /// The scene's ocean, when it has one (settings only: the runtime simulates it).
     #[serde(default)]
     pub ocean: Option<crate::ocean::Ocean>,
+    /// The scene's cloud layer, when it has one: its settings and the noise bake made for them.
+    #[serde(default)]
+    pub clouds: Option<CloudLayer>,
     /// Filled by the writer.
     pub blobs: Vec<Blob>,
 }
@@ -173,6 +176,21 @@ pub struct Sky {
     /// Where the sun stands, when the scene says (see `crate::time_of_day`).
     #[serde(default)]
     pub sun: Option<crate::time_of_day::SunAngles>,
+}
+
+/// The scene's cloud layer: its settings (see `crate::clouds` for the density field they define) and
+/// the tiling noise bake made for them, which the runtime samples with repeat addressing, texel
+/// centres at `(i + 0.5) / n`. Each blob's length is the matching entry of `settings.noise_bytes()`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CloudLayer {
+    pub settings: crate::clouds::Clouds,
+    /// Blob: the shape volume, `shape_size^3` R8Unorm texels, x fastest, then y (up), then z.
+    pub shape: u32,
+    /// Blob: the detail volume, `detail_size^3` R8Unorm texels, same order.
+    pub detail: u32,
+    /// Blob: the weather map, `weather_size^2` Rg8Unorm texels (coverage, type), x fastest, then z
+    /// (row 0 at the smallest z).
+    pub weather: u32,
 }
 
 /// A named viewpoint (a glTF camera node placed in the world). No roll: the viewer's camera has none.

@@ -3,7 +3,8 @@
 //! Layout (little-endian):
 //! ```text
 //! [0, 64)            Header (magic, version, manifest offset/length, total length, manifest hash)
-//! [4096, ...)        blobs, each starting on a BLOB_ALIGN boundary: vertex data, index data, BC mip chains
+//! [4096, ...)        blobs, each starting on a BLOB_ALIGN boundary: vertex data, index data, BC mip chains,
+//!                    height tiles, noise volumes
 //! [manifest_offset)  MessagePack manifest (named fields) describing everything and the blob table
 //! ```
 //! The manifest comes last so a writer can stream blobs and finish with the description. Blobs are
@@ -20,13 +21,13 @@ mod reader;
 mod writer;
 
 pub use manifest::*;
-pub use reader::{Pack, PackError};
+pub use reader::{CloudNoise, Pack, PackError};
 pub use writer::{PackWriter, WriteError};
 
 /// File magic: identifies a pack regardless of its extension.
 pub const MAGIC: [u8; 8] = *b"SCNPACK\0";
 /// Bumped on any change to the header, the manifest schema or a blob layout.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 /// Alignment of every blob's start, in bytes (a page, so blobs map and page in independently).
 pub const BLOB_ALIGN: u64 = 4096;
 /// Size of the fixed header, in bytes.

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{
-    BLOB_ALIGN, FORMAT_VERSION, HEADER_SIZE, Header, IndexFormat, LodLevel, MAGIC,
+    BLOB_ALIGN, CloudLayer, FORMAT_VERSION, HEADER_SIZE, Header, IndexFormat, LodLevel, MAGIC,
     MAX_MANIFEST_BYTES, Manifest, Mesh, Terrain, Texture, TextureChannel, TextureFormat, Vertex,
     short_hash,
 };
@@ -52,6 +52,17 @@ type Result<T> = std::result::Result<T, PackError>;
 
 fn invalid(message: String) -> PackError {
     PackError::Invalid(message)
+}
+
+/// The cloud layer's noise as stored in the pack (layouts in [`CloudLayer`]), ready to upload as it is.
+#[derive(Clone, Copy, Debug)]
+pub struct CloudNoise<'a> {
+    /// `shape_size^3` R8Unorm texels.
+    pub shape: &'a [u8],
+    /// `detail_size^3` R8Unorm texels.
+    pub detail: &'a [u8],
+    /// `weather_size^2` Rg8Unorm texels.
+    pub weather: &'a [u8],
 }
 
 /// A validated pack over any byte storage: a memory mapping (`Pack::open`), a `Vec<u8>`, or a slice.
@@ -175,6 +186,16 @@ impl<B: AsRef<[u8]>> Pack<B> {
                 })
             })
             .collect())
+    }
+
+    /// The cloud layer's shape volume, detail volume and weather map (their lengths were checked
+    /// against the settings by `from_bytes`).
+    pub fn cloud_noise(&self, clouds: &CloudLayer) -> Result<CloudNoise<'_>> {
+        Ok(CloudNoise {
+            shape: self.blob(clouds.shape)?,
+            detail: self.blob(clouds.detail)?,
+            weather: self.blob(clouds.weather)?,
+        })
     }
 
     /// Reads every blob: checks its hash, that every index stays inside its sub-mesh and that vertex
@@ -323,6 +344,10 @@ fn validate_manifest(m: &Manifest, blob_limit: u64) -> Result<()> {
             )));
         }
     }
+    if let Some(clouds) = &m.clouds {
+        validate_clouds(m, clouds)
+            .map_err(|e| invalid(format!("clouds ({}): {e}", clouds.settings.name)))?;
+    }
     for (i, camera) in m.cameras.iter().enumerate() {
         validate_camera(camera)
             .map_err(|e| invalid(format!("camera {i} ({}): {e}", camera.name)))?;
@@ -429,6 +454,47 @@ fn validate_terrain(m: &Manifest, t: &super::Terrain) -> std::result::Result<(),
     }
     if t.material as usize >= m.materials.len() {
         return Err(format!("material {} does not exist", t.material));
+    }
+    Ok(())
+}
+
+fn validate_clouds(m: &Manifest, c: &CloudLayer) -> std::result::Result<(), String> {
+    let problems = c.settings.problems();
+    if !problems.is_empty() {
+        return Err(problems.join("; "));
+    }
+    let [shape, detail, weather] = c.settings.noise_bytes();
+    let s = &c.settings;
+    for (what, blob, expected, texels) in [
+        (
+            "shape volume",
+            c.shape,
+            shape,
+            format!("{0}x{0}x{0} R8Unorm", s.shape_size),
+        ),
+        (
+            "detail volume",
+            c.detail,
+            detail,
+            format!("{0}x{0}x{0} R8Unorm", s.detail_size),
+        ),
+        (
+            "weather map",
+            c.weather,
+            weather,
+            format!("{0}x{0} Rg8Unorm", s.weather_size),
+        ),
+    ] {
+        let actual = m
+            .blobs
+            .get(blob as usize)
+            .map(|b| b.length)
+            .ok_or_else(|| format!("{what}: blob {blob} does not exist"))?;
+        if actual != expected {
+            return Err(format!(
+                "the {what} is a blob of {actual} bytes, expected {expected} ({texels} texels)"
+            ));
+        }
     }
     Ok(())
 }

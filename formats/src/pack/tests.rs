@@ -32,6 +32,7 @@ fn sample_pack() -> Vec<u8> {
     }
     let texture_blob = writer.add_blob(&texels).unwrap();
     let terrain = sample_terrain(&mut writer);
+    let clouds = sample_clouds(&mut writer);
     let manifest = Manifest {
         generator: "test".into(),
         objects: vec![Object {
@@ -96,6 +97,7 @@ fn sample_pack() -> Vec<u8> {
             }),
         }),
         ocean: Some(crate::ocean::Ocean::default()),
+        clouds: Some(clouds),
         blobs: Vec::new(),
     };
     writer.finish(manifest).unwrap();
@@ -146,6 +148,28 @@ fn sample_terrain(writer: &mut PackWriter) -> Terrain {
     }
 }
 
+/// A cloud layer with the smallest noise (a 4^3 shape volume, an 8^3 detail volume and a 4^2 weather
+/// map), each texel its index; its blobs are added after the terrain's.
+fn sample_clouds(writer: &mut PackWriter) -> CloudLayer {
+    let settings = crate::clouds::Clouds {
+        shape_size: 4,
+        detail_size: 8,
+        weather_size: 4,
+        ..crate::clouds::Clouds::default()
+    };
+    let [shape, detail, weather] = settings.noise_bytes().map(|len| {
+        writer
+            .add_blob(&(0..len).map(|i| i as u8).collect::<Vec<_>>())
+            .unwrap()
+    });
+    CloudLayer {
+        settings,
+        shape,
+        detail,
+        weather,
+    }
+}
+
 /// Rewrites the manifest of a valid pack (keeping a correct hash) to reach the semantic checks.
 fn with_manifest(bytes: &[u8], edit: impl FnOnce(&mut Manifest)) -> Vec<u8> {
     let mut manifest = Pack::from_bytes(bytes).unwrap().manifest().clone();
@@ -167,7 +191,11 @@ fn round_trip_keeps_manifest_and_blobs() {
     let pack = Pack::from_bytes(bytes.as_slice()).unwrap();
     pack.verify_contents().unwrap();
     let m = pack.manifest();
-    assert_eq!(m.blobs.len(), 3 + 4, "mesh, texture and terrain blobs");
+    assert_eq!(
+        m.blobs.len(),
+        3 + 4 + 3,
+        "mesh, texture, terrain and cloud blobs"
+    );
     assert!(m.blobs.iter().all(|b| b.offset % BLOB_ALIGN == 0));
     let mesh = &m.meshes[0];
     assert_eq!(pack.indices_u32(mesh).unwrap(), vec![0, 1, 2, 0]);
@@ -180,6 +208,17 @@ fn round_trip_keeps_manifest_and_blobs() {
     );
     assert!(pack.mip(&m.textures[0], 4).is_err());
     assert_eq!(m.ocean, Some(crate::ocean::Ocean::default()));
+    let clouds = m.clouds.as_ref().unwrap();
+    assert_eq!((clouds.settings.shape_size, clouds.settings.seed), (4, 1));
+    let noise = pack.cloud_noise(clouds).unwrap();
+    assert_eq!(
+        (noise.shape.len(), noise.detail.len(), noise.weather.len()),
+        (64, 512, 32)
+    );
+    assert_eq!(
+        (noise.shape[63], noise.detail[300], noise.weather[31]),
+        (63, 44, 31)
+    );
     let terrain = m.terrain.as_ref().unwrap();
     let samples = pack.height_samples(terrain).unwrap();
     // Sample (16, 2) is the third of the narrow tile; (3, 1) the 20th of the wide one.
@@ -260,6 +299,9 @@ fn random_byte_flips_never_panic() {
                     for level in 0..texture.mips.len() {
                         pack.mip(texture, level).unwrap();
                     }
+                }
+                if let Some(clouds) = &pack.manifest().clouds {
+                    pack.cloud_noise(clouds).unwrap();
                 }
                 if let Some(terrain) = &pack.manifest().terrain {
                     pack.height_samples(terrain).unwrap();
@@ -501,6 +543,40 @@ fn semantic_errors_name_the_problem() {
         (
             Box::new(|m| m.ocean.as_mut().unwrap().patch_sizes_m = vec![10.0, 20.0]),
             "patchSizes [10.0, 20.0] are not positive and decreasing",
+        ),
+        (
+            Box::new(|m| m.clouds.as_mut().unwrap().settings.coverage = 2.0),
+            "clouds (clouds): coverage 2 is not within 0 to 1",
+        ),
+        (
+            Box::new(|m| {
+                let settings = &mut m.clouds.as_mut().unwrap().settings;
+                (settings.top_m, settings.shape_size) = (1000.0, 6);
+            }),
+            "clouds (clouds): top 1000 is not above bottom 1500; shapeSize 6 is not a power of two",
+        ),
+        (
+            Box::new(|m| m.clouds.as_mut().unwrap().detail = 99),
+            "clouds (clouds): detail volume: blob 99 does not exist",
+        ),
+        (
+            Box::new(|m| {
+                let blob = m.clouds.as_ref().unwrap().shape;
+                m.blobs[blob as usize].length -= 1;
+            }),
+            "clouds (clouds): the shape volume is a blob of 63 bytes, expected 64 (4x4x4 R8Unorm texels)",
+        ),
+        (
+            // Settings that ask for a larger volume than was baked.
+            Box::new(|m| m.clouds.as_mut().unwrap().settings.detail_size = 16),
+            "clouds (clouds): the detail volume is a blob of 512 bytes, expected 4096 (16x16x16 R8Unorm texels)",
+        ),
+        (
+            Box::new(|m| {
+                let clouds = m.clouds.as_mut().unwrap();
+                clouds.weather = clouds.shape;
+            }),
+            "clouds (clouds): the weather map is a blob of 64 bytes, expected 32 (4x4 Rg8Unorm texels)",
         ),
     ];
     for (edit, expected) in cases {

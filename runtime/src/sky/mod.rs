@@ -23,7 +23,7 @@ use crate::frame_data;
 use crate::shaders::Program;
 
 mod pass;
-pub use pass::{SkyPass, star_map};
+pub use pass::{OVER_BLEND, SkyPass, star_map};
 
 /// LUT sizes and sample counts (transmittance and sky-view defaults are Hillaire's; the
 /// multiple-scattering ones were chosen against the report's error).

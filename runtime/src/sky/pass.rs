@@ -95,7 +95,9 @@ fn aerial_volume(device: &wgpu::Device, (x, y, z): (u32, u32, u32)) -> wgpu::Tex
 const AMBIENT_BYTES: u64 = 9 * 16;
 
 /// Where the aerial perspective lies over what is already drawn: out = in-scattered + dst * T.
-const AERIAL_BLEND: wgpu::BlendState = wgpu::BlendState {
+/// What lies in front of the frame over it: `src.rgb + dst * src.a` (light added on the way, and the
+/// transmittance of what is behind), alpha replaced.
+pub const OVER_BLEND: wgpu::BlendState = wgpu::BlendState {
     color: wgpu::BlendComponent {
         src_factor: wgpu::BlendFactor::One,
         dst_factor: wgpu::BlendFactor::SrcAlpha,
@@ -150,7 +152,7 @@ impl SkyPass {
             &[&background_layout],
             "fs_sky",
             crate::lighting::HDR_FORMAT,
-            Some(AERIAL_BLEND),
+            Some(OVER_BLEND),
         );
         let aerial_volume = aerial_volume(device, settings.aerial_size);
         let (aerial, aerial_group) = Program::sky_aerial().compute_stage(
@@ -208,6 +210,11 @@ impl SkyPass {
 
     pub fn settings(&self) -> &SkySettings {
         &self.luts.settings
+    }
+
+    /// The aerial-perspective volume (in-scattered light and transmittance per froxel).
+    pub fn aerial_volume(&self) -> &wgpu::TextureView {
+        &self.aerial_volume
     }
 
     pub fn resize(

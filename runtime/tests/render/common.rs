@@ -283,3 +283,56 @@ pub fn puget_sound() -> image::ImageBuffer<image::Luma<u16>, Vec<u16>> {
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .into_luma16()
 }
+
+/// A pack of `items` under `sky` and the cloud layer `clouds` (its noise baked here).
+pub fn clouds_pack_with(
+    dir: &Path,
+    items: &[Item],
+    sky: Option<formats::pack::Sky>,
+    clouds: formats::clouds::Clouds,
+) -> Pack<memmap2::Mmap> {
+    let path = dir.join(format!("clouds-{}.pack", next_pack_number()));
+    let environment = bake::shapes::Environment {
+        sky,
+        clouds: Some(clouds),
+        ..Default::default()
+    };
+    bake::shapes::write_with(&path, items, &[], &environment).unwrap();
+    Pack::open(&path).unwrap()
+}
+
+/// [`clouds_pack_with`] with nothing but the sky and the clouds.
+pub fn clouds_pack(
+    dir: &Path,
+    sky: Option<formats::pack::Sky>,
+    clouds: formats::clouds::Clouds,
+) -> Pack<memmap2::Mmap> {
+    clouds_pack_with(dir, &[], sky, clouds)
+}
+
+/// The f64 reference's view of a pack's cloud layer from a camera at world `camera` after `time_s`
+/// seconds of wind (the same origins the runtime's uniform gets).
+pub fn reference_field<'a>(
+    file: &'a formats::clouds::Clouds,
+    noise: &formats::pack::CloudNoise<'a>,
+    camera: glam::DVec3,
+    time_s: f64,
+) -> reference::clouds::Field<'a> {
+    let at = camera.to_array();
+    reference::clouds::Field {
+        clouds: file,
+        noise: reference::clouds::Noise {
+            shape: noise.shape,
+            detail: noise.detail,
+            weather: noise.weather,
+        },
+        planet_radius_m: 6_360_000.0,
+        camera_altitude_m: camera.y.max(0.0),
+        origins: [
+            file.shape_scale_m,
+            file.detail_scale_m,
+            file.weather_scale_m,
+        ]
+        .map(|scale| file.noise_origin(at, time_s, scale)),
+    }
+}

@@ -1,0 +1,700 @@
+//! The cloud layer: a ray march through the baked noise at reduced resolution, resolved over time and
+//! upsampled over the frame.
+//!
+//! At start the pack's shape volume, detail volume and weather map become two 3D textures and a 2D one
+//! (sampled trilinearly, tiling). Each frame, after the sky's background (so the clouds lie over the
+//! sky and over distant surfaces, and under the forward pass):
+//! - `clouds.march` (compute, `shaders/clouds/march.wgsl`): a ray per block of `resolution_divisor^2`
+//!   pixels through the layer up to the scene's surface, steps growing with distance, jittered per
+//!   pixel and frame, a light march toward the sun at each sample (`shaders/clouds/common.wgsl`), and
+//!   with a sky the air in front of the clouds;
+//! - `clouds.resolve` (compute): reprojects last frame's result at the clouds' distance, clamps it to
+//!   this frame's neighbourhood and blends (a ping-pong pair of history targets);
+//! - `clouds.composite` (full screen): the joint bilateral upsample, blended over the HDR target.
+//!
+//! Created only when the pack has clouds and the settings do not turn them off; without, nothing of
+//! this exists.
+
+use glam::{DVec3, Mat4, Vec3};
+
+use crate::Gpu;
+use crate::camera::Camera;
+use crate::frame_data;
+use crate::shaders::{self, Program};
+use crate::terrain::{buffer, read_buffer};
+use formats::clouds::Clouds as CloudsFile;
+use formats::pack::{CloudLayer, CloudNoise};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CloudSettings {
+    /// False: no clouds even where the pack has them.
+    pub enabled: bool,
+    /// Full-resolution pixels per low-resolution pixel along each axis (1 to 8).
+    pub resolution_divisor: u32,
+    /// Steps of the view march along each ray's span through the layer.
+    pub steps: u32,
+    /// Steps of the light march toward the sun, each twice the last.
+    pub light_steps: u32,
+    /// Length of the light march (m).
+    pub light_distance_m: f32,
+    /// Distance the step growth starts from (m): rays starting nearer step as if from here.
+    pub near_step_m: f32,
+    /// Longest step over the shortest along a ray, at most.
+    pub max_step_growth: f32,
+    /// Farthest distance marched (m); past it the air hides the clouds.
+    pub max_distance_m: f32,
+    /// Frames the temporal resolve remembers at most (1: none, every frame stands alone).
+    pub history_frames: u32,
+    /// Jitter the steps per pixel and frame (off: each sample at its step's middle).
+    pub jitter: bool,
+}
+
+impl Default for CloudSettings {
+    fn default() -> Self {
+        CloudSettings {
+            enabled: true,
+            resolution_divisor: 2,
+            steps: 96,
+            light_steps: 6,
+            light_distance_m: 1500.0,
+            near_step_m: 100.0,
+            max_step_growth: 16.0,
+            max_distance_m: 120_000.0,
+            history_frames: 16,
+            jitter: true,
+        }
+    }
+}
+
+/// The pack's noise as textures, and the sampler that tiles them.
+pub struct NoiseTextures {
+    shape: wgpu::TextureView,
+    detail: wgpu::TextureView,
+    weather: wgpu::TextureView,
+    sampler: wgpu::Sampler,
+    pub bytes: u64,
+}
+
+fn upload(
+    gpu: &Gpu,
+    label: &str,
+    size: wgpu::Extent3d,
+    dimension: wgpu::TextureDimension,
+    format: wgpu::TextureFormat,
+    texel_bytes: u32,
+    bytes: &[u8],
+) -> wgpu::TextureView {
+    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension,
+        format,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    gpu.queue.write_texture(
+        texture.as_image_copy(),
+        bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(size.width * texel_bytes),
+            rows_per_image: Some(size.height),
+        },
+        size,
+    );
+    texture.create_view(&Default::default())
+}
+
+impl NoiseTextures {
+    /// Uploads `noise` (the layout `formats::pack::CloudLayer` documents) from the mapping.
+    pub fn upload(gpu: &Gpu, file: &CloudsFile, noise: &CloudNoise<'_>) -> Self {
+        let cube = |n: u32| wgpu::Extent3d {
+            width: n,
+            height: n,
+            depth_or_array_layers: n,
+        };
+        let d3 = wgpu::TextureDimension::D3;
+        let r8 = wgpu::TextureFormat::R8Unorm;
+        let shape = upload(
+            gpu,
+            "clouds.shape",
+            cube(file.shape_size),
+            d3,
+            r8,
+            1,
+            noise.shape,
+        );
+        let detail = upload(
+            gpu,
+            "clouds.detail",
+            cube(file.detail_size),
+            d3,
+            r8,
+            1,
+            noise.detail,
+        );
+        let weather = upload(
+            gpu,
+            "clouds.weather",
+            wgpu::Extent3d {
+                width: file.weather_size,
+                height: file.weather_size,
+                depth_or_array_layers: 1,
+            },
+            wgpu::TextureDimension::D2,
+            wgpu::TextureFormat::Rg8Unorm,
+            2,
+            noise.weather,
+        );
+        let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("clouds.noise"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        NoiseTextures {
+            shape,
+            detail,
+            weather,
+            sampler,
+            bytes: (noise.shape.len() + noise.detail.len() + noise.weather.len()) as u64,
+        }
+    }
+
+    fn resources(&self) -> [wgpu::BindingResource<'_>; 4] {
+        [
+            wgpu::BindingResource::TextureView(&self.shape),
+            wgpu::BindingResource::TextureView(&self.detail),
+            wgpu::BindingResource::TextureView(&self.weather),
+            wgpu::BindingResource::Sampler(&self.sampler),
+        ]
+    }
+}
+
+/// Where the camera is this frame and was last frame, for the uniform.
+#[derive(Clone, Copy, Debug)]
+pub struct CloudView {
+    /// World position (m).
+    pub position: DVec3,
+    /// Clip space from camera-relative world space.
+    pub clip_from_world: Mat4,
+}
+
+/// The layer as the shaders see it: its file, the march's settings and the planet it curves over.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayerModel {
+    pub file: CloudsFile,
+    pub settings: CloudSettings,
+    pub planet_radius_m: f64,
+}
+
+impl LayerModel {
+    /// The uniform for a camera at `view` after `time_s` seconds of wind, with `previous` the last
+    /// frame's view when its history holds (None: no history), on a low-resolution target of `low`
+    /// pixels; `frame` numbers the frame (for the jitter).
+    pub fn uniform(
+        &self,
+        view: &CloudView,
+        previous: Option<&CloudView>,
+        time_s: f64,
+        low: (u32, u32),
+        frame: u64,
+    ) -> frame_data::Clouds {
+        let (file, settings) = (&self.file, &self.settings);
+        let camera = view.position.to_array();
+        let origin = |scale: f64| file.noise_origin(camera, time_s, scale).map(|v| v as f32);
+        let [sx, sy, sz] = origin(file.shape_scale_m);
+        let [dx, dy, dz] = origin(file.detail_scale_m);
+        let [wx, _, wz] = origin(file.weather_scale_m);
+        let (previous_clip, delta) = match previous {
+            Some(p) => (p.clip_from_world, (view.position - p.position).as_vec3()),
+            None => (view.clip_from_world, Vec3::ZERO),
+        };
+        let jitter = (frame as f64 * 0.618_033_988_749_895).fract() as f32;
+        frame_data::Clouds {
+            layer: [
+                file.bottom_m as f32,
+                file.top_m as f32,
+                self.planet_radius_m as f32,
+                view.position.y.max(0.0) as f32,
+            ],
+            medium: [
+                file.coverage as f32,
+                file.cloud_type as f32,
+                file.extinction_per_m as f32,
+                file.albedo as f32,
+            ],
+            phase: [
+                file.phase_forward as f32,
+                file.phase_backward as f32,
+                file.phase_blend as f32,
+                file.detail_strength as f32,
+            ],
+            scales: [
+                (1.0 / file.shape_scale_m) as f32,
+                (1.0 / file.detail_scale_m) as f32,
+                (1.0 / file.weather_scale_m) as f32,
+                settings.max_distance_m.max(1.0),
+            ],
+            shape_origin: [sx, sy, sz, settings.light_distance_m.max(0.0)],
+            detail_origin: [dx, dy, dz, settings.near_step_m.max(1.0)],
+            weather_origin: [wx, wz, jitter, settings.max_step_growth.max(1.0)],
+            counts: [
+                settings.steps.max(1),
+                settings.light_steps.clamp(1, 16),
+                low.0,
+                low.1,
+            ],
+            flags: [
+                settings.resolution_divisor.clamp(1, 8),
+                u32::from(previous.is_some()),
+                settings.history_frames.max(1),
+                u32::from(settings.jitter),
+            ],
+            previous_clip_from_world: previous_clip.to_cols_array_2d(),
+            camera_delta: delta.extend(0.0).to_array(),
+        }
+    }
+}
+
+fn low_target(device: &wgpu::Device, label: &str, size: (u32, u32)) -> wgpu::TextureView {
+    crate::gpu::texture_2d(
+        device,
+        label,
+        size,
+        wgpu::TextureFormat::Rgba16Float,
+        wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+    )
+    .create_view(&Default::default())
+}
+
+/// The low-resolution targets: this frame's march (radiance and transmittance; the clouds' and the
+/// surface's distance in km) and the two histories (resolved clouds; their distance and frame count).
+struct Targets {
+    size: (u32, u32),
+    march: wgpu::TextureView,
+    march_depth: wgpu::TextureView,
+    history: [wgpu::TextureView; 2],
+    history_depth: [wgpu::TextureView; 2],
+}
+
+impl Targets {
+    fn new(device: &wgpu::Device, full: (u32, u32), divisor: u32) -> Self {
+        let size = (full.0.div_ceil(divisor), full.1.div_ceil(divisor));
+        let t = |label| low_target(device, label, size);
+        Targets {
+            size,
+            march: t("clouds.march"),
+            march_depth: t("clouds.march_depth"),
+            history: [t("clouds.history0"), t("clouds.history1")],
+            history_depth: [t("clouds.history_depth0"), t("clouds.history_depth1")],
+        }
+    }
+
+    fn bytes(&self) -> u64 {
+        u64::from(self.size.0) * u64::from(self.size.1) * 8 * 6
+    }
+}
+
+/// The bind groups that name the targets and the scene's depth (rebuilt with them).
+struct Groups {
+    march: wgpu::BindGroup,
+    /// Resolve `i` reads history `i` and writes history `1 - i`.
+    resolve: [wgpu::BindGroup; 2],
+    /// Composite `i` reads history `i`.
+    composite: [wgpu::BindGroup; 2],
+}
+
+/// What every bind group of the passes is made from, besides the targets and the frame's buffers.
+struct Bindings {
+    march: wgpu::BindGroupLayout,
+    resolve: wgpu::BindGroupLayout,
+    composite: wgpu::BindGroupLayout,
+    noise: NoiseTextures,
+    uniform: wgpu::Buffer,
+    history_sampler: wgpu::Sampler,
+}
+
+impl Bindings {
+    fn groups(
+        &self,
+        device: &wgpu::Device,
+        t: &Targets,
+        frame_uniform: &wgpu::Buffer,
+        depth: &wgpu::TextureView,
+    ) -> Groups {
+        let view = wgpu::BindingResource::TextureView;
+        let group = |layout: &wgpu::BindGroupLayout,
+                     desc: &shaders::GroupLayout,
+                     resources: &[wgpu::BindingResource<'_>]| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(desc.label),
+                layout,
+                entries: &desc.bind(resources),
+            })
+        };
+        let [shape, detail, weather, sampler] = self.noise.resources();
+        let march = group(
+            &self.march,
+            &shaders::CLOUDS_MARCH,
+            &[
+                self.uniform.as_entire_binding(),
+                frame_uniform.as_entire_binding(),
+                shape,
+                detail,
+                weather,
+                sampler,
+                view(depth),
+                view(&t.march),
+                view(&t.march_depth),
+            ],
+        );
+        let resolve = |i: usize| {
+            group(
+                &self.resolve,
+                &shaders::CLOUDS_RESOLVE,
+                &[
+                    self.uniform.as_entire_binding(),
+                    frame_uniform.as_entire_binding(),
+                    view(&t.march),
+                    view(&t.march_depth),
+                    view(&t.history[i]),
+                    view(&t.history_depth[i]),
+                    wgpu::BindingResource::Sampler(&self.history_sampler),
+                    view(&t.history[1 - i]),
+                    view(&t.history_depth[1 - i]),
+                ],
+            )
+        };
+        let composite = |i: usize| {
+            group(
+                &self.composite,
+                &shaders::CLOUDS_COMPOSITE,
+                &[
+                    self.uniform.as_entire_binding(),
+                    frame_uniform.as_entire_binding(),
+                    view(depth),
+                    view(&t.march_depth),
+                    view(&t.history[i]),
+                ],
+            )
+        };
+        Groups {
+            march,
+            resolve: [resolve(0), resolve(1)],
+            composite: [composite(0), composite(1)],
+        }
+    }
+}
+
+pub struct CloudLayerPass {
+    pub model: LayerModel,
+    bindings: Bindings,
+    march: wgpu::ComputePipeline,
+    resolve: wgpu::ComputePipeline,
+    composite: wgpu::RenderPipeline,
+    sky_group: Option<wgpu::BindGroup>,
+    targets: Targets,
+    groups: Groups,
+    /// Frames prepared so far, and the last one's view (None after a resize: no history).
+    frame: u64,
+    previous: Option<CloudView>,
+}
+
+/// What the march reads of the sky, when the scene has one.
+pub struct CloudSky<'a> {
+    pub luts: &'a crate::sky::SkyLuts,
+    pub aerial_volume: &'a wgpu::TextureView,
+}
+
+impl CloudLayerPass {
+    /// The pack's cloud `layer` with its `noise`, marched at `settings` over a frame of `size` whose
+    /// data is `frame_uniform` and whose depth is `depth`, lit by `sky` when the scene has one.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        gpu: &Gpu,
+        layer: &CloudLayer,
+        noise: &CloudNoise<'_>,
+        settings: &CloudSettings,
+        planet_radius_m: f64,
+        frame_uniform: &wgpu::Buffer,
+        depth: &wgpu::TextureView,
+        sky: Option<CloudSky<'_>>,
+        size: (u32, u32),
+        hdr_format: wgpu::TextureFormat,
+    ) -> Self {
+        let device = &gpu.device;
+        let settings = CloudSettings {
+            resolution_divisor: settings.resolution_divisor.clamp(1, 8),
+            ..*settings
+        };
+        let noise = NoiseTextures::upload(gpu, &layer.settings, noise);
+        let uniform = buffer(
+            device,
+            "clouds.uniform",
+            std::mem::size_of::<frame_data::Clouds>() as u64,
+            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        );
+        let history_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("clouds.history"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let bindings = Bindings {
+            march: shaders::CLOUDS_MARCH.create(device, wgpu::ShaderStages::COMPUTE),
+            resolve: shaders::CLOUDS_RESOLVE.create(device, wgpu::ShaderStages::COMPUTE),
+            composite: shaders::CLOUDS_COMPOSITE.create(device, wgpu::ShaderStages::FRAGMENT),
+            noise,
+            uniform,
+            history_sampler,
+        };
+        let sky_layout = shaders::CLOUDS_SKY.create(device, wgpu::ShaderStages::COMPUTE);
+        let sky_group = sky.as_ref().map(|s| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(shaders::CLOUDS_SKY.label),
+                layout: &sky_layout,
+                entries: &shaders::CLOUDS_SKY.bind(&[
+                    s.luts.uniform.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(s.luts.transmittance()),
+                    wgpu::BindingResource::TextureView(&s.luts.skyview),
+                    wgpu::BindingResource::TextureView(s.aerial_volume),
+                    wgpu::BindingResource::Sampler(&s.luts.sampler),
+                ]),
+            })
+        });
+        let mut march_layouts = vec![&bindings.march];
+        if sky.is_some() {
+            march_layouts.push(&sky_layout);
+        }
+        let march = Program::clouds_march(sky.is_some()).compute_pipeline(
+            device,
+            &march_layouts,
+            "cs_march",
+        );
+        let resolve =
+            Program::clouds_resolve().compute_pipeline(device, &[&bindings.resolve], "cs_resolve");
+        let composite = Program::clouds_composite().fullscreen_pipeline_blended(
+            device,
+            &[&bindings.composite],
+            "fs_clouds",
+            hdr_format,
+            Some(crate::sky::OVER_BLEND),
+        );
+        let targets = Targets::new(device, size, settings.resolution_divisor);
+        let groups = bindings.groups(device, &targets, frame_uniform, depth);
+        CloudLayerPass {
+            model: LayerModel {
+                file: layer.settings.clone(),
+                settings,
+                planet_radius_m,
+            },
+            bindings,
+            march,
+            resolve,
+            composite,
+            sky_group,
+            targets,
+            groups,
+            frame: 0,
+            previous: None,
+        }
+    }
+
+    /// Bytes of textures and buffers the clouds hold.
+    pub fn gpu_bytes(&self) -> u64 {
+        self.bindings.noise.bytes
+            + self.targets.bytes()
+            + std::mem::size_of::<frame_data::Clouds>() as u64
+    }
+
+    /// Follows the frame's new size (new targets; the history starts over).
+    pub fn resize(
+        &mut self,
+        device: &wgpu::Device,
+        size: (u32, u32),
+        frame_uniform: &wgpu::Buffer,
+        depth: &wgpu::TextureView,
+    ) {
+        self.targets = Targets::new(device, size, self.model.settings.resolution_divisor);
+        self.groups = self
+            .bindings
+            .groups(device, &self.targets, frame_uniform, depth);
+        self.previous = None;
+    }
+
+    /// Forgets the history (a cut: the next frame stands alone).
+    pub fn reset_history(&mut self) {
+        self.previous = None;
+    }
+
+    /// This frame's uniform for `camera` (whose clip-from-world matrix is `clip_from_world`) at
+    /// `time_s`.
+    pub fn prepare(
+        &mut self,
+        queue: &wgpu::Queue,
+        camera: &Camera,
+        clip_from_world: Mat4,
+        time_s: f64,
+    ) {
+        let view = CloudView {
+            position: camera.position,
+            clip_from_world,
+        };
+        let previous = self
+            .previous
+            .filter(|_| self.model.settings.history_frames > 1 && self.frame > 0);
+        let data = self.model.uniform(
+            &view,
+            previous.as_ref(),
+            time_s,
+            self.targets.size,
+            self.frame,
+        );
+        queue.write_buffer(&self.bindings.uniform, 0, bytemuck::bytes_of(&data));
+        self.previous = Some(view);
+        self.frame += 1;
+    }
+
+    /// Records the march and the resolve (one compute pass), then the composite over `hdr`.
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        hdr: &wgpu::TextureView,
+        compute_timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+        render_timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        // `prepare` counted this frame: history `read` holds the last frame's result.
+        let read = (self.frame % 2) as usize;
+        let (x, y) = self.targets.size;
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("clouds.march"),
+                timestamp_writes: compute_timestamps,
+            });
+            pass.set_pipeline(&self.march);
+            pass.set_bind_group(0, &self.groups.march, &[]);
+            if let Some(sky) = &self.sky_group {
+                pass.set_bind_group(1, sky, &[]);
+            }
+            pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
+            pass.set_pipeline(&self.resolve);
+            pass.set_bind_group(0, &self.groups.resolve[read], &[]);
+            pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
+        }
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("clouds.composite"),
+            color_attachments: &[Some(crate::gpu::attachment(hdr, wgpu::LoadOp::Load))],
+            depth_stencil_attachment: None,
+            timestamp_writes: render_timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.composite);
+        pass.set_bind_group(0, &self.groups.composite[1 - read], &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+/// The light of a measurement: the sun (toward it, and its illuminance in lux) and a uniform ambient
+/// radiance (nits), as a scene without a sky has them.
+#[derive(Clone, Copy, Debug)]
+pub struct MeasureLight {
+    pub to_sun: Vec3,
+    pub sun_illuminance: Vec3,
+    pub ambient: Vec3,
+}
+
+/// The march of `model` over `noise` from a camera at world `camera` after `time_s` seconds of wind,
+/// along `rays` (direction xyz, surface distance w in metres), each sample mid-step: the radiance
+/// (rgb, nits) and transmittance (a) of each (waits for the GPU).
+pub fn measure(
+    gpu: &Gpu,
+    model: &LayerModel,
+    noise: &CloudNoise<'_>,
+    camera: DVec3,
+    time_s: f64,
+    light: &MeasureLight,
+    rays: &[[f32; 4]],
+) -> Vec<[f32; 4]> {
+    let device = &gpu.device;
+    let textures = NoiseTextures::upload(gpu, &model.file, noise);
+    let view = CloudView {
+        position: camera,
+        clip_from_world: Mat4::IDENTITY,
+    };
+    let data = model.uniform(&view, None, time_s, (1, 1), 0);
+    let usage = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
+    let uniform = buffer(
+        device,
+        "clouds.measure.uniform",
+        std::mem::size_of_val(&data) as u64,
+        usage,
+    );
+    gpu.queue
+        .write_buffer(&uniform, 0, bytemuck::bytes_of(&data));
+    let mut frame = frame_data::Frame {
+        directional_count: 1,
+        exposure: 1.0,
+        ..Default::default()
+    };
+    frame.directional[0] = frame_data::DirectionalLight {
+        to_light: light.to_sun.normalize_or(Vec3::Y).extend(0.0).to_array(),
+        illuminance: light.sun_illuminance.extend(0.0).to_array(),
+    };
+    frame.ambient[0] = light.ambient.extend(0.0).to_array().map(|c| c / 0.282_095);
+    let frame_buffer = buffer(
+        device,
+        "clouds.measure.frame",
+        std::mem::size_of_val(&frame) as u64,
+        usage,
+    );
+    gpu.queue
+        .write_buffer(&frame_buffer, 0, bytemuck::bytes_of(&frame));
+    let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+    let ray_buffer = buffer(
+        device,
+        "clouds.measure.rays",
+        (rays.len().max(1) * 16) as u64,
+        storage,
+    );
+    gpu.queue
+        .write_buffer(&ray_buffer, 0, bytemuck::cast_slice(rays));
+    let results = buffer(
+        device,
+        "clouds.measure.results",
+        (rays.len().max(1) * 16) as u64,
+        wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+    );
+    let [shape, detail, weather, sampler] = textures.resources();
+    let (pipeline, group) = Program::clouds_measure().compute_stage(
+        device,
+        "cs_measure",
+        &[
+            uniform.as_entire_binding(),
+            frame_buffer.as_entire_binding(),
+            shape,
+            detail,
+            weather,
+            sampler,
+            ray_buffer.as_entire_binding(),
+            results.as_entire_binding(),
+        ],
+    );
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        pass.dispatch_workgroups((rays.len() as u32).div_ceil(64).max(1), 1, 1);
+    }
+    gpu.queue.submit([encoder.finish()]);
+    let mut out: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&read_buffer(gpu, &results));
+    out.truncate(rays.len());
+    out
+}

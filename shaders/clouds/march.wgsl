@@ -1,0 +1,45 @@
+// The frame's march at low resolution: one ray through the centre of each block of full-resolution
+// pixels, up to the scene's surface there, its steps jittered per pixel and frame (interleaved
+// gradient noise plus the frame's golden-ratio offset), so the temporal resolve averages them.
+
+// Distance (m) to the scene's surface at full-resolution texel `texel`, or CLOUD_FAR over the sky.
+fn scene_distance(texel: vec2<i32>, ndc: vec2<f32>) -> f32 {
+    let depth = textureLoad(cloud_scene_depth, texel, 0);
+    if depth <= 0.0 {
+        return CLOUD_FAR;
+    }
+    let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
+    return length(p.xyz / p.w);
+}
+
+fn view_direction(ndc: vec2<f32>) -> vec3<f32> {
+    let near = frame.world_from_clip * vec4<f32>(ndc, 1.0, 1.0);
+    return normalize(near.xyz / near.w);
+}
+
+fn interleaved_gradient_noise(p: vec2<f32>) -> f32 {
+    return fract(52.9829189 * fract(dot(p, vec2<f32>(0.06711056, 0.00583715))));
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn cs_march(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= clouds.counts.z || id.y >= clouds.counts.w {
+        return;
+    }
+    let scale = clouds.flags.x;
+    let full = vec2<i32>(frame.viewport.xy);
+    let texel = min(vec2<i32>(id.xy * scale + scale / 2u), full - 1);
+    let pixel = (vec2<f32>(id.xy) + 0.5) * f32(scale);
+    let ndc = vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
+    let dir = view_direction(ndc);
+    let limit = scene_distance(texel, ndc);
+    var jitter = 0.5;
+    if clouds.flags.w != 0u {
+        jitter = fract(interleaved_gradient_noise(vec2<f32>(id.xy)) + clouds.weather_origin.z);
+    }
+    let m = march_clouds(dir, limit, jitter);
+    let uv = pixel * frame.viewport.zw;
+    let seen = cloud_through_air(m, uv, dir);
+    textureStore(cloud_march_out, id.xy, vec4<f32>(min(seen.rgb * frame.exposure, vec3<f32>(HDR_MAX)), seen.a));
+    textureStore(cloud_depth_out, id.xy, vec4<f32>(m.depth * 0.001, min(limit, CLOUD_FAR) * 0.001, 0.0, 0.0));
+}

@@ -1,0 +1,45 @@
+// The cloud layer's per-frame uniform (runtime/src/frame_data.rs `Clouds`) and the constants every
+// cloud program shares.
+
+struct Clouds {
+    // Bottom and top of the layer above the ground (m), the planet's radius (m), the camera's
+    // altitude (m).
+    layer: vec4<f32>,
+    // Coverage, cloud type, extinction of density 1 (1/m), single-scattering albedo.
+    medium: vec4<f32>,
+    // Henyey-Greenstein g of the forward and the backward lobe, the forward lobe's weight, the detail's
+    // strength.
+    phase: vec4<f32>,
+    // 1 / metres of a tile of the shape volume, the detail volume and the weather map; the march's
+    // farthest distance (m).
+    scales: vec4<f32>,
+    // Where the camera samples the shape volume (xyz, tiles in [0, 1): its world position less the
+    // wind's offset); w: length of the light march toward the sun (m).
+    shape_origin: vec4<f32>,
+    // The same for the detail volume; w: the shortest distance the step growth starts from (m).
+    detail_origin: vec4<f32>,
+    // The same for the weather map (xy); z: this frame's jitter of the steps in [0, 1); w: the longest
+    // step over the shortest along a ray, at most.
+    weather_origin: vec4<f32>,
+    // Steps of the view march, of the light march, and the low-resolution target's width and height.
+    counts: vec4<u32>,
+    // Full-resolution pixels per low-resolution pixel along each axis; 1 when the history is valid;
+    // the history's longest memory (frames); 1 to jitter the steps per pixel and frame (0: mid-step).
+    flags: vec4<u32>,
+    // The previous frame's clip space from its camera-relative world space.
+    previous_clip_from_world: mat4x4<f32>,
+    // This camera's position less the previous one's (m); w unused.
+    camera_delta: vec4<f32>,
+}
+
+// Below this transmittance a ray stops marching (what lies behind adds less than it).
+const CLOUD_EARLY_EXIT: f32 = 0.01;
+// Wrenninge's octaves of multiple scattering: extinction, scattering and eccentricity scale by these
+// per octave.
+const OCTAVES: u32 = 3u;
+const OCTAVE_EXTINCTION: f32 = 0.5;
+const OCTAVE_SCATTERING: f32 = 0.5;
+const OCTAVE_ECCENTRICITY: f32 = 0.5;
+// A distance standing for "no surface" (the sky), metres.
+const CLOUD_FAR: f32 = 1e7;
+

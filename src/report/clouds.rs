@@ -1,0 +1,324 @@
+//! The `clouds` section: the GPU's march (its few steps growing with distance, its doubling light
+//! steps) against the f64 reference march of the same field (4096 equal steps, a fine light march), per
+//! step count: the transmittance's mean absolute error (`transmittance_mean_abs`) and the radiance's
+//! relative error (`radiance_rel_err`) along rays from below, inside and above the layer; and the
+//! frame's cloud passes timed per step count and resolution.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+use formats::clouds::Clouds as CloudsFile;
+use glam::{DVec3, Vec3};
+use runtime::clouds::{self, CloudSettings, MeasureLight};
+use runtime::{Camera, RenderSettings, Renderer, headless};
+
+use crate::Row;
+use crate::output::Section;
+
+const PLANET_RADIUS_M: f64 = 6_360_000.0;
+const TIME_S: f64 = 40.0;
+/// Frames timed per setting (after two to warm up).
+const FRAMES: u32 = 3;
+
+/// Where rays start (camera altitude, m) and the elevations they span (degrees).
+const VANTAGES: [(&str, f64, f64, f64); 3] = [
+    ("below", 300.0, 3.0, 90.0),
+    ("inside", 2600.0, -60.0, 60.0),
+    ("above", 6000.0, -90.0, -3.0),
+];
+
+fn directions(count: usize, lo: f64, hi: f64) -> Vec<DVec3> {
+    (0..count)
+        .map(|i| {
+            let u = (i as f64 + 0.5) / count as f64;
+            let elevation = (lo + (hi - lo) * u).to_radians();
+            let azimuth = i as f64 * 2.399_963_229_728_653;
+            DVec3::new(
+                elevation.cos() * azimuth.cos(),
+                elevation.sin(),
+                elevation.cos() * azimuth.sin(),
+            )
+        })
+        .collect()
+}
+
+/// The plain light of the measurement: a sun 40 degrees up and a bluish ambient.
+fn light() -> (MeasureLight, reference::clouds::Light) {
+    let to_sun = Vec3::new(0.3, 0.643, -0.705).normalize();
+    let sun = Vec3::splat(100_000.0);
+    let ambient = Vec3::new(4000.0, 4500.0, 5500.0);
+    (
+        MeasureLight {
+            to_sun,
+            sun_illuminance: sun,
+            ambient,
+        },
+        reference::clouds::Light {
+            to_sun: to_sun.as_dvec3(),
+            sun_illuminance: sun.as_dvec3(),
+            ambient: ambient.as_dvec3(),
+        },
+    )
+}
+
+/// One ray's reference: transmittance and radiance.
+struct Reference {
+    ray: DVec3,
+    transmittance: f64,
+    radiance: DVec3,
+}
+
+/// Errors of a GPU march against the references: mean |T - T_ref| and mean |L - L_ref| / mean L_ref.
+fn errors(gpu_result: &[[f32; 4]], references: &[Reference]) -> (f64, f64) {
+    let (mut t, mut l, mut level) = (0.0, 0.0, 0.0);
+    for (got, r) in gpu_result.iter().zip(references) {
+        t += (f64::from(got[3]) - r.transmittance).abs();
+        let g = DVec3::new(f64::from(got[0]), f64::from(got[1]), f64::from(got[2]));
+        l += (g - r.radiance).abs().element_sum() / 3.0;
+        level += r.radiance.element_sum() / 3.0;
+    }
+    let n = references.len() as f64;
+    (t / n, l / level.max(1e-9))
+}
+
+pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Section> {
+    let file = CloudsFile::default();
+    let path = scratch.join("clouds.pack");
+    let ground = bake::shapes::Item::new(
+        formats::scene::Shape::Plane,
+        glam::Mat4::from_scale(Vec3::splat(40_000.0)),
+        formats::pack::Material {
+            base_color_factor: [0.3, 0.3, 0.3, 1.0],
+            ..Default::default()
+        },
+    );
+    let environment = bake::shapes::Environment {
+        sky: Some(formats::pack::Sky {
+            name: "sky".into(),
+            skybox: None,
+            sun: None,
+        }),
+        clouds: Some(file.clone()),
+        ..Default::default()
+    };
+    let start = Instant::now();
+    bake::shapes::write_with(&path, &[ground], &[], &environment)?;
+    let bake_ms = start.elapsed().as_secs_f64() * 1e3;
+    let pack = runtime::Pack::open(&path)?;
+    let layer = pack
+        .manifest()
+        .clouds
+        .as_ref()
+        .expect("written with clouds");
+    let noise = pack.cloud_noise(layer)?;
+    let (gpu_light, reference_light) = light();
+    let defaults = CloudSettings::default();
+    let rays_per_vantage = if quick { 12 } else { 32 };
+    // The references: every vantage's rays, once (the expensive part, in parallel).
+    let start = Instant::now();
+    let mut references: Vec<(DVec3, Vec<Reference>)> = Vec::new();
+    for (_, altitude, lo, hi) in VANTAGES {
+        let camera = DVec3::new(1234.0, altitude, -777.0);
+        let at = camera.to_array();
+        let field = reference::clouds::Field {
+            clouds: &file,
+            noise: reference::clouds::Noise {
+                shape: noise.shape,
+                detail: noise.detail,
+                weather: noise.weather,
+            },
+            planet_radius_m: PLANET_RADIUS_M,
+            camera_altitude_m: altitude,
+            origins: [
+                file.shape_scale_m,
+                file.detail_scale_m,
+                file.weather_scale_m,
+            ]
+            .map(|scale| file.noise_origin(at, TIME_S, scale)),
+        };
+        use rayon::prelude::*;
+        let refs = directions(rays_per_vantage, lo, hi)
+            .into_par_iter()
+            .map(|ray| {
+                let m = field.march(
+                    ray,
+                    f64::INFINITY,
+                    f64::from(defaults.max_distance_m),
+                    &reference_light,
+                    (f64::from(defaults.light_distance_m), 256),
+                    4096,
+                );
+                Reference {
+                    ray,
+                    transmittance: m.transmittance,
+                    radiance: m.radiance,
+                }
+            })
+            .collect();
+        references.push((camera, refs));
+    }
+    let reference_ms = start.elapsed().as_secs_f64() * 1e3;
+    eprintln!("clouds: references in {:.1} s", reference_ms / 1e3);
+
+    let step_counts: &[u32] = if quick {
+        &[16, 48, 96, 192]
+    } else {
+        &[16, 32, 48, 64, 96, 128, 192, 256]
+    };
+    let light_counts: &[u32] = if quick { &[6] } else { &[3, 6, 12] };
+    let mut rows = Vec::new();
+    let mut table = String::from(
+        "Per view-march steps and light-march steps: the mean absolute transmittance error and the \
+         radiance's mean absolute error over its mean, against the f64 march (4096 equal steps, 256 \
+         light steps), over every vantage's rays; the frame's cloud passes (march, resolve, \
+         composite) at 256x144, half resolution:\n\n\
+         | steps | light steps | transmittance error | radiance error | frame ms |\n\
+         |---|---|---|---|---|\n",
+    );
+    for &light_steps in light_counts {
+        for &steps in step_counts {
+            let settings = CloudSettings {
+                steps,
+                light_steps,
+                ..defaults
+            };
+            let model = clouds::LayerModel {
+                file: file.clone(),
+                settings,
+                planet_radius_m: PLANET_RADIUS_M,
+            };
+            let (mut t_sum, mut l_sum) = (0.0, 0.0);
+            for (camera, refs) in &references {
+                let rays: Vec<[f32; 4]> = refs
+                    .iter()
+                    .map(|r| [r.ray.x as f32, r.ray.y as f32, r.ray.z as f32, 1e7])
+                    .collect();
+                let got = clouds::measure(gpu, &model, &noise, *camera, TIME_S, &gpu_light, &rays);
+                let (t, l) = errors(&got, refs);
+                t_sum += t;
+                l_sum += l;
+            }
+            let vantages = references.len() as f64;
+            let (t_error, l_error) = (t_sum / vantages, l_sum / vantages);
+            let frame_ms = time_frame(gpu, &pack, &settings, (256, 144))?;
+            eprintln!(
+                "clouds: {steps} steps, {light_steps} light steps: T {t_error:.4}, L {:.2}%, {frame_ms:.1} ms",
+                100.0 * l_error
+            );
+            table.push_str(&format!(
+                "| {steps} | {light_steps} | {t_error:.4} | {:.2}% | {frame_ms:.1} |\n",
+                100.0 * l_error
+            ));
+            let is_default = steps == defaults.steps && light_steps == defaults.light_steps;
+            let label = if is_default {
+                "default".to_string()
+            } else {
+                format!("{steps} steps, {light_steps} light")
+            };
+            let details = serde_json::json!({
+                "steps": steps, "light_steps": light_steps, "rays": rays_per_vantage * 3,
+                "radiance_rel_err": l_error, "transmittance_mean_abs": t_error,
+            });
+            rows.push(Row {
+                technique: "clouds",
+                setting: format!("{label}: T"),
+                gpu_ms: None,
+                cpu_ms: frame_ms,
+                error: t_error,
+                metric: "transmittance_mean_abs",
+                reference: "the same field by an f64 march of 4096 equal steps (reference::clouds)"
+                    .into(),
+                details: details.clone(),
+            });
+            rows.push(Row {
+                technique: "clouds",
+                setting: format!("{label}: L"),
+                gpu_ms: None,
+                cpu_ms: frame_ms,
+                error: l_error,
+                metric: "radiance_rel_err",
+                reference: "the same field and light by an f64 march of 4096 steps, 256 light steps"
+                    .into(),
+                details,
+            });
+        }
+    }
+    let mut resolution = String::from(
+        "The frame's cloud passes at the default steps per resolution divisor (full-resolution \
+         pixels per marched pixel along each axis), 256x144:\n\n| divisor | frame ms |\n|---|---|\n",
+    );
+    for divisor in [1u32, 2, 4] {
+        let settings = CloudSettings {
+            resolution_divisor: divisor,
+            ..defaults
+        };
+        let ms = time_frame(gpu, &pack, &settings, (256, 144))?;
+        resolution.push_str(&format!("| {divisor} | {ms:.1} |\n"));
+    }
+    let intro = format!(
+        "The default layer (coverage {}, type {}, extinction {} /m between {} and {} m, a {}^3 shape \
+         volume over {} m, a {}^3 detail volume over {} m; its noise baked in {bake_ms:.0} ms) marched \
+         along {} rays from {} m below, inside and above it, lit by a sun 40 degrees up (100 klx) and \
+         a uniform ambient, against the f64 march of the same baked noise (filtered as the GPU \
+         does) with 4096 equal steps and a 256-step light march ({:.1} s for every reference). The \
+         GPU's steps grow with distance and the light march doubles its steps over {} m; each sample \
+         sits mid-step here (the frame jitters them and the temporal resolve averages). `frame ms` is \
+         the wall time of the march, resolve and composite passes alone, submitted and waited for \
+         (the mean of {FRAMES}).",
+        file.coverage,
+        file.cloud_type,
+        file.extinction_per_m,
+        file.bottom_m,
+        file.top_m,
+        file.shape_size,
+        file.shape_scale_m,
+        file.detail_size,
+        file.detail_scale_m,
+        rays_per_vantage * 3,
+        "300 / 2600 / 6000",
+        reference_ms / 1e3,
+        defaults.light_distance_m,
+    );
+    Ok(Section {
+        technique: "clouds",
+        title: "Clouds: ray-marched layer",
+        intro,
+        rows,
+        tables: vec![table, resolution],
+    })
+}
+
+/// Wall time (ms) of the cloud passes of one frame of `pack` at `settings` and `size`, looking up at
+/// the layer from the ground.
+fn time_frame(
+    gpu: &runtime::Gpu,
+    pack: &runtime::Pack<runtime::Mmap>,
+    clouds: &CloudSettings,
+    size: (u32, u32),
+) -> Result<f64> {
+    let settings = RenderSettings {
+        clouds: *clouds,
+        sun: Some(formats::time_of_day::SunAngles {
+            elevation_deg: 40.0,
+            azimuth_deg: 150.0,
+        }),
+        ..RenderSettings::default()
+    };
+    let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, size)?;
+    renderer.set_time(TIME_S as f32);
+    let camera = Camera::parse("0,20,0,20,18").map_err(anyhow::Error::msg)?;
+    headless::render(gpu, &mut renderer, &camera, 2);
+    let hdr = renderer.hdr().create_view(&Default::default());
+    let layer = renderer.clouds.as_ref().expect("the pack has clouds");
+    let start = Instant::now();
+    for _ in 0..FRAMES {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        layer.record(&mut encoder, &hdr, None, None);
+        gpu.queue.submit([encoder.finish()]);
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+    }
+    Ok(start.elapsed().as_secs_f64() * 1e3 / f64::from(FRAMES))
+}
