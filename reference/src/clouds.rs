@@ -8,12 +8,6 @@
 use formats::clouds::Clouds;
 use glam::DVec3;
 
-/// Multiple-scattering octaves and their scales (`shaders/clouds/uniform.wgsl`).
-const OCTAVES: usize = 3;
-const OCTAVE_EXTINCTION: f64 = 0.5;
-const OCTAVE_SCATTERING: f64 = 0.5;
-const OCTAVE_ECCENTRICITY: f64 = 0.5;
-
 /// The pack's noise (byte layouts of `formats::pack::CloudLayer`).
 #[derive(Clone, Copy, Debug)]
 pub struct Noise<'a> {
@@ -189,11 +183,11 @@ impl Field<'_> {
         saturate((b - e) / (1.0 - e))
     }
 
-    /// The dual-lobe phase with both asymmetries scaled by `scale`.
-    fn phase(&self, mu: f64, scale: f64) -> f64 {
+    /// The dual-lobe phase.
+    fn phase(&self, mu: f64) -> f64 {
         let c = self.clouds;
-        let forward = henyey_greenstein(mu, c.phase_forward * scale);
-        let backward = henyey_greenstein(mu, c.phase_backward * scale);
+        let forward = henyey_greenstein(mu, c.phase_forward);
+        let backward = henyey_greenstein(mu, c.phase_backward);
         backward + (forward - backward) * c.phase_blend
     }
 
@@ -206,23 +200,22 @@ impl Field<'_> {
         sum * ds * self.clouds.extinction_per_m
     }
 
-    /// Radiance scattered at `p` toward the camera per unit scattering coefficient.
+    /// Radiance scattered at `p` toward the camera per unit scattering coefficient: single
+    /// scattering of the sun, its multiple scattering by diffusion with the powder term, and the
+    /// ambient (`cloud_in_scattering` in `shaders/clouds/common.wgsl`).
     fn in_scattering(&self, p: DVec3, mu: f64, light: &Light, light_march: (f64, usize)) -> DVec3 {
         let c = self.clouds;
         let mut direct = DVec3::ZERO;
         if light.sun_illuminance.max_element() > 0.0 {
             let tau = self.light_optical_depth(p, light.to_sun, light_march.0, light_march.1);
-            let mut octaves = 0.0;
-            let (mut weight, mut extinction, mut scale) = (1.0, 1.0, 1.0);
-            for _ in 0..OCTAVES {
-                octaves += weight * self.phase(mu, scale) * (-extinction * tau).exp();
-                weight *= OCTAVE_SCATTERING;
-                extinction *= OCTAVE_EXTINCTION;
-                scale *= OCTAVE_ECCENTRICITY;
-            }
+            let beer = (-tau).exp();
+            let g = c.phase_backward + (c.phase_forward - c.phase_backward) * c.phase_blend;
+            let diffused = (1.0 / (1.0 + 0.75 * (1.0 - g) * tau) - beer).max(0.0);
             let k = saturate(0.5 + 0.5 * mu);
             let powder = (1.0 - (-2.0 * tau).exp()) * (1.0 - k) + k;
-            direct = light.sun_illuminance * (octaves * powder);
+            let single = self.phase(mu) * beer;
+            direct =
+                light.sun_illuminance * (single + diffused * powder / (2.0 * std::f64::consts::PI));
         }
         let hf = saturate((self.altitude(p) - c.bottom_m) / (c.top_m - c.bottom_m));
         direct + light.ambient * (0.3 + 0.7 * hf)

@@ -94,10 +94,10 @@ fn henyey_greenstein(mu: f32, g: f32) -> f32 {
     return (1.0 - g2) / (4.0 * PI * pow(max(1.0 + g2 - 2.0 * g * mu, 1e-6), 1.5));
 }
 
-// The dual-lobe phase at cosine `mu` with both asymmetries scaled by `scale`.
-fn cloud_phase(mu: f32, scale: f32) -> f32 {
-    let forward = henyey_greenstein(mu, clouds.phase.x * scale);
-    let backward = henyey_greenstein(mu, clouds.phase.y * scale);
+// The dual-lobe phase at cosine `mu`.
+fn cloud_phase(mu: f32) -> f32 {
+    let forward = henyey_greenstein(mu, clouds.phase.x);
+    let backward = henyey_greenstein(mu, clouds.phase.y);
     return mix(backward, forward, clouds.phase.z);
 }
 
@@ -118,25 +118,25 @@ fn light_optical_depth(p: vec3<f32>, to_sun: vec3<f32>) -> f32 {
 }
 
 // Radiance scattered at `p` (altitude `h`) toward the camera per unit of scattering coefficient
-// (nits): the sun through the cloud toward it, by Wrenninge's octaves with the powder term, and the
-// sky's ambient, dimmer toward the layer's bottom.
-fn cloud_in_scattering(p: vec3<f32>, h: f32, mu: f32, phases: array<f32, OCTAVES>) -> vec3<f32> {
+// (nits), from the sun and the sky:
+// - single scattering: the sun through the light march's optical depth `tau` (Beer-Lambert), by the
+//   dual-lobe phase `phase`;
+// - multiple scattering, by diffusion: of the sun's light that reaches `p`, the share that scattered
+//   on the way is `T_d(tau) - exp(-tau)` with the two-stream transmittance `T_d = 1 / (1 + 3/4 (1 -
+//   g) tau)` (g the phase's mean cosine), spread over about a hemisphere (`1 / 2 pi`), and dimmed by
+//   the powder term (Schneider 2015) just inside the lit side, where little has scattered inward yet,
+//   seen away from the sun;
+// - the sky's ambient, dimmer toward the layer's bottom.
+fn cloud_in_scattering(p: vec3<f32>, h: f32, mu: f32, phase: f32) -> vec3<f32> {
     let sun = cloud_sun_illuminance(p);
     var direct = vec3<f32>(0.0);
     if any(sun > vec3<f32>(0.0)) {
         let tau = light_optical_depth(p, cloud_sun_direction());
-        var octaves = 0.0;
-        var weight = 1.0;
-        var extinction = 1.0;
-        for (var i = 0u; i < OCTAVES; i += 1u) {
-            octaves += weight * phases[i] * exp(-extinction * tau);
-            weight *= OCTAVE_SCATTERING;
-            extinction *= OCTAVE_EXTINCTION;
-        }
-        // Powder (Schneider 2015): little light has scattered inward yet just inside the lit side, seen
-        // away from the sun; none of that looking toward it.
+        let beer = exp(-tau);
+        let g = mix(clouds.phase.y, clouds.phase.x, clouds.phase.z);
+        let diffused = max(1.0 / (1.0 + 0.75 * (1.0 - g) * tau) - beer, 0.0);
         let powder = mix(1.0 - exp(-2.0 * tau), 1.0, saturate(0.5 + 0.5 * mu));
-        direct = sun * (octaves * powder);
+        direct = sun * (phase * beer + diffused * powder / (2.0 * PI));
     }
     let hf = saturate((h - clouds.layer.x) / (clouds.layer.y - clouds.layer.x));
     return direct + cloud_ambient() * mix(0.3, 1.0, hf);
@@ -176,12 +176,7 @@ fn march_clouds(dir: vec3<f32>, limit: f32, jitter: f32) -> CloudMarch {
     }
     m.depth = far;
     let mu = dot(dir, cloud_sun_direction());
-    var phases: array<f32, OCTAVES>;
-    var scale = 1.0;
-    for (var i = 0u; i < OCTAVES; i += 1u) {
-        phases[i] = cloud_phase(mu, scale);
-        scale *= OCTAVE_ECCENTRICITY;
-    }
+    let phase = cloud_phase(mu);
     let steps = f32(max(clouds.counts.x, 1u));
     let albedo = clouds.medium.w;
     var start = near;
@@ -196,7 +191,7 @@ fn march_clouds(dir: vec3<f32>, limit: f32, jitter: f32) -> CloudMarch {
         if d > 0.0 {
             let step_t = exp(-clouds.medium.z * d * dt);
             let absorbed = m.transmittance * (1.0 - step_t);
-            m.radiance += absorbed * albedo * cloud_in_scattering(p, h, mu, phases);
+            m.radiance += absorbed * albedo * cloud_in_scattering(p, h, mu, phase);
             lost += absorbed * t;
             m.transmittance *= step_t;
             if m.transmittance < CLOUD_EARLY_EXIT {

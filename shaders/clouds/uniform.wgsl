@@ -34,12 +34,6 @@ struct Clouds {
 
 // Below this transmittance a ray stops marching (what lies behind adds less than it).
 const CLOUD_EARLY_EXIT: f32 = 0.01;
-// Wrenninge's octaves of multiple scattering: extinction, scattering and eccentricity scale by these
-// per octave.
-const OCTAVES: u32 = 3u;
-const OCTAVE_EXTINCTION: f32 = 0.5;
-const OCTAVE_SCATTERING: f32 = 0.5;
-const OCTAVE_ECCENTRICITY: f32 = 0.5;
 // A distance standing for "no surface" (the sky), metres.
 const CLOUD_FAR: f32 = 1e7;
 

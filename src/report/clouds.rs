@@ -164,7 +164,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     let step_counts: &[u32] = if quick {
         &[16, 48, 96, 192]
     } else {
-        &[16, 32, 48, 64, 96, 128, 192, 256]
+        &[16, 32, 64, 96, 128, 256]
     };
     let light_counts: &[u32] = if quick { &[6] } else { &[3, 6, 12] };
     let mut rows = Vec::new();
@@ -220,17 +220,21 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
                 "steps": steps, "light_steps": light_steps, "rays": rays_per_vantage * 3,
                 "radiance_rel_err": l_error, "transmittance_mean_abs": t_error,
             });
-            rows.push(Row {
-                technique: "clouds",
-                setting: format!("{label}: T"),
-                gpu_ms: None,
-                cpu_ms: frame_ms,
-                error: t_error,
-                metric: "transmittance_mean_abs",
-                reference: "the same field by an f64 march of 4096 equal steps (reference::clouds)"
-                    .into(),
-                details: details.clone(),
-            });
+            // The transmittance does not depend on the light march: one row per view-step count.
+            if light_steps == defaults.light_steps {
+                rows.push(Row {
+                    technique: "clouds",
+                    setting: format!("{label}: T"),
+                    gpu_ms: None,
+                    cpu_ms: frame_ms,
+                    error: t_error,
+                    metric: "transmittance_mean_abs",
+                    reference:
+                        "the same field by an f64 march of 4096 equal steps (reference::clouds)"
+                            .into(),
+                    details: details.clone(),
+                });
+            }
             rows.push(Row {
                 technique: "clouds",
                 setting: format!("{label}: L"),

@@ -128,7 +128,7 @@ fn march_transmittance_matches_the_f64_reference() {
 }
 
 /// A sunlit ground 40 km across under the sky and `clouds`.
-fn scene(dir: &std::path::Path, clouds: CloudsFile) -> runtime::Pack<memmap2::Mmap> {
+pub fn scene(dir: &std::path::Path, clouds: CloudsFile) -> runtime::Pack<memmap2::Mmap> {
     let ground = Item::new(
         Shape::Plane,
         Mat4::from_scale(Vec3::splat(40_000.0)),

@@ -233,3 +233,59 @@ fn ocean_views_match_their_references() {
         failures.join("\n")
     );
 }
+
+/// Cloud views: (name, camera, sun [elevation, azimuth], coverage, cloud type). Each renders
+/// `CLOUD_FRAMES` frames of a still camera, so the temporal resolve has converged.
+pub const CLOUD_VIEWS: [(&str, &str, [f32; 2], f64, f64); 3] = [
+    (
+        "clouds_cumulus_noon",
+        "0,20,0,20,25",
+        [65.0, 200.0],
+        0.5,
+        0.6,
+    ),
+    ("clouds_overcast", "0,20,0,20,10", [50.0, 200.0], 1.0, 0.2),
+    (
+        "clouds_sunset_above",
+        "0,6500,0,160,-6",
+        [2.0, 160.0],
+        0.5,
+        0.6,
+    ),
+];
+const CLOUD_FRAMES: u32 = 8;
+
+#[test]
+fn cloud_views_match_their_references() {
+    let Some(gpu) = common::gpu() else { return };
+    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let dir = tempfile::tempdir().unwrap();
+    let mut failures = Vec::new();
+    for (name, camera, [elevation_deg, azimuth_deg], coverage, cloud_type) in CLOUD_VIEWS {
+        let clouds = formats::clouds::Clouds {
+            coverage,
+            cloud_type,
+            ..crate::clouds::test_clouds()
+        };
+        let pack = crate::clouds::scene(dir.path(), clouds);
+        let settings = RenderSettings {
+            sun: Some(formats::time_of_day::SunAngles {
+                elevation_deg,
+                azimuth_deg,
+            }),
+            ..settings()
+        };
+        let mut renderer =
+            runtime::Renderer::new(gpu, &pack, settings, runtime::headless::OUTPUT_FORMAT, SIZE)
+                .unwrap();
+        let view = runtime::Camera::parse(camera).unwrap();
+        let frame = runtime::headless::render(gpu, &mut renderer, &view, CLOUD_FRAMES);
+        assert_eq!(frame.first_non_finite(), None, "{name}: non-finite HDR");
+        compare(name, &frame, update, &mut failures);
+    }
+    assert!(
+        failures.is_empty(),
+        "golden images differ:\n{}",
+        failures.join("\n")
+    );
+}
