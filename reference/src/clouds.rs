@@ -221,7 +221,8 @@ impl Field<'_> {
         direct + light.ambient * (0.3 + 0.7 * hf)
     }
 
-    /// The march along unit `dir` up to `limit` metres (and `max_distance`), `steps` equal steps
+    /// The march along unit `dir` up to `limit` metres and `max_distance` past the layer's entry,
+    /// `steps` equal steps
     /// sampled mid-step, the light march (length in metres, steps) toward the sun from each.
     pub fn march(
         &self,
@@ -237,7 +238,7 @@ impl Field<'_> {
             transmittance: 1.0,
         };
         let (near, far) = self.layer_span(dir);
-        let far = far.min(limit).min(max_distance);
+        let far = far.min(limit).min(near + max_distance);
         if far <= near {
             return m;
         }

@@ -161,16 +161,17 @@ struct CloudMarch {
     depth: f32,
 }
 
-// Marches the ray along unit `dir` through the layer up to `limit` metres (the scene's surface), each
-// sample `jitter` of the way through its step.
+// Marches the ray along unit `dir` through the layer up to `limit` metres (the scene's surface) and
+// at most `scales.w` metres past where it enters the layer, each sample `jitter` of the way through
+// its step.
 fn march_clouds(dir: vec3<f32>, limit: f32, jitter: f32) -> CloudMarch {
     var m: CloudMarch;
     m.radiance = vec3<f32>(0.0);
     m.transmittance = 1.0;
-    m.depth = min(limit, clouds.scales.w);
+    m.depth = min(limit, CLOUD_FAR);
     let span = layer_span(dir);
     let near = span.x;
-    let far = min(span.y, min(limit, clouds.scales.w));
+    let far = min(span.y, min(limit, near + clouds.scales.w));
     if !(far > near) {
         return m;
     }

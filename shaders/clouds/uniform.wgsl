@@ -10,8 +10,8 @@ struct Clouds {
     // Henyey-Greenstein g of the forward and the backward lobe, the forward lobe's weight, the detail's
     // strength.
     phase: vec4<f32>,
-    // 1 / metres of a tile of the shape volume, the detail volume and the weather map; the march's
-    // farthest distance (m).
+    // 1 / metres of a tile of the shape volume, the detail volume and the weather map; the longest
+    // path marched through the layer (m).
     scales: vec4<f32>,
     // Where the camera samples the shape volume (xyz, tiles in [0, 1): its world position less the
     // wind's offset); w: length of the light march toward the sun (m).

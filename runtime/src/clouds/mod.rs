@@ -41,7 +41,7 @@ pub struct CloudSettings {
     pub near_step_m: f32,
     /// Longest step over the shortest along a ray, at most.
     pub max_step_growth: f32,
-    /// Farthest distance marched (m); past it the air hides the clouds.
+    /// Longest path marched through the layer from where a ray enters it (m).
     pub max_distance_m: f32,
     /// Frames the temporal resolve remembers at most (1: none, every frame stands alone).
     pub history_frames: u32,
