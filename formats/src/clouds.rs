@@ -199,5 +199,12 @@ mod tests {
         };
         let [x, z] = c.wind_offset(10.0);
         assert!((x + 20.0).abs() < 1e-9 && z.abs() < 1e-9);
+        // The field drifts downwind: after 10 s a camera 20 m downwind (at -x) samples where one at
+        // the origin sampled at t = 0; the origin wraps into a tile.
+        let start = c.noise_origin([0.0, 1.0, 0.0], 0.0, 600.0);
+        let later = c.noise_origin([-20.0, 1.0, 0.0], 10.0, 600.0);
+        assert!(start.iter().zip(later).all(|(a, b)| (a - b).abs() < 1e-12));
+        let far = c.noise_origin([1e9 + 0.25, -7.0, -3e8], 1e6, 1.0);
+        assert!(far.iter().all(|v| (0.0..1.0).contains(v)), "{far:?}");
     }
 }
