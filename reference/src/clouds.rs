@@ -43,6 +43,31 @@ pub struct March {
     pub transmittance: f64,
 }
 
+/// Where the measurements' rays start, for the default layer (1.5 to 4 km): a name, the camera's
+/// altitude (m) and the elevations its rays span (degrees, from above only downward).
+pub const VANTAGES: [(&str, f64, f64, f64); 3] = [
+    ("below", 300.0, 3.0, 90.0),
+    ("inside", 2600.0, -60.0, 60.0),
+    ("above", 6000.0, -90.0, -3.0),
+];
+
+/// `count` unit directions spread evenly over elevations `lo..hi` degrees, turning by the golden angle
+/// in azimuth from one to the next.
+pub fn directions(count: usize, lo: f64, hi: f64) -> Vec<DVec3> {
+    (0..count)
+        .map(|i| {
+            let u = (i as f64 + 0.5) / count as f64;
+            let elevation = (lo + (hi - lo) * u).to_radians();
+            let azimuth = i as f64 * 2.399_963_229_728_653;
+            DVec3::new(
+                elevation.cos() * azimuth.cos(),
+                elevation.sin(),
+                elevation.cos() * azimuth.sin(),
+            )
+        })
+        .collect()
+}
+
 fn saturate(v: f64) -> f64 {
     v.clamp(0.0, 1.0)
 }

@@ -626,7 +626,7 @@ impl Renderer {
 
 /// A uniform ambient radiance `l` (nits) as the frame's spherical harmonics: band 0 alone,
 /// `l / Y_00`, so the irradiance over pi on any surface is `l`.
-fn uniform_ambient(l: [f32; 3]) -> [[f32; 4]; 9] {
+pub(crate) fn uniform_ambient(l: [f32; 3]) -> [[f32; 4]; 9] {
     let mut sh = [[0.0; 4]; 9];
     sh[0] = [l[0], l[1], l[2], 0.0].map(|c| c / 0.282_095);
     sh

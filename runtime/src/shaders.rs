@@ -580,6 +580,20 @@ impl GroupLayout {
         })
     }
 
+    /// A bind group of this layout (created as `layout`) over `resources`, in binding order.
+    pub fn bind_group(
+        &self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        resources: &[wgpu::BindingResource<'_>],
+    ) -> wgpu::BindGroup {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(self.label),
+            layout,
+            entries: &self.bind(resources),
+        })
+    }
+
     /// Bind-group entries for `resources`, given in binding order.
     pub fn bind<'a>(
         &self,

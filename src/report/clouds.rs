@@ -21,28 +21,6 @@ const TIME_S: f64 = 40.0;
 /// Frames timed per setting (after two to warm up).
 const FRAMES: u32 = 3;
 
-/// Where rays start (camera altitude, m) and the elevations they span (degrees).
-const VANTAGES: [(&str, f64, f64, f64); 3] = [
-    ("below", 300.0, 3.0, 90.0),
-    ("inside", 2600.0, -60.0, 60.0),
-    ("above", 6000.0, -90.0, -3.0),
-];
-
-fn directions(count: usize, lo: f64, hi: f64) -> Vec<DVec3> {
-    (0..count)
-        .map(|i| {
-            let u = (i as f64 + 0.5) / count as f64;
-            let elevation = (lo + (hi - lo) * u).to_radians();
-            let azimuth = i as f64 * 2.399_963_229_728_653;
-            DVec3::new(
-                elevation.cos() * azimuth.cos(),
-                elevation.sin(),
-                elevation.cos() * azimuth.sin(),
-            )
-        })
-        .collect()
-}
-
 /// The plain light of the measurement: a sun 40 degrees up and a bluish ambient.
 fn light() -> (MeasureLight, reference::clouds::Light) {
     let to_sun = Vec3::new(0.3, 0.643, -0.705).normalize();
@@ -118,7 +96,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     // The references: every vantage's rays, once (the expensive part, in parallel).
     let start = Instant::now();
     let mut references: Vec<(DVec3, Vec<Reference>)> = Vec::new();
-    for (_, altitude, lo, hi) in VANTAGES {
+    for (_, altitude, lo, hi) in reference::clouds::VANTAGES {
         let camera = DVec3::new(1234.0, altitude, -777.0);
         let at = camera.to_array();
         let field = reference::clouds::Field {
@@ -138,7 +116,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             .map(|scale| file.noise_origin(at, TIME_S, scale)),
         };
         use rayon::prelude::*;
-        let refs = directions(rays_per_vantage, lo, hi)
+        let refs = reference::clouds::directions(rays_per_vantage, lo, hi)
             .into_par_iter()
             .map(|ray| {
                 let m = field.march(

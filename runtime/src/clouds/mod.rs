@@ -329,19 +329,10 @@ impl Bindings {
         depth: &wgpu::TextureView,
     ) -> Groups {
         let view = wgpu::BindingResource::TextureView;
-        let group = |layout: &wgpu::BindGroupLayout,
-                     desc: &shaders::GroupLayout,
-                     resources: &[wgpu::BindingResource<'_>]| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(desc.label),
-                layout,
-                entries: &desc.bind(resources),
-            })
-        };
         let [shape, detail, weather, sampler] = self.noise.resources();
-        let march = group(
+        let march = shaders::CLOUDS_MARCH.bind_group(
+            device,
             &self.march,
-            &shaders::CLOUDS_MARCH,
             &[
                 self.uniform.as_entire_binding(),
                 frame_uniform.as_entire_binding(),
@@ -355,9 +346,9 @@ impl Bindings {
             ],
         );
         let resolve = |i: usize| {
-            group(
+            shaders::CLOUDS_RESOLVE.bind_group(
+                device,
                 &self.resolve,
-                &shaders::CLOUDS_RESOLVE,
                 &[
                     self.uniform.as_entire_binding(),
                     frame_uniform.as_entire_binding(),
@@ -372,9 +363,9 @@ impl Bindings {
             )
         };
         let composite = |i: usize| {
-            group(
+            shaders::CLOUDS_COMPOSITE.bind_group(
+                device,
                 &self.composite,
-                &shaders::CLOUDS_COMPOSITE,
                 &[
                     self.uniform.as_entire_binding(),
                     frame_uniform.as_entire_binding(),
@@ -456,17 +447,17 @@ impl CloudLayerPass {
         };
         let sky_layout = shaders::CLOUDS_SKY.create(device, wgpu::ShaderStages::COMPUTE);
         let sky_group = sky.as_ref().map(|s| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(shaders::CLOUDS_SKY.label),
-                layout: &sky_layout,
-                entries: &shaders::CLOUDS_SKY.bind(&[
+            shaders::CLOUDS_SKY.bind_group(
+                device,
+                &sky_layout,
+                &[
                     s.luts.uniform.as_entire_binding(),
                     wgpu::BindingResource::TextureView(s.luts.transmittance()),
                     wgpu::BindingResource::TextureView(&s.luts.skyview),
                     wgpu::BindingResource::TextureView(s.aerial_volume),
                     wgpu::BindingResource::Sampler(&s.luts.sampler),
-                ]),
-            })
+                ],
+            )
         });
         let mut march_layouts = vec![&bindings.march];
         if sky.is_some() {
@@ -629,42 +620,47 @@ pub fn measure(
         clip_from_world: Mat4::IDENTITY,
     };
     let data = model.uniform(&view, None, time_s, (1, 1), 0);
-    let usage = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
-    let uniform = buffer(
-        device,
-        "clouds.measure.uniform",
-        std::mem::size_of_val(&data) as u64,
-        usage,
-    );
-    gpu.queue
-        .write_buffer(&uniform, 0, bytemuck::bytes_of(&data));
     let mut frame = frame_data::Frame {
         directional_count: 1,
         exposure: 1.0,
+        ambient: crate::renderer::uniform_ambient(light.ambient.to_array()),
         ..Default::default()
     };
     frame.directional[0] = frame_data::DirectionalLight {
         to_light: light.to_sun.normalize_or(Vec3::Y).extend(0.0).to_array(),
         illuminance: light.sun_illuminance.extend(0.0).to_array(),
     };
-    frame.ambient[0] = light.ambient.extend(0.0).to_array().map(|c| c / 0.282_095);
-    let frame_buffer = buffer(
-        device,
+    let uniform_usage = wgpu::BufferUsages::UNIFORM;
+    let initialised = |label, contents: &[u8], usage| {
+        wgpu::util::DeviceExt::create_buffer_init(
+            device,
+            &wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            },
+        )
+    };
+    let uniform = initialised(
+        "clouds.measure.uniform",
+        bytemuck::bytes_of(&data),
+        uniform_usage,
+    );
+    let frame_buffer = initialised(
         "clouds.measure.frame",
-        std::mem::size_of_val(&frame) as u64,
-        usage,
+        bytemuck::bytes_of(&frame),
+        uniform_usage,
     );
-    gpu.queue
-        .write_buffer(&frame_buffer, 0, bytemuck::bytes_of(&frame));
-    let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
-    let ray_buffer = buffer(
-        device,
+    let padded: Vec<[f32; 4]> = if rays.is_empty() {
+        vec![[0.0; 4]]
+    } else {
+        rays.to_vec()
+    };
+    let ray_buffer = initialised(
         "clouds.measure.rays",
-        (rays.len().max(1) * 16) as u64,
-        storage,
+        bytemuck::cast_slice(&padded),
+        wgpu::BufferUsages::STORAGE,
     );
-    gpu.queue
-        .write_buffer(&ray_buffer, 0, bytemuck::cast_slice(rays));
     let results = buffer(
         device,
         "clouds.measure.results",

@@ -343,18 +343,9 @@ impl Terrain {
         let lod_layout = shaders::TERRAIN_LOD.create(device, compute);
         let map_out_layout = shaders::TERRAIN_LOD_MAP_OUT.create(device, compute);
         let map_in_layout = shaders::TERRAIN_LOD_MAP_IN.create(device, compute);
-        let group = |layout: &wgpu::BindGroupLayout,
-                     desc: &shaders::GroupLayout,
-                     resources: &[wgpu::BindingResource<'_>]| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(desc.label),
-                layout,
-                entries: &desc.bind(resources),
-            })
-        };
-        let lod_group = group(
+        let lod_group = shaders::TERRAIN_LOD.bind_group(
+            device,
             &lod_layout,
-            &shaders::TERRAIN_LOD,
             &[
                 uniform.as_entire_binding(),
                 nodes.as_entire_binding(),
@@ -376,14 +367,14 @@ impl Terrain {
                 dispatch.as_entire_binding(),
             ],
         );
-        let map_out_group = group(
+        let map_out_group = shaders::TERRAIN_LOD_MAP_OUT.bind_group(
+            device,
             &map_out_layout,
-            &shaders::TERRAIN_LOD_MAP_OUT,
             &[wgpu::BindingResource::TextureView(&lod_map_view)],
         );
-        let map_in_group = group(
+        let map_in_group = shaders::TERRAIN_LOD_MAP_IN.bind_group(
+            device,
             &map_in_layout,
-            &shaders::TERRAIN_LOD_MAP_IN,
             &[wgpu::BindingResource::TextureView(&lod_map_view)],
         );
         let lod_program = Program::terrain_lod();
@@ -394,9 +385,9 @@ impl Terrain {
         let normals_view = normals.create_view(&Default::default());
         let sampler = terrain_sampler(gpu);
         let draw_layout = shaders::TERRAIN_DRAW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
-        let draw_group = group(
+        let draw_group = shaders::TERRAIN_DRAW.bind_group(
+            device,
             &draw_layout,
-            &shaders::TERRAIN_DRAW,
             &[
                 uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(&heights_view),

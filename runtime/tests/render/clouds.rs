@@ -13,38 +13,14 @@ use crate::common::{self, Item, material};
 /// The planet radius the renderer gives the clouds (the sky's Earth).
 const PLANET_RADIUS_M: f64 = 6_360_000.0;
 
-/// Settings of a test pack's cloud layer: the defaults with a smaller shape volume (the bake's noise
-/// is the slow part of a debug build), or the defaults themselves.
+/// Settings of a test pack's cloud layer: the defaults with a 64^3 shape volume (baking the 128^3 one
+/// is most of a debug build's bake).
 pub fn test_clouds() -> CloudsFile {
     CloudsFile {
         shape_size: 64,
         ..CloudsFile::default()
     }
 }
-
-/// `count` unit directions spread over elevations `lo..hi` degrees (a golden-angle spiral).
-fn directions(count: usize, lo: f64, hi: f64) -> Vec<DVec3> {
-    (0..count)
-        .map(|i| {
-            let u = (i as f64 + 0.5) / count as f64;
-            let elevation = (lo + (hi - lo) * u).to_radians();
-            let azimuth = i as f64 * 2.399_963_229_728_653;
-            DVec3::new(
-                elevation.cos() * azimuth.cos(),
-                elevation.sin(),
-                elevation.cos() * azimuth.sin(),
-            )
-        })
-        .collect()
-}
-
-/// Where the rays of the accuracy test start: below, inside and above the layer, with the elevations
-/// their rays span (from above, downward only).
-const VANTAGES: [(&str, f64, f64, f64); 3] = [
-    ("below", 300.0, 3.0, 90.0),
-    ("inside", 2600.0, -60.0, 60.0),
-    ("above", 6000.0, -90.0, -3.0),
-];
 
 #[test]
 fn march_transmittance_matches_the_f64_reference() {
@@ -69,9 +45,9 @@ fn march_transmittance_matches_the_f64_reference() {
     let mut errors = Vec::new();
     let mut cloudy = 0;
     let mut worst = (0.0, String::new());
-    for (name, altitude, lo, hi) in VANTAGES {
+    for (name, altitude, lo, hi) in reference::clouds::VANTAGES {
         let camera = DVec3::new(xz[0], altitude, xz[1]);
-        let rays = directions(48, lo, hi);
+        let rays = reference::clouds::directions(48, lo, hi);
         let packed: Vec<[f32; 4]> = rays
             .iter()
             .map(|d| [d.x as f32, d.y as f32, d.z as f32, 1e7])
@@ -207,17 +183,22 @@ const TEMPORAL_SIZE: (u32, u32) = (256, 144);
 /// Looking up at scattered cumulus from the ground.
 const TEMPORAL_VIEW: &str = "0,20,0,20,18";
 
+/// A renderer of `pack` at `TEMPORAL_SIZE`, the sun 40 degrees up.
+fn temporal_renderer(pack: &runtime::Pack<memmap2::Mmap>) -> Renderer {
+    let gpu = common::gpu().expect("checked by the caller");
+    let settings = RenderSettings {
+        sun: sun(40.0, 150.0),
+        ..RenderSettings::default()
+    };
+    Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, TEMPORAL_SIZE).unwrap()
+}
+
 #[test]
 fn a_static_view_converges() {
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
     let pack = scene(dir.path(), test_clouds());
-    let settings = RenderSettings {
-        sun: sun(40.0, 150.0),
-        ..RenderSettings::default()
-    };
-    let mut renderer =
-        Renderer::new(gpu, &pack, settings, headless::OUTPUT_FORMAT, TEMPORAL_SIZE).unwrap();
+    let mut renderer = temporal_renderer(&pack);
     let camera = Camera::parse(TEMPORAL_VIEW).unwrap();
     let first = headless::render(gpu, &mut renderer, &camera, 1);
     let n = headless::render(gpu, &mut renderer, &camera, 15);
@@ -238,20 +219,7 @@ fn a_moving_camera_leaves_no_trails() {
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
     let pack = scene(dir.path(), test_clouds());
-    let settings = RenderSettings {
-        sun: sun(40.0, 150.0),
-        ..RenderSettings::default()
-    };
-    let make = || {
-        Renderer::new(
-            gpu,
-            &pack,
-            settings.clone(),
-            headless::OUTPUT_FORMAT,
-            TEMPORAL_SIZE,
-        )
-        .unwrap()
-    };
+    let make = || temporal_renderer(&pack);
     // Turning 2 degrees a frame and climbing 20 m a frame for 16 frames.
     let mut moving = make();
     let view =
