@@ -92,8 +92,8 @@ pub struct Renderer {
     pub ocean: Option<Ocean>,
     /// Only when the pack has a cloud layer.
     pub clouds: Option<CloudLayerPass>,
-    /// Seconds since the start, for what moves (the wind in the grass, the waves); 0 unless the viewer
-    /// sets it.
+    /// Seconds since the start, for what moves (the wind in the grass and the clouds, the waves); 0
+    /// unless the viewer sets it.
     time_s: f32,
     /// The scene's own sun, when its sky places it.
     scene_sun: Option<Vec3>,
@@ -334,7 +334,7 @@ impl Renderer {
         self.shadows.as_ref().map_or(0, Shadows::map_bytes)
     }
 
-    /// Sets the time (seconds) of what moves: the wind in the grass, the waves.
+    /// Sets the time (seconds) of what moves: the wind in the grass and the clouds, the waves.
     pub fn set_time(&mut self, seconds: f32) {
         self.time_s = seconds;
     }
