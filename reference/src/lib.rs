@@ -6,7 +6,10 @@
 //! - [`clouds`]: transmittance and radiance of the cloud layer along rays, by a fine f64 march over the
 //!   same baked noise the GPU samples.
 //! - [`ocean`]: the ocean's height, displacement, slope and Jacobian fields by a direct f64 Fourier sum.
+//! - [`rsm`]: one bounce of indirect light from a reflective shadow map, gathered from every texel or
+//!   from Dachsbacher and Stamminger's sampling pattern, energy-correct.
 
 pub mod clouds;
 pub mod ocean;
+pub mod rsm;
 pub mod sky;
