@@ -9,8 +9,7 @@ fn surface_km(coord: vec2<f32>) -> f32 {
     if depth <= 0.0 {
         return CLOUD_FAR * 0.001;
     }
-    let ndc = vec2<f32>(coord.x * frame.viewport.z * 2.0 - 1.0, 1.0 - coord.y * frame.viewport.w * 2.0);
-    let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
+    let p = frame.world_from_clip * vec4<f32>(cloud_ndc(coord), depth, 1.0);
     return length(p.xyz / p.w) * 0.001;
 }
 

@@ -12,11 +12,6 @@ fn scene_distance(texel: vec2<i32>, ndc: vec2<f32>) -> f32 {
     return length(p.xyz / p.w);
 }
 
-fn view_direction(ndc: vec2<f32>) -> vec3<f32> {
-    let near = frame.world_from_clip * vec4<f32>(ndc, 1.0, 1.0);
-    return normalize(near.xyz / near.w);
-}
-
 fn interleaved_gradient_noise(p: vec2<f32>) -> f32 {
     return fract(52.9829189 * fract(dot(p, vec2<f32>(0.06711056, 0.00583715))));
 }
@@ -30,8 +25,8 @@ fn cs_march(@builtin(global_invocation_id) id: vec3<u32>) {
     let full = vec2<i32>(frame.viewport.xy);
     let texel = min(vec2<i32>(id.xy * scale + scale / 2u), full - 1);
     let pixel = (vec2<f32>(id.xy) + 0.5) * f32(scale);
-    let ndc = vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
-    let dir = view_direction(ndc);
+    let ndc = cloud_ndc(pixel);
+    let dir = cloud_view_direction(ndc);
     let limit = scene_distance(texel, ndc);
     var jitter = 0.5;
     if clouds.flags.w != 0u {

@@ -57,9 +57,7 @@ fn cs_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
     if clouds.flags.y != 0u {
         let scale = f32(clouds.flags.x);
         let pixel = (vec2<f32>(p) + 0.5) * scale;
-        let ndc = vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
-        let near = frame.world_from_clip * vec4<f32>(ndc, 1.0, 1.0);
-        let dir = normalize(near.xyz / near.w);
+        let dir = cloud_view_direction(cloud_ndc(pixel));
         let then = clouds.previous_clip_from_world * vec4<f32>(dir * (depth.x * 1000.0) + clouds.camera_delta.xyz, 1.0);
         if then.w > 0.0 {
             let previous = then.xy / then.w;

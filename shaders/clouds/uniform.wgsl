@@ -1,5 +1,5 @@
-// The cloud layer's per-frame uniform (runtime/src/frame_data.rs `Clouds`) and the constants every
-// cloud program shares.
+// The cloud layer's per-frame uniform (runtime/src/frame_data.rs `Clouds`), and the constants and pixel
+// helpers every cloud program shares.
 
 struct Clouds {
     // Bottom and top of the layer above the ground (m), the planet's radius (m), the camera's
@@ -37,3 +37,13 @@ const CLOUD_EARLY_EXIT: f32 = 0.01;
 // A distance standing for "no surface" (the sky), metres.
 const CLOUD_FAR: f32 = 1e7;
 
+// Normalised device coordinates of full-resolution pixel position `pixel` (programs that bind `frame`).
+fn cloud_ndc(pixel: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
+}
+
+// The camera-relative unit direction through `ndc`.
+fn cloud_view_direction(ndc: vec2<f32>) -> vec3<f32> {
+    let near = frame.world_from_clip * vec4<f32>(ndc, 1.0, 1.0);
+    return normalize(near.xyz / near.w);
+}

@@ -519,11 +519,6 @@ impl CloudLayerPass {
         self.previous = None;
     }
 
-    /// Forgets the history (a cut: the next frame stands alone).
-    pub fn reset_history(&mut self) {
-        self.previous = None;
-    }
-
     /// This frame's uniform for `camera` (whose clip-from-world matrix is `clip_from_world`) at
     /// `time_s`.
     pub fn prepare(
