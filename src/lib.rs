@@ -1,5 +1,6 @@
 //! The root package: the `demo` binary, the `report` binary and the end-to-end tests (`tests/`), and
-//! the experiments the report and the tests share ([`penumbra`]).
+//! the experiments the report and the tests share ([`penumbra`], [`bounce`]).
 
+pub mod bounce;
 pub mod demo;
 pub mod penumbra;

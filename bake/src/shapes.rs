@@ -161,3 +161,130 @@ pub fn write_with(
     writer.finish(manifest)?;
     Ok(())
 }
+
+/// A test box for one bounce of light: a white floor, a red wall standing on it, and a sun low over the
+/// floor shining on the wall's face. The floor in front of the wall receives the wall's red light; how
+/// much, a view factor says ([`WallBox::wall_view_factor`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallBox {
+    /// Half the floor's side, metres (the floor is centred on the origin, at y = 0).
+    pub floor_half_size: f32,
+    /// Where the wall's lit face stands: the plane x = `wall_x`.
+    pub wall_x: f32,
+    /// Half the wall's width along z (centred on z = 0) and its height, metres.
+    pub wall_half_width: f32,
+    pub wall_height: f32,
+    pub floor_albedo: [f32; 3],
+    pub wall_albedo: [f32; 3],
+    /// The sun's elevation over the floor, degrees; it shines along +x (onto the wall's face).
+    pub sun_elevation_deg: f32,
+}
+
+impl Default for WallBox {
+    fn default() -> Self {
+        WallBox {
+            floor_half_size: 6.0,
+            wall_x: 2.0,
+            wall_half_width: 3.0,
+            wall_height: 3.0,
+            floor_albedo: [0.8, 0.8, 0.8],
+            wall_albedo: [0.8, 0.05, 0.05],
+            sun_elevation_deg: 40.0,
+        }
+    }
+}
+
+impl WallBox {
+    /// Unit vector toward the sun.
+    pub fn to_sun(&self) -> Vec3 {
+        let e = self.sun_elevation_deg.to_radians();
+        Vec3::new(-e.cos(), e.sin(), 0.0)
+    }
+
+    /// Writes the box's pack to `path`: the floor, the wall (10 cm thick) and a casting directional
+    /// light of colour white.
+    pub fn write(&self, path: &Path) -> anyhow::Result<()> {
+        let material = |[r, g, b]: [f32; 3]| Material {
+            base_color_factor: [r, g, b, 1.0],
+            metallic_factor: 0.0,
+            roughness_factor: 1.0,
+            ..Material::default()
+        };
+        let half_thickness = 0.05;
+        let items = [
+            Item::new(
+                Shape::Plane,
+                Mat4::from_scale(Vec3::new(self.floor_half_size, 1.0, self.floor_half_size)),
+                material(self.floor_albedo),
+            ),
+            Item::new(
+                Shape::Cube,
+                Mat4::from_translation(Vec3::new(
+                    self.wall_x + half_thickness,
+                    0.5 * self.wall_height,
+                    0.0,
+                )) * Mat4::from_scale(Vec3::new(
+                    half_thickness,
+                    0.5 * self.wall_height,
+                    self.wall_half_width,
+                )),
+                material(self.wall_albedo),
+            ),
+        ];
+        let sun = Light {
+            color: [1.0; 3],
+            kind: pack::LightKind::Directional {
+                direction: (-self.to_sun()).to_array(),
+            },
+            cast_shadows: true,
+        };
+        write(path, &items, &[(Vec3::ZERO, sun)], None)
+    }
+
+    /// The share of the light leaving the floor point `distance` metres in front of the wall (on
+    /// z = `z`) that the wall's face intercepts, which is also the share of the wall's radiosity the point
+    /// receives: a differential area facing up toward a rectangle standing perpendicular to it
+    /// (Hottel's crossed form, summed over the rectangle's parts on either side of the point).
+    pub fn wall_view_factor(&self, distance: f64, z: f64) -> f64 {
+        let (h, s) = (f64::from(self.wall_height), distance.max(1e-9));
+        // A rectangle of width `w` beginning straight in front of the point.
+        let part = |w: f64| {
+            let rim = (s * s + h * h).sqrt();
+            ((w / s).atan() - s / rim * (w / rim).atan()) / std::f64::consts::TAU
+        };
+        let half = f64::from(self.wall_half_width);
+        part(half - z) + part(half + z)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_wall_view_factor_is_the_integral_over_the_wall() {
+        let b = WallBox::default();
+        for (s, z) in [(0.1, 0.0), (0.5, 0.0), (1.0, 1.0), (3.0, -2.0)] {
+            // cos(theta_floor) cos(theta_wall) / (pi d^2) over the face, midpoint rule.
+            let (nz, ny) = (600, 300);
+            let (dz, dy) = (
+                2.0 * f64::from(b.wall_half_width) / nz as f64,
+                f64::from(b.wall_height) / ny as f64,
+            );
+            let mut sum = 0.0;
+            for i in 0..nz {
+                for j in 0..ny {
+                    let wz = -f64::from(b.wall_half_width) + (i as f64 + 0.5) * dz - z;
+                    let wy = (j as f64 + 0.5) * dy;
+                    let d2 = s * s + wz * wz + wy * wy;
+                    sum +=
+                        (wy / d2.sqrt()) * (s / d2.sqrt()) / (std::f64::consts::PI * d2) * dz * dy;
+                }
+            }
+            let f = b.wall_view_factor(s, z);
+            assert!((f - sum).abs() < 2e-3, "{s} {z}: {f} against {sum}");
+        }
+        // At the foot of the wall it fills a quarter of the sphere above the point: half the light.
+        assert!((b.wall_view_factor(1e-6, 0.0) - 0.5).abs() < 1e-3);
+    }
+}

@@ -238,6 +238,23 @@ pub struct Clouds {
     pub camera_delta: [f32; 4],
 }
 
+/// Most samples of the reflective shadow map's gather pattern (`RSM_MAX_SAMPLES` in
+/// `shaders/rsm/uniform.wgsl`).
+pub const MAX_RSM_SAMPLES: usize = 256;
+
+/// The reflective shadow map's frame uniform (`shaders/rsm/uniform.wgsl` documents each field).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct Rsm {
+    pub clip_from_world: [[f32; 4]; 4],
+    pub world_from_clip: [[f32; 4]; 4],
+    pub illuminance_area: [f32; 4],
+    pub gather: [f32; 4],
+    pub counts: [u32; 4],
+    pub sizes: [u32; 4],
+    pub samples: [[f32; 4]; MAX_RSM_SAMPLES],
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct OceanMode {
@@ -451,6 +468,19 @@ mod tests {
                 ],
             ),
             (
+                "Rsm",
+                size_of::<Rsm>(),
+                vec![
+                    offset_of!(Rsm, clip_from_world),
+                    offset_of!(Rsm, world_from_clip),
+                    offset_of!(Rsm, illuminance_area),
+                    offset_of!(Rsm, gather),
+                    offset_of!(Rsm, counts),
+                    offset_of!(Rsm, sizes),
+                    offset_of!(Rsm, samples),
+                ],
+            ),
+            (
                 "Mode",
                 size_of::<OceanMode>(),
                 vec![offset_of!(OceanMode, h0), offset_of!(OceanMode, k_omega)],
@@ -477,6 +507,7 @@ mod tests {
             Program::grass_generate(),
             Program::ocean_simulate(),
             Program::clouds_resolve(),
+            Program::rsm_gather(),
             Program::tonemap(),
             Program::sky_transmittance(),
         ] {

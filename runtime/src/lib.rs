@@ -16,6 +16,7 @@ pub mod headless;
 pub mod lighting;
 pub mod ocean;
 pub mod renderer;
+pub mod rsm;
 pub mod scene;
 pub mod settings;
 pub mod shaders;

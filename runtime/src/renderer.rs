@@ -3,7 +3,8 @@
 //!
 //! ```text
 //! frame data -> sky LUTs (if a sky) -> ocean FFT (if an ocean) -> terrain LOD (if a terrain)
-//!   -> grass blades (if it grows) -> shadow maps (if a light casts) -> gbuffer (meshes, terrain, grass)
+//!   -> grass blades (if it grows) -> shadow maps (if a light casts) -> reflective shadow map (if the
+//!   sun casts) -> gbuffer (meshes, terrain, grass) -> bounce gather (if a reflective shadow map)
 //!   -> lighting.deferred -> ocean surface (if an ocean) -> sky background and aerial perspective (if a
 //!   sky) -> clouds march, resolve and composite (if clouds) -> lighting.forward (if any) -> tonemap
 //!   -> output
@@ -22,6 +23,7 @@ use crate::gbuffer::{GBuffer, GBufferDraw};
 use crate::grass::Grass;
 use crate::lighting::Lighting;
 use crate::ocean::Ocean;
+use crate::rsm::Rsm;
 use crate::scene::{GpuScene, UploadStats};
 use crate::settings::RenderSettings;
 use crate::shaders;
@@ -84,6 +86,8 @@ pub struct Renderer {
     sky: Option<SkyPass>,
     /// Only when some light casts shadows.
     shadows: Option<Shadows>,
+    /// Only when the sun casts onto meshes and the settings keep the bounce light.
+    pub rsm: Option<Rsm>,
     /// Only when the pack has a terrain.
     pub terrain: Option<Terrain>,
     /// Only when the terrain grows grass.
@@ -197,6 +201,16 @@ impl Renderer {
             _ => None,
         };
         let gbuffer = GBuffer::new(device, &frame_layout, &scene, size);
+        let rsm = Rsm::new(
+            device,
+            &scene,
+            &settings.rsm,
+            shadows.as_ref().is_some_and(Shadows::sun_casts),
+            &frame_layout,
+            &frame_uniform,
+            &gbuffer.targets,
+            size,
+        );
         let lighting = Lighting::new(
             device,
             &frame_layout,
@@ -204,6 +218,7 @@ impl Renderer {
             &gbuffer.targets,
             size,
             shadows.as_ref().map(|s| &s.layout),
+            rsm.as_ref().map(Rsm::lighting_layout),
         );
         let tonemap = Tonemap::new(gpu, output_format, &lighting.hdr_view, settings.tonemapper);
         let scene_sun = pack
@@ -276,6 +291,7 @@ impl Renderer {
             tonemap,
             sky,
             shadows,
+            rsm,
             terrain,
             grass,
             ocean,
@@ -294,6 +310,7 @@ impl Renderer {
         out.extend(self.grass.iter().map(|_| "grass"));
         out.extend(self.ocean.iter().map(|_| "ocean"));
         out.extend(self.shadows.iter().flat_map(Shadows::features));
+        out.extend(self.rsm.iter().map(|_| "rsm"));
         out.extend(["gbuffer", "lighting.deferred"]);
         if !self.scene.directional.is_empty() {
             out.push("lighting.directional");
@@ -362,6 +379,33 @@ impl Renderer {
         bytemuck::pod_collect_to_vec(&bytes)
     }
 
+    /// The last frame's surface at each pixel, row-major: its camera-relative world position and unit
+    /// normal, or `None` where nothing was drawn (waits for the GPU). `camera` is the frame's.
+    pub fn read_surfaces(&self, gpu: &Gpu, camera: &Camera) -> Vec<Option<(Vec3, Vec3)>> {
+        let (width, height) = self.size;
+        let world_from_clip = camera
+            .clip_from_world(width as f32 / height as f32)
+            .inverse();
+        let normals = crate::capture::read_texture(gpu, self.gbuffer.targets.color[1].texture(), 4);
+        let half = |k: usize| half::f16::from_le_bytes([normals[k], normals[k + 1]]).to_f32();
+        self.read_depth(gpu)
+            .into_iter()
+            .enumerate()
+            .map(|(k, depth)| {
+                (depth > 0.0).then(|| {
+                    let (x, y) = ((k as u32 % width) as f32, (k as u32 / width) as f32);
+                    let ndc = Vec3::new(
+                        (x + 0.5) / width as f32 * 2.0 - 1.0,
+                        1.0 - (y + 0.5) / height as f32 * 2.0,
+                        depth,
+                    );
+                    let normal = crate::gbuffer::oct_decode(half(4 * k), half(4 * k + 2));
+                    (world_from_clip.project_point3(ndc), normal)
+                })
+            })
+            .collect()
+    }
+
     /// The HDR target (Rgba16Float, pre-exposed radiance) of the last frame.
     pub fn hdr(&self) -> &wgpu::Texture {
         &self.lighting.hdr
@@ -374,6 +418,14 @@ impl Renderer {
         }
         self.size = size;
         self.gbuffer.resize(&gpu.device, size);
+        if let Some(rsm) = &mut self.rsm {
+            rsm.resize(
+                &gpu.device,
+                size,
+                &self.frame_uniform,
+                &self.gbuffer.targets,
+            );
+        }
         self.lighting
             .resize(&gpu.device, &self.gbuffer.targets, size);
         self.tonemap.resize(&gpu.device, &self.lighting.hdr_view);
@@ -505,6 +557,15 @@ impl Renderer {
             }
             None => (Vec::new(), 0),
         };
+        if let Some(rsm) = &mut self.rsm {
+            // The sun's pre-exposed illuminance (none while it is down: no bounce).
+            let illuminance = match to_sun {
+                Some(_) => Vec3::from_slice(&sun.illuminance[..3]) * frame.exposure,
+                None => Vec3::ZERO,
+            };
+            let toward = Vec3::from_slice(&sun.to_light[..3]);
+            rsm.prepare(queue, camera, toward, illuminance);
+        }
         if let Some(buffer) = &self.local_lights {
             queue.write_buffer(
                 buffer,
@@ -554,6 +615,14 @@ impl Renderer {
                 self.terrain.iter().map(|t| t as &dyn SunCaster).collect();
             shadows.record(&mut encoder, &self.scene, &casters, span("shadows"));
         }
+        if let Some(rsm) = &self.rsm {
+            rsm.record_map(
+                &mut encoder,
+                &self.scene,
+                &self.frame_group,
+                span("rsm.map"),
+            );
+        }
         let shadow_group = self.shadows.as_ref().map(|s| &s.group);
         self.gbuffer.record(
             &mut encoder,
@@ -562,10 +631,17 @@ impl Renderer {
             &self.gbuffer_draws(),
             span("gbuffer"),
         );
+        if let Some(rsm) = &self.rsm {
+            rsm.record_gather(
+                &mut encoder,
+                timer.and_then(|t| t.compute_pass("rsm.gather")),
+            );
+        }
         self.lighting.record_deferred(
             &mut encoder,
             &self.frame_group,
             shadow_group,
+            self.rsm.as_ref().map(Rsm::lighting_group),
             span("lighting.deferred"),
         );
         if let Some(ocean) = &self.ocean {

@@ -67,6 +67,8 @@ pub struct RenderSettings {
     pub ocean: crate::ocean::OceanSettings,
     /// Steps, resolution and history of the clouds (used when the pack has a cloud layer).
     pub clouds: crate::clouds::CloudSettings,
+    /// Map, samples and resolution of the sun's bounce light (used when the sun casts onto meshes).
+    pub rsm: crate::rsm::RsmSettings,
 }
 
 impl Default for RenderSettings {
@@ -86,6 +88,7 @@ impl Default for RenderSettings {
             grass: crate::grass::GrassSettings::default(),
             ocean: crate::ocean::OceanSettings::default(),
             clouds: crate::clouds::CloudSettings::default(),
+            rsm: crate::rsm::RsmSettings::default(),
         }
     }
 }

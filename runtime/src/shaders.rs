@@ -415,6 +415,42 @@ pub const CLOUDS_MEASURE: GroupLayout = GroupLayout {
         ),
     ],
 };
+/// The reflective shadow map's pass: its view and the sun's light (after the frame and material groups).
+pub const RSM_VIEW: GroupLayout = GroupLayout {
+    label: "rsm.view",
+    bindings: &[binding("rsm", Resource::Uniform("Rsm"))],
+};
+/// The reflective shadow map's gather: the map, the G-buffer's surfaces, the gathered target it writes.
+pub const RSM_GATHER: GroupLayout = GroupLayout {
+    label: "rsm.gather",
+    bindings: &[
+        binding("rsm", Resource::Uniform("Rsm")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("gbuffer_depth", Resource::DepthTexture),
+        binding("gbuffer_normal", Resource::Texture),
+        binding("rsm_radiosity", Resource::Texture),
+        binding("rsm_normal", Resource::Texture),
+        binding("rsm_depth", Resource::DepthTexture),
+        binding("rsm_gathered_out", Resource::StorageTexture),
+    ],
+};
+/// The reflective shadow map's resolve: the gathered target filtered and upsampled over the frame.
+pub const RSM_RESOLVE: GroupLayout = GroupLayout {
+    label: "rsm.resolve",
+    bindings: &[
+        binding("rsm", Resource::Uniform("Rsm")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("gbuffer_depth", Resource::DepthTexture),
+        binding("gbuffer_normal", Resource::Texture),
+        binding("rsm_gathered", Resource::Texture),
+        binding("rsm_indirect_out", Resource::StorageTexture),
+    ],
+};
+/// What the deferred lighting reads of the bounce light (only with a reflective shadow map).
+pub const LIGHTING_INDIRECT: GroupLayout = GroupLayout {
+    label: "lighting.indirect",
+    bindings: &[binding("rsm_indirect", Resource::Texture)],
+};
 pub const TONEMAP: GroupLayout = GroupLayout {
     label: "tonemap",
     bindings: &[
@@ -667,6 +703,12 @@ const CLOUDS_MARCH_WGSL: (&str, &str) = shader_file!("clouds/march.wgsl");
 const CLOUDS_RESOLVE_WGSL: (&str, &str) = shader_file!("clouds/resolve.wgsl");
 const CLOUDS_COMPOSITE_WGSL: (&str, &str) = shader_file!("clouds/composite.wgsl");
 const CLOUDS_MEASURE_WGSL: (&str, &str) = shader_file!("clouds/measure.wgsl");
+const RSM_UNIFORM: (&str, &str) = shader_file!("rsm/uniform.wgsl");
+const RSM_MAP: (&str, &str) = shader_file!("rsm/map.wgsl");
+const RSM_GATHER_WGSL: (&str, &str) = shader_file!("rsm/gather.wgsl");
+const RSM_RESOLVE_WGSL: (&str, &str) = shader_file!("rsm/resolve.wgsl");
+const INDIRECT: (&str, &str) = shader_file!("lighting/indirect.wgsl");
+const NO_INDIRECT: (&str, &str) = shader_file!("lighting/no_indirect.wgsl");
 const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
 const LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/local_lights.wgsl");
 const NO_LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/no_local_lights.wgsl");
@@ -942,8 +984,14 @@ impl Program {
         }
     }
 
-    /// The deferred lighting; its groups are frame, G-buffer and, with `shadows`, the shadows.
-    pub fn deferred(local_lights: bool, shadows: bool) -> Self {
+    /// The deferred lighting; its groups are frame, G-buffer and, with `shadows`, the shadows, then
+    /// with `indirect` (which needs `shadows`: only a sun that casts has a reflective shadow map) the
+    /// bounce light.
+    pub fn deferred(local_lights: bool, shadows: bool, indirect: bool) -> Self {
+        assert!(
+            shadows || !indirect,
+            "bounce light without the sun's shadows"
+        );
         let (frame, lights) = Self::frame_group(local_lights);
         let (shadow_file, shadow_group) = Self::shadow_files(shadows);
         Program {
@@ -958,9 +1006,63 @@ impl Program {
                 shadow_file,
                 SHADE,
                 lights,
+                if indirect { INDIRECT } else { NO_INDIRECT },
                 DEFERRED,
             ],
-            groups: [frame, GBUFFER].into_iter().chain(shadow_group).collect(),
+            groups: [frame, GBUFFER]
+                .into_iter()
+                .chain(shadow_group)
+                .chain(indirect.then_some(LIGHTING_INDIRECT))
+                .collect(),
+        }
+    }
+
+    /// The reflective shadow map's pass (`vs_rsm`, `fs_rsm`): frame, material, then its view.
+    pub fn rsm_map() -> Self {
+        Program {
+            label: "rsm.map",
+            files: vec![
+                SH_WGSL,
+                FRAME_WGSL,
+                OBJECT_WGSL,
+                OCTAHEDRAL,
+                BRDF,
+                MATERIAL_TYPES,
+                MATERIAL_WGSL,
+                RSM_UNIFORM,
+                RSM_MAP,
+            ],
+            groups: vec![FRAME, MATERIAL, RSM_VIEW],
+        }
+    }
+
+    /// The reflective shadow map's gather (`cs_gather`).
+    pub fn rsm_gather() -> Self {
+        Program {
+            label: "rsm.gather",
+            files: vec![
+                SH_WGSL,
+                FRAME_WGSL,
+                OCTAHEDRAL,
+                RSM_UNIFORM,
+                RSM_GATHER_WGSL,
+            ],
+            groups: vec![RSM_GATHER],
+        }
+    }
+
+    /// The reflective shadow map's resolve (`cs_resolve`).
+    pub fn rsm_resolve() -> Self {
+        Program {
+            label: "rsm.resolve",
+            files: vec![
+                SH_WGSL,
+                FRAME_WGSL,
+                OCTAHEDRAL,
+                RSM_UNIFORM,
+                RSM_RESOLVE_WGSL,
+            ],
+            groups: vec![RSM_RESOLVE],
         }
     }
 
@@ -1148,10 +1250,15 @@ impl Program {
             Self::clouds_resolve(),
             Self::clouds_composite(),
             Self::clouds_measure(),
-            Self::deferred(false, false),
-            Self::deferred(true, false),
-            Self::deferred(false, true),
-            Self::deferred(true, true),
+            Self::deferred(false, false, false),
+            Self::deferred(true, false, false),
+            Self::deferred(false, true, false),
+            Self::deferred(true, true, false),
+            Self::deferred(false, true, true),
+            Self::deferred(true, true, true),
+            Self::rsm_map(),
+            Self::rsm_gather(),
+            Self::rsm_resolve(),
             Self::forward(false, false),
             Self::forward(true, false),
             Self::forward(false, true),

@@ -1,13 +1,15 @@
 //! GPU timestamps around every pass, labelled as the pass, when the adapter has `TIMESTAMP_QUERY`.
 
 /// The passes of a frame, in order; each gets a begin and an end query.
-pub const PASSES: [&str; 13] = [
+pub const PASSES: [&str; 15] = [
     "sky.luts",
     "ocean.simulate",
     "terrain.lod",
     "grass.generate",
     "shadows",
+    "rsm.map",
     "gbuffer",
+    "rsm.gather",
     "lighting.deferred",
     "ocean.surface",
     "sky.background",

@@ -12,10 +12,6 @@ fn scene_distance(texel: vec2<i32>, ndc: vec2<f32>) -> f32 {
     return length(p.xyz / p.w);
 }
 
-fn interleaved_gradient_noise(p: vec2<f32>) -> f32 {
-    return fract(52.9829189 * fract(dot(p, vec2<f32>(0.06711056, 0.00583715))));
-}
-
 @compute @workgroup_size(8, 8, 1)
 fn cs_march(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= clouds.counts.z || id.y >= clouds.counts.w {

@@ -41,6 +41,14 @@ fn ambient_irradiance(n: vec3<f32>) -> vec3<f32> {
     return max(e, vec3<f32>(0.0));
 }
 
+/// Camera-relative world position at `pixel` (window coordinates, a pixel's centre at +0.5) of
+/// reversed-Z `depth` (above 0: something was drawn there).
+fn frame_position(pixel: vec2<f32>, depth: f32) -> vec3<f32> {
+    let ndc = vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
+    let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
+    return p.xyz / p.w;
+}
+
 struct LocalLight {
     /// Camera-relative world position, metres (xyz); range where its window reaches zero, metres (w).
     position_range: vec4<f32>,

@@ -21,10 +21,16 @@ struct VertexOut {
 
 @vertex
 fn vs_main(in: VertexIn) -> VertexOut {
+    return mesh_vertex(in, frame.clip_from_world);
+}
+
+/// A mesh vertex seen through `clip_from_world` (from camera-relative world space): the camera's, or a
+/// light's.
+fn mesh_vertex(in: VertexIn, clip_from_world: mat4x4<f32>) -> VertexOut {
     let object = objects[in.object];
     let world = object.world_from_object * vec4<f32>(in.position, 1.0);
     var out: VertexOut;
-    out.clip = frame.clip_from_world * world;
+    out.clip = clip_from_world * world;
     out.position = world.xyz;
     out.normal = (object.normal_from_object * vec4<f32>(in.normal, 0.0)).xyz;
     out.tangent = vec4<f32>((object.world_from_object * vec4<f32>(in.tangent.xyz, 0.0)).xyz, in.tangent.w);

@@ -1,12 +1,5 @@
 // Deferred lighting: one full-screen triangle reads the G-buffer and writes pre-exposed radiance.
 
-/// Camera-relative world position of a pixel from its reversed-Z depth.
-fn reconstruct(pixel: vec2<f32>, depth: f32) -> vec3<f32> {
-    let ndc = vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
-    let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
-    return p.xyz / p.w;
-}
-
 @fragment
 fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(coord.xy);
@@ -16,7 +9,7 @@ fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
         let radiance = frame.ambient[0].rgb * 0.282095;
         return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
     }
-    let position = reconstruct(coord.xy, depth);
+    let position = frame_position(coord.xy, depth);
     var s: Surface;
     s.base_color = textureLoad(gbuffer_base_color, pixel, 0).rgb;
     s.normal = oct_decode(textureLoad(gbuffer_normal, pixel, 0).xy);
@@ -26,6 +19,7 @@ fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     s.occlusion = m.z;
     s.translucency = m.w;
     let v = normalize(-position);
-    let radiance = shade(s, position, v, coord.xy) * frame.exposure + textureLoad(gbuffer_emissive, pixel, 0).rgb;
+    let radiance = shade(s, position, v, coord.xy) * frame.exposure + indirect_radiance(s, pixel)
+        + textureLoad(gbuffer_emissive, pixel, 0).rgb;
     return vec4<f32>(min(shadow_debug(radiance, position, coord.xy), vec3<f32>(HDR_MAX)), 1.0);
 }

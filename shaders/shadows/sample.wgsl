@@ -61,10 +61,10 @@ fn local_tap(k: u32) -> vec2<f32> {
     return select(t.xy, t.zw, (k & 1u) == 1u);
 }
 
-/// A rotation of the taps per pixel (interleaved gradient noise, Jimenez 2014): the filter's error
-/// becomes fine noise instead of banding.
+/// A rotation of the taps per pixel (by interleaved gradient noise): the filter's error becomes fine
+/// noise instead of banding.
 fn tap_rotation(pixel: vec2<f32>) -> mat2x2<f32> {
-    let a = 6.2831853 * fract(52.9829189 * fract(dot(pixel, vec2<f32>(0.06711056, 0.00583715))));
+    let a = 2.0 * PI * interleaved_gradient_noise(pixel);
     let c = cos(a);
     let s = sin(a);
     return mat2x2<f32>(c, s, -s, c);

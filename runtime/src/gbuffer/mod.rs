@@ -195,6 +195,17 @@ pub fn mesh_pipeline_with(
     fragment: &str,
     targets: &[Option<wgpu::ColorTargetState>],
 ) -> wgpu::RenderPipeline {
+    mesh_pipeline_stages(device, program, groups, ("vs_main", fragment), targets)
+}
+
+/// [`mesh_pipeline_with`] with a vertex entry of its own (a light's view of the meshes).
+pub fn mesh_pipeline_stages(
+    device: &wgpu::Device,
+    program: &Program,
+    groups: &[&wgpu::BindGroupLayout],
+    (vertex, fragment): (&str, &str),
+    targets: &[Option<wgpu::ColorTargetState>],
+) -> wgpu::RenderPipeline {
     let module = program.module(device);
     let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().copied().map(Some).collect();
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -207,7 +218,7 @@ pub fn mesh_pipeline_with(
         layout: Some(&layout),
         vertex: wgpu::VertexState {
             module: &module,
-            entry_point: Some("vs_main"),
+            entry_point: Some(vertex),
             compilation_options: Default::default(),
             buffers: &[Some(vertex_layout())],
         },
@@ -290,5 +301,39 @@ pub fn depth_state(write: bool) -> wgpu::DepthStencilState {
         depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
         stencil: Default::default(),
         bias: Default::default(),
+    }
+}
+
+/// The unit vector of octahedral code `(x, y)` (`shaders/common/octahedral.wgsl`).
+pub fn oct_decode(x: f32, y: f32) -> glam::Vec3 {
+    let mut n = glam::Vec3::new(x, y, 1.0 - x.abs() - y.abs());
+    let t = (-n.z).max(0.0);
+    n.x += if n.x >= 0.0 { -t } else { t };
+    n.y += if n.y >= 0.0 { -t } else { t };
+    n.normalize_or(glam::Vec3::Z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn octahedral_codes_decode_to_their_vectors() {
+        for n in [
+            Vec3::Y,
+            -Vec3::Z,
+            Vec3::new(0.3, -0.5, 0.81).normalize(),
+            Vec3::new(-0.7, 0.1, -0.7).normalize(),
+        ] {
+            // The encoding of shaders/common/octahedral.wgsl.
+            let p = n / (n.x.abs() + n.y.abs() + n.z.abs());
+            let sign = |v: f32| if v >= 0.0 { 1.0 } else { -1.0 };
+            let (x, y) = match n.z >= 0.0 {
+                true => (p.x, p.y),
+                false => ((1.0 - p.y.abs()) * sign(p.x), (1.0 - p.x.abs()) * sign(p.y)),
+            };
+            assert!((oct_decode(x, y) - n).length() < 1e-5, "{n}");
+        }
     }
 }

@@ -4,7 +4,8 @@
 //!
 //! Model (shaders/common/brdf.wgsl): Lambert + GGX / height-correlated Smith / Schlick for directional,
 //! point and spot lights in physical units (see `settings`), plus a uniform ambient term with the
-//! split-sum environment BRDF and multiple-scattering compensation. Point and spot lights exist only when
+//! split-sum environment BRDF and multiple-scattering compensation, and, where the sun has a reflective
+//! shadow map (`crate::rsm`), its bounce on the diffuse lobe. Point and spot lights exist only when
 //! the pack has them: otherwise no light buffer is made and the shaders are built without the loop.
 
 use crate::gbuffer::{self, Targets};
@@ -61,6 +62,7 @@ impl Lighting {
         targets: &Targets,
         size: (u32, u32),
         shadow_layout: Option<&wgpu::BindGroupLayout>,
+        indirect_layout: Option<&wgpu::BindGroupLayout>,
     ) -> Self {
         let local_lights = !scene.local.is_empty();
         let shadows = shadow_layout.is_some();
@@ -68,13 +70,10 @@ impl Lighting {
         let groups: Vec<&wgpu::BindGroupLayout> = [frame_layout, &gbuffer_layout]
             .into_iter()
             .chain(shadow_layout)
+            .chain(indirect_layout)
             .collect();
-        let deferred = Program::deferred(local_lights, shadows).fullscreen_pipeline(
-            device,
-            &groups,
-            "fs_deferred",
-            HDR_FORMAT,
-        );
+        let deferred = Program::deferred(local_lights, shadows, indirect_layout.is_some())
+            .fullscreen_pipeline(device, &groups, "fs_deferred", HDR_FORMAT);
         let forward = (!scene.forward_draws.is_empty()).then(|| {
             gbuffer::mesh_pipeline_with(
                 device,
@@ -110,12 +109,14 @@ impl Lighting {
         self.gbuffer_group = gbuffer_group(device, &self.gbuffer_layout, targets);
     }
 
-    /// The deferred pass over the whole target (`shadows`: the shadows' group, when it exists).
+    /// The deferred pass over the whole target (`shadows`: the shadows' group, when it exists;
+    /// `indirect`: the bounce light's, when it exists).
     pub fn record_deferred(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         frame_group: &wgpu::BindGroup,
         shadows: Option<&wgpu::BindGroup>,
+        indirect: Option<&wgpu::BindGroup>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -134,6 +135,9 @@ impl Lighting {
         pass.set_bind_group(1, &self.gbuffer_group, &[]);
         if let Some(group) = shadows {
             pass.set_bind_group(2, group, &[]);
+        }
+        if let Some(group) = indirect {
+            pass.set_bind_group(3, group, &[]);
         }
         pass.draw(0..3, 0..1);
     }

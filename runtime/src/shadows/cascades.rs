@@ -108,8 +108,6 @@ pub fn fit_cascades(
     settings: &CascadeSettings,
 ) -> Vec<Cascade> {
     let to_sun = to_sun.as_dvec3().try_normalize().unwrap_or(DVec3::Y);
-    let forward = -to_sun;
-    let (right, up) = light_basis(forward);
     let half_fov = (f64::from(camera.fov_y).to_radians() * 0.5).tan();
     // Distance of a slice corner from the view axis per metre of depth.
     let k = half_fov * (1.0 + f64::from(aspect).powi(2)).sqrt();
@@ -125,30 +123,73 @@ pub fn fit_cascades(
         .windows(2)
         .map(|w| {
             let (z, radius) = slice_sphere(f64::from(w[0]), f64::from(w[1]), k);
-            let texel = 2.0 * radius / resolution;
-            // Snap the centre, in absolute coordinates, to whole texels across the light's view.
-            let centre = camera.position + view_axis * z;
-            let snap = |axis: DVec3| {
-                let along = centre.dot(axis);
-                ((along / texel).round() * texel - along) * axis
-            };
-            let snapped = centre + snap(right) + snap(up) - camera.position;
-            let depth = 2.0 * radius + f64::from(settings.caster_margin.max(0.0));
-            let eye = snapped + to_sun * (radius + f64::from(settings.caster_margin.max(0.0)));
-            let view = Mat4::look_to_rh(eye.as_vec3(), forward.as_vec3(), up.as_vec3());
-            let r = radius as f32;
-            // Near and far swapped: depth 1 at the eye (toward the sun), 0 at the far side.
-            let projection = Mat4::orthographic_rh(-r, r, -r, r, depth as f32, 0.0);
+            let view = SunView::around(
+                camera.position,
+                camera.position + view_axis * z,
+                radius,
+                resolution,
+                to_sun,
+                f64::from(settings.caster_margin),
+            );
             Cascade {
-                clip_from_world: projection * view,
+                clip_from_world: view.clip_from_world,
                 near: w[0],
                 far: w[1],
-                texel_size: texel as f32,
-                width: 2.0 * r,
-                depth_range: depth as f32,
+                texel_size: view.texel as f32,
+                width: 2.0 * radius as f32,
+                depth_range: view.depth_range as f32,
             }
         })
         .collect()
+}
+
+/// An orthographic view along the sun over a sphere, as the cascades and the reflective shadow map
+/// have it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SunView {
+    /// Light clip space from camera-relative world space (reversed depth: 1 toward the sun).
+    pub clip_from_world: Mat4,
+    /// World size of one texel, metres.
+    pub texel: f64,
+    /// Depth range along the sun, metres.
+    pub depth_range: f64,
+}
+
+impl SunView {
+    /// The view of a map `resolution` texels across over the sphere of `radius` around absolute
+    /// `centre`, for a camera at absolute `camera`, under a sun toward unit `to_sun`, reaching
+    /// `caster_margin` metres beyond the sphere toward the sun. The centre snaps to whole texels of a
+    /// grid fixed in the world.
+    pub fn around(
+        camera: DVec3,
+        centre: DVec3,
+        radius: f64,
+        resolution: f64,
+        to_sun: DVec3,
+        caster_margin: f64,
+    ) -> Self {
+        let forward = -to_sun;
+        let (right, up) = light_basis(forward);
+        let texel = 2.0 * radius / resolution;
+        // Snap the centre, in absolute coordinates, to whole texels across the light's view.
+        let snap = |axis: DVec3| {
+            let along = centre.dot(axis);
+            ((along / texel).round() * texel - along) * axis
+        };
+        let snapped = centre + snap(right) + snap(up) - camera;
+        let margin = caster_margin.max(0.0);
+        let depth = 2.0 * radius + margin;
+        let eye = snapped + to_sun * (radius + margin);
+        let view = Mat4::look_to_rh(eye.as_vec3(), forward.as_vec3(), up.as_vec3());
+        let r = radius as f32;
+        // Near and far swapped: depth 1 at the eye (toward the sun), 0 at the far side.
+        let projection = Mat4::orthographic_rh(-r, r, -r, r, depth as f32, 0.0);
+        SunView {
+            clip_from_world: projection * view,
+            texel,
+            depth_range: depth,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -139,16 +139,26 @@ impl ShadowFrame {
     }
 }
 
+/// The draws that cast: every opaque and alpha-masked one (blended ones let the light through).
+pub(crate) fn casting_draws(scene: &GpuScene) -> impl Iterator<Item = Draw> + '_ {
+    scene
+        .deferred_draws
+        .iter()
+        .chain(&scene.forward_draws)
+        .filter(|d| scene.alpha_modes[d.material as usize] != formats::pack::AlphaMode::Blend)
+        .copied()
+}
+
 /// A caster draw and its world bounds (f64, absolute), for culling against each layer's view.
 #[derive(Clone, Copy, Debug)]
-struct Caster {
-    draw: Draw,
+pub(crate) struct Caster {
+    pub(crate) draw: Draw,
     lo: glam::DVec3,
     hi: glam::DVec3,
 }
 
 impl Caster {
-    fn new(draw: Draw, scene: &GpuScene) -> Self {
+    pub(crate) fn new(draw: Draw, scene: &GpuScene) -> Self {
         let (lo, hi) = scene.world_bounds(&draw);
         Caster { draw, lo, hi }
     }
@@ -156,7 +166,7 @@ impl Caster {
     /// Whether any of the box can fall inside clip space `clip_from_world` (camera-relative, the
     /// camera at `camera`): false when all eight corners are outside one of its planes (x and y in
     /// [-w, w], depth in [0, w]; reversed depth keeps everything beyond a perspective's near plane).
-    fn visible(&self, clip_from_world: &glam::DMat4, camera: glam::DVec3) -> bool {
+    pub(crate) fn visible(&self, clip_from_world: &glam::DMat4, camera: glam::DVec3) -> bool {
         let corners = crate::scene::corners(self.lo, self.hi)
             .map(|p| *clip_from_world * (p - camera).extend(1.0));
         // Depth below 0 is past an orthographic view's far side; a perspective view (reversed, infinite
@@ -336,12 +346,8 @@ impl Shadows {
             local_resolution: settings.local_resolution.clamp(16, 4096),
             ..*settings
         };
-        let (opaque_draws, masked_draws): (Vec<Draw>, Vec<Draw>) = scene
-            .deferred_draws
-            .iter()
-            .chain(&scene.forward_draws)
-            .filter(|d| scene.alpha_modes[d.material as usize] != formats::pack::AlphaMode::Blend)
-            .partition(|d| {
+        let (opaque_draws, masked_draws): (Vec<Draw>, Vec<Draw>) =
+            casting_draws(scene).partition(|d| {
                 !matches!(
                     scene.alpha_modes[d.material as usize],
                     formats::pack::AlphaMode::Mask { .. }
@@ -463,6 +469,11 @@ impl Shadows {
             out.push("shadows.local");
         }
         out
+    }
+
+    /// Whether the sun has cascades (it casts, and something is drawn to cast).
+    pub fn sun_casts(&self) -> bool {
+        self.sun.is_some()
     }
 
     /// Bytes of shadow maps allocated (the unused 1x1 stand-ins not counted).

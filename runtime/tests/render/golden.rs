@@ -289,3 +289,40 @@ fn cloud_views_match_their_references() {
         failures.join("\n")
     );
 }
+
+/// The wall box (`bake::shapes::WallBox`: a white floor, a red wall, the sun 20 degrees up on the wall)
+/// looking into the corner from 2 m, with the bounce light on and off: (name, bounce). A dim ambient
+/// (a tenth of the default) leaves the bounce in view.
+pub const BOUNCE_VIEWS: [(&str, bool); 2] = [("rsm_box_on", true), ("rsm_box_off", false)];
+
+#[test]
+fn bounce_views_match_their_references() {
+    let Some(gpu) = common::gpu() else { return };
+    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("wall-box.pack");
+    let scene = bake::shapes::WallBox {
+        sun_elevation_deg: 20.0,
+        ..Default::default()
+    };
+    scene.write(&path).unwrap();
+    let pack = runtime::Pack::open(&path).unwrap();
+    let mut failures = Vec::new();
+    let mut frames = Vec::new();
+    for (name, bounce) in BOUNCE_VIEWS {
+        let mut settings = settings();
+        settings.rsm.enabled = bounce;
+        settings.ambient = settings.ambient.map(|c| 0.1 * c);
+        let frame = common::render_finite(gpu, &pack, settings, (name, "0,1.3,1.2,-110,-22"), SIZE);
+        compare(name, &frame, update, &mut failures);
+        frames.push(rgb(&frame.rgba8));
+    }
+    // The two differ by more than a golden tolerates: a lost bounce fails `rsm_box_on`.
+    let (apart, _) = flip(&frames[1], &frames[0], SIZE);
+    assert!(apart > FLIP_MEAN_MAX, "on and off only {apart:.4} apart");
+    assert!(
+        failures.is_empty(),
+        "golden images differ:\n{}",
+        failures.join("\n")
+    );
+}

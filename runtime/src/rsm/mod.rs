@@ -1,0 +1,620 @@
+//! Reflective shadow maps (Dachsbacher and Stamminger 2005): one bounce of the sun's light off the
+//! scene's meshes onto everything the deferred lighting shades.
+//!
+//! Each frame, after the shadow maps and the G-buffer:
+//! - `rsm.map`: the meshes seen from the sun, orthographic over `extent_m` around the camera (snapped to
+//!   whole texels of a world-fixed grid, like the cascades): per texel the radiosity of the surface
+//!   nearest the sun (its illuminance across the beam times its diffuse albedo), its normal and its
+//!   depth (`shaders/rsm/map.wgsl`). A texel's flux is that radiosity times its area across the beam,
+//!   the same for every texel of an orthographic view (the original's RSM left that area out, then
+//!   hid the error under a 0.4 gain and a clamp to 1; nothing is scaled or clamped here). Drawn again
+//!   only when the camera or the sun moves.
+//! - `rsm.gather` (compute, `shaders/rsm/gather.wgsl`): at `1 / resolution_divisor` of the frame's
+//!   resolution, the irradiance at each pixel's surface from `samples` texels of the paper's pattern
+//!   within `radius_m` of the surface's projection (density falling and weight growing outward, the
+//!   estimate unbiased within the radius), the pattern turned per pixel.
+//! - `rsm.resolve` (compute, `shaders/rsm/resolve.wgsl`): a geometry-aware filter and upsample to the
+//!   full resolution (tent over two gathered pixels, weighted by plane distance and normals), which the
+//!   deferred lighting reflects by each surface's diffuse lobe (`shaders/lighting/indirect.wgsl`).
+//!
+//! The bounce is measured against `reference::rsm`'s brute force, which gathers every texel of the same
+//! map read back ([`Rsm::read_map`]). Made only when the sun casts shadows onto meshes and
+//! [`RsmSettings::enabled`]; without, nothing of it exists and the lighting is built without its
+//! read. What the bounce leaves out: the terrain and grass neither reflect into the map (they receive),
+//! point and spot lights have no map, and, as in the paper, the bounce is not shadowed.
+
+use glam::{DVec3, Vec3};
+
+use crate::Gpu;
+use crate::camera::Camera;
+use crate::frame_data::{self, MAX_RSM_SAMPLES};
+use crate::gbuffer::{self, Targets as GBufferTargets};
+use crate::scene::Draw;
+use crate::scene::GpuScene;
+use crate::shaders::{self, Program};
+use crate::shadows::cascades::SunView;
+use crate::shadows::pass::{Caster, casting_draws};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RsmSettings {
+    /// False: no bounce light, and nothing of it allocated.
+    pub enabled: bool,
+    /// Texels across the map (16 to 4096).
+    pub resolution: u32,
+    /// The map's width and height around the camera, metres (at least a millimetre).
+    pub extent_m: f32,
+    /// Gather samples per gathered pixel (0 to [`MAX_RSM_SAMPLES`]; 0 gathers nothing).
+    pub samples: u32,
+    /// The gather's radius around a surface's projection into the map, metres.
+    pub radius_m: f32,
+    /// Full-resolution pixels per gathered pixel along each axis (1 to 8).
+    pub resolution_divisor: u32,
+}
+
+impl Default for RsmSettings {
+    /// A 512-texel map over 40 m (8 cm texels), 64 samples within 8 m, gathered at half resolution.
+    fn default() -> Self {
+        RsmSettings {
+            enabled: true,
+            resolution: 512,
+            extent_m: 40.0,
+            samples: 64,
+            radius_m: 8.0,
+            resolution_divisor: 2,
+        }
+    }
+}
+
+impl RsmSettings {
+    /// The settings the passes run with: every value within its documented range.
+    fn clamped(&self) -> Self {
+        RsmSettings {
+            resolution: self.resolution.clamp(16, 4096),
+            extent_m: self.extent_m.max(1e-3),
+            samples: self.samples.min(MAX_RSM_SAMPLES as u32),
+            radius_m: self.radius_m.max(0.0),
+            resolution_divisor: self.resolution_divisor.clamp(1, 8),
+            ..*self
+        }
+    }
+}
+
+/// The gather pattern of `count` samples (Dachsbacher and Stamminger 2005): polar coordinates
+/// `(xi1, 2 pi xi2)` in the unit disc, `xi1` stratified and `xi2` van der Corput's sequence, so the
+/// density falls as `1 / r`; each sample weighs `2 pi xi1 / count` of the disc (x, y offset; z weight;
+/// the weights sum to the disc's area, pi). `reference::rsm::pattern` is the same in f64.
+pub fn pattern(count: u32) -> Vec<[f32; 4]> {
+    let n = f64::from(count);
+    (0..count)
+        .map(|i| {
+            let r = (f64::from(i) + 0.5) / n;
+            let turn = f64::from(i.reverse_bits()) / 4_294_967_296.0;
+            let (s, c) = (std::f64::consts::TAU * turn).sin_cos();
+            [r * c, r * s, std::f64::consts::TAU * r / n, 0.0].map(|v| v as f32)
+        })
+        .collect()
+}
+
+/// The map's view this frame: over the sphere of radius `extent / 2` centred a quarter of the extent
+/// ahead of the camera (more of the map where the camera looks).
+fn map_view(camera: &Camera, to_sun: Vec3, settings: &RsmSettings) -> SunView {
+    let radius = 0.5 * f64::from(settings.extent_m);
+    let to_sun = to_sun.as_dvec3().try_normalize().unwrap_or(DVec3::Y);
+    let centre = camera.position + camera.forward().as_dvec3() * (0.5 * radius);
+    SunView::around(
+        camera.position,
+        centre,
+        radius,
+        f64::from(settings.resolution),
+        to_sun,
+        // Casters as far toward the sun as the map is wide.
+        2.0 * radius,
+    )
+}
+
+/// The frame's uniform: `view` of the map under a sun of pre-exposed `illuminance`, gathered at
+/// `low` pixels for a frame of `full`.
+fn uniform(
+    settings: &RsmSettings,
+    view: &SunView,
+    illuminance: Vec3,
+    (low, full): ((u32, u32), (u32, u32)),
+) -> frame_data::Rsm {
+    let mut samples = [[0.0; 4]; MAX_RSM_SAMPLES];
+    for (slot, sample) in samples.iter_mut().zip(pattern(settings.samples)) {
+        *slot = sample;
+    }
+    let texel = view.texel as f32;
+    frame_data::Rsm {
+        clip_from_world: view.clip_from_world.to_cols_array_2d(),
+        world_from_clip: view.clip_from_world.inverse().to_cols_array_2d(),
+        illuminance_area: illuminance.max(Vec3::ZERO).extend(texel * texel).to_array(),
+        gather: [settings.radius_m / texel, texel.max(1e-3), 0.0, 0.0],
+        counts: [
+            settings.resolution,
+            settings.samples,
+            settings.resolution_divisor,
+            0,
+        ],
+        sizes: [low.0, low.1, full.0, full.1],
+        samples,
+    }
+}
+
+const RADIOSITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
+const DEPTH_FORMAT: wgpu::TextureFormat = gbuffer::DEPTH_FORMAT;
+
+/// The map: radiosity, normal and depth per texel.
+struct Map {
+    radiosity: wgpu::Texture,
+    normal: wgpu::Texture,
+    depth: wgpu::Texture,
+    views: [wgpu::TextureView; 3],
+}
+
+impl Map {
+    fn new(device: &wgpu::Device, resolution: u32) -> Self {
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC;
+        let size = (resolution, resolution);
+        let t = |label, format| crate::gpu::texture_2d(device, label, size, format, usage);
+        let radiosity = t("rsm.radiosity", RADIOSITY_FORMAT);
+        let normal = t("rsm.normal", NORMAL_FORMAT);
+        let depth = t("rsm.depth", DEPTH_FORMAT);
+        let views = [&radiosity, &normal, &depth].map(|t| t.create_view(&Default::default()));
+        Map {
+            radiosity,
+            normal,
+            depth,
+            views,
+        }
+    }
+
+    fn bytes(&self) -> u64 {
+        let size = self.radiosity.size();
+        u64::from(size.width) * u64::from(size.height) * (8 + 4 + 4)
+    }
+}
+
+/// The frame-sized targets: the gathered irradiance (reduced) and the resolved one (full).
+struct Targets {
+    low: (u32, u32),
+    full: (u32, u32),
+    gathered: wgpu::TextureView,
+    indirect: wgpu::TextureView,
+}
+
+fn storage_target(device: &wgpu::Device, label: &str, size: (u32, u32)) -> wgpu::TextureView {
+    crate::gpu::texture_2d(
+        device,
+        label,
+        size,
+        wgpu::TextureFormat::Rgba16Float,
+        wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
+    )
+    .create_view(&Default::default())
+}
+
+impl Targets {
+    fn new(device: &wgpu::Device, full: (u32, u32), divisor: u32) -> Self {
+        let low = (full.0.div_ceil(divisor), full.1.div_ceil(divisor));
+        Targets {
+            low,
+            full,
+            gathered: storage_target(device, "rsm.gathered", low),
+            indirect: storage_target(device, "rsm.indirect", full),
+        }
+    }
+
+    fn bytes(&self) -> u64 {
+        (u64::from(self.low.0) * u64::from(self.low.1)
+            + u64::from(self.full.0) * u64::from(self.full.1))
+            * 8
+    }
+}
+
+/// The compute passes' groups (rebuilt with the targets).
+struct Groups {
+    gather: wgpu::BindGroup,
+    resolve: wgpu::BindGroup,
+    /// What the deferred lighting reads.
+    lighting: wgpu::BindGroup,
+}
+
+/// The last frame's map as the CPU reads it back (camera-relative world space of that frame).
+#[derive(Clone, Debug)]
+pub struct MapReadback {
+    pub resolution: u32,
+    /// One texel's width across the sun's beam, metres.
+    pub texel_m: f32,
+    /// The nearest a texel is taken to be from a receiver, metres.
+    pub min_distance_m: f32,
+    /// Every texel a surface was drawn into: position, unit normal, flux (pre-exposed), and its
+    /// (column, row).
+    pub texels: Vec<MapTexel>,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct MapTexel {
+    pub position: Vec3,
+    pub normal: Vec3,
+    pub flux: Vec3,
+    pub texel: [u32; 2],
+}
+
+/// The layouts and fixed resources every group is made from.
+struct Bindings {
+    uniform: wgpu::Buffer,
+    gather: wgpu::BindGroupLayout,
+    resolve: wgpu::BindGroupLayout,
+    lighting: wgpu::BindGroupLayout,
+}
+
+impl Bindings {
+    fn groups(
+        &self,
+        device: &wgpu::Device,
+        map: &Map,
+        targets: &Targets,
+        frame_uniform: &wgpu::Buffer,
+        gbuffer: &GBufferTargets,
+    ) -> Groups {
+        let view = wgpu::BindingResource::TextureView;
+        let [radiosity, normal, depth] = &map.views;
+        let gbuffer_normal = &gbuffer.color[1];
+        let gather = shaders::RSM_GATHER.bind_group(
+            device,
+            &self.gather,
+            &[
+                self.uniform.as_entire_binding(),
+                frame_uniform.as_entire_binding(),
+                view(&gbuffer.depth),
+                view(gbuffer_normal),
+                view(radiosity),
+                view(normal),
+                view(depth),
+                view(&targets.gathered),
+            ],
+        );
+        let resolve = shaders::RSM_RESOLVE.bind_group(
+            device,
+            &self.resolve,
+            &[
+                self.uniform.as_entire_binding(),
+                frame_uniform.as_entire_binding(),
+                view(&gbuffer.depth),
+                view(gbuffer_normal),
+                view(&targets.gathered),
+                view(&targets.indirect),
+            ],
+        );
+        let lighting = shaders::LIGHTING_INDIRECT.bind_group(
+            device,
+            &self.lighting,
+            &[view(&targets.indirect)],
+        );
+        Groups {
+            gather,
+            resolve,
+            lighting,
+        }
+    }
+}
+
+pub struct Rsm {
+    settings: RsmSettings,
+    bindings: Bindings,
+    view_group: wgpu::BindGroup,
+    map_pipeline: wgpu::RenderPipeline,
+    gather: wgpu::ComputePipeline,
+    resolve: wgpu::ComputePipeline,
+    map: Map,
+    targets: Targets,
+    groups: Groups,
+    casters: Vec<Caster>,
+    /// This frame's casters inside the map's view (empty when the map holds this view already).
+    draws: Vec<Draw>,
+    /// The camera, sun and illuminance the map was last drawn for.
+    contents: Option<(Camera, Vec3, Vec3)>,
+    /// This frame's view of the map and its uniform.
+    frame: Option<(SunView, frame_data::Rsm)>,
+}
+
+impl Rsm {
+    /// The bounce light of `scene`, or `None` when the settings turn it off, the sun does not cast
+    /// (`sun_casts`) or nothing would reflect it. `frame_layout` and `frame_uniform` are the frame's
+    /// group 0 layout and uniform; `gbuffer` the G-buffer of a frame of `size`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        device: &wgpu::Device,
+        scene: &GpuScene,
+        settings: &RsmSettings,
+        sun_casts: bool,
+        frame_layout: &wgpu::BindGroupLayout,
+        frame_uniform: &wgpu::Buffer,
+        gbuffer: &GBufferTargets,
+        size: (u32, u32),
+    ) -> Option<Self> {
+        let settings = settings.clamped();
+        let casters: Vec<Caster> = casting_draws(scene)
+            .map(|d| Caster::new(d, scene))
+            .collect();
+        if !settings.enabled || !sun_casts || casters.is_empty() {
+            return None;
+        }
+        let uniform = crate::terrain::buffer(
+            device,
+            "rsm.uniform",
+            std::mem::size_of::<frame_data::Rsm>() as u64,
+            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        );
+        let view_layout = shaders::RSM_VIEW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
+        let view_group =
+            shaders::RSM_VIEW.bind_group(device, &view_layout, &[uniform.as_entire_binding()]);
+        let map_pipeline = gbuffer::mesh_pipeline_stages(
+            device,
+            &Program::rsm_map(),
+            &[frame_layout, &scene.material_layout, &view_layout],
+            ("vs_rsm", "fs_rsm"),
+            &[Some(RADIOSITY_FORMAT.into()), Some(NORMAL_FORMAT.into())],
+        );
+        let bindings = Bindings {
+            uniform,
+            gather: shaders::RSM_GATHER.create(device, wgpu::ShaderStages::COMPUTE),
+            resolve: shaders::RSM_RESOLVE.create(device, wgpu::ShaderStages::COMPUTE),
+            lighting: shaders::LIGHTING_INDIRECT.create(device, wgpu::ShaderStages::FRAGMENT),
+        };
+        let gather =
+            Program::rsm_gather().compute_pipeline(device, &[&bindings.gather], "cs_gather");
+        let resolve =
+            Program::rsm_resolve().compute_pipeline(device, &[&bindings.resolve], "cs_resolve");
+        let map = Map::new(device, settings.resolution);
+        let targets = Targets::new(device, size, settings.resolution_divisor);
+        let groups = bindings.groups(device, &map, &targets, frame_uniform, gbuffer);
+        Some(Rsm {
+            settings,
+            bindings,
+            view_group,
+            map_pipeline,
+            gather,
+            resolve,
+            map,
+            targets,
+            groups,
+            casters,
+            draws: Vec::new(),
+            contents: None,
+            frame: None,
+        })
+    }
+
+    pub fn settings(&self) -> &RsmSettings {
+        &self.settings
+    }
+
+    /// The layout of the group the deferred lighting reads ([`Rsm::lighting_group`]).
+    pub fn lighting_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.bindings.lighting
+    }
+
+    /// The resolved bounce irradiance, for the deferred lighting.
+    pub fn lighting_group(&self) -> &wgpu::BindGroup {
+        &self.groups.lighting
+    }
+
+    /// Bytes of textures and buffers the bounce light holds.
+    pub fn gpu_bytes(&self) -> u64 {
+        self.map.bytes() + self.targets.bytes() + std::mem::size_of::<frame_data::Rsm>() as u64
+    }
+
+    /// Follows the frame's new size (new targets over the new G-buffer).
+    pub fn resize(
+        &mut self,
+        device: &wgpu::Device,
+        size: (u32, u32),
+        frame_uniform: &wgpu::Buffer,
+        gbuffer: &GBufferTargets,
+    ) {
+        self.targets = Targets::new(device, size, self.settings.resolution_divisor);
+        self.groups =
+            self.bindings
+                .groups(device, &self.map, &self.targets, frame_uniform, gbuffer);
+    }
+
+    /// This frame's map view and uniform for `camera` under the sun toward `to_sun` of pre-exposed
+    /// illuminance `illuminance` (zero: no bounce). The map is drawn again only when one of them
+    /// changed.
+    pub fn prepare(
+        &mut self,
+        queue: &wgpu::Queue,
+        camera: &Camera,
+        to_sun: Vec3,
+        illuminance: Vec3,
+    ) {
+        let view = map_view(camera, to_sun, &self.settings);
+        let data = uniform(
+            &self.settings,
+            &view,
+            illuminance,
+            (self.targets.low, self.targets.full),
+        );
+        queue.write_buffer(&self.bindings.uniform, 0, bytemuck::bytes_of(&data));
+        let contents = (*camera, to_sun, illuminance);
+        self.draws.clear();
+        if self.contents != Some(contents) {
+            self.contents = Some(contents);
+            let m = view.clip_from_world.as_dmat4();
+            self.draws.extend(
+                self.casters
+                    .iter()
+                    .filter(|c| c.visible(&m, camera.position))
+                    .map(|c| c.draw),
+            );
+            // An empty view still clears the map.
+            if self.draws.is_empty() {
+                self.contents = None;
+            }
+        }
+        self.frame = Some((view, data));
+    }
+
+    /// Draws the map (when [`Rsm::prepare`] found it changed); `frame_group` is the frame's group 0.
+    pub fn record_map(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &GpuScene,
+        frame_group: &wgpu::BindGroup,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        if self.contents.is_some() && self.draws.is_empty() {
+            return;
+        }
+        let [radiosity, normal, depth] = &self.map.views;
+        let clear = wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT);
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("rsm.map"),
+            color_attachments: &[
+                Some(crate::gpu::attachment(radiosity, clear)),
+                Some(crate::gpu::attachment(normal, clear)),
+            ],
+            depth_stencil_attachment: Some(crate::gpu::depth_attachment(
+                depth,
+                wgpu::LoadOp::Clear(0.0),
+            )),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.map_pipeline);
+        pass.set_bind_group(0, frame_group, &[]);
+        pass.set_bind_group(2, &self.view_group, &[]);
+        gbuffer::draw_meshes(&mut pass, scene, &self.draws);
+    }
+
+    /// Records the gather and the resolve (after the G-buffer, before the deferred lighting).
+    pub fn record_gather(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("rsm.gather"),
+            timestamp_writes: timestamps,
+        });
+        let (low, full) = (self.targets.low, self.targets.full);
+        pass.set_pipeline(&self.gather);
+        pass.set_bind_group(0, &self.groups.gather, &[]);
+        pass.dispatch_workgroups(low.0.div_ceil(8), low.1.div_ceil(8), 1);
+        pass.set_pipeline(&self.resolve);
+        pass.set_bind_group(0, &self.groups.resolve, &[]);
+        pass.dispatch_workgroups(full.0.div_ceil(8), full.1.div_ceil(8), 1);
+    }
+
+    /// The last frame's map, read back (waits for the GPU); empty before the first frame.
+    pub fn read_map(&self, gpu: &Gpu) -> MapReadback {
+        let resolution = self.settings.resolution;
+        let Some((view, data)) = &self.frame else {
+            return MapReadback {
+                resolution,
+                texel_m: 0.0,
+                min_distance_m: 0.0,
+                texels: Vec::new(),
+            };
+        };
+        let read = |t: &wgpu::Texture, bytes| crate::capture::read_texture(gpu, t, bytes);
+        let (radiosity, normal, depth) = (
+            read(&self.map.radiosity, 8),
+            read(&self.map.normal, 4),
+            read(&self.map.depth, 4),
+        );
+        let half = |b: &[u8], k: usize| half::f16::from_le_bytes([b[2 * k], b[2 * k + 1]]).to_f32();
+        let world_from_clip = view.clip_from_world.inverse();
+        let area = data.illuminance_area[3];
+        let mut texels = Vec::new();
+        for row in 0..resolution {
+            for column in 0..resolution {
+                let k = (row * resolution + column) as usize;
+                let d = f32::from_le_bytes(depth[4 * k..4 * k + 4].try_into().expect("4 bytes"));
+                if d <= 0.0 {
+                    continue;
+                }
+                let uv = (Vec3::new(column as f32, row as f32, 0.0) + 0.5) / resolution as f32;
+                let ndc = Vec3::new(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, d);
+                let r = &radiosity[8 * k..8 * k + 8];
+                texels.push(MapTexel {
+                    position: world_from_clip.project_point3(ndc),
+                    normal: gbuffer::oct_decode(
+                        half(&normal[4 * k..], 0),
+                        half(&normal[4 * k..], 1),
+                    ),
+                    flux: Vec3::new(half(r, 0), half(r, 1), half(r, 2)) * area,
+                    texel: [column, row],
+                });
+            }
+        }
+        MapReadback {
+            resolution,
+            texel_m: view.texel as f32,
+            min_distance_m: data.gather[1],
+            texels,
+        }
+    }
+
+    /// The last frame's resolved bounce irradiance (pre-exposed), row-major over the frame.
+    pub fn read_indirect(&self, gpu: &Gpu) -> Vec<[f32; 4]> {
+        crate::capture::read_hdr(gpu, self.targets.indirect.texture())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pattern_is_the_reference_one() {
+        for count in [0u32, 1, 16, 64, 256] {
+            let ours = pattern(count);
+            let reference = reference::rsm::pattern(count);
+            assert_eq!(ours.len(), reference.len());
+            for (a, b) in ours.iter().zip(&reference) {
+                let expected = [b.offset[0], b.offset[1], b.weight];
+                for (x, y) in a.iter().zip(expected) {
+                    assert!((f64::from(*x) - y).abs() < 1e-6, "{count}: {a:?} {b:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_uniform_holds_the_texel_area_and_no_nan_at_the_extremes() {
+        let camera = Camera::default();
+        for (extent, samples, sun) in [
+            (40.0, 64, Vec3::new(0.3, 0.8, 0.1)),
+            // No extent at all, no samples, the sun on the horizon or straight up or nowhere.
+            (0.0, 0, Vec3::new(1.0, 1e-4, 0.0)),
+            (40.0, 1000, Vec3::Y),
+            (1e6, 64, Vec3::ZERO),
+        ] {
+            let settings = RsmSettings {
+                extent_m: extent,
+                samples,
+                ..RsmSettings::default()
+            }
+            .clamped();
+            let view = map_view(&camera, sun, &settings);
+            let data = uniform(&settings, &view, Vec3::splat(2.5), ((4, 4), (8, 8)));
+            let floats = bytemuck::cast_slice::<_, f32>(std::slice::from_ref(&data));
+            assert!(
+                floats.iter().all(|v| v.is_finite()),
+                "{extent} {samples} {sun}"
+            );
+            let texel = settings.extent_m / settings.resolution as f32;
+            assert!((data.illuminance_area[3] - texel * texel).abs() <= 1e-6 * texel * texel);
+            assert!(data.counts[1] <= MAX_RSM_SAMPLES as u32);
+        }
+    }
+}

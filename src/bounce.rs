@@ -1,0 +1,155 @@
+//! The bounce-light experiment (issue 10; the report's `rsm` section and `tests/bounce.rs`): the wall
+//! box of [`bake::shapes::WallBox`] rendered with the reflective shadow map, the irradiance its gather
+//! and resolve leave at each pixel read back and compared with `reference::rsm`'s brute force, which
+//! gathers every texel of the same map (read back too) in f64.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use bake::shapes::WallBox;
+use glam::DVec3;
+use rayon::prelude::*;
+use runtime::rsm::RsmSettings;
+use runtime::settings::Lobes;
+use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, headless};
+
+/// The frame measured.
+pub const SIZE: (u32, u32) = (256, 144);
+/// The view: from the floor's open side, over it, toward the wall (`x,y,z,yaw,pitch`).
+pub const CAMERA: &str = "-3,2,0,-90,-25";
+/// The sun's illuminance, lux: with exposure 1 the targets hold lux and nits as they are, well inside
+/// half floats.
+pub const SUN_LUX: f32 = 1000.0;
+
+/// The experiment's settings: `rsm` for the bounce, the diffuse lobe alone at exposure 1 and no
+/// ambient.
+pub fn experiment_settings(rsm: RsmSettings) -> RenderSettings {
+    RenderSettings {
+        exposure_ev100: RenderSettings::ev100_for_exposure(1.0),
+        ambient: [0.0; 3],
+        sun_illuminance: SUN_LUX,
+        lobes: Lobes::DiffuseOnly,
+        rsm,
+        ..RenderSettings::default()
+    }
+}
+
+/// Writes `scene`'s pack into `scratch` and opens it.
+pub fn pack(scratch: &Path, scene: &WallBox) -> Result<Pack<runtime::Mmap>> {
+    let path = scratch.join(format!("wall-box-{}.pack", scene.sun_elevation_deg));
+    scene.write(&path)?;
+    Ok(Pack::open(&path)?)
+}
+
+/// One measured pixel: its surface (camera-relative world position, unit normal) and the bounce
+/// irradiance there, the GPU's and the brute force's.
+#[derive(Clone, Copy, Debug)]
+pub struct Receiver {
+    pub position: DVec3,
+    pub normal: DVec3,
+    pub gpu: DVec3,
+    pub brute: DVec3,
+}
+
+/// One measurement of the bounce against the brute force.
+#[derive(Clone, Debug)]
+pub struct Measured {
+    /// Every `stride`-th pixel of every `stride`-th row that shows a surface.
+    pub receivers: Vec<Receiver>,
+    /// Sum over the receivers and channels of |GPU - brute force|, over the sum of the brute force.
+    pub rel_l1: f64,
+    /// Wall time of the gather and resolve passes alone, submitted and waited for, ms.
+    pub gather_ms: f64,
+    /// Wall time of the brute force over the receivers, ms (f64 on the CPU, all cores).
+    pub brute_ms: f64,
+    /// Texels of the map a surface was drawn into (the brute force's emitters).
+    pub texels: usize,
+    /// The camera the frame was seen from.
+    pub camera: Camera,
+}
+
+/// Renders `pack` with `settings` from [`CAMERA`] and measures the bounce at every `stride`-th pixel.
+pub fn measure(
+    gpu: &Gpu,
+    pack: &Pack<runtime::Mmap>,
+    settings: RenderSettings,
+    stride: u32,
+) -> Result<Measured> {
+    let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, SIZE)?;
+    let camera = Camera::parse(CAMERA).map_err(anyhow::Error::msg)?;
+    headless::render(gpu, &mut renderer, &camera, 1);
+    let rsm = renderer
+        .rsm
+        .as_ref()
+        .context("the wall box has no reflective shadow map")?;
+    let indirect = rsm.read_indirect(gpu);
+    let surfaces = renderer.read_surfaces(gpu, &camera);
+    let map = rsm.read_map(gpu);
+    let texels: Vec<reference::rsm::Texel> = map
+        .texels
+        .iter()
+        .map(|t| reference::rsm::Texel {
+            position: t.position.as_dvec3(),
+            normal: t.normal.as_dvec3(),
+            flux: t.flux.as_dvec3(),
+        })
+        .collect();
+    let min_distance = f64::from(map.min_distance_m);
+    let stride = stride.max(1);
+    let pixels: Vec<usize> = (0..SIZE.1)
+        .step_by(stride as usize)
+        .flat_map(|y| {
+            (0..SIZE.0)
+                .step_by(stride as usize)
+                .map(move |x| (y * SIZE.0 + x) as usize)
+        })
+        .filter(|&k| surfaces[k].is_some())
+        .collect();
+    let start = Instant::now();
+    let receivers: Vec<Receiver> = pixels
+        .par_iter()
+        .map(|&k| {
+            let (p, n) = surfaces[k].expect("filtered to surfaces");
+            let (position, normal) = (p.as_dvec3(), n.as_dvec3());
+            let e = indirect[k];
+            Receiver {
+                position,
+                normal,
+                gpu: DVec3::new(f64::from(e[0]), f64::from(e[1]), f64::from(e[2])),
+                brute: reference::rsm::irradiance_brute(&texels, position, normal, min_distance),
+            }
+        })
+        .collect();
+    let brute_ms = start.elapsed().as_secs_f64() * 1e3;
+    let (difference, total) = receivers.iter().fold((0.0, 0.0), |(d, t), r| {
+        let diff = (r.gpu - r.brute).abs();
+        (
+            d + diff.x + diff.y + diff.z,
+            t + r.brute.x + r.brute.y + r.brute.z,
+        )
+    });
+    let rel_l1 = if total > 0.0 {
+        difference / total
+    } else {
+        f64::INFINITY
+    };
+    const TIMED: u32 = 4;
+    let start = Instant::now();
+    for _ in 0..TIMED {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        rsm.record_gather(&mut encoder, None);
+        gpu.queue.submit([encoder.finish()]);
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .context("waiting for the gather")?;
+    }
+    Ok(Measured {
+        receivers,
+        rel_l1,
+        gather_ms: start.elapsed().as_secs_f64() * 1e3 / f64::from(TIMED),
+        brute_ms,
+        texels: texels.len(),
+        camera,
+    })
+}
