@@ -61,6 +61,8 @@ pub struct Measured {
     pub rel_l1: f64,
     /// Wall time of the gather and resolve passes alone, submitted and waited for, ms.
     pub gather_ms: f64,
+    /// Their GPU time, ms, where the adapter has timestamps.
+    pub gather_gpu_ms: Option<f64>,
     /// Wall time of the brute force over the receivers, ms (f64 on the CPU, all cores).
     pub brute_ms: f64,
     /// Texels of the map a surface was drawn into (the brute force's emitters).
@@ -78,7 +80,13 @@ pub fn measure(
 ) -> Result<Measured> {
     let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, SIZE)?;
     let camera = Camera::parse(CAMERA).map_err(anyhow::Error::msg)?;
-    headless::render(gpu, &mut renderer, &camera, 1);
+    // Two frames: the second's timestamps see the pipelines warm.
+    let stats = headless::render(gpu, &mut renderer, &camera, 2).stats;
+    let gather_gpu_ms = stats
+        .gpu_passes
+        .iter()
+        .find(|(label, _)| *label == "rsm.gather")
+        .map(|(_, ms)| f64::from(*ms));
     let rsm = renderer
         .rsm
         .as_ref()
@@ -148,6 +156,7 @@ pub fn measure(
         receivers,
         rel_l1,
         gather_ms: start.elapsed().as_secs_f64() * 1e3 / f64::from(TIMED),
+        gather_gpu_ms,
         brute_ms,
         texels: texels.len(),
         camera,

@@ -54,6 +54,9 @@ struct Args {
     /// `local-maps` (the maps inset along the bottom).
     #[arg(long, value_parser = parse_shadow_debug)]
     shadow_debug: Option<ShadowDebug>,
+    /// Leave out the sun's bounce light (the reflective shadow map), to compare with it.
+    #[arg(long)]
+    no_rsm: bool,
 }
 
 fn parse_shadow_debug(text: &str) -> Result<ShadowDebug, String> {
@@ -113,6 +116,7 @@ fn main() -> Result<()> {
     if let Some(debug) = args.shadow_debug {
         settings.shadows.debug = debug;
     }
+    settings.rsm.enabled = !args.no_rsm;
 
     let start = Instant::now();
     let pack = Pack::open(&args.pack)?;

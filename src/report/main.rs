@@ -12,6 +12,7 @@
 mod clouds;
 mod ocean;
 mod output;
+mod rsm;
 mod shadows;
 mod sky;
 mod terrain;
@@ -34,7 +35,7 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long)]
     out: PathBuf,
-    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`), e.g. while working on one.
+    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
 }
@@ -55,14 +56,16 @@ pub struct Row {
     pub details: serde_json::Value,
 }
 
+/// The techniques measured, in the report's order.
+const TECHNIQUES: [&str; 6] = ["sky", "shadows", "terrain", "ocean", "clouds", "rsm"];
+
 fn main() -> Result<()> {
     let args = Args::parse();
-    if let Some(unknown) = args
-        .only
-        .iter()
-        .find(|o| !["sky", "shadows", "terrain", "ocean", "clouds"].contains(&o.as_str()))
-    {
-        anyhow::bail!("--only {unknown}: no such technique (sky, shadows, terrain, ocean, clouds)");
+    if let Some(unknown) = args.only.iter().find(|o| !TECHNIQUES.contains(&o.as_str())) {
+        anyhow::bail!(
+            "--only {unknown}: no such technique ({})",
+            TECHNIQUES.join(", ")
+        );
     }
     let wanted = |technique: &str| args.only.is_empty() || args.only.iter().any(|o| o == technique);
     let start = Instant::now();
@@ -90,6 +93,9 @@ fn main() -> Result<()> {
     }
     if wanted("clouds") {
         sections.push(clouds::measure(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("rsm") {
+        sections.push(rsm::measure(&gpu, &scratch, args.quick)?);
     }
     std::fs::remove_dir_all(&scratch).with_context(|| format!("removing {}", scratch.display()))?;
     // A CPU rasteriser's timestamps do not bracket the work (lavapipe reports 7.5 ms for a sky-view

@@ -51,6 +51,7 @@ fn features_follow_the_pack() {
         features(&with_sky),
         [
             "shadows.sun",
+            "rsm",
             "gbuffer",
             "lighting.deferred",
             "sky",
@@ -103,7 +104,7 @@ fn features_follow_the_pack() {
         &[sphere()],
         &[common::shadowing_sun(Vec3::new(0.0, -1.0, -0.3))],
     );
-    assert_eq!(features(&casting_sun)[0], "shadows.sun");
+    assert_eq!(features(&casting_sun)[..2], ["shadows.sun", "rsm"]);
     assert!(!features(&casting_sun).contains(&"shadows.local"));
     let casting_lamp = common::build_pack(
         dir.path(),
@@ -115,6 +116,7 @@ fn features_follow_the_pack() {
     );
     assert_eq!(features(&casting_lamp)[0], "shadows.local");
     assert!(!features(&casting_lamp).contains(&"shadows.sun"));
+    assert!(!features(&casting_lamp).contains(&"rsm"));
 
     let forward = Item {
         deferred: false,
@@ -190,4 +192,48 @@ fn scenes_without_casting_lights_allocate_no_shadow_maps() {
     }
     // One casting point light: six 512-texel layers of 4 bytes.
     assert_eq!(renderer(&casting).shadow_map_bytes(), 6 * 512 * 512 * 4);
+}
+
+/// The bounce light exists only for a sun that casts onto meshes, and only while the settings keep it:
+/// otherwise no map, target, pipeline or pass, and the lighting reads none.
+#[test]
+fn only_a_casting_sun_over_meshes_gets_a_bounce() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let sphere = Item::new(Shape::Sphere, Mat4::IDENTITY, material(0.5, 0.0, 0.5));
+    let casting = common::build_pack(
+        dir.path(),
+        std::slice::from_ref(&sphere),
+        &[common::shadowing_sun(Vec3::new(0.0, -1.0, -0.3))],
+    );
+    let quiet = common::build_pack(
+        dir.path(),
+        std::slice::from_ref(&sphere),
+        &[common::sun(Vec3::new(0.0, -1.0, -0.3))],
+    );
+    let nothing_to_reflect =
+        common::build_pack(dir.path(), &[], &[common::shadowing_sun(Vec3::NEG_Y)]);
+    let renderer = |pack, bounce: bool| {
+        let mut settings = common::unit_exposure(1.0);
+        settings.rsm.enabled = bounce;
+        Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, (64, 64)).unwrap()
+    };
+    let on = renderer(&casting, true);
+    assert!(on.features().contains(&"rsm"));
+    let rsm = on.rsm.as_ref().unwrap();
+    // The 512-texel map (radiosity 8 bytes, normal 4, depth 4), the gathered (32x32) and resolved
+    // (64x64) targets of 8 bytes, and the uniform.
+    let uniform = std::mem::size_of::<runtime::frame_data::Rsm>() as u64;
+    assert_eq!(
+        rsm.gpu_bytes(),
+        512 * 512 * 16 + (32 * 32 + 64 * 64) * 8 + uniform
+    );
+    for (name, r) in [
+        ("turned off", renderer(&casting, false)),
+        ("a sun that does not cast", renderer(&quiet, true)),
+        ("nothing to reflect", renderer(&nothing_to_reflect, true)),
+    ] {
+        assert!(r.rsm.is_none(), "{name}");
+        assert!(!r.features().contains(&"rsm"), "{name}: {:?}", r.features());
+    }
 }

@@ -17,11 +17,15 @@ fn sun_travelling(elevation_deg: f32) -> Vec3 {
 }
 
 /// Diffuse light alone at exposure 1 with no ambient: a lit Lambertian pixel reads albedo / pi * E cos.
+/// The diffuse lobe of the lights alone: no ambient, and no bounce of the sun (its shadows here are
+/// what the sun does not reach; `tests/bounce.rs` measures the bounce).
 fn diffuse_settings() -> RenderSettings {
-    RenderSettings {
+    let mut settings = RenderSettings {
         lobes: Lobes::DiffuseOnly,
         ..common::unit_exposure(0.0)
-    }
+    };
+    settings.rsm.enabled = false;
+    settings
 }
 
 /// Where the ray through pixel (x, y) meets the ground y = 0, if it does.

@@ -1,0 +1,97 @@
+//! The `rsm` section: the reflective shadow map's bounce in the wall box ([`scenes::bounce`]) against
+//! the brute force over every texel of the same map, over sample counts and gather resolutions.
+
+use std::path::Path;
+
+use anyhow::Result;
+use bake::shapes::WallBox;
+use runtime::rsm::RsmSettings;
+use scenes::bounce;
+
+use crate::Row;
+use crate::output::Section;
+
+pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Section> {
+    let defaults = RsmSettings::default();
+    let scene = WallBox::default();
+    let pack = bounce::pack(scratch, &scene)?;
+    // Every `stride`-th pixel of every `stride`-th row: the brute force costs receivers x texels.
+    let stride = if quick { 4 } else { 2 };
+    let samples: &[u32] = if quick {
+        &[16, 64, 256]
+    } else {
+        &[8, 16, 32, 64, 128, 256]
+    };
+    let divisors: &[u32] = if quick { &[1, 4] } else { &[1, 3, 4] };
+    let mut cases: Vec<RsmSettings> = samples
+        .iter()
+        .map(|&samples| RsmSettings {
+            samples,
+            ..defaults
+        })
+        .collect();
+    cases.extend(divisors.iter().map(|&resolution_divisor| RsmSettings {
+        resolution_divisor,
+        ..defaults
+    }));
+    let mut rows = Vec::new();
+    let mut texels = 0;
+    let mut brute_ms = 0.0;
+    for rsm in cases {
+        let m = bounce::measure(gpu, &pack, bounce::experiment_settings(rsm), stride)?;
+        texels = m.texels;
+        brute_ms = m.brute_ms;
+        let setting = match rsm == defaults {
+            true => "default".to_string(),
+            false => format!("{} samples, 1/{}", rsm.samples, rsm.resolution_divisor),
+        };
+        eprintln!("rsm {setting}: relative L1 {:.4}", m.rel_l1);
+        rows.push(Row {
+            technique: "rsm",
+            setting,
+            gpu_ms: m.gather_gpu_ms,
+            cpu_ms: m.gather_ms,
+            error: m.rel_l1,
+            metric: "indirect_rel_l1",
+            reference: "the f64 brute force over every texel of the same map (reference::rsm)"
+                .into(),
+            details: serde_json::json!({
+                "samples": rsm.samples,
+                "resolution_divisor": rsm.resolution_divisor,
+                "map_resolution": rsm.resolution,
+                "receivers": m.receivers.len(),
+                "texels": m.texels,
+                "brute_force_ms": m.brute_ms,
+            }),
+        });
+    }
+    let intro = format!(
+        "The wall box (a {}x{} m white floor, a red wall {} m high and {} m wide, the sun {} degrees \
+         up on the wall, {} lux at exposure 1, no ambient) at {}x{} from `{}`: the bounce irradiance \
+         the gather and resolve leave at every {stride}th pixel of every {stride}th row (the frame's \
+         surfaces read back), against `reference::rsm`'s f64 brute force from every one of the {texels} \
+         drawn texels of the same {}-texel map over {} m, read back ({brute_ms:.0} ms per measurement on \
+         the CPU's cores). The error is the summed absolute difference over the summed \
+         brute force (relative L1). The GPU reads `samples` texels per gathered pixel where the brute \
+         force reads all {texels}; `wall ms` is the gather and resolve passes alone, submitted and \
+         waited for. `1/N`: gathered at 1/N of the resolution along each axis.",
+        2.0 * scene.floor_half_size,
+        2.0 * scene.floor_half_size,
+        scene.wall_height,
+        2.0 * scene.wall_half_width,
+        scene.sun_elevation_deg,
+        bounce::SUN_LUX,
+        bounce::SIZE.0,
+        bounce::SIZE.1,
+        bounce::CAMERA,
+        defaults.resolution,
+        defaults.extent_m,
+    );
+    Ok(Section {
+        technique: "rsm",
+        title: "Reflective shadow map: one bounce of the sun",
+        intro,
+        rows,
+        tables: Vec::new(),
+    })
+}
