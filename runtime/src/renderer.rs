@@ -211,6 +211,14 @@ impl Renderer {
             &gbuffer.targets,
             size,
         );
+        if let (Some(terrain), Some(rsm)) = (&mut terrain, &rsm) {
+            terrain.attach_rsm(
+                device,
+                &frame_layout,
+                &scene.material_layout,
+                rsm.view_layout(),
+            );
+        }
         let lighting = Lighting::new(
             device,
             &frame_layout,
@@ -616,9 +624,15 @@ impl Renderer {
             shadows.record(&mut encoder, &self.scene, &casters, span("shadows"));
         }
         if let Some(rsm) = &self.rsm {
+            let casters: Vec<&dyn crate::rsm::RsmCaster> = self
+                .terrain
+                .iter()
+                .map(|t| t as &dyn crate::rsm::RsmCaster)
+                .collect();
             rsm.record_map(
                 &mut encoder,
                 &self.scene,
+                &casters,
                 &self.frame_group,
                 span("rsm.map"),
             );

@@ -686,6 +686,7 @@ const TERRAIN_PATCHES: (&str, &str) = shader_file!("terrain/patches.wgsl");
 const TERRAIN_PATCH: (&str, &str) = shader_file!("terrain/patch.wgsl");
 const TERRAIN_WGSL: (&str, &str) = shader_file!("terrain/terrain.wgsl");
 const TERRAIN_CASTER_WGSL: (&str, &str) = shader_file!("terrain/caster.wgsl");
+const TERRAIN_RSM: (&str, &str) = shader_file!("terrain/rsm.wgsl");
 const GRASS_COMMON: (&str, &str) = shader_file!("grass/common.wgsl");
 const GRASS_GENERATE_WGSL: (&str, &str) = shader_file!("grass/generate.wgsl");
 const GRASS_BLADE: (&str, &str) = shader_file!("grass/blade.wgsl");
@@ -814,6 +815,16 @@ impl Program {
             ],
             groups: vec![FRAME, MATERIAL, TERRAIN_DRAW],
         }
+    }
+
+    /// The terrain into the reflective shadow map (`vs_terrain_rsm`, `fs_terrain_rsm`): the terrain's
+    /// groups, then the map's view.
+    pub fn terrain_rsm() -> Self {
+        let mut program = Self::terrain();
+        program.label = "terrain.rsm";
+        program.files.extend([RSM_UNIFORM, TERRAIN_RSM]);
+        program.groups.push(RSM_VIEW);
+        program
     }
 
     /// Grass blades around the camera: `grass_generate`.
@@ -1257,6 +1268,7 @@ impl Program {
             Self::deferred(false, true, true),
             Self::deferred(true, true, true),
             Self::rsm_map(),
+            Self::terrain_rsm(),
             Self::rsm_gather(),
             Self::rsm_resolve(),
             Self::forward(false, false),

@@ -13,9 +13,14 @@ struct TerrainOut {
 
 @vertex
 fn vs_terrain(@builtin(vertex_index) vertex: u32, @builtin(instance_index) instance: u32) -> TerrainOut {
+    return terrain_vertex(vertex, instance, frame.clip_from_world);
+}
+
+/// Vertex `vertex` of patch `instance` seen through `clip_from_world` (the camera's, or a light's).
+fn terrain_vertex(vertex: u32, instance: u32, clip_from_world: mat4x4<f32>) -> TerrainOut {
     let v = patch_vertex(patches[instance], vertex);
     var out: TerrainOut;
-    out.clip = frame.clip_from_world * vec4<f32>(v.position, 1.0);
+    out.clip = clip_from_world * vec4<f32>(v.position, 1.0);
     out.position = v.position;
     let size = vec2<f32>(terrain.camera_cell.zw + 1);
     out.map_uv = (vec2<f32>(v.sample) + 0.5) / size;
@@ -29,8 +34,26 @@ const GRASS = vec4<f32>(0.16, 0.26, 0.07, 0.85);
 const ROCK = vec4<f32>(0.30, 0.28, 0.26, 0.75);
 const SNOW = vec4<f32>(0.85, 0.87, 0.90, 0.5);
 
+/// The terrain's surface at a fragment: base colour, unit normal, roughness and occlusion.
+struct TerrainSurface {
+    base_color: vec3<f32>,
+    normal: vec3<f32>,
+    roughness: f32,
+    occlusion: f32,
+}
+
 @fragment
 fn fs_terrain(in: TerrainOut) -> GBufferOut {
+    let s = terrain_surface(in);
+    var out: GBufferOut;
+    out.base_color = vec4<f32>(s.base_color, 1.0);
+    out.normal = vec4<f32>(oct_encode(s.normal), 0.0, 0.0);
+    out.material = vec4<f32>(0.0, s.roughness, s.occlusion, 0.0);
+    out.emissive = vec4<f32>(0.0, 0.0, 0.0, 1.0);
+    return out;
+}
+
+fn terrain_surface(in: TerrainOut) -> TerrainSurface {
     let xz = textureSample(terrain_normals, terrain_sampler, in.map_uv).xy;
     let n = normalize(vec3<f32>(xz.x, sqrt(max(1.0 - dot(xz, xz), 0.0)), xz.y));
     let height = in.position.y + terrain.camera_offset.z;
@@ -55,10 +78,5 @@ fn fs_terrain(in: TerrainOut) -> GBufferOut {
     if has(MATERIAL_HAS_OCCLUSION) {
         occlusion = channel(textureSample(occlusion_texture, terrain_sampler, in.tile_uv), material.occlusion_channel);
     }
-    var out: GBufferOut;
-    out.base_color = vec4<f32>(clamp(base, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
-    out.normal = vec4<f32>(oct_encode(n), 0.0, 0.0);
-    out.material = vec4<f32>(0.0, clamp(roughness, 0.04, 1.0), occlusion, 0.0);
-    out.emissive = vec4<f32>(0.0, 0.0, 0.0, 1.0);
-    return out;
+    return TerrainSurface(clamp(base, vec3<f32>(0.0), vec3<f32>(1.0)), n, clamp(roughness, 0.04, 1.0), occlusion);
 }

@@ -68,7 +68,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     let intro = format!(
         "The wall box (a {}x{} m white floor, a red wall {} m high and {} m wide, the sun {} degrees \
          up on the wall, {} lux at exposure 1, no ambient) at {}x{} from `{}`: the bounce irradiance \
-         the gather and resolve leave at every {stride}th pixel of every {stride}th row (the frame's \
+         the gather and resolve leave at one pixel of each {stride}x{stride} block (the frame's \
          surfaces read back), against `reference::rsm`'s f64 brute force from every one of the {texels} \
          drawn texels of the same {}-texel map over {} m, read back ({brute_ms:.0} ms per measurement on \
          the CPU's cores). The error is the summed absolute difference over the summed \

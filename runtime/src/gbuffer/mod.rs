@@ -242,8 +242,25 @@ pub fn generated_pipeline(
     device: &wgpu::Device,
     program: &Program,
     layouts: &[&wgpu::BindGroupLayout],
+    entries: (&str, &str),
+    topology: wgpu::PrimitiveTopology,
+) -> wgpu::RenderPipeline {
+    let targets: Vec<Option<wgpu::ColorTargetState>> = COLOR_FORMATS
+        .iter()
+        .map(|&(_, format)| Some(format.into()))
+        .collect();
+    generated_pipeline_into(device, program, layouts, entries, topology, &targets)
+}
+
+/// [`generated_pipeline`] into `targets` (and a depth target of [`DEPTH_FORMAT`]) instead of the
+/// G-buffer's.
+pub fn generated_pipeline_into(
+    device: &wgpu::Device,
+    program: &Program,
+    layouts: &[&wgpu::BindGroupLayout],
     (vertex, fragment): (&str, &str),
     topology: wgpu::PrimitiveTopology,
+    targets: &[Option<wgpu::ColorTargetState>],
 ) -> wgpu::RenderPipeline {
     let module = program.module(device);
     let layouts: Vec<Option<&wgpu::BindGroupLayout>> = layouts.iter().copied().map(Some).collect();
@@ -252,10 +269,6 @@ pub fn generated_pipeline(
         bind_group_layouts: &layouts,
         immediate_size: 0,
     });
-    let targets: Vec<Option<wgpu::ColorTargetState>> = COLOR_FORMATS
-        .iter()
-        .map(|&(_, format)| Some(format.into()))
-        .collect();
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(program.label),
         layout: Some(&layout),
@@ -275,7 +288,7 @@ pub fn generated_pipeline(
             module: &module,
             entry_point: Some(fragment),
             compilation_options: Default::default(),
-            targets: &targets,
+            targets,
         }),
         multiview_mask: None,
         cache: None,

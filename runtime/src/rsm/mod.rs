@@ -1,10 +1,10 @@
 //! Reflective shadow maps (Dachsbacher and Stamminger 2005): one bounce of the sun's light off the
-//! scene's meshes onto everything the deferred lighting shades.
+//! scene's meshes and terrain onto everything the deferred lighting shades.
 //!
 //! Each frame, after the shadow maps and the G-buffer:
-//! - `rsm.map`: the meshes seen from the sun, orthographic over `extent_m` around the camera (snapped to
-//!   whole texels of a world-fixed grid, like the cascades): per texel the radiosity of the surface
-//!   nearest the sun (its illuminance across the beam times its diffuse albedo), its normal and its
+//! - `rsm.map`: the meshes and the terrain seen from the sun, orthographic over `extent_m` around the
+//!   camera (snapped to whole texels of a world-fixed grid, like the cascades): per texel the
+//!   radiosity of the surface nearest the sun (its illuminance across the beam times its diffuse albedo), its normal and its
 //!   depth (`shaders/rsm/map.wgsl`). A texel's flux is that radiosity times its area across the beam,
 //!   the same for every texel of an orthographic view (the original's RSM left that area out, then
 //!   hid the error under a 0.4 gain and a clamp to 1; nothing is scaled or clamped here). Drawn again
@@ -20,8 +20,8 @@
 //! The bounce is measured against `reference::rsm`'s brute force, which gathers every texel of the same
 //! map read back ([`Rsm::read_map`]). Made only when the sun casts shadows onto meshes and
 //! [`RsmSettings::enabled`]; without, nothing of it exists and the lighting is built without its
-//! read. What the bounce leaves out: the terrain and grass neither reflect into the map (they receive),
-//! point and spot lights have no map, and, as in the paper, the bounce is not shadowed.
+//! read. What the bounce leaves out: grass does not reflect into the map (it receives), point and spot
+//! lights have no map, and, as in the paper, the bounce is not shadowed.
 
 use glam::{DVec3, Vec3};
 
@@ -144,6 +144,34 @@ fn uniform(
 const RADIOSITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 const NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
 const DEPTH_FORMAT: wgpu::TextureFormat = gbuffer::DEPTH_FORMAT;
+
+/// The map's colour targets (radiosity, normal; `RsmOut` of `shaders/rsm/uniform.wgsl`), for every
+/// pipeline drawing into it; its depth is [`gbuffer::DEPTH_FORMAT`].
+pub const MAP_TARGETS: [Option<wgpu::ColorTargetState>; 2] = [
+    Some(wgpu::ColorTargetState {
+        format: RADIOSITY_FORMAT,
+        blend: None,
+        write_mask: wgpu::ColorWrites::ALL,
+    }),
+    Some(wgpu::ColorTargetState {
+        format: NORMAL_FORMAT,
+        blend: None,
+        write_mask: wgpu::ColorWrites::ALL,
+    }),
+];
+
+/// Something beyond the pack's meshes that reflects the sun into the map (the terrain).
+pub trait RsmCaster {
+    /// Draws into the map's pass (begun, nothing bound): `frame_group` is the frame's group 0,
+    /// `view_group` the map's view (group 3 after material and the caster's own).
+    fn draw_rsm(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        scene: &GpuScene,
+        frame_group: &wgpu::BindGroup,
+        view_group: &wgpu::BindGroup,
+    );
+}
 
 /// The map: radiosity, normal and depth per texel.
 struct Map {
@@ -308,6 +336,7 @@ impl Bindings {
 pub struct Rsm {
     settings: RsmSettings,
     bindings: Bindings,
+    view_layout: wgpu::BindGroupLayout,
     view_group: wgpu::BindGroup,
     map_pipeline: wgpu::RenderPipeline,
     gather: wgpu::ComputePipeline,
@@ -360,7 +389,7 @@ impl Rsm {
             &Program::rsm_map(),
             &[frame_layout, &scene.material_layout, &view_layout],
             ("vs_rsm", "fs_rsm"),
-            &[Some(RADIOSITY_FORMAT.into()), Some(NORMAL_FORMAT.into())],
+            &MAP_TARGETS,
         );
         let bindings = Bindings {
             uniform,
@@ -378,6 +407,7 @@ impl Rsm {
         Some(Rsm {
             settings,
             bindings,
+            view_layout,
             view_group,
             map_pipeline,
             gather,
@@ -394,6 +424,11 @@ impl Rsm {
 
     pub fn settings(&self) -> &RsmSettings {
         &self.settings
+    }
+
+    /// The layout of the map's view group, for other casters' pipelines ([`RsmCaster`]).
+    pub fn view_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.view_layout
     }
 
     /// The layout of the group the deferred lighting reads ([`Rsm::lighting_group`]).
@@ -462,11 +497,13 @@ impl Rsm {
         self.frame = Some((view, data));
     }
 
-    /// Draws the map (when [`Rsm::prepare`] found it changed); `frame_group` is the frame's group 0.
+    /// Draws the map (when [`Rsm::prepare`] found it changed): the meshes, then `casters`;
+    /// `frame_group` is the frame's group 0.
     pub fn record_map(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         scene: &GpuScene,
+        casters: &[&dyn RsmCaster],
         frame_group: &wgpu::BindGroup,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -493,6 +530,9 @@ impl Rsm {
         pass.set_bind_group(0, frame_group, &[]);
         pass.set_bind_group(2, &self.view_group, &[]);
         gbuffer::draw_meshes(&mut pass, scene, &self.draws);
+        for caster in casters {
+            caster.draw_rsm(&mut pass, scene, frame_group, &self.view_group);
+        }
     }
 
     /// Records the gather and the resolve (after the G-buffer, before the deferred lighting).

@@ -154,12 +154,17 @@ pub struct Terrain {
     map_in_group: wgpu::BindGroup,
     draw_pipeline: wgpu::RenderPipeline,
     draw_group: wgpu::BindGroup,
+    draw_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
     caster_layout: wgpu::BindGroupLayout,
     /// Heights (`R16Uint`) and normals (`Rg8Snorm`, mipmapped), for the casters' groups and grass.
     pub(crate) heights_view: wgpu::TextureView,
     pub(crate) normals_view: wgpu::TextureView,
     patches_all: wgpu::Buffer,
     caster: Option<Caster>,
+    /// The draw into the reflective shadow map, when there is one: its pipeline and the draw group
+    /// over every selected patch.
+    rsm: Option<(wgpu::RenderPipeline, wgpu::BindGroup)>,
     /// Bytes of textures and buffers the terrain holds.
     pub gpu_bytes: u64,
 }
@@ -431,11 +436,14 @@ impl Terrain {
             map_in_group,
             draw_pipeline,
             draw_group,
+            draw_layout,
+            sampler,
             caster_layout,
             heights_view,
             normals_view,
             patches_all,
             caster: None,
+            rsm: None,
             gpu_bytes,
         })
     }
@@ -445,6 +453,42 @@ impl Terrain {
     }
 
     /// Lets the terrain cast into the sun's shadow maps, one group per layer view uniform.
+    /// Draws the terrain into the reflective shadow map too (`rsm_view_layout`: the map's view group,
+    /// after the frame, material and draw groups).
+    pub fn attach_rsm(
+        &mut self,
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        material_layout: &wgpu::BindGroupLayout,
+        rsm_view_layout: &wgpu::BindGroupLayout,
+    ) {
+        let group = shaders::TERRAIN_DRAW.bind_group(
+            device,
+            &self.draw_layout,
+            &[
+                self.uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&self.heights_view),
+                wgpu::BindingResource::TextureView(&self.normals_view),
+                self.patches_all.as_entire_binding(),
+                wgpu::BindingResource::Sampler(&self.sampler),
+            ],
+        );
+        let pipeline = crate::gbuffer::generated_pipeline_into(
+            device,
+            &Program::terrain_rsm(),
+            &[
+                frame_layout,
+                material_layout,
+                &self.draw_layout,
+                rsm_view_layout,
+            ],
+            ("vs_terrain_rsm", "fs_terrain_rsm"),
+            wgpu::PrimitiveTopology::TriangleList,
+            &crate::rsm::MAP_TARGETS,
+        );
+        self.rsm = Some((pipeline, group));
+    }
+
     pub fn attach_sun_shadows(
         &mut self,
         device: &wgpu::Device,
@@ -627,6 +671,28 @@ impl GBufferDraw for Terrain {
         pass.set_bind_group(2, &self.draw_group, &[]);
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
         pass.draw_indexed_indirect(&self.draws, DRAW_VISIBLE_OFFSET);
+    }
+}
+
+impl crate::rsm::RsmCaster for Terrain {
+    /// Every selected patch, in or out of the camera's frustum.
+    fn draw_rsm(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        scene: &GpuScene,
+        frame_group: &wgpu::BindGroup,
+        view_group: &wgpu::BindGroup,
+    ) {
+        let Some((pipeline, group)) = &self.rsm else {
+            return;
+        };
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, frame_group, &[]);
+        pass.set_bind_group(1, &scene.materials[self.material as usize], &[]);
+        pass.set_bind_group(2, group, &[]);
+        pass.set_bind_group(3, view_group, &[]);
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
+        pass.draw_indexed_indirect(&self.draws, DRAW_ALL_OFFSET);
     }
 }
 

@@ -1,6 +1,7 @@
 //! GPU tests of the renderer, on whatever adapter there is (Mesa's lavapipe in CI, where a missing
 //! adapter fails them). Every test renders small frames (256x144 or less) headless.
 
+mod bounce;
 mod clouds;
 mod common;
 mod energy;
