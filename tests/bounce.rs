@@ -130,7 +130,8 @@ fn the_bounce_stays_finite_at_grazing_sun_no_samples_and_texels_of_no_area() {
             },
         ),
         (
-            "texels of no area",
+            // The extent is held at a millimetre: texels of 4e-12 m^2, their flux a denormal's worth.
+            "texels of (almost) no area",
             40.0,
             RsmSettings {
                 extent_m: 0.0,
@@ -139,7 +140,7 @@ fn the_bounce_stays_finite_at_grazing_sun_no_samples_and_texels_of_no_area() {
             },
         ),
         (
-            "a coarse map, every sample, an eighth of the resolution",
+            "a 16-texel map, every sample, an eighth of the resolution",
             40.0,
             RsmSettings {
                 resolution: 1,

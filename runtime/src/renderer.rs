@@ -74,6 +74,7 @@ pub struct StartupTimes {
 pub struct Renderer {
     settings: RenderSettings,
     pub scene: GpuScene,
+    frame_layout: wgpu::BindGroupLayout,
     frame_uniform: wgpu::Buffer,
     objects: wgpu::Buffer,
     /// Only when the scene has point or spot lights.
@@ -104,6 +105,56 @@ pub struct Renderer {
     timer: Option<GpuTimer>,
     size: (u32, u32),
     pub startup: StartupTimes,
+}
+
+/// What the bounce light and the lighting are made from.
+struct LightingInputs<'a> {
+    device: &'a wgpu::Device,
+    scene: &'a GpuScene,
+    frame_layout: &'a wgpu::BindGroupLayout,
+    frame_uniform: &'a wgpu::Buffer,
+    gbuffer: &'a crate::gbuffer::Targets,
+    size: (u32, u32),
+}
+
+impl LightingInputs<'_> {
+    /// The bounce light (where `rsm` keeps it and the sun casts onto meshes; the terrain then reflects
+    /// into it too) and the lighting reading it and `shadows`.
+    fn build(
+        &self,
+        rsm: &crate::rsm::RsmSettings,
+        shadows: Option<&Shadows>,
+        terrain: Option<&mut Terrain>,
+    ) -> (Option<Rsm>, Lighting) {
+        let rsm = Rsm::new(
+            self.device,
+            self.scene,
+            rsm,
+            shadows.is_some_and(Shadows::sun_casts),
+            self.frame_layout,
+            self.frame_uniform,
+            self.gbuffer,
+            self.size,
+        );
+        if let (Some(terrain), Some(rsm)) = (terrain, &rsm) {
+            terrain.attach_rsm(
+                self.device,
+                self.frame_layout,
+                &self.scene.material_layout,
+                rsm.view_layout(),
+            );
+        }
+        let lighting = Lighting::new(
+            self.device,
+            self.frame_layout,
+            self.scene,
+            self.gbuffer,
+            self.size,
+            shadows.map(|s| &s.layout),
+            rsm.as_ref().map(Rsm::lighting_layout),
+        );
+        (rsm, lighting)
+    }
 }
 
 fn storage(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
@@ -201,33 +252,15 @@ impl Renderer {
             _ => None,
         };
         let gbuffer = GBuffer::new(device, &frame_layout, &scene, size);
-        let rsm = Rsm::new(
+        let (rsm, lighting) = LightingInputs {
             device,
-            &scene,
-            &settings.rsm,
-            shadows.as_ref().is_some_and(Shadows::sun_casts),
-            &frame_layout,
-            &frame_uniform,
-            &gbuffer.targets,
+            scene: &scene,
+            frame_layout: &frame_layout,
+            frame_uniform: &frame_uniform,
+            gbuffer: &gbuffer.targets,
             size,
-        );
-        if let (Some(terrain), Some(rsm)) = (&mut terrain, &rsm) {
-            terrain.attach_rsm(
-                device,
-                &frame_layout,
-                &scene.material_layout,
-                rsm.view_layout(),
-            );
         }
-        let lighting = Lighting::new(
-            device,
-            &frame_layout,
-            &scene,
-            &gbuffer.targets,
-            size,
-            shadows.as_ref().map(|s| &s.layout),
-            rsm.as_ref().map(Rsm::lighting_layout),
-        );
+        .build(&settings.rsm, shadows.as_ref(), terrain.as_mut());
         let tonemap = Tonemap::new(gpu, output_format, &lighting.hdr_view, settings.tonemapper);
         let scene_sun = pack
             .manifest()
@@ -290,6 +323,7 @@ impl Renderer {
         Ok(Renderer {
             settings,
             scene,
+            frame_layout,
             frame_uniform,
             objects,
             local_lights,
@@ -370,6 +404,32 @@ impl Renderer {
         out.extend(self.terrain.iter().map(|t| t as &dyn GBufferDraw));
         out.extend(self.grass.iter().map(|g| g as &dyn GBufferDraw));
         out
+    }
+
+    /// Turns the sun's bounce light on or off (the viewer's F7): off frees its map and targets and
+    /// builds the lighting without its read; on makes them again where the scene has a sun casting
+    /// onto meshes.
+    pub fn set_bounce(&mut self, gpu: &Gpu, enabled: bool) {
+        if self.settings.rsm.enabled == enabled {
+            return;
+        }
+        self.settings.rsm.enabled = enabled;
+        // The old map and lighting go first: never both at once.
+        self.rsm = None;
+        (self.rsm, self.lighting) = LightingInputs {
+            device: &gpu.device,
+            scene: &self.scene,
+            frame_layout: &self.frame_layout,
+            frame_uniform: &self.frame_uniform,
+            gbuffer: &self.gbuffer.targets,
+            size: self.size,
+        }
+        .build(
+            &self.settings.rsm,
+            self.shadows.as_ref(),
+            self.terrain.as_mut(),
+        );
+        self.tonemap.resize(&gpu.device, &self.lighting.hdr_view);
     }
 
     /// Switches the shadow debug view (the viewer's F6).

@@ -16,6 +16,8 @@
 //! | [ / ]                        | lower / raise the sun by 2 degrees                     |
 //! | , / .                        | turn the sun by 10 degrees (azimuth)                   |
 //! | F1 or H                      | show / hide the overlay                                |
+//! | F6                           | shadow debug views, in turn                            |
+//! | F7                           | the sun's bounce light (reflective shadow map) off / on |
 //! | F12 or P                     | write `screenshot-<unix time>.png` (without overlay)   |
 //! | Esc                          | close                                                  |
 //!
@@ -335,6 +337,16 @@ impl Viewer {
                 let debug = self.renderer.settings().shadows.debug.next();
                 self.renderer.set_shadow_debug(debug);
                 println!("shadow debug view: {debug:?}");
+            }
+            KeyCode::F7 => {
+                let enabled = !self.renderer.settings().rsm.enabled;
+                self.renderer.set_bounce(&self.gpu, enabled);
+                let state = match (enabled, self.renderer.rsm.is_some()) {
+                    (false, _) => "off",
+                    (true, true) => "on",
+                    (true, false) => "on, but this scene has no sun casting onto meshes",
+                };
+                println!("bounce light: {state}");
             }
             KeyCode::F12 | KeyCode::KeyP => match self.screenshot() {
                 Ok(path) => println!("wrote {}", path.display()),
@@ -674,7 +686,7 @@ impl Controls {
 // The egui overlay.
 
 /// The key help shown in the overlay (the table in the module documentation).
-const KEY_HELP: [&str; 10] = [
+const KEY_HELP: [&str; 12] = [
     "W A S D: fly",
     "E / Space, Q / Ctrl: up, down",
     "Shift: x5 speed",
@@ -683,6 +695,8 @@ const KEY_HELP: [&str; 10] = [
     "[ / ]: sun lower, higher",
     ", / .: sun azimuth",
     "F1 / H: overlay",
+    "F6: shadow debug views",
+    "F7: bounce light off / on",
     "F12 / P: screenshot",
     "Esc: close",
 ];

@@ -237,3 +237,57 @@ fn only_a_casting_sun_over_meshes_gets_a_bounce() {
         assert!(!r.features().contains(&"rsm"), "{name}: {:?}", r.features());
     }
 }
+
+/// The viewer's F7: turning the bounce off frees it and changes the frame; on again renders as before.
+#[test]
+fn the_bounce_turns_off_and_on_again() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let items = [
+        Item::new(
+            Shape::Sphere,
+            Mat4::from_translation(Vec3::Y),
+            material(0.8, 0.0, 0.5),
+        ),
+        Item::new(
+            Shape::Plane,
+            Mat4::from_scale(Vec3::new(4.0, 1.0, 4.0)),
+            material(0.8, 0.0, 0.5),
+        ),
+    ];
+    let pack = common::build_pack(
+        dir.path(),
+        &items,
+        &[common::shadowing_sun(Vec3::new(0.3, -0.6, -0.4))],
+    );
+    let mut renderer = Renderer::new(
+        gpu,
+        &pack,
+        common::unit_exposure(0.0),
+        headless::OUTPUT_FORMAT,
+        (64, 64),
+    )
+    .unwrap();
+    let camera = runtime::Camera::parse("0,1.5,4,0,-15").unwrap();
+    let before = headless::render(gpu, &mut renderer, &camera, 1).hdr;
+    renderer.set_bounce(gpu, false);
+    assert!(renderer.rsm.is_none() && !renderer.features().contains(&"rsm"));
+    let off = headless::render(gpu, &mut renderer, &camera, 1).hdr;
+    renderer.set_bounce(gpu, true);
+    assert!(renderer.rsm.is_some());
+    let again = headless::render(gpu, &mut renderer, &camera, 1).hdr;
+    assert_eq!(again, before, "on again renders as before");
+    let brighter = before
+        .iter()
+        .zip(&off)
+        .filter(|(a, b)| a[0] > b[0] * 1.001)
+        .count();
+    assert!(
+        brighter > 100,
+        "the bounce brightens only {brighter} pixels"
+    );
+    assert!(
+        before.iter().zip(&off).all(|(a, b)| a[0] >= b[0]),
+        "the bounce darkened a pixel"
+    );
+}
