@@ -434,6 +434,18 @@ pub const RSM_GATHER: GroupLayout = GroupLayout {
         binding("rsm_gathered_out", Resource::StorageTexture),
     ],
 };
+/// One direction of the reflective shadow map's blur at the gathered resolution.
+pub const RSM_BLUR: GroupLayout = GroupLayout {
+    label: "rsm.blur",
+    bindings: &[
+        binding("rsm", Resource::Uniform("Rsm")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("gbuffer_depth", Resource::DepthTexture),
+        binding("gbuffer_normal", Resource::Texture),
+        binding("rsm_blur_in", Resource::Texture),
+        binding("rsm_blur_out", Resource::StorageTexture),
+    ],
+};
 /// The reflective shadow map's resolve: the gathered target filtered and upsampled over the frame.
 pub const RSM_RESOLVE: GroupLayout = GroupLayout {
     label: "rsm.resolve",
@@ -708,6 +720,7 @@ const RSM_UNIFORM: (&str, &str) = shader_file!("rsm/uniform.wgsl");
 const RSM_MAP: (&str, &str) = shader_file!("rsm/map.wgsl");
 const RSM_GATHER_WGSL: (&str, &str) = shader_file!("rsm/gather.wgsl");
 const RSM_RESOLVE_WGSL: (&str, &str) = shader_file!("rsm/resolve.wgsl");
+const RSM_BLUR_WGSL: (&str, &str) = shader_file!("rsm/blur.wgsl");
 const INDIRECT: (&str, &str) = shader_file!("lighting/indirect.wgsl");
 const NO_INDIRECT: (&str, &str) = shader_file!("lighting/no_indirect.wgsl");
 const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
@@ -1062,6 +1075,15 @@ impl Program {
         }
     }
 
+    /// The reflective shadow map's blur (`cs_blur_across`, `cs_blur_down`).
+    pub fn rsm_blur() -> Self {
+        Program {
+            label: "rsm.blur",
+            files: vec![SH_WGSL, FRAME_WGSL, OCTAHEDRAL, RSM_UNIFORM, RSM_BLUR_WGSL],
+            groups: vec![RSM_BLUR],
+        }
+    }
+
     /// The reflective shadow map's resolve (`cs_resolve`).
     pub fn rsm_resolve() -> Self {
         Program {
@@ -1270,6 +1292,7 @@ impl Program {
             Self::rsm_map(),
             Self::terrain_rsm(),
             Self::rsm_gather(),
+            Self::rsm_blur(),
             Self::rsm_resolve(),
             Self::forward(false, false),
             Self::forward(true, false),

@@ -22,7 +22,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     } else {
         &[8, 16, 32, 64, 128, 256]
     };
-    let divisors: &[u32] = if quick { &[1, 4] } else { &[1, 3, 4] };
+    let divisors: &[u32] = if quick { &[1, 4] } else { &[1, 2, 4] };
     let mut cases: Vec<RsmSettings> = samples
         .iter()
         .map(|&samples| RsmSettings {
@@ -34,6 +34,10 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         resolution_divisor,
         ..defaults
     }));
+    cases.push(RsmSettings {
+        blur: false,
+        ..defaults
+    });
     let mut rows = Vec::new();
     let mut texels = 0;
     let mut brute_ms = 0.0;
@@ -43,7 +47,12 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         brute_ms = m.brute_ms;
         let setting = match rsm == defaults {
             true => "default".to_string(),
-            false => format!("{} samples, 1/{}", rsm.samples, rsm.resolution_divisor),
+            false => format!(
+                "{} samples, 1/{}{}",
+                rsm.samples,
+                rsm.resolution_divisor,
+                if rsm.blur { "" } else { ", no blur" }
+            ),
         };
         eprintln!("rsm {setting}: relative L1 {:.4}", m.rel_l1);
         rows.push(Row {
@@ -58,6 +67,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             details: serde_json::json!({
                 "samples": rsm.samples,
                 "resolution_divisor": rsm.resolution_divisor,
+                "blur": rsm.blur,
                 "map_resolution": rsm.resolution,
                 "receivers": m.receivers.len(),
                 "texels": m.texels,
@@ -73,8 +83,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
          drawn texels of the same {}-texel map over {} m, read back ({brute_ms:.0} ms per measurement on \
          the CPU's cores). The error is the summed absolute difference over the summed \
          brute force (relative L1). The GPU reads `samples` texels per gathered pixel where the brute \
-         force reads all {texels}; `wall ms` is the gather and resolve passes alone, submitted and \
-         waited for. `1/N`: gathered at 1/N of the resolution along each axis.",
+         force reads all {texels}; `wall ms` is the gather, blur and resolve passes alone, \
+         submitted and waited for. `1/N`: gathered at 1/N of the resolution along each axis.",
         2.0 * scene.floor_half_size,
         2.0 * scene.floor_half_size,
         scene.wall_height,

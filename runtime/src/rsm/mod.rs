@@ -13,6 +13,8 @@
 //!   resolution, the irradiance at each pixel's surface from `samples` texels of the paper's pattern
 //!   within `radius_m` of the surface's projection (density falling and weight growing outward, the
 //!   estimate unbiased within the radius), the pattern turned per pixel.
+//!   Then (`blur`) a geometry-aware blur at that resolution, nine pixels across then down
+//!   (`shaders/rsm/blur.wgsl`), which averages the neighbours' differently turned patterns.
 //! - `rsm.resolve` (compute, `shaders/rsm/resolve.wgsl`): a geometry-aware filter and upsample to the
 //!   full resolution (tent over two gathered pixels, weighted by plane distance and normals), which the
 //!   deferred lighting reflects by each surface's diffuse lobe (`shaders/lighting/indirect.wgsl`).
@@ -49,10 +51,15 @@ pub struct RsmSettings {
     pub radius_m: f32,
     /// Full-resolution pixels per gathered pixel along each axis (1 to 8).
     pub resolution_divisor: u32,
+    /// Blur the gathered bounce at its resolution (geometry-aware, nine pixels across then down)
+    /// before the upsample.
+    pub blur: bool,
 }
 
 impl Default for RsmSettings {
-    /// A 512-texel map over 40 m (8 cm texels), 64 samples within 8 m, gathered at half resolution.
+    /// A 512-texel map over 40 m (8 cm texels), 64 samples within 8 m, gathered at a third of the
+    /// resolution along each axis and blurred (the report's `rsm` section: 4.0% relative L1, against
+    /// 3.3% at a half for more than twice the gathered pixels, 4.7% at a quarter).
     fn default() -> Self {
         RsmSettings {
             enabled: true,
@@ -60,7 +67,8 @@ impl Default for RsmSettings {
             extent_m: 40.0,
             samples: 64,
             radius_m: 8.0,
-            resolution_divisor: 2,
+            resolution_divisor: 3,
+            blur: true,
         }
     }
 }
@@ -206,11 +214,13 @@ impl Map {
     }
 }
 
-/// The frame-sized targets: the gathered irradiance (reduced) and the resolved one (full).
+/// The frame-sized targets: the gathered irradiance and the blur's half-way result (reduced), the
+/// resolved irradiance (full).
 struct Targets {
     low: (u32, u32),
     full: (u32, u32),
     gathered: wgpu::TextureView,
+    blurred: wgpu::TextureView,
     indirect: wgpu::TextureView,
 }
 
@@ -234,6 +244,7 @@ impl Targets {
             low,
             full,
             gathered: storage_target(device, "rsm.gathered", low),
+            blurred: storage_target(device, "rsm.blurred", low),
             indirect: storage_target(device, "rsm.indirect", full),
         }
     }
@@ -248,6 +259,8 @@ impl Targets {
 /// The compute passes' groups (rebuilt with the targets).
 struct Groups {
     gather: wgpu::BindGroup,
+    /// Across (gathered to blurred), then down (blurred to gathered).
+    blur: [wgpu::BindGroup; 2],
     resolve: wgpu::BindGroup,
     /// What the deferred lighting reads.
     lighting: wgpu::BindGroup,
@@ -278,6 +291,7 @@ pub struct MapTexel {
 struct Bindings {
     uniform: wgpu::Buffer,
     gather: wgpu::BindGroupLayout,
+    blur: wgpu::BindGroupLayout,
     resolve: wgpu::BindGroupLayout,
     lighting: wgpu::BindGroupLayout,
 }
@@ -308,6 +322,24 @@ impl Bindings {
                 view(&targets.gathered),
             ],
         );
+        let blur = |from: &wgpu::TextureView, to: &wgpu::TextureView| {
+            shaders::RSM_BLUR.bind_group(
+                device,
+                &self.blur,
+                &[
+                    self.uniform.as_entire_binding(),
+                    frame_uniform.as_entire_binding(),
+                    view(&gbuffer.depth),
+                    view(gbuffer_normal),
+                    wgpu::BindingResource::TextureView(from),
+                    wgpu::BindingResource::TextureView(to),
+                ],
+            )
+        };
+        let blur = [
+            blur(&targets.gathered, &targets.blurred),
+            blur(&targets.blurred, &targets.gathered),
+        ];
         let resolve = shaders::RSM_RESOLVE.bind_group(
             device,
             &self.resolve,
@@ -327,6 +359,7 @@ impl Bindings {
         );
         Groups {
             gather,
+            blur,
             resolve,
             lighting,
         }
@@ -340,6 +373,8 @@ pub struct Rsm {
     view_group: wgpu::BindGroup,
     map_pipeline: wgpu::RenderPipeline,
     gather: wgpu::ComputePipeline,
+    /// Across, then down.
+    blur: [wgpu::ComputePipeline; 2],
     resolve: wgpu::ComputePipeline,
     map: Map,
     targets: Targets,
@@ -394,11 +429,14 @@ impl Rsm {
         let bindings = Bindings {
             uniform,
             gather: shaders::RSM_GATHER.create(device, wgpu::ShaderStages::COMPUTE),
+            blur: shaders::RSM_BLUR.create(device, wgpu::ShaderStages::COMPUTE),
             resolve: shaders::RSM_RESOLVE.create(device, wgpu::ShaderStages::COMPUTE),
             lighting: shaders::LIGHTING_INDIRECT.create(device, wgpu::ShaderStages::FRAGMENT),
         };
         let gather =
             Program::rsm_gather().compute_pipeline(device, &[&bindings.gather], "cs_gather");
+        let blur = ["cs_blur_across", "cs_blur_down"]
+            .map(|entry| Program::rsm_blur().compute_pipeline(device, &[&bindings.blur], entry));
         let resolve =
             Program::rsm_resolve().compute_pipeline(device, &[&bindings.resolve], "cs_resolve");
         let map = Map::new(device, settings.resolution);
@@ -411,6 +449,7 @@ impl Rsm {
             view_group,
             map_pipeline,
             gather,
+            blur,
             resolve,
             map,
             targets,
@@ -535,7 +574,8 @@ impl Rsm {
         }
     }
 
-    /// Records the gather and the resolve (after the G-buffer, before the deferred lighting).
+    /// Records the gather, the blur and the resolve (after the G-buffer, before the deferred
+    /// lighting).
     pub fn record_gather(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -549,6 +589,13 @@ impl Rsm {
         pass.set_pipeline(&self.gather);
         pass.set_bind_group(0, &self.groups.gather, &[]);
         pass.dispatch_workgroups(low.0.div_ceil(8), low.1.div_ceil(8), 1);
+        if self.settings.blur {
+            for (pipeline, group) in self.blur.iter().zip(&self.groups.blur) {
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, group, &[]);
+                pass.dispatch_workgroups(low.0.div_ceil(8), low.1.div_ceil(8), 1);
+            }
+        }
         pass.set_pipeline(&self.resolve);
         pass.set_bind_group(0, &self.groups.resolve, &[]);
         pass.dispatch_workgroups(full.0.div_ceil(8), full.1.div_ceil(8), 1);
