@@ -121,7 +121,7 @@ fn pack(scratch: &Path, height: f64) -> Result<Pack<runtime::Mmap>> {
 }
 
 /// Settings of the experiment: `settings` with the light's angular radius, diffuse light alone at
-/// exposure 1 and no ambient, so a pixel reads its visible fraction times the lit value.
+/// exposure 1, no ambient and no bounce, so a pixel reads its visible fraction times the lit value.
 pub fn experiment_settings(
     mut settings: RenderSettings,
     angular_radius_deg: f32,
@@ -130,6 +130,7 @@ pub fn experiment_settings(
     settings.lobes = Lobes::DiffuseOnly;
     settings.exposure_ev100 = RenderSettings::ev100_for_exposure(1.0);
     settings.ambient = [0.0; 3];
+    settings.rsm.enabled = false;
     settings
 }
 
