@@ -249,10 +249,10 @@ impl Targets {
         }
     }
 
+    /// Two reduced targets and one full one, 8 bytes a pixel.
     fn bytes(&self) -> u64 {
-        (u64::from(self.low.0) * u64::from(self.low.1)
-            + u64::from(self.full.0) * u64::from(self.full.1))
-            * 8
+        let pixels = |(w, h): (u32, u32)| u64::from(w) * u64::from(h);
+        (2 * pixels(self.low) + pixels(self.full)) * 8
     }
 }
 

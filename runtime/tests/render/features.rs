@@ -290,4 +290,12 @@ fn the_bounce_turns_off_and_on_again() {
         before.iter().zip(&off).all(|(a, b)| a[0] >= b[0]),
         "the bounce darkened a pixel"
     );
+    // A new size brings new targets over the new G-buffer.
+    renderer.resize(gpu, (48, 30));
+    let frame = headless::render(gpu, &mut renderer, &camera, 1);
+    assert_eq!(frame.first_non_finite(), None);
+    assert_eq!(
+        renderer.rsm.as_ref().unwrap().read_indirect(gpu).len(),
+        48 * 30
+    );
 }
