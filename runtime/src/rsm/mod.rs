@@ -120,18 +120,24 @@ fn map_view(camera: &Camera, to_sun: Vec3, settings: &RsmSettings) -> SunView {
     )
 }
 
+/// The uniform's pattern array: `settings`' samples, the rest zero.
+fn pattern_array(settings: &RsmSettings) -> [[f32; 4]; MAX_RSM_SAMPLES] {
+    let mut samples = [[0.0; 4]; MAX_RSM_SAMPLES];
+    for (slot, sample) in samples.iter_mut().zip(pattern(settings.samples)) {
+        *slot = sample;
+    }
+    samples
+}
+
 /// The frame's uniform: `view` of the map under a sun of pre-exposed `illuminance`, gathered at
-/// `low` pixels for a frame of `full`.
+/// `low` pixels for a frame of `full`, with the pattern `samples` ([`pattern_array`]).
 fn uniform(
     settings: &RsmSettings,
     view: &SunView,
     illuminance: Vec3,
     (low, full): ((u32, u32), (u32, u32)),
+    samples: &[[f32; 4]; MAX_RSM_SAMPLES],
 ) -> frame_data::Rsm {
-    let mut samples = [[0.0; 4]; MAX_RSM_SAMPLES];
-    for (slot, sample) in samples.iter_mut().zip(pattern(settings.samples)) {
-        *slot = sample;
-    }
     let texel = view.texel as f32;
     frame_data::Rsm {
         clip_from_world: view.clip_from_world.to_cols_array_2d(),
@@ -145,7 +151,7 @@ fn uniform(
             0,
         ],
         sizes: [low.0, low.1, full.0, full.1],
-        samples,
+        samples: *samples,
     }
 }
 
@@ -368,6 +374,8 @@ impl Bindings {
 
 pub struct Rsm {
     settings: RsmSettings,
+    /// The gather pattern as the uniform holds it (made once: it depends on the settings alone).
+    samples: [[f32; 4]; MAX_RSM_SAMPLES],
     bindings: Bindings,
     view_layout: wgpu::BindGroupLayout,
     view_group: wgpu::BindGroup,
@@ -404,10 +412,13 @@ impl Rsm {
         size: (u32, u32),
     ) -> Option<Self> {
         let settings = settings.clamped();
+        if !settings.enabled || !sun_casts {
+            return None;
+        }
         let casters: Vec<Caster> = casting_draws(scene)
             .map(|d| Caster::new(d, scene))
             .collect();
-        if !settings.enabled || !sun_casts || casters.is_empty() {
+        if casters.is_empty() {
             return None;
         }
         let uniform = crate::terrain::buffer(
@@ -444,6 +455,7 @@ impl Rsm {
         let groups = bindings.groups(device, &map, &targets, frame_uniform, gbuffer);
         Some(Rsm {
             settings,
+            samples: pattern_array(&settings),
             bindings,
             view_layout,
             view_group,
@@ -515,6 +527,7 @@ impl Rsm {
             &view,
             illuminance,
             (self.targets.low, self.targets.full),
+            &self.samples,
         );
         queue.write_buffer(&self.bindings.uniform, 0, bytemuck::bytes_of(&data));
         let contents = (*camera, to_sun, illuminance);
@@ -693,7 +706,14 @@ mod tests {
             }
             .clamped();
             let view = map_view(&camera, sun, &settings);
-            let data = uniform(&settings, &view, Vec3::splat(2.5), ((4, 4), (8, 8)));
+            let pattern = pattern_array(&settings);
+            let data = uniform(
+                &settings,
+                &view,
+                Vec3::splat(2.5),
+                ((4, 4), (8, 8)),
+                &pattern,
+            );
             let floats = bytemuck::cast_slice::<_, f32>(std::slice::from_ref(&data));
             assert!(
                 floats.iter().all(|v| v.is_finite()),
