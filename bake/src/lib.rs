@@ -4,19 +4,28 @@
 //! Stages ([`bake`]): **plan** (parse the scene and object files, resolve every path inside the root) ->
 //! **import** meshes (in parallel, one task per distinct source) -> **terrain** (when the scene has one:
 //! height tiles, LOD pyramid and normals, see [`terrain`]) -> **clouds** (when the scene has them: the
-//! tiling noise volumes, see [`clouds`]) -> **encode** textures (in parallel, one
-//! task per distinct source and role; each also splits its BC work) -> **write** (blobs in a fixed order,
-//! then the manifest; a temporary file renamed into place). Everything the scene does not reference stays
-//! out, everything referenced twice is stored once, and the output is a pure function of the inputs and
-//! settings: the same bytes for any thread count.
+//! tiling noise volumes, see [`clouds`]) -> **write** (mesh, terrain and cloud blobs into a temporary
+//! file) -> **encode** textures (in parallel, one task per distinct source and role, each also
+//! splitting its BC work; in batches under the memory budget, streamed into the pack, see [`encode`])
+//! -> **finish** (the manifest, then the file renamed into place). Everything the scene does not
+//! reference stays out, everything referenced twice is stored once, and the output is a pure function
+//! of the inputs and settings: the same bytes for any thread count, memory budget or cache state.
+//!
+//! Every product (mesh, terrain, clouds, texture) goes through the content-addressed [`cache`] when
+//! one is given; a rebake whose plan and sources are unchanged stops after planning and hashing
+//! ([`record`]).
 
+pub mod cache;
+mod cached;
 pub mod check;
 pub mod clouds;
 pub mod dump;
+pub mod encode;
 pub mod mesh;
 pub mod paths;
 pub mod plan;
 mod progress;
+pub mod record;
 pub mod settings;
 pub mod shapes;
 pub mod terrain;
@@ -88,7 +97,14 @@ pub struct BakeOptions {
     /// Missing models become placeholder boxes and missing albedo textures a checker, instead of an
     /// error; each is listed in the summary.
     pub allow_missing: bool,
+    /// Folder of the content-addressed cache ([`cache`]); `None` builds everything and keeps nothing.
+    pub cache: Option<PathBuf>,
+    /// Estimated working bytes of the textures encoded at once ([`encode`]).
+    pub memory_budget: u64,
 }
+
+/// The default [`BakeOptions::memory_budget`]: 2 GiB.
+pub const DEFAULT_MEMORY_BUDGET: u64 = 2 << 30;
 
 impl Default for BakeOptions {
     fn default() -> Self {
@@ -98,8 +114,19 @@ impl Default for BakeOptions {
             quality: Quality::Release,
             progress: ProgressMode::Hidden,
             allow_missing: false,
+            cache: None,
+            memory_budget: DEFAULT_MEMORY_BUDGET,
         }
     }
+}
+
+/// The process's peak resident set so far (`VmHWM` of `/proc/self/status`), bytes; `None` where the
+/// system does not say.
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }
 
 /// What a bake did, for the closing summary.
@@ -118,11 +145,43 @@ pub struct BakeSummary {
     pub warnings: Vec<String>,
     /// Files replaced by placeholders (`allow_missing`), e.g. "mesh asset/model/Bed.FBX".
     pub missing: Vec<String>,
+    /// Every product and whether it was reused from the cache or built (and why), sorted.
+    pub explained: Vec<cache::Explained>,
+    /// The output was already what this bake would write: nothing was built or written.
+    pub up_to_date: bool,
+    /// Source files hashed to decide `up_to_date`.
+    pub checked_files: usize,
+    /// Batches the memory budget split the textures into.
+    pub texture_batches: usize,
+    pub memory_budget: u64,
+    /// The process's peak resident set at the end of the bake.
+    pub peak_rss: Option<u64>,
+}
+
+impl BakeSummary {
+    /// Products reused from the cache and products built.
+    pub fn reuse_counts(&self) -> (usize, usize) {
+        let reused = self
+            .explained
+            .iter()
+            .filter(|e| e.outcome == cache::Outcome::Reused)
+            .count();
+        (reused, self.explained.len() - reused)
+    }
 }
 
 impl std::fmt::Display for BakeSummary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let mib = |b: u64| b as f64 / (1024.0 * 1024.0);
+        let total: Duration = self.stages.iter().map(|(_, d)| *d).sum();
+        if self.up_to_date {
+            return write!(
+                f,
+                "up to date: the plan and all {} source files are unchanged; nothing written ({:.3}s)",
+                self.checked_files,
+                total.as_secs_f64()
+            );
+        }
         writeln!(
             f,
             "baked {} objects, {} meshes ({} sub-meshes), {} materials, {} textures",
@@ -134,7 +193,17 @@ impl std::fmt::Display for BakeSummary {
             mib(self.source_bytes),
             mib(self.pack_bytes)
         )?;
-        let total: Duration = self.stages.iter().map(|(_, d)| *d).sum();
+        let (reused, built) = self.reuse_counts();
+        writeln!(f, "cache: {reused} products reused, {built} built")?;
+        let peak = self
+            .peak_rss
+            .map_or_else(|| "unknown".to_owned(), |b| format!("{:.1} MiB", mib(b)));
+        writeln!(
+            f,
+            "memory: peak RSS {peak}, texture budget {:.0} MiB ({} batches)",
+            mib(self.memory_budget),
+            self.texture_batches
+        )?;
         let stages: Vec<String> = self
             .stages
             .iter()
@@ -186,7 +255,14 @@ fn bake_in_pool(
     options: &BakeOptions,
 ) -> Result<BakeSummary, BakeError> {
     let progress = progress::Progress::new(options.progress);
-    let mut summary = BakeSummary::default();
+    let mut summary = BakeSummary {
+        memory_budget: options.memory_budget,
+        ..BakeSummary::default()
+    };
+    let cache = match &options.cache {
+        Some(dir) => cache::Cache::open(dir)?,
+        None => cache::Cache::disabled(),
+    };
     let mut clock = Instant::now();
     let mut lap = |summary: &mut BakeSummary, name: &'static str| {
         summary.stages.push((name, clock.elapsed()));
@@ -206,18 +282,30 @@ fn bake_in_pool(
     summary.warnings.extend(plan.warnings.iter().cloned());
     summary.missing.clone_from(&plan.missing);
     summary.source_bytes += plan.description_bytes;
+    // What shapes the output besides the plan and the sources (not threads, budget or progress).
+    let shaping = (options.quality, options.allow_missing);
+    let record_key = record::key(&input, output, &shaping, &plan);
+    let recorded = !options.allow_missing && cache.dir().is_some();
+    if recorded && let Some(files) = record::up_to_date(&cache, &record_key, output) {
+        lap(&mut summary, "check");
+        progress.finish();
+        summary.up_to_date = true;
+        summary.checked_files = files;
+        summary.peak_rss = peak_rss_bytes();
+        return Ok(summary);
+    }
     lap(&mut summary, "plan");
 
-    let imported = write::import_meshes(&plan, &root, options.allow_missing, &progress)?;
+    let imported = write::import_meshes(&plan, &root, options.allow_missing, &cache, &progress)?;
     for mesh in &imported {
         summary.missing.extend(mesh.missing.iter().cloned());
     }
     lap(&mut summary, "import");
-    let terrain = write::bake_terrain(&plan, &root, &progress)?;
+    let terrain = write::bake_terrain(&plan, &root, &cache, &progress)?;
     if terrain.is_some() {
         lap(&mut summary, "terrain");
     }
-    let clouds = write::bake_clouds(&plan, &progress);
+    let clouds = write::bake_clouds(&plan, &cache, &progress)?;
     if clouds.is_some() {
         lap(&mut summary, "clouds");
     }
@@ -226,25 +314,50 @@ fn bake_in_pool(
         progress.warn(warning);
     }
     summary.warnings.extend(assembled.warnings.iter().cloned());
-    let encoded = write::encode_textures(&assembled, options.quality, &root, &progress)?;
+    progress.stage("write");
+    let (mut writer, mut manifest) = write::begin_pack(output, &assembled)?;
+    lap(&mut summary, "write");
+    let settings = encode::EncodeSettings {
+        quality: options.quality,
+        memory_budget: options.memory_budget,
+    };
+    let encoded = encode::encode_into(
+        &mut writer,
+        &mut manifest,
+        &assembled,
+        &settings,
+        &root,
+        &cache,
+        &progress,
+    )?;
     lap(&mut summary, "encode");
 
-    progress.stage("write");
-    summary.pack_bytes = write::write_pack(output, &assembled, &encoded)?;
-    lap(&mut summary, "write");
+    progress.stage("finish");
+    let counts = (
+        manifest.objects.len(),
+        manifest.meshes.len(),
+        manifest.meshes.iter().map(|m| m.submeshes.len()).sum(),
+        manifest.materials.len(),
+    );
+    summary.pack_bytes = writer
+        .finish(manifest)
+        .map_err(|e| BakeError::message(e.to_string()))?;
+    if recorded {
+        record::save(&cache, &record_key, output)?;
+    }
+    lap(&mut summary, "finish");
     progress.finish();
 
-    summary.objects = assembled.manifest.objects.len();
-    summary.meshes = assembled.manifest.meshes.len();
-    summary.submeshes = assembled
-        .manifest
-        .meshes
-        .iter()
-        .map(|m| m.submeshes.len())
-        .sum();
-    summary.materials = assembled.manifest.materials.len();
-    summary.textures = encoded.len();
-    summary.source_bytes +=
-        assembled.source_bytes + encoded.iter().map(|t| t.source_bytes).sum::<u64>();
+    (
+        summary.objects,
+        summary.meshes,
+        summary.submeshes,
+        summary.materials,
+    ) = counts;
+    summary.textures = encoded.textures;
+    summary.texture_batches = encoded.batches;
+    summary.source_bytes += assembled.source_bytes + encoded.source_bytes;
+    summary.explained = cache.take_explained();
+    summary.peak_rss = peak_rss_bytes();
     Ok(summary)
 }

@@ -41,6 +41,20 @@ struct BakeArgs {
     /// texture a checker (other missing textures are left out); the summary lists them.
     #[arg(long)]
     allow_missing: bool,
+    /// Content-addressed cache folder, shared by every scene (default: $SCENES_BAKE_CACHE, else
+    /// $XDG_CACHE_HOME/scenes/bake, else ~/.cache/scenes/bake).
+    #[arg(long, value_name = "DIR", conflicts_with = "no_cache")]
+    cache: Option<PathBuf>,
+    /// Build every product and store nothing.
+    #[arg(long)]
+    no_cache: bool,
+    /// Estimated working memory of the textures encoded at once, MiB (peak RSS adds the meshes,
+    /// terrain and the process itself).
+    #[arg(long, value_name = "MIB", default_value_t = bake::DEFAULT_MEMORY_BUDGET >> 20)]
+    memory_budget: u64,
+    /// Print, per product, whether it was reused from the cache or rebuilt, and why.
+    #[arg(long)]
+    explain: bool,
 }
 
 #[derive(clap::Args)]
@@ -122,10 +136,26 @@ fn run() -> Result<ExitCode> {
                 },
                 progress: ProgressMode::Auto,
                 allow_missing: args.allow_missing,
+                cache: match args.no_cache {
+                    true => None,
+                    false => args.cache.or_else(bake::cache::default_dir),
+                },
+                memory_budget: args.memory_budget.saturating_mul(1 << 20),
             };
             let summary = bake::bake(&input, &output, &options)?;
+            if args.explain {
+                if summary.up_to_date {
+                    println!("up to date {}", output.display());
+                }
+                for product in &summary.explained {
+                    println!("{product}");
+                }
+            }
             eprintln!("{summary}");
-            eprintln!("wrote {}", output.display());
+            match summary.up_to_date {
+                true => eprintln!("kept {}", output.display()),
+                false => eprintln!("wrote {}", output.display()),
+            }
             Ok(ExitCode::SUCCESS)
         }
     }

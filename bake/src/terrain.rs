@@ -104,6 +104,27 @@ pub struct LodNodes {
 }
 
 impl LodNodes {
+    /// The inverse of [`LodNodes::to_bytes`]; `None` unless `bytes` holds `nodes_x * nodes_z` nodes.
+    pub fn from_bytes(nodes_x: u32, nodes_z: u32, bytes: &[u8]) -> Option<Self> {
+        let count = u64::from(nodes_x) * u64::from(nodes_z);
+        if bytes.len() as u64 != count * LOD_NODE_BYTES {
+            return None;
+        }
+        let values: Vec<f32> = bytes
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        let nodes = values
+            .chunks_exact(4)
+            .map(|n| [n[0], n[1], n[2], n[3]])
+            .collect();
+        Some(LodNodes {
+            nodes_x,
+            nodes_z,
+            nodes,
+        })
+    }
+
     /// The blob: four little-endian f32 a node.
     pub fn to_bytes(&self) -> Vec<u8> {
         let bytes: Vec<u8> = self

@@ -6,13 +6,14 @@ use std::path::PathBuf;
 
 use formats::pack::{
     Camera, CloudLayer, HeightMap, IndexFormat, LodLevel, Manifest, Material, Mesh, MeshInstance,
-    MipLevel, Object, PackWriter, Sky, SubMesh, Terrain, TerrainLod, Texture, TextureChannel,
-    TextureFormat, Vertex,
+    Object, PackWriter, Sky, SubMesh, Terrain, TerrainLod, TextureChannel, Vertex,
 };
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
 use crate::BakeError;
+use crate::cache::Cache;
+use crate::cached;
 use crate::mesh::{
     self, BuiltSubMesh, ChannelUse, ImportedModel, MaterialDesc, ModelCamera, ModelSpace,
     TextureSource, TextureUse,
@@ -22,10 +23,7 @@ use crate::plan::{MeshKey, Plan};
 use crate::progress::Progress;
 use crate::settings::{self, HeightSource};
 use crate::terrain;
-use crate::texture::{self, BcFormat, EncodedTexture, Quality, Role};
-
-/// Largest image file read (the decoder's own limits bound the decoded size).
-const MAX_IMAGE_FILE_BYTES: u64 = 1 << 30;
+use crate::texture::Role;
 
 pub struct ImportedMesh {
     /// Textures the model names but the root lacks (baked without them under `--allow-missing`).
@@ -58,26 +56,13 @@ fn placeholder(half_size: f32) -> ImportedModel {
     }
 }
 
-/// A 64 x 64 magenta and grey checker (8 texels a square) as PNG bytes: a missing albedo texture's
-/// stand-in, unmistakable in a render.
-fn checker_png() -> Vec<u8> {
-    let image = image::RgbaImage::from_fn(64, 64, |x, y| match (x / 8 + y / 8) % 2 {
-        0 => image::Rgba([255, 0, 255, 255]),
-        _ => image::Rgba([48, 48, 48, 255]),
-    });
-    let mut bytes = std::io::Cursor::new(Vec::new());
-    image
-        .write_to(&mut bytes, image::ImageFormat::Png)
-        .expect("encoding to memory cannot fail");
-    bytes.into_inner()
-}
-
 /// Imports every distinct mesh of the plan in parallel, in plan order.
 /// A model naming textures the root lacks is an error unless `allow_missing`.
 pub fn import_meshes(
     plan: &Plan,
     root: &Root,
     allow_missing: bool,
+    cache: &Cache,
     progress: &Progress,
 ) -> Result<Vec<ImportedMesh>, BakeError> {
     progress.stage_items("import", plan.meshes.len());
@@ -95,20 +80,36 @@ pub fn import_meshes(
                     .in_root(root)
                     .referenced_by(&plan.users_of(index))
             };
-            let mut model = match key {
+            let label = key_label(key, root);
+            let model_bytes = match key {
+                MeshKey::Model(path, _) => Some(mesh::read_limited(path).map_err(fail)?),
+                MeshKey::Shape(_) | MeshKey::Placeholder(_) => None,
+            };
+            if let MeshKey::Model(path, _) = key {
+                let bytes = model_bytes.as_deref().expect("read above");
+                cache.note_source(path, &blake3::hash(bytes));
+            }
+            let cache_key = cached::mesh_key(key, model_bytes.as_deref());
+            drop(model_bytes);
+            if let Some(reused) = cache.fetch("mesh", &label, &cache_key, |entry| {
+                cached::load_mesh(cache, entry)
+            }) {
+                progress.item(&label);
+                return Ok(reused);
+            }
+            let (model, reads) = mesh::reading(|| match key {
                 MeshKey::Model(path, space) if mesh::fbx::is_fbx(path) => {
-                    mesh::fbx::import(path, root, *space).map_err(fail)?
+                    mesh::fbx::import(path, root, *space)
                 }
-                MeshKey::Model(path, _) if mesh::obj::is_obj(path) => {
-                    mesh::obj::import(path, root).map_err(fail)?
-                }
-                MeshKey::Model(path, _) => mesh::gltf::import(path, root).map_err(fail)?,
-                MeshKey::Shape(shape) => ImportedModel {
+                MeshKey::Model(path, _) if mesh::obj::is_obj(path) => mesh::obj::import(path, root),
+                MeshKey::Model(path, _) => mesh::gltf::import(path, root),
+                MeshKey::Shape(shape) => Ok(ImportedModel {
                     primitives: mesh::shapes::primitive(*shape).into_iter().collect(),
                     ..ImportedModel::default()
-                },
-                MeshKey::Placeholder(half_size) => placeholder(f32::from_bits(*half_size)),
-            };
+                }),
+                MeshKey::Placeholder(half_size) => Ok(placeholder(f32::from_bits(*half_size))),
+            });
+            let mut model = model.map_err(fail)?;
             if let MeshKey::Model(_, ModelSpace::Unity) = key {
                 model.transform(formats::unity::object_from_unity_model());
             }
@@ -119,14 +120,12 @@ pub fn import_meshes(
                 )));
             }
             let submeshes = mesh::build(model.primitives).map_err(fail)?;
-            progress.item(&key_label(key, root));
             let warnings = model
                 .warnings
                 .iter()
-                .map(|w| format!("{}: {w}", key_label(key, root)))
+                .map(|w| format!("{label}: {w}"))
                 .collect();
-            let label = key_label(key, root);
-            Ok(ImportedMesh {
+            let imported = ImportedMesh {
                 missing: model
                     .missing
                     .iter()
@@ -137,7 +136,24 @@ pub fn import_meshes(
                 cameras: model.cameras,
                 warnings,
                 source_bytes: model.source_bytes,
-            })
+            };
+            // The files the model pulled in (the model itself is in the key).
+            let model_path = match key {
+                MeshKey::Model(path, _) => Some(path),
+                MeshKey::Shape(_) | MeshKey::Placeholder(_) => None,
+            };
+            let reads = reads
+                .into_iter()
+                .filter(|read| Some(read) != model_path)
+                .map(|read| {
+                    let hash = cached::file_hash(&read).map_err(fail)?;
+                    cache.note_source(&read, &hash);
+                    Ok((read, hash))
+                })
+                .collect::<Result<Vec<_>, BakeError>>()?;
+            cached::store_mesh(cache, &label, &cache_key, &imported, &reads)?;
+            progress.item(&label);
+            Ok(imported)
         })
         .collect();
     results.into_iter().collect()
@@ -153,12 +169,31 @@ pub struct BakedTerrain {
 pub fn bake_terrain(
     plan: &Plan,
     root: &Root,
+    cache: &Cache,
     progress: &Progress,
 ) -> Result<Option<BakedTerrain>, BakeError> {
     let Some(t) = &plan.terrain else {
         return Ok(None);
     };
     progress.stage_items("terrain", 1);
+    let heights = match &t.heights {
+        HeightSource::Image(path) => {
+            let hash = cached::file_hash(path).map_err(|e| {
+                BakeError::new(path, e)
+                    .in_root(root)
+                    .referenced_by(&[&root.display(&t.file)])
+            })?;
+            cache.note_source(path, &hash);
+            hash.as_bytes().to_vec()
+        }
+        HeightSource::Procedural(recipe) => format!("{recipe:?}").into_bytes(),
+    };
+    let key = cached::terrain_key(&heights, &t.scale);
+    let name = format!("\"{}\"", t.name);
+    if let Some(reused) = cache.fetch("terrain", &name, &key, cached::load_terrain) {
+        progress.item(&format!("terrain {name} (cached)"));
+        return Ok(Some(reused));
+    }
     let samples = match &t.heights {
         HeightSource::Image(path) => settings::read_height_map(path).map_err(|e| {
             BakeError::new(path, e)
@@ -175,22 +210,37 @@ pub fn bake_terrain(
         samples.height,
         baked.lod.len()
     ));
-    Ok(Some(BakedTerrain {
+    let baked = BakedTerrain {
         height_map: samples.layout(),
         baked,
-    }))
+    };
+    cached::store_terrain(cache, &name, &key, &baked)?;
+    Ok(Some(baked))
 }
 
 /// Bakes the noise of the plan's cloud layer, when the scene has one.
-pub fn bake_clouds(plan: &Plan, progress: &Progress) -> Option<crate::clouds::Noise> {
-    let clouds = plan.clouds.as_ref()?;
+pub fn bake_clouds(
+    plan: &Plan,
+    cache: &Cache,
+    progress: &Progress,
+) -> Result<Option<crate::clouds::Noise>, BakeError> {
+    let Some(clouds) = plan.clouds.as_ref() else {
+        return Ok(None);
+    };
     progress.stage_items("clouds", 1);
+    let key = cached::clouds_key(clouds);
+    let name = format!("\"{}\"", clouds.name);
+    if let Some(reused) = cache.fetch("clouds", &name, &key, cached::load_clouds) {
+        progress.item(&format!("clouds {name} (cached)"));
+        return Ok(Some(reused));
+    }
     let noise = crate::clouds::bake_noise(clouds);
     progress.item(&format!(
         "clouds \"{}\": {}^3 shape, {}^3 detail, {}^2 weather",
         clouds.name, clouds.shape_size, clouds.detail_size, clouds.weather_size
     ));
-    Some(noise)
+    cached::store_clouds(cache, &name, &key, &noise)?;
+    Ok(Some(noise))
 }
 
 /// The manifest without textures, the texture work list, and the mesh blobs.
@@ -206,17 +256,6 @@ pub struct Assembled {
     pub clouds: Option<crate::clouds::Noise>,
     pub warnings: Vec<String>,
     pub source_bytes: u64,
-}
-
-fn pack_format(format: BcFormat) -> TextureFormat {
-    match format {
-        BcFormat::Bc7Srgb => TextureFormat::Bc7RgbaUnormSrgb,
-        BcFormat::Bc1Srgb => TextureFormat::Bc1RgbaUnormSrgb,
-        BcFormat::Bc3Srgb => TextureFormat::Bc3RgbaUnormSrgb,
-        BcFormat::Bc7Linear => TextureFormat::Bc7RgbaUnorm,
-        BcFormat::Bc5 => TextureFormat::Bc5RgUnorm,
-        BcFormat::Bc4 => TextureFormat::Bc4RUnorm,
-    }
 }
 
 fn bounds(vertices: &[Vertex]) -> ([f32; 3], [f32; 3]) {
@@ -570,68 +609,13 @@ fn material_uses(m: &Material, texture: u32) -> bool {
     material_textures(m).any(|t| t == texture)
 }
 
-pub struct EncodedOut {
-    pub name: String,
-    pub texture: EncodedTexture,
-    pub source_bytes: u64,
-}
-
-fn read_image(path: &std::path::Path) -> Result<Vec<u8>, String> {
-    let len = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
-    if len > MAX_IMAGE_FILE_BYTES {
-        return Err(format!(
-            "{len} bytes is over the {MAX_IMAGE_FILE_BYTES}-byte image file limit"
-        ));
-    }
-    std::fs::read(path).map_err(|e| e.to_string())
-}
-
-/// Encodes every texture in parallel, in work-list order.
-pub fn encode_textures(
-    assembled: &Assembled,
-    quality: Quality,
-    root: &Root,
-    progress: &Progress,
-) -> Result<Vec<EncodedOut>, BakeError> {
-    progress.stage_items("encode", assembled.textures.len());
-    let limits = texture::Limits::default();
-    let results: Vec<Result<EncodedOut, BakeError>> = assembled
-        .textures
-        .par_iter()
-        .map(|(use_, users)| {
-            let users: Vec<&str> = users.iter().map(String::as_str).collect();
-            let (name, bytes) = match &use_.source {
-                TextureSource::File(path) => {
-                    let bytes = read_image(path)
-                        .map_err(|e| BakeError::new(path, e).in_root(root).referenced_by(&users))?;
-                    (root.display(path), bytes)
-                }
-                TextureSource::Embedded(e) => (e.label.clone(), e.bytes.to_vec()),
-                TextureSource::Checker => ("checker (missing texture)".into(), checker_png()),
-            };
-            let texture =
-                texture::encode_bytes(&bytes, use_.role, quality, &limits).map_err(|e| {
-                    BakeError::message(format!("{name}: {}", crate::one_line(&e.to_string())))
-                        .referenced_by(&users)
-                })?;
-            progress.item(&name);
-            Ok(EncodedOut {
-                name,
-                texture,
-                source_bytes: bytes.len() as u64,
-            })
-        })
-        .collect();
-    results.into_iter().collect()
-}
-
-/// Writes blobs (meshes, the terrain's tiles, LOD levels and normals, the cloud layer's shape volume,
-/// detail volume and weather map, then textures) and the manifest; returns the pack's size.
-pub fn write_pack(
+/// Starts the pack at `output` and writes the blobs that come before the textures (meshes, the
+/// terrain's tiles, LOD levels and normals, the cloud layer's shape volume, detail volume and weather
+/// map); returns the writer and the manifest to finish (textures are streamed in by `encode`).
+pub fn begin_pack(
     output: &std::path::Path,
     assembled: &Assembled,
-    encoded: &[EncodedOut],
-) -> Result<u64, BakeError> {
+) -> Result<(PackWriter, Manifest), BakeError> {
     let fail = |e: formats::pack::WriteError| BakeError::message(e.to_string());
     let mut writer = PackWriter::create(output).map_err(fail)?;
     let mut manifest = assembled.manifest.clone();
@@ -654,31 +638,5 @@ pub fn write_pack(
         layer.detail = writer.add_blob(&noise.detail).map_err(fail)?;
         layer.weather = writer.add_blob(&noise.weather).map_err(fail)?;
     }
-    for out in encoded {
-        let mut data = Vec::new();
-        let mips = out
-            .texture
-            .mips
-            .iter()
-            .map(|mip| {
-                let level = MipLevel {
-                    offset: data.len() as u64,
-                    length: mip.data.len() as u64,
-                };
-                data.extend_from_slice(&mip.data);
-                level
-            })
-            .collect();
-        let blob = writer.add_blob(&data).map_err(fail)?;
-        manifest.textures.push(Texture {
-            name: out.name.clone(),
-            format: pack_format(out.texture.format),
-            width: out.texture.width,
-            height: out.texture.height,
-            has_alpha: out.texture.has_alpha,
-            blob,
-            mips,
-        });
-    }
-    writer.finish(manifest).map_err(fail)
+    Ok((writer, manifest))
 }

@@ -14,6 +14,8 @@ use std::sync::Arc;
 use formats::pack::{Material, Vertex};
 use glam::{Mat3, Mat4, Vec3};
 
+use serde::{Deserialize, Serialize};
+
 use crate::texture::Role;
 
 /// One triangle list of an import, in model space.
@@ -58,7 +60,7 @@ impl Primitive {
 }
 
 /// Where a texture's bytes come from. Two references to the same source and role share one texture.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum TextureSource {
     /// A file inside the bake root.
     File(PathBuf),
@@ -70,12 +72,36 @@ pub enum TextureSource {
 
 /// Image bytes carried inside a model, identified by their content alone, so the same image embedded in
 /// two models is stored once.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Embedded {
     pub hash: [u8; 32],
     /// For messages and names, e.g. "BoxTextured.glb#image0".
     pub label: String,
+    #[serde(with = "shared_bytes")]
     pub bytes: Arc<[u8]>,
+}
+
+/// `Arc<[u8]>` as one MessagePack binary (serde's default would write an array of numbers).
+mod shared_bytes {
+    use std::sync::Arc;
+
+    pub fn serialize<S: serde::Serializer>(bytes: &Arc<[u8]>, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_bytes(bytes)
+    }
+
+    pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Arc<[u8]>, D::Error> {
+        struct Bytes;
+        impl<'de> serde::de::Visitor<'de> for Bytes {
+            type Value = Arc<[u8]>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("bytes")
+            }
+            fn visit_bytes<E: serde::de::Error>(self, v: &[u8]) -> Result<Self::Value, E> {
+                Ok(v.into())
+            }
+        }
+        d.deserialize_bytes(Bytes)
+    }
 }
 
 impl TextureSource {
@@ -111,21 +137,21 @@ impl Ord for Embedded {
 }
 
 /// A texture as a material uses it: which source, encoded for which role.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct TextureUse {
     pub source: TextureSource,
     pub role: Role,
 }
 
 /// One channel of a used texture (channel numbers as stored in the pack: 0 for BC4 masks).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ChannelUse {
     pub texture: TextureUse,
     pub channel: u8,
 }
 
 /// A material before its textures have pack indices. The texture fields of `params` are ignored.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MaterialDesc {
     pub params: Material,
     pub base_color: Option<TextureUse>,
@@ -160,12 +186,41 @@ impl MaterialDesc {
 }
 
 /// A perspective camera of a model, in model space (looking down its -Z, +Y up, as glTF's).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModelCamera {
     pub name: String,
+    #[serde(with = "columns")]
     pub model_from_camera: glam::Mat4,
     /// Vertical field of view, degrees.
     pub fov_y: f32,
+}
+
+/// A matrix as its 16 column-major values.
+mod columns {
+    use serde::{Deserialize, Serialize};
+
+    pub fn serialize<S: serde::Serializer>(m: &glam::Mat4, s: S) -> Result<S::Ok, S::Error> {
+        m.to_cols_array().serialize(s)
+    }
+
+    pub fn deserialize<'de, D: serde::Deserializer<'de>>(d: D) -> Result<glam::Mat4, D::Error> {
+        <[f32; 16]>::deserialize(d).map(|c| glam::Mat4::from_cols_array(&c))
+    }
+}
+
+thread_local! {
+    /// Files [`read_limited`] opened on this thread inside [`reading`], when one is running.
+    static READS: std::cell::RefCell<Option<Vec<PathBuf>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `import` and returns, with its result, every file it read through [`read_limited`] (the model
+/// and what it pulled in: buffers, material libraries, images), in order, once each. The bake cache
+/// keys an imported mesh by these files. Nested calls keep their own lists.
+pub fn reading<T>(import: impl FnOnce() -> T) -> (T, Vec<PathBuf>) {
+    let outer = READS.with(|r| r.borrow_mut().replace(Vec::new()));
+    let result = import();
+    let read = READS.with(|r| std::mem::replace(&mut *r.borrow_mut(), outer));
+    (result, read.unwrap_or_default())
 }
 
 /// Largest model file (glTF JSON, glb, FBX) or external buffer an importer reads.
@@ -179,6 +234,15 @@ pub fn read_limited(path: &std::path::Path) -> Result<Vec<u8>, String> {
             "{len} bytes is over the {MAX_FILE_BYTES}-byte limit"
         ));
     }
+    READS.with(|r| {
+        if let Some(read) = r
+            .borrow_mut()
+            .as_mut()
+            .filter(|read| !read.iter().any(|p| p == path))
+        {
+            read.push(path.to_owned());
+        }
+    });
     std::fs::read(path).map_err(|e| e.to_string())
 }
 

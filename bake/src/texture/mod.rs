@@ -53,7 +53,9 @@ use rayon::prelude::*;
 use mips::Level;
 
 /// What a texture means to the material; decides the filter space and the BC format.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum Role {
     /// sRGB base colour, alpha kept.
     Albedo,
