@@ -106,6 +106,7 @@ fn open_or_bake(path: &Path, rebake: bool) -> Result<(Pack<runtime::Mmap>, Durat
     }
     let options = bake::BakeOptions {
         progress: bake::ProgressMode::Auto,
+        cache: bake::cache::default_dir(),
         ..bake::BakeOptions::default()
     };
     let summary = bake::bake(&scenes::demo::demo_scene(), path, &options)?;

@@ -136,9 +136,10 @@ fn run() -> Result<ExitCode> {
                 },
                 progress: ProgressMode::Auto,
                 allow_missing: args.allow_missing,
-                cache: match args.no_cache {
-                    true => None,
-                    false => args.cache.or_else(bake::cache::default_dir),
+                cache: match (args.no_cache, args.cache) {
+                    (true, _) => None,
+                    (false, Some(dir)) => Some(dir),
+                    (false, None) => default_cache(),
                 },
                 memory_budget: args.memory_budget.saturating_mul(1 << 20),
             };
@@ -157,6 +158,22 @@ fn run() -> Result<ExitCode> {
                 false => eprintln!("wrote {}", output.display()),
             }
             Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+/// The default cache folder, when it can be made (a read-only home bakes without a cache, with a
+/// warning; a folder given with `--cache` that cannot be made is an error).
+fn default_cache() -> Option<PathBuf> {
+    let dir = bake::cache::default_dir()?;
+    match std::fs::create_dir_all(&dir) {
+        Ok(()) => Some(dir),
+        Err(e) => {
+            eprintln!(
+                "warning: no bake cache ({}: {e}); everything is built",
+                dir.display()
+            );
+            None
         }
     }
 }

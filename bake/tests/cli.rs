@@ -10,8 +10,13 @@ fn testdata(relative: &str) -> PathBuf {
         .join(relative)
 }
 
+/// The binary, with a cache of this test process's own (the user's stays untouched).
 fn bake() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_bake"))
+    static CACHE: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    let cache = CACHE.get_or_init(|| tempfile::tempdir().unwrap());
+    let mut command = Command::new(env!("CARGO_BIN_EXE_bake"));
+    command.env("SCENES_BAKE_CACHE", cache.path());
+    command
 }
 
 fn text(output: &Output) -> (String, String) {
@@ -193,14 +198,15 @@ fn a_bake_killed_while_writing_leaves_the_previous_pack() {
     assert!(run(&out).status.success());
     let previous = std::fs::read(&out).unwrap();
 
-    // Kill the next bake as soon as its temporary pack appears, i.e. while it is writing.
+    // Kill the next bake as soon as its temporary pack appears, i.e. while it is writing (without
+    // the cache, which would find the pack up to date and write nothing).
     let mut killed_while_writing = 0;
     for _attempt in 0..6 {
         let mut child = bake()
             .arg(&model)
             .arg("-o")
             .arg(&out)
-            .args(["--quality", "fast"])
+            .args(["--quality", "fast", "--no-cache"])
             .stderr(std::process::Stdio::null())
             .spawn()
             .unwrap();

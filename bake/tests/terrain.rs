@@ -249,6 +249,7 @@ fn the_cli_exits_non_zero_on_a_bad_terrain() {
         .arg(&input)
         .arg("-o")
         .arg(&out)
+        .arg("--no-cache")
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);

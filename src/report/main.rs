@@ -7,8 +7,10 @@
 //! `metric`, `reference`, and per technique its own details; the rows at the shipped defaults have
 //! `setting` = `"default"`), `DIR/REPORT.md` (a table per technique) and a plot of error against GPU
 //! time per technique (`DIR/<technique>.png`). `--quick` measures fewer cases, for CI; `--only
-//! shadows` (a comma-separated list) measures only those techniques.
+//! shadows` (a comma-separated list) measures only those techniques. `--bench` adds the pipeline's
+//! speed (`"bench"` in report.json, see `bench.rs`); `--only bench` measures that alone.
 
+mod bench;
 mod clouds;
 mod ocean;
 mod output;
@@ -35,9 +37,14 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long)]
     out: PathBuf,
-    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`), e.g. while working on one.
+    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`, and
+    /// `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
+    /// Also measure the pipeline's speed: bake throughput and speedup, rebakes, time to first frame,
+    /// frame times.
+    #[arg(long)]
+    bench: bool,
 }
 
 /// One measurement: a technique at one setting against its reference.
@@ -61,7 +68,8 @@ const TECHNIQUES: [&str; 6] = ["sky", "shadows", "terrain", "ocean", "clouds", "
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    if let Some(unknown) = args.only.iter().find(|o| !TECHNIQUES.contains(&o.as_str())) {
+    let known = |o: &String| TECHNIQUES.contains(&o.as_str()) || o == "bench";
+    if let Some(unknown) = args.only.iter().find(|o| !known(o)) {
         anyhow::bail!(
             "--only {unknown}: no such technique ({})",
             TECHNIQUES.join(", ")
@@ -97,6 +105,10 @@ fn main() -> Result<()> {
     if wanted("rsm") {
         sections.push(rsm::measure(&gpu, &scratch, args.quick)?);
     }
+    let bench = match args.bench || args.only.iter().any(|o| o == "bench") {
+        true => Some(bench::measure(&scratch, args.quick)?),
+        false => None,
+    };
     std::fs::remove_dir_all(&scratch).with_context(|| format!("removing {}", scratch.display()))?;
     // A CPU rasteriser's timestamps do not bracket the work (lavapipe reports 7.5 ms for a sky-view
     // update that takes 52 ms of wall time): keep them in the details, out of the table and plots.
@@ -108,7 +120,14 @@ fn main() -> Result<()> {
             }
         }
     }
-    output::write(&args.out, &sections, &adapter, args.quick, cpu_adapter)?;
+    output::write(
+        &args.out,
+        &sections,
+        bench.as_ref(),
+        &adapter,
+        args.quick,
+        cpu_adapter,
+    )?;
     eprintln!(
         "wrote {} in {:.0} s",
         args.out.join("REPORT.md").display(),

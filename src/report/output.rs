@@ -20,17 +20,21 @@ pub struct Section {
 pub fn write(
     dir: &Path,
     sections: &[Section],
+    bench: Option<&crate::bench::Bench>,
     adapter: &str,
     quick: bool,
     cpu_adapter: bool,
 ) -> Result<()> {
     let rows: Vec<&Row> = sections.iter().flat_map(|s| &s.rows).collect();
-    let json = serde_json::json!({
+    let mut json = serde_json::json!({
         "adapter": adapter,
         "quick": quick,
         "cpu_adapter": cpu_adapter,
         "rows": rows,
     });
+    if let Some(bench) = bench {
+        json["bench"] = bench.json.clone();
+    }
     let path = dir.join("report.json");
     std::fs::write(&path, serde_json::to_string_pretty(&json)?)
         .with_context(|| format!("writing {}", path.display()))?;
@@ -79,6 +83,9 @@ pub fn write(
         for table in &section.tables {
             md.push_str(&format!("\n{table}"));
         }
+    }
+    if let Some(bench) = bench {
+        md.push_str(&bench.markdown);
     }
     let path = dir.join("REPORT.md");
     std::fs::write(&path, md).with_context(|| format!("writing {}", path.display()))?;

@@ -38,7 +38,7 @@ pub fn bake_capped(
         .arg(input)
         .arg("-o")
         .arg(out)
-        .args(["--threads", "1", "--quality", "fast"]);
+        .args(["--threads", "1", "--quality", "fast", "--no-cache"]);
     let mut child = command
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
