@@ -201,6 +201,7 @@ fn runtime_figures(pack: &Path, quick: bool) -> Result<serde_json::Value> {
     drop(bytes);
 
     let mut runs = Vec::new();
+    let mut last = None;
     // Twice: the first run also fills the driver's shader caches; the second is what a user sees.
     for _ in 0..2 {
         let start = Instant::now();
@@ -231,21 +232,15 @@ fn runtime_figures(pack: &Path, quick: bool) -> Result<serde_json::Value> {
         eprintln!(
             "bench: first frame after {ttff:.2} s (device {device:.2}, open {open:.3}, renderer {renderer_s:.2}, frame {frame:.2})"
         );
+        last = Some((gpu, renderer));
     }
     let warm = &runs[1];
     let floor = read + warm["device_s"].as_f64().expect("a number");
     let ttff = warm["ttff_s"].as_f64().expect("a number");
 
-    // Frame times along a fixed path: a slow turn around the demo's opening view.
-    let gpu = runtime::Gpu::headless().context("no GPU adapter")?;
-    let mapped = Pack::open(pack).context("opening the pack")?;
-    let mut renderer = Renderer::new(
-        &gpu,
-        &mapped,
-        RenderSettings::default(),
-        runtime::headless::OUTPUT_FORMAT,
-        size,
-    )?;
+    // Frame times along a fixed path (a slow turn around the demo's opening view), on the last run's
+    // renderer.
+    let (gpu, mut renderer) = last.expect("two runs");
     let frames = if quick { 4 } else { 32 };
     let mut passes: Vec<(&'static str, f64)> = Vec::new();
     let mut wall = 0.0;
