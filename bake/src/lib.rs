@@ -282,8 +282,9 @@ fn bake_in_pool(
     summary.warnings.extend(plan.warnings.iter().cloned());
     summary.missing.clone_from(&plan.missing);
     summary.source_bytes += plan.description_bytes;
-    // What shapes the output besides the plan and the sources (not threads, budget or progress).
-    let shaping = (options.quality, options.allow_missing);
+    // What shapes the output besides the plan and the sources (not threads, budget or progress): the
+    // root names what the pack calls its meshes and textures.
+    let shaping = (options.quality, options.allow_missing, root.dir());
     let record_key = record::key(&input, output, &shaping, &plan);
     let recorded = !options.allow_missing && cache.dir().is_some();
     if recorded && let Some(files) = record::up_to_date(&cache, &record_key, output) {
