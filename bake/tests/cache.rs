@@ -1,6 +1,7 @@
 //! The content-addressed cache through the `bake` binary: a no-op rebake writes nothing, one touched
 //! texture rebuilds that texture alone (and the pack equals a bake without the cache), a changed
-//! setting or a model's pulled-in buffer is named in `--explain`, and a damaged entry is rebuilt.
+//! setting or a model's pulled-in buffer is named in `--explain`, a damaged entry is rebuilt, and a
+//! change of root (which renames what the pack holds) rewrites the pack.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -179,4 +180,10 @@ fn a_models_pulled_in_buffer_is_part_of_its_key_and_a_damaged_entry_is_rebuilt()
         "{lines:#?}"
     );
     assert!(std::fs::read(&pack).unwrap() == before);
+
+    // Another root names the model differently: the pack is rewritten (its parts reused), not kept.
+    let root = dir.path().to_str().unwrap();
+    let lines = bake(&model, &pack, &["--cache", cache_arg, "--root", root]);
+    assert!(lines.iter().all(|l| l.starts_with("reused ")), "{lines:#?}");
+    assert!(std::fs::read(&pack).unwrap() != before);
 }
