@@ -310,13 +310,13 @@ fn bake_in_pool(
     if clouds.is_some() {
         lap(&mut summary, "clouds");
     }
-    let assembled = write::assemble(&plan, imported, terrain, clouds, &root)?;
+    let mut assembled = write::assemble(&plan, imported, terrain, clouds, &root)?;
     for warning in &assembled.warnings {
         progress.warn(warning);
     }
     summary.warnings.extend(assembled.warnings.iter().cloned());
     progress.stage("write");
-    let (mut writer, mut manifest) = write::begin_pack(output, &assembled)?;
+    let (mut writer, mut manifest) = write::begin_pack(output, &mut assembled)?;
     lap(&mut summary, "write");
     let settings = encode::EncodeSettings {
         quality: options.quality,

@@ -611,19 +611,21 @@ fn material_uses(m: &Material, texture: u32) -> bool {
 
 /// Starts the pack at `output` and writes the blobs that come before the textures (meshes, the
 /// terrain's tiles, LOD levels and normals, the cloud layer's shape volume, detail volume and weather
-/// map); returns the writer and the manifest to finish (textures are streamed in by `encode`).
+/// map), dropping each from `assembled` once written; returns the writer and the manifest to finish
+/// (textures are streamed in by `encode`).
 pub fn begin_pack(
     output: &std::path::Path,
-    assembled: &Assembled,
+    assembled: &mut Assembled,
 ) -> Result<(PackWriter, Manifest), BakeError> {
     let fail = |e: formats::pack::WriteError| BakeError::message(e.to_string());
     let mut writer = PackWriter::create(output).map_err(fail)?;
     let mut manifest = assembled.manifest.clone();
-    for (mesh, (vertices, indices)) in manifest.meshes.iter_mut().zip(&assembled.mesh_blobs) {
-        mesh.vertex_blob = writer.add_blob(vertices).map_err(fail)?;
-        mesh.index_blob = writer.add_blob(indices).map_err(fail)?;
+    let mesh_blobs = std::mem::take(&mut assembled.mesh_blobs);
+    for (mesh, (vertices, indices)) in manifest.meshes.iter_mut().zip(mesh_blobs) {
+        mesh.vertex_blob = writer.add_blob(&vertices).map_err(fail)?;
+        mesh.index_blob = writer.add_blob(&indices).map_err(fail)?;
     }
-    if let (Some(terrain), Some(baked)) = (&mut manifest.terrain, &assembled.terrain) {
+    if let (Some(terrain), Some(baked)) = (&mut manifest.terrain, assembled.terrain.take()) {
         for tile in &baked.tiles {
             let blob = writer.add_blob(tile).map_err(fail)?;
             terrain.height_map.tiles.push(blob);
@@ -633,7 +635,7 @@ pub fn begin_pack(
         }
         terrain.normals = writer.add_blob(&baked.normals).map_err(fail)?;
     }
-    if let (Some(layer), Some(noise)) = (&mut manifest.clouds, &assembled.clouds) {
+    if let (Some(layer), Some(noise)) = (&mut manifest.clouds, assembled.clouds.take()) {
         layer.shape = writer.add_blob(&noise.shape).map_err(fail)?;
         layer.detail = writer.add_blob(&noise.detail).map_err(fail)?;
         layer.weather = writer.add_blob(&noise.weather).map_err(fail)?;
