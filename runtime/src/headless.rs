@@ -33,8 +33,33 @@ impl Frame {
     }
 }
 
-/// Renders `frames` frames from `camera` (the last is read back) at the renderer's size.
+/// Renders `frames` frames from `camera` (the last is read back) at the renderer's size. A renderer
+/// with a GPU budget draws only what is resident: see [`render_streamed`].
 pub fn render(gpu: &Gpu, renderer: &mut Renderer, camera: &Camera, frames: u32) -> Frame {
+    render_with(gpu, renderer, camera, frames, |_| Ok(())).expect("nothing streamed")
+}
+
+/// [`render`], streaming the pack's content from `pack` before each frame ([`Renderer::stream`]; what
+/// a renderer with a GPU budget needs, a no-op without one).
+pub fn render_streamed<B: AsRef<[u8]>>(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    pack: &Pack<B>,
+    camera: &Camera,
+    frames: u32,
+) -> Result<Frame, formats::pack::PackError> {
+    render_with(gpu, renderer, camera, frames, |renderer| {
+        renderer.stream(gpu, pack, camera)
+    })
+}
+
+fn render_with(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    camera: &Camera,
+    frames: u32,
+    mut before: impl FnMut(&mut Renderer) -> Result<(), formats::pack::PackError>,
+) -> Result<Frame, formats::pack::PackError> {
     let (width, height) = renderer.size();
     let target = crate::gpu::texture_2d(
         &gpu.device,
@@ -46,15 +71,16 @@ pub fn render(gpu: &Gpu, renderer: &mut Renderer, camera: &Camera, frames: u32) 
     let view = target.create_view(&Default::default());
     let mut stats = FrameStats::default();
     for frame in 0..frames.max(1) {
+        before(renderer)?;
         stats = renderer.render(gpu, camera, &view, frame + 1 == frames.max(1));
     }
-    Frame {
+    Ok(Frame {
         width,
         height,
         rgba8: capture::read_texture(gpu, &target, 4),
         hdr: capture::read_hdr(gpu, renderer.hdr()),
         stats,
-    }
+    })
 }
 
 /// What to capture, and where.
@@ -127,12 +153,21 @@ pub fn run<B: AsRef<[u8]>>(
     let mut renderer = Renderer::new(&gpu, pack, settings, OUTPUT_FORMAT, request.size)
         .context("uploading the pack")?;
     // The first frame alone, so the report times it; then the rest, the last of which is kept.
-    let mut frame = render(&gpu, &mut renderer, &request.camera, 1);
+    let mut frame = render_streamed(&gpu, &mut renderer, pack, &request.camera, 1)
+        .context("streaming the pack")?;
     eprintln!("{}", launch.report(&gpu, &renderer));
     if request.frames > 1 {
-        frame = render(&gpu, &mut renderer, &request.camera, request.frames - 1);
+        frame = render_streamed(
+            &gpu,
+            &mut renderer,
+            pack,
+            &request.camera,
+            request.frames - 1,
+        )
+        .context("streaming the pack")?;
     }
     eprintln!("{}", frame.stats);
+    eprintln!("{}", renderer.residency());
     if let Some((x, y, c)) = frame.first_non_finite() {
         eprintln!("warning: the HDR frame has a non-finite value at pixel ({x}, {y}), channel {c}");
     }

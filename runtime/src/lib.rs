@@ -3,7 +3,8 @@
 //!
 //! Features, one module each with a shader folder of the same name: [`gbuffer`], [`grass`], [`lighting`],
 //! [`ocean`], [`shadows`], [`sky`], [`terrain`], [`tonemap`]; shared GPU structs in [`frame_data`], shader sources and bind-group layouts in
-//! [`shaders`]. [`headless`] renders without a window; the `viewer` binary opens one.
+//! [`shaders`]. [`headless`] renders without a window; the `viewer` binary opens one. [`residency`]
+//! keeps the pack's textures and meshes on the GPU under a memory budget, when the settings give one.
 
 pub mod camera;
 pub mod capture;
@@ -16,6 +17,7 @@ pub mod headless;
 pub mod lighting;
 pub mod ocean;
 pub mod renderer;
+pub mod residency;
 pub mod rsm;
 pub mod scene;
 pub mod settings;

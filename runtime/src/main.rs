@@ -57,6 +57,25 @@ struct Args {
     /// Leave out the sun's bounce light (the reflective shadow map), to compare with it.
     #[arg(long)]
     no_rsm: bool,
+    /// GPU memory for the pack's textures and meshes, MiB: they are then uploaded as the view needs
+    /// them (see `runtime::residency`). Without it, everything drawn is uploaded at start.
+    #[arg(long, value_parser = parse_budget)]
+    gpu_budget: Option<u64>,
+}
+
+/// Bytes of a budget given in MiB (fractions allowed, 0 included).
+fn parse_budget(text: &str) -> Result<u64, String> {
+    let mib: f64 = text
+        .trim()
+        .parse()
+        .map_err(|e| format!("GPU budget \"{text}\": {e}"))?;
+    if !mib.is_finite() || mib < 0.0 {
+        return Err(format!(
+            "GPU budget \"{text}\": expected a finite number of MiB, 0 or more"
+        ));
+    }
+    // Saturates at u64::MAX bytes for absurd sizes.
+    Ok((mib * 1024.0 * 1024.0) as u64)
 }
 
 fn parse_shadow_debug(text: &str) -> Result<ShadowDebug, String> {
@@ -117,6 +136,7 @@ fn main() -> Result<()> {
         settings.shadows.debug = debug;
     }
     settings.rsm.enabled = !args.no_rsm;
+    settings.gpu_budget = args.gpu_budget;
 
     let start = Instant::now();
     let pack = Pack::open(&args.pack)?;

@@ -2,6 +2,7 @@
 //! that wires a frame:
 //!
 //! ```text
+//! (with a GPU budget, before the frame: [`Renderer::stream`] uploads and evicts what the view needs)
 //! frame data -> sky LUTs (if a sky) -> ocean FFT (if an ocean) -> terrain LOD (if a terrain)
 //!   -> grass blades (if it grows) -> shadow maps (if a light casts) -> reflective shadow map (if the
 //!   sun casts) -> gbuffer (meshes, terrain, grass) -> bounce gather (if a reflective shadow map)
@@ -23,6 +24,7 @@ use crate::gbuffer::{GBuffer, GBufferDraw};
 use crate::grass::Grass;
 use crate::lighting::Lighting;
 use crate::ocean::Ocean;
+use crate::residency::{Residency, Streaming};
 use crate::rsm::Rsm;
 use crate::scene::{GpuScene, UploadStats};
 use crate::settings::RenderSettings;
@@ -97,6 +99,10 @@ pub struct Renderer {
     pub ocean: Option<Ocean>,
     /// Only when the pack has a cloud layer.
     pub clouds: Option<CloudLayerPass>,
+    /// Only when the settings give a GPU budget.
+    streaming: Option<Streaming>,
+    /// Without a budget: the pack's content uploaded at start (the sky's star faces left out).
+    uploaded: Residency,
     /// Seconds since the start, for what moves (the wind in the grass and the clouds, the waves); 0
     /// unless the viewer sets it.
     time_s: f32,
@@ -179,6 +185,7 @@ impl Renderer {
         let start = Instant::now();
         let mut scene = GpuScene::upload(gpu, pack, &settings)?;
         let upload = start.elapsed();
+        let uploaded = Residency::uploaded(&scene);
 
         let start = Instant::now();
         let device = &gpu.device;
@@ -318,6 +325,9 @@ impl Renderer {
             )),
             _ => None,
         };
+        let streaming = settings
+            .gpu_budget
+            .map(|budget| Streaming::new(pack, &scene, budget, settings.upload_bytes_per_frame));
         let timer = GpuTimer::new(gpu);
         let pipelines = start.elapsed();
         Ok(Renderer {
@@ -338,6 +348,8 @@ impl Renderer {
             grass,
             ocean,
             clouds,
+            streaming,
+            uploaded,
             time_s: 0.0,
             scene_sun,
             timer,
@@ -378,6 +390,46 @@ impl Renderer {
 
     pub fn upload_stats(&self) -> UploadStats {
         self.scene.stats
+    }
+
+    /// What of the pack is on the GPU now, against the budget (without one, everything drawn).
+    pub fn residency(&self) -> Residency {
+        match &self.streaming {
+            Some(streaming) => streaming.residency(),
+            None => self.uploaded,
+        }
+    }
+
+    /// With a GPU budget, uploads and evicts the pack's meshes and texture levels for a frame from
+    /// `camera` (call it before each [`Renderer::render`]; [`crate::residency`] says how), straight
+    /// from `pack`'s mapping; the shadow maps and the bounce light are drawn again when anything
+    /// changed. Without a budget it does nothing. `pack` must be the one the renderer was made from.
+    pub fn stream<B: AsRef<[u8]>>(
+        &mut self,
+        gpu: &Gpu,
+        pack: &Pack<B>,
+        camera: &Camera,
+    ) -> Result<(), formats::pack::PackError> {
+        let Some(streaming) = &mut self.streaming else {
+            return Ok(());
+        };
+        let view = crate::residency::View {
+            camera,
+            size: self.size,
+            shadow_reach: self
+                .shadows
+                .as_ref()
+                .map(|s| f64::from(s.settings().cascades.max_distance)),
+        };
+        if streaming.prepare(gpu, pack, &mut self.scene, &view)? {
+            if let Some(shadows) = &mut self.shadows {
+                shadows.invalidate();
+            }
+            if let Some(rsm) = &mut self.rsm {
+                rsm.invalidate();
+            }
+        }
+        Ok(())
     }
 
     pub fn size(&self) -> (u32, u32) {
@@ -761,8 +813,10 @@ impl Renderer {
         queue.submit([encoder.finish()]);
 
         let scene = &self.scene;
+        let resident =
+            |draws: &[crate::scene::Draw]| draws.iter().filter(|d| scene.is_resident(d)).count();
         FrameStats {
-            draws: scene.deferred_draws.len() + scene.forward_draws.len(),
+            draws: resident(&scene.deferred_draws) + resident(&scene.forward_draws),
             triangles: scene.triangles(&scene.deferred_draws)
                 + scene.triangles(&scene.forward_draws),
             shadow_draws,

@@ -1,6 +1,9 @@
 //! The scene on the GPU: meshes, BC textures and materials uploaded straight from slices of the pack's
 //! mapping (no decode, no intermediate copy of blob data), the draw lists, and the lights in physical
-//! units. Only what the pack holds is created.
+//! units. Only what the pack holds is created. Without a GPU budget everything drawn is uploaded here at
+//! start; with one, nothing is, and [`crate::residency`] uploads and evicts meshes and texture levels as
+//! the view needs them (through [`GpuScene::upload_mesh`], [`GpuScene::set_texture_levels`] and
+//! [`GpuScene::rebuild_materials`]).
 
 use formats::pack::{self, LightKind, Pack, TextureFormat};
 use glam::{DVec3, Mat3, Mat4, Vec3};
@@ -9,18 +12,25 @@ use crate::frame_data;
 use crate::settings::RenderSettings;
 use crate::shaders;
 
-/// Bytes handed to the GPU, for the upload-without-copy check and the stats overlay.
+/// Bytes handed to the GPU, for the upload-without-copy check and the stats overlay: every write since
+/// the start (with a budget, streaming writes levels and meshes again as they come back).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct UploadStats {
     /// Vertex and index bytes written to buffers.
     pub mesh_bytes: u64,
-    /// BC bytes written to textures, all mip levels.
+    /// BC bytes written to textures, every level written.
     pub texture_bytes: u64,
 }
 
-pub struct GpuMesh {
+/// A mesh's vertex and index buffers, while it is resident.
+pub struct MeshBuffers {
     pub vertices: wgpu::Buffer,
     pub indices: wgpu::Buffer,
+}
+
+pub struct GpuMesh {
+    /// `None` while the mesh is not resident (under a budget): its draws are skipped.
+    pub buffers: Option<MeshBuffers>,
     pub index_format: wgpu::IndexFormat,
     pub submeshes: Vec<pack::SubMesh>,
 }
@@ -60,10 +70,17 @@ pub struct Local {
 
 pub struct GpuScene {
     pub meshes: Vec<GpuMesh>,
-    /// By pack texture index; `None` for textures nothing draws.
+    /// By pack texture index; `None` for textures nothing draws (and, under a budget, not resident).
     pub textures: Vec<Option<wgpu::Texture>>,
+    /// By pack texture index: the pack level that is `textures[i]`'s level 0 (coarser levels follow).
+    pub texture_levels: Vec<Option<u32>>,
     pub material_layout: wgpu::BindGroupLayout,
+    /// By pack material. A texture that is not resident is bound as the placeholder and its flag
+    /// cleared, so the material shades with its factor alone.
     pub materials: Vec<wgpu::BindGroup>,
+    material_uniforms: Vec<wgpu::Buffer>,
+    sampler: wgpu::Sampler,
+    placeholder: wgpu::TextureView,
     /// By pack material: how it blends (shadow casters skip `Blend` and cut `Mask`).
     pub alpha_modes: Vec<pack::AlphaMode>,
     pub deferred_draws: Vec<Draw>,
@@ -87,14 +104,16 @@ fn wgpu_format(format: TextureFormat) -> wgpu::TextureFormat {
     }
 }
 
+/// `texture`'s levels from `first` on, as a texture whose level 0 is pack level `first`.
 fn upload_texture<B: AsRef<[u8]>>(
     gpu: &crate::Gpu,
     pack: &Pack<B>,
     texture: &pack::Texture,
+    first: u32,
     stats: &mut UploadStats,
 ) -> Result<wgpu::Texture, pack::PackError> {
-    let gpu_texture = bc_texture(gpu, texture, &texture.name, 1);
-    write_mips(gpu, pack, texture, &gpu_texture, 0, stats)?;
+    let gpu_texture = bc_texture_from(gpu, texture, &texture.name, 1, first);
+    write_levels(gpu, pack, texture, &gpu_texture, 0, first, stats)?;
     Ok(gpu_texture)
 }
 
@@ -105,14 +124,25 @@ pub(crate) fn bc_texture(
     label: &str,
     layers: u32,
 ) -> wgpu::Texture {
+    bc_texture_from(gpu, texture, label, layers, 0)
+}
+
+/// [`bc_texture`] holding `texture`'s levels from `first` on (its level 0 is pack level `first`).
+fn bc_texture_from(
+    gpu: &crate::Gpu,
+    texture: &pack::Texture,
+    label: &str,
+    layers: u32,
+    first: u32,
+) -> wgpu::Texture {
     gpu.device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
         size: wgpu::Extent3d {
-            width: texture.width,
-            height: texture.height,
+            width: (texture.width >> first).max(1),
+            height: (texture.height >> first).max(1),
             depth_or_array_layers: layers,
         },
-        mip_level_count: texture.mips.len() as u32,
+        mip_level_count: texture.mips.len() as u32 - first,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: wgpu_format(texture.format),
@@ -131,7 +161,20 @@ pub(crate) fn write_mips<B: AsRef<[u8]>>(
     layer: u32,
     stats: &mut UploadStats,
 ) -> Result<(), pack::PackError> {
-    for level in 0..texture.mips.len() {
+    write_levels(gpu, pack, texture, target, layer, 0, stats)
+}
+
+/// [`write_mips`] of pack levels `first..` into `target`'s levels `0..`.
+fn write_levels<B: AsRef<[u8]>>(
+    gpu: &crate::Gpu,
+    pack: &Pack<B>,
+    texture: &pack::Texture,
+    target: &wgpu::Texture,
+    layer: u32,
+    first: u32,
+    stats: &mut UploadStats,
+) -> Result<(), pack::PackError> {
+    for level in first as usize..texture.mips.len() {
         let blocks = pack.mip(texture, level)?;
         let (w, h) = (
             (texture.width >> level).max(1),
@@ -141,7 +184,7 @@ pub(crate) fn write_mips<B: AsRef<[u8]>>(
         gpu.queue.write_texture(
             wgpu::TexelCopyTextureInfo {
                 texture: target,
-                mip_level: level as u32,
+                mip_level: level as u32 - first,
                 origin: wgpu::Origin3d {
                     x: 0,
                     y: 0,
@@ -248,52 +291,33 @@ fn material_data(m: &pack::Material) -> frame_data::Material {
     }
 }
 
+/// The flag of each of a material's texture slots ([`crate::residency::material_textures`]' order).
+const SLOT_FLAGS: [u32; 6] = [
+    frame_data::MATERIAL_HAS_BASE_COLOR,
+    frame_data::MATERIAL_HAS_NORMAL,
+    frame_data::MATERIAL_HAS_METALLIC,
+    frame_data::MATERIAL_HAS_ROUGHNESS,
+    frame_data::MATERIAL_HAS_OCCLUSION,
+    frame_data::MATERIAL_HAS_EMISSIVE,
+];
+
+fn index_format(format: pack::IndexFormat) -> wgpu::IndexFormat {
+    match format {
+        pack::IndexFormat::U16 => wgpu::IndexFormat::Uint16,
+        pack::IndexFormat::U32 => wgpu::IndexFormat::Uint32,
+    }
+}
+
 impl GpuScene {
+    /// The scene of `pack`: without `settings.gpu_budget`, every mesh and every drawn texture uploaded
+    /// now; with one, none yet (see [`crate::residency`]).
     pub fn upload<B: AsRef<[u8]>>(
         gpu: &crate::Gpu,
         pack: &Pack<B>,
         settings: &RenderSettings,
     ) -> Result<Self, pack::PackError> {
         let m = pack.manifest();
-        let mut stats = UploadStats::default();
-        let mut meshes = Vec::with_capacity(m.meshes.len());
-        for mesh in &m.meshes {
-            let vertices = pack.blob(mesh.vertex_blob)?;
-            let indices = pack.index_bytes(mesh)?;
-            stats.mesh_bytes += (vertices.len() + indices.len()) as u64;
-            meshes.push(GpuMesh {
-                vertices: upload_buffer(
-                    gpu,
-                    &format!("{}.vertices", mesh.name),
-                    vertices,
-                    wgpu::BufferUsages::VERTEX,
-                ),
-                indices: upload_buffer(
-                    gpu,
-                    &format!("{}.indices", mesh.name),
-                    indices,
-                    wgpu::BufferUsages::INDEX,
-                ),
-                index_format: match mesh.index_format {
-                    pack::IndexFormat::U16 => wgpu::IndexFormat::Uint16,
-                    pack::IndexFormat::U32 => wgpu::IndexFormat::Uint32,
-                },
-                submeshes: mesh.submeshes.clone(),
-            });
-        }
-        let drawn = crate::stats::drawn_textures(m);
-        let textures: Vec<Option<wgpu::Texture>> = m
-            .textures
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                let drawn = drawn.contains(&(i as u32));
-                drawn
-                    .then(|| upload_texture(gpu, pack, t, &mut stats))
-                    .transpose()
-            })
-            .collect::<Result<_, _>>()?;
-
+        let streamed = settings.gpu_budget.is_some();
         let material_layout = shaders::MATERIAL.create(&gpu.device, wgpu::ShaderStages::FRAGMENT);
         let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("scene.material_sampler"),
@@ -305,68 +329,57 @@ impl GpuScene {
             anisotropy_clamp: 8,
             ..Default::default()
         });
-        let placeholder = placeholder_texture(gpu).create_view(&Default::default());
-        let views: Vec<Option<wgpu::TextureView>> = textures
-            .iter()
-            .map(|t| t.as_ref().map(|t| t.create_view(&Default::default())))
-            .collect();
-        // Materials nothing draws (the terrain's, until its pass) bind the placeholder.
-        let view = |index: Option<u32>| {
-            index
-                .and_then(|i| views[i as usize].as_ref())
-                .unwrap_or(&placeholder)
-        };
-        let materials = m
+        let material_uniforms = m
             .materials
             .iter()
             .map(|material| {
-                let uniform = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                gpu.device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some(&format!("{}.uniform", material.name)),
                     size: std::mem::size_of::<frame_data::Material>() as u64,
                     usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                     mapped_at_creation: false,
-                });
-                gpu.queue
-                    .write_buffer(&uniform, 0, bytemuck::bytes_of(&material_data(material)));
-                let textures = [
-                    material.base_color,
-                    material.normal,
-                    material.metallic.map(|c| c.texture),
-                    material.roughness.map(|c| c.texture),
-                    material.occlusion.map(|c| c.texture),
-                    material.emissive,
-                ];
-                let mut resources = vec![
-                    uniform.as_entire_binding(),
-                    wgpu::BindingResource::Sampler(&sampler),
-                ];
-                resources.extend(
-                    textures
-                        .iter()
-                        .map(|&t| wgpu::BindingResource::TextureView(view(t))),
-                );
-                gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some(&material.name),
-                    layout: &material_layout,
-                    entries: &shaders::MATERIAL.bind(&resources),
                 })
             })
             .collect();
-
         let mut scene = GpuScene {
-            meshes,
-            textures,
+            meshes: m
+                .meshes
+                .iter()
+                .map(|mesh| GpuMesh {
+                    buffers: None,
+                    index_format: index_format(mesh.index_format),
+                    submeshes: mesh.submeshes.clone(),
+                })
+                .collect(),
+            textures: m.textures.iter().map(|_| None).collect(),
+            texture_levels: vec![None; m.textures.len()],
             material_layout,
-            materials,
+            materials: Vec::with_capacity(m.materials.len()),
+            material_uniforms,
+            sampler,
+            placeholder: placeholder_texture(gpu).create_view(&Default::default()),
             alpha_modes: m.materials.iter().map(|m| m.alpha_mode).collect(),
             deferred_draws: Vec::new(),
             forward_draws: Vec::new(),
             objects: Vec::with_capacity(m.objects.len()),
             directional: Vec::new(),
             local: Vec::new(),
-            stats,
+            stats: UploadStats::default(),
             warnings: Vec::new(),
         };
+        if !streamed {
+            let mut stats = UploadStats::default();
+            for mesh in 0..m.meshes.len() {
+                scene.upload_mesh(gpu, pack, mesh, &mut stats)?;
+            }
+            for texture in crate::stats::drawn_textures(m) {
+                scene.set_texture_levels(gpu, pack, texture, Some(0), &mut stats)?;
+            }
+            scene.stats = stats;
+        }
+        scene.materials = (0..m.materials.len())
+            .map(|i| scene.material_group(gpu, &m.materials[i], i))
+            .collect();
         let local_intensity = settings.local_light_intensity();
         for (index, object) in m.objects.iter().enumerate() {
             let world = Mat4::from_cols_array(&object.world_from_object).as_dmat4();
@@ -422,6 +435,120 @@ impl GpuScene {
             ));
         }
         Ok(scene)
+    }
+
+    /// Uploads mesh `index`'s vertices and indices straight from `pack`'s mapping (it is resident
+    /// after).
+    pub fn upload_mesh<B: AsRef<[u8]>>(
+        &mut self,
+        gpu: &crate::Gpu,
+        pack: &Pack<B>,
+        index: usize,
+        stats: &mut UploadStats,
+    ) -> Result<(), pack::PackError> {
+        let mesh = &pack.manifest().meshes[index];
+        let vertices = pack.blob(mesh.vertex_blob)?;
+        let indices = pack.index_bytes(mesh)?;
+        stats.mesh_bytes += (vertices.len() + indices.len()) as u64;
+        self.meshes[index].buffers = Some(MeshBuffers {
+            vertices: upload_buffer(
+                gpu,
+                &format!("{}.vertices", mesh.name),
+                vertices,
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: upload_buffer(
+                gpu,
+                &format!("{}.indices", mesh.name),
+                indices,
+                wgpu::BufferUsages::INDEX,
+            ),
+        });
+        Ok(())
+    }
+
+    /// Makes pack texture `index` hold its levels from `first` on (a new texture, written from
+    /// `pack`'s mapping), or nothing (`None`). The materials using it keep the old texture until
+    /// [`GpuScene::rebuild_materials`].
+    pub fn set_texture_levels<B: AsRef<[u8]>>(
+        &mut self,
+        gpu: &crate::Gpu,
+        pack: &Pack<B>,
+        index: u32,
+        first: Option<u32>,
+        stats: &mut UploadStats,
+    ) -> Result<(), pack::PackError> {
+        let texture = &pack.manifest().textures[index as usize];
+        let first = first.filter(|&f| (f as usize) < texture.mips.len());
+        self.textures[index as usize] = first
+            .map(|f| upload_texture(gpu, pack, texture, f, stats))
+            .transpose()?;
+        self.texture_levels[index as usize] = first;
+        Ok(())
+    }
+
+    /// Rebuilds the bind groups (and flags) of the materials that sample any of `textures`.
+    pub fn rebuild_materials(
+        &mut self,
+        gpu: &crate::Gpu,
+        m: &formats::pack::Manifest,
+        textures: &[u32],
+    ) {
+        if textures.is_empty() {
+            return;
+        }
+        for (i, material) in m.materials.iter().enumerate() {
+            let slots = crate::residency::material_textures(material);
+            if slots.iter().flatten().any(|t| textures.contains(t)) {
+                self.materials[i] = self.material_group(gpu, material, i);
+            }
+        }
+    }
+
+    /// Material `index`'s bind group over the textures resident now, its uniform's flags cleared for
+    /// those that are not.
+    fn material_group(
+        &self,
+        gpu: &crate::Gpu,
+        material: &pack::Material,
+        index: usize,
+    ) -> wgpu::BindGroup {
+        let slots = crate::residency::material_textures(material);
+        let views: Vec<Option<wgpu::TextureView>> = slots
+            .iter()
+            .map(|t| {
+                let texture = self.textures[(*t)? as usize].as_ref()?;
+                Some(texture.create_view(&Default::default()))
+            })
+            .collect();
+        let mut data = material_data(material);
+        for (view, flag) in views.iter().zip(SLOT_FLAGS) {
+            if view.is_none() {
+                data.flags &= !flag;
+            }
+        }
+        let uniform = &self.material_uniforms[index];
+        gpu.queue
+            .write_buffer(uniform, 0, bytemuck::bytes_of(&data));
+        let mut resources = vec![
+            uniform.as_entire_binding(),
+            wgpu::BindingResource::Sampler(&self.sampler),
+        ];
+        resources.extend(
+            views.iter().map(|v| {
+                wgpu::BindingResource::TextureView(v.as_ref().unwrap_or(&self.placeholder))
+            }),
+        );
+        gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(&material.name),
+            layout: &self.material_layout,
+            entries: &shaders::MATERIAL.bind(&resources),
+        })
+    }
+
+    /// Whether `draw`'s mesh is on the GPU (every pass skips the draws whose mesh is not).
+    pub fn is_resident(&self, draw: &Draw) -> bool {
+        self.meshes[draw.mesh as usize].buffers.is_some()
     }
 
     /// World-space bounds (lowest and highest corner, metres) of `draw`'s sub-mesh as placed.
@@ -500,9 +627,11 @@ impl GpuScene {
             .collect()
     }
 
+    /// Triangles of the resident ones of `draws`.
     pub fn triangles(&self, draws: &[Draw]) -> u64 {
         draws
             .iter()
+            .filter(|d| self.is_resident(d))
             .map(|d| {
                 u64::from(
                     self.meshes[d.mesh as usize].submeshes[d.submesh as usize].index_count / 3,

@@ -69,6 +69,15 @@ pub struct RenderSettings {
     pub clouds: crate::clouds::CloudSettings,
     /// Map, samples and resolution of the sun's bounce light (used when the sun casts onto meshes).
     pub rsm: crate::rsm::RsmSettings,
+    /// Bytes of GPU memory for the pack's content: the scene's textures (resident mip levels) and
+    /// meshes (vertex and index buffers). Render targets, shadow maps, LUTs and the terrain's, sky's,
+    /// ocean's and clouds' own data are not counted. `None`: everything drawn is uploaded at start;
+    /// with a budget, [`crate::residency`] uploads by visibility and distance each frame
+    /// ([`crate::Renderer::stream`]).
+    pub gpu_budget: Option<u64>,
+    /// Bytes the streaming writes to the GPU per frame at most, under a budget (one upload may pass
+    /// it, so none waits for ever); the rest follows in later frames.
+    pub upload_bytes_per_frame: u64,
 }
 
 impl Default for RenderSettings {
@@ -89,6 +98,8 @@ impl Default for RenderSettings {
             ocean: crate::ocean::OceanSettings::default(),
             clouds: crate::clouds::CloudSettings::default(),
             rsm: crate::rsm::RsmSettings::default(),
+            gpu_budget: None,
+            upload_bytes_per_frame: crate::residency::UPLOAD_BYTES_PER_FRAME,
         }
     }
 }

@@ -45,6 +45,7 @@ use winit::window::{Window, WindowId};
 
 use crate::headless::Launch;
 use crate::renderer::FrameStats;
+use crate::residency::Residency;
 use crate::{Camera, Gpu, Pack, RenderSettings, Renderer, capture};
 
 /// What [`run`] does besides showing the pack.
@@ -206,6 +207,8 @@ impl ApplicationHandler for App {
 const TIMING_INTERVAL: u32 = 30;
 
 struct Viewer {
+    /// Kept mapped: with a GPU budget the renderer streams from it every frame.
+    pack: Pack<memmap2::Mmap>,
     window: Arc<Window>,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
@@ -267,6 +270,7 @@ impl Viewer {
         .context("uploading the pack")?;
         let overlay = Overlay::new(&window, &gpu, config.format);
         Ok(Viewer {
+            pack,
             features: renderer.features(),
             window,
             surface,
@@ -405,6 +409,9 @@ impl Viewer {
             .texture
             .create_view(&wgpu::TextureViewDescriptor::default());
         let read_timings = self.presented.is_multiple_of(TIMING_INTERVAL);
+        self.renderer
+            .stream(&self.gpu, &self.pack, &self.camera)
+            .context("streaming the pack")?;
         let mut stats = self
             .renderer
             .render(&self.gpu, &self.camera, &view, read_timings);
@@ -416,6 +423,7 @@ impl Viewer {
             let hud = Hud {
                 frame_ms: self.clock.smoothed_ms,
                 stats: &self.stats,
+                residency: self.renderer.residency(),
                 camera: &self.camera,
                 speed: self.controls.speed,
                 features: &self.features,
@@ -749,6 +757,8 @@ struct Overlay {
 struct Hud<'a> {
     frame_ms: f32,
     stats: &'a FrameStats,
+    /// The pack's content on the GPU against its budget.
+    residency: Residency,
     camera: &'a Camera,
     speed: f32,
     features: &'a [&'static str],
@@ -854,6 +864,19 @@ impl Hud<'_> {
                 ui.label(format!(
                     "{} draws, {} triangles",
                     self.stats.draws, self.stats.triangles
+                ));
+                let r = &self.residency;
+                let mib = |b: u64| b as f64 / (1024.0 * 1024.0);
+                ui.label(format!(
+                    "GPU pack data {:.1} / {:.1} MiB, budget {}",
+                    mib(r.resident_bytes),
+                    mib(r.total_bytes),
+                    r.budget
+                        .map_or_else(|| "none".to_owned(), |b| format!("{:.1} MiB", mib(b)))
+                ));
+                ui.label(format!(
+                    "textures {} / {} ({} full), meshes {} / {}",
+                    r.resident_textures, r.textures, r.full_textures, r.resident_meshes, r.meshes
                 ));
                 ui.separator();
                 if self.stats.gpu_passes.is_empty() {

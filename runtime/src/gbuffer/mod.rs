@@ -65,14 +65,19 @@ impl Targets {
     }
 }
 
-/// Records draws of `scene` with `pipeline`, the frame group at 0 and materials at 1.
+/// Records draws of `scene` with `pipeline`, the frame group at 0 and materials at 1. Every pass draws
+/// the pack's meshes through here, so a mesh that is not resident (under a GPU budget,
+/// [`crate::residency`]) is skipped by all of them.
 pub fn draw_meshes(pass: &mut wgpu::RenderPass<'_>, scene: &GpuScene, draws: &[Draw]) {
     for draw in draws {
         let mesh = &scene.meshes[draw.mesh as usize];
+        let Some(buffers) = &mesh.buffers else {
+            continue;
+        };
         let sub = &mesh.submeshes[draw.submesh as usize];
         pass.set_bind_group(1, &scene.materials[draw.material as usize], &[]);
-        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-        pass.set_index_buffer(mesh.indices.slice(..), mesh.index_format);
+        pass.set_vertex_buffer(0, buffers.vertices.slice(..));
+        pass.set_index_buffer(buffers.indices.slice(..), mesh.index_format);
         let indices = sub.first_index..sub.first_index + sub.index_count;
         pass.draw_indexed(
             indices,

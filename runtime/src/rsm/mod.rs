@@ -511,6 +511,12 @@ impl Rsm {
                 .groups(device, &self.map, &self.targets, frame_uniform, gbuffer);
     }
 
+    /// Forgets what the map holds, so the next frame draws it again (the casters' meshes or textures
+    /// changed: [`crate::residency`]).
+    pub fn invalidate(&mut self) {
+        self.contents = None;
+    }
+
     /// This frame's map view and uniform for `camera` under the sun toward `to_sun` of pre-exposed
     /// illuminance `illuminance` (zero: no bounce). The map is drawn again only when one of them
     /// changed.

@@ -495,6 +495,13 @@ impl Shadows {
         &self.settings
     }
 
+    /// Forgets what the maps hold, so the next frame draws every layer again (the casters' meshes or
+    /// textures changed: [`crate::residency`]).
+    pub fn invalidate(&mut self) {
+        self.sun_contents = None;
+        self.local_contents.fill(None);
+    }
+
     pub fn set_debug(&mut self, debug: super::ShadowDebug) {
         self.settings.debug = debug;
     }

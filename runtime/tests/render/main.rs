@@ -8,6 +8,7 @@ mod energy;
 mod features;
 mod golden;
 mod ocean;
+mod residency;
 mod shadows;
 mod sky;
 mod stress;
