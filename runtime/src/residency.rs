@@ -267,6 +267,15 @@ fn take(bytes: &mut u64, cost: u64, budget: u64) -> bool {
     fits
 }
 
+/// Textures `a` and `b` of `needs`, the larger in view first, then the larger anywhere, then by index.
+fn larger_on_screen_first(needs: &[TextureNeed], a: usize, b: usize) -> Ordering {
+    let (ta, tb) = (&needs[a], &needs[b]);
+    tb.seen_px
+        .total_cmp(&ta.seen_px)
+        .then(tb.any_px.total_cmp(&ta.any_px))
+        .then(a.cmp(&b))
+}
+
 /// What is resident under `budget` bytes for these needs (see the module's steps).
 pub fn select(budget: u64, textures: &[TextureNeed], meshes: &[MeshNeed]) -> Selection {
     let mut out = Selection {
@@ -277,13 +286,7 @@ pub fn select(budget: u64, textures: &[TextureNeed], meshes: &[MeshNeed]) -> Sel
 
     // Tails, the textures seen first (largest in view), then the others by their largest user.
     let mut order: Vec<usize> = (0..textures.len()).collect();
-    order.sort_by(|&a, &b| {
-        let (ta, tb) = (&textures[a], &textures[b]);
-        tb.seen_px
-            .total_cmp(&ta.seen_px)
-            .then(tb.any_px.total_cmp(&ta.any_px))
-            .then(a.cmp(&b))
-    });
+    order.sort_by(|&a, &b| larger_on_screen_first(textures, a, b));
     for &t in &order {
         let tail = textures[t].tail();
         if take(&mut out.bytes, textures[t].bytes_from(tail), budget) {
@@ -618,13 +621,7 @@ impl Streaming {
                 }
             })
             .collect();
-        grows.sort_by(|&a, &b| {
-            let (ta, tb) = (&texture_needs[a], &texture_needs[b]);
-            tb.seen_px
-                .total_cmp(&ta.seen_px)
-                .then(tb.any_px.total_cmp(&ta.any_px))
-                .then(a.cmp(&b))
-        });
+        grows.sort_by(|&a, &b| larger_on_screen_first(&texture_needs, a, b));
         for k in grows {
             let t = self.drawn[k];
             let need = &self.needs[k];
