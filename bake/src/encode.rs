@@ -8,6 +8,7 @@
 //! own); a batch is encoded in parallel, written, and dropped before the next starts. The split does not
 //! change the output: the same bytes for any budget and thread count.
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use formats::pack::{Manifest, MipLevel, PackWriter, Texture, TextureFormat};
@@ -131,13 +132,18 @@ struct Job<'a> {
     source_hash: blake3::Hash,
 }
 
-fn source_bytes(use_: &TextureUse, root: &Root, users: &[&str]) -> Result<Vec<u8>, BakeError> {
+/// A texture's source bytes: read from its file, or borrowed from the model that embeds them.
+fn source_bytes<'a>(
+    use_: &'a TextureUse,
+    root: &Root,
+    users: &[&str],
+) -> Result<Cow<'a, [u8]>, BakeError> {
     match &use_.source {
-        TextureSource::File(path) => {
-            read_image(path).map_err(|e| BakeError::new(path, e).in_root(root).referenced_by(users))
-        }
-        TextureSource::Embedded(e) => Ok(e.bytes.to_vec()),
-        TextureSource::Checker => Ok(checker_png()),
+        TextureSource::File(path) => read_image(path)
+            .map(Cow::Owned)
+            .map_err(|e| BakeError::new(path, e).in_root(root).referenced_by(users)),
+        TextureSource::Embedded(e) => Ok(Cow::Borrowed(&e.bytes)),
+        TextureSource::Checker => Ok(Cow::Owned(checker_png())),
     }
 }
 

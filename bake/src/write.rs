@@ -81,14 +81,18 @@ pub fn import_meshes(
                     .referenced_by(&plan.users_of(index))
             };
             let label = key_label(key, root);
-            let model_bytes = match key {
-                MeshKey::Model(path, _) => Some(mesh::read_limited(path).map_err(fail)?),
+            let model_path = match key {
+                MeshKey::Model(path, _) => Some(path),
                 MeshKey::Shape(_) | MeshKey::Placeholder(_) => None,
             };
-            if let MeshKey::Model(path, _) = key {
-                let bytes = model_bytes.as_deref().expect("read above");
-                cache.note_source(path, &blake3::hash(bytes));
-            }
+            let model_bytes = match model_path {
+                Some(path) => {
+                    let bytes = mesh::read_limited(path).map_err(fail)?;
+                    cache.note_source(path, &blake3::hash(&bytes));
+                    Some(bytes)
+                }
+                None => None,
+            };
             let cache_key = cached::mesh_key(key, model_bytes.as_deref());
             drop(model_bytes);
             if let Some(reused) = cache.fetch("mesh", &label, &cache_key, |entry| {
@@ -138,10 +142,6 @@ pub fn import_meshes(
                 source_bytes: model.source_bytes,
             };
             // The files the model pulled in (the model itself is in the key).
-            let model_path = match key {
-                MeshKey::Model(path, _) => Some(path),
-                MeshKey::Shape(_) | MeshKey::Placeholder(_) => None,
-            };
             let reads = reads
                 .into_iter()
                 .filter(|read| Some(read) != model_path)
