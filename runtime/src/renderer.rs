@@ -33,7 +33,7 @@ use crate::shadows::Shadows;
 use crate::shadows::pass::SunCaster;
 use crate::sky::{SkyPass, SkyView};
 use crate::terrain::Terrain;
-use crate::timing::GpuTimer;
+use crate::timing::{Laps, PassTimer};
 use crate::tonemap::Tonemap;
 
 /// Counts of one frame, for the stats overlay.
@@ -43,7 +43,8 @@ pub struct FrameStats {
     pub triangles: u64,
     /// Shadow-caster draws, every map layer together (each layer draws the casters in its view).
     pub shadow_draws: usize,
-    /// Milliseconds per pass, when timestamps are available.
+    /// Milliseconds per pass, when the renderer times them (GPU timestamps, or wall-clock laps on
+    /// a CPU adapter: [`crate::timing`]).
     pub gpu_passes: Vec<(&'static str, f32)>,
 }
 
@@ -108,7 +109,7 @@ pub struct Renderer {
     time_s: f32,
     /// The scene's own sun, when its sky places it.
     scene_sun: Option<Vec3>,
-    timer: Option<GpuTimer>,
+    timer: Option<PassTimer>,
     size: (u32, u32),
     pub startup: StartupTimes,
 }
@@ -199,7 +200,7 @@ impl Renderer {
         let frame_uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame.uniform"),
             size: std::mem::size_of::<frame_data::Frame>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         let objects = storage(
@@ -328,7 +329,7 @@ impl Renderer {
         let streaming = settings
             .gpu_budget
             .map(|budget| Streaming::new(pack, &scene, budget, settings.upload_bytes_per_frame));
-        let timer = GpuTimer::new(gpu);
+        let timer = PassTimer::new(gpu);
         let pipelines = start.elapsed();
         Ok(Renderer {
             settings,
@@ -699,8 +700,12 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
-        let timer = self.timer.as_ref();
+        let timer = self.timer.as_ref().and_then(PassTimer::timestamps);
         let span = |label| timer.and_then(|t| t.pass(label));
+        let mut laps = Laps::start(
+            gpu,
+            read_timings && matches!(self.timer, Some(PassTimer::Wall)),
+        );
         if let Some(sky) = &self.sky {
             sky.record_luts(
                 gpu,
@@ -711,31 +716,36 @@ impl Renderer {
                 std::mem::offset_of!(frame_data::Frame, ambient) as u64,
                 timer.and_then(|t| t.compute_pass("sky.luts")),
             );
+            laps.lap(&mut encoder, "sky.luts");
         }
         if let Some(ocean) = &self.ocean {
             ocean.record_simulation(
                 &mut encoder,
                 timer.and_then(|t| t.compute_pass("ocean.simulate")),
             );
+            laps.lap(&mut encoder, "ocean.simulate");
         }
         if let Some(terrain) = &self.terrain {
             terrain.record_lod(
                 &mut encoder,
                 timer.and_then(|t| t.compute_pass("terrain.lod")),
             );
+            laps.lap(&mut encoder, "terrain.lod");
         }
         if let Some(grass) = &self.grass {
             grass.record_generate(
                 &mut encoder,
                 timer.and_then(|t| t.compute_pass("grass.generate")),
             );
+            laps.lap(&mut encoder, "grass.generate");
         }
-        if let Some(shadows) = &self.shadows {
+        if let Some(shadows) = self.shadows.as_ref().filter(|s| s.draws_maps()) {
             let casters: Vec<&dyn SunCaster> =
                 self.terrain.iter().map(|t| t as &dyn SunCaster).collect();
             shadows.record(&mut encoder, &self.scene, &casters, span("shadows"));
+            laps.lap(&mut encoder, "shadows");
         }
-        if let Some(rsm) = &self.rsm {
+        if let Some(rsm) = self.rsm.as_ref().filter(|r| r.draws_map()) {
             let casters: Vec<&dyn crate::rsm::RsmCaster> = self
                 .terrain
                 .iter()
@@ -748,6 +758,7 @@ impl Renderer {
                 &self.frame_group,
                 span("rsm.map"),
             );
+            laps.lap(&mut encoder, "rsm.map");
         }
         let shadow_group = self.shadows.as_ref().map(|s| &s.group);
         self.gbuffer.record(
@@ -757,11 +768,13 @@ impl Renderer {
             &self.gbuffer_draws(),
             span("gbuffer"),
         );
+        laps.lap(&mut encoder, "gbuffer");
         if let Some(rsm) = &self.rsm {
             rsm.record_gather(
                 &mut encoder,
                 timer.and_then(|t| t.compute_pass("rsm.gather")),
             );
+            laps.lap(&mut encoder, "rsm.gather");
         }
         self.lighting.record_deferred(
             &mut encoder,
@@ -770,6 +783,7 @@ impl Renderer {
             self.rsm.as_ref().map(Rsm::lighting_group),
             span("lighting.deferred"),
         );
+        laps.lap(&mut encoder, "lighting.deferred");
         if let Some(ocean) = &self.ocean {
             ocean.record_surface(
                 &mut encoder,
@@ -782,6 +796,7 @@ impl Renderer {
                 ),
                 span("ocean.surface"),
             );
+            laps.lap(&mut encoder, "ocean.surface");
         }
         if let Some(sky) = &self.sky {
             sky.record_background(
@@ -789,24 +804,34 @@ impl Renderer {
                 &self.lighting.hdr_view,
                 span("sky.background"),
             );
+            laps.lap(&mut encoder, "sky.background");
         }
         if let Some(clouds) = &self.clouds {
-            clouds.record(
+            clouds.record_march(
+                &mut encoder,
+                timer.and_then(|t| t.compute_pass("clouds.march")),
+            );
+            laps.lap(&mut encoder, "clouds.march");
+            clouds.record_composite(
                 &mut encoder,
                 &self.lighting.hdr_view,
-                timer.and_then(|t| t.compute_pass("clouds.march")),
                 span("clouds.composite"),
             );
+            laps.lap(&mut encoder, "clouds.composite");
         }
-        self.lighting.record_forward(
-            &mut encoder,
-            &self.frame_group,
-            shadow_group,
-            &self.scene,
-            &self.gbuffer.targets.depth,
-            span("lighting.forward"),
-        );
+        if self.lighting.has_forward() {
+            self.lighting.record_forward(
+                &mut encoder,
+                &self.frame_group,
+                shadow_group,
+                &self.scene,
+                &self.gbuffer.targets.depth,
+                span("lighting.forward"),
+            );
+            laps.lap(&mut encoder, "lighting.forward");
+        }
         self.tonemap.record(&mut encoder, output, span("tonemap"));
+        laps.lap(&mut encoder, "tonemap");
         if let Some(timer) = timer {
             timer.resolve(&mut encoder);
         }
@@ -822,7 +847,7 @@ impl Renderer {
             shadow_draws,
             gpu_passes: match (timer, read_timings) {
                 (Some(timer), true) => timer.read(&gpu.device),
-                _ => Vec::new(),
+                _ => laps.finish(),
             },
         }
     }

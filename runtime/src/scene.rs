@@ -336,7 +336,7 @@ impl GpuScene {
                 gpu.device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some(&format!("{}.uniform", material.name)),
                     size: std::mem::size_of::<frame_data::Material>() as u64,
-                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
                     mapped_at_creation: false,
                 })
             })

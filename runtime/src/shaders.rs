@@ -4,11 +4,21 @@
 //! the WGSL declarations are generated from that list, so no binding number is kept in sync by hand.
 //! WGSL has no includes: a [`Program`] is its files (under `shaders/`) concatenated, followed by the
 //! generated declarations. Every program is validated by naga in a unit test.
+//!
+//! A [`Resource::Uniform`] (a pass's or frame's parameters, the same for every invocation) is declared
+//! as a read-only storage buffer, not `var<uniform>`: Mesa's lavapipe (the software Vulkan of CI and
+//! of machines without a GPU, up to Mesa 23.0) specialises every shader whose branches or loop bounds
+//! read a uniform buffer on the values bound at each draw and compiles it again with LLVM whenever they
+//! change: 20-45 shaders a frame, 54% of a steady frame's time (measured, issue 24). Storage buffers are
+//! not specialised. WGSL lays a struct out alike in both address spaces (the uniform space only adds
+//! constraints), so the layout tests still hold, and on real GPUs a read-only storage read of uniform
+//! data costs about what a uniform read does.
 
 /// What a binding holds.
 #[derive(Clone, Copy, Debug)]
 pub enum Resource {
-    /// `var<uniform>` of the named WGSL type.
+    /// Parameters of the named WGSL type read alike by every invocation, declared
+    /// `var<storage, read>` (see the module doc for why not `var<uniform>`).
     Uniform(&'static str),
     /// `var<storage, read>` of the named WGSL type.
     Storage(&'static str),
@@ -477,8 +487,9 @@ impl GroupLayout {
         let mut out = String::new();
         for (index, b) in self.bindings.iter().enumerate() {
             let declaration = match b.resource {
-                Resource::Uniform(ty) => format!("var<uniform> {}: {ty};", b.name),
-                Resource::Storage(ty) => format!("var<storage, read> {}: {ty};", b.name),
+                Resource::Uniform(ty) | Resource::Storage(ty) => {
+                    format!("var<storage, read> {}: {ty};", b.name)
+                }
                 Resource::Texture => format!("var {}: texture_2d<f32>;", b.name),
                 Resource::DepthTexture => format!("var {}: texture_depth_2d;", b.name),
                 Resource::TextureCube => format!("var {}: texture_cube<f32>;", b.name),
@@ -533,8 +544,7 @@ impl GroupLayout {
                 binding: index as u32,
                 visibility,
                 ty: match b.resource {
-                    Resource::Uniform(_) => buffer(wgpu::BufferBindingType::Uniform),
-                    Resource::Storage(_) => {
+                    Resource::Uniform(_) | Resource::Storage(_) => {
                         buffer(wgpu::BufferBindingType::Storage { read_only: true })
                     }
                     Resource::Texture => wgpu::BindingType::Texture {
@@ -1502,6 +1512,31 @@ mod tests {
                     "shaders/{relative} is in no program, so naga never checks it"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn every_program_fits_the_default_storage_buffer_limit() {
+        // Parameters are storage buffers too (see the module doc): the device asks for wgpu's default
+        // limits, so no stage may bind more than those allow.
+        let limit = wgpu::Limits::default().max_storage_buffers_per_shader_stage as usize;
+        for program in Program::all() {
+            let buffers = program
+                .groups
+                .iter()
+                .flat_map(|g| g.bindings)
+                .filter(|b| {
+                    matches!(
+                        b.resource,
+                        Resource::Uniform(_) | Resource::Storage(_) | Resource::StorageReadWrite(_)
+                    )
+                })
+                .count();
+            assert!(
+                buffers <= limit,
+                "{} binds {buffers} buffers",
+                program.label
+            );
         }
     }
 

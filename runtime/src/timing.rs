@@ -1,4 +1,18 @@
-//! GPU timestamps around every pass, labelled as the pass, when the adapter has `TIMESTAMP_QUERY`.
+//! The time of every pass, labelled as the pass: GPU timestamps around each pass when the adapter has
+//! `TIMESTAMP_QUERY` and is a GPU; on a CPU adapter (Mesa's lavapipe) the wall time of each pass,
+//! the frame's commands submitted and waited for after it ([`Laps`]).
+//!
+//! The demo's per-pass times on lavapipe once added up to more than its frame (issue 24). Read raw,
+//! the stamps showed why: a pass that did not run in a frame (a shadow map or the bounce map not
+//! redrawn) kept the values of the frame that last ran it, and they were read as this frame's. Every
+//! adapter now reports only the passes that were handed their writes since the last resolve. Laps
+//! are kept on CPU adapters all the same: lavapipe compiles shaders at the first draw that needs
+//! them, on the thread that runs the commands, and shades fragments later on other threads when it
+//! flushes its bins, so what lies between two of its stamps depends on its flushes; a lap is the wall
+//! time the pass cost, compiles included, and the laps add up to the frame (the waits serialise what
+//! lavapipe serialises anyway).
+
+use std::time::Instant;
 
 /// The passes of a frame, in order; each gets a begin and an end query.
 pub const PASSES: [&str; 15] = [
@@ -25,6 +39,88 @@ pub struct GpuTimer {
     readback: wgpu::Buffer,
     /// Nanoseconds per timestamp tick.
     period: f32,
+    /// Bit `i`: pass `PASSES[i]` was handed its writes since the last resolve. A query set keeps the
+    /// values of a pass that did not run this frame (a shadow map not redrawn): they are not this
+    /// frame's.
+    written: std::cell::Cell<u32>,
+    /// `written` as it was at the last resolve: the passes [`GpuTimer::read`] reports.
+    resolved: std::cell::Cell<u32>,
+}
+
+/// How a renderer times its passes.
+pub enum PassTimer {
+    /// GPU timestamps.
+    Timestamps(GpuTimer),
+    /// Wall-clock laps on a CPU adapter.
+    Wall,
+}
+
+impl PassTimer {
+    /// Timestamps on a GPU that has them, laps on a CPU adapter, else nothing.
+    pub fn new(gpu: &crate::Gpu) -> Option<Self> {
+        match gpu.adapter.get_info().device_type {
+            wgpu::DeviceType::Cpu => Some(PassTimer::Wall),
+            _ => GpuTimer::new(gpu).map(PassTimer::Timestamps),
+        }
+    }
+
+    /// The timestamp queries, when this timer uses them.
+    pub fn timestamps(&self) -> Option<&GpuTimer> {
+        match self {
+            PassTimer::Timestamps(t) => Some(t),
+            PassTimer::Wall => None,
+        }
+    }
+}
+
+/// A frame's wall-clock laps: after each pass, its commands are submitted and waited for.
+pub struct Laps<'a> {
+    /// Set while timing: laps are taken only on frames whose times are read.
+    gpu: Option<&'a crate::Gpu>,
+    last: Instant,
+    passes: Vec<(&'static str, f32)>,
+}
+
+impl<'a> Laps<'a> {
+    /// Laps for this frame when `timing`, else a no-op. Waits for earlier frames' work first, so the
+    /// first lap holds only its own.
+    pub fn start(gpu: &'a crate::Gpu, timing: bool) -> Self {
+        if timing {
+            let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+        }
+        Laps {
+            gpu: timing.then_some(gpu),
+            last: Instant::now(),
+            passes: Vec::new(),
+        }
+    }
+
+    /// Ends pass `label` (one of [`PASSES`]): what `encoder` holds is submitted and waited for, and
+    /// `encoder` starts afresh.
+    pub fn lap(&mut self, encoder: &mut wgpu::CommandEncoder, label: &'static str) {
+        debug_assert!(PASSES.contains(&label), "{label} is not in timing::PASSES");
+        let Some(gpu) = self.gpu else {
+            return;
+        };
+        let fresh = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
+        let done = std::mem::replace(encoder, fresh);
+        gpu.queue.submit([done.finish()]);
+        // A device lost here shows at the frame's own submit; the lap is then meaningless anyway.
+        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+        let now = Instant::now();
+        self.passes
+            .push((label, (now - self.last).as_secs_f32() * 1e3));
+        self.last = now;
+    }
+
+    /// Milliseconds per pass, in frame order.
+    pub fn finish(self) -> Vec<(&'static str, f32)> {
+        self.passes
+    }
 }
 
 impl GpuTimer {
@@ -57,12 +153,21 @@ impl GpuTimer {
                 wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             ),
             period: gpu.queue.get_timestamp_period(),
+            written: Default::default(),
+            resolved: Default::default(),
         })
     }
 
-    /// The timestamp writes for pass `label` (one of [`PASSES`]).
+    /// Marks pass `label` as run this frame and gives its index.
+    fn mark(&self, label: &str) -> Option<u32> {
+        let index = PASSES.iter().position(|p| *p == label)?;
+        self.written.set(self.written.get() | 1 << index);
+        Some(index as u32)
+    }
+
+    /// The timestamp writes for pass `label` (one of [`PASSES`]). Ask only for a pass that begins.
     pub fn pass(&self, label: &str) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
-        let index = PASSES.iter().position(|p| *p == label)? as u32;
+        let index = self.mark(label)?;
         Some(wgpu::RenderPassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(index * 2),
@@ -70,9 +175,10 @@ impl GpuTimer {
         })
     }
 
-    /// The timestamp writes for compute pass `label` (one of [`PASSES`]).
+    /// The timestamp writes for compute pass `label` (one of [`PASSES`]). Ask only for a pass that
+    /// begins.
     pub fn compute_pass(&self, label: &str) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
-        let index = PASSES.iter().position(|p| *p == label)? as u32;
+        let index = self.mark(label)?;
         Some(wgpu::ComputePassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(index * 2),
@@ -82,12 +188,13 @@ impl GpuTimer {
 
     /// Copies this frame's timestamps where [`GpuTimer::read`] finds them.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
+        self.resolved.set(self.written.take());
         encoder.resolve_query_set(&self.queries, 0..PASSES.len() as u32 * 2, &self.resolve, 0);
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, self.resolve.size());
     }
 
     /// Milliseconds per pass of the last submitted frame (waits for it). Passes that did not run
-    /// (no forward draws) are left out.
+    /// are left out.
     pub fn read(&self, device: &wgpu::Device) -> Vec<(&'static str, f32)> {
         let slice = self.readback.slice(..);
         slice.map_async(wgpu::MapMode::Read, |_| {});
@@ -103,6 +210,7 @@ impl GpuTimer {
         PASSES
             .iter()
             .enumerate()
+            .filter(|(i, _)| self.resolved.get() & 1 << i != 0)
             .filter_map(|(i, &label)| {
                 let (begin, end) = (ticks[i * 2], ticks[i * 2 + 1]);
                 (end > begin).then(|| (label, (end - begin) as f32 * self.period / 1e6))

@@ -2,7 +2,10 @@
 //! encoder preset, mesh MB/s), the bake's parallel speedup (1 thread against 2 and all cores), a no-op
 //! rebake and a one-texture rebake against the full bake, time to first frame against its physical
 //! floor (reading the pack from the page cache, plus creating the device), and per-pass GPU frame times
-//! of the demo along a fixed camera path.
+//! of the demo along a fixed camera path. The "software frame" figures (issue 24): the demo's steady
+//! frame from its camera at 256x144 and 1280x720, its per-pass times (wall-clock laps on a CPU
+//! adapter, `runtime::timing`), and a cold start in a process of its own with an empty Mesa shader
+//! cache, from process start until the first frame's PNG is written.
 //!
 //! Every bake here is in-process through `bake::bake`, timed by wall clock; the figures land in
 //! `report.json`'s `"bench"` object (named figures, among them `noop_rebake_ratio` and
@@ -280,15 +283,142 @@ fn runtime_figures(pack: &Path, quick: bool) -> Result<serde_json::Value> {
     }))
 }
 
+/// Frames timed for the steady frame, after two untimed ones (pipelines' variants, history).
+const STEADY_FRAMES: u32 = 4;
+
+/// The demo's steady frame from its camera at `size`: the mean wall time of [`STEADY_FRAMES`] frames
+/// (each waited for, no per-pass timing), then one frame's per-pass times.
+fn steady_frame<B: AsRef<[u8]>>(
+    gpu: &runtime::Gpu,
+    pack: &Pack<B>,
+    size: (u32, u32),
+) -> Result<serde_json::Value> {
+    let mut renderer = Renderer::new(
+        gpu,
+        pack,
+        RenderSettings::default(),
+        runtime::headless::OUTPUT_FORMAT,
+        size,
+    )
+    .context("creating the renderer")?;
+    let target = runtime::gpu::texture_2d(
+        &gpu.device,
+        "bench.output",
+        size,
+        runtime::headless::OUTPUT_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    );
+    let view = target.create_view(&Default::default());
+    let camera = scenes::demo::camera();
+    let mut frame = |timed: bool| {
+        let stats = renderer.render(gpu, &camera, &view, timed);
+        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+        stats
+    };
+    frame(false);
+    frame(false);
+    let start = Instant::now();
+    for _ in 0..STEADY_FRAMES {
+        frame(false);
+    }
+    let wall_ms = 1e3 * secs(start.elapsed()) / f64::from(STEADY_FRAMES);
+    let passes = frame(true).gpu_passes;
+    eprintln!("bench: steady frame {}x{} {wall_ms:.0} ms", size.0, size.1);
+    Ok(json!({
+        "size": [size.0, size.1],
+        "frame_wall_ms": wall_ms,
+        "pass_ms": passes.iter().map(|(p, ms)| json!([p, ms])).collect::<Vec<_>>(),
+    }))
+}
+
+/// The argument that makes `report` a cold-start probe: open `PACK`, render one frame at 256x144 from
+/// the demo's camera, write it to `PNG`, exit.
+pub const FIRST_FRAME_PROBE: &str = "--first-frame-probe";
+
+/// The cold-start probe's work (see [`FIRST_FRAME_PROBE`]).
+pub fn first_frame_probe(pack: &Path, png: &Path) -> Result<()> {
+    let gpu = runtime::Gpu::headless().context("no GPU adapter")?;
+    let mapped = Pack::open(pack).context("opening the pack")?;
+    let mut renderer = Renderer::new(
+        &gpu,
+        &mapped,
+        RenderSettings::default(),
+        runtime::headless::OUTPUT_FORMAT,
+        (256, 144),
+    )
+    .context("creating the renderer")?;
+    let frame = runtime::headless::render(&gpu, &mut renderer, &scenes::demo::camera(), 1);
+    image::save_buffer(
+        png,
+        &frame.rgba8,
+        frame.width,
+        frame.height,
+        image::ColorType::Rgba8,
+    )
+    .with_context(|| format!("writing {}", png.display()))
+}
+
+/// Seconds from starting the probe process to its exit, the PNG written, with the Mesa shader cache
+/// in `cache` (a new folder: empty; the same again: warm).
+fn first_frame_process(pack: &Path, scratch: &Path, cache: &Path) -> Result<f64> {
+    let png = scratch.join("bench-first-frame.png");
+    let exe = std::env::current_exe().context("finding the report binary")?;
+    let start = Instant::now();
+    let status = std::process::Command::new(exe)
+        .args([
+            FIRST_FRAME_PROBE.as_ref(),
+            pack.as_os_str(),
+            png.as_os_str(),
+        ])
+        .env("MESA_SHADER_CACHE_DIR", cache)
+        .status()
+        .context("starting the first-frame probe")?;
+    let elapsed = secs(start.elapsed());
+    anyhow::ensure!(status.success(), "the first-frame probe failed: {status}");
+    anyhow::ensure!(
+        png.exists(),
+        "the first-frame probe wrote no {}",
+        png.display()
+    );
+    Ok(elapsed)
+}
+
+/// The software-frame figures: steady frames at both sizes, and the cold and warm first frame.
+fn software_frame(pack: &Path, scratch: &Path) -> Result<serde_json::Value> {
+    let cache = scratch.join("bench-mesa-cache");
+    if cache.exists() {
+        std::fs::remove_dir_all(&cache).with_context(|| format!("emptying {}", cache.display()))?;
+    }
+    let cold = first_frame_process(pack, scratch, &cache)?;
+    let warm = first_frame_process(pack, scratch, &cache)?;
+    eprintln!(
+        "bench: first frame written {cold:.2} s after start (empty shader cache), {warm:.2} s (warm)"
+    );
+    let gpu = runtime::Gpu::headless().context("no GPU adapter")?;
+    let mapped = Pack::open(pack).context("opening the pack")?;
+    Ok(json!({
+        "first_frame_cold_s": cold,
+        "first_frame_warm_s": warm,
+        "small": steady_frame(&gpu, &mapped, (256, 144))?,
+        "large": steady_frame(&gpu, &mapped, (1280, 720))?,
+        "software": gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu,
+    }))
+}
+
 pub fn measure(scratch: &Path, quick: bool) -> Result<Bench> {
     let bake = bake_figures(scratch, quick)?;
-    let run = runtime_figures(&scratch.join("bench-demo.pack"), quick)?;
+    let pack = scratch.join("bench-demo.pack");
+    let run = runtime_figures(&pack, quick)?;
+    let frame = software_frame(&pack, scratch)?;
     let json = json!({
         "noop_rebake_ratio": bake["noop_rebake_ratio"],
         "ttff_over_floor": run["ttff_over_floor"],
         "speedup_2_threads": bake["speedup_2_threads"],
+        "steady_frame_ms_256x144": frame["small"]["frame_wall_ms"],
+        "first_frame_cold_s": frame["first_frame_cold_s"],
         "bake": bake,
         "runtime": run,
+        "frame": frame,
     });
     let markdown = markdown(&json);
     Ok(Bench { json, markdown })
@@ -383,6 +513,36 @@ fn markdown(b: &serde_json::Value) -> String {
             .map(|p| format!("{} {:.2}", p[0].as_str().unwrap_or("?"), f(&p[1])))
             .collect();
         row("GPU ms per pass", list.join(", "));
+    }
+    let frame = &b["frame"];
+    let name = match frame["software"].as_bool() {
+        Some(true) => "software frame",
+        _ => "frame",
+    };
+    row(
+        &format!("{name}, first written after start (256x144, empty / warm shader cache)"),
+        format!(
+            "{:.2} s / {:.2} s",
+            f(&frame["first_frame_cold_s"]),
+            f(&frame["first_frame_warm_s"])
+        ),
+    );
+    for size in ["small", "large"] {
+        let s = &frame[size];
+        let passes: Vec<String> = s["pass_ms"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|p| format!("{} {:.1}", p[0].as_str().unwrap_or("?"), f(&p[1])))
+            .collect();
+        row(
+            &format!("{name}, steady ({}x{})", s["size"][0], s["size"][1]),
+            format!(
+                "{:.0} ms; per pass (ms): {}",
+                f(&s["frame_wall_ms"]),
+                passes.join(", ")
+            ),
+        );
     }
     md.push_str(&format!(
         "\nFrames on {}.\n",

@@ -296,7 +296,8 @@ fn time_frame(
     let start = Instant::now();
     for _ in 0..FRAMES {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        layer.record(&mut encoder, &hdr, None, None);
+        layer.record_march(&mut encoder, None);
+        layer.record_composite(&mut encoder, &hdr, None);
         gpu.queue.submit([encoder.finish()]);
         gpu.device
             .poll(wgpu::PollType::wait_indefinitely())

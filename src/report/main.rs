@@ -67,6 +67,13 @@ pub struct Row {
 const TECHNIQUES: [&str; 6] = ["sky", "shadows", "terrain", "ocean", "clouds", "rsm"];
 
 fn main() -> Result<()> {
+    // The bench's cold-start probe runs this binary again in a process of its own.
+    let raw: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    if let [_, flag, pack, png] = &raw[..]
+        && flag == bench::FIRST_FRAME_PROBE
+    {
+        return bench::first_frame_probe(pack.as_ref(), png.as_ref());
+    }
     let args = Args::parse();
     let known = |o: &String| TECHNIQUES.contains(&o.as_str()) || o == "bench";
     if let Some(unknown) = args.only.iter().find(|o| !known(o)) {
@@ -110,13 +117,13 @@ fn main() -> Result<()> {
         false => None,
     };
     std::fs::remove_dir_all(&scratch).with_context(|| format!("removing {}", scratch.display()))?;
-    // A CPU rasteriser's timestamps do not bracket the work (lavapipe reports 7.5 ms for a sky-view
-    // update that takes 52 ms of wall time): keep them in the details, out of the table and plots.
+    // On a CPU rasteriser a pass's time is a wall-clock lap (`runtime::timing`), the same kind of
+    // figure as `cpu_ms`: keep it in the details (`pass_ms`), out of the table and plots.
     let cpu_adapter = info.device_type == wgpu::DeviceType::Cpu;
     if cpu_adapter {
         for row in sections.iter_mut().flat_map(|s| &mut s.rows) {
             if let Some(ms) = row.gpu_ms.take() {
-                row.details["timestamp_ms"] = serde_json::json!(ms);
+                row.details["pass_ms"] = serde_json::json!(ms);
             }
         }
     }

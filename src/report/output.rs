@@ -54,9 +54,10 @@ pub fn write(
     );
     if cpu_adapter {
         md.push_str(
-            "\nThis adapter is a CPU rasteriser: its timestamp queries do not bracket the work (a \
-             pass of several dispatches reads a fraction of its wall time), so the tables leave GPU \
-             time out (`report.json` keeps it as `timestamp_ms`) and the plots use wall time.\n",
+            "\nThis adapter is a CPU rasteriser: its passes are timed by wall clock, each submitted \
+             and waited for (`runtime::timing`), the same kind of figure as the wall time, so the \
+             tables leave GPU time out (`report.json` keeps it as `pass_ms`) and the plots use wall \
+             time.\n",
         );
     }
     for section in sections {
@@ -113,7 +114,10 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
         .fold(f64::INFINITY, f64::min)
         .min(y_max / 2.0)
         * 0.6;
-    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    // Drawn into memory and written by `image`: plotters' own encoder would build a second `image`.
+    const SIZE: (u32, u32) = (900, 560);
+    let mut pixels = vec![0u8; SIZE.0 as usize * SIZE.1 as usize * 3];
+    let root = BitMapBackend::with_buffer(&mut pixels, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
     let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
         let mut builder = ChartBuilder::on(&root);
@@ -162,8 +166,10 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
     };
     draw().map_err(|e| anyhow::anyhow!("plotting {}: {e}", path.display()))?;
     root.present()
-        .map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
-    Ok(())
+        .map_err(|e| anyhow::anyhow!("plotting {}: {e}", path.display()))?;
+    drop(root);
+    image::save_buffer(path, &pixels, SIZE.0, SIZE.1, image::ColorType::Rgb8)
+        .with_context(|| format!("writing {}", path.display()))
 }
 
 /// Registers a system font for the plots' text; without one the plots have no labels.

@@ -429,7 +429,7 @@ impl CloudLayerPass {
             device,
             "clouds.uniform",
             std::mem::size_of::<frame_data::Clouds>() as u64,
-            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let history_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("clouds.history"),
@@ -547,42 +547,50 @@ impl CloudLayerPass {
         self.frame += 1;
     }
 
-    /// Records the march and the resolve (one compute pass), then the composite over `hdr`.
-    pub fn record(
+    /// History `read` holds the last frame's result (`prepare` counted this frame).
+    fn history_read(&self) -> usize {
+        (self.frame % 2) as usize
+    }
+
+    /// Records the march and the resolve (one compute pass).
+    pub fn record_march(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
+    ) {
+        let (x, y) = self.targets.size;
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("clouds.march"),
+            timestamp_writes: timestamps,
+        });
+        pass.set_pipeline(&self.march);
+        pass.set_bind_group(0, &self.groups.march, &[]);
+        if let Some(sky) = &self.sky_group {
+            pass.set_bind_group(1, sky, &[]);
+        }
+        pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
+        pass.set_pipeline(&self.resolve);
+        pass.set_bind_group(0, &self.groups.resolve[self.history_read()], &[]);
+        pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
+    }
+
+    /// Records the composite of the resolved clouds over `hdr`.
+    pub fn record_composite(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         hdr: &wgpu::TextureView,
-        compute_timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
-        render_timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        // `prepare` counted this frame: history `read` holds the last frame's result.
-        let read = (self.frame % 2) as usize;
-        let (x, y) = self.targets.size;
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("clouds.march"),
-                timestamp_writes: compute_timestamps,
-            });
-            pass.set_pipeline(&self.march);
-            pass.set_bind_group(0, &self.groups.march, &[]);
-            if let Some(sky) = &self.sky_group {
-                pass.set_bind_group(1, sky, &[]);
-            }
-            pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
-            pass.set_pipeline(&self.resolve);
-            pass.set_bind_group(0, &self.groups.resolve[read], &[]);
-            pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
-        }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("clouds.composite"),
             color_attachments: &[Some(crate::gpu::attachment(hdr, wgpu::LoadOp::Load))],
             depth_stencil_attachment: None,
-            timestamp_writes: render_timestamps,
+            timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
         });
         pass.set_pipeline(&self.composite);
-        pass.set_bind_group(0, &self.groups.composite[1 - read], &[]);
+        pass.set_bind_group(0, &self.groups.composite[1 - self.history_read()], &[]);
         pass.draw(0..3, 0..1);
     }
 }
@@ -625,7 +633,7 @@ pub fn measure(
         to_light: light.to_sun.normalize_or(Vec3::Y).extend(0.0).to_array(),
         illuminance: light.sun_illuminance.extend(0.0).to_array(),
     };
-    let uniform_usage = wgpu::BufferUsages::UNIFORM;
+    let uniform_usage = wgpu::BufferUsages::STORAGE;
     let initialised = |label, contents: &[u8], usage| {
         wgpu::util::DeviceExt::create_buffer_init(
             device,

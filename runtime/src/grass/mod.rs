@@ -100,7 +100,7 @@ impl Grass {
             device,
             "grass.uniform",
             std::mem::size_of::<frame_data::Grass>() as u64,
-            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let blade_bytes = u64::from(settings.max_blades) * BLADE_BYTES;
         let blades = terrain::buffer(

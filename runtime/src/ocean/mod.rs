@@ -300,7 +300,7 @@ impl Ocean {
             device,
             "ocean.uniform",
             std::mem::size_of::<frame_data::Ocean>() as u64,
-            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let displacement = field_array(device, "ocean.displacement", n, layers);
         let derivatives = field_array(device, "ocean.derivatives", n, layers);

@@ -425,7 +425,7 @@ impl Rsm {
             device,
             "rsm.uniform",
             std::mem::size_of::<frame_data::Rsm>() as u64,
-            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let view_layout = shaders::RSM_VIEW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
         let view_group =
@@ -557,6 +557,11 @@ impl Rsm {
 
     /// Draws the map (when [`Rsm::prepare`] found it changed): the meshes, then `casters`;
     /// `frame_group` is the frame's group 0.
+    /// Whether this frame draws the map (it is drawn again only when the view or the casters change).
+    pub fn draws_map(&self) -> bool {
+        self.contents.is_none() || !self.draws.is_empty()
+    }
+
     pub fn record_map(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -565,7 +570,7 @@ impl Rsm {
         frame_group: &wgpu::BindGroup,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        if self.contents.is_some() && self.draws.is_empty() {
+        if !self.draws_map() {
             return;
         }
         let [radiosity, normal, depth] = &self.map.views;

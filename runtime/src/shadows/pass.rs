@@ -65,7 +65,7 @@ impl Maps {
                 let uniform = device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some(&format!("{label}.view{layer}")),
                     size: std::mem::size_of::<ShadowView>() as u64,
-                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
                     mapped_at_creation: false,
                 });
                 let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -406,7 +406,7 @@ impl Shadows {
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("shadows.uniform"),
             size: std::mem::size_of::<frame_data::Shadows>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -643,6 +643,11 @@ impl Shadows {
             .iter()
             .flat_map(|maps| maps.layers.iter().map(|l| &l.uniform))
             .collect()
+    }
+
+    /// Whether this frame draws any map (the last `prepare` found a layer to fill).
+    pub fn draws_maps(&self) -> bool {
+        !self.frame.passes.is_empty()
     }
 
     pub fn record(

@@ -323,7 +323,7 @@ impl SkyLuts {
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sky.uniform"),
             size: std::mem::size_of::<frame_data::Sky>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         gpu.queue.write_buffer(

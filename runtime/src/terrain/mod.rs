@@ -296,7 +296,7 @@ impl Terrain {
             device,
             "terrain.uniform",
             std::mem::size_of::<frame_data::Terrain>() as u64,
-            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let indirect = storage
             | wgpu::BufferUsages::INDIRECT

@@ -40,7 +40,7 @@ impl Tonemap {
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("tonemap.uniform"),
             size: std::mem::size_of::<frame_data::Tonemap>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         let operator = match tonemapper {
