@@ -1,4 +1,4 @@
-//! The bounce-light experiment (issue 10; the report's `rsm` section and `tests/bounce.rs`): the wall
+//! The bounce-light experiment (issue 10; the report's `rsm` section and `tests/e2e/bounce.rs`): the wall
 //! box of [`bake::shapes::WallBox`] rendered with the reflective shadow map, the irradiance its gather
 //! and resolve leave at each pixel read back and compared with `reference::rsm`'s brute force, which
 //! gathers every texel of the same map (read back too) in f64.

@@ -29,7 +29,7 @@ const MAX_IMAGE_FILE_BYTES: u64 = 1 << 30;
 /// Working bytes per source texel while a texture is encoded: the decoded image (at most 8), the f32
 /// RGBA copy in filter space (16), the f32 mip chain below it (16 / 3), each level quantised to 8 bits
 /// (4 x 4 / 3) and its blocks (at most 16 / 12), and the filters' row buffers; measured by the
-/// bounded-memory test (`bake/tests/memory.rs`).
+/// bounded-memory test (`bake/tests/all/memory.rs`).
 pub const WORKING_BYTES_PER_TEXEL: u64 = 40;
 
 /// What the encode stage put into the pack.

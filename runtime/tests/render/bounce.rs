@@ -1,5 +1,5 @@
 //! The reflective shadow map of the demo scene: what goes into it (the bounce itself is measured in the
-//! root package's `tests/bounce.rs`).
+//! root package's `tests/e2e/bounce.rs`).
 
 use runtime::{Camera, Renderer, headless};
 

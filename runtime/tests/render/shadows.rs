@@ -18,7 +18,7 @@ fn sun_travelling(elevation_deg: f32) -> Vec3 {
 
 /// Diffuse light alone at exposure 1 with no ambient: a lit Lambertian pixel reads albedo / pi * E cos.
 /// The diffuse lobe of the lights alone: no ambient, and no bounce of the sun (its shadows here are
-/// what the sun does not reach; `tests/bounce.rs` measures the bounce).
+/// what the sun does not reach; `tests/e2e/bounce.rs` measures the bounce).
 fn diffuse_settings() -> RenderSettings {
     let mut settings = RenderSettings {
         lobes: Lobes::DiffuseOnly,

@@ -1,7 +1,7 @@
 //! Windows-made scenes: a texture referenced as `.\Textures\Crate.PNG` while the disk holds
 //! `textures/crate.png` bakes, with a warning naming both spellings.
 
-mod common;
+use crate::common;
 
 #[test]
 fn case_only_mismatches_bake_with_a_warning() {

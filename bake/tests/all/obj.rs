@@ -3,8 +3,8 @@
 //! and hand-written hostile files (no `.obj` lives under testdata/malformed), each a clean error or a
 //! pack that verifies, in its own capped process.
 
-mod corpus;
-mod oracle;
+use crate::corpus;
+use crate::oracle;
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;

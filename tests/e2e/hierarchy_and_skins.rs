@@ -2,7 +2,7 @@
 //! a source position moved by its node's world matrix, composed here from the JSON's TRS / matrix
 //! properties with glam, and every source position must appear in the bake.
 
-mod common;
+use crate::common;
 
 use std::collections::HashSet;
 

@@ -3,7 +3,7 @@
 //! and must end in a clean error (exit 1, a message naming the file) or a pack that verifies. A panic, a
 //! crash, a hang or running out of the cap fails the test.
 
-mod corpus;
+use crate::corpus;
 
 use std::time::Duration;
 

@@ -1,7 +1,7 @@
 //! DDS textures in a scene: BC1 (what the original's `nvcompress -color -bc1` wrote) passes through with
 //! its blocks byte-identical in the pack, and the runtime renders it.
 
-mod common;
+use crate::common;
 
 use ddsfile::{AlphaMode, D3D10ResourceDimension, Dds, DxgiFormat, NewDxgiParams};
 use formats::pack::{Pack, TextureFormat};

@@ -1,7 +1,7 @@
 //! The same content through different containers bakes identically, and a bake's bytes do not depend on
 //! the thread count.
 
-mod common;
+use crate::common;
 
 use formats::pack::Pack;
 

@@ -1,7 +1,7 @@
 //! Named cameras: glTF camera nodes become the pack's cameras (position, yaw, pitch, field of view in
 //! world space), which the viewer picks by name.
 
-mod common;
+use crate::common;
 
 use formats::pack::Pack;
 

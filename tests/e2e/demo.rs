@@ -2,7 +2,7 @@
 //! the scene describes (objects, terrain, sky and ocean), stored once, with the original project's
 //! conventions mapped as documented.
 
-mod common;
+use crate::common;
 
 use formats::pack::{LightKind, Pack, TextureFormat};
 

@@ -1,7 +1,7 @@
 //! FlightHelmet: one sub-mesh per material, one BC texture per source image, and per-role BC quality
 //! measured by decoding the pack's blocks (bcdec_rs, independent of our encoder) against the source PNGs.
 
-mod common;
+use crate::common;
 
 use formats::pack::{Pack, TextureFormat};
 

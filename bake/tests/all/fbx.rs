@@ -8,8 +8,8 @@
 //! are compared as sets (every OBJ vertex near a baked one and the reverse), within 1e-4 of the bounding
 //! box diagonal.
 
-mod corpus;
-mod oracle;
+use crate::corpus;
+use crate::oracle;
 
 use std::path::Path;
 use std::time::Duration;

@@ -1,7 +1,7 @@
 //! A real baked pack, truncated at many lengths and with random bytes flipped: the reader returns an
 //! error or valid data every time, never panics.
 
-mod common;
+use crate::common;
 
 use formats::pack::Pack;
 

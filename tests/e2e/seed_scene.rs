@@ -2,7 +2,7 @@
 //! never published) baked with `--allow-missing`: placeholders and lights stand where Unity had them,
 //! and the runtime renders it.
 
-mod common;
+use crate::common;
 
 use formats::pack::Pack;
 use glam::{Mat4, Vec3};

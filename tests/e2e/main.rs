@@ -1,0 +1,15 @@
+//! End-to-end tests through the libraries (bake -> pack -> render), one binary: each module was a
+//! test binary of its own, and linking each against wgpu, egui and the encoders cost CI minutes.
+
+mod bounce;
+mod cameras;
+mod common;
+mod containers_and_determinism;
+mod dds;
+mod demo;
+mod flight_helmet;
+mod hierarchy_and_skins;
+mod pack_corruption;
+mod seed_scene;
+mod shadows;
+mod windows_paths;
