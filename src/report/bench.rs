@@ -424,6 +424,20 @@ pub fn measure(scratch: &Path, quick: bool) -> Result<Bench> {
     Ok(Bench { json, markdown })
 }
 
+/// `[[pass, ms], ...]` as "pass ms, pass ms".
+fn pass_list(passes: &serde_json::Value) -> String {
+    let list: Vec<String> = passes
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|p| {
+            let ms = p[1].as_f64().unwrap_or(f64::NAN);
+            format!("{} {ms:.1}", p[0].as_str().unwrap_or("?"))
+        })
+        .collect();
+    list.join(", ")
+}
+
 fn markdown(b: &serde_json::Value) -> String {
     let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
     let bake = &b["bake"];
@@ -507,12 +521,8 @@ fn markdown(b: &serde_json::Value) -> String {
         &format!("frame, wall ({}x{})", run["size"][0], run["size"][1]),
         format!("{:.1} ms", f(&run["frame_wall_ms"])),
     );
-    if let Some(passes) = run["gpu_pass_ms"].as_array() {
-        let list: Vec<String> = passes
-            .iter()
-            .map(|p| format!("{} {:.2}", p[0].as_str().unwrap_or("?"), f(&p[1])))
-            .collect();
-        row("GPU ms per pass", list.join(", "));
+    if run["gpu_pass_ms"].is_array() {
+        row("GPU ms per pass", pass_list(&run["gpu_pass_ms"]));
     }
     let frame = &b["frame"];
     let name = match frame["software"].as_bool() {
@@ -529,18 +539,12 @@ fn markdown(b: &serde_json::Value) -> String {
     );
     for size in ["small", "large"] {
         let s = &frame[size];
-        let passes: Vec<String> = s["pass_ms"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .map(|p| format!("{} {:.1}", p[0].as_str().unwrap_or("?"), f(&p[1])))
-            .collect();
         row(
             &format!("{name}, steady ({}x{})", s["size"][0], s["size"][1]),
             format!(
                 "{:.0} ms; per pass (ms): {}",
                 f(&s["frame_wall_ms"]),
-                passes.join(", ")
+                pass_list(&s["pass_ms"])
             ),
         );
     }

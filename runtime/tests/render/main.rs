@@ -13,3 +13,4 @@ mod shadows;
 mod sky;
 mod stress;
 mod terrain;
+mod timing;
