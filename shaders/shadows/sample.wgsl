@@ -151,17 +151,21 @@ fn sun_shadow(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
         return 1.0;
     }
     let rotation = tap_rotation(pixel);
-    var visible = sun_cascade_shadow(i, position, normal, rotation);
     let far = shadows.cascades[i].far;
     let near = select(0.0, shadows.cascades[max(i, 1u) - 1u].far, i > 0u);
     let band = shadows.view_forward.w * (far - near);
     let t = (depth - (far - band)) / max(band, 1e-6);
+    // This cascade, and the next one too inside the band (none past the last: lit). A loop whose
+    // count is known only at run time, not two calls: a compiler inlines each call, and a CPU
+    // rasteriser's LLVM then compiles the filter twice (see the README's software frame).
+    let last = select(i, i + 1u, t > 0.0 && i + 1u < shadows.cascade_count);
+    var visibility = array<f32, 2>(1.0, 1.0);
+    for (var c = i; c <= last; c++) {
+        visibility[c - i] = sun_cascade_shadow(c, position, normal, rotation);
+    }
+    var visible = visibility[0];
     if t > 0.0 {
-        var next = 1.0;
-        if i + 1u < shadows.cascade_count {
-            next = sun_cascade_shadow(i + 1u, position, normal, rotation);
-        }
-        visible = mix(visible, next, clamp(t, 0.0, 1.0));
+        visible = mix(visible, visibility[1], clamp(t, 0.0, 1.0));
     }
     return visible;
 }
