@@ -8,8 +8,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use clap::Parser;
 use runtime::headless::{self, Capture};
-use runtime::window::{self, ViewerError};
 use runtime::{Pack, RenderSettings};
+use viewer::window::{self, ViewerError};
 
 #[derive(Parser)]
 #[command(
@@ -39,6 +39,7 @@ const SIZE: (u32, u32) = (1280, 720);
 
 fn main() -> Result<()> {
     let launch = Instant::now();
+    viewer::init_logging();
     let args = Args::parse();
     if args.generate_assets {
         let dir = scenes::demo::demo_dir();

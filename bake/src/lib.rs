@@ -265,7 +265,13 @@ fn bake_in_pool(
     };
     let mut clock = Instant::now();
     let mut lap = |summary: &mut BakeSummary, name: &'static str| {
-        summary.stages.push((name, clock.elapsed()));
+        let elapsed = clock.elapsed();
+        tracing::info!(
+            stage = name,
+            ms = elapsed.as_secs_f64() * 1e3,
+            "bake stage done"
+        );
+        summary.stages.push((name, elapsed));
         clock = Instant::now();
     };
 

@@ -178,7 +178,20 @@ fn default_cache() -> Option<PathBuf> {
     }
 }
 
+/// Logs to stderr through `tracing`, filtered by `RUST_LOG` (default: warnings and errors); the stages
+/// at `RUST_LOG=bake=info`.
+fn init_logging() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn"));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .init();
+}
+
 fn main() -> ExitCode {
+    init_logging();
     match run() {
         Ok(code) => code,
         Err(e) => {

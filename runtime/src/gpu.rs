@@ -52,26 +52,47 @@ impl Gpu {
                 adapter: format!("{} ({:?})", info.name, info.backend),
             });
         }
-        let timestamps = available.contains(wgpu::Features::TIMESTAMP_QUERY);
-        let mut required_features = wgpu::Features::TEXTURE_COMPRESSION_BC;
-        if timestamps {
-            required_features |= wgpu::Features::TIMESTAMP_QUERY;
-        }
         let (device, queue) =
             pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
                 label: Some("runtime.device"),
-                required_features,
+                required_features: Self::features_for(&adapter),
                 required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
                 ..Default::default()
             }))?;
+        Self::from_parts(instance, adapter, device, queue)
+    }
+
+    /// The runtime on a device the application made (its own instance, adapter and queue, for
+    /// example a window's): the device must have `TEXTURE_COMPRESSION_BC` (packs store BC textures);
+    /// passes are timed where it has `TIMESTAMP_QUERY`.
+    pub fn from_parts(
+        instance: wgpu::Instance,
+        adapter: wgpu::Adapter,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+    ) -> Result<Self, GpuError> {
+        let features = device.features();
+        if !features.contains(wgpu::Features::TEXTURE_COMPRESSION_BC) {
+            let info = adapter.get_info();
+            return Err(GpuError::NoBcTextures {
+                adapter: format!("{} ({:?}), the device as given", info.name, info.backend),
+            });
+        }
         Ok(Gpu {
             instance,
             adapter,
             device,
             queue,
-            timestamps,
+            timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY),
             sky_cache: Default::default(),
         })
+    }
+
+    /// The features a device needs for the runtime ([`Gpu::from_parts`]), and those it uses when the
+    /// adapter has them.
+    pub fn features_for(adapter: &wgpu::Adapter) -> wgpu::Features {
+        let wanted = wgpu::Features::TEXTURE_COMPRESSION_BC | wgpu::Features::TIMESTAMP_QUERY;
+        adapter.features() & wanted
     }
 
     /// A device without a window (headless rendering, tests): Vulkan alone first (probing the other

@@ -1,10 +1,12 @@
 //! The lean runtime: maps a pack, uploads straight from the mapping, creates only what the pack needs,
-//! and renders frames through one readable frame function ([`renderer::Renderer::render`]).
+//! and renders frames through one readable frame function ([`renderer::Renderer::render`], or
+//! [`renderer::Renderer::record`] into an application's own encoder).
 //!
-//! Features, one module each with a shader folder of the same name: [`gbuffer`], [`grass`], [`lighting`],
-//! [`ocean`], [`shadows`], [`sky`], [`terrain`], [`tonemap`]; shared GPU structs in [`frame_data`], shader sources and bind-group layouts in
-//! [`shaders`]. [`headless`] renders without a window; the `viewer` binary opens one. [`residency`]
-//! keeps the pack's textures and meshes on the GPU under a memory budget, when the settings give one.
+//! Features, one module each with a shader folder of the same name: [`gbuffer`], [`grass`],
+//! [`lighting`], [`ocean`], [`shadows`], [`sky`], [`terrain`], [`tonemap`]; shared GPU structs in
+//! [`frame_data`], shader sources and bind-group layouts in [`shaders`]. [`headless`] renders without a
+//! window; the `viewer` crate opens one (this crate has no windowing dependency). [`residency`] keeps
+//! the pack's textures and meshes on the GPU under a memory budget, when the settings give one.
 
 pub mod camera;
 pub mod capture;
@@ -28,7 +30,6 @@ mod stats;
 pub mod terrain;
 pub mod timing;
 pub mod tonemap;
-pub mod window;
 
 pub use camera::Camera;
 pub use formats::pack::{Pack, PackError};

@@ -67,6 +67,13 @@ impl std::fmt::Display for FrameStats {
     }
 }
 
+/// A frame recorded by [`Renderer::record`], for [`Renderer::submitted`].
+#[derive(Clone, Copy, Debug)]
+#[must_use = "the frame's counts come from Renderer::submitted"]
+pub struct Recorded {
+    shadow_draws: usize,
+}
+
 /// Wall time of each start-up step (launch to first frame is their sum plus the frame).
 #[derive(Clone, Debug, Default)]
 pub struct StartupTimes {
@@ -637,7 +644,8 @@ impl Renderer {
     }
 
     /// Renders one frame from `camera` into `output` (a view of a target in the output format) and
-    /// submits it. With `read_timings`, waits for the GPU and reports per-pass times.
+    /// submits it. With `read_timings`, waits for the GPU and reports per-pass times (on a CPU adapter
+    /// by submitting and waiting after each pass: [`crate::timing`]).
     pub fn render(
         &mut self,
         gpu: &Gpu,
@@ -645,6 +653,68 @@ impl Renderer {
         output: &wgpu::TextureView,
         read_timings: bool,
     ) -> FrameStats {
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
+        let mut laps = Laps::start(
+            gpu,
+            read_timings && matches!(self.timer, Some(PassTimer::Wall)),
+        );
+        let recorded = self.record_with(gpu, camera, &mut encoder, output, &mut laps);
+        gpu.queue.submit([encoder.finish()]);
+        let mut stats = self.submitted(gpu, recorded, read_timings);
+        if stats.gpu_passes.is_empty() {
+            stats.gpu_passes = laps.finish();
+        }
+        stats
+    }
+
+    /// Records one frame from `camera` into the caller's `encoder`, drawing into `output` (a view of a
+    /// target in the output format), without submitting: for an application that owns the device and
+    /// its submissions. Buffer writes go to the queue at once, so submit `encoder` before the next
+    /// frame's `record`; then [`Renderer::submitted`] gives the frame's counts.
+    pub fn record(
+        &mut self,
+        gpu: &Gpu,
+        camera: &Camera,
+        encoder: &mut wgpu::CommandEncoder,
+        output: &wgpu::TextureView,
+    ) -> Recorded {
+        self.record_with(gpu, camera, encoder, output, &mut Laps::start(gpu, false))
+    }
+
+    /// The counts of a frame [`Renderer::record`] recorded, once its encoder is submitted; with
+    /// `read_timings`, waits for the GPU and reads the passes' timestamps (where the adapter has them;
+    /// a CPU adapter's laps need [`Renderer::render`]).
+    pub fn submitted(&self, gpu: &Gpu, recorded: Recorded, read_timings: bool) -> FrameStats {
+        let scene = &self.scene;
+        let resident =
+            |draws: &[crate::scene::Draw]| draws.iter().filter(|d| scene.is_resident(d)).count();
+        let timer = self.timer.as_ref().and_then(PassTimer::timestamps);
+        FrameStats {
+            draws: resident(&scene.deferred_draws) + resident(&scene.forward_draws),
+            triangles: scene.triangles(&scene.deferred_draws)
+                + scene.triangles(&scene.forward_draws),
+            shadow_draws: recorded.shadow_draws,
+            gpu_passes: match (timer, read_timings) {
+                (Some(timer), true) => timer.read(&gpu.device),
+                _ => Vec::new(),
+            },
+        }
+    }
+
+    /// The frame: uploads this frame's data, then records every pass into `encoder` in order (`laps`
+    /// submits after each when timing on a CPU adapter).
+    fn record_with(
+        &mut self,
+        gpu: &Gpu,
+        camera: &Camera,
+        encoder: &mut wgpu::CommandEncoder,
+        output: &wgpu::TextureView,
+        laps: &mut Laps<'_>,
+    ) -> Recorded {
         let queue = &gpu.queue;
         let frame = self.frame_data(camera);
         queue.write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
@@ -695,55 +765,43 @@ impl Renderer {
             );
         }
 
-        let mut encoder = gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("frame"),
-            });
         let timer = self.timer.as_ref().and_then(PassTimer::timestamps);
         let span = |label| timer.and_then(|t| t.pass(label));
-        let mut laps = Laps::start(
-            gpu,
-            read_timings && matches!(self.timer, Some(PassTimer::Wall)),
-        );
         if let Some(sky) = &self.sky {
             sky.record_luts(
                 gpu,
-                &mut encoder,
+                encoder,
                 &self.sky_view(camera),
                 frame.world_from_clip,
                 &self.frame_uniform,
                 std::mem::offset_of!(frame_data::Frame, ambient) as u64,
                 timer.and_then(|t| t.compute_pass("sky.luts")),
             );
-            laps.lap(&mut encoder, "sky.luts");
+            laps.lap(encoder, "sky.luts");
         }
         if let Some(ocean) = &self.ocean {
             ocean.record_simulation(
-                &mut encoder,
+                encoder,
                 timer.and_then(|t| t.compute_pass("ocean.simulate")),
             );
-            laps.lap(&mut encoder, "ocean.simulate");
+            laps.lap(encoder, "ocean.simulate");
         }
         if let Some(terrain) = &self.terrain {
-            terrain.record_lod(
-                &mut encoder,
-                timer.and_then(|t| t.compute_pass("terrain.lod")),
-            );
-            laps.lap(&mut encoder, "terrain.lod");
+            terrain.record_lod(encoder, timer.and_then(|t| t.compute_pass("terrain.lod")));
+            laps.lap(encoder, "terrain.lod");
         }
         if let Some(grass) = &self.grass {
             grass.record_generate(
-                &mut encoder,
+                encoder,
                 timer.and_then(|t| t.compute_pass("grass.generate")),
             );
-            laps.lap(&mut encoder, "grass.generate");
+            laps.lap(encoder, "grass.generate");
         }
         if let Some(shadows) = self.shadows.as_ref().filter(|s| s.draws_maps()) {
             let casters: Vec<&dyn SunCaster> =
                 self.terrain.iter().map(|t| t as &dyn SunCaster).collect();
-            shadows.record(&mut encoder, &self.scene, &casters, span("shadows"));
-            laps.lap(&mut encoder, "shadows");
+            shadows.record(encoder, &self.scene, &casters, span("shadows"));
+            laps.lap(encoder, "shadows");
         }
         if let Some(rsm) = self.rsm.as_ref().filter(|r| r.draws_map()) {
             let casters: Vec<&dyn crate::rsm::RsmCaster> = self
@@ -752,41 +810,38 @@ impl Renderer {
                 .map(|t| t as &dyn crate::rsm::RsmCaster)
                 .collect();
             rsm.record_map(
-                &mut encoder,
+                encoder,
                 &self.scene,
                 &casters,
                 &self.frame_group,
                 span("rsm.map"),
             );
-            laps.lap(&mut encoder, "rsm.map");
+            laps.lap(encoder, "rsm.map");
         }
         let shadow_group = self.shadows.as_ref().map(|s| &s.group);
         self.gbuffer.record(
-            &mut encoder,
+            encoder,
             &self.frame_group,
             &self.scene,
             &self.gbuffer_draws(),
             span("gbuffer"),
         );
-        laps.lap(&mut encoder, "gbuffer");
+        laps.lap(encoder, "gbuffer");
         if let Some(rsm) = &self.rsm {
-            rsm.record_gather(
-                &mut encoder,
-                timer.and_then(|t| t.compute_pass("rsm.gather")),
-            );
-            laps.lap(&mut encoder, "rsm.gather");
+            rsm.record_gather(encoder, timer.and_then(|t| t.compute_pass("rsm.gather")));
+            laps.lap(encoder, "rsm.gather");
         }
         self.lighting.record_deferred(
-            &mut encoder,
+            encoder,
             &self.frame_group,
             shadow_group,
             self.rsm.as_ref().map(Rsm::lighting_group),
             span("lighting.deferred"),
         );
-        laps.lap(&mut encoder, "lighting.deferred");
+        laps.lap(encoder, "lighting.deferred");
         if let Some(ocean) = &self.ocean {
             ocean.record_surface(
-                &mut encoder,
+                encoder,
                 &self.frame_group,
                 shadow_group,
                 (&self.lighting.hdr, &self.lighting.hdr_view),
@@ -796,60 +851,35 @@ impl Renderer {
                 ),
                 span("ocean.surface"),
             );
-            laps.lap(&mut encoder, "ocean.surface");
+            laps.lap(encoder, "ocean.surface");
         }
         if let Some(sky) = &self.sky {
-            sky.record_background(
-                &mut encoder,
-                &self.lighting.hdr_view,
-                span("sky.background"),
-            );
-            laps.lap(&mut encoder, "sky.background");
+            sky.record_background(encoder, &self.lighting.hdr_view, span("sky.background"));
+            laps.lap(encoder, "sky.background");
         }
         if let Some(clouds) = &self.clouds {
-            clouds.record_march(
-                &mut encoder,
-                timer.and_then(|t| t.compute_pass("clouds.march")),
-            );
-            laps.lap(&mut encoder, "clouds.march");
-            clouds.record_composite(
-                &mut encoder,
-                &self.lighting.hdr_view,
-                span("clouds.composite"),
-            );
-            laps.lap(&mut encoder, "clouds.composite");
+            clouds.record_march(encoder, timer.and_then(|t| t.compute_pass("clouds.march")));
+            laps.lap(encoder, "clouds.march");
+            clouds.record_composite(encoder, &self.lighting.hdr_view, span("clouds.composite"));
+            laps.lap(encoder, "clouds.composite");
         }
         if self.lighting.has_forward() {
             self.lighting.record_forward(
-                &mut encoder,
+                encoder,
                 &self.frame_group,
                 shadow_group,
                 &self.scene,
                 &self.gbuffer.targets.depth,
                 span("lighting.forward"),
             );
-            laps.lap(&mut encoder, "lighting.forward");
+            laps.lap(encoder, "lighting.forward");
         }
-        self.tonemap.record(&mut encoder, output, span("tonemap"));
-        laps.lap(&mut encoder, "tonemap");
+        self.tonemap.record(encoder, output, span("tonemap"));
+        laps.lap(encoder, "tonemap");
         if let Some(timer) = timer {
-            timer.resolve(&mut encoder);
+            timer.resolve(encoder);
         }
-        queue.submit([encoder.finish()]);
-
-        let scene = &self.scene;
-        let resident =
-            |draws: &[crate::scene::Draw]| draws.iter().filter(|d| scene.is_resident(d)).count();
-        FrameStats {
-            draws: resident(&scene.deferred_draws) + resident(&scene.forward_draws),
-            triangles: scene.triangles(&scene.deferred_draws)
-                + scene.triangles(&scene.forward_draws),
-            shadow_draws,
-            gpu_passes: match (timer, read_timings) {
-                (Some(timer), true) => timer.read(&gpu.device),
-                _ => laps.finish(),
-            },
-        }
+        Recorded { shadow_draws }
     }
 }
 

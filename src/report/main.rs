@@ -67,6 +67,7 @@ pub struct Row {
 const TECHNIQUES: [&str; 6] = ["sky", "shadows", "terrain", "ocean", "clouds", "rsm"];
 
 fn main() -> Result<()> {
+    viewer::init_logging();
     // The bench's cold-start probe runs this binary again in a process of its own.
     let raw: Vec<std::ffi::OsString> = std::env::args_os().collect();
     if let [_, flag, pack, png] = &raw[..]

@@ -176,7 +176,7 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
 fn register_font() -> bool {
     static FONT: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *FONT.get_or_init(|| {
-        let Some(bytes) = runtime::window::FONT_PATHS
+        let Some(bytes) = viewer::FONT_PATHS
             .iter()
             .find_map(|p| std::fs::read(p).ok())
         else {

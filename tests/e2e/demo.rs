@@ -195,6 +195,9 @@ fn demo_without_a_display_writes_the_png() {
         .env_remove("DISPLAY")
         .env_remove("WAYLAND_DISPLAY")
         .env_remove("WAYLAND_SOCKET")
+        // wgpu writes nothing at info on this path (its API log is trace); its hal's debug lines show
+        // that wgpu's `log` records reach the subscriber, and bake's stages are at info.
+        .env("RUST_LOG", "warn,wgpu_hal=debug,bake=info")
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -210,6 +213,12 @@ fn demo_without_a_display_writes_the_png() {
         stderr.contains("no display"),
         "says why it renders headless: {stderr}"
     );
+    for logged in ["wgpu_hal::", "bake stage done"] {
+        assert!(
+            stderr.contains(logged),
+            "RUST_LOG shows {logged:?}: {stderr}"
+        );
+    }
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(
         stdout.contains(&format!(

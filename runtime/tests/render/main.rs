@@ -4,6 +4,7 @@
 mod bounce;
 mod clouds;
 mod common;
+mod embed;
 mod energy;
 mod features;
 mod golden;

@@ -43,10 +43,10 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{Window, WindowId};
 
-use crate::headless::Launch;
-use crate::renderer::FrameStats;
-use crate::residency::Residency;
-use crate::{Camera, Gpu, Pack, RenderSettings, Renderer, capture};
+use runtime::headless::Launch;
+use runtime::renderer::FrameStats;
+use runtime::residency::Residency;
+use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, capture};
 
 /// What [`run`] does besides showing the pack.
 #[derive(Clone, Debug, Default)]
@@ -119,7 +119,7 @@ fn no_display(error: &winit::error::OsError) -> ViewerError {
 
 /// What [`run`] shows, and how; kept until the event loop can create the window.
 pub struct Startup {
-    pub pack: Pack<memmap2::Mmap>,
+    pub pack: Pack<runtime::Mmap>,
     pub settings: RenderSettings,
     /// Where the free-fly camera starts.
     pub camera: Camera,
@@ -208,7 +208,7 @@ const TIMING_INTERVAL: u32 = 30;
 
 struct Viewer {
     /// Kept mapped: with a GPU budget the renderer streams from it every frame.
-    pack: Pack<memmap2::Mmap>,
+    pack: Pack<runtime::Mmap>,
     window: Arc<Window>,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
@@ -491,7 +491,7 @@ impl Viewer {
     /// Renders the current view offscreen (no overlay) and writes it to `screenshot-<unix time>.png`.
     fn screenshot(&mut self) -> anyhow::Result<PathBuf> {
         let (width, height) = self.renderer.size();
-        let texture = crate::gpu::texture_2d(
+        let texture = runtime::gpu::texture_2d(
             &self.gpu.device,
             "window.screenshot",
             (width, height),
@@ -518,10 +518,10 @@ impl Viewer {
     }
 }
 
-/// The backends of [`crate::gpu::new_instance`], connected to the event loop's display (wgpu wants it
+/// The backends of [`runtime::gpu::new_instance`], connected to the event loop's display (wgpu wants it
 /// at instance creation where presenting needs it; Vulkan, Metal and DX12 ignore it).
 fn instance_with_display(event_loop: &ActiveEventLoop) -> wgpu::Instance {
-    let backends = crate::gpu::instance_backends();
+    let backends = runtime::gpu::instance_backends();
     let display = Box::new(event_loop.owned_display_handle());
     wgpu::Instance::new(wgpu::InstanceDescriptor {
         backends,
@@ -828,7 +828,7 @@ impl Overlay {
         let mut pass = encoder
             .begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("overlay"),
-                color_attachments: &[Some(crate::gpu::attachment(target, wgpu::LoadOp::Load))],
+                color_attachments: &[Some(runtime::gpu::attachment(target, wgpu::LoadOp::Load))],
                 depth_stencil_attachment: None,
                 timestamp_writes: None,
                 occlusion_query_set: None,

@@ -1,4 +1,4 @@
-//! `viewer PACK`: a free-fly window ([`runtime::window`]), or `--headless` rendering to PNG (and EXR,
+//! `viewer PACK`: a free-fly window ([`viewer::window`]), or `--headless` rendering to PNG (and EXR,
 //! [`runtime::headless`]). Argument parsing only; the work, start-up report included, is in the library.
 //! Without a display the window fails with a message naming `--headless` and a non-zero exit; this binary
 //! does not fall back by itself.
@@ -9,8 +9,8 @@ use std::time::Instant;
 use anyhow::{Result, anyhow};
 use clap::Parser;
 use runtime::shadows::ShadowDebug;
-use runtime::window::{self, ViewerError};
 use runtime::{Camera, Pack, RenderSettings, headless};
+use viewer::window::{self, ViewerError};
 
 #[derive(Parser)]
 #[command(
@@ -126,6 +126,7 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 fn main() -> Result<()> {
     let launch = Instant::now();
+    viewer::init_logging();
     let args = Args::parse();
     let mut settings = RenderSettings::default();
     if let Some(ev) = args.ev100 {
