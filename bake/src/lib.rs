@@ -32,6 +32,8 @@ pub mod terrain;
 pub mod texture;
 mod write;
 
+// Links the C++ runtime intel_tex_2's kernels need (see Cargo.toml).
+use link_cplusplus as _;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
