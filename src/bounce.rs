@@ -12,6 +12,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use runtime::rsm::RsmSettings;
 use runtime::settings::Lobes;
+use runtime::timing::Pass;
 use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, headless};
 
 /// The frame measured.
@@ -85,7 +86,7 @@ pub fn measure(
     let gather_gpu_ms = stats
         .gpu_passes
         .iter()
-        .find(|(label, _)| *label == "rsm.gather")
+        .find(|(pass, _)| *pass == Pass::RsmGather)
         .map(|(_, ms)| f64::from(*ms));
     let rsm = renderer
         .rsm

@@ -14,6 +14,7 @@ use formats::scene::Shape;
 use glam::{DVec3, Mat4, Vec3};
 use runtime::settings::Lobes;
 use runtime::shadows::pcss::disk_visible_fraction;
+use runtime::timing::Pass;
 use runtime::{Camera, Gpu, RenderSettings, Renderer, headless};
 
 /// The frame the profile is measured on.
@@ -177,7 +178,7 @@ pub fn measure(
             .expect("timed frames")
             .gpu_passes
             .iter()
-            .filter(|(label, _)| matches!(*label, "shadows" | "lighting.deferred"))
+            .filter(|(pass, _)| matches!(*pass, Pass::Shadows | Pass::LightingDeferred))
             .map(|(_, ms)| f64::from(*ms))
             .collect();
         (!passes.is_empty()).then(|| passes.iter().sum())

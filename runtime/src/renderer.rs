@@ -33,7 +33,7 @@ use crate::shadows::Shadows;
 use crate::shadows::pass::SunCaster;
 use crate::sky::{SkyPass, SkyView};
 use crate::terrain::Terrain;
-use crate::timing::{Laps, PassTimer};
+use crate::timing::{Laps, Pass, PassTimer};
 use crate::tonemap::Tonemap;
 
 /// Counts of one frame, for the stats overlay.
@@ -45,7 +45,7 @@ pub struct FrameStats {
     pub shadow_draws: usize,
     /// Milliseconds per pass, when the renderer times them (GPU timestamps, or wall-clock laps on
     /// a CPU adapter: [`crate::timing`]).
-    pub gpu_passes: Vec<(&'static str, f32)>,
+    pub gpu_passes: Vec<(Pass, f32)>,
 }
 
 impl std::fmt::Display for FrameStats {
@@ -775,33 +775,36 @@ impl Renderer {
                 frame.world_from_clip,
                 &self.frame_uniform,
                 std::mem::offset_of!(frame_data::Frame, ambient) as u64,
-                timer.and_then(|t| t.compute_pass("sky.luts")),
+                timer.and_then(|t| t.compute_pass(Pass::SkyLuts)),
             );
-            laps.lap(encoder, "sky.luts");
+            laps.lap(encoder, Pass::SkyLuts);
         }
         if let Some(ocean) = &self.ocean {
             ocean.record_simulation(
                 encoder,
-                timer.and_then(|t| t.compute_pass("ocean.simulate")),
+                timer.and_then(|t| t.compute_pass(Pass::OceanSimulate)),
             );
-            laps.lap(encoder, "ocean.simulate");
+            laps.lap(encoder, Pass::OceanSimulate);
         }
         if let Some(terrain) = &self.terrain {
-            terrain.record_lod(encoder, timer.and_then(|t| t.compute_pass("terrain.lod")));
-            laps.lap(encoder, "terrain.lod");
+            terrain.record_lod(
+                encoder,
+                timer.and_then(|t| t.compute_pass(Pass::TerrainLod)),
+            );
+            laps.lap(encoder, Pass::TerrainLod);
         }
         if let Some(grass) = &self.grass {
             grass.record_generate(
                 encoder,
-                timer.and_then(|t| t.compute_pass("grass.generate")),
+                timer.and_then(|t| t.compute_pass(Pass::GrassGenerate)),
             );
-            laps.lap(encoder, "grass.generate");
+            laps.lap(encoder, Pass::GrassGenerate);
         }
         if let Some(shadows) = self.shadows.as_ref().filter(|s| s.draws_maps()) {
             let casters: Vec<&dyn SunCaster> =
                 self.terrain.iter().map(|t| t as &dyn SunCaster).collect();
-            shadows.record(encoder, &self.scene, &casters, span("shadows"));
-            laps.lap(encoder, "shadows");
+            shadows.record(encoder, &self.scene, &casters, span(Pass::Shadows));
+            laps.lap(encoder, Pass::Shadows);
         }
         if let Some(rsm) = self.rsm.as_ref().filter(|r| r.draws_map()) {
             let casters: Vec<&dyn crate::rsm::RsmCaster> = self
@@ -814,9 +817,9 @@ impl Renderer {
                 &self.scene,
                 &casters,
                 &self.frame_group,
-                span("rsm.map"),
+                span(Pass::RsmMap),
             );
-            laps.lap(encoder, "rsm.map");
+            laps.lap(encoder, Pass::RsmMap);
         }
         let shadow_group = self.shadows.as_ref().map(|s| &s.group);
         self.gbuffer.record(
@@ -824,21 +827,21 @@ impl Renderer {
             &self.frame_group,
             &self.scene,
             &self.gbuffer_draws(),
-            span("gbuffer"),
+            span(Pass::GBuffer),
         );
-        laps.lap(encoder, "gbuffer");
+        laps.lap(encoder, Pass::GBuffer);
         if let Some(rsm) = &self.rsm {
-            rsm.record_gather(encoder, timer.and_then(|t| t.compute_pass("rsm.gather")));
-            laps.lap(encoder, "rsm.gather");
+            rsm.record_gather(encoder, timer.and_then(|t| t.compute_pass(Pass::RsmGather)));
+            laps.lap(encoder, Pass::RsmGather);
         }
         self.lighting.record_deferred(
             encoder,
             &self.frame_group,
             shadow_group,
             self.rsm.as_ref().map(Rsm::lighting_group),
-            span("lighting.deferred"),
+            span(Pass::LightingDeferred),
         );
-        laps.lap(encoder, "lighting.deferred");
+        laps.lap(encoder, Pass::LightingDeferred);
         if let Some(ocean) = &self.ocean {
             ocean.record_surface(
                 encoder,
@@ -849,19 +852,26 @@ impl Renderer {
                     &self.gbuffer.targets.depth_texture,
                     &self.gbuffer.targets.depth,
                 ),
-                span("ocean.surface"),
+                span(Pass::OceanSurface),
             );
-            laps.lap(encoder, "ocean.surface");
+            laps.lap(encoder, Pass::OceanSurface);
         }
         if let Some(sky) = &self.sky {
-            sky.record_background(encoder, &self.lighting.hdr_view, span("sky.background"));
-            laps.lap(encoder, "sky.background");
+            sky.record_background(encoder, &self.lighting.hdr_view, span(Pass::SkyBackground));
+            laps.lap(encoder, Pass::SkyBackground);
         }
         if let Some(clouds) = &self.clouds {
-            clouds.record_march(encoder, timer.and_then(|t| t.compute_pass("clouds.march")));
-            laps.lap(encoder, "clouds.march");
-            clouds.record_composite(encoder, &self.lighting.hdr_view, span("clouds.composite"));
-            laps.lap(encoder, "clouds.composite");
+            clouds.record_march(
+                encoder,
+                timer.and_then(|t| t.compute_pass(Pass::CloudsMarch)),
+            );
+            laps.lap(encoder, Pass::CloudsMarch);
+            clouds.record_composite(
+                encoder,
+                &self.lighting.hdr_view,
+                span(Pass::CloudsComposite),
+            );
+            laps.lap(encoder, Pass::CloudsComposite);
         }
         if self.lighting.has_forward() {
             self.lighting.record_forward(
@@ -870,12 +880,12 @@ impl Renderer {
                 shadow_group,
                 &self.scene,
                 &self.gbuffer.targets.depth,
-                span("lighting.forward"),
+                span(Pass::LightingForward),
             );
-            laps.lap(encoder, "lighting.forward");
+            laps.lap(encoder, Pass::LightingForward);
         }
-        self.tonemap.record(encoder, output, span("tonemap"));
-        laps.lap(encoder, "tonemap");
+        self.tonemap.record(encoder, output, span(Pass::Tonemap));
+        laps.lap(encoder, Pass::Tonemap);
         if let Some(timer) = timer {
             timer.resolve(encoder);
         }

@@ -14,24 +14,79 @@
 
 use std::time::Instant;
 
-/// The passes of a frame, in order; each gets a begin and an end query.
-pub const PASSES: [&str; 15] = [
-    "sky.luts",
-    "ocean.simulate",
-    "terrain.lod",
-    "grass.generate",
-    "shadows",
-    "rsm.map",
-    "gbuffer",
-    "rsm.gather",
-    "lighting.deferred",
-    "ocean.surface",
-    "sky.background",
-    "clouds.march",
-    "clouds.composite",
-    "lighting.forward",
-    "tonemap",
-];
+/// The passes of a frame, in the order the frame records them: the one list of them, which the timers,
+/// the stats and the overlay's rows follow (each gets a begin and an end query).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Pass {
+    SkyLuts,
+    OceanSimulate,
+    TerrainLod,
+    GrassGenerate,
+    Shadows,
+    RsmMap,
+    GBuffer,
+    RsmGather,
+    LightingDeferred,
+    OceanSurface,
+    SkyBackground,
+    CloudsMarch,
+    CloudsComposite,
+    LightingForward,
+    Tonemap,
+}
+
+impl Pass {
+    /// Every pass, in frame order.
+    pub const ALL: [Pass; 15] = [
+        Pass::SkyLuts,
+        Pass::OceanSimulate,
+        Pass::TerrainLod,
+        Pass::GrassGenerate,
+        Pass::Shadows,
+        Pass::RsmMap,
+        Pass::GBuffer,
+        Pass::RsmGather,
+        Pass::LightingDeferred,
+        Pass::OceanSurface,
+        Pass::SkyBackground,
+        Pass::CloudsMarch,
+        Pass::CloudsComposite,
+        Pass::LightingForward,
+        Pass::Tonemap,
+    ];
+
+    /// The pass's name in reports, the overlay and the bench (its module, then what it does).
+    pub const fn label(self) -> &'static str {
+        match self {
+            Pass::SkyLuts => "sky.luts",
+            Pass::OceanSimulate => "ocean.simulate",
+            Pass::TerrainLod => "terrain.lod",
+            Pass::GrassGenerate => "grass.generate",
+            Pass::Shadows => "shadows",
+            Pass::RsmMap => "rsm.map",
+            Pass::GBuffer => "gbuffer",
+            Pass::RsmGather => "rsm.gather",
+            Pass::LightingDeferred => "lighting.deferred",
+            Pass::OceanSurface => "ocean.surface",
+            Pass::SkyBackground => "sky.background",
+            Pass::CloudsMarch => "clouds.march",
+            Pass::CloudsComposite => "clouds.composite",
+            Pass::LightingForward => "lighting.forward",
+            Pass::Tonemap => "tonemap",
+        }
+    }
+
+    /// Its place in [`Pass::ALL`].
+    fn index(self) -> usize {
+        self as usize
+    }
+}
+
+impl std::fmt::Display for Pass {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.label())
+    }
+}
 
 pub struct GpuTimer {
     queries: wgpu::QuerySet,
@@ -39,7 +94,7 @@ pub struct GpuTimer {
     readback: wgpu::Buffer,
     /// Nanoseconds per timestamp tick.
     period: f32,
-    /// Bit `i`: pass `PASSES[i]` was handed its writes since the last resolve. A query set keeps the
+    /// Bit `i`: pass `Pass::ALL[i]` was handed its writes since the last resolve. A query set keeps the
     /// values of a pass that did not run this frame (a shadow map not redrawn): they are not this
     /// frame's.
     written: std::cell::Cell<u32>,
@@ -78,7 +133,7 @@ pub struct Laps<'a> {
     /// Set while timing: laps are taken only on frames whose times are read.
     gpu: Option<&'a crate::Gpu>,
     last: Instant,
-    passes: Vec<(&'static str, f32)>,
+    passes: Vec<(Pass, f32)>,
 }
 
 impl<'a> Laps<'a> {
@@ -95,10 +150,8 @@ impl<'a> Laps<'a> {
         }
     }
 
-    /// Ends pass `label` (one of [`PASSES`]): what `encoder` holds is submitted and waited for, and
-    /// `encoder` starts afresh.
-    pub fn lap(&mut self, encoder: &mut wgpu::CommandEncoder, label: &'static str) {
-        debug_assert!(PASSES.contains(&label), "{label} is not in timing::PASSES");
+    /// Ends `pass`: what `encoder` holds is submitted and waited for, and `encoder` starts afresh.
+    pub fn lap(&mut self, encoder: &mut wgpu::CommandEncoder, pass: Pass) {
         let Some(gpu) = self.gpu else {
             return;
         };
@@ -113,12 +166,12 @@ impl<'a> Laps<'a> {
         let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
         let now = Instant::now();
         self.passes
-            .push((label, (now - self.last).as_secs_f32() * 1e3));
+            .push((pass, (now - self.last).as_secs_f32() * 1e3));
         self.last = now;
     }
 
     /// Milliseconds per pass, in frame order.
-    pub fn finish(self) -> Vec<(&'static str, f32)> {
+    pub fn finish(self) -> Vec<(Pass, f32)> {
         self.passes
     }
 }
@@ -128,7 +181,7 @@ impl GpuTimer {
         if !gpu.timestamps {
             return None;
         }
-        let count = PASSES.len() as u32 * 2;
+        let count = Pass::ALL.len() as u32 * 2;
         let bytes = u64::from(count) * 8;
         let buffer = |label, usage| {
             gpu.device.create_buffer(&wgpu::BufferDescriptor {
@@ -158,16 +211,16 @@ impl GpuTimer {
         })
     }
 
-    /// Marks pass `label` as run this frame and gives its index.
-    fn mark(&self, label: &str) -> Option<u32> {
-        let index = PASSES.iter().position(|p| *p == label)?;
+    /// Marks `pass` as run this frame and gives its index.
+    fn mark(&self, pass: Pass) -> u32 {
+        let index = pass.index();
         self.written.set(self.written.get() | 1 << index);
-        Some(index as u32)
+        index as u32
     }
 
-    /// The timestamp writes for pass `label` (one of [`PASSES`]). Ask only for a pass that begins.
-    pub fn pass(&self, label: &str) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
-        let index = self.mark(label)?;
+    /// The timestamp writes for render pass `pass`. Ask only for a pass that begins.
+    pub fn pass(&self, pass: Pass) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        let index = self.mark(pass);
         Some(wgpu::RenderPassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(index * 2),
@@ -175,10 +228,9 @@ impl GpuTimer {
         })
     }
 
-    /// The timestamp writes for compute pass `label` (one of [`PASSES`]). Ask only for a pass that
-    /// begins.
-    pub fn compute_pass(&self, label: &str) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
-        let index = self.mark(label)?;
+    /// The timestamp writes for compute pass `pass`. Ask only for a pass that begins.
+    pub fn compute_pass(&self, pass: Pass) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        let index = self.mark(pass);
         Some(wgpu::ComputePassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(index * 2),
@@ -189,13 +241,18 @@ impl GpuTimer {
     /// Copies this frame's timestamps where [`GpuTimer::read`] finds them.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
         self.resolved.set(self.written.take());
-        encoder.resolve_query_set(&self.queries, 0..PASSES.len() as u32 * 2, &self.resolve, 0);
+        encoder.resolve_query_set(
+            &self.queries,
+            0..Pass::ALL.len() as u32 * 2,
+            &self.resolve,
+            0,
+        );
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, self.resolve.size());
     }
 
     /// Milliseconds per pass of the last submitted frame (waits for it). Passes that did not run
     /// are left out.
-    pub fn read(&self, device: &wgpu::Device) -> Vec<(&'static str, f32)> {
+    pub fn read(&self, device: &wgpu::Device) -> Vec<(Pass, f32)> {
         let slice = self.readback.slice(..);
         slice.map_async(wgpu::MapMode::Read, |_| {});
         if device.poll(wgpu::PollType::wait_indefinitely()).is_err() {
@@ -207,14 +264,32 @@ impl GpuTimer {
         let ticks: Vec<u64> = bytemuck::pod_collect_to_vec(&mapped);
         drop(mapped);
         self.readback.unmap();
-        PASSES
+        Pass::ALL
             .iter()
-            .enumerate()
-            .filter(|(i, _)| self.resolved.get() & 1 << i != 0)
-            .filter_map(|(i, &label)| {
+            .filter(|pass| self.resolved.get() & 1 << pass.index() != 0)
+            .filter_map(|&pass| {
+                let i = pass.index();
                 let (begin, end) = (ticks[i * 2], ticks[i * 2 + 1]);
-                (end > begin).then(|| (label, (end - begin) as f32 * self.period / 1e6))
+                (end > begin).then(|| (pass, (end - begin) as f32 * self.period / 1e6))
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Pass;
+
+    #[test]
+    fn passes_are_listed_once_in_declaration_order_with_distinct_labels() {
+        for (i, pass) in Pass::ALL.iter().enumerate() {
+            assert_eq!(pass.index(), i, "{pass} is out of place in Pass::ALL");
+        }
+        let mut labels: Vec<&str> = Pass::ALL.iter().map(|p| p.label()).collect();
+        labels.sort_unstable();
+        labels.dedup();
+        assert_eq!(labels.len(), Pass::ALL.len(), "two passes share a label");
+        // The timers keep one bit a pass.
+        assert!(Pass::ALL.len() <= 32);
     }
 }

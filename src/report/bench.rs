@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use bake::{BakeOptions, BakeSummary, Quality};
+use runtime::timing::Pass;
 use runtime::{Camera, Pack, RenderSettings, Renderer};
 use serde_json::json;
 
@@ -245,7 +246,7 @@ fn runtime_figures(pack: &Path, quick: bool) -> Result<serde_json::Value> {
     // renderer.
     let (gpu, mut renderer) = last.expect("two runs");
     let frames = if quick { 4 } else { 32 };
-    let mut passes: Vec<(&'static str, f64)> = Vec::new();
+    let mut passes: Vec<(Pass, f64)> = Vec::new();
     let mut wall = 0.0;
     let base = scenes::demo::camera();
     for i in 0..frames {
@@ -278,7 +279,7 @@ fn runtime_figures(pack: &Path, quick: bool) -> Result<serde_json::Value> {
         "runs": runs,
         "frames": averaged,
         "frame_wall_ms": 1e3 * wall / averaged,
-        "gpu_pass_ms": passes.iter().map(|(p, ms)| json!([p, ms / averaged])).collect::<Vec<_>>(),
+        "gpu_pass_ms": passes.iter().map(|(p, ms)| json!([p.label(), ms / averaged])).collect::<Vec<_>>(),
         "adapter": gpu.describe(),
     }))
 }
@@ -327,7 +328,7 @@ fn steady_frame<B: AsRef<[u8]>>(
     Ok(json!({
         "size": [size.0, size.1],
         "frame_wall_ms": wall_ms,
-        "pass_ms": passes.iter().map(|(p, ms)| json!([p, ms])).collect::<Vec<_>>(),
+        "pass_ms": passes.iter().map(|(p, ms)| json!([p.label(), ms])).collect::<Vec<_>>(),
     }))
 }
 

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 use formats::ocean::{self as physics, Ocean as OceanFile, Spectrum};
+use runtime::timing::Pass;
 use runtime::{Camera, RenderSettings, Renderer, headless, ocean};
 
 use crate::Row;
@@ -53,7 +54,7 @@ fn measure_setting(
     let gpu_ms = stats
         .gpu_passes
         .iter()
-        .find(|(label, _)| *label == "ocean.simulate")
+        .find(|(pass, _)| *pass == Pass::OceanSimulate)
         .map(|(_, ms)| f64::from(*ms));
     let simulated = renderer.ocean.as_ref().expect("the pack has an ocean");
     let fields = simulated.read_fields(gpu);

@@ -8,6 +8,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use runtime::terrain::measure::{self, Reference};
 use runtime::terrain::{Placement, TerrainSettings};
+use runtime::timing::Pass;
 use runtime::{Camera, Pack, RenderSettings, Renderer, headless};
 
 use crate::Row;
@@ -80,7 +81,7 @@ fn measure_view(
         let passes: Vec<f64> = stats
             .gpu_passes
             .iter()
-            .filter(|(label, _)| ["terrain.lod", "gbuffer"].contains(label))
+            .filter(|(pass, _)| [Pass::TerrainLod, Pass::GBuffer].contains(pass))
             .map(|(_, ms)| f64::from(*ms))
             .collect();
         gpu_ms = match passes.is_empty() {

@@ -4,12 +4,13 @@
 
 use std::time::Instant;
 
+use runtime::timing::Pass;
 use runtime::{Camera, RenderSettings, Renderer, headless};
 
 use crate::common;
 
-fn passes(stats: &runtime::renderer::FrameStats) -> Vec<&'static str> {
-    stats.gpu_passes.iter().map(|(label, _)| *label).collect()
+fn passes(stats: &runtime::renderer::FrameStats) -> Vec<Pass> {
+    stats.gpu_passes.iter().map(|(pass, _)| *pass).collect()
 }
 
 #[test]
@@ -32,11 +33,11 @@ fn pass_times_name_only_the_passes_that_ran() {
     let camera = Camera::parse("-1,2.2,7,10,-12").unwrap();
     let first = headless::render(gpu, &mut renderer, &camera, 1).stats;
     for pass in [
-        "shadows",
-        "rsm.map",
-        "gbuffer",
-        "lighting.deferred",
-        "tonemap",
+        Pass::Shadows,
+        Pass::RsmMap,
+        Pass::GBuffer,
+        Pass::LightingDeferred,
+        Pass::Tonemap,
     ] {
         assert!(
             passes(&first).contains(&pass),
@@ -49,13 +50,13 @@ fn pass_times_name_only_the_passes_that_ran() {
     let still = headless::render(gpu, &mut renderer, &camera, 1).stats;
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     assert_eq!(still.shadow_draws, 0, "{still}");
-    for pass in ["shadows", "rsm.map"] {
+    for pass in [Pass::Shadows, Pass::RsmMap] {
         assert!(
             !passes(&still).contains(&pass),
             "{pass} did not run: {still}"
         );
     }
-    assert!(passes(&still).contains(&"gbuffer"), "{still}");
+    assert!(passes(&still).contains(&Pass::GBuffer), "{still}");
     if gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
         let laps: f64 = still.gpu_passes.iter().map(|(_, ms)| f64::from(*ms)).sum();
         assert!(
@@ -69,5 +70,5 @@ fn pass_times_name_only_the_passes_that_ran() {
         ..camera
     };
     let again = headless::render(gpu, &mut renderer, &moved, 1).stats;
-    assert!(passes(&again).contains(&"shadows"), "{again}");
+    assert!(passes(&again).contains(&Pass::Shadows), "{again}");
 }
