@@ -294,6 +294,14 @@ pub type LodCounts = [u32; 4];
 /// Workgroups (x, y, z, unused) over list 0, list 1, the final nodes in 64s, the final nodes one each.
 pub type LodDispatch = [[u32; 4]; 4];
 
+/// A uniform ambient radiance `l` (nits) as the frame's spherical harmonics ([`Frame::ambient`]):
+/// band 0 alone, `l / Y_00`, so the irradiance over pi on any surface is `l`.
+pub(crate) fn uniform_ambient(l: [f32; 3]) -> [[f32; 4]; 9] {
+    let mut sh = [[0.0; 4]; 9];
+    sh[0] = [l[0], l[1], l[2], 0.0].map(|c| c / 0.282_095);
+    sh
+}
+
 #[cfg(test)]
 mod tests {
     use crate::shaders::Program;

@@ -20,8 +20,9 @@ pub struct Gpu {
     pub queue: wgpu::Queue,
     /// GPU timestamps around passes are available.
     pub timestamps: bool,
-    /// The sky's static LUTs built on this device.
-    pub(crate) sky_cache: crate::sky::StaticCache,
+    /// What techniques build once per device and share between its renderers (the sky's static
+    /// LUTs): one value of each type ([`Gpu::cached`]).
+    cache: std::sync::Mutex<Vec<std::sync::Arc<dyn std::any::Any + Send + Sync>>>,
 }
 
 impl Gpu {
@@ -84,7 +85,7 @@ impl Gpu {
             device,
             queue,
             timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY),
-            sky_cache: Default::default(),
+            cache: Default::default(),
         })
     }
 
@@ -129,6 +130,21 @@ impl Gpu {
         }
     }
 
+    /// This device's one `T`, made on first use: a technique keeps here what every renderer on the
+    /// device can share, without the device knowing the technique.
+    pub(crate) fn cached<T: Default + Send + Sync + 'static>(&self) -> std::sync::Arc<T> {
+        let mut entries = self
+            .cache
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(found) = entries.iter().find_map(|e| e.clone().downcast::<T>().ok()) {
+            return found;
+        }
+        let made = std::sync::Arc::new(T::default());
+        entries.push(made.clone());
+        made
+    }
+
     pub fn describe(&self) -> String {
         let info = self.adapter.get_info();
         format!(
@@ -158,6 +174,10 @@ fn instance_for(backends: wgpu::Backends) -> wgpu::Instance {
         ..wgpu::InstanceDescriptor::new_without_display_handle()
     })
 }
+
+/// The frame's HDR target: pre-exposed radiance, which lighting, the sky, the ocean and the clouds
+/// draw into and the tonemap reads.
+pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 /// A 2D texture of one mip level and one sample: render targets, screenshots, read-backs.
 pub fn texture_2d(
@@ -212,4 +232,42 @@ pub fn attachment(
             store: wgpu::StoreOp::Store,
         },
     }
+}
+
+/// A buffer of `size` bytes (at least 16: wgpu refuses empty bindings) for `usage`.
+pub(crate) fn buffer(
+    device: &wgpu::Device,
+    label: &str,
+    size: u64,
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.max(16),
+        usage,
+        mapped_at_creation: false,
+    })
+}
+
+/// The contents of `source` (a `COPY_SRC` buffer), after the work submitted so far (waits for the GPU).
+pub(crate) fn read_buffer(gpu: &crate::Gpu, source: &wgpu::Buffer) -> Vec<u8> {
+    let size = source.size();
+    let readback = buffer(
+        &gpu.device,
+        "readback",
+        size,
+        wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+    );
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(source, 0, &readback, 0, size);
+    gpu.queue.submit([encoder.finish()]);
+    let slice = readback.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |_| {});
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the GPU finishes");
+    let mapped = slice
+        .get_mapped_range()
+        .expect("the buffer was mapped above");
+    mapped.to_vec()
 }

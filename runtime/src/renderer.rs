@@ -191,7 +191,7 @@ impl Renderer {
     ) -> Result<Self, formats::pack::PackError> {
         let size = (size.0.max(1), size.1.max(1));
         let start = Instant::now();
-        let mut scene = GpuScene::upload(gpu, pack, &settings)?;
+        let mut scene = GpuScene::upload(gpu, pack, settings.scene_upload())?;
         let upload = start.elapsed();
         let uploaded = Residency::uploaded(&scene);
 
@@ -612,7 +612,7 @@ impl Renderer {
         frame_data::Frame {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
-            ambient: uniform_ambient(self.settings.ambient),
+            ambient: frame_data::uniform_ambient(self.settings.ambient),
             viewport: [
                 width as f32,
                 height as f32,
@@ -891,14 +891,6 @@ impl Renderer {
         }
         Recorded { shadow_draws }
     }
-}
-
-/// A uniform ambient radiance `l` (nits) as the frame's spherical harmonics: band 0 alone,
-/// `l / Y_00`, so the irradiance over pi on any surface is `l`.
-pub(crate) fn uniform_ambient(l: [f32; 3]) -> [[f32; 4]; 9] {
-    let mut sh = [[0.0; 4]; 9];
-    sh[0] = [l[0], l[1], l[2], 0.0].map(|c| c / 0.282_095);
-    sh
 }
 
 /// The sky's view: the sun from the settings' override, else the scene's sky, else its first

@@ -414,7 +414,8 @@ impl Streaming {
             .iter()
             .map(|&t| {
                 let uses = |material: u32| {
-                    material_textures(&m.materials[material as usize]).contains(&Some(t))
+                    crate::scene::material_textures(&m.materials[material as usize])
+                        .contains(&Some(t))
                 };
                 let by_draws = (0..draws.len())
                     .filter(|&k| uses(draws[k].0.material))
@@ -643,18 +644,6 @@ impl Streaming {
         debug_assert_eq!(self.last.resident_bytes, resident);
         Ok(changed)
     }
-}
-
-/// The material's texture slots, in the bind group's order.
-pub(crate) fn material_textures(material: &pack::Material) -> [Option<u32>; 6] {
-    [
-        material.base_color,
-        material.normal,
-        material.metallic.map(|c| c.texture),
-        material.roughness.map(|c| c.texture),
-        material.occlusion.map(|c| c.texture),
-        material.emissive,
-    ]
 }
 
 /// Metres from `p` to box `[lo, hi]` (0 inside; NaN bounds count as infinitely far).

@@ -9,7 +9,6 @@ use formats::pack::{self, LightKind, Pack, TextureFormat};
 use glam::{DVec3, Mat3, Mat4, Vec3};
 
 use crate::frame_data;
-use crate::settings::RenderSettings;
 use crate::shaders;
 
 /// Bytes handed to the GPU, for the upload-without-copy check and the stats overlay: every write since
@@ -291,7 +290,7 @@ fn material_data(m: &pack::Material) -> frame_data::Material {
     }
 }
 
-/// The flag of each of a material's texture slots ([`crate::residency::material_textures`]' order).
+/// The flag of each of a material's texture slots ([`material_textures`]' order).
 const SLOT_FLAGS: [u32; 6] = [
     frame_data::MATERIAL_HAS_BASE_COLOR,
     frame_data::MATERIAL_HAS_NORMAL,
@@ -308,16 +307,38 @@ fn index_format(format: pack::IndexFormat) -> wgpu::IndexFormat {
     }
 }
 
+/// Illuminance where a point or spot light's influence ends, lux (sets its range).
+pub const LOCAL_LIGHT_CUTOFF_LUX: f32 = 0.05;
+
+/// Distance where a light of `intensity` candela falls to [`LOCAL_LIGHT_CUTOFF_LUX`], metres.
+pub fn local_light_range(intensity: f32) -> f32 {
+    (intensity.max(0.0) / LOCAL_LIGHT_CUTOFF_LUX)
+        .sqrt()
+        .max(0.01)
+}
+
+/// What the scene's upload takes from the render settings
+/// ([`crate::RenderSettings::scene_upload`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Upload {
+    /// A GPU budget streams the meshes and textures ([`crate::residency`]): none is uploaded at start.
+    pub streamed: bool,
+    /// Illuminance of a directional light of colour (1, 1, 1), lux.
+    pub sun_illuminance: f32,
+    /// Intensity of a point or spot light of colour (1, 1, 1), candela.
+    pub local_light_intensity: f32,
+}
+
 impl GpuScene {
-    /// The scene of `pack`: without `settings.gpu_budget`, every mesh and every drawn texture uploaded
-    /// now; with one, none yet (see [`crate::residency`]).
+    /// The scene of `pack`: unless `upload.streamed`, every mesh and every drawn texture uploaded now;
+    /// streamed, none yet (see [`crate::residency`]).
     pub fn upload<B: AsRef<[u8]>>(
         gpu: &crate::Gpu,
         pack: &Pack<B>,
-        settings: &RenderSettings,
+        upload: Upload,
     ) -> Result<Self, pack::PackError> {
         let m = pack.manifest();
-        let streamed = settings.gpu_budget.is_some();
+        let streamed = upload.streamed;
         let material_layout = shaders::MATERIAL.create(&gpu.device, wgpu::ShaderStages::FRAGMENT);
         let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("scene.material_sampler"),
@@ -380,7 +401,7 @@ impl GpuScene {
         scene.materials = (0..m.materials.len())
             .map(|i| scene.material_group(gpu, &m.materials[i], i))
             .collect();
-        let local_intensity = settings.local_light_intensity();
+        let local_intensity = upload.local_light_intensity;
         for (index, object) in m.objects.iter().enumerate() {
             let world = Mat4::from_cols_array(&object.world_from_object).as_dmat4();
             scene.objects.push(world);
@@ -404,14 +425,14 @@ impl GpuScene {
                 let local = |spot| Local {
                     position,
                     intensity: color * local_intensity,
-                    range: RenderSettings::local_light_range(color.max_element() * local_intensity),
+                    range: local_light_range(color.max_element() * local_intensity),
                     spot,
                     cast_shadows: light.cast_shadows,
                 };
                 match light.kind {
                     LightKind::Directional { direction } => scene.directional.push(Directional {
                         to_light: -Vec3::from(direction),
-                        illuminance: color * settings.sun_illuminance,
+                        illuminance: color * upload.sun_illuminance,
                         cast_shadows: light.cast_shadows,
                     }),
                     LightKind::Point => scene.local.push(local(None)),
@@ -498,7 +519,7 @@ impl GpuScene {
             return;
         }
         for (i, material) in m.materials.iter().enumerate() {
-            let slots = crate::residency::material_textures(material);
+            let slots = material_textures(material);
             if slots.iter().flatten().any(|t| textures.contains(t)) {
                 self.materials[i] = self.material_group(gpu, material, i);
             }
@@ -513,7 +534,7 @@ impl GpuScene {
         material: &pack::Material,
         index: usize,
     ) -> wgpu::BindGroup {
-        let slots = crate::residency::material_textures(material);
+        let slots = material_textures(material);
         let views: Vec<Option<wgpu::TextureView>> = slots
             .iter()
             .map(|t| {
@@ -650,4 +671,16 @@ pub fn corners(lo: glam::DVec3, hi: glam::DVec3) -> [glam::DVec3; 8] {
             if k & 4 == 0 { lo.z } else { hi.z },
         )
     })
+}
+
+/// The material's texture slots, in the bind group's order.
+pub(crate) fn material_textures(material: &pack::Material) -> [Option<u32>; 6] {
+    [
+        material.base_color,
+        material.normal,
+        material.metallic.map(|c| c.texture),
+        material.roughness.map(|c| c.texture),
+        material.occlusion.map(|c| c.texture),
+        material.emissive,
+    ]
 }

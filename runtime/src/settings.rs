@@ -5,10 +5,7 @@
 //! physical quantity: directional lights by an illuminance in lux, point and spot lights by a luminous
 //! flux in lumens turned into an intensity I = flux / (4 pi) candela (a spot is a masked point light, so
 //! narrowing its cone does not brighten it), with inverse-square falloff windowed to zero where the
-//! illuminance falls below `LOCAL_LIGHT_CUTOFF_LUX`.
-
-/// Illuminance where a point or spot light's influence ends, lux (sets its range).
-pub const LOCAL_LIGHT_CUTOFF_LUX: f32 = 0.05;
+//! illuminance falls below [`crate::scene::LOCAL_LIGHT_CUTOFF_LUX`].
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Tonemapper {
@@ -121,10 +118,12 @@ impl RenderSettings {
         self.local_light_flux / (4.0 * std::f32::consts::PI)
     }
 
-    /// Distance where a light of `intensity` candela falls to the cutoff illuminance, metres.
-    pub fn local_light_range(intensity: f32) -> f32 {
-        (intensity.max(0.0) / LOCAL_LIGHT_CUTOFF_LUX)
-            .sqrt()
-            .max(0.01)
+    /// What the scene's upload takes from these settings.
+    pub fn scene_upload(&self) -> crate::scene::Upload {
+        crate::scene::Upload {
+            streamed: self.gpu_budget.is_some(),
+            sun_illuminance: self.sun_illuminance,
+            local_light_intensity: self.local_light_intensity(),
+        }
     }
 }

@@ -20,8 +20,8 @@ use glam::{DVec3, Mat4, Vec3};
 use crate::Gpu;
 use crate::camera::Camera;
 use crate::frame_data;
+use crate::gpu::{buffer, read_buffer};
 use crate::shaders::{self, Program};
-use crate::terrain::{buffer, read_buffer};
 use formats::clouds::Clouds as CloudsFile;
 use formats::pack::{CloudLayer, CloudNoise};
 
@@ -626,7 +626,7 @@ pub fn measure(
     let mut frame = frame_data::Frame {
         directional_count: 1,
         exposure: 1.0,
-        ambient: crate::renderer::uniform_ambient(light.ambient.to_array()),
+        ambient: crate::frame_data::uniform_ambient(light.ambient.to_array()),
         ..Default::default()
     };
     frame.directional[0] = frame_data::DirectionalLight {

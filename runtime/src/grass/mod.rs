@@ -96,20 +96,20 @@ impl Grass {
         };
         // Cells a side, at most 4096 (the dispatch's limit in 8x8 groups is far above it).
         let side = ((2.0 * settings.radius_m / settings.cell_m).ceil() as u32).clamp(1, 4096);
-        let uniform = terrain::buffer(
+        let uniform = crate::gpu::buffer(
             device,
             "grass.uniform",
             std::mem::size_of::<frame_data::Grass>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let blade_bytes = u64::from(settings.max_blades) * BLADE_BYTES;
-        let blades = terrain::buffer(
+        let blades = crate::gpu::buffer(
             device,
             "grass.blades",
             blade_bytes,
             wgpu::BufferUsages::STORAGE,
         );
-        let draw_args = terrain::buffer(
+        let draw_args = crate::gpu::buffer(
             device,
             "grass.draw_args",
             std::mem::size_of::<GrassDraw>() as u64,
@@ -119,7 +119,7 @@ impl Grass {
                 | wgpu::BufferUsages::COPY_SRC,
         );
         let footprints = exclusions(scene, &terrain.placement);
-        let exclusion_buffer = terrain::buffer(
+        let exclusion_buffer = crate::gpu::buffer(
             device,
             "grass.exclusions",
             (footprints.len() * 16) as u64,
@@ -244,7 +244,7 @@ impl Grass {
 
     /// Blades drawn in the last submitted frame (waits for the GPU; for tests and the report).
     pub fn read_blade_count(&self, gpu: &Gpu) -> u32 {
-        let bytes = terrain::read_buffer(gpu, &self.draw_args);
+        let bytes = crate::gpu::read_buffer(gpu, &self.draw_args);
         let draw: GrassDraw = bytemuck::pod_read_unaligned(&bytes);
         draw[1]
     }

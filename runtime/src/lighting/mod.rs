@@ -12,7 +12,7 @@ use crate::gbuffer::{self, Targets};
 use crate::scene::GpuScene;
 use crate::shaders::{self, Program};
 
-pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+pub use crate::gpu::HDR_FORMAT;
 
 pub struct Lighting {
     gbuffer_layout: wgpu::BindGroupLayout,

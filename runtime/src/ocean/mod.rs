@@ -16,8 +16,8 @@ use glam::DVec3;
 use crate::Gpu;
 use crate::camera::Camera;
 use crate::frame_data::{self, OceanMode};
+use crate::gpu::{buffer, read_buffer};
 use crate::shaders::{self, Program};
-use crate::terrain::{buffer, read_buffer};
 use formats::ocean::{self as physics, Cascade, MAX_FFT_SIZE, Ocean as OceanFile};
 
 /// The planet's radius (m), for the surface's curvature (the sky's Earth).

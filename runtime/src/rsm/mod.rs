@@ -421,7 +421,7 @@ impl Rsm {
         if casters.is_empty() {
             return None;
         }
-        let uniform = crate::terrain::buffer(
+        let uniform = crate::gpu::buffer(
             device,
             "rsm.uniform",
             std::mem::size_of::<frame_data::Rsm>() as u64,

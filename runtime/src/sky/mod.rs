@@ -242,8 +242,8 @@ fn static_luts(
             settings.multiscattering_orders,
         ),
     };
-    let mut entries = gpu
-        .sky_cache
+    let cache = gpu.cached::<StaticCache>();
+    let mut entries = cache
         .entries
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());

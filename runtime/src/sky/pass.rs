@@ -151,7 +151,7 @@ impl SkyPass {
             device,
             &[&background_layout],
             "fs_sky",
-            crate::lighting::HDR_FORMAT,
+            crate::gpu::HDR_FORMAT,
             Some(OVER_BLEND),
         );
         let aerial_volume = aerial_volume(device, settings.aerial_size);

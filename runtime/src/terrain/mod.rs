@@ -24,6 +24,7 @@ use crate::Gpu;
 use crate::camera::Camera;
 use crate::frame_data::{self, LodDispatch, LodDraws, MAX_TERRAIN_LEVELS};
 use crate::gbuffer::GBufferDraw;
+use crate::gpu::{buffer, read_buffer};
 use crate::scene::GpuScene;
 use crate::shaders::{self, Program};
 use crate::shadows::pass::{CasterStages, SunCaster, caster_pipeline};
@@ -173,20 +174,6 @@ pub struct Terrain {
 struct Caster {
     pipeline: wgpu::RenderPipeline,
     groups: Vec<wgpu::BindGroup>,
-}
-
-pub(crate) fn buffer(
-    device: &wgpu::Device,
-    label: &str,
-    size: u64,
-    usage: wgpu::BufferUsages,
-) -> wgpu::Buffer {
-    device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some(label),
-        size: size.max(16),
-        usage,
-        mapped_at_creation: false,
-    })
 }
 
 /// The patch grid's triangles: `quads^2` quads, each split along its (i, j)-(i+1, j+1) diagonal as the
@@ -632,29 +619,6 @@ impl Terrain {
             triangles: u64::from(visible) * u64::from(self.index_count / 3),
         }
     }
-}
-
-/// The contents of `source` (a `COPY_SRC` buffer), after the work submitted so far (waits for the GPU).
-pub(crate) fn read_buffer(gpu: &Gpu, source: &wgpu::Buffer) -> Vec<u8> {
-    let size = source.size();
-    let readback = buffer(
-        &gpu.device,
-        "readback",
-        size,
-        wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-    );
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(source, 0, &readback, 0, size);
-    gpu.queue.submit([encoder.finish()]);
-    let slice = readback.slice(..);
-    slice.map_async(wgpu::MapMode::Read, |_| {});
-    gpu.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .expect("the GPU finishes");
-    let mapped = slice
-        .get_mapped_range()
-        .expect("the buffer was mapped above");
-    mapped.to_vec()
 }
 
 impl GBufferDraw for Terrain {

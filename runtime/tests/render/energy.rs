@@ -129,7 +129,7 @@ fn point_light_on_a_lambertian_plane_matches_the_analytic_radiance() {
     };
     let settings = common::unit_exposure(0.0);
     let intensity = f64::from(settings.local_light_intensity());
-    let range = f64::from(RenderSettings::local_light_range(
+    let range = f64::from(runtime::scene::local_light_range(
         settings.local_light_intensity(),
     ));
 
