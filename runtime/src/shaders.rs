@@ -2,8 +2,12 @@
 //!
 //! A [`GroupLayout`] lists its bindings in order (binding number = position); both the wgpu layout and
 //! the WGSL declarations are generated from that list, so no binding number is kept in sync by hand.
-//! WGSL has no includes: a [`Program`] is its files (under `shaders/`) concatenated, followed by the
-//! generated declarations. Every program is validated by naga in a unit test.
+//! WGSL has no includes: a [`Program`] names the files it is built from (under `shaders/`: its entry
+//! points and the variants it picks, such as shadows or none), each file declares what it uses of
+//! others with `// import PATH` lines at its top, and the program's source is those files and all they
+//! import, each once, followed by the generated declarations ([`Program::resolved_files`]). `build.rs`
+//! embeds every file under `shaders/`. Every program is validated by naga in a unit test, which also
+//! catches a missing import.
 //!
 //! A [`Resource::Uniform`] (a pass's or frame's parameters, the same for every invocation) is declared
 //! as a read-only storage buffer, not `var<uniform>`: Mesa's lavapipe (the software Vulkan of CI and
@@ -675,37 +679,65 @@ impl GroupLayout {
     }
 }
 
+include!(concat!(env!("OUT_DIR"), "/shader_files.rs"));
+
+/// Whether `a` and `b` are the same string (usable in a `const`).
+const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// `shaders/{path}` as (path, text); a path that names no file fails the build.
+const fn shader_file(path: &'static str) -> (&'static str, &'static str) {
+    let mut i = 0;
+    while i < SHADER_FILES.len() {
+        if same(SHADER_FILES[i].0, path) {
+            return SHADER_FILES[i];
+        }
+        i += 1;
+    }
+    panic!("no such file under shaders/")
+}
+
 macro_rules! shader_file {
     ($path:literal) => {
-        (
-            $path,
-            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../shaders/", $path)),
-        )
+        shader_file($path)
     };
+}
+
+/// The files `text` imports: its `// import PATH` lines (paths under `shaders/`).
+fn imports(text: &str) -> impl Iterator<Item = &str> {
+    text.lines()
+        .filter_map(|line| line.strip_prefix("// import "))
+        .map(str::trim)
 }
 
 /// First in every program (`Program::source`).
 const CONSTANTS: (&str, &str) = shader_file!("common/constants.wgsl");
 const FRAME_WGSL: (&str, &str) = shader_file!("common/frame.wgsl");
-const SH_WGSL: (&str, &str) = shader_file!("common/sh.wgsl");
 const OBJECT_WGSL: (&str, &str) = shader_file!("common/object.wgsl");
 const OCTAHEDRAL: (&str, &str) = shader_file!("common/octahedral.wgsl");
-const BRDF: (&str, &str) = shader_file!("common/brdf.wgsl");
 const FULLSCREEN: (&str, &str) = shader_file!("common/fullscreen.wgsl");
-const MATERIAL_TYPES: (&str, &str) = shader_file!("common/material_types.wgsl");
-const MATERIAL_WGSL: (&str, &str) = shader_file!("gbuffer/material.wgsl");
 const SHADOW_VIEW: (&str, &str) = shader_file!("shadows/view.wgsl");
 const SHADOW_CASTER_WGSL: (&str, &str) = shader_file!("shadows/caster.wgsl");
 const SHADOW_SAMPLE: (&str, &str) = shader_file!("shadows/sample.wgsl");
 const NO_SHADOWS: (&str, &str) = shader_file!("shadows/none.wgsl");
-const GBUFFER_TARGETS: (&str, &str) = shader_file!("gbuffer/targets.wgsl");
 const GBUFFER_WGSL: (&str, &str) = shader_file!("gbuffer/gbuffer.wgsl");
 const TERRAIN_COMMON: (&str, &str) = shader_file!("terrain/common.wgsl");
 const TERRAIN_STATE: (&str, &str) = shader_file!("terrain/state.wgsl");
 const TERRAIN_SELECT: (&str, &str) = shader_file!("terrain/select.wgsl");
 const TERRAIN_FINISH: (&str, &str) = shader_file!("terrain/finish.wgsl");
 const TERRAIN_PATCHES: (&str, &str) = shader_file!("terrain/patches.wgsl");
-const TERRAIN_PATCH: (&str, &str) = shader_file!("terrain/patch.wgsl");
 const TERRAIN_WGSL: (&str, &str) = shader_file!("terrain/terrain.wgsl");
 const TERRAIN_CASTER_WGSL: (&str, &str) = shader_file!("terrain/caster.wgsl");
 const TERRAIN_RSM: (&str, &str) = shader_file!("terrain/rsm.wgsl");
@@ -718,43 +750,30 @@ const OCEAN_FFT: (&str, &str) = shader_file!("ocean/fft.wgsl");
 const OCEAN_SURFACE_WGSL: (&str, &str) = shader_file!("ocean/surface.wgsl");
 const OCEAN_SKY_LIGHT: (&str, &str) = shader_file!("ocean/sky_light.wgsl");
 const OCEAN_AMBIENT_LIGHT: (&str, &str) = shader_file!("ocean/ambient_light.wgsl");
-const CLOUDS_UNIFORM: (&str, &str) = shader_file!("clouds/uniform.wgsl");
-const CLOUDS_COMMON: (&str, &str) = shader_file!("clouds/common.wgsl");
 const CLOUDS_SKY_LIGHT: (&str, &str) = shader_file!("clouds/sky_light.wgsl");
 const CLOUDS_PLAIN_LIGHT: (&str, &str) = shader_file!("clouds/plain_light.wgsl");
 const CLOUDS_MARCH_WGSL: (&str, &str) = shader_file!("clouds/march.wgsl");
 const CLOUDS_RESOLVE_WGSL: (&str, &str) = shader_file!("clouds/resolve.wgsl");
 const CLOUDS_COMPOSITE_WGSL: (&str, &str) = shader_file!("clouds/composite.wgsl");
 const CLOUDS_MEASURE_WGSL: (&str, &str) = shader_file!("clouds/measure.wgsl");
-const RSM_UNIFORM: (&str, &str) = shader_file!("rsm/uniform.wgsl");
 const RSM_MAP: (&str, &str) = shader_file!("rsm/map.wgsl");
 const RSM_GATHER_WGSL: (&str, &str) = shader_file!("rsm/gather.wgsl");
 const RSM_RESOLVE_WGSL: (&str, &str) = shader_file!("rsm/resolve.wgsl");
 const RSM_BLUR_WGSL: (&str, &str) = shader_file!("rsm/blur.wgsl");
 const INDIRECT: (&str, &str) = shader_file!("lighting/indirect.wgsl");
 const NO_INDIRECT: (&str, &str) = shader_file!("lighting/no_indirect.wgsl");
-const SHADE: (&str, &str) = shader_file!("lighting/shade.wgsl");
 const LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/local_lights.wgsl");
 const NO_LOCAL_LIGHTS: (&str, &str) = shader_file!("lighting/no_local_lights.wgsl");
 const DEFERRED: (&str, &str) = shader_file!("lighting/deferred.wgsl");
 const FORWARD: (&str, &str) = shader_file!("lighting/forward.wgsl");
 const TONEMAP_WGSL: (&str, &str) = shader_file!("tonemap/tonemap.wgsl");
-const ATMOSPHERE: (&str, &str) = shader_file!("sky/atmosphere.wgsl");
-const LUT_SAMPLE: (&str, &str) = shader_file!("sky/lut_sample.wgsl");
-const SKY_LOOKUP: (&str, &str) = shader_file!("sky/lookup.wgsl");
-const MULTISCATTERING_LOOKUP: (&str, &str) = shader_file!("sky/multiscattering_lookup.wgsl");
 const TRANSMITTANCE: (&str, &str) = shader_file!("sky/transmittance.wgsl");
 const MULTISCATTERING: (&str, &str) = shader_file!("sky/multiscattering.wgsl");
-const SKYVIEW_MAP: (&str, &str) = shader_file!("sky/skyview_map.wgsl");
 const SKYVIEW_LUT: (&str, &str) = shader_file!("sky/skyview_lut.wgsl");
-const IN_SCATTERING: (&str, &str) = shader_file!("sky/in_scattering.wgsl");
 const SKYVIEW_RESIDUAL: (&str, &str) = shader_file!("sky/skyview_residual.wgsl");
 const SKYVIEW_RESOLVE: (&str, &str) = shader_file!("sky/skyview_resolve.wgsl");
-const AERIAL_SLICES: (&str, &str) = shader_file!("sky/aerial_slices.wgsl");
 const AERIAL: (&str, &str) = shader_file!("sky/aerial.wgsl");
-const AERIAL_LOOKUP: (&str, &str) = shader_file!("sky/aerial_lookup.wgsl");
 const SKY_PROBE_WGSL: (&str, &str) = shader_file!("sky/probe.wgsl");
-const SKYVIEW_LOOKUP: (&str, &str) = shader_file!("sky/skyview_lookup.wgsl");
 const SKY_BACKGROUND_WGSL: (&str, &str) = shader_file!("sky/background.wgsl");
 const SKY_AMBIENT_WGSL: (&str, &str) = shader_file!("sky/ambient.wgsl");
 
@@ -770,17 +789,7 @@ impl Program {
     pub fn gbuffer() -> Self {
         Program {
             label: "gbuffer",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                OBJECT_WGSL,
-                OCTAHEDRAL,
-                BRDF,
-                MATERIAL_TYPES,
-                MATERIAL_WGSL,
-                GBUFFER_TARGETS,
-                GBUFFER_WGSL,
-            ],
+            files: vec![OBJECT_WGSL, GBUFFER_WGSL],
             groups: vec![FRAME, MATERIAL],
         }
     }
@@ -789,7 +798,7 @@ impl Program {
     pub fn shadow_caster() -> Self {
         Program {
             label: "shadows.caster",
-            files: vec![OBJECT_WGSL, MATERIAL_TYPES, SHADOW_VIEW, SHADOW_CASTER_WGSL],
+            files: vec![OBJECT_WGSL, SHADOW_VIEW, SHADOW_CASTER_WGSL],
             groups: vec![SHADOW_CASTER, MATERIAL],
         }
     }
@@ -798,7 +807,7 @@ impl Program {
     pub fn terrain_lod_finish() -> Self {
         Program {
             label: "terrain.lod_finish",
-            files: vec![TERRAIN_COMMON, TERRAIN_STATE, TERRAIN_FINISH],
+            files: vec![TERRAIN_COMMON, TERRAIN_FINISH],
             groups: vec![TERRAIN_LOD_FINISH],
         }
     }
@@ -807,7 +816,7 @@ impl Program {
     pub fn terrain_lod() -> Self {
         Program {
             label: "terrain.lod",
-            files: vec![TERRAIN_COMMON, TERRAIN_STATE, TERRAIN_SELECT],
+            files: vec![TERRAIN_STATE, TERRAIN_SELECT],
             groups: vec![TERRAIN_LOD, TERRAIN_LOD_MAP_OUT],
         }
     }
@@ -816,7 +825,7 @@ impl Program {
     pub fn terrain_patches() -> Self {
         Program {
             label: "terrain.patches",
-            files: vec![TERRAIN_COMMON, TERRAIN_STATE, TERRAIN_PATCHES],
+            files: vec![TERRAIN_STATE, TERRAIN_PATCHES],
             groups: vec![TERRAIN_LOD, TERRAIN_LOD_MAP_IN],
         }
     }
@@ -825,17 +834,7 @@ impl Program {
     pub fn terrain() -> Self {
         Program {
             label: "terrain",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                OBJECT_WGSL,
-                OCTAHEDRAL,
-                MATERIAL_TYPES,
-                GBUFFER_TARGETS,
-                TERRAIN_COMMON,
-                TERRAIN_PATCH,
-                TERRAIN_WGSL,
-            ],
+            files: vec![FRAME_WGSL, OBJECT_WGSL, TERRAIN_WGSL],
             groups: vec![FRAME, MATERIAL, TERRAIN_DRAW],
         }
     }
@@ -843,18 +842,18 @@ impl Program {
     /// The terrain into the reflective shadow map (`vs_terrain_rsm`, `fs_terrain_rsm`): the terrain's
     /// groups, then the map's view.
     pub fn terrain_rsm() -> Self {
-        let mut program = Self::terrain();
-        program.label = "terrain.rsm";
-        program.files.extend([RSM_UNIFORM, TERRAIN_RSM]);
-        program.groups.push(RSM_VIEW);
-        program
+        Program {
+            label: "terrain.rsm",
+            files: vec![OBJECT_WGSL, TERRAIN_RSM],
+            groups: vec![FRAME, MATERIAL, TERRAIN_DRAW, RSM_VIEW],
+        }
     }
 
     /// Grass blades around the camera: `grass_generate`.
     pub fn grass_generate() -> Self {
         Program {
             label: "grass.generate",
-            files: vec![TERRAIN_COMMON, GRASS_COMMON, GRASS_GENERATE_WGSL],
+            files: vec![GRASS_GENERATE_WGSL],
             groups: vec![GRASS_GENERATE],
         }
     }
@@ -864,11 +863,8 @@ impl Program {
         Program {
             label: "grass",
             files: vec![
-                SH_WGSL,
                 FRAME_WGSL,
                 OBJECT_WGSL,
-                OCTAHEDRAL,
-                GBUFFER_TARGETS,
                 TERRAIN_COMMON,
                 GRASS_COMMON,
                 GRASS_BLADE,
@@ -881,12 +877,7 @@ impl Program {
     pub fn terrain_caster() -> Self {
         Program {
             label: "terrain.caster",
-            files: vec![
-                SHADOW_VIEW,
-                TERRAIN_COMMON,
-                TERRAIN_PATCH,
-                TERRAIN_CASTER_WGSL,
-            ],
+            files: vec![SHADOW_VIEW, TERRAIN_CASTER_WGSL],
             groups: vec![TERRAIN_CASTER],
         }
     }
@@ -905,25 +896,12 @@ impl Program {
     /// ambient harmonics).
     pub fn ocean_surface(shadows: bool, sky: bool) -> Self {
         let (shadow_file, shadow_group) = Self::shadow_files(shadows);
-        let mut files = vec![
-            SH_WGSL,
-            FRAME_WGSL,
-            OBJECT_WGSL,
-            OCTAHEDRAL,
-            BRDF,
-            shadow_file,
-        ];
+        let mut files = vec![OBJECT_WGSL, OCTAHEDRAL, shadow_file];
         match sky {
-            true => files.extend([
-                ATMOSPHERE,
-                LUT_SAMPLE,
-                SKYVIEW_MAP,
-                SKYVIEW_LOOKUP,
-                OCEAN_SKY_LIGHT,
-            ]),
+            true => files.extend([OCEAN_SKY_LIGHT]),
             false => files.push(OCEAN_AMBIENT_LIGHT),
         }
-        files.extend([OCEAN_COMMON, OCEAN_SURFACE_WGSL]);
+        files.extend([OCEAN_SURFACE_WGSL]);
         Program {
             label: "ocean.surface",
             files,
@@ -938,21 +916,12 @@ impl Program {
     /// The clouds' march (`cs_march`); its groups are the march's and, with `sky`, the sky's (the sun
     /// through the atmosphere, the air in front); without, the frame's first light and ambient.
     pub fn clouds_march(sky: bool) -> Self {
-        let mut files = vec![SH_WGSL, FRAME_WGSL];
-        match sky {
-            true => files.extend([
-                ATMOSPHERE,
-                LUT_SAMPLE,
-                SKY_LOOKUP,
-                SKYVIEW_MAP,
-                SKYVIEW_LOOKUP,
-                AERIAL_SLICES,
-                AERIAL_LOOKUP,
-                CLOUDS_SKY_LIGHT,
-            ]),
-            false => files.push(CLOUDS_PLAIN_LIGHT),
-        }
-        files.extend([CLOUDS_UNIFORM, CLOUDS_COMMON, CLOUDS_MARCH_WGSL]);
+        let light = if sky {
+            CLOUDS_SKY_LIGHT
+        } else {
+            CLOUDS_PLAIN_LIGHT
+        };
+        let files = vec![light, CLOUDS_MARCH_WGSL];
         Program {
             label: "clouds.march",
             files,
@@ -967,7 +936,7 @@ impl Program {
     pub fn clouds_resolve() -> Self {
         Program {
             label: "clouds.resolve",
-            files: vec![SH_WGSL, FRAME_WGSL, CLOUDS_UNIFORM, CLOUDS_RESOLVE_WGSL],
+            files: vec![FRAME_WGSL, CLOUDS_RESOLVE_WGSL],
             groups: vec![CLOUDS_RESOLVE],
         }
     }
@@ -976,13 +945,7 @@ impl Program {
     pub fn clouds_composite() -> Self {
         Program {
             label: "clouds.composite",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                FULLSCREEN,
-                CLOUDS_UNIFORM,
-                CLOUDS_COMPOSITE_WGSL,
-            ],
+            files: vec![FRAME_WGSL, FULLSCREEN, CLOUDS_COMPOSITE_WGSL],
             groups: vec![CLOUDS_COMPOSITE],
         }
     }
@@ -991,14 +954,7 @@ impl Program {
     pub fn clouds_measure() -> Self {
         Program {
             label: "clouds.measure",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                CLOUDS_PLAIN_LIGHT,
-                CLOUDS_UNIFORM,
-                CLOUDS_COMMON,
-                CLOUDS_MEASURE_WGSL,
-            ],
+            files: vec![CLOUDS_PLAIN_LIGHT, CLOUDS_MEASURE_WGSL],
             groups: vec![CLOUDS_MEASURE],
         }
     }
@@ -1031,14 +987,9 @@ impl Program {
         Program {
             label: "lighting.deferred",
             files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
                 OBJECT_WGSL,
-                OCTAHEDRAL,
-                BRDF,
                 FULLSCREEN,
                 shadow_file,
-                SHADE,
                 lights,
                 if indirect { INDIRECT } else { NO_INDIRECT },
                 DEFERRED,
@@ -1055,17 +1006,7 @@ impl Program {
     pub fn rsm_map() -> Self {
         Program {
             label: "rsm.map",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                OBJECT_WGSL,
-                OCTAHEDRAL,
-                BRDF,
-                MATERIAL_TYPES,
-                MATERIAL_WGSL,
-                RSM_UNIFORM,
-                RSM_MAP,
-            ],
+            files: vec![OBJECT_WGSL, RSM_MAP],
             groups: vec![FRAME, MATERIAL, RSM_VIEW],
         }
     }
@@ -1074,13 +1015,7 @@ impl Program {
     pub fn rsm_gather() -> Self {
         Program {
             label: "rsm.gather",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                OCTAHEDRAL,
-                RSM_UNIFORM,
-                RSM_GATHER_WGSL,
-            ],
+            files: vec![RSM_GATHER_WGSL],
             groups: vec![RSM_GATHER],
         }
     }
@@ -1089,7 +1024,7 @@ impl Program {
     pub fn rsm_blur() -> Self {
         Program {
             label: "rsm.blur",
-            files: vec![SH_WGSL, FRAME_WGSL, OCTAHEDRAL, RSM_UNIFORM, RSM_BLUR_WGSL],
+            files: vec![RSM_BLUR_WGSL],
             groups: vec![RSM_BLUR],
         }
     }
@@ -1098,13 +1033,7 @@ impl Program {
     pub fn rsm_resolve() -> Self {
         Program {
             label: "rsm.resolve",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                OCTAHEDRAL,
-                RSM_UNIFORM,
-                RSM_RESOLVE_WGSL,
-            ],
+            files: vec![RSM_RESOLVE_WGSL],
             groups: vec![RSM_RESOLVE],
         }
     }
@@ -1115,19 +1044,7 @@ impl Program {
         let (shadow_file, shadow_group) = Self::shadow_files(shadows);
         Program {
             label: "lighting.forward",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                OBJECT_WGSL,
-                OCTAHEDRAL,
-                BRDF,
-                MATERIAL_TYPES,
-                MATERIAL_WGSL,
-                shadow_file,
-                SHADE,
-                lights,
-                FORWARD,
-            ],
+            files: vec![OBJECT_WGSL, OCTAHEDRAL, shadow_file, lights, FORWARD],
             groups: [frame, MATERIAL].into_iter().chain(shadow_group).collect(),
         }
     }
@@ -1143,7 +1060,7 @@ impl Program {
     pub fn sky_transmittance() -> Self {
         Program {
             label: "sky.transmittance",
-            files: vec![ATMOSPHERE, TRANSMITTANCE],
+            files: vec![TRANSMITTANCE],
             groups: vec![SKY_TRANSMITTANCE],
         }
     }
@@ -1151,13 +1068,7 @@ impl Program {
     pub fn sky_multiscattering() -> Self {
         Program {
             label: "sky.multiscattering",
-            files: vec![
-                ATMOSPHERE,
-                LUT_SAMPLE,
-                SKY_LOOKUP,
-                MULTISCATTERING_LOOKUP,
-                MULTISCATTERING,
-            ],
+            files: vec![MULTISCATTERING],
             groups: vec![SKY_MULTISCATTERING],
         }
     }
@@ -1165,15 +1076,7 @@ impl Program {
     pub fn sky_view() -> Self {
         Program {
             label: "sky.skyview",
-            files: vec![
-                ATMOSPHERE,
-                LUT_SAMPLE,
-                SKY_LOOKUP,
-                MULTISCATTERING_LOOKUP,
-                IN_SCATTERING,
-                SKYVIEW_MAP,
-                SKYVIEW_LUT,
-            ],
+            files: vec![SKYVIEW_LUT],
             groups: vec![SKY_VIEW],
         }
     }
@@ -1181,15 +1084,7 @@ impl Program {
     pub fn sky_view_residual() -> Self {
         Program {
             label: "sky.skyview_residual",
-            files: vec![
-                ATMOSPHERE,
-                LUT_SAMPLE,
-                SKY_LOOKUP,
-                MULTISCATTERING_LOOKUP,
-                IN_SCATTERING,
-                SKYVIEW_MAP,
-                SKYVIEW_RESIDUAL,
-            ],
+            files: vec![SKYVIEW_RESIDUAL],
             groups: vec![SKY_VIEW_RESIDUAL],
         }
     }
@@ -1197,7 +1092,7 @@ impl Program {
     pub fn sky_view_resolve() -> Self {
         Program {
             label: "sky.skyview_resolve",
-            files: vec![LUT_SAMPLE, SKYVIEW_RESOLVE],
+            files: vec![SKYVIEW_RESOLVE],
             groups: vec![SKY_VIEW_RESOLVE],
         }
     }
@@ -1205,18 +1100,7 @@ impl Program {
     pub fn sky_aerial() -> Self {
         Program {
             label: "sky.aerial",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                ATMOSPHERE,
-                LUT_SAMPLE,
-                SKY_LOOKUP,
-                MULTISCATTERING_LOOKUP,
-                IN_SCATTERING,
-                SKYVIEW_MAP,
-                AERIAL_SLICES,
-                AERIAL,
-            ],
+            files: vec![FRAME_WGSL, AERIAL],
             groups: vec![SKY_AERIAL],
         }
     }
@@ -1224,13 +1108,7 @@ impl Program {
     pub fn sky_probe() -> Self {
         Program {
             label: "sky.probe",
-            files: vec![
-                ATMOSPHERE,
-                LUT_SAMPLE,
-                SKYVIEW_MAP,
-                SKYVIEW_LOOKUP,
-                SKY_PROBE_WGSL,
-            ],
+            files: vec![SKY_PROBE_WGSL],
             groups: vec![SKY_PROBE],
         }
     }
@@ -1238,19 +1116,7 @@ impl Program {
     pub fn sky_background() -> Self {
         Program {
             label: "sky.background",
-            files: vec![
-                SH_WGSL,
-                FRAME_WGSL,
-                FULLSCREEN,
-                ATMOSPHERE,
-                LUT_SAMPLE,
-                SKY_LOOKUP,
-                SKYVIEW_MAP,
-                SKYVIEW_LOOKUP,
-                AERIAL_SLICES,
-                AERIAL_LOOKUP,
-                SKY_BACKGROUND_WGSL,
-            ],
+            files: vec![FULLSCREEN, SKY_BACKGROUND_WGSL],
             groups: vec![SKY_BACKGROUND],
         }
     }
@@ -1258,15 +1124,7 @@ impl Program {
     pub fn sky_ambient() -> Self {
         Program {
             label: "sky.ambient",
-            files: vec![
-                SH_WGSL,
-                ATMOSPHERE,
-                LUT_SAMPLE,
-                SKY_LOOKUP,
-                SKYVIEW_MAP,
-                SKYVIEW_LOOKUP,
-                SKY_AMBIENT_WGSL,
-            ],
+            files: vec![SKY_AMBIENT_WGSL],
             groups: vec![SKY_AMBIENT],
         }
     }
@@ -1387,10 +1245,45 @@ impl Program {
         })
     }
 
-    /// The program's WGSL: the shared constants, its files, then its bindings' declarations.
+    /// Its files and every file they import, each once and after the files it imports (WGSL's
+    /// declarations may come in any order; this one keeps the source readable). `common/constants.wgsl`
+    /// comes first in every program, not here.
+    pub fn resolved_files(&self) -> Vec<(&'static str, &'static str)> {
+        fn visit(
+            file: (&'static str, &'static str),
+            seen: &mut Vec<&'static str>,
+            out: &mut Vec<(&'static str, &'static str)>,
+        ) {
+            if file.0 == CONSTANTS.0 || seen.contains(&file.0) {
+                return;
+            }
+            seen.push(file.0);
+            for path in imports(file.1) {
+                let imported = SHADER_FILES
+                    .iter()
+                    .find(|(p, _)| *p == path)
+                    .unwrap_or_else(|| {
+                        panic!(
+                            "shaders/{} imports shaders/{path}, which does not exist",
+                            file.0
+                        )
+                    });
+                visit(*imported, seen, out);
+            }
+            out.push(file);
+        }
+        let (mut seen, mut out) = (Vec::new(), Vec::new());
+        for &file in &self.files {
+            visit(file, &mut seen, &mut out);
+        }
+        out
+    }
+
+    /// The program's WGSL: the shared constants, its files with what they import, then its
+    /// bindings' declarations.
     pub fn source(&self) -> String {
         let mut out = String::new();
-        for (path, text) in std::iter::once(&CONSTANTS).chain(&self.files) {
+        for (path, text) in std::iter::once(CONSTANTS).chain(self.resolved_files()) {
             out.push_str(&format!("// ---- shaders/{path}\n{text}\n"));
         }
         out.push_str("// ---- bindings (generated from runtime/src/shaders.rs)\n");
@@ -1489,11 +1382,33 @@ mod tests {
     }
 
     #[test]
+    fn programs_name_only_files_no_other_of_their_files_imports() {
+        for program in Program::all() {
+            for &(path, _) in &program.files {
+                let others = Program {
+                    files: program
+                        .files
+                        .iter()
+                        .copied()
+                        .filter(|f| f.0 != path)
+                        .collect(),
+                    ..program.clone()
+                };
+                assert!(
+                    others.resolved_files().iter().all(|f| f.0 != path),
+                    "{} names shaders/{path}, which its other files import already",
+                    program.label
+                );
+            }
+        }
+    }
+
+    #[test]
     fn every_wgsl_file_is_part_of_a_program() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shaders");
         let used: std::collections::HashSet<&str> = Program::all()
             .iter()
-            .flat_map(|p| p.files.iter().map(|f| f.0).collect::<Vec<_>>())
+            .flat_map(|p| p.resolved_files().iter().map(|f| f.0).collect::<Vec<_>>())
             .chain([CONSTANTS.0])
             .collect();
         for folder in std::fs::read_dir(&dir)

@@ -1,3 +1,4 @@
+// import clouds/uniform.wgsl
 // The cloud layer (formats::clouds): its density field over the baked noise and the ray march through
 // it, shared by the frame's march and the measurement against the f64 reference (reference::clouds,
 // which mirrors every function here). Positions are camera-relative world metres (+Y up); the planet's

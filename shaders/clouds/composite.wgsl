@@ -1,3 +1,4 @@
+// import clouds/uniform.wgsl
 // The clouds over the frame at full resolution: the four nearest low-resolution pixels, each weighted
 // bilinearly and by how well the surface distance it marched to matches this pixel's (a joint
 // bilateral upsample, so clouds neither bleed over the edges of near geometry nor leave halos around

@@ -1,3 +1,6 @@
+// import clouds/common.wgsl
+// import clouds/uniform.wgsl
+// import common/frame.wgsl
 // The frame's march at low resolution: one ray through the centre of each block of full-resolution
 // pixels, up to the scene's surface there, its steps jittered per pixel and frame (interleaved
 // gradient noise plus the frame's golden-ratio offset), so the temporal resolve averages them.

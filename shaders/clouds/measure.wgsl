@@ -1,3 +1,4 @@
+// import clouds/common.wgsl
 // Measurement: the march along given rays from the camera (direction xyz, surface distance w in
 // metres), unjittered (each sample mid-step), writing the radiance (rgb, nits) and transmittance (a).
 

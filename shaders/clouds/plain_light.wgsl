@@ -1,3 +1,5 @@
+// import clouds/common.wgsl
+// import common/frame.wgsl
 // The clouds' light without a sky: the frame's first directional light as the sun, unattenuated, and
 // its uniform ambient; no air in front of them. The measurement against the f64 reference uses this
 // light, which the reference can evaluate exactly.

@@ -1,3 +1,4 @@
+// import clouds/uniform.wgsl
 // Temporal reprojection of the low-resolution clouds: each pixel finds where its clouds (at the
 // march's cloud distance) stood in the previous frame, reads the history there, clamps it to the range
 // of this frame's 3x3 neighbourhood (so what moved or was uncovered cannot leave a trail) and blends

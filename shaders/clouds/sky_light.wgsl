@@ -1,3 +1,9 @@
+// import clouds/common.wgsl
+// import common/frame.wgsl
+// import sky/aerial_lookup.wgsl
+// import sky/atmosphere.wgsl
+// import sky/lookup.wgsl
+// import sky/skyview_lookup.wgsl
 // The clouds' light with a sky: the sun through the atmosphere to each sample (the transmittance LUT
 // from the sample's own altitude, so clouds above the haze stay white at sunset while the lower ones
 // redden), the sky's ambient from the frame's harmonics, and the air between the camera and the

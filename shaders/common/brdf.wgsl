@@ -1,3 +1,4 @@
+// import common/frame.wgsl
 // Metallic-roughness PBR (glTF 2.0's model): Lambert diffuse, Cook-Torrance specular with the GGX
 // distribution, the height-correlated Smith visibility and Schlick's Fresnel (Karis 2013, Heitz 2014,
 // Filament's notation). The ambient term is the split-sum environment BRDF (Karis' analytic fit for

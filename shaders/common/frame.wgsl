@@ -1,3 +1,4 @@
+// import common/sh.wgsl
 // Per-frame data shared by every pass. Positions are camera-relative world space (world minus the camera
 // position, metres): f32 keeps millimetres kilometres away from the origin. Layouts mirror
 // runtime/src/frame_data.rs (checked by a test against naga's layout).

@@ -1,3 +1,6 @@
+// import common/octahedral.wgsl
+// import gbuffer/material.wgsl
+// import gbuffer/targets.wgsl
 // G-buffer pass: every deferred sub-mesh writes its surface; lighting reads it back per pixel.
 //
 // Targets: see gbuffer/targets.wgsl.

@@ -1,3 +1,6 @@
+// import common/brdf.wgsl
+// import common/frame.wgsl
+// import common/material_types.wgsl
 // Materials as every mesh pass reads them: the vertex stage and the surface at a fragment.
 
 struct VertexIn {

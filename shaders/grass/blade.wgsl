@@ -1,3 +1,5 @@
+// import common/octahedral.wgsl
+// import gbuffer/targets.wgsl
 // Blades into the G-buffer: each instance a curved blade of three segments (a strip of seven vertices
 // along a quadratic Bezier curve from the root, tapering to a point), bent by its own bend and the wind,
 // double sided; translucent, so the sun behind a blade lights it through (see lighting/shade.wgsl).

@@ -1,3 +1,5 @@
+// import grass/common.wgsl
+// import terrain/common.wgsl
 // Blades near the camera, generated every frame: one thread a cell of a camera-centred grid (cells fixed
 // in the world, so a blade stays where it grew as the camera moves). A cell keeps its blade with a
 // probability falling with distance past `blade.z` (blades there widen to cover as much ground), not on

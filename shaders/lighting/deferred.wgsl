@@ -1,3 +1,7 @@
+// import common/brdf.wgsl
+// import common/frame.wgsl
+// import common/octahedral.wgsl
+// import lighting/shade.wgsl
 // Deferred lighting: one full-screen triangle reads the G-buffer and writes pre-exposed radiance.
 
 @fragment

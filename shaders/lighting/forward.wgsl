@@ -1,3 +1,6 @@
+// import common/frame.wgsl
+// import gbuffer/material.wgsl
+// import lighting/shade.wgsl
 // Forward pass for objects the scene marks `isDeferred: false`: the same surface and lighting as the
 // deferred path, shaded where it is drawn (depth-tested against the G-buffer's depth).
 

@@ -1,3 +1,5 @@
+// import common/brdf.wgsl
+// import common/frame.wgsl
 // One bounce of the sun's light (runtime/src/rsm): the irradiance the reflective shadow map's gather and
 // resolve left at each pixel, reflected by the surface's diffuse lobe. Pre-exposed.
 

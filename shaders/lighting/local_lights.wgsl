@@ -1,3 +1,5 @@
+// import common/brdf.wgsl
+// import lighting/shade.wgsl
 // Point and spot lights: inverse-square falloff, windowed to zero at the light's range (Karis 2013), and
 // the spot cone's smooth edge.
 

@@ -1,3 +1,5 @@
+// import common/brdf.wgsl
+// import common/frame.wgsl
 // Direct and ambient lighting of one surface point, in nits (before exposure).
 
 /// The lobes the frame asks for (`frame.lobes`: all of them, or one alone for a debug view).

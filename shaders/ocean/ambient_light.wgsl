@@ -1,3 +1,4 @@
+// import common/sh.wgsl
 // The light the sea reflects where the scene has no sky: the frame's ambient radiance (order-2
 // spherical harmonics) arriving from direction `d`, nits.
 

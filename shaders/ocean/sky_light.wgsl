@@ -1,3 +1,4 @@
+// import sky/skyview_lookup.wgsl
 // The light the sea reflects under a sky: the sky-view LUT's radiance from direction `d` (the air's
 // in-scattered light; the sun's disk is the glint's), nits.
 

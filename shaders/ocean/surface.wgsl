@@ -1,3 +1,6 @@
+// import common/brdf.wgsl
+// import common/frame.wgsl
+// import ocean/common.wgsl
 // The ocean's surface, drawn after the deferred lighting over its HDR result and depth: a camera-centred
 // grid warped to reach the horizon, displaced by every cascade, curving with the planet; shaded with the
 // Fresnel split between the sky's reflection (`sky_light`: the sky-view LUT, or the frame's ambient

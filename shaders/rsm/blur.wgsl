@@ -1,3 +1,6 @@
+// import common/frame.wgsl
+// import common/octahedral.wgsl
+// import rsm/uniform.wgsl
 // The gathered bounce blurred at its own resolution (compute, one thread per gathered pixel), across
 // then down: nine gathered pixels on a line, each weighted by a Gaussian (sigma two pixels), by how
 // closely its surface lies on this pixel's plane and by how alike the normals are. The rotated patterns'

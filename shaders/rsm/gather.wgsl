@@ -1,3 +1,6 @@
+// import common/frame.wgsl
+// import common/octahedral.wgsl
+// import rsm/uniform.wgsl
 // The gather (compute, one thread per gathered pixel): the irradiance one bounce of the sun's light
 // brings to the surface at the pixel's block centre, from the map's texels the pattern picks around the
 // surface's projection into the map, the pattern turned per pixel by interleaved gradient noise.

@@ -1,3 +1,6 @@
+// import common/frame.wgsl
+// import common/octahedral.wgsl
+// import rsm/uniform.wgsl
 // The resolve (compute, one thread per full-resolution pixel): the gathered pixels of the 4x4
 // neighbourhood around this pixel, each weighted by a tent over two gathered pixels, by how closely its
 // surface lies on this pixel's plane and by how alike the normals are (a geometry-aware filter and

@@ -1,3 +1,5 @@
+// import common/frame.wgsl
+// import common/octahedral.wgsl
 // The reflective shadow map's frame uniform (mirrors runtime/src/frame_data.rs::Rsm) and what its passes
 // share. The map is the sun's orthographic view around the camera: per texel the radiosity of the
 // surface it saw (the sun's illuminance across its beam times the diffuse albedo), its normal and its

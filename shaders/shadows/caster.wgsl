@@ -1,3 +1,4 @@
+// import common/material_types.wgsl
 // Shadow casters: depth alone, from one light's view (a sun cascade, a spot light, or one face of a point
 // light's cube). Alpha-masked materials cut their holes here too, so foliage casts leaf-shaped shadows.
 

@@ -1,3 +1,4 @@
+// import common/frame.wgsl
 // A scene without shadow-casting lights: no shadow map exists, and these cost nothing.
 
 fn sun_shadow(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {

@@ -1,3 +1,4 @@
+// import common/frame.wgsl
 // Shadows as the lighting reads them: the sun's cascaded maps filtered by PCSS (a blocker search, then a
 // filter as wide as the penumbra the sun's disk casts from that blocker distance), and point and spot
 // lights' maps filtered by PCF. Taps are Poisson disks (runtime/src/shadows/pcss.rs) rotated per pixel.

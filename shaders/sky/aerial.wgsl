@@ -1,3 +1,8 @@
+// import sky/aerial_slices.wgsl
+// import sky/atmosphere.wgsl
+// import sky/in_scattering.wgsl
+// import sky/lookup.wgsl
+// import sky/skyview_map.wgsl
 // Hillaire 2020's aerial-perspective volume: per froxel (screen x and y, distance slice), the light
 // the air scatters toward the camera between it and the slice's far end (rgb, per unit solar
 // irradiance) and the mean transmittance over that path (a). One thread marches one column through

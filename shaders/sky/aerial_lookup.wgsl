@@ -1,3 +1,4 @@
+// import sky/aerial_slices.wgsl
 // Reading the aerial-perspective volume (programs that bind `aerial_volume` and `lut_sampler`): at
 // screen position `uv` and distance `km`, the light scattered toward the camera on the way (rgb, per
 // unit solar irradiance) and the mean transmittance (a). Nearer than the first slice both are taken

@@ -1,3 +1,7 @@
+// import common/sh.wgsl
+// import sky/lookup.wgsl
+// import sky/skyview_lookup.wgsl
+// import sky/skyview_map.wgsl
 // The sky's light as the lighting's ambient: order-2 spherical harmonics of the radiance around the
 // observer (9 RGB coefficients, nits), which the lighting turns into irradiance for any normal
 // (frame.wgsl's ambient_irradiance). The sky-view LUT over 32 x 32 cells of each hemisphere; below the

@@ -1,3 +1,9 @@
+// import common/frame.wgsl
+// import sky/aerial_lookup.wgsl
+// import sky/atmosphere.wgsl
+// import sky/lookup.wgsl
+// import sky/skyview_lookup.wgsl
+// import sky/skyview_map.wgsl
 // The sky behind everything and the air in front of every surface: where the G-buffer holds no
 // surface, the sky-view LUT's radiance, the sun's disk and, below the horizon, the planet's ground;
 // over surfaces, the aerial-perspective volume. Scaled to the sun's illuminance and pre-exposed. World space here is the observer's

@@ -1,3 +1,6 @@
+// import sky/atmosphere.wgsl
+// import sky/lookup.wgsl
+// import sky/multiscattering_lookup.wgsl
 // The light the air at a point scatters toward a viewer (programs that bind `transmittance_lut` and
 // `multiscattering_lut`): the sun's, once, and the multiple-scattering field's.
 

@@ -1,3 +1,5 @@
+// import sky/atmosphere.wgsl
+// import sky/lut_sample.wgsl
 // Reading the transmittance LUT (programs that bind `transmittance_lut`).
 
 // Transmittance from `position` (km, planet centre at the origin) toward `dir` to space; 0 when the

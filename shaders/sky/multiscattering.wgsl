@@ -1,3 +1,6 @@
+// import sky/atmosphere.wgsl
+// import sky/lookup.wgsl
+// import sky/multiscattering_lookup.wgsl
 // The multiple-scattering LUT (multiscattering_lookup.wgsl): the field of light scattered once or
 // more that arrives at a point, over (sun zenith cosine, altitude).
 //

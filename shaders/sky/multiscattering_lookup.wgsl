@@ -1,3 +1,5 @@
+// import sky/atmosphere.wgsl
+// import sky/lut_sample.wgsl
 // The multiple-scattering LUT: per (sun zenith cosine, altitude),
 // the radiance field of light scattered at least once that arrives at a point, as real spherical
 // harmonics of bands 0-2 in the point's own frame (+Y up, the sun in the XY plane toward +X). Of the

@@ -1,3 +1,4 @@
+// import sky/skyview_lookup.wgsl
 // The sky's radiance for a list of view directions, as the sky pass reads it (for tests and the
 // report).
 

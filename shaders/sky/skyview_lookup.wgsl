@@ -1,3 +1,5 @@
+// import sky/lut_sample.wgsl
+// import sky/skyview_map.wgsl
 // Reading the sky-view LUT (programs that bind `skyview_lut`).
 
 // In-scattered radiance seen from the observer along `view` (observer frame, +Y up), per unit solar

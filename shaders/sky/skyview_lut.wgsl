@@ -1,3 +1,8 @@
+// import sky/atmosphere.wgsl
+// import sky/in_scattering.wgsl
+// import sky/lookup.wgsl
+// import sky/multiscattering_lookup.wgsl
+// import sky/skyview_map.wgsl
 // Hillaire's sky-view LUT: the sky's in-scattered radiance (per unit solar irradiance) seen from the
 // observer over the mapping of skyview_map.wgsl.
 

@@ -1,3 +1,4 @@
+// import sky/atmosphere.wgsl
 // Hillaire's sky-view LUT mapping: (azimuth from the sun, view zenith) with the zenith angle mapped
 // non-linearly so the horizon gets most texels, both ways.
 

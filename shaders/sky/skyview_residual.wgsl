@@ -1,3 +1,8 @@
+// import sky/atmosphere.wgsl
+// import sky/in_scattering.wgsl
+// import sky/lut_sample.wgsl
+// import sky/multiscattering_lookup.wgsl
+// import sky/skyview_map.wgsl
 // The observer's field correction, part 1 (part 2: skyview_resolve.wgsl). The multiple-scattering
 // field's bands and delta-M spike (multiple_scattering) miss what Mie's lobe sees of a field with
 // sharp features: at twilight, low air is lit by a glow a few degrees above the horizon toward the

@@ -1,3 +1,4 @@
+// import sky/lut_sample.wgsl
 // The observer's field correction, part 2 (part 1: skyview_residual.wgsl): each sky-view texel gets
 // the residual of its view direction times its gain, the Mie scattering of the air near the
 // observer's altitude along the view, seen through the air in front (March.near_mie).

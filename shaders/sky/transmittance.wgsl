@@ -1,3 +1,4 @@
+// import sky/atmosphere.wgsl
 // The transmittance LUT: transmittance to space over (distance-to-top, altitude), Bruneton's mapping.
 
 @compute @workgroup_size(8, 8)

@@ -1,3 +1,4 @@
+// import terrain/patch.wgsl
 // The terrain into the sun's shadow maps: every selected patch, in or out of the camera's frustum
 // (mountains behind the camera still shade what it sees).
 

@@ -1,3 +1,4 @@
+// import terrain/state.wgsl
 // Between the LOD selection's passes (one thread): sizes the next pass's dispatch from the list just
 // written, and the LOD map's and patch generation's from the final nodes.
 

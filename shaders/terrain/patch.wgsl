@@ -1,3 +1,4 @@
+// import terrain/common.wgsl
 // A patch's vertices: a grid of (patch_quads + 1)^2 vertices, `vertex_index` row-major, every
 // `1 << level` samples from the node's corner. Vertices on an edge shared with a coarser neighbour move
 // onto that neighbour's nearest vertex (rounding half up, clamped to the map like its own), so both sides

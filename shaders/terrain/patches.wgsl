@@ -1,3 +1,4 @@
+// import terrain/common.wgsl
 // Patch generation: every final node becomes a patch with its neighbours' levels (read from the LOD
 // map) for the vertex stage's stitching; all patches go to the shadow list, those in the frustum to the
 // camera's list, each list counted into its indirect draw.

@@ -1,3 +1,4 @@
+// import terrain/common.wgsl
 // LOD selection over the quadtree (after Far Cry 5, GDC 2018), one pass a level from the root down.
 // Each pass reads one node list and writes the other (ping-pong): a node whose projected geometric error
 // exceeds the pixel threshold puts its children in the next list, any other node becomes final.

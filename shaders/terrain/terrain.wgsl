@@ -1,3 +1,7 @@
+// import common/material_types.wgsl
+// import common/octahedral.wgsl
+// import gbuffer/targets.wgsl
+// import terrain/patch.wgsl
 // The terrain into the G-buffer: patches from the LOD selection, shaded by a blend of sand, grass, rock
 // and snow by height and slope, each optionally detailed by the terrain material's tiled textures.
 
