@@ -11,6 +11,7 @@
 pub mod camera;
 pub mod capture;
 pub mod clouds;
+pub mod frame;
 pub mod frame_data;
 pub mod gbuffer;
 pub mod gpu;

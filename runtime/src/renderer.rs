@@ -19,8 +19,10 @@ use glam::Vec3;
 use crate::Gpu;
 use crate::camera::Camera;
 use crate::clouds::{CloudLayerPass, CloudSky};
+use crate::frame::{FrameContext, HdrTarget, SceneTargets, Sun};
 use crate::frame_data::{self, MAX_DIRECTIONAL_LIGHTS};
 use crate::gbuffer::{GBuffer, GBufferDraw};
+use crate::gpu::HDR_FORMAT;
 use crate::grass::Grass;
 use crate::lighting::Lighting;
 use crate::ocean::Ocean;
@@ -92,6 +94,9 @@ pub struct Renderer {
     frame_group: wgpu::BindGroup,
     gbuffer: GBuffer,
     lighting: Lighting,
+    /// The frame's HDR target, which the lighting, ocean, sky and clouds draw into and the tonemap
+    /// reads.
+    hdr: HdrTarget,
     tonemap: Tonemap,
     /// Only when the pack has a sky.
     sky: Option<SkyPass>,
@@ -163,7 +168,6 @@ impl LightingInputs<'_> {
             self.frame_layout,
             self.scene,
             self.gbuffer,
-            self.size,
             shadows.map(|s| &s.layout),
             rsm.as_ref().map(Rsm::lighting_layout),
         );
@@ -276,7 +280,8 @@ impl Renderer {
             size,
         }
         .build(&settings.rsm, shadows.as_ref(), terrain.as_mut());
-        let tonemap = Tonemap::new(gpu, output_format, &lighting.hdr_view, settings.tonemapper);
+        let hdr = HdrTarget::new(device, size);
+        let tonemap = Tonemap::new(gpu, output_format, &hdr.view, settings.tonemapper);
         let scene_sun = pack
             .manifest()
             .sky
@@ -308,10 +313,7 @@ impl Renderer {
                 shadows.as_ref().map(|s| &s.layout),
                 sky.as_ref().map(|s| &s.luts),
                 size,
-                (
-                    lighting.hdr.format(),
-                    gbuffer.targets.depth_texture.format(),
-                ),
+                (HDR_FORMAT, gbuffer.targets.depth_texture.format()),
             )),
             _ => None,
         };
@@ -329,7 +331,7 @@ impl Renderer {
                     aerial_volume: s.aerial_volume(),
                 }),
                 size,
-                lighting.hdr.format(),
+                HDR_FORMAT,
             )),
             _ => None,
         };
@@ -348,6 +350,7 @@ impl Renderer {
             frame_group,
             gbuffer,
             lighting,
+            hdr,
             tonemap,
             sky,
             shadows,
@@ -489,7 +492,6 @@ impl Renderer {
             self.shadows.as_ref(),
             self.terrain.as_mut(),
         );
-        self.tonemap.resize(&gpu.device, &self.lighting.hdr_view);
     }
 
     /// Switches the shadow debug view (the viewer's F6).
@@ -536,7 +538,7 @@ impl Renderer {
 
     /// The HDR target (Rgba16Float, pre-exposed radiance) of the last frame.
     pub fn hdr(&self) -> &wgpu::Texture {
-        &self.lighting.hdr
+        &self.hdr.texture
     }
 
     pub fn resize(&mut self, gpu: &Gpu, size: (u32, u32)) {
@@ -554,9 +556,9 @@ impl Renderer {
                 &self.gbuffer.targets,
             );
         }
-        self.lighting
-            .resize(&gpu.device, &self.gbuffer.targets, size);
-        self.tonemap.resize(&gpu.device, &self.lighting.hdr_view);
+        self.lighting.resize(&gpu.device, &self.gbuffer.targets);
+        self.hdr = HdrTarget::new(&gpu.device, size);
+        self.tonemap.resize(&gpu.device, &self.hdr.view);
         if let Some(ocean) = &mut self.ocean {
             ocean.resize(&gpu.device, size);
         }
@@ -577,9 +579,11 @@ impl Renderer {
         }
     }
 
-    fn frame_data(&self, camera: &Camera) -> frame_data::Frame {
+    /// The frame's uniform and its context, computed once from `camera` and the lights.
+    fn frame_data<'a>(&self, camera: &'a Camera) -> (frame_data::Frame, FrameContext<'a>) {
         let (width, height) = self.size;
-        let clip_from_world = camera.clip_from_world(width as f32 / height as f32);
+        let aspect = width as f32 / height as f32;
+        let clip_from_world = camera.clip_from_world(aspect);
         let mut directional = [frame_data::DirectionalLight::default(); MAX_DIRECTIONAL_LIGHTS];
         for (slot, light) in directional.iter_mut().zip(&self.scene.directional) {
             *slot = frame_data::DirectionalLight {
@@ -609,7 +613,18 @@ impl Renderer {
             };
             directional_count = directional_count.max(1);
         }
-        frame_data::Frame {
+        let first = directional[0];
+        let context = FrameContext {
+            camera,
+            aspect,
+            clip_from_world,
+            exposure: self.settings.exposure(),
+            sun: (directional_count > 0).then(|| Sun {
+                toward: Vec3::from_slice(&first.to_light[..3]),
+                illuminance: Vec3::from_slice(&first.illuminance[..3]),
+            }),
+        };
+        let frame = frame_data::Frame {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
             ambient: frame_data::uniform_ambient(self.settings.ambient),
@@ -624,7 +639,8 @@ impl Renderer {
             local_count: self.scene.local.len() as u32,
             lobes: self.settings.lobes.mask(),
             directional,
-        }
+        };
+        (frame, context)
     }
 
     /// Where the sun stands now (the settings' override, else the scene's).
@@ -716,7 +732,7 @@ impl Renderer {
         laps: &mut Laps<'_>,
     ) -> Recorded {
         let queue = &gpu.queue;
-        let frame = self.frame_data(camera);
+        let (frame, context) = self.frame_data(camera);
         queue.write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
         queue.write_buffer(
             &self.objects,
@@ -724,37 +740,37 @@ impl Renderer {
             bytemuck::cast_slice(&self.scene.object_data(camera.position)),
         );
         // The sun casts while it lights the scene (the first directional light, the sky's sun).
-        let sun = frame.directional[0];
-        let sun_lit = frame.directional_count > 0 && sun.illuminance[..3].iter().any(|&c| c > 0.0);
-        let to_sun = sun_lit.then(|| Vec3::from_slice(&sun.to_light[..3]));
-        let aspect = self.size.0 as f32 / self.size.1 as f32;
+        let to_sun = context.lit_sun().map(|sun| sun.toward);
         if let Some(ocean) = &self.ocean {
             ocean.prepare(queue, camera, f64::from(self.time_s));
         }
         if let Some(clouds) = &mut self.clouds {
-            let clip_from_world = camera.clip_from_world(aspect);
-            clouds.prepare(queue, camera, clip_from_world, f64::from(self.time_s));
+            clouds.prepare(
+                queue,
+                camera,
+                context.clip_from_world,
+                f64::from(self.time_s),
+            );
         }
         if let Some(terrain) = &self.terrain {
-            terrain.prepare(queue, camera, &camera.clip_from_world(aspect), self.size.1);
+            terrain.prepare(queue, camera, &context.clip_from_world, self.size.1);
             if let Some(grass) = &self.grass {
                 grass.prepare(queue, camera, &terrain.placement, self.time_s);
             }
         }
         let (local_layers, shadow_draws) = match &mut self.shadows {
             Some(shadows) => {
-                let frame = shadows.prepare(queue, camera, aspect, to_sun, &self.scene);
+                let frame = shadows.prepare(queue, camera, context.aspect, to_sun, &self.scene);
                 (frame.local_layers.clone(), frame.draws())
             }
             None => (Vec::new(), 0),
         };
         if let Some(rsm) = &mut self.rsm {
             // The sun's pre-exposed illuminance (none while it is down: no bounce).
-            let illuminance = match to_sun {
-                Some(_) => Vec3::from_slice(&sun.illuminance[..3]) * frame.exposure,
-                None => Vec3::ZERO,
-            };
-            let toward = Vec3::from_slice(&sun.to_light[..3]);
+            let illuminance = context
+                .lit_sun()
+                .map_or(Vec3::ZERO, |sun| sun.illuminance * context.exposure);
+            let toward = context.sun.map_or(Vec3::ZERO, |sun| sun.toward);
             rsm.prepare(queue, camera, toward, illuminance);
         }
         if let Some(buffer) = &self.local_lights {
@@ -836,6 +852,7 @@ impl Renderer {
         }
         self.lighting.record_deferred(
             encoder,
+            &self.hdr.view,
             &self.frame_group,
             shadow_group,
             self.rsm.as_ref().map(Rsm::lighting_group),
@@ -847,7 +864,7 @@ impl Renderer {
                 encoder,
                 &self.frame_group,
                 shadow_group,
-                (&self.lighting.hdr, &self.lighting.hdr_view),
+                (&self.hdr.texture, &self.hdr.view),
                 (
                     &self.gbuffer.targets.depth_texture,
                     &self.gbuffer.targets.depth,
@@ -857,7 +874,7 @@ impl Renderer {
             laps.lap(encoder, Pass::OceanSurface);
         }
         if let Some(sky) = &self.sky {
-            sky.record_background(encoder, &self.lighting.hdr_view, span(Pass::SkyBackground));
+            sky.record_background(encoder, &self.hdr.view, span(Pass::SkyBackground));
             laps.lap(encoder, Pass::SkyBackground);
         }
         if let Some(clouds) = &self.clouds {
@@ -866,20 +883,19 @@ impl Renderer {
                 timer.and_then(|t| t.compute_pass(Pass::CloudsMarch)),
             );
             laps.lap(encoder, Pass::CloudsMarch);
-            clouds.record_composite(
-                encoder,
-                &self.lighting.hdr_view,
-                span(Pass::CloudsComposite),
-            );
+            clouds.record_composite(encoder, &self.hdr.view, span(Pass::CloudsComposite));
             laps.lap(encoder, Pass::CloudsComposite);
         }
         if self.lighting.has_forward() {
             self.lighting.record_forward(
                 encoder,
+                SceneTargets {
+                    hdr: &self.hdr.view,
+                    depth: &self.gbuffer.targets.depth,
+                },
                 &self.frame_group,
                 shadow_group,
                 &self.scene,
-                &self.gbuffer.targets.depth,
                 span(Pass::LightingForward),
             );
             laps.lap(encoder, Pass::LightingForward);

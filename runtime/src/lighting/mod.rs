@@ -1,6 +1,6 @@
 //! Lighting: the deferred pass (a full-screen triangle over the G-buffer) and the forward pass for
-//! objects marked `isDeferred: false`, both writing pre-exposed radiance into the HDR target
-//! (`lighting.hdr`, Rgba16Float).
+//! objects marked `isDeferred: false`, both writing pre-exposed radiance into the frame's HDR target
+//! ([`crate::frame::HdrTarget`], Rgba16Float).
 //!
 //! Model (shaders/common/brdf.wgsl): Lambert + GGX / height-correlated Smith / Schlick for directional,
 //! point and spot lights in physical units (see `settings`), plus a uniform ambient term with the
@@ -8,6 +8,7 @@
 //! shadow map (`crate::rsm`), its bounce on the diffuse lobe. Point and spot lights exist only when
 //! the pack has them: otherwise no light buffer is made and the shaders are built without the loop.
 
+use crate::frame::SceneTargets;
 use crate::gbuffer::{self, Targets};
 use crate::scene::GpuScene;
 use crate::shaders::{self, Program};
@@ -20,20 +21,6 @@ pub struct Lighting {
     deferred: wgpu::RenderPipeline,
     /// Only when the scene has forward draws.
     forward: Option<wgpu::RenderPipeline>,
-    pub hdr: wgpu::Texture,
-    pub hdr_view: wgpu::TextureView,
-}
-
-fn hdr_target(device: &wgpu::Device, (width, height): (u32, u32)) -> wgpu::Texture {
-    crate::gpu::texture_2d(
-        device,
-        "lighting.hdr",
-        (width, height),
-        HDR_FORMAT,
-        wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC,
-    )
 }
 
 fn gbuffer_group(
@@ -60,7 +47,6 @@ impl Lighting {
         frame_layout: &wgpu::BindGroupLayout,
         scene: &GpuScene,
         targets: &Targets,
-        size: (u32, u32),
         shadow_layout: Option<&wgpu::BindGroupLayout>,
         indirect_layout: Option<&wgpu::BindGroupLayout>,
     ) -> Self {
@@ -86,16 +72,12 @@ impl Lighting {
                 &[Some(HDR_FORMAT.into())],
             )
         });
-        let hdr = hdr_target(device, size);
-        let hdr_view = hdr.create_view(&Default::default());
         let gbuffer_group = gbuffer_group(device, &gbuffer_layout, targets);
         Lighting {
             gbuffer_layout,
             gbuffer_group,
             deferred,
             forward,
-            hdr,
-            hdr_view,
         }
     }
 
@@ -103,17 +85,17 @@ impl Lighting {
         self.forward.is_some()
     }
 
-    pub fn resize(&mut self, device: &wgpu::Device, targets: &Targets, size: (u32, u32)) {
-        self.hdr = hdr_target(device, size);
-        self.hdr_view = self.hdr.create_view(&Default::default());
+    /// Rebinds the G-buffer's targets after they were made anew.
+    pub fn resize(&mut self, device: &wgpu::Device, targets: &Targets) {
         self.gbuffer_group = gbuffer_group(device, &self.gbuffer_layout, targets);
     }
 
-    /// The deferred pass over the whole target (`shadows`: the shadows' group, when it exists;
+    /// The deferred pass over the whole of `hdr` (`shadows`: the shadows' group, when it exists;
     /// `indirect`: the bounce light's, when it exists).
     pub fn record_deferred(
         &self,
         encoder: &mut wgpu::CommandEncoder,
+        hdr: &wgpu::TextureView,
         frame_group: &wgpu::BindGroup,
         shadows: Option<&wgpu::BindGroup>,
         indirect: Option<&wgpu::BindGroup>,
@@ -122,7 +104,7 @@ impl Lighting {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("lighting.deferred"),
             color_attachments: &[Some(crate::gpu::attachment(
-                &self.hdr_view,
+                hdr,
                 wgpu::LoadOp::Clear(wgpu::Color::BLACK),
             ))],
             depth_stencil_attachment: None,
@@ -142,25 +124,24 @@ impl Lighting {
         pass.draw(0..3, 0..1);
     }
 
-    /// The forward pass, on top of the deferred result, depth-tested against the G-buffer's depth.
+    /// The forward pass into the frame's HDR target, on top of the deferred result, depth-tested
+    /// against the G-buffer's depth.
     pub fn record_forward(
         &self,
         encoder: &mut wgpu::CommandEncoder,
+        targets: SceneTargets<'_>,
         frame_group: &wgpu::BindGroup,
         shadows: Option<&wgpu::BindGroup>,
         scene: &GpuScene,
-        depth: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        let SceneTargets { hdr, depth } = targets;
         let Some(pipeline) = &self.forward else {
             return;
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("lighting.forward"),
-            color_attachments: &[Some(crate::gpu::attachment(
-                &self.hdr_view,
-                wgpu::LoadOp::Load,
-            ))],
+            color_attachments: &[Some(crate::gpu::attachment(hdr, wgpu::LoadOp::Load))],
             depth_stencil_attachment: Some(crate::gpu::depth_attachment(depth, wgpu::LoadOp::Load)),
             timestamp_writes: timestamps,
             occlusion_query_set: None,
