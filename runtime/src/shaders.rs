@@ -332,7 +332,7 @@ pub const OCEAN_SIMULATE: GroupLayout = GroupLayout {
     label: "ocean.simulate",
     bindings: &[
         binding("ocean", Resource::Uniform("Ocean")),
-        binding("modes", Resource::Storage("array<Mode>")),
+        binding("modes", Resource::Storage("array<OceanMode>")),
         binding("twiddles", Resource::Storage("array<vec2<f32>>")),
         binding("fft", Resource::StorageReadWrite("array<vec4<f32>>")),
         binding("displacement_out", Resource::StorageTextureArray),

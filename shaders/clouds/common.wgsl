@@ -7,8 +7,8 @@
 // Altitude above the ground of camera-relative point `p`: |c + p| - R with the centre c below the
 // camera, formed without cancelling R (which f32 holds to half a metre).
 fn cloud_altitude(p: vec3<f32>) -> f32 {
-    let radius = clouds.layer.z;
-    let a = clouds.layer.w;
+    let radius = clouds.planet_radius_m;
+    let a = clouds.camera_altitude_m;
     let y = radius + a + p.y;
     let q = p.x * p.x + p.z * p.z;
     return a + p.y + q / (sqrt(y * y + q) + y);
@@ -18,8 +18,8 @@ fn cloud_altitude(p: vec3<f32>) -> f32 {
 // far), or (-1, -2) when the ray misses it. The quadratic t^2 + 2 b t + c with c formed as a product
 // and its roots as q and c / q keep their precision in f32.
 fn sphere_hits(dir: vec3<f32>, h: f32) -> vec2<f32> {
-    let radius = clouds.layer.z;
-    let a = clouds.layer.w;
+    let radius = clouds.planet_radius_m;
+    let a = clouds.camera_altitude_m;
     let b = (radius + a) * dir.y;
     let c = (a - h) * (2.0 * radius + a + h);
     let disc = b * b - c;
@@ -38,9 +38,9 @@ fn sphere_hits(dir: vec3<f32>, h: f32) -> vec2<f32> {
 
 // The part of the ray inside the layer, nearest first: (near, far) metres, far <= near when none.
 fn layer_span(dir: vec3<f32>) -> vec2<f32> {
-    let a = clouds.layer.w;
-    let bottom = clouds.layer.x;
-    let top = clouds.layer.y;
+    let a = clouds.camera_altitude_m;
+    let bottom = clouds.bottom_m;
+    let top = clouds.top_m;
     let top_hits = sphere_hits(dir, top);
     let bottom_hits = sphere_hits(dir, bottom);
     let ground = sphere_hits(dir, 0.0);
@@ -63,30 +63,30 @@ fn layer_span(dir: vec3<f32>) -> vec2<f32> {
 }
 
 fn cloud_weather(p: vec3<f32>) -> vec2<f32> {
-    let uv = clouds.weather_origin.xy + p.xz * clouds.scales.z;
+    let uv = clouds.weather_origin + p.xz * clouds.weather_per_m;
     return textureSampleLevel(cloud_weather_map, cloud_sampler, uv, 0.0).rg;
 }
 
 // The layer's density at `p`, whose altitude is `h` (formats::clouds documents the field).
 fn cloud_density(p: vec3<f32>, h: f32) -> f32 {
-    let hf = (h - clouds.layer.x) / (clouds.layer.y - clouds.layer.x);
+    let hf = (h - clouds.bottom_m) / (clouds.top_m - clouds.bottom_m);
     if hf <= 0.0 || hf >= 1.0 {
         return 0.0;
     }
     let w = cloud_weather(p);
-    let c = saturate(w.x + 2.0 * clouds.medium.x - 1.0);
+    let c = saturate(w.x + 2.0 * clouds.coverage - 1.0);
     if c <= 0.0 {
         return 0.0;
     }
-    let t = saturate(w.y + 2.0 * clouds.medium.y - 1.0);
+    let t = saturate(w.y + 2.0 * clouds.cloud_type - 1.0);
     let top = mix(0.3, 1.0, t);
     let g = smoothstep(0.0, 0.08, hf) * (1.0 - smoothstep(0.6 * top, top, hf));
-    let s = textureSampleLevel(cloud_shape, cloud_sampler, clouds.shape_origin.xyz + p * clouds.scales.x, 0.0).r;
+    let s = textureSampleLevel(cloud_shape, cloud_sampler, clouds.shape_origin + p * clouds.shape_per_m, 0.0).r;
     let b = saturate((s * g - (1.0 - c)) / c) * c;
     if b <= 0.0 {
         return 0.0;
     }
-    let e = clouds.phase.w * textureSampleLevel(cloud_detail, cloud_sampler, clouds.detail_origin.xyz + p * clouds.scales.y, 0.0).r;
+    let e = clouds.detail_strength * textureSampleLevel(cloud_detail, cloud_sampler, clouds.detail_origin + p * clouds.detail_per_m, 0.0).r;
     return saturate((b - e) / (1.0 - e));
 }
 
@@ -97,16 +97,16 @@ fn henyey_greenstein(mu: f32, g: f32) -> f32 {
 
 // The dual-lobe phase at cosine `mu`.
 fn cloud_phase(mu: f32) -> f32 {
-    let forward = henyey_greenstein(mu, clouds.phase.x);
-    let backward = henyey_greenstein(mu, clouds.phase.y);
-    return mix(backward, forward, clouds.phase.z);
+    let forward = henyey_greenstein(mu, clouds.g_forward);
+    let backward = henyey_greenstein(mu, clouds.g_backward);
+    return mix(backward, forward, clouds.forward_weight);
 }
 
 // Optical depth from `p` toward the sun over the light march's length, in steps doubling in length,
 // each sampled at its middle.
 fn light_optical_depth(p: vec3<f32>, to_sun: vec3<f32>) -> f32 {
-    let steps = max(clouds.counts.y, 1u);
-    let unit = clouds.shape_origin.w / (exp2(f32(steps)) - 1.0);
+    let steps = max(clouds.light_steps, 1u);
+    let unit = clouds.light_march_m / (exp2(f32(steps)) - 1.0);
     var tau = 0.0;
     var s = 0.0;
     for (var j = 0u; j < steps; j += 1u) {
@@ -115,7 +115,7 @@ fn light_optical_depth(p: vec3<f32>, to_sun: vec3<f32>) -> f32 {
         tau += cloud_density(q, cloud_altitude(q)) * ds;
         s += ds;
     }
-    return tau * clouds.medium.z;
+    return tau * clouds.extinction_per_m;
 }
 
 // Radiance scattered at `p` (altitude `h`) toward the camera per unit of scattering coefficient
@@ -134,12 +134,12 @@ fn cloud_in_scattering(p: vec3<f32>, h: f32, mu: f32, phase: f32) -> vec3<f32> {
     if any(sun > vec3<f32>(0.0)) {
         let tau = light_optical_depth(p, cloud_sun_direction());
         let beer = exp(-tau);
-        let g = mix(clouds.phase.y, clouds.phase.x, clouds.phase.z);
+        let g = mix(clouds.g_backward, clouds.g_forward, clouds.forward_weight);
         let diffused = max(1.0 / (1.0 + 0.75 * (1.0 - g) * tau) - beer, 0.0);
         let powder = mix(1.0 - exp(-2.0 * tau), 1.0, saturate(0.5 + 0.5 * mu));
         direct = sun * (phase * beer + diffused * powder / (2.0 * PI));
     }
-    let hf = saturate((h - clouds.layer.x) / (clouds.layer.y - clouds.layer.x));
+    let hf = saturate((h - clouds.bottom_m) / (clouds.top_m - clouds.bottom_m));
     return direct + cloud_ambient() * mix(0.3, 1.0, hf);
 }
 
@@ -147,7 +147,7 @@ fn cloud_in_scattering(p: vec3<f32>, h: f32, mu: f32, phase: f32) -> vec3<f32> {
 // the camera (from `detail_origin.w` metres on), so every step spans about the same angle of detail.
 fn cloud_step_end(near: f32, far: f32, k: f32, steps: f32) -> f32 {
     let u = k / steps;
-    let growth = log(clamp(far / max(near, clouds.detail_origin.w), 1.0, clouds.weather_origin.w));
+    let growth = log(clamp(far / max(near, clouds.near_step_m), 1.0, clouds.max_step_growth));
     if growth < 1e-3 {
         return mix(near, far, u);
     }
@@ -172,15 +172,15 @@ fn march_clouds(dir: vec3<f32>, limit: f32, jitter: f32) -> CloudMarch {
     m.depth = min(limit, CLOUD_FAR);
     let span = layer_span(dir);
     let near = span.x;
-    let far = min(span.y, min(limit, near + clouds.scales.w));
+    let far = min(span.y, min(limit, near + clouds.max_distance_m));
     if !(far > near) {
         return m;
     }
     m.depth = far;
     let mu = dot(dir, cloud_sun_direction());
     let phase = cloud_phase(mu);
-    let steps = f32(max(clouds.counts.x, 1u));
-    let albedo = clouds.medium.w;
+    let steps = f32(max(clouds.view_steps, 1u));
+    let albedo = clouds.albedo;
     var start = near;
     var lost = 0.0;
     for (var k = 1.0; k <= steps; k += 1.0) {
@@ -191,7 +191,7 @@ fn march_clouds(dir: vec3<f32>, limit: f32, jitter: f32) -> CloudMarch {
         let h = cloud_altitude(p);
         let d = cloud_density(p, h);
         if d > 0.0 {
-            let step_t = exp(-clouds.medium.z * d * dt);
+            let step_t = exp(-clouds.extinction_per_m * d * dt);
             let absorbed = m.transmittance * (1.0 - step_t);
             m.radiance += absorbed * albedo * cloud_in_scattering(p, h, mu, phase);
             lost += absorbed * t;

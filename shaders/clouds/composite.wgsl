@@ -16,9 +16,9 @@ fn surface_km(coord: vec2<f32>) -> f32 {
 
 @fragment
 fn fs_clouds(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
-    let size = vec2<i32>(clouds.counts.zw);
+    let size = vec2<i32>(clouds.low_size);
     let here = surface_km(coord.xy);
-    let q = coord.xy / f32(clouds.flags.x) - 0.5;
+    let q = coord.xy / f32(clouds.resolution_divisor) - 0.5;
     let base = vec2<i32>(floor(q));
     let f = q - floor(q);
     var sum = vec4<f32>(0.0);

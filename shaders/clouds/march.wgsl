@@ -17,10 +17,10 @@ fn scene_distance(texel: vec2<i32>, ndc: vec2<f32>) -> f32 {
 
 @compute @workgroup_size(8, 8, 1)
 fn cs_march(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= clouds.counts.z || id.y >= clouds.counts.w {
+    if id.x >= clouds.low_size.x || id.y >= clouds.low_size.y {
         return;
     }
-    let scale = clouds.flags.x;
+    let scale = clouds.resolution_divisor;
     let full = vec2<i32>(frame.viewport.xy);
     let texel = min(vec2<i32>(id.xy * scale + scale / 2u), full - 1);
     let pixel = (vec2<f32>(id.xy) + 0.5) * f32(scale);
@@ -28,8 +28,8 @@ fn cs_march(@builtin(global_invocation_id) id: vec3<u32>) {
     let dir = cloud_view_direction(ndc);
     let limit = scene_distance(texel, ndc);
     var jitter = 0.5;
-    if clouds.flags.w != 0u {
-        jitter = fract(interleaved_gradient_noise(vec2<f32>(id.xy)) + clouds.weather_origin.z);
+    if clouds.jitter_steps != 0u {
+        jitter = fract(interleaved_gradient_noise(vec2<f32>(id.xy)) + clouds.jitter);
     }
     let m = march_clouds(dir, limit, jitter);
     let uv = pixel * frame.viewport.zw;

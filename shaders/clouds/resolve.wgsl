@@ -36,7 +36,7 @@ fn catmull_rom_weights(t: f32) -> array<f32, 4> {
 
 @compute @workgroup_size(8, 8, 1)
 fn cs_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = vec2<i32>(clouds.counts.zw);
+    let size = vec2<i32>(clouds.low_size);
     let p = vec2<i32>(id.xy);
     if p.x >= size.x || p.y >= size.y {
         return;
@@ -55,18 +55,18 @@ fn cs_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     var frames = 1.0;
     var out = current;
-    if clouds.flags.y != 0u {
-        let scale = f32(clouds.flags.x);
+    if clouds.history_valid != 0u {
+        let scale = f32(clouds.resolution_divisor);
         let pixel = (vec2<f32>(p) + 0.5) * scale;
         let dir = cloud_view_direction(cloud_ndc(pixel));
-        let then = clouds.previous_clip_from_world * vec4<f32>(dir * (depth.x * 1000.0) + clouds.camera_delta.xyz, 1.0);
+        let then = clouds.previous_clip_from_world * vec4<f32>(dir * (depth.x * 1000.0) + clouds.camera_delta, 1.0);
         if then.w > 0.0 {
             let previous = then.xy / then.w;
             let uv = vec2<f32>(0.5 + 0.5 * previous.x, 0.5 - 0.5 * previous.y);
             if all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)) {
                 let history = history_catmull_rom(uv);
                 let memory = textureSampleLevel(cloud_history_depth, cloud_history_sampler, uv, 0.0);
-                frames = min(memory.y + 1.0, f32(clouds.flags.z));
+                frames = min(memory.y + 1.0, f32(clouds.history_frames));
                 out = mix(clamp(history, lo, hi), current, 1.0 / frames);
             }
         }

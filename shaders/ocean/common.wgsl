@@ -24,7 +24,7 @@ struct Ocean {
 }
 
 /// One mode of a cascade: h0(k) (xy) and conj(h0(-k)) (zw), metres; k (xy, rad/m) and w (z, rad/s).
-struct Mode {
+struct OceanMode {
     h0: vec4<f32>,
     k_omega: vec4<f32>,
 }

@@ -208,56 +208,47 @@ impl LayerModel {
         let (file, settings) = (&self.file, &self.settings);
         let camera = view.position.to_array();
         let origin = |scale: f64| file.noise_origin(camera, time_s, scale).map(|v| v as f32);
-        let [sx, sy, sz] = origin(file.shape_scale_m);
-        let [dx, dy, dz] = origin(file.detail_scale_m);
-        let [wx, _, wz] = origin(file.weather_scale_m);
+        // The weather map lies on the ground plane (x, z).
+        let weather = origin(file.weather_scale_m);
         let (previous_clip, delta) = match previous {
             Some(p) => (p.clip_from_world, (view.position - p.position).as_vec3()),
             None => (view.clip_from_world, Vec3::ZERO),
         };
         let jitter = (frame as f64 * 0.618_033_988_749_895).fract() as f32;
         frame_data::Clouds {
-            layer: [
-                file.bottom_m as f32,
-                file.top_m as f32,
-                self.planet_radius_m as f32,
-                view.position.y.max(0.0) as f32,
-            ],
-            medium: [
-                file.coverage as f32,
-                file.cloud_type as f32,
-                file.extinction_per_m as f32,
-                file.albedo as f32,
-            ],
-            phase: [
-                file.phase_forward as f32,
-                file.phase_backward as f32,
-                file.phase_blend as f32,
-                file.detail_strength as f32,
-            ],
-            scales: [
-                (1.0 / file.shape_scale_m) as f32,
-                (1.0 / file.detail_scale_m) as f32,
-                (1.0 / file.weather_scale_m) as f32,
-                settings.max_distance_m.max(1.0),
-            ],
-            shape_origin: [sx, sy, sz, settings.light_distance_m.max(0.0)],
-            detail_origin: [dx, dy, dz, settings.near_step_m.max(1.0)],
-            weather_origin: [wx, wz, jitter, settings.max_step_growth.max(1.0)],
-            counts: [
-                settings.steps.max(1),
-                settings.light_steps.clamp(1, 16),
-                low.0,
-                low.1,
-            ],
-            flags: [
-                settings.resolution_divisor.clamp(1, 8),
-                u32::from(previous.is_some()),
-                settings.history_frames.max(1),
-                u32::from(settings.jitter),
-            ],
+            bottom_m: file.bottom_m as f32,
+            top_m: file.top_m as f32,
+            planet_radius_m: self.planet_radius_m as f32,
+            camera_altitude_m: view.position.y.max(0.0) as f32,
+            coverage: file.coverage as f32,
+            cloud_type: file.cloud_type as f32,
+            extinction_per_m: file.extinction_per_m as f32,
+            albedo: file.albedo as f32,
+            g_forward: file.phase_forward as f32,
+            g_backward: file.phase_backward as f32,
+            forward_weight: file.phase_blend as f32,
+            detail_strength: file.detail_strength as f32,
+            shape_per_m: (1.0 / file.shape_scale_m) as f32,
+            detail_per_m: (1.0 / file.detail_scale_m) as f32,
+            weather_per_m: (1.0 / file.weather_scale_m) as f32,
+            max_distance_m: settings.max_distance_m.max(1.0),
+            shape_origin: origin(file.shape_scale_m),
+            light_march_m: settings.light_distance_m.max(0.0),
+            detail_origin: origin(file.detail_scale_m),
+            near_step_m: settings.near_step_m.max(1.0),
+            weather_origin: [weather[0], weather[2]],
+            jitter,
+            max_step_growth: settings.max_step_growth.max(1.0),
+            view_steps: settings.steps.max(1),
+            light_steps: settings.light_steps.clamp(1, 16),
+            low_size: [low.0, low.1],
+            resolution_divisor: settings.resolution_divisor.clamp(1, 8),
+            history_valid: u32::from(previous.is_some()),
+            history_frames: settings.history_frames.max(1),
+            jitter_steps: u32::from(settings.jitter),
             previous_clip_from_world: previous_clip.to_cols_array_2d(),
-            camera_delta: delta.extend(0.0).to_array(),
+            camera_delta: delta.to_array(),
+            _pad: 0.0,
         }
     }
 }
