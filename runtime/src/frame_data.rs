@@ -251,29 +251,49 @@ gpu_struct! {
     #[repr(C)]
     #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
     pub struct Grass {
-        pub first_cell: [i32; 4],
-        pub grid: [f32; 4],
-        pub blade: [f32; 4],
-        pub wind: [f32; 4],
-        pub shading: [f32; 4],
-        pub exclusions: [u32; 4],
+        pub first_cell: [i32; 2],
+        pub cells: i32,
+        pub max_blades: i32,
+        pub corner_m: [f32; 2],
+        pub cell_m: f32,
+        pub radius_m: f32,
+        pub blade_height_m: f32,
+        pub blade_width_m: f32,
+        pub full_density_m: f32,
+        pub time_s: f32,
+        pub wind_direction: [f32; 2],
+        pub wind_strength: f32,
+        pub gust_speed: f32,
+        pub translucency: f32,
+        pub exclusion_count: u32,
+        pub _pad: [u32; 2],
     }
 }
-const _: () = assert!(std::mem::size_of::<Grass>() == 96);
+const _: () = assert!(std::mem::size_of::<Grass>() == 80);
 
 gpu_struct! {
     /// The ocean's uniform (`shaders/ocean/common.wgsl`).
     #[repr(C)]
     #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
     pub struct Ocean {
-        pub sizes: [u32; 4],
+        pub fft_size: u32,
+        pub cascade_count: u32,
+        pub log2_fft_size: u32,
+        pub grid_quads: u32,
         pub patch_m: [f32; 4],
         pub slope_variance: [f32; 4],
         pub camera_uv: [[f32; 4]; 2],
-        pub time: [f32; 4],
-        pub grid: [f32; 4],
-        pub absorption: [f32; 4],
-        pub scattering: [f32; 4],
+        pub time_s: f32,
+        pub choppiness: f32,
+        pub surface_height_m: f32,
+        pub planet_radius_m: f32,
+        pub grid_centre_m: [f32; 2],
+        pub grid_extent_m: f32,
+        pub grid_warp: f32,
+        pub absorption_per_m: [f32; 3],
+        pub debug_view: f32,
+        pub scattering_per_m: [f32; 3],
+        pub min_roughness: f32,
     }
 }
 const _: () = assert!(std::mem::size_of::<Ocean>() == 144);
@@ -332,10 +352,17 @@ gpu_struct! {
     pub struct Rsm {
         pub clip_from_world: [[f32; 4]; 4],
         pub world_from_clip: [[f32; 4]; 4],
-        pub illuminance_area: [f32; 4],
-        pub gather: [f32; 4],
-        pub counts: [u32; 4],
-        pub sizes: [u32; 4],
+        pub illuminance: [f32; 3],
+        pub texel_area_m2: f32,
+        pub radius_texels: f32,
+        pub min_distance_m: f32,
+        pub _pad0: [f32; 2],
+        pub resolution: u32,
+        pub sample_count: u32,
+        pub resolution_divisor: u32,
+        pub _pad1: u32,
+        pub low_size: [u32; 2],
+        pub full_size: [u32; 2],
         pub samples: [[f32; 4]; MAX_RSM_SAMPLES],
     }
 }

@@ -23,9 +23,9 @@ fn vs_blade(@builtin(vertex_index) vertex: u32, @builtin(instance_index) instanc
     let side = vec3<f32>(-facing.z, 0.0, facing.x);
     // Wind: a travelling gust along the wind direction, bending the tip down the wind.
     let world_xz = root.xz + terrain.camera_offset.xy;
-    let phase = dot(world_xz, grass.wind.xy) * 0.35 - grass.blade.w * grass.wind.w * 0.35;
-    let gust = grass.wind.z * (0.6 + 0.4 * sin(phase + 6.2831853 * blade.shape.w));
-    let wind = vec3<f32>(grass.wind.x, 0.0, grass.wind.y) * gust;
+    let phase = dot(world_xz, grass.wind_direction) * 0.35 - grass.time_s * grass.gust_speed * 0.35;
+    let gust = grass.wind_strength * (0.6 + 0.4 * sin(phase + 6.2831853 * blade.shape.w));
+    let wind = vec3<f32>(grass.wind_direction.x, 0.0, grass.wind_direction.y) * gust;
     let bend = facing * blade.shape.z + wind;
     // Control points: root, straight above it, and the tip leaned by the bend (kept at the blade's length).
     let lean = bend * h;
@@ -62,7 +62,7 @@ fn fs_blade(in: BladeOut, @builtin(front_facing) front: bool) -> GBufferOut {
     out.base_color = vec4<f32>(base, 1.0);
     out.normal = vec4<f32>(oct_encode(n), 0.0, 0.0);
     // Occlusion grows toward the root, where blades shade each other.
-    out.material = vec4<f32>(0.0, 0.65, mix(0.35, 1.0, in.along), grass.shading.x);
+    out.material = vec4<f32>(0.0, 0.65, mix(0.35, 1.0, in.along), grass.translucency);
     out.emissive = vec4<f32>(0.0, 0.0, 0.0, 1.0);
     return out;
 }

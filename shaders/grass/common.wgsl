@@ -2,23 +2,36 @@
 // cells around the camera, each holding at most one blade.
 
 struct Grass {
-    /// The grid's first cell, whole cells from the terrain's sample (0, 0) (xy); cells a side (z); the
-    /// blade buffer's capacity (w).
-    first_cell: vec4<i32>,
-    /// Camera-relative x and z (metres) of the first cell's corner (xy); metres a cell spans (z); the
-    /// radius (metres) where grass ends (w).
-    grid: vec4<f32>,
-    /// Blade height and width at full density, metres (xy); radius of full density, metres (z); the
-    /// seconds the wind has blown (w).
-    blade: vec4<f32>,
-    /// Wind: unit direction in x and z (xy), strength (z, 0 none .. 1 blades bent flat), gust speed in
-    /// metres a second (w).
-    wind: vec4<f32>,
-    /// Translucency of a blade (x, 0 .. 1: the share of light from behind it that passes through);
-    /// unused (yzw).
-    shading: vec4<f32>,
-    /// Footprints in `grass_exclusions` (x), where nothing grows; unused (yzw).
-    exclusions: vec4<u32>,
+    /// The grid's first cell, whole cells from the terrain's sample (0, 0).
+    first_cell: vec2<i32>,
+    /// Cells a side of the grid.
+    cells: i32,
+    /// The blade buffer's capacity.
+    max_blades: i32,
+    /// Camera-relative x and z (metres) of the first cell's corner.
+    corner_m: vec2<f32>,
+    /// Metres a cell spans.
+    cell_m: f32,
+    /// The radius (metres) where grass ends.
+    radius_m: f32,
+    /// Blade height and width at full density, metres.
+    blade_height_m: f32,
+    blade_width_m: f32,
+    /// Radius of full density, metres.
+    full_density_m: f32,
+    /// The seconds the wind has blown.
+    time_s: f32,
+    /// The wind's unit direction in x and z.
+    wind_direction: vec2<f32>,
+    /// The wind's strength: 0 none .. 1 blades bent flat.
+    wind_strength: f32,
+    /// Gust speed, metres a second.
+    gust_speed: f32,
+    /// Translucency of a blade (0 .. 1: the share of light from behind it that passes through).
+    translucency: f32,
+    /// Footprints in `grass_exclusions`, where nothing grows.
+    exclusion_count: u32,
+    _pad: vec2<u32>,
 }
 
 /// One blade: its root, camera-relative metres (xyz), and the direction it faces, radians (w); height

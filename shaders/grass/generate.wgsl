@@ -35,7 +35,7 @@ fn terrain_height(xz: vec2<f32>) -> f32 {
 /// Whether a footprint of the scene's objects covers world `world_xz` (metres from the terrain's first
 /// sample): no grass grows under buildings and through floors.
 fn excluded(world_xz: vec2<f32>) -> bool {
-    for (var k = 0u; k < grass.exclusions.x; k += 1u) {
+    for (var k = 0u; k < grass.exclusion_count; k += 1u) {
         let r = grass_exclusions[k];
         if all(world_xz >= r.xy) && all(world_xz <= r.zw) {
             return true;
@@ -56,32 +56,32 @@ fn grows(xz: vec2<f32>, height: f32) -> bool {
 
 @compute @workgroup_size(8, 8)
 fn grass_generate(@builtin(global_invocation_id) id: vec3<u32>) {
-    let side = u32(grass.first_cell.z);
+    let side = u32(grass.cells);
     if id.x >= side || id.y >= side {
         return;
     }
-    let cell = grass.first_cell.xy + vec2<i32>(id.xy);
+    let cell = grass.first_cell + vec2<i32>(id.xy);
     let jitter = vec2<f32>(hash(cell.x, cell.y, 1u), hash(cell.x, cell.y, 2u));
-    let xz = grass.grid.xy + (vec2<f32>(id.xy) + jitter) * grass.grid.z;
+    let xz = grass.corner_m + (vec2<f32>(id.xy) + jitter) * grass.cell_m;
     let distance = length(xz);
-    let radius = grass.grid.w;
+    let radius = grass.radius_m;
     if distance >= radius {
         return;
     }
     // Density: all cells within `blade.z`, then falling as 1 / d^2 (a constant count per screen area).
-    let full = grass.blade.z;
+    let full = grass.full_density_m;
     let keep = min(1.0, (full * full) / max(distance * distance, 1e-6));
     if hash(cell.x, cell.y, 3u) >= keep {
         return;
     }
     let height = terrain_height(xz);
-    let world_xz = (vec2<f32>(cell) + jitter) * grass.grid.z;
+    let world_xz = (vec2<f32>(cell) + jitter) * grass.cell_m;
     if !grows(xz, height) || excluded(world_xz) {
         return;
     }
     // Blades shrink to nothing at the radius, so the edge of the grass never pops.
     let fade = 1.0 - smoothstep(0.7 * radius, radius, distance);
-    let blade_height = grass.blade.x * (0.6 + 0.8 * hash(cell.x, cell.y, 4u)) * fade;
+    let blade_height = grass.blade_height_m * (0.6 + 0.8 * hash(cell.x, cell.y, 4u)) * fade;
     let root = vec3<f32>(xz.x, height - terrain.camera_offset.z, xz.y);
     let centre = root + vec3<f32>(0.0, 0.5 * blade_height, 0.0);
     var box: Box;
@@ -91,13 +91,13 @@ fn grass_generate(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let slot = atomicAdd(&grass_draw.instance_count, 1u);
-    if slot >= u32(grass.first_cell.w) {
+    if slot >= u32(grass.max_blades) {
         atomicSub(&grass_draw.instance_count, 1u);
         return;
     }
     var blade: Blade;
     blade.root = vec4<f32>(root, 6.2831853 * hash(cell.x, cell.y, 5u));
-    let width = grass.blade.y * inverseSqrt(keep);
+    let width = grass.blade_width_m * inverseSqrt(keep);
     blade.shape = vec4<f32>(blade_height, width, 0.15 + 0.35 * hash(cell.x, cell.y, 6u), hash(cell.x, cell.y, 7u));
     blades_out[slot] = blade;
 }

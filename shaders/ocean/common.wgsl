@@ -5,22 +5,34 @@
 
 struct Ocean {
     /// FFT size N, cascades, log2 N, grid quads a side.
-    sizes: vec4<u32>,
+    fft_size: u32,
+    cascade_count: u32,
+    log2_fft_size: u32,
+    grid_quads: u32,
     /// Each cascade's patch side, metres.
     patch_m: vec4<f32>,
     /// Each cascade's mean square slope (dh/dx^2 + dh/dz^2): roughness where its waves are too fine to draw.
     slope_variance: vec4<f32>,
     /// Where the camera stands in each cascade's patch, in patches: cascades 0, 1 (xy, zw) and 2, 3.
     camera_uv: array<vec4<f32>, 2>,
-    /// Time (s, modulo the repeat period), choppiness, the mean surface's height over the camera (m),
-    /// the planet's radius (m, for the surface's curvature).
-    time: vec4<f32>,
-    /// The grid: its centre from the camera (x, z, metres), half its side (m), its warp (see `grid_offset`).
-    grid: vec4<f32>,
-    /// Absorption (rgb, 1/m); w: the debug view (0 off, 1 foam / Jacobian / normal).
-    absorption: vec4<f32>,
-    /// Scattering (rgb, 1/m); w: the smallest roughness (GGX alpha) of the water.
-    scattering: vec4<f32>,
+    /// Time (s, modulo the repeat period).
+    time_s: f32,
+    choppiness: f32,
+    /// The mean surface's height over the camera (m).
+    surface_height_m: f32,
+    /// The planet's radius (m, for the surface's curvature).
+    planet_radius_m: f32,
+    /// The grid: its centre from the camera (x, z, metres), half its side (m), its warp (see
+    /// `grid_offset`).
+    grid_centre_m: vec2<f32>,
+    grid_extent_m: f32,
+    grid_warp: f32,
+    /// Absorption, 1/m; the debug view (0 off, 1 foam / Jacobian / normal).
+    absorption_per_m: vec3<f32>,
+    debug_view: f32,
+    /// Scattering, 1/m; the smallest roughness (GGX alpha) of the water.
+    scattering_per_m: vec3<f32>,
+    min_roughness: f32,
 }
 
 /// One mode of a cascade: h0(k) (xy) and conj(h0(-k)) (zw), metres; k (xy, rad/m) and w (z, rad/s).
@@ -33,14 +45,14 @@ fn cascade_uv(c: u32, plane: vec2<f32>) -> vec2<f32> {
     let camera = ocean.camera_uv[c / 2u];
     let base = select(camera.xy, camera.zw, (c % 2u) == 1u);
     // Sample i of the FFT stands at i L / N, the centre of texel i at (i + 0.5) L / N.
-    return base + plane / ocean.patch_m[c] + 0.5 / f32(ocean.sizes.x);
+    return base + plane / ocean.patch_m[c] + 0.5 / f32(ocean.fft_size);
 }
 
 /// Offset from the grid's centre of grid coordinate `s` in [-1, 1]: `half sinh(b s) / sinh(b)`, dense at
 /// the centre and spreading out toward the horizon (b = 0 would be an even grid).
 fn grid_offset(s: f32) -> f32 {
-    let b = ocean.grid.w;
-    return ocean.grid.z * sinh(b * s) / sinh(b);
+    let b = ocean.grid_warp;
+    return ocean.grid_extent_m * sinh(b * s) / sinh(b);
 }
 
 /// Foam from the Jacobian `j` of the horizontal displacement: none where the surface is stretched or

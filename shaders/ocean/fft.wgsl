@@ -17,14 +17,14 @@ fn cmul4(a: vec4<f32>, w: vec2<f32>) -> vec4<f32> {
 
 /// Index in `fft` of element `i` of line `index` of plane `plane` (rows run along x).
 fn element(plane: u32, index: u32, i: u32, columns: bool) -> u32 {
-    let n = ocean.sizes.x;
+    let n = ocean.fft_size;
     let base = plane * n * n;
     return select(base + index * n + i, base + i * n + index, columns);
 }
 
 fn transform_line(plane: u32, index: u32, thread: u32, columns: bool) {
-    let n = ocean.sizes.x;
-    let bits = ocean.sizes.z;
+    let n = ocean.fft_size;
+    let bits = ocean.log2_fft_size;
     for (var i = thread; i < n; i += FFT_THREADS) {
         let source = reverseBits(i) >> (32u - bits);
         line[i] = fft[element(plane, index, source, columns)];
@@ -49,7 +49,7 @@ fn transform_line(plane: u32, index: u32, thread: u32, columns: bool) {
 fn ocean_fft_rows(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) thread: u32) {
     let plane = group.z * 2u + group.y;
     transform_line(plane, group.x, thread, false);
-    for (var i = thread; i < ocean.sizes.x; i += FFT_THREADS) {
+    for (var i = thread; i < ocean.fft_size; i += FFT_THREADS) {
         fft[element(plane, group.x, i, false)] = line[i];
     }
 }
@@ -58,7 +58,7 @@ fn ocean_fft_rows(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invoca
 fn ocean_fft_columns(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) thread: u32) {
     let plane = group.z * 2u + group.y;
     transform_line(plane, group.x, thread, true);
-    for (var i = thread; i < ocean.sizes.x; i += FFT_THREADS) {
+    for (var i = thread; i < ocean.fft_size; i += FFT_THREADS) {
         let value = line[i];
         fft[element(plane, group.x, i, true)] = value;
         let texel = vec2<i32>(i32(group.x), i32(i));

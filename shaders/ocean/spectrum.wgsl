@@ -19,21 +19,21 @@ fn i_times(s: f32, z: vec2<f32>) -> vec2<f32> {
 
 @compute @workgroup_size(8, 8, 1)
 fn ocean_spectrum(@builtin(global_invocation_id) id: vec3<u32>) {
-    let n = ocean.sizes.x;
+    let n = ocean.fft_size;
     if id.x >= n || id.y >= n {
         return;
     }
     let cascade = id.z;
     let texel = id.y * n + id.x;
     let mode = modes[cascade * n * n + texel];
-    let phase = mode.k_omega.z * ocean.time.x;
+    let phase = mode.k_omega.z * ocean.time_s;
     let turn = vec2<f32>(cos(phase), sin(phase));
     let h = cmul(mode.h0.xy, vec2<f32>(turn.x, -turn.y)) + cmul(mode.h0.zw, turn);
     let k = mode.k_omega.xy;
     let kl = length(k);
     // k = 0 carries nothing: no direction, so no displacement.
     let unit = select(vec2<f32>(0.0), k / max(kl, 1e-30), kl > 0.0);
-    let lambda = ocean.time.y;
+    let lambda = ocean.choppiness;
     let dx = i_times(lambda * unit.x, h);
     let dz = i_times(lambda * unit.y, h);
     let jxz = -lambda * unit.x * k.y * h;

@@ -23,7 +23,7 @@ struct SurfaceOut {
 
 /// Texels per metre of cascade `c`.
 fn texel_m(c: u32) -> f32 {
-    return ocean.patch_m[c] / f32(ocean.sizes.x);
+    return ocean.patch_m[c] / f32(ocean.fft_size);
 }
 
 /// How much of cascade `c` to draw where a sample spans `footprint` metres: all while it resolves the
@@ -34,7 +34,7 @@ fn cascade_weight(c: u32, footprint: f32) -> f32 {
 
 @vertex
 fn vs_ocean(@builtin(vertex_index) index: u32) -> SurfaceOut {
-    let quads = ocean.sizes.w;
+    let quads = ocean.grid_quads;
     let corners = array<vec2<u32>, 6>(
         vec2<u32>(0u, 0u), vec2<u32>(0u, 1u), vec2<u32>(1u, 0u),
         vec2<u32>(1u, 0u), vec2<u32>(0u, 1u), vec2<u32>(1u, 1u),
@@ -42,21 +42,21 @@ fn vs_ocean(@builtin(vertex_index) index: u32) -> SurfaceOut {
     let quad = index / 6u;
     let ij = vec2<u32>(quad % quads, quad / quads) + corners[index % 6u];
     let s = vec2<f32>(ij) / f32(quads) * 2.0 - 1.0;
-    let plane = ocean.grid.xy + vec2<f32>(grid_offset(s.x), grid_offset(s.y));
+    let plane = ocean.grid_centre_m + vec2<f32>(grid_offset(s.x), grid_offset(s.y));
     // The grid's spacing here: the warp's derivative over one quad.
-    let b = ocean.grid.w;
-    let spacing = ocean.grid.z * b * cosh(b * max(abs(s.x), abs(s.y))) / sinh(b) * 2.0 / f32(quads);
+    let b = ocean.grid_warp;
+    let spacing = ocean.grid_extent_m * b * cosh(b * max(abs(s.x), abs(s.y))) / sinh(b) * 2.0 / f32(quads);
     var d = vec3<f32>(0.0);
-    for (var c = 0u; c < ocean.sizes.y; c += 1u) {
+    for (var c = 0u; c < ocean.cascade_count; c += 1u) {
         let sample = textureSampleLevel(ocean_displacement, ocean_sampler, cascade_uv(c, plane), c, 0.0);
         d += sample.xyz * cascade_weight(c, 0.25 * spacing);
     }
     // The sphere's drop below its tangent plane, r^2 / (R + sqrt(R^2 - r^2)) (no cancellation).
-    let radius = ocean.time.w;
+    let radius = ocean.planet_radius_m;
     let r2 = min(dot(plane, plane), radius * radius);
     let drop = r2 / (radius + sqrt(radius * radius - r2));
     var out: SurfaceOut;
-    out.position = vec3<f32>(plane.x + d.x, ocean.time.z + d.y - drop, plane.y + d.z);
+    out.position = vec3<f32>(plane.x + d.x, ocean.surface_height_m + d.y - drop, plane.y + d.z);
     out.plane = plane;
     out.clip = frame.clip_from_world * vec4<f32>(out.position, 1.0);
     return out;
@@ -75,7 +75,7 @@ struct Waves {
 
 fn waves_at(plane: vec2<f32>, footprint: f32) -> Waves {
     var w: Waves;
-    for (var c = 0u; c < ocean.sizes.y; c += 1u) {
+    for (var c = 0u; c < ocean.cascade_count; c += 1u) {
         let weight = cascade_weight(c, footprint);
         let uv = cascade_uv(c, plane);
         let derivatives = textureSampleLevel(ocean_derivatives, ocean_sampler, uv, c, 0.0);
@@ -150,7 +150,7 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
         let e = sun.illuminance.rgb * visible;
         let n_dot_l = dot(n, to_sun);
         if n_dot_l > 0.0 {
-            let alpha2 = ocean.scattering.w * ocean.scattering.w + 2.0 * w.hidden_slope_variance;
+            let alpha2 = ocean.min_roughness * ocean.min_roughness + 2.0 * w.hidden_slope_variance;
             let alpha = sqrt(min(alpha2, 1.0));
             let h = normalize(v + to_sun);
             let spec = d_ggx(max(dot(n, h), 0.0), alpha) * v_smith_ggx_correlated(n_dot_v, n_dot_l, alpha)
@@ -171,7 +171,7 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
         under = pixel;
         depth = textureLoad(ocean_scene_depth, under, 0);
     }
-    let extinction = ocean.absorption.rgb + ocean.scattering.rgb;
+    let extinction = ocean.absorption_per_m + ocean.scattering_per_m;
     var behind = vec3<f32>(0.0);
     var through = vec3<f32>(0.0);
     var water_depth = 1e9;
@@ -179,14 +179,14 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
         let floor = scene_position(under, depth);
         let path = max(length(floor) - distance, 0.0);
         // The floor's light came down through the water too (from the sun's height).
-        let below = max(ocean.time.z - floor.y, 0.0);
+        let below = max(ocean.surface_height_m - floor.y, 0.0);
         let down = exp(-extinction * below / max(to_sun.y, 0.1));
         through = exp(-extinction * path);
         behind = textureLoad(ocean_scene_color, under, 0).rgb * through * down;
         water_depth = max(in.position.y - floor.y, 0.0);
     }
     // Single scattering in the water, lit from above by the sun and the sky (isotropic phase).
-    let albedo = ocean.scattering.rgb / max(extinction, vec3<f32>(1e-6));
+    let albedo = ocean.scattering_per_m / max(extinction, vec3<f32>(1e-6));
     let light = (sun_in_water + PI * ambient_irradiance(vec3<f32>(0.0, 1.0, 0.0))) / (4.0 * PI);
     let water = albedo * light * (vec3<f32>(1.0) - through);
     var radiance = (1.0 - fresnel) * (behind / max(frame.exposure, 1e-30) + water) + fresnel * reflected;
@@ -197,7 +197,7 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
     let foam_light = FOAM_ALBEDO * (sun_on_foam + ambient_irradiance(n));
     radiance = mix(radiance, foam_light, foam);
 
-    if ocean.absorption.w > 0.5 {
+    if ocean.debug_view > 0.5 {
         // Debug view: foam, the Jacobian's determinant, the normal's length (1 where it is sound), and
         // alpha 2 to tell the sea's pixels.
         return vec4<f32>(foam_from_jacobian(j), j, length(n), 2.0);

@@ -33,7 +33,7 @@ fn rsm_blur(low: vec2<i32>, step: vec2<i32>) {
     }
     // How far off this pixel's plane a neighbour's surface may lie, m: grows with the distance.
     let tolerance = 0.02 * length(here.position) + 0.01;
-    let size = vec2<i32>(rsm.sizes.xy);
+    let size = vec2<i32>(rsm.low_size);
     var sum = vec3<f32>(0.0);
     var total = 0.0;
     for (var k = -4; k <= 4; k += 1) {
@@ -57,14 +57,14 @@ fn rsm_blur(low: vec2<i32>, step: vec2<i32>) {
 
 @compute @workgroup_size(8, 8, 1)
 fn cs_blur_across(@builtin(global_invocation_id) id: vec3<u32>) {
-    if all(id.xy < rsm.sizes.xy) {
+    if all(id.xy < rsm.low_size) {
         rsm_blur(vec2<i32>(id.xy), vec2<i32>(1, 0));
     }
 }
 
 @compute @workgroup_size(8, 8, 1)
 fn cs_blur_down(@builtin(global_invocation_id) id: vec3<u32>) {
-    if all(id.xy < rsm.sizes.xy) {
+    if all(id.xy < rsm.low_size) {
         rsm_blur(vec2<i32>(id.xy), vec2<i32>(0, 1));
     }
 }

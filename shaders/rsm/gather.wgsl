@@ -13,7 +13,7 @@
 /// Camera-relative world position of map texel `t` from its depth (reversed, above 0 where a surface was
 /// drawn).
 fn rsm_texel_position(t: vec2<i32>, depth: f32) -> vec3<f32> {
-    let uv = (vec2<f32>(t) + 0.5) / f32(rsm.counts.x);
+    let uv = (vec2<f32>(t) + 0.5) / f32(rsm.resolution);
     let p = rsm.world_from_clip * vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth, 1.0);
     return p.xyz / p.w;
 }
@@ -32,21 +32,21 @@ fn rsm_texel_irradiance(t: vec2<i32>, x: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let n_p = oct_decode(textureLoad(rsm_normal, t, 0).xy);
     // cos(theta_p) cos(theta_x) d^2, at most d^2: the ratio below is in [0, 1].
     let cosines = max(dot(n_p, to_receiver), 0.0) * max(-dot(n, to_receiver), 0.0);
-    let flux = textureLoad(rsm_radiosity, t, 0).rgb * rsm.illuminance_area.w;
-    let nearest = rsm.gather.y;
+    let flux = textureLoad(rsm_radiosity, t, 0).rgb * rsm.texel_area_m2;
+    let nearest = rsm.min_distance_m;
     return flux * ((cosines / d2) / (PI * max(d2, nearest * nearest)));
 }
 
 /// The gathered irradiance at `x` (unit normal `n`), the pattern turned by `rotation` radians.
 fn rsm_gather(x: vec3<f32>, n: vec3<f32>, rotation: f32) -> vec3<f32> {
     let clip = rsm.clip_from_world * vec4<f32>(x, 1.0);
-    let size = f32(rsm.counts.x);
+    let size = f32(rsm.resolution);
     let centre = vec2<f32>(clip.x * 0.5 + 0.5, 0.5 - clip.y * 0.5) * size;
-    let radius = rsm.gather.x;
+    let radius = rsm.radius_texels;
     let c = cos(rotation);
     let s = sin(rotation);
     var e = vec3<f32>(0.0);
-    for (var k = 0u; k < min(rsm.counts.y, RSM_MAX_SAMPLES); k += 1u) {
+    for (var k = 0u; k < min(rsm.sample_count, RSM_MAX_SAMPLES); k += 1u) {
         let sample = rsm.samples[k];
         let offset = vec2<f32>(c * sample.x - s * sample.y, s * sample.x + c * sample.y) * radius;
         let t = floor(centre + offset);
@@ -60,7 +60,7 @@ fn rsm_gather(x: vec3<f32>, n: vec3<f32>, rotation: f32) -> vec3<f32> {
 
 @compute @workgroup_size(8, 8, 1)
 fn cs_gather(@builtin(global_invocation_id) id: vec3<u32>) {
-    if any(id.xy >= rsm.sizes.xy) {
+    if any(id.xy >= rsm.low_size) {
         return;
     }
     let low = vec2<i32>(id.xy);

@@ -9,7 +9,7 @@
 
 @compute @workgroup_size(8, 8, 1)
 fn cs_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
-    if any(id.xy >= rsm.sizes.zw) {
+    if any(id.xy >= rsm.full_size) {
         return;
     }
     let pixel = vec2<i32>(id.xy);
@@ -22,8 +22,8 @@ fn cs_resolve(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = oct_decode(textureLoad(gbuffer_normal, pixel, 0).xy);
     // How far off this pixel's plane a neighbour's surface may lie, m: grows with the distance.
     let tolerance = 0.02 * length(x) + 0.01;
-    let low_size = vec2<i32>(rsm.sizes.xy);
-    let q = (vec2<f32>(pixel) + 0.5) / f32(rsm.counts.z) - 0.5;
+    let low_size = vec2<i32>(rsm.low_size);
+    let q = (vec2<f32>(pixel) + 0.5) / f32(rsm.resolution_divisor) - 0.5;
     let base = vec2<i32>(floor(q)) - 1;
     var sum = vec3<f32>(0.0);
     var total = 0.0;

@@ -14,17 +14,24 @@ struct Rsm {
     clip_from_world: mat4x4<f32>,
     /// The inverse of `clip_from_world`.
     world_from_clip: mat4x4<f32>,
-    /// The sun's illuminance on a surface facing it, pre-exposed (rgb); one texel's area across the
-    /// sun's beam, m^2 (w).
-    illuminance_area: vec4<f32>,
-    /// The gather's radius around a receiver's projection, texels (x); the nearest a texel is taken to
-    /// be from a receiver, m (y, at least a millimetre: a texel is not a point).
-    gather: vec4<f32>,
-    /// Texels across the map (x), gather samples (y), full-resolution pixels per gathered pixel along
-    /// each axis (z).
-    counts: vec4<u32>,
-    /// The gathered target's size (xy) and the frame's (zw), pixels.
-    sizes: vec4<u32>,
+    /// The sun's illuminance on a surface facing it, pre-exposed.
+    illuminance: vec3<f32>,
+    /// One texel's area across the sun's beam, m^2.
+    texel_area_m2: f32,
+    /// The gather's radius around a receiver's projection, texels.
+    radius_texels: f32,
+    /// The nearest a texel is taken to be from a receiver, m (at least a millimetre: a texel is not a
+    /// point).
+    min_distance_m: f32,
+    _pad0: vec2<f32>,
+    /// Texels across the map, gather samples, full-resolution pixels per gathered pixel along each axis.
+    resolution: u32,
+    sample_count: u32,
+    resolution_divisor: u32,
+    _pad1: u32,
+    /// The gathered target's size and the frame's, pixels.
+    low_size: vec2<u32>,
+    full_size: vec2<u32>,
     /// The gather pattern (Dachsbacher and Stamminger 2005): offsets in the unit disc (xy), crowding its
     /// centre, each with the share of the disc's area it stands for (z; together pi).
     samples: array<vec4<f32>, 256>,
@@ -32,8 +39,8 @@ struct Rsm {
 
 /// The full-resolution pixel gathered pixel `low` stands for: its block's centre, inside the frame.
 fn rsm_source_pixel(low: vec2<i32>) -> vec2<i32> {
-    let divisor = i32(rsm.counts.z);
-    return min(low * divisor + divisor / 2, vec2<i32>(rsm.sizes.zw) - 1);
+    let divisor = i32(rsm.resolution_divisor);
+    return min(low * divisor + divisor / 2, vec2<i32>(rsm.full_size) - 1);
 }
 
 /// What the map's pass writes per texel.
@@ -47,7 +54,7 @@ struct RsmOut {
 /// The map's texel of a surface of diffuse `albedo` and unit normal `n` (facing the sun).
 fn rsm_texel(albedo: vec3<f32>, n: vec3<f32>) -> RsmOut {
     var out: RsmOut;
-    out.radiosity = vec4<f32>(min(albedo * rsm.illuminance_area.rgb, vec3<f32>(HDR_MAX)), 1.0);
+    out.radiosity = vec4<f32>(min(albedo * rsm.illuminance, vec3<f32>(HDR_MAX)), 1.0);
     out.normal = vec4<f32>(oct_encode(n), 0.0, 0.0);
     return out;
 }

@@ -198,17 +198,22 @@ impl Grass {
         let (fz, cz) = local(camera.z, placement.origin_m.1);
         let yaw = s.wind_yaw_deg.to_radians();
         frame_data::Grass {
-            first_cell: [fx, fz, self.side as i32, s.max_blades as i32],
-            grid: [cx, cz, s.cell_m, s.radius_m],
-            blade: [
-                s.blade_height_m.max(0.0),
-                s.blade_width_m.max(0.0),
-                s.full_density_m.max(1e-3),
-                time_s,
-            ],
-            wind: [-yaw.sin(), -yaw.cos(), s.wind_strength, s.gust_speed],
-            shading: [s.translucency, 0.0, 0.0, 0.0],
-            exclusions: [self.exclusion_count, 0, 0, 0],
+            first_cell: [fx, fz],
+            cells: self.side as i32,
+            max_blades: s.max_blades as i32,
+            corner_m: [cx, cz],
+            cell_m: s.cell_m,
+            radius_m: s.radius_m,
+            blade_height_m: s.blade_height_m.max(0.0),
+            blade_width_m: s.blade_width_m.max(0.0),
+            full_density_m: s.full_density_m.max(1e-3),
+            time_s,
+            wind_direction: [-yaw.sin(), -yaw.cos()],
+            wind_strength: s.wind_strength,
+            gust_speed: s.gust_speed,
+            translucency: s.translucency,
+            exclusion_count: self.exclusion_count,
+            _pad: [0; 2],
         }
     }
 

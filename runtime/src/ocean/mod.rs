@@ -429,39 +429,24 @@ impl Ocean {
             s.grid_quads.max(1),
         );
         frame_data::Ocean {
-            sizes: [
-                n,
-                self.cascades.len() as u32,
-                n.trailing_zeros(),
-                s.grid_quads.max(1),
-            ],
+            fft_size: n,
+            cascade_count: self.cascades.len() as u32,
+            log2_fft_size: n.trailing_zeros(),
+            grid_quads: s.grid_quads.max(1),
             patch_m: patch,
             slope_variance: self.slope_variance,
             camera_uv: [[uv[0], uv[1], uv[2], uv[3]], [uv[4], uv[5], uv[6], uv[7]]],
-            time: [
-                time_s.rem_euclid(physics::REPEAT_S) as f32,
-                self.file.choppiness as f32,
-                (self.file.sea_level_m - camera.y) as f32,
-                PLANET_RADIUS_M,
-            ],
-            grid: [
-                centre(camera.x),
-                centre(camera.z),
-                extent as f32,
-                warp as f32,
-            ],
-            absorption: [
-                self.file.absorption_per_m[0] as f32,
-                self.file.absorption_per_m[1] as f32,
-                self.file.absorption_per_m[2] as f32,
-                if s.debug_jacobian { 1.0 } else { 0.0 },
-            ],
-            scattering: [
-                self.file.scattering_per_m[0] as f32,
-                self.file.scattering_per_m[1] as f32,
-                self.file.scattering_per_m[2] as f32,
-                s.min_roughness.clamp(1e-3, 1.0),
-            ],
+            time_s: time_s.rem_euclid(physics::REPEAT_S) as f32,
+            choppiness: self.file.choppiness as f32,
+            surface_height_m: (self.file.sea_level_m - camera.y) as f32,
+            planet_radius_m: PLANET_RADIUS_M,
+            grid_centre_m: [centre(camera.x), centre(camera.z)],
+            grid_extent_m: extent as f32,
+            grid_warp: warp as f32,
+            absorption_per_m: self.file.absorption_per_m.map(|a| a as f32),
+            debug_view: if s.debug_jacobian { 1.0 } else { 0.0 },
+            scattering_per_m: self.file.scattering_per_m.map(|a| a as f32),
+            min_roughness: s.min_roughness.clamp(1e-3, 1.0),
         }
     }
 

@@ -142,15 +142,17 @@ fn uniform(
     frame_data::Rsm {
         clip_from_world: view.clip_from_world.to_cols_array_2d(),
         world_from_clip: view.clip_from_world.inverse().to_cols_array_2d(),
-        illuminance_area: illuminance.max(Vec3::ZERO).extend(texel * texel).to_array(),
-        gather: [settings.radius_m / texel, texel.max(1e-3), 0.0, 0.0],
-        counts: [
-            settings.resolution,
-            settings.samples,
-            settings.resolution_divisor,
-            0,
-        ],
-        sizes: [low.0, low.1, full.0, full.1],
+        illuminance: illuminance.max(Vec3::ZERO).to_array(),
+        texel_area_m2: texel * texel,
+        radius_texels: settings.radius_m / texel,
+        min_distance_m: texel.max(1e-3),
+        _pad0: [0.0; 2],
+        resolution: settings.resolution,
+        sample_count: settings.samples,
+        resolution_divisor: settings.resolution_divisor,
+        _pad1: 0,
+        low_size: [low.0, low.1],
+        full_size: [full.0, full.1],
         samples: *samples,
     }
 }
@@ -644,7 +646,7 @@ impl Rsm {
         );
         let half = |b: &[u8], k: usize| half::f16::from_le_bytes([b[2 * k], b[2 * k + 1]]).to_f32();
         let world_from_clip = view.clip_from_world.inverse();
-        let area = data.illuminance_area[3];
+        let area = data.texel_area_m2;
         let mut texels = Vec::new();
         for row in 0..resolution {
             for column in 0..resolution {
@@ -670,7 +672,7 @@ impl Rsm {
         MapReadback {
             resolution,
             texel_m: view.texel as f32,
-            min_distance_m: data.gather[1],
+            min_distance_m: data.min_distance_m,
             texels,
         }
     }
@@ -731,8 +733,8 @@ mod tests {
                 "{extent} {samples} {sun}"
             );
             let texel = settings.extent_m / settings.resolution as f32;
-            assert!((data.illuminance_area[3] - texel * texel).abs() <= 1e-6 * texel * texel);
-            assert!(data.counts[1] <= MAX_RSM_SAMPLES as u32);
+            assert!((data.texel_area_m2 - texel * texel).abs() <= 1e-6 * texel * texel);
+            assert!(data.sample_count <= MAX_RSM_SAMPLES as u32);
         }
     }
 }
