@@ -80,10 +80,16 @@ gpu_struct! {
     #[repr(C)]
     #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
     pub struct LocalLight {
-        pub position_range: [f32; 4],
-        pub intensity: [f32; 4],
-        pub direction_spot: [f32; 4],
-        pub cone: [f32; 4],
+        pub position: [f32; 3],
+        pub range_m: f32,
+        pub intensity: [f32; 3],
+        pub _pad: f32,
+        pub direction: [f32; 3],
+        pub spot: u32,
+        pub cos_outer: f32,
+        pub inv_cone_width: f32,
+        pub first_layer: i32,
+        pub cube: u32,
     }
 }
 const _: () = assert!(std::mem::size_of::<LocalLight>() == 64);
@@ -234,14 +240,29 @@ gpu_struct! {
     #[repr(C)]
     #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
     pub struct Terrain {
-        pub camera_cell: [i32; 4],
-        pub camera_offset: [f32; 4],
-        pub scale: [f32; 4],
-        pub lod: [f32; 4],
-        pub counts: [u32; 4],
+        pub camera_cell: [i32; 2],
+        pub last_cell: [i32; 2],
+        pub camera_offset_m: [f32; 2],
+        pub camera_height_m: f32,
+        pub _pad0: f32,
+        pub spacing_m: f32,
+        pub height_scale_m: f32,
+        pub height_offset_m: f32,
+        pub _pad1: f32,
+        pub pixels_per_tan: f32,
+        pub pixel_error: f32,
+        pub _pad2: [f32; 2],
+        pub level_count: u32,
+        pub patch_quads: u32,
+        pub node_capacity: u32,
+        pub final_capacity: u32,
         pub frustum: [[f32; 4]; 5],
-        pub material: [f32; 4],
-        pub tile_offset: [f32; 4],
+        pub sand_top_m: f32,
+        pub snow_line_m: f32,
+        pub rock_normal_y: f32,
+        pub tile_m: f32,
+        pub tile_offset_m: [f32; 2],
+        pub _pad3: [f32; 2],
         pub levels: [[u32; 4]; MAX_TERRAIN_LEVELS],
     }
 }

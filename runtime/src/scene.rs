@@ -625,24 +625,27 @@ impl GpuScene {
             .enumerate()
             .map(|(i, l)| {
                 let p = (l.position - camera).as_vec3();
-                let (direction, spot, cone) = match l.spot {
-                    Some((d, cos_outer, cos_inner)) => (
-                        d,
-                        1.0,
-                        [cos_outer, 1.0 / (cos_inner - cos_outer).max(1e-4), 0.0, 0.0],
-                    ),
-                    None => (Vec3::ZERO, 0.0, [0.0; 4]),
+                let (direction, spot, cos_outer, inv_cone_width) = match l.spot {
+                    Some((d, cos_outer, cos_inner)) => {
+                        (d, 1, cos_outer, 1.0 / (cos_inner - cos_outer).max(1e-4))
+                    }
+                    None => (Vec3::ZERO, 0, 0.0, 0.0),
                 };
-                let (layer, cube) = match shadow_layers.get(i).copied().flatten() {
-                    Some((layer, cube)) => (layer as f32, if cube { 1.0 } else { 0.0 }),
-                    None => (-1.0, 0.0),
+                let (first_layer, cube) = match shadow_layers.get(i).copied().flatten() {
+                    Some((layer, cube)) => (layer as i32, u32::from(cube)),
+                    None => (-1, 0),
                 };
-                let cone = [cone[0], cone[1], layer, cube];
                 frame_data::LocalLight {
-                    position_range: [p.x, p.y, p.z, l.range],
-                    intensity: l.intensity.extend(0.0).to_array(),
-                    direction_spot: direction.extend(spot).to_array(),
-                    cone,
+                    position: p.to_array(),
+                    range_m: l.range,
+                    intensity: l.intensity.to_array(),
+                    _pad: 0.0,
+                    direction: direction.to_array(),
+                    spot,
+                    cos_outer,
+                    inv_cone_width,
+                    first_layer,
+                    cube,
                 }
             })
             .collect()

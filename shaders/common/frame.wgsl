@@ -51,15 +51,24 @@ fn frame_position(pixel: vec2<f32>, depth: f32) -> vec3<f32> {
 }
 
 struct LocalLight {
-    /// Camera-relative world position, metres (xyz); range where its window reaches zero, metres (w).
-    position_range: vec4<f32>,
-    /// Luminous intensity, candela, per RGB channel (w unused).
-    intensity: vec4<f32>,
-    /// Unit direction the light travels (xyz); w = 1 for a spot, 0 for a point light.
-    direction_spot: vec4<f32>,
-    /// Spot cone: cos(outer half-angle) (x) and 1 / (cos(inner) - cos(outer)) (y); the first shadow-map
-    /// layer this frame, or -1 when it casts none (z); 1 when its shadow is a cube of six layers (w).
-    cone: vec4<f32>,
+    /// Camera-relative world position, metres.
+    position: vec3<f32>,
+    /// Where its window reaches zero, metres.
+    range_m: f32,
+    /// Luminous intensity, candela, per RGB channel.
+    intensity: vec3<f32>,
+    _pad: f32,
+    /// Unit direction a spot light's light travels.
+    direction: vec3<f32>,
+    /// 1 for a spot, 0 for a point light.
+    spot: u32,
+    /// The spot's cone: cos(outer half-angle) and 1 / (cos(inner) - cos(outer)).
+    cos_outer: f32,
+    inv_cone_width: f32,
+    /// The first shadow-map layer this frame, or -1 when it casts none.
+    first_layer: i32,
+    /// 1 when its shadow is a cube of six layers (+X, -X, +Y, -Y, +Z, -Z), 0 for one spot map.
+    cube: u32,
 }
 
 const LOBE_DIFFUSE: u32 = 1u;

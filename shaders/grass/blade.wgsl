@@ -22,7 +22,7 @@ fn vs_blade(@builtin(vertex_index) vertex: u32, @builtin(instance_index) instanc
     let facing = vec3<f32>(cos(blade.root.w), 0.0, sin(blade.root.w));
     let side = vec3<f32>(-facing.z, 0.0, facing.x);
     // Wind: a travelling gust along the wind direction, bending the tip down the wind.
-    let world_xz = root.xz + terrain.camera_offset.xy;
+    let world_xz = root.xz + terrain.camera_offset_m;
     let phase = dot(world_xz, grass.wind_direction) * 0.35 - grass.time_s * grass.gust_speed * 0.35;
     let gust = grass.wind_strength * (0.6 + 0.4 * sin(phase + 6.2831853 * blade.shape.w));
     let wind = vec3<f32>(grass.wind_direction.x, 0.0, grass.wind_direction.y) * gust;

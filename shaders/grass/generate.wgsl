@@ -15,8 +15,8 @@ struct GrassDraw {
 
 /// Terrain height (metres, world) at camera-relative x and z, on the full-resolution surface.
 fn terrain_height(xz: vec2<f32>) -> f32 {
-    let s = vec2<f32>(terrain.camera_cell.xy) + (xz + terrain.camera_offset.xy) / terrain.scale.x;
-    let last = vec2<f32>(terrain.camera_cell.zw);
+    let s = vec2<f32>(terrain.camera_cell) + (xz + terrain.camera_offset_m) / terrain.spacing_m;
+    let last = vec2<f32>(terrain.last_cell);
     let p = clamp(s, vec2<f32>(0.0), last);
     let base = vec2<u32>(min(floor(p), max(last - 1.0, vec2<f32>(0.0))));
     let f = p - vec2<f32>(base);
@@ -46,12 +46,11 @@ fn excluded(world_xz: vec2<f32>) -> bool {
 
 /// Whether the terrain at camera-relative `xz` (world height `height`) grows grass.
 fn grows(xz: vec2<f32>, height: f32) -> bool {
-    let s = vec2<f32>(terrain.camera_cell.xy) + (xz + terrain.camera_offset.xy) / terrain.scale.x;
-    let texel = vec2<i32>(clamp(round(s), vec2<f32>(0.0), vec2<f32>(terrain.camera_cell.zw)));
+    let s = vec2<f32>(terrain.camera_cell) + (xz + terrain.camera_offset_m) / terrain.spacing_m;
+    let texel = vec2<i32>(clamp(round(s), vec2<f32>(0.0), vec2<f32>(terrain.last_cell)));
     let n = textureLoad(terrain_normals, texel, 0).xy;
     let up = sqrt(max(1.0 - dot(n, n), 0.0));
-    let m = terrain.material;
-    return height > m.x && height < m.y - 40.0 && up > m.z + 0.1;
+    return height > terrain.sand_top_m && height < terrain.snow_line_m - 40.0 && up > terrain.rock_normal_y + 0.1;
 }
 
 @compute @workgroup_size(8, 8)
@@ -82,7 +81,7 @@ fn grass_generate(@builtin(global_invocation_id) id: vec3<u32>) {
     // Blades shrink to nothing at the radius, so the edge of the grass never pops.
     let fade = 1.0 - smoothstep(0.7 * radius, radius, distance);
     let blade_height = grass.blade_height_m * (0.6 + 0.8 * hash(cell.x, cell.y, 4u)) * fade;
-    let root = vec3<f32>(xz.x, height - terrain.camera_offset.z, xz.y);
+    let root = vec3<f32>(xz.x, height - terrain.camera_height_m, xz.y);
     let centre = root + vec3<f32>(0.0, 0.5 * blade_height, 0.0);
     var box: Box;
     box.lo = centre - vec3<f32>(blade_height);

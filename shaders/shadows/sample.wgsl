@@ -171,15 +171,15 @@ fn sun_shadow(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
     return visible;
 }
 
-/// A point or spot light's visibility (PCF). `light.cone.z` is its first map layer (-1 when it casts
-/// none this frame); `light.cone.w` is 1 for six cube faces (+X, -X, +Y, -Y, +Z, -Z), 0 for one spot map.
+/// A point or spot light's visibility (PCF), from its first map layer this frame (none when it casts
+/// none) and one face of its cube or its one spot map.
 fn local_shadow(light: LocalLight, position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
-    var layer = i32(light.cone.z);
+    var layer = light.first_layer;
     if layer < 0 {
         return 1.0;
     }
-    let d = position - light.position_range.xyz;
-    if light.cone.w > 0.5 {
+    let d = position - light.position;
+    if light.cube != 0u {
         let a = abs(d);
         if a.x >= a.y && a.x >= a.z {
             layer += select(1, 0, d.x > 0.0);

@@ -12,28 +12,42 @@ struct TerrainLevel {
 }
 
 struct Terrain {
-    /// The sample cell the camera is over: column (x), row (y), as whole samples; the last sample's
-    /// column (z) and row (w).
-    camera_cell: vec4<i32>,
-    /// The camera's offset from its cell's sample, metres (x along columns, y along rows); the camera's
-    /// world height, metres (z); unused (w).
-    camera_offset: vec4<f32>,
-    /// Metres between samples (x), metres per 16-bit unit (y), metres of unit 0 (z); unused (w).
-    scale: vec4<f32>,
-    /// Pixels per unit of tan(angle) on the screen: viewport height / (2 tan(fov_y / 2)) (x); the pixel
-    /// error a node may have before it splits (y); unused (zw).
-    lod: vec4<f32>,
-    /// Levels (x), quads along a patch's side (y), capacity of each node list (z) and of the final and
-    /// patch lists (w).
-    counts: vec4<u32>,
+    /// The sample cell the camera is over: column and row, as whole samples.
+    camera_cell: vec2<i32>,
+    /// The last sample's column and row.
+    last_cell: vec2<i32>,
+    /// The camera's offset from its cell's sample, metres (along columns, along rows).
+    camera_offset_m: vec2<f32>,
+    /// The camera's world height, metres.
+    camera_height_m: f32,
+    _pad0: f32,
+    /// Metres between samples, metres per 16-bit unit, metres of unit 0.
+    spacing_m: f32,
+    height_scale_m: f32,
+    height_offset_m: f32,
+    _pad1: f32,
+    /// Pixels per unit of tan(angle) on the screen: viewport height / (2 tan(fov_y / 2)); the pixel
+    /// error a node may have before it splits.
+    pixels_per_tan: f32,
+    pixel_error: f32,
+    _pad2: vec2<f32>,
+    /// Levels, quads along a patch's side, capacity of each node list and of the final and patch lists.
+    level_count: u32,
+    patch_quads: u32,
+    node_capacity: u32,
+    final_capacity: u32,
     /// The view frustum as planes in camera-relative world space: inside where dot(xyz, p) + w >= 0
     /// (left, right, bottom, top, near; the far plane is at infinity).
     frustum: array<vec4<f32>, 5>,
-    /// Material: sand up to this height (x), snow from this height (y), metres; rock where the normal's
-    /// y falls below (z); metres a texture tile spans (w).
-    material: vec4<f32>,
-    /// The camera's world x and z modulo `material.w` (metres), so tiled textures line up far away.
-    tile_offset: vec4<f32>,
+    /// Material: sand up to this height, snow from this height, metres; rock where the normal's y falls
+    /// below `rock_normal_y`; metres a texture tile spans.
+    sand_top_m: f32,
+    snow_line_m: f32,
+    rock_normal_y: f32,
+    tile_m: f32,
+    /// The camera's world x and z modulo `tile_m` (metres), so tiled textures line up far away.
+    tile_offset_m: vec2<f32>,
+    _pad3: vec2<f32>,
     levels: array<TerrainLevel, 16>,
 }
 
@@ -43,18 +57,18 @@ alias TerrainNode = vec4<u32>;
 
 /// Quads a node of `level` spans along a side.
 fn node_quads(level: u32) -> u32 {
-    return terrain.counts.y << level;
+    return terrain.patch_quads << level;
 }
 
 /// Camera-relative x and z (metres) of sample column/row `s`.
 fn sample_offset(s: vec2<u32>) -> vec2<f32> {
-    let cells = vec2<i32>(s) - terrain.camera_cell.xy;
-    return vec2<f32>(cells) * terrain.scale.x - terrain.camera_offset.xy;
+    let cells = vec2<i32>(s) - terrain.camera_cell;
+    return vec2<f32>(cells) * terrain.spacing_m - terrain.camera_offset_m;
 }
 
 /// World height (metres) of a 16-bit sample value.
 fn height_metres(sample: u32) -> f32 {
-    return terrain.scale.z + terrain.scale.y * f32(sample);
+    return terrain.height_offset_m + terrain.height_scale_m * f32(sample);
 }
 
 /// A node's bounds, camera-relative: lowest corner (xyz) and highest; x and z clamped to the map.
@@ -65,14 +79,14 @@ struct Box {
 
 fn node_box(node: TerrainNode, heights: vec2<f32>) -> Box {
     let quads = node_quads(node.z);
-    let last = vec2<u32>(terrain.camera_cell.zw);
+    let last = vec2<u32>(terrain.last_cell);
     let first = min(node.xy * quads, last);
     let end = min((node.xy + 1u) * quads, last);
     let a = sample_offset(first);
     let b = sample_offset(end);
     var box: Box;
-    box.lo = vec3<f32>(a.x, heights.x - terrain.camera_offset.z, a.y);
-    box.hi = vec3<f32>(b.x, heights.y - terrain.camera_offset.z, b.y);
+    box.lo = vec3<f32>(a.x, heights.x - terrain.camera_height_m, a.y);
+    box.hi = vec3<f32>(b.x, heights.y - terrain.camera_height_m, b.y);
     return box;
 }
 

@@ -7,12 +7,12 @@
 fn lod_finish() {
     let input = atomicLoad(&lod_counts[3]);
     let output = 1u - input;
-    let written = min(atomicLoad(&lod_counts[output]), terrain.counts.z);
+    let written = min(atomicLoad(&lod_counts[output]), terrain.node_capacity);
     atomicStore(&lod_counts[output], written);
     lod_dispatch[output] = vec4<u32>((written + LOD_GROUP - 1u) / LOD_GROUP, 1u, 1u, 0u);
     atomicStore(&lod_counts[input], 0u);
     atomicStore(&lod_counts[3], output);
-    let finals = min(atomicLoad(&lod_counts[2]), terrain.counts.w);
+    let finals = min(atomicLoad(&lod_counts[2]), terrain.final_capacity);
     lod_dispatch[2] = vec4<u32>((finals + LOD_GROUP - 1u) / LOD_GROUP, 1u, 1u, 0u);
     lod_dispatch[3] = vec4<u32>(finals, 1u, 1u, 0u);
 }

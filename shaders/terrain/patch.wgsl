@@ -22,10 +22,10 @@ fn neighbour(node: TerrainNode, side: u32) -> u32 {
 }
 
 fn patch_vertex(node: TerrainNode, vertex: u32) -> PatchVertex {
-    let quads = terrain.counts.y;
+    let quads = terrain.patch_quads;
     let grid = vec2<u32>(vertex % (quads + 1u), vertex / (quads + 1u));
     let level = node.z;
-    let last = vec2<u32>(terrain.camera_cell.zw);
+    let last = vec2<u32>(terrain.last_cell);
     var s = node.xy * node_quads(level) + grid * (1u << level);
     // The coarser neighbour along a vertical (west / east) and a horizontal (north / south) edge.
     var along_rows = level;
@@ -50,6 +50,6 @@ fn patch_vertex(node: TerrainNode, vertex: u32) -> PatchVertex {
     var out: PatchVertex;
     out.sample = s;
     let xz = sample_offset(s);
-    out.position = vec3<f32>(xz.x, height_metres(h) - terrain.camera_offset.z, xz.y);
+    out.position = vec3<f32>(xz.x, height_metres(h) - terrain.camera_height_m, xz.y);
     return out;
 }

@@ -14,7 +14,7 @@ fn neighbour_level(texel: vec2<i32>, own: u32) -> u32 {
 
 @compute @workgroup_size(64)
 fn lod_patches(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= min(atomicLoad(&lod_counts[2]), terrain.counts.w) {
+    if id.x >= min(atomicLoad(&lod_counts[2]), terrain.final_capacity) {
         return;
     }
     let node = lod_final[id.x];

@@ -7,7 +7,7 @@
 
 /// Pixels the node's geometric error spans on the screen, seen from its nearest point.
 fn projected_error(box: Box, error: f32) -> f32 {
-    return error * terrain.lod.x / max(box_distance(box), 1e-3);
+    return error * terrain.pixels_per_tan / max(box_distance(box), 1e-3);
 }
 
 @compute @workgroup_size(64)
@@ -16,12 +16,12 @@ fn lod_select(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= atomicLoad(&lod_counts[input]) {
         return;
     }
-    let capacity = terrain.counts.z;
+    let capacity = terrain.node_capacity;
     let node = lod_lists[input * capacity + id.x];
     let level = terrain.levels[node.z].nodes;
     let bounds = terrain_nodes[level.z + node.y * level.x + node.x];
     let box = node_box(node, bounds.xy);
-    let split = node.z > 0u && !outside_frustum(box) && projected_error(box, bounds.z) > terrain.lod.y;
+    let split = node.z > 0u && !outside_frustum(box) && projected_error(box, bounds.z) > terrain.pixel_error;
     var children_written = false;
     if split {
         let child_level = terrain.levels[node.z - 1u].nodes;
@@ -46,7 +46,7 @@ fn lod_select(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     if !children_written {
         let slot = atomicAdd(&lod_counts[2], 1u);
-        if slot < terrain.counts.w {
+        if slot < terrain.final_capacity {
             lod_final[slot] = node;
         }
     }

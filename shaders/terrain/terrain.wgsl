@@ -26,9 +26,9 @@ fn terrain_vertex(vertex: u32, instance: u32, clip_from_world: mat4x4<f32>) -> T
     var out: TerrainOut;
     out.clip = clip_from_world * vec4<f32>(v.position, 1.0);
     out.position = v.position;
-    let size = vec2<f32>(terrain.camera_cell.zw + 1);
+    let size = vec2<f32>(terrain.last_cell + 1);
     out.map_uv = (vec2<f32>(v.sample) + 0.5) / size;
-    out.tile_uv = (v.position.xz + terrain.tile_offset.xy) / terrain.material.w;
+    out.tile_uv = (v.position.xz + terrain.tile_offset_m) / terrain.tile_m;
     return out;
 }
 
@@ -60,12 +60,11 @@ fn fs_terrain(in: TerrainOut) -> GBufferOut {
 fn terrain_surface(in: TerrainOut) -> TerrainSurface {
     let xz = textureSample(terrain_normals, terrain_sampler, in.map_uv).xy;
     let n = normalize(vec3<f32>(xz.x, sqrt(max(1.0 - dot(xz, xz), 0.0)), xz.y));
-    let height = in.position.y + terrain.camera_offset.z;
-    let m = terrain.material;
+    let height = in.position.y + terrain.camera_height_m;
     // Blend weights: smooth steps a few metres wide so layer edges do not alias.
-    let sand = 1.0 - smoothstep(m.x - 1.0, m.x + 1.0, height);
-    let snow = smoothstep(m.y - 40.0, m.y + 40.0, height) * smoothstep(m.z - 0.1, m.z + 0.1, n.y);
-    let rock = 1.0 - smoothstep(m.z - 0.05, m.z + 0.05, n.y);
+    let sand = 1.0 - smoothstep(terrain.sand_top_m - 1.0, terrain.sand_top_m + 1.0, height);
+    let snow = smoothstep(terrain.snow_line_m - 40.0, terrain.snow_line_m + 40.0, height) * smoothstep(terrain.rock_normal_y - 0.1, terrain.rock_normal_y + 0.1, n.y);
+    let rock = 1.0 - smoothstep(terrain.rock_normal_y - 0.05, terrain.rock_normal_y + 0.05, n.y);
     var layer = mix(GRASS, SAND, sand);
     layer = mix(layer, SNOW, snow);
     layer = mix(layer, ROCK, rock * (1.0 - snow));

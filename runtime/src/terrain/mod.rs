@@ -529,24 +529,32 @@ impl Terrain {
             *slot = [l[0], l[1], l[2], 0];
         }
         frame_data::Terrain {
-            camera_cell: [cell[0], cell[1], p.size.0 as i32 - 1, p.size.1 as i32 - 1],
-            camera_offset: [offset[0], offset[1], camera.position.y as f32, 0.0],
-            scale: [p.spacing_m as f32, p.height_scale_m, p.height_offset_m, 0.0],
-            lod: [pixels_per_tan, s.pixel_error.max(1e-3), 0.0, 0.0],
-            counts: [
-                p.levels.len() as u32,
-                p.patch_quads,
-                self.capacity,
-                self.final_capacity,
-            ],
+            camera_cell: cell,
+            last_cell: [p.size.0 as i32 - 1, p.size.1 as i32 - 1],
+            camera_offset_m: offset,
+            camera_height_m: camera.position.y as f32,
+            _pad0: 0.0,
+            spacing_m: p.spacing_m as f32,
+            height_scale_m: p.height_scale_m,
+            height_offset_m: p.height_offset_m,
+            _pad1: 0.0,
+            pixels_per_tan,
+            pixel_error: s.pixel_error.max(1e-3),
+            _pad2: [0.0; 2],
+            level_count: p.levels.len() as u32,
+            patch_quads: p.patch_quads,
+            node_capacity: self.capacity,
+            final_capacity: self.final_capacity,
             frustum: frustum_planes(clip_from_world),
-            material: [s.sand_top_m, s.snow_line_m, s.rock_normal_y, tile as f32],
-            tile_offset: [
+            sand_top_m: s.sand_top_m,
+            snow_line_m: s.snow_line_m,
+            rock_normal_y: s.rock_normal_y,
+            tile_m: tile as f32,
+            tile_offset_m: [
                 camera.position.x.rem_euclid(tile) as f32,
                 camera.position.z.rem_euclid(tile) as f32,
-                0.0,
-                0.0,
             ],
+            _pad3: [0.0; 2],
             levels,
         }
     }
