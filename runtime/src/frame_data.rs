@@ -55,7 +55,8 @@ gpu_struct! {
         pub world_from_clip: [[f32; 4]; 4],
         /// Ambient radiance as 9 spherical-harmonic coefficients (RGB, w unused).
         pub ambient: [[f32; 4]; 9],
-        pub viewport: [f32; 4],
+        pub viewport: [f32; 2],
+        pub inv_viewport: [f32; 2],
         pub exposure: f32,
         pub directional_count: u32,
         pub local_count: u32,
@@ -120,7 +121,8 @@ gpu_struct! {
     #[derive(Clone, Copy, Debug, Pod, Zeroable)]
     pub struct Shadows {
         pub cascades: [ShadowCascade; MAX_CASCADES],
-        pub view_forward: [f32; 4],
+        pub view_forward: [f32; 3],
+        pub blend_band: f32,
         pub cascade_count: u32,
         pub blocker_taps: u32,
         pub filter_taps: u32,

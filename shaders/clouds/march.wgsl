@@ -32,7 +32,7 @@ fn cs_march(@builtin(global_invocation_id) id: vec3<u32>) {
         jitter = fract(interleaved_gradient_noise(vec2<f32>(id.xy)) + clouds.jitter);
     }
     let m = march_clouds(dir, limit, jitter);
-    let uv = pixel * frame.viewport.zw;
+    let uv = pixel * frame.inv_viewport;
     let seen = cloud_through_air(m, uv, dir);
     textureStore(cloud_march_out, id.xy, vec4<f32>(min(seen.rgb * frame.exposure, vec3<f32>(HDR_MAX)), seen.a));
     textureStore(cloud_depth_out, id.xy, vec4<f32>(m.depth * 0.001, min(limit, CLOUD_FAR) * 0.001, 0.0, 0.0));

@@ -60,7 +60,7 @@ const CLOUD_FAR: f32 = 1e7;
 
 // Normalised device coordinates of full-resolution pixel position `pixel` (programs that bind `frame`).
 fn cloud_ndc(pixel: vec2<f32>) -> vec2<f32> {
-    return vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
+    return vec2<f32>(pixel.x * frame.inv_viewport.x * 2.0 - 1.0, 1.0 - pixel.y * frame.inv_viewport.y * 2.0);
 }
 
 // The camera-relative unit direction through `ndc`.

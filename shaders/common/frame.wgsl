@@ -18,8 +18,9 @@ struct Frame {
     /// Ambient radiance around the camera as order-2 real spherical harmonics (9 coefficients, nits,
     /// RGB; w unused): the sky's, or a uniform one without a sky.
     ambient: array<vec4<f32>, 9>,
-    /// Target size in pixels (xy) and its reciprocal (zw).
-    viewport: vec4<f32>,
+    /// Target size in pixels, and its reciprocal.
+    viewport: vec2<f32>,
+    inv_viewport: vec2<f32>,
     /// Scale from nits to the values stored in the HDR target (pre-exposure): 1 / (1.2 * 2^EV100).
     exposure: f32,
     directional_count: u32,
@@ -45,7 +46,7 @@ fn ambient_irradiance(n: vec3<f32>) -> vec3<f32> {
 /// Camera-relative world position at `pixel` (window coordinates, a pixel's centre at +0.5) of
 /// reversed-Z `depth` (above 0: something was drawn there).
 fn frame_position(pixel: vec2<f32>, depth: f32) -> vec3<f32> {
-    let ndc = vec2<f32>(pixel.x * frame.viewport.z * 2.0 - 1.0, 1.0 - pixel.y * frame.viewport.w * 2.0);
+    let ndc = vec2<f32>(pixel.x * frame.inv_viewport.x * 2.0 - 1.0, 1.0 - pixel.y * frame.inv_viewport.y * 2.0);
     let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
     return p.xyz / p.w;
 }

@@ -110,8 +110,8 @@ fn surface_normal(w: Waves) -> vec3<f32> {
 /// Camera-relative world position of the scene's surface at pixel `pixel` (none when its depth is 0).
 fn scene_position(pixel: vec2<i32>, depth: f32) -> vec3<f32> {
     let ndc = vec2<f32>(
-        (f32(pixel.x) + 0.5) * frame.viewport.z * 2.0 - 1.0,
-        1.0 - (f32(pixel.y) + 0.5) * frame.viewport.w * 2.0,
+        (f32(pixel.x) + 0.5) * frame.inv_viewport.x * 2.0 - 1.0,
+        1.0 - (f32(pixel.y) + 0.5) * frame.inv_viewport.y * 2.0,
     );
     let p = frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
     return p.xyz / p.w;
@@ -122,7 +122,7 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
     let distance = max(length(in.position), 1e-3);
     let v = -in.position / distance;
     // A pixel's footprint on the surface, metres (the projection's y scale is 1 / tan(fov / 2)).
-    let footprint = distance * 2.0 * frame.viewport.w / max(frame.clip_from_world[1][1], 1e-6);
+    let footprint = distance * 2.0 * frame.inv_viewport.y / max(frame.clip_from_world[1][1], 1e-6);
     let w = waves_at(in.plane, footprint);
     var n = surface_normal(w);
     let j = jacobian_determinant(w.jacobian);

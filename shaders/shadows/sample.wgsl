@@ -21,8 +21,10 @@ struct ShadowCascade {
 
 struct Shadows {
     cascades: array<ShadowCascade, 8>,
-    /// The camera's forward, unit, world space (xyz); the blend band's fraction of a cascade (w).
-    view_forward: vec4<f32>,
+    /// The camera's forward, unit, world space.
+    view_forward: vec3<f32>,
+    /// The blend band's fraction of a cascade.
+    blend_band: f32,
     cascade_count: u32,
     blocker_taps: u32,
     filter_taps: u32,
@@ -146,7 +148,7 @@ fn sun_shadow(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
     if shadows.sun_casts == 0u {
         return 1.0;
     }
-    let depth = dot(position, shadows.view_forward.xyz);
+    let depth = dot(position, shadows.view_forward);
     let i = cascade_at(depth);
     if i >= shadows.cascade_count {
         return 1.0;
@@ -154,7 +156,7 @@ fn sun_shadow(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
     let rotation = tap_rotation(pixel);
     let far = shadows.cascades[i].far;
     let near = select(0.0, shadows.cascades[max(i, 1u) - 1u].far, i > 0u);
-    let band = shadows.view_forward.w * (far - near);
+    let band = shadows.blend_band * (far - near);
     let t = (depth - (far - band)) / max(band, 1e-6);
     // This cascade, and the next one too inside the band (none past the last: lit). A loop whose
     // count is known only at run time, not two calls: a compiler inlines each call, and a CPU
@@ -222,7 +224,7 @@ fn shadow_debug(radiance: vec3<f32>, position: vec3<f32>, pixel: vec2<f32>) -> v
             vec3<f32>(1.0, 0.3, 0.3), vec3<f32>(0.3, 1.0, 0.3), vec3<f32>(0.3, 0.3, 1.0), vec3<f32>(1.0, 1.0, 0.3),
             vec3<f32>(1.0, 0.3, 1.0), vec3<f32>(0.3, 1.0, 1.0), vec3<f32>(1.0, 0.6, 0.2), vec3<f32>(0.6, 0.6, 0.6),
         );
-        let i = cascade_at(dot(position, shadows.view_forward.xyz));
+        let i = cascade_at(dot(position, shadows.view_forward));
         if i < shadows.cascade_count {
             return radiance * colours[i];
         }

@@ -64,7 +64,7 @@ fn ground_transmittance(origin: vec3<f32>, view: vec3<f32>, t: f32) -> vec3<f32>
 @fragment
 fn fs_sky(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     let depth = textureLoad(gbuffer_depth, vec2<i32>(coord.xy), 0);
-    let ndc = vec2<f32>(coord.x * frame.viewport.z * 2.0 - 1.0, 1.0 - coord.y * frame.viewport.w * 2.0);
+    let ndc = vec2<f32>(coord.x * frame.inv_viewport.x * 2.0 - 1.0, 1.0 - coord.y * frame.inv_viewport.y * 2.0);
     if depth > 0.0 {
         if sky.aerial_distance_km <= 0.0 {
             // Aerial perspective off: nothing added, everything transmitted.
@@ -83,7 +83,7 @@ fn fs_sky(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
             let inscattered = sky_radiance(toward) * sky.sun_illuminance * frame.exposure;
             return vec4<f32>(min(inscattered, vec3<f32>(HDR_MAX)), dot(through, vec3<f32>(1.0 / 3.0)));
         }
-        let aerial = aerial_perspective(coord.xy * frame.viewport.zw, km);
+        let aerial = aerial_perspective(coord.xy * frame.inv_viewport, km);
         let inscattered = aerial.rgb * sky.sun_illuminance * frame.exposure;
         return vec4<f32>(min(inscattered, vec3<f32>(HDR_MAX)), aerial.a);
     }

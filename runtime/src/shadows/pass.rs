@@ -520,10 +520,8 @@ impl Shadows {
         let s = &self.settings;
         let mut data = frame_data::Shadows {
             cascades: [ShadowCascade::default(); MAX_CASCADES],
-            view_forward: camera
-                .forward()
-                .extend(s.cascades.blend.clamp(0.0, 1.0))
-                .to_array(),
+            view_forward: camera.forward().to_array(),
+            blend_band: s.cascades.blend.clamp(0.0, 1.0),
             cascade_count: 0,
             blocker_taps: s.blocker_taps,
             filter_taps: s.filter_taps,
