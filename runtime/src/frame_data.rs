@@ -364,6 +364,10 @@ gpu_struct! {
 }
 const _: () = assert!(std::mem::size_of::<Clouds>() == 224);
 
+/// Spherical-harmonic terms a texel of the sky's multiple-scattering LUT holds (its field's six terms
+/// even across the sun's vertical plane: `shaders/sky/multiscattering_lookup.wgsl`).
+pub const FIELD_TERMS: u32 = 6;
+
 /// Most samples of the reflective shadow map's gather pattern (`RSM_MAX_SAMPLES` in
 /// `shaders/rsm/uniform.wgsl`).
 pub const MAX_RSM_SAMPLES: usize = 256;
@@ -442,117 +446,4 @@ pub(crate) fn uniform_ambient(l: [f32; 3]) -> [[f32; 4]; 9] {
     let mut sh = [[0.0; 4]; 9];
     sh[0] = [l[0], l[1], l[2], 0.0].map(|c| c / 0.282_095);
     sh
-}
-
-#[cfg(test)]
-mod tests {
-    use super::GpuStruct;
-    use crate::shaders::Program;
-
-    /// A struct's name, size and (field name, offset) in order.
-    type Layout = (&'static str, usize, Vec<(&'static str, usize)>);
-
-    /// A struct's layout, as its declaration gives it.
-    fn layout<T: GpuStruct>() -> Layout {
-        (T::NAME, std::mem::size_of::<T>(), T::fields())
-    }
-
-    /// Every struct the GPU reads, from its Rust declaration; the two the GPU alone fills (their
-    /// buffers are only sized and cleared here) by hand.
-    fn rust_layouts() -> Vec<Layout> {
-        use super::*;
-        vec![
-            layout::<DirectionalLight>(),
-            layout::<Frame>(),
-            layout::<Object>(),
-            layout::<LocalLight>(),
-            layout::<Material>(),
-            layout::<Tonemap>(),
-            layout::<ShadowCascade>(),
-            layout::<Shadows>(),
-            layout::<ShadowView>(),
-            layout::<Grass>(),
-            (
-                "Blade",
-                BLADE_BYTES as usize,
-                vec![("root", 0), ("shape", 16)],
-            ),
-            (
-                "GrassDraw",
-                std::mem::size_of::<GrassDraw>(),
-                vec![
-                    ("vertex_count", 0),
-                    ("instance_count", 4),
-                    ("first_vertex", 8),
-                    ("first_instance", 12),
-                ],
-            ),
-            layout::<DrawArgs>(),
-            layout::<LodDraws>(),
-            layout::<Terrain>(),
-            layout::<Ocean>(),
-            layout::<Clouds>(),
-            layout::<Rsm>(),
-            layout::<OceanMode>(),
-            layout::<Sky>(),
-        ]
-    }
-
-    #[test]
-    fn rust_structs_match_the_wgsl_layouts() {
-        let mut checked = std::collections::BTreeSet::new();
-        for program in [
-            Program::forward(true, true),
-            Program::shadow_caster(),
-            Program::terrain(),
-            Program::terrain_lod(),
-            Program::grass_generate(),
-            Program::ocean_simulate(),
-            Program::clouds_resolve(),
-            Program::rsm_gather(),
-            Program::tonemap(),
-            Program::sky_transmittance(),
-        ] {
-            let source = program.source();
-            let module = naga::front::wgsl::parse_str(&source).unwrap();
-            for (name, size, fields) in rust_layouts() {
-                let Some((_, ty)) = module
-                    .types
-                    .iter()
-                    .find(|(_, t)| t.name.as_deref() == Some(name))
-                else {
-                    continue;
-                };
-                let naga::TypeInner::Struct { members, span } = &ty.inner else {
-                    panic!("{name} is not a struct")
-                };
-                assert_eq!(
-                    *span as usize, size,
-                    "{name}: WGSL size {span}, Rust {size}"
-                );
-                // Padding is named and split as each language likes (`_pad: [u32; 3]` against
-                // three scalars); every other field has the same name and offset on both sides.
-                let named = |fields: Vec<(&str, usize)>| -> Vec<(String, usize)> {
-                    fields
-                        .into_iter()
-                        .filter(|(n, _)| !n.starts_with('_'))
-                        .map(|(n, o)| (n.to_owned(), o))
-                        .collect()
-                };
-                let wgsl = named(
-                    members
-                        .iter()
-                        .map(|m| (m.name.as_deref().unwrap_or("_"), m.offset as usize))
-                        .collect(),
-                );
-                assert_eq!(wgsl, named(fields), "{name}: fields differ (name, offset)");
-                checked.insert(name);
-            }
-        }
-        assert_eq!(
-            checked.len(),
-            rust_layouts().len(),
-            "every struct was found in a program"
-        );
-    }
 }

@@ -715,6 +715,28 @@ macro_rules! shader_file {
     };
 }
 
+/// The WGSL constants whose values Rust uses too, written from the Rust constants so the two never
+/// disagree (the WGSL files use them and do not declare them).
+fn rust_constants() -> String {
+    use crate::frame_data as f;
+    let constants = [
+        ("LOBE_DIFFUSE", f::LOBE_DIFFUSE),
+        ("LOBE_SPECULAR", f::LOBE_SPECULAR),
+        ("MATERIAL_HAS_BASE_COLOR", f::MATERIAL_HAS_BASE_COLOR),
+        ("MATERIAL_HAS_NORMAL", f::MATERIAL_HAS_NORMAL),
+        ("MATERIAL_HAS_METALLIC", f::MATERIAL_HAS_METALLIC),
+        ("MATERIAL_HAS_ROUGHNESS", f::MATERIAL_HAS_ROUGHNESS),
+        ("MATERIAL_HAS_OCCLUSION", f::MATERIAL_HAS_OCCLUSION),
+        ("MATERIAL_HAS_EMISSIVE", f::MATERIAL_HAS_EMISSIVE),
+        ("RSM_MAX_SAMPLES", f::MAX_RSM_SAMPLES as u32),
+        ("FIELD_TERMS", f::FIELD_TERMS),
+    ];
+    constants
+        .iter()
+        .map(|(name, value)| format!("const {name}: u32 = {value}u;\n"))
+        .collect()
+}
+
 /// The files `text` imports: its `// import PATH` lines (paths under `shaders/`).
 fn imports(text: &str) -> impl Iterator<Item = &str> {
     text.lines()
@@ -1279,11 +1301,17 @@ impl Program {
         out
     }
 
-    /// The program's WGSL: the shared constants, its files with what they import, then its
-    /// bindings' declarations.
+    /// The program's WGSL: the shared constants, those written from Rust's, its files with what they
+    /// import, then its bindings' declarations.
     pub fn source(&self) -> String {
         let mut out = String::new();
-        for (path, text) in std::iter::once(CONSTANTS).chain(self.resolved_files()) {
+        out.push_str(&format!(
+            "// ---- shaders/{}\n{}\n",
+            CONSTANTS.0, CONSTANTS.1
+        ));
+        out.push_str("// ---- constants from Rust (runtime/src/shaders.rs, rust_constants)\n");
+        out.push_str(&rust_constants());
+        for (path, text) in self.resolved_files() {
             out.push_str(&format!("// ---- shaders/{path}\n{text}\n"));
         }
         out.push_str("// ---- bindings (generated from runtime/src/shaders.rs)\n");
@@ -1474,5 +1502,118 @@ mod tests {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod layout_tests {
+    use super::Program;
+    use crate::frame_data::GpuStruct;
+
+    /// A struct's name, size and (field name, offset) in order.
+    type Layout = (&'static str, usize, Vec<(&'static str, usize)>);
+
+    /// A struct's layout, as its declaration gives it.
+    fn layout<T: GpuStruct>() -> Layout {
+        (T::NAME, std::mem::size_of::<T>(), T::fields())
+    }
+
+    /// Every struct the GPU reads, from its Rust declaration; the two the GPU alone fills (their
+    /// buffers are only sized and cleared here) by hand.
+    fn rust_layouts() -> Vec<Layout> {
+        use crate::frame_data::*;
+        vec![
+            layout::<DirectionalLight>(),
+            layout::<Frame>(),
+            layout::<Object>(),
+            layout::<LocalLight>(),
+            layout::<Material>(),
+            layout::<Tonemap>(),
+            layout::<ShadowCascade>(),
+            layout::<Shadows>(),
+            layout::<ShadowView>(),
+            layout::<Grass>(),
+            (
+                "Blade",
+                BLADE_BYTES as usize,
+                vec![("root", 0), ("shape", 16)],
+            ),
+            (
+                "GrassDraw",
+                std::mem::size_of::<GrassDraw>(),
+                vec![
+                    ("vertex_count", 0),
+                    ("instance_count", 4),
+                    ("first_vertex", 8),
+                    ("first_instance", 12),
+                ],
+            ),
+            layout::<DrawArgs>(),
+            layout::<LodDraws>(),
+            layout::<Terrain>(),
+            layout::<Ocean>(),
+            layout::<Clouds>(),
+            layout::<Rsm>(),
+            layout::<OceanMode>(),
+            layout::<Sky>(),
+        ]
+    }
+
+    #[test]
+    fn rust_structs_match_the_wgsl_layouts() {
+        let mut checked = std::collections::BTreeSet::new();
+        for program in [
+            Program::forward(true, true),
+            Program::shadow_caster(),
+            Program::terrain(),
+            Program::terrain_lod(),
+            Program::grass_generate(),
+            Program::ocean_simulate(),
+            Program::clouds_resolve(),
+            Program::rsm_gather(),
+            Program::tonemap(),
+            Program::sky_transmittance(),
+        ] {
+            let source = program.source();
+            let module = naga::front::wgsl::parse_str(&source).unwrap();
+            for (name, size, fields) in rust_layouts() {
+                let Some((_, ty)) = module
+                    .types
+                    .iter()
+                    .find(|(_, t)| t.name.as_deref() == Some(name))
+                else {
+                    continue;
+                };
+                let naga::TypeInner::Struct { members, span } = &ty.inner else {
+                    panic!("{name} is not a struct")
+                };
+                assert_eq!(
+                    *span as usize, size,
+                    "{name}: WGSL size {span}, Rust {size}"
+                );
+                // Padding is named and split as each language likes (`_pad: [u32; 3]` against
+                // three scalars); every other field has the same name and offset on both sides.
+                let named = |fields: Vec<(&str, usize)>| -> Vec<(String, usize)> {
+                    fields
+                        .into_iter()
+                        .filter(|(n, _)| !n.starts_with('_'))
+                        .map(|(n, o)| (n.to_owned(), o))
+                        .collect()
+                };
+                let wgsl = named(
+                    members
+                        .iter()
+                        .map(|m| (m.name.as_deref().unwrap_or("_"), m.offset as usize))
+                        .collect(),
+                );
+                assert_eq!(wgsl, named(fields), "{name}: fields differ (name, offset)");
+                checked.insert(name);
+            }
+        }
+        assert_eq!(
+            checked.len(),
+            rust_layouts().len(),
+            "every struct was found in a program"
+        );
     }
 }

@@ -72,8 +72,6 @@ struct LocalLight {
     cube: u32,
 }
 
-const LOBE_DIFFUSE: u32 = 1u;
-const LOBE_SPECULAR: u32 = 2u;
 
 /// Largest value the Rgba16Float HDR target stores (f16 max is 65504): nothing overflows to Inf.
 const HDR_MAX: f32 = 64000.0;

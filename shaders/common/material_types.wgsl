@@ -22,12 +22,6 @@ struct Material {
     _pad2: u32,
 }
 
-const MATERIAL_HAS_BASE_COLOR: u32 = 1u;
-const MATERIAL_HAS_NORMAL: u32 = 2u;
-const MATERIAL_HAS_METALLIC: u32 = 4u;
-const MATERIAL_HAS_ROUGHNESS: u32 = 8u;
-const MATERIAL_HAS_OCCLUSION: u32 = 16u;
-const MATERIAL_HAS_EMISSIVE: u32 = 32u;
 
 /// Channel `index` (0 = R .. 3 = A) of a texel.
 fn channel(texel: vec4<f32>, index: u32) -> f32 {

@@ -7,7 +7,6 @@
 // which is the same for every texel of an orthographic view.
 
 /// Most samples of the gather pattern (`frame_data::MAX_RSM_SAMPLES`).
-const RSM_MAX_SAMPLES: u32 = 256u;
 
 struct Rsm {
     /// The map's clip space from camera-relative world space (reversed depth: 1 nearest the sun).

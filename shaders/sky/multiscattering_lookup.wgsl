@@ -9,7 +9,6 @@
 // Band 2 is where the Rayleigh phase ends, so Rayleigh scattering of the field is exact; Mie's lobe is
 // cut to its first three Legendre moments. Hillaire 2020 keeps band 0 alone (an isotropic field).
 
-const FIELD_TERMS: u32 = 6u;
 
 struct Field {
     c: array<vec3<f32>, 6>,

@@ -116,10 +116,6 @@ fn groups_of(size: (u32, u32), workgroup: u32) -> (u32, u32) {
     (size.0.div_ceil(workgroup), size.1.div_ceil(workgroup))
 }
 
-/// Spherical-harmonic terms per texel of the multiple-scattering LUT (`FIELD_TERMS` in
-/// `shaders/sky/multiscattering_lookup.wgsl`).
-const FIELD_TERMS: u32 = 6;
-
 /// Legendre moments 1 to 3, `2 pi * integral of p(mu) P_l(mu) dmu`, of the Cornette-Shanks phase of
 /// asymmetry `g` (`shaders/sky/atmosphere.wgsl`), by Simpson's rule in an angle that crowds the
 /// samples toward the forward peak (its width is about 1 - g radians).
@@ -256,7 +252,7 @@ fn static_luts(
     let transmittance = lut(device, "sky.transmittance", settings.transmittance_size);
     // Orders ping-pong between two pairs (this order, the sum so far); the last sum is the LUT.
     // FIELD_TERMS coefficients side by side (multiscattering_lookup.wgsl).
-    let field = (FIELD_TERMS * suns, altitudes);
+    let field = (frame_data::FIELD_TERMS * suns, altitudes);
     let orders = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_order{i}"), field));
     let sums = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_sum{i}"), field));
     let order_count = settings.multiscattering_orders.max(1) as usize;
