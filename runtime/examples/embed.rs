@@ -106,30 +106,15 @@ impl App {
         let surface = instance.create_surface(window.clone())?;
         let (adapter, device, queue) = own_device(&instance, Some(&surface))?;
         let size = window.inner_size();
-        let format = surface
-            .get_capabilities(&adapter)
-            .formats
-            .into_iter()
-            .find(wgpu::TextureFormat::is_srgb)
-            .ok_or_else(|| anyhow!("the surface offers no sRGB format"))?;
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            color_space: wgpu::SurfaceColorSpace::Auto,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: wgpu::PresentMode::AutoVsync,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: wgpu::CompositeAlphaMode::Auto,
-            view_formats: Vec::new(),
-        };
+        let config = runtime::gpu::surface_config(&surface, &adapter, (size.width, size.height))
+            .ok_or_else(|| anyhow!("the surface offers no 8-bit sRGB format"))?;
         surface.configure(&device, &config);
         let gpu = Gpu::from_parts(instance, adapter, device, queue)?;
         let renderer = Renderer::new(
             &gpu,
             &self.pack,
             RenderSettings::default(),
-            format,
+            config.format,
             (config.width, config.height),
         )?;
         Ok(Running {

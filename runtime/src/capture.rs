@@ -8,12 +8,11 @@ pub fn read_texture(gpu: &crate::Gpu, texture: &wgpu::Texture, bytes_per_texel: 
     let (width, height) = (texture.width(), texture.height());
     let row = width * bytes_per_texel;
     let padded = row.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("capture.readback"),
-        size: u64::from(padded) * u64::from(height),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
+    let buffer = crate::gpu::readback_buffer(
+        &gpu.device,
+        "capture.readback",
+        u64::from(padded) * u64::from(height),
+    );
     let mut encoder = gpu
         .device
         .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -35,15 +34,7 @@ pub fn read_texture(gpu: &crate::Gpu, texture: &wgpu::Texture, bytes_per_texel: 
             depth_or_array_layers: 1,
         },
     );
-    gpu.queue.submit([encoder.finish()]);
-    let slice = buffer.slice(..);
-    slice.map_async(wgpu::MapMode::Read, |_| {});
-    gpu.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .expect("the device is alive while capturing");
-    let mapped = slice
-        .get_mapped_range()
-        .expect("the buffer was mapped above");
+    let mapped = crate::gpu::submit_and_read(gpu, encoder, &buffer);
     let mut out = Vec::with_capacity((row * height) as usize);
     for y in 0..height as usize {
         out.extend_from_slice(&mapped[y * padded as usize..][..row as usize]);

@@ -249,25 +249,77 @@ pub(crate) fn buffer(
     })
 }
 
-/// The contents of `source` (a `COPY_SRC` buffer), after the work submitted so far (waits for the GPU).
-pub(crate) fn read_buffer(gpu: &crate::Gpu, source: &wgpu::Buffer) -> Vec<u8> {
-    let size = source.size();
-    let readback = buffer(
-        &gpu.device,
-        "readback",
+/// A window surface's configuration at `size`: an 8-bit sRGB format (the renderer writes
+/// display-referred values and lets the target encode them), vsync; `None` when the surface offers no
+/// such format.
+pub fn surface_config(
+    surface: &wgpu::Surface<'_>,
+    adapter: &wgpu::Adapter,
+    (width, height): (u32, u32),
+) -> Option<wgpu::SurfaceConfiguration> {
+    let caps = surface.get_capabilities(adapter);
+    let preferred = [
+        wgpu::TextureFormat::Rgba8UnormSrgb,
+        wgpu::TextureFormat::Bgra8UnormSrgb,
+    ];
+    let format = preferred
+        .into_iter()
+        .find(|format| caps.formats.contains(format))
+        .or_else(|| {
+            caps.formats
+                .iter()
+                .copied()
+                .find(|format| format.is_srgb() && format.block_copy_size(None) == Some(4))
+        })?;
+    Some(wgpu::SurfaceConfiguration {
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        format,
+        color_space: wgpu::SurfaceColorSpace::Auto,
+        width: width.max(1),
+        height: height.max(1),
+        present_mode: wgpu::PresentMode::AutoVsync,
+        desired_maximum_frame_latency: 2,
+        alpha_mode: wgpu::CompositeAlphaMode::Auto,
+        view_formats: Vec::new(),
+    })
+}
+
+/// A buffer the CPU can read `size` bytes back from ([`submit_and_read`]).
+pub fn readback_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    buffer(
+        device,
+        label,
         size,
         wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-    );
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(source, 0, &readback, 0, size);
+    )
+}
+
+/// Submits `encoder` (which copies into `readback`), waits for the GPU and returns the buffer's
+/// bytes: the one read-back every CPU-side check and capture goes through.
+pub fn submit_and_read(
+    gpu: &crate::Gpu,
+    encoder: wgpu::CommandEncoder,
+    readback: &wgpu::Buffer,
+) -> Vec<u8> {
     gpu.queue.submit([encoder.finish()]);
     let slice = readback.slice(..);
     slice.map_async(wgpu::MapMode::Read, |_| {});
     gpu.device
         .poll(wgpu::PollType::wait_indefinitely())
-        .expect("the GPU finishes");
-    let mapped = slice
+        .expect("the device is alive while reading back");
+    let bytes = slice
         .get_mapped_range()
-        .expect("the buffer was mapped above");
-    mapped.to_vec()
+        .expect("the buffer was mapped above")
+        .to_vec();
+    readback.unmap();
+    bytes
+}
+
+/// The contents of `source` (a `COPY_SRC` buffer), after the work submitted so far (waits for the GPU).
+pub(crate) fn read_buffer(gpu: &crate::Gpu, source: &wgpu::Buffer) -> Vec<u8> {
+    let size = source.size();
+    let readback = readback_buffer(&gpu.device, "readback", size);
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(source, 0, &readback, 0, size);
+    submit_and_read(gpu, encoder, &readback)
 }

@@ -258,7 +258,15 @@ impl Viewer {
         let gpu = Gpu::new(instance, Some(&surface)).context("creating the GPU device")?;
         let device = start.elapsed();
 
-        let config = surface_config(&surface, &gpu.adapter, window.inner_size())?;
+        let size = window.inner_size();
+        let config =
+            runtime::gpu::surface_config(&surface, &gpu.adapter, (size.width, size.height))
+                .with_context(|| {
+                    format!(
+                        "the window surface offers no 8-bit sRGB format (it offers {:?})",
+                        surface.get_capabilities(&gpu.adapter).formats
+                    )
+                })?;
         surface.configure(&gpu.device, &config);
         let renderer = Renderer::new(
             &gpu,
@@ -526,45 +534,6 @@ fn instance_with_display(event_loop: &ActiveEventLoop) -> wgpu::Instance {
     wgpu::Instance::new(wgpu::InstanceDescriptor {
         backends,
         ..wgpu::InstanceDescriptor::new_with_display_handle(display)
-    })
-}
-
-/// An sRGB format (the renderer writes display-referred values and lets the target encode them), vsync.
-fn surface_config(
-    surface: &wgpu::Surface<'_>,
-    adapter: &wgpu::Adapter,
-    size: PhysicalSize<u32>,
-) -> anyhow::Result<wgpu::SurfaceConfiguration> {
-    let caps = surface.get_capabilities(adapter);
-    let preferred = [
-        wgpu::TextureFormat::Rgba8UnormSrgb,
-        wgpu::TextureFormat::Bgra8UnormSrgb,
-    ];
-    let format = preferred
-        .into_iter()
-        .find(|format| caps.formats.contains(format))
-        .or_else(|| {
-            caps.formats
-                .iter()
-                .copied()
-                .find(|format| format.is_srgb() && format.block_copy_size(None) == Some(4))
-        })
-        .with_context(|| {
-            format!(
-                "the window surface offers no 8-bit sRGB format (it offers {:?})",
-                caps.formats
-            )
-        })?;
-    Ok(wgpu::SurfaceConfiguration {
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-        format,
-        color_space: wgpu::SurfaceColorSpace::Auto,
-        width: size.width.max(1),
-        height: size.height.max(1),
-        present_mode: wgpu::PresentMode::AutoVsync,
-        desired_maximum_frame_latency: 2,
-        alpha_mode: wgpu::CompositeAlphaMode::Auto,
-        view_formats: Vec::new(),
     })
 }
 

@@ -480,16 +480,8 @@ impl SkyLuts {
             pass.dispatch_workgroups((input.len() as u32).div_ceil(64), 1, 1);
         }
         encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, bytes);
-        gpu.queue.submit([encoder.finish()]);
-        let slice = readback.slice(..);
-        slice.map_async(wgpu::MapMode::Read, |_| {});
-        gpu.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .expect("the device is alive while probing");
-        let mapped = slice
-            .get_mapped_range()
-            .expect("the buffer was mapped above");
-        let values: Vec<[f32; 4]> = bytemuck::cast_slice(&mapped).to_vec();
+        let mapped = crate::gpu::submit_and_read(gpu, encoder, &readback);
+        let values: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&mapped);
         values
             .iter()
             .take(directions.len())
