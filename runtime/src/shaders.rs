@@ -715,6 +715,44 @@ macro_rules! shader_file {
     };
 }
 
+/// Points Mesa's on-disk shader cache at a folder of this build's shaders, unless
+/// `MESA_SHADER_CACHE_DIR` is set already. Mesa 22.3's lavapipe (Debian 12's) handed back, from its
+/// shared cache (`~/.cache/mesa_shader_cache`), shaders an earlier build of this project had compiled,
+/// and drew materials wrong: the demo frame differed by up to 154/255 over most of its pixels with that
+/// cache and was identical to the right one with an empty cache. The folder is named by a hash of every
+/// program's source, bindings included, so a build whose shaders or layouts changed starts empty.
+///
+/// # Safety
+/// It sets an environment variable: call it at the start of `main`, before any other thread exists
+/// and before the first GPU instance is made.
+pub unsafe fn isolate_mesa_shader_cache() {
+    use std::hash::{Hash, Hasher};
+    if std::env::var_os("MESA_SHADER_CACHE_DIR").is_some() {
+        return;
+    }
+    let base = std::env::var_os("XDG_CACHE_HOME")
+        .map(std::path::PathBuf::from)
+        .or_else(|| {
+            std::env::var_os("HOME").map(|home| std::path::Path::new(&home).join(".cache"))
+        });
+    let Some(base) = base else {
+        return;
+    };
+    let mut hasher = std::hash::DefaultHasher::new();
+    for program in Program::all() {
+        program.source().hash(&mut hasher);
+    }
+    let dir = base
+        .join("scenes")
+        .join("mesa-shader-cache")
+        .join(format!("{:016x}", hasher.finish()));
+    // Mesa makes only the last folder of the path; without the folder it caches nothing (and stays
+    // right, only slower).
+    let _ = std::fs::create_dir_all(&dir);
+    // SAFETY: the caller guarantees no other thread runs yet (see above).
+    unsafe { std::env::set_var("MESA_SHADER_CACHE_DIR", dir) };
+}
+
 /// The WGSL constants whose values Rust uses too, written from the Rust constants so the two never
 /// disagree (the WGSL files use them and do not declare them).
 fn rust_constants() -> String {

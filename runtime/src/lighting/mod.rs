@@ -13,7 +13,7 @@ use crate::gbuffer::{self, Targets};
 use crate::scene::GpuScene;
 use crate::shaders::{self, Program};
 
-pub use crate::gpu::HDR_FORMAT;
+use crate::gpu::HDR_FORMAT;
 
 pub struct Lighting {
     gbuffer_layout: wgpu::BindGroupLayout,
