@@ -39,7 +39,7 @@ const SIZE: (u32, u32) = (1280, 720);
 
 fn main() -> Result<()> {
     // SAFETY: the first thing `main` does, before any thread or GPU instance exists.
-    unsafe { runtime::shaders::isolate_mesa_shader_cache() };
+    unsafe { runtime::programs::isolate_mesa_shader_cache() };
     let launch = Instant::now();
     viewer::init_logging();
     let args = Args::parse();

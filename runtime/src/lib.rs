@@ -2,9 +2,10 @@
 //! and renders frames through one readable frame function ([`renderer::Renderer::render`], or
 //! [`renderer::Renderer::record`] into an application's own encoder).
 //!
-//! Features, one module each with a shader folder of the same name: [`gbuffer`], [`grass`],
-//! [`lighting`], [`ocean`], [`shadows`], [`sky`], [`terrain`], [`tonemap`]; shared GPU structs in
-//! [`frame_data`], shader sources and bind-group layouts in [`shaders`]. [`headless`] renders without a
+//! Techniques, one module each with a shader folder of the same name and a `shader.rs` holding its
+//! bind-group layouts, programs and GPU structs: [`clouds`], [`gbuffer`], [`grass`], [`lighting`],
+//! [`ocean`], [`rsm`], [`shadows`], [`sky`], [`terrain`], [`tonemap`]; the GPU structs they share in
+//! [`frame_data`], how shaders are declared in [`shaders`], every program gathered in [`programs`]. [`headless`] renders without a
 //! window; the `viewer` crate opens one (this crate has no windowing dependency). [`residency`] keeps
 //! the pack's textures and meshes on the GPU under a memory budget, when the settings give one.
 
@@ -19,6 +20,7 @@ pub mod grass;
 pub mod headless;
 pub mod lighting;
 pub mod ocean;
+pub mod programs;
 pub mod renderer;
 pub mod residency;
 pub mod rsm;

@@ -1,4 +1,4 @@
-// The cloud layer's per-frame uniform (runtime/src/frame_data.rs `Clouds`), and the constants and pixel
+// The cloud layer's per-frame uniform (runtime/src/clouds/shader.rs `Clouds`), and the constants and pixel
 // helpers every cloud program shares.
 
 struct Clouds {

@@ -1,4 +1,4 @@
-// Grass shared by its passes (mirrors runtime/src/frame_data.rs::Grass and ::Blade): a grid of candidate
+// Grass shared by its passes (mirrors runtime/src/grass/shader.rs::Grass and ::BLADE_BYTES): a grid of candidate
 // cells around the camera, each holding at most one blade.
 
 struct Grass {

@@ -1,4 +1,4 @@
-// The ocean's uniform and what its passes share. Layout mirrors runtime/src/frame_data.rs (`Ocean`).
+// The ocean's uniform and what its passes share. Layout mirrors runtime/src/ocean/shader.rs (`Ocean`).
 // Field conventions (the FFT's packing, `formats::ocean` for the physics): each cascade's simulation
 // holds two planes of vec4 per texel, each vec4 two complex numbers; after the inverse FFT plane 0
 // is (D_x, h, D_z, dD_x/dz) and plane 1 (dh/dx, dh/dz, dD_x/dx, dD_z/dz), metres and metres per metre.

@@ -1,12 +1,13 @@
 // import common/frame.wgsl
 // import common/octahedral.wgsl
-// The reflective shadow map's frame uniform (mirrors runtime/src/frame_data.rs::Rsm) and what its passes
+// The reflective shadow map's frame uniform (mirrors runtime/src/rsm/shader.rs::Rsm) and what its passes
 // share. The map is the sun's orthographic view around the camera: per texel the radiosity of the
 // surface it saw (the sun's illuminance across its beam times the diffuse albedo), its normal and its
 // depth. A texel's flux is that radiosity times the texel's area across the beam (`illuminance_area.w`),
 // which is the same for every texel of an orthographic view.
 
-/// Most samples of the gather pattern (`frame_data::MAX_RSM_SAMPLES`).
+/// Most samples of the gather pattern (`MAX_RSM_SAMPLES` in runtime/src/rsm/shader.rs, checked by a test).
+const RSM_MAX_SAMPLES: u32 = 256u;
 
 struct Rsm {
     /// The map's clip space from camera-relative world space (reversed depth: 1 nearest the sun).

@@ -9,6 +9,8 @@
 // Band 2 is where the Rayleigh phase ends, so Rayleigh scattering of the field is exact; Mie's lobe is
 // cut to its first three Legendre moments. Hillaire 2020 keeps band 0 alone (an isotropic field).
 
+/// Terms a texel holds (`FIELD_TERMS` in runtime/src/sky/shader.rs, checked by a test).
+const FIELD_TERMS: u32 = 6u;
 
 struct Field {
     c: array<vec3<f32>, 6>,

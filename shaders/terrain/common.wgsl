@@ -1,4 +1,4 @@
-// Terrain data every terrain pass reads (mirrors runtime/src/frame_data.rs::Terrain) and the quadtree's
+// Terrain data every terrain pass reads (mirrors runtime/src/terrain/shader.rs::Terrain) and the quadtree's
 // geometry: where a node's samples stand and how far the camera is from them.
 //
 // Positions are camera-relative like everything else: a sample's offset from the camera is taken in

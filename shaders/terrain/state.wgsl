@@ -1,4 +1,4 @@
-// The LOD selection's counters and the indirect draws it fills (mirrors runtime/src/frame_data.rs):
+// The LOD selection's counters and the indirect draws it fills (mirrors runtime/src/terrain/shader.rs):
 // each frame starts with the root alone in list 0. The counters (`lod_counts`) hold the nodes in list 0
 // and list 1, the final nodes, and which list the next pass reads (0 or 1); the dispatches of each pass
 // are in a buffer of their own (`lod_dispatch`, written by `lod_finish`), because a buffer a dispatch

@@ -68,7 +68,7 @@ const TECHNIQUES: [&str; 6] = ["sky", "shadows", "terrain", "ocean", "clouds", "
 
 fn main() -> Result<()> {
     // SAFETY: the first thing `main` does, before any thread or GPU instance exists.
-    unsafe { runtime::shaders::isolate_mesa_shader_cache() };
+    unsafe { runtime::programs::isolate_mesa_shader_cache() };
     viewer::init_logging();
     // The bench's cold-start probe runs this binary again in a process of its own.
     let raw: Vec<std::ffi::OsString> = std::env::args_os().collect();

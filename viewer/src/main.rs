@@ -126,7 +126,7 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 fn main() -> Result<()> {
     // SAFETY: the first thing `main` does, before any thread or GPU instance exists.
-    unsafe { runtime::shaders::isolate_mesa_shader_cache() };
+    unsafe { runtime::programs::isolate_mesa_shader_cache() };
     let launch = Instant::now();
     viewer::init_logging();
     let args = Args::parse();

@@ -15,13 +15,15 @@
 //! Created only when the pack has clouds and the settings do not turn them off; without, nothing of
 //! this exists.
 
+pub mod shader;
+
 use glam::{DVec3, Mat4, Vec3};
 
 use crate::Gpu;
 use crate::camera::Camera;
 use crate::frame_data;
 use crate::gpu::{buffer, read_buffer};
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 use formats::clouds::Clouds as CloudsFile;
 use formats::pack::{CloudLayer, CloudNoise};
 
@@ -204,7 +206,7 @@ impl LayerModel {
         time_s: f64,
         low: (u32, u32),
         frame: u64,
-    ) -> frame_data::Clouds {
+    ) -> shader::Clouds {
         let (file, settings) = (&self.file, &self.settings);
         let camera = view.position.to_array();
         let origin = |scale: f64| file.noise_origin(camera, time_s, scale).map(|v| v as f32);
@@ -215,7 +217,7 @@ impl LayerModel {
             None => (view.clip_from_world, Vec3::ZERO),
         };
         let jitter = (frame as f64 * 0.618_033_988_749_895).fract() as f32;
-        frame_data::Clouds {
+        shader::Clouds {
             bottom_m: file.bottom_m as f32,
             top_m: file.top_m as f32,
             planet_radius_m: self.planet_radius_m as f32,
@@ -321,7 +323,7 @@ impl Bindings {
     ) -> Groups {
         let view = wgpu::BindingResource::TextureView;
         let [shape, detail, weather, sampler] = self.noise.resources();
-        let march = shaders::CLOUDS_MARCH.bind_group(
+        let march = shader::CLOUDS_MARCH.bind_group(
             device,
             &self.march,
             &[
@@ -337,7 +339,7 @@ impl Bindings {
             ],
         );
         let resolve = |i: usize| {
-            shaders::CLOUDS_RESOLVE.bind_group(
+            shader::CLOUDS_RESOLVE.bind_group(
                 device,
                 &self.resolve,
                 &[
@@ -354,7 +356,7 @@ impl Bindings {
             )
         };
         let composite = |i: usize| {
-            shaders::CLOUDS_COMPOSITE.bind_group(
+            shader::CLOUDS_COMPOSITE.bind_group(
                 device,
                 &self.composite,
                 &[
@@ -419,7 +421,7 @@ impl CloudLayerPass {
         let uniform = buffer(
             device,
             "clouds.uniform",
-            std::mem::size_of::<frame_data::Clouds>() as u64,
+            std::mem::size_of::<shader::Clouds>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let history_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -429,16 +431,16 @@ impl CloudLayerPass {
             ..Default::default()
         });
         let bindings = Bindings {
-            march: shaders::CLOUDS_MARCH.create(device, wgpu::ShaderStages::COMPUTE),
-            resolve: shaders::CLOUDS_RESOLVE.create(device, wgpu::ShaderStages::COMPUTE),
-            composite: shaders::CLOUDS_COMPOSITE.create(device, wgpu::ShaderStages::FRAGMENT),
+            march: shader::CLOUDS_MARCH.create(device, wgpu::ShaderStages::COMPUTE),
+            resolve: shader::CLOUDS_RESOLVE.create(device, wgpu::ShaderStages::COMPUTE),
+            composite: shader::CLOUDS_COMPOSITE.create(device, wgpu::ShaderStages::FRAGMENT),
             noise,
             uniform,
             history_sampler,
         };
-        let sky_layout = shaders::CLOUDS_SKY.create(device, wgpu::ShaderStages::COMPUTE);
+        let sky_layout = shader::CLOUDS_SKY.create(device, wgpu::ShaderStages::COMPUTE);
         let sky_group = sky.as_ref().map(|s| {
-            shaders::CLOUDS_SKY.bind_group(
+            shader::CLOUDS_SKY.bind_group(
                 device,
                 &sky_layout,
                 &[
@@ -492,7 +494,7 @@ impl CloudLayerPass {
     pub fn gpu_bytes(&self) -> u64 {
         self.bindings.noise.bytes
             + self.targets.bytes()
-            + std::mem::size_of::<frame_data::Clouds>() as u64
+            + std::mem::size_of::<shader::Clouds>() as u64
     }
 
     /// Follows the frame's new size (new targets; the history starts over).

@@ -9,6 +9,8 @@
 //! | `gbuffer.emissive` | Rgba16Float | emitted radiance, pre-exposed |
 //! | `gbuffer.depth` | Depth32Float | reversed Z, infinite far plane |
 
+pub mod shader;
+
 use crate::scene::{Draw, GpuScene};
 use crate::shaders::Program;
 

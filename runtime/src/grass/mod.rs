@@ -5,15 +5,17 @@
 //! Created only when the pack's terrain says grass grows on it (the original's `"grass": "true"`) and the
 //! settings do not turn it off.
 
+pub mod shader;
+
 use glam::DVec3;
 
 use crate::Gpu;
 use crate::camera::Camera;
-use crate::frame_data::{self, BLADE_BYTES, GrassDraw};
 use crate::gbuffer::GBufferDraw;
 use crate::scene::GpuScene;
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 use crate::terrain::{self, Terrain};
+use shader::{BLADE_BYTES, GrassDraw};
 
 /// Vertices of one blade: three segments of two, and the tip.
 const BLADE_VERTICES: u32 = 7;
@@ -99,7 +101,7 @@ impl Grass {
         let uniform = crate::gpu::buffer(
             device,
             "grass.uniform",
-            std::mem::size_of::<frame_data::Grass>() as u64,
+            std::mem::size_of::<shader::Grass>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let blade_bytes = u64::from(settings.max_blades) * BLADE_BYTES;
@@ -141,11 +143,11 @@ impl Grass {
                 exclusion_buffer.as_entire_binding(),
             ],
         );
-        let draw_layout = shaders::GRASS_DRAW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
+        let draw_layout = shader::GRASS_DRAW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
         let draw_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(shaders::GRASS_DRAW.label),
+            label: Some(shader::GRASS_DRAW.label),
             layout: &draw_layout,
-            entries: &shaders::GRASS_DRAW.bind(&[
+            entries: &shader::GRASS_DRAW.bind(&[
                 uniform.as_entire_binding(),
                 terrain.uniform.as_entire_binding(),
                 blades.as_entire_binding(),
@@ -181,7 +183,7 @@ impl Grass {
         camera: DVec3,
         placement: &terrain::Placement,
         time_s: f32,
-    ) -> frame_data::Grass {
+    ) -> shader::Grass {
         let s = &self.settings;
         let cell = f64::from(s.cell_m);
         let half = i64::from(self.side / 2);
@@ -197,7 +199,7 @@ impl Grass {
         let (fx, cx) = local(camera.x, placement.origin_m.0);
         let (fz, cz) = local(camera.z, placement.origin_m.1);
         let yaw = s.wind_yaw_deg.to_radians();
-        frame_data::Grass {
+        shader::Grass {
             first_cell: [fx, fz],
             cells: self.side as i32,
             max_blades: s.max_blades as i32,

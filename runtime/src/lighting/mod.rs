@@ -8,10 +8,12 @@
 //! shadow map (`crate::rsm`), its bounce on the diffuse lobe. Point and spot lights exist only when
 //! the pack has them: otherwise no light buffer is made and the shaders are built without the loop.
 
+pub mod shader;
+
 use crate::frame::SceneTargets;
 use crate::gbuffer::{self, Targets};
 use crate::scene::GpuScene;
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 
 use crate::gpu::HDR_FORMAT;
 
@@ -37,7 +39,7 @@ fn gbuffer_group(
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("lighting.gbuffer"),
         layout,
-        entries: &shaders::GBUFFER.bind(&resources),
+        entries: &crate::gbuffer::shader::GBUFFER.bind(&resources),
     })
 }
 
@@ -52,7 +54,8 @@ impl Lighting {
     ) -> Self {
         let local_lights = !scene.local.is_empty();
         let shadows = shadow_layout.is_some();
-        let gbuffer_layout = shaders::GBUFFER.create(device, wgpu::ShaderStages::FRAGMENT);
+        let gbuffer_layout =
+            crate::gbuffer::shader::GBUFFER.create(device, wgpu::ShaderStages::FRAGMENT);
         let groups: Vec<&wgpu::BindGroupLayout> = [frame_layout, &gbuffer_layout]
             .into_iter()
             .chain(shadow_layout)

@@ -11,14 +11,16 @@
 //!
 //! Created only when the pack has an ocean and the settings do not turn it off.
 
+pub mod shader;
+
 use glam::DVec3;
 
 use crate::Gpu;
 use crate::camera::Camera;
-use crate::frame_data::{self, OceanMode};
 use crate::gpu::{buffer, read_buffer};
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 use formats::ocean::{self as physics, Cascade, MAX_FFT_SIZE, Ocean as OceanFile};
+use shader::OceanMode;
 
 /// The planet's radius (m), for the surface's curvature (the sky's Earth).
 const PLANET_RADIUS_M: f32 = 6_360_000.0;
@@ -143,9 +145,9 @@ fn surface_group(
     let color = copies.color.create_view(&Default::default());
     let depth = copies.depth.create_view(&Default::default());
     device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some(shaders::OCEAN_SURFACE.label),
+        label: Some(shader::OCEAN_SURFACE.label),
         layout,
-        entries: &shaders::OCEAN_SURFACE.bind(&[
+        entries: &shader::OCEAN_SURFACE.bind(&[
             uniform.as_entire_binding(),
             wgpu::BindingResource::TextureView(fields[0]),
             wgpu::BindingResource::TextureView(fields[1]),
@@ -299,18 +301,18 @@ impl Ocean {
         let uniform = buffer(
             device,
             "ocean.uniform",
-            std::mem::size_of::<frame_data::Ocean>() as u64,
+            std::mem::size_of::<shader::Ocean>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let displacement = field_array(device, "ocean.displacement", n, layers);
         let derivatives = field_array(device, "ocean.derivatives", n, layers);
 
         let program = Program::ocean_simulate();
-        let simulate_layout = shaders::OCEAN_SIMULATE.create(device, wgpu::ShaderStages::COMPUTE);
+        let simulate_layout = shader::OCEAN_SIMULATE.create(device, wgpu::ShaderStages::COMPUTE);
         let simulate_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(shaders::OCEAN_SIMULATE.label),
+            label: Some(shader::OCEAN_SIMULATE.label),
             layout: &simulate_layout,
-            entries: &shaders::OCEAN_SIMULATE.bind(&[
+            entries: &shader::OCEAN_SIMULATE.bind(&[
                 uniform.as_entire_binding(),
                 mode_buffer.as_entire_binding(),
                 twiddle_buffer.as_entire_binding(),
@@ -330,14 +332,14 @@ impl Ocean {
             ..Default::default()
         });
         let surface_layout =
-            shaders::OCEAN_SURFACE.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
+            shader::OCEAN_SURFACE.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
         let copies = SceneCopies::new(device, size, hdr_format, depth_format);
-        let sky_layout = shaders::OCEAN_SKY.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
+        let sky_layout = shader::OCEAN_SKY.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
         let sky_group = sky.map(|luts| {
             device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(shaders::OCEAN_SKY.label),
+                label: Some(shader::OCEAN_SKY.label),
                 layout: &sky_layout,
-                entries: &shaders::OCEAN_SKY.bind(&[
+                entries: &shader::OCEAN_SKY.bind(&[
                     luts.uniform.as_entire_binding(),
                     wgpu::BindingResource::TextureView(&luts.skyview),
                 ]),
@@ -407,7 +409,7 @@ impl Ocean {
     }
 
     /// The frame's uniform for `camera` at `time_s`.
-    pub fn uniform_data(&self, camera: DVec3, time_s: f64) -> frame_data::Ocean {
+    pub fn uniform_data(&self, camera: DVec3, time_s: f64) -> shader::Ocean {
         let n = self.settings.fft_size;
         let mut patch = [1.0f32; 4];
         let mut uv = [0.0f32; 8];
@@ -428,7 +430,7 @@ impl Ocean {
             extent,
             s.grid_quads.max(1),
         );
-        frame_data::Ocean {
+        shader::Ocean {
             fft_size: n,
             cascade_count: self.cascades.len() as u32,
             log2_fft_size: n.trailing_zeros(),

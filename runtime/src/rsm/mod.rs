@@ -25,17 +25,19 @@
 //! read. What the bounce leaves out: grass does not reflect into the map (it receives), point and spot
 //! lights have no map, and, as in the paper, the bounce is not shadowed.
 
+pub mod shader;
+
 use glam::{DVec3, Vec3};
 
 use crate::Gpu;
 use crate::camera::Camera;
-use crate::frame_data::{self, MAX_RSM_SAMPLES};
 use crate::gbuffer::{self, Targets as GBufferTargets};
 use crate::scene::Draw;
 use crate::scene::GpuScene;
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 use crate::shadows::cascades::SunView;
 use crate::shadows::pass::{Caster, casting_draws};
+use shader::MAX_RSM_SAMPLES;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RsmSettings {
@@ -137,9 +139,9 @@ fn uniform(
     illuminance: Vec3,
     (low, full): ((u32, u32), (u32, u32)),
     samples: &[[f32; 4]; MAX_RSM_SAMPLES],
-) -> frame_data::Rsm {
+) -> shader::Rsm {
     let texel = view.texel as f32;
-    frame_data::Rsm {
+    shader::Rsm {
         clip_from_world: view.clip_from_world.to_cols_array_2d(),
         world_from_clip: view.clip_from_world.inverse().to_cols_array_2d(),
         illuminance: illuminance.max(Vec3::ZERO).to_array(),
@@ -316,7 +318,7 @@ impl Bindings {
         let view = wgpu::BindingResource::TextureView;
         let [radiosity, normal, depth] = &map.views;
         let gbuffer_normal = &gbuffer.color[1];
-        let gather = shaders::RSM_GATHER.bind_group(
+        let gather = shader::RSM_GATHER.bind_group(
             device,
             &self.gather,
             &[
@@ -331,7 +333,7 @@ impl Bindings {
             ],
         );
         let blur = |from: &wgpu::TextureView, to: &wgpu::TextureView| {
-            shaders::RSM_BLUR.bind_group(
+            shader::RSM_BLUR.bind_group(
                 device,
                 &self.blur,
                 &[
@@ -348,7 +350,7 @@ impl Bindings {
             blur(&targets.gathered, &targets.blurred),
             blur(&targets.blurred, &targets.gathered),
         ];
-        let resolve = shaders::RSM_RESOLVE.bind_group(
+        let resolve = shader::RSM_RESOLVE.bind_group(
             device,
             &self.resolve,
             &[
@@ -360,7 +362,7 @@ impl Bindings {
                 view(&targets.indirect),
             ],
         );
-        let lighting = shaders::LIGHTING_INDIRECT.bind_group(
+        let lighting = crate::lighting::shader::LIGHTING_INDIRECT.bind_group(
             device,
             &self.lighting,
             &[view(&targets.indirect)],
@@ -395,7 +397,7 @@ pub struct Rsm {
     /// The camera, sun and illuminance the map was last drawn for.
     contents: Option<(Camera, Vec3, Vec3)>,
     /// This frame's view of the map and its uniform.
-    frame: Option<(SunView, frame_data::Rsm)>,
+    frame: Option<(SunView, shader::Rsm)>,
 }
 
 impl Rsm {
@@ -426,12 +428,12 @@ impl Rsm {
         let uniform = crate::gpu::buffer(
             device,
             "rsm.uniform",
-            std::mem::size_of::<frame_data::Rsm>() as u64,
+            std::mem::size_of::<shader::Rsm>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
-        let view_layout = shaders::RSM_VIEW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
+        let view_layout = shader::RSM_VIEW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
         let view_group =
-            shaders::RSM_VIEW.bind_group(device, &view_layout, &[uniform.as_entire_binding()]);
+            shader::RSM_VIEW.bind_group(device, &view_layout, &[uniform.as_entire_binding()]);
         let map_pipeline = gbuffer::mesh_pipeline_stages(
             device,
             &Program::rsm_map(),
@@ -441,10 +443,11 @@ impl Rsm {
         );
         let bindings = Bindings {
             uniform,
-            gather: shaders::RSM_GATHER.create(device, wgpu::ShaderStages::COMPUTE),
-            blur: shaders::RSM_BLUR.create(device, wgpu::ShaderStages::COMPUTE),
-            resolve: shaders::RSM_RESOLVE.create(device, wgpu::ShaderStages::COMPUTE),
-            lighting: shaders::LIGHTING_INDIRECT.create(device, wgpu::ShaderStages::FRAGMENT),
+            gather: shader::RSM_GATHER.create(device, wgpu::ShaderStages::COMPUTE),
+            blur: shader::RSM_BLUR.create(device, wgpu::ShaderStages::COMPUTE),
+            resolve: shader::RSM_RESOLVE.create(device, wgpu::ShaderStages::COMPUTE),
+            lighting: crate::lighting::shader::LIGHTING_INDIRECT
+                .create(device, wgpu::ShaderStages::FRAGMENT),
         };
         let gather =
             Program::rsm_gather().compute_pipeline(device, &[&bindings.gather], "cs_gather");
@@ -496,7 +499,7 @@ impl Rsm {
 
     /// Bytes of textures and buffers the bounce light holds.
     pub fn gpu_bytes(&self) -> u64 {
-        self.map.bytes() + self.targets.bytes() + std::mem::size_of::<frame_data::Rsm>() as u64
+        self.map.bytes() + self.targets.bytes() + std::mem::size_of::<shader::Rsm>() as u64
     }
 
     /// Follows the frame's new size (new targets over the new G-buffer).

@@ -8,7 +8,7 @@
 
 use glam::{DVec3, Mat4, Vec3};
 
-use crate::frame_data::MAX_LOCAL_SHADOW_LAYERS;
+use super::shader::MAX_LOCAL_SHADOW_LAYERS;
 use crate::scene::Local;
 
 /// The widest spot cone (outer half-angle, degrees) shadowed with one perspective map.

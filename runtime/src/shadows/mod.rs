@@ -17,6 +17,7 @@ pub mod cascades;
 pub mod local;
 pub mod pass;
 pub mod pcss;
+pub mod shader;
 
 pub use cascades::CascadeSettings;
 pub use pass::Shadows;
@@ -57,9 +58,9 @@ impl ShadowDebug {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadowSettings {
     pub cascades: CascadeSettings,
-    /// PCSS blocker-search taps (at most [`crate::frame_data::MAX_SHADOW_TAPS`]).
+    /// PCSS blocker-search taps (at most [`shader::MAX_SHADOW_TAPS`]).
     pub blocker_taps: u32,
-    /// PCSS filter taps (at most [`crate::frame_data::MAX_SHADOW_TAPS`]).
+    /// PCSS filter taps (at most [`shader::MAX_SHADOW_TAPS`]).
     pub filter_taps: u32,
     /// How far toward the sun the blocker search reaches, metres: it sets the search's radius, the
     /// widest penumbra (blockers farther away cast penumbrae as wide as one this far).
@@ -76,7 +77,7 @@ pub struct ShadowSettings {
     /// Texels across each point-light face and spot map.
     pub local_resolution: u32,
     /// Point lights (six layers each) and spot lights (one) shadowed at once, the most important
-    /// ones near the camera; together at most [`crate::frame_data::MAX_LOCAL_SHADOW_LAYERS`] layers.
+    /// ones near the camera; together at most [`shader::MAX_LOCAL_SHADOW_LAYERS`] layers.
     pub max_point_lights: u32,
     pub max_spot_lights: u32,
     /// PCF taps and radius (texels) of point and spot maps.

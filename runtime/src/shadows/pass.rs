@@ -5,13 +5,13 @@
 
 use glam::Vec3;
 
-use crate::camera::Camera;
-use crate::frame_data::{
-    self, MAX_CASCADES, MAX_LOCAL_SHADOW_LAYERS, MAX_SHADOW_TAPS, ShadowCascade, ShadowView,
+use super::shader::{
+    MAX_CASCADES, MAX_LOCAL_SHADOW_LAYERS, MAX_SHADOW_TAPS, ShadowCascade, ShadowView,
 };
+use crate::camera::Camera;
 use crate::gbuffer;
 use crate::scene::{Draw, GpuScene};
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 
 use super::{ShadowSettings, cascades, local, pcss};
 
@@ -69,9 +69,9 @@ impl Maps {
                     mapped_at_creation: false,
                 });
                 let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some(shaders::SHADOW_CASTER.label),
+                    label: Some(super::shader::SHADOW_CASTER.label),
                     layout: caster_layout,
-                    entries: &shaders::SHADOW_CASTER
+                    entries: &super::shader::SHADOW_CASTER
                         .bind(&[uniform.as_entire_binding(), objects.as_entire_binding()]),
                 });
                 Layer {
@@ -366,7 +366,7 @@ impl Shadows {
             return None;
         }
 
-        let caster_layout = shaders::SHADOW_CASTER.create(device, wgpu::ShaderStages::VERTEX);
+        let caster_layout = super::shader::SHADOW_CASTER.create(device, wgpu::ShaderStages::VERTEX);
         let sun_maps = sun.then(|| {
             Maps::new(
                 device,
@@ -405,7 +405,7 @@ impl Shadows {
         };
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("shadows.uniform"),
-            size: std::mem::size_of::<frame_data::Shadows>() as u64,
+            size: std::mem::size_of::<super::shader::Shadows>() as u64,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -416,11 +416,11 @@ impl Shadows {
             compare: Some(wgpu::CompareFunction::GreaterEqual),
             ..Default::default()
         });
-        let layout = shaders::SHADOWS.create(device, wgpu::ShaderStages::FRAGMENT);
+        let layout = super::shader::SHADOWS.create(device, wgpu::ShaderStages::FRAGMENT);
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(shaders::SHADOWS.label),
+            label: Some(super::shader::SHADOWS.label),
             layout: &layout,
-            entries: &shaders::SHADOWS.bind(&[
+            entries: &super::shader::SHADOWS.bind(&[
                 uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(sun_view),
                 wgpu::BindingResource::TextureView(local_view),
@@ -518,7 +518,7 @@ impl Shadows {
         scene: &GpuScene,
     ) -> &ShadowFrame {
         let s = &self.settings;
-        let mut data = frame_data::Shadows {
+        let mut data = super::shader::Shadows {
             cascades: [ShadowCascade::default(); MAX_CASCADES],
             view_forward: camera.forward().to_array(),
             blend_band: s.cascades.blend.clamp(0.0, 1.0),

@@ -15,11 +15,12 @@
 //! which reads the sky-view LUT for a list of directions exactly as the sky is drawn, so tests and the
 //! report measure what ships.
 
+pub mod shader;
+
 use formats::atmosphere::Atmosphere;
 use glam::Vec3;
 
 use crate::Gpu;
-use crate::frame_data;
 use crate::shaders::Program;
 
 mod pass;
@@ -157,18 +158,14 @@ fn mie_legendre_moments(g: f32) -> [f32; 3] {
 }
 
 /// The uniform for `atmosphere` seen as `view` with `settings`.
-fn uniform_data(
-    atmosphere: &Atmosphere,
-    settings: &SkySettings,
-    view: &SkyView,
-) -> frame_data::Sky {
+fn uniform_data(atmosphere: &Atmosphere, settings: &SkySettings, view: &SkyView) -> shader::Sky {
     let g = atmosphere.mie_g.clamp(
         -formats::atmosphere::MAX_MIE_G,
         formats::atmosphere::MAX_MIE_G,
     );
     let sun = view.sun_direction.try_normalize().unwrap_or(Vec3::Y);
     let mie = mie_legendre_moments(g);
-    frame_data::Sky {
+    shader::Sky {
         rayleigh_scattering: atmosphere.rayleigh_scattering,
         bottom_radius: atmosphere.bottom_radius_km,
         ozone_absorption: atmosphere.ozone_absorption,
@@ -252,7 +249,7 @@ fn static_luts(
     let transmittance = lut(device, "sky.transmittance", settings.transmittance_size);
     // Orders ping-pong between two pairs (this order, the sum so far); the last sum is the LUT.
     // FIELD_TERMS coefficients side by side (multiscattering_lookup.wgsl).
-    let field = (frame_data::FIELD_TERMS * suns, altitudes);
+    let field = (shader::FIELD_TERMS * suns, altitudes);
     let orders = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_order{i}"), field));
     let sums = [0, 1].map(|i| lut(device, &format!("sky.multiscattering_sum{i}"), field));
     let order_count = settings.multiscattering_orders.max(1) as usize;
@@ -319,7 +316,7 @@ impl SkyLuts {
         let device = &gpu.device;
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("sky.uniform"),
-            size: std::mem::size_of::<frame_data::Sky>() as u64,
+            size: std::mem::size_of::<shader::Sky>() as u64,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });

@@ -10,7 +10,7 @@ use formats::pack::Pack;
 
 use super::{SkyLuts, SkySettings, SkyView};
 use crate::Gpu;
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 
 pub struct SkyPass {
     pub luts: SkyLuts,
@@ -118,7 +118,7 @@ fn background_group(
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("sky.background"),
         layout,
-        entries: &shaders::SKY_BACKGROUND.bind(&[
+        entries: &super::shader::SKY_BACKGROUND.bind(&[
             frame_uniform.as_entire_binding(),
             luts.uniform.as_entire_binding(),
             wgpu::BindingResource::TextureView(&luts.skyview),
@@ -143,7 +143,7 @@ impl SkyPass {
     ) -> Self {
         let device = &gpu.device;
         let luts = SkyLuts::new(gpu, &atmosphere, settings, view);
-        let background_layout = shaders::SKY_BACKGROUND.create(
+        let background_layout = super::shader::SKY_BACKGROUND.create(
             device,
             wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::VERTEX,
         );

@@ -16,18 +16,19 @@
 //! Created only when the pack has a terrain: a pack without one has none of these resources.
 
 pub mod measure;
+pub mod shader;
 
 use formats::pack::{self, Pack};
 use glam::{DVec3, Mat4};
 
 use crate::Gpu;
 use crate::camera::Camera;
-use crate::frame_data::{self, LodDispatch, LodDraws, MAX_TERRAIN_LEVELS};
 use crate::gbuffer::GBufferDraw;
 use crate::gpu::{buffer, read_buffer};
 use crate::scene::GpuScene;
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 use crate::shadows::pass::{CasterStages, SunCaster, caster_pipeline};
+use shader::{LodDispatch, LodDraws, MAX_TERRAIN_LEVELS};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TerrainSettings {
@@ -282,7 +283,7 @@ impl Terrain {
         let uniform = buffer(
             device,
             "terrain.uniform",
-            std::mem::size_of::<frame_data::Terrain>() as u64,
+            std::mem::size_of::<shader::Terrain>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         let indirect = storage
@@ -292,7 +293,7 @@ impl Terrain {
         let counts = buffer(
             device,
             "terrain.lod_counts",
-            std::mem::size_of::<frame_data::LodCounts>() as u64,
+            std::mem::size_of::<shader::LodCounts>() as u64,
             storage | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC,
         );
         let dispatch = buffer(
@@ -332,10 +333,10 @@ impl Terrain {
             .write_buffer(&indices, 0, bytemuck::cast_slice(&index_data));
 
         let compute = wgpu::ShaderStages::COMPUTE;
-        let lod_layout = shaders::TERRAIN_LOD.create(device, compute);
-        let map_out_layout = shaders::TERRAIN_LOD_MAP_OUT.create(device, compute);
-        let map_in_layout = shaders::TERRAIN_LOD_MAP_IN.create(device, compute);
-        let lod_group = shaders::TERRAIN_LOD.bind_group(
+        let lod_layout = shader::TERRAIN_LOD.create(device, compute);
+        let map_out_layout = shader::TERRAIN_LOD_MAP_OUT.create(device, compute);
+        let map_in_layout = shader::TERRAIN_LOD_MAP_IN.create(device, compute);
+        let lod_group = shader::TERRAIN_LOD.bind_group(
             device,
             &lod_layout,
             &[
@@ -359,12 +360,12 @@ impl Terrain {
                 dispatch.as_entire_binding(),
             ],
         );
-        let map_out_group = shaders::TERRAIN_LOD_MAP_OUT.bind_group(
+        let map_out_group = shader::TERRAIN_LOD_MAP_OUT.bind_group(
             device,
             &map_out_layout,
             &[wgpu::BindingResource::TextureView(&lod_map_view)],
         );
-        let map_in_group = shaders::TERRAIN_LOD_MAP_IN.bind_group(
+        let map_in_group = shader::TERRAIN_LOD_MAP_IN.bind_group(
             device,
             &map_in_layout,
             &[wgpu::BindingResource::TextureView(&lod_map_view)],
@@ -376,8 +377,8 @@ impl Terrain {
         let heights_view = heights.create_view(&Default::default());
         let normals_view = normals.create_view(&Default::default());
         let sampler = terrain_sampler(gpu);
-        let draw_layout = shaders::TERRAIN_DRAW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
-        let draw_group = shaders::TERRAIN_DRAW.bind_group(
+        let draw_layout = shader::TERRAIN_DRAW.create(device, wgpu::ShaderStages::VERTEX_FRAGMENT);
+        let draw_group = shader::TERRAIN_DRAW.bind_group(
             device,
             &draw_layout,
             &[
@@ -395,7 +396,7 @@ impl Terrain {
             ("vs_terrain", "fs_terrain"),
             wgpu::PrimitiveTopology::TriangleList,
         );
-        let caster_layout = shaders::TERRAIN_CASTER.create(device, wgpu::ShaderStages::VERTEX);
+        let caster_layout = shader::TERRAIN_CASTER.create(device, wgpu::ShaderStages::VERTEX);
         Ok(Terrain {
             settings: *settings,
             material: terrain.material,
@@ -449,7 +450,7 @@ impl Terrain {
         material_layout: &wgpu::BindGroupLayout,
         rsm_view_layout: &wgpu::BindGroupLayout,
     ) {
-        let group = shaders::TERRAIN_DRAW.bind_group(
+        let group = shader::TERRAIN_DRAW.bind_group(
             device,
             &self.draw_layout,
             &[
@@ -486,9 +487,9 @@ impl Terrain {
             .iter()
             .map(|view| {
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some(shaders::TERRAIN_CASTER.label),
+                    label: Some(shader::TERRAIN_CASTER.label),
                     layout: &self.caster_layout,
-                    entries: &shaders::TERRAIN_CASTER.bind(&[
+                    entries: &shader::TERRAIN_CASTER.bind(&[
                         view.as_entire_binding(),
                         self.uniform.as_entire_binding(),
                         wgpu::BindingResource::TextureView(&self.heights_view),
@@ -517,7 +518,7 @@ impl Terrain {
         camera: &Camera,
         clip_from_world: &Mat4,
         viewport_height: u32,
-    ) -> frame_data::Terrain {
+    ) -> shader::Terrain {
         let p = &self.placement;
         let s = &self.settings;
         let (cell, offset) = p.camera_cell(camera.position);
@@ -528,7 +529,7 @@ impl Terrain {
         for (slot, l) in levels.iter_mut().zip(&p.levels) {
             *slot = [l[0], l[1], l[2], 0];
         }
-        frame_data::Terrain {
+        shader::Terrain {
             camera_cell: cell,
             last_cell: [p.size.0 as i32 - 1, p.size.1 as i32 - 1],
             camera_offset_m: offset,
@@ -569,7 +570,7 @@ impl Terrain {
     ) {
         let data = self.uniform_data(camera, clip_from_world, viewport_height);
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
-        let draw = frame_data::DrawArgs {
+        let draw = shader::DrawArgs {
             index_count: self.index_count,
             ..Default::default()
         };
@@ -617,7 +618,7 @@ impl Terrain {
 
     /// Reads back the last submitted frame's counts (waits for the GPU; for tests and the report).
     pub fn read_counts(&self, gpu: &Gpu) -> LodCounts {
-        let counts: frame_data::LodCounts =
+        let counts: shader::LodCounts =
             bytemuck::pod_read_unaligned(&read_buffer(gpu, &self.counts));
         let draws: LodDraws = bytemuck::pod_read_unaligned(&read_buffer(gpu, &self.draws));
         let visible = draws.visible.instance_count;

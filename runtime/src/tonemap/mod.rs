@@ -1,9 +1,10 @@
 //! Tonemapping: the pre-exposed HDR target to the output (an sRGB target, which encodes on write).
 //! AgX by default (shaders/tonemap/tonemap.wgsl); `Clamp` for tests.
 
-use crate::frame_data;
+pub mod shader;
+
 use crate::settings::Tonemapper;
-use crate::shaders::{self, Program};
+use crate::shaders::Program;
 
 pub struct Tonemap {
     layout: wgpu::BindGroupLayout,
@@ -21,7 +22,7 @@ fn group(
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("tonemap"),
         layout,
-        entries: &shaders::TONEMAP.bind(&[
+        entries: &shader::TONEMAP.bind(&[
             uniform.as_entire_binding(),
             wgpu::BindingResource::TextureView(hdr),
         ]),
@@ -36,10 +37,10 @@ impl Tonemap {
         tonemapper: Tonemapper,
     ) -> Self {
         let device = &gpu.device;
-        let layout = shaders::TONEMAP.create(device, wgpu::ShaderStages::FRAGMENT);
+        let layout = shader::TONEMAP.create(device, wgpu::ShaderStages::FRAGMENT);
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("tonemap.uniform"),
-            size: std::mem::size_of::<frame_data::Tonemap>() as u64,
+            size: std::mem::size_of::<shader::Tonemap>() as u64,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -50,7 +51,7 @@ impl Tonemap {
         gpu.queue.write_buffer(
             &uniform,
             0,
-            bytemuck::bytes_of(&frame_data::Tonemap {
+            bytemuck::bytes_of(&shader::Tonemap {
                 mode: operator,
                 _pad: [0; 3],
             }),

@@ -223,7 +223,7 @@ fn only_a_casting_sun_over_meshes_gets_a_bounce() {
     let rsm = on.rsm.as_ref().unwrap();
     // The 512-texel map (radiosity 8 bytes, normal 4, depth 4), the gathered and blurred (22x22: a
     // third of the frame, rounded up) and resolved (64x64) targets of 8 bytes, and the uniform.
-    let uniform = std::mem::size_of::<runtime::frame_data::Rsm>() as u64;
+    let uniform = std::mem::size_of::<runtime::rsm::shader::Rsm>() as u64;
     assert_eq!(
         rsm.gpu_bytes(),
         512 * 512 * 16 + (2 * 22 * 22 + 64 * 64) * 8 + uniform

@@ -1,0 +1,88 @@
+//! What the lighting's shaders see: the bind-group layouts and programs of its passes and their
+//! variants.
+
+use crate::gbuffer::shader::GBUFFER;
+use crate::shaders::{
+    FRAME, FRAME_WITH_LOCAL_LIGHTS, GroupLayout, MATERIAL, Program, Resource, ShaderFile, binding,
+    shader_file,
+};
+
+const OBJECT_WGSL: ShaderFile = shader_file("common/object.wgsl");
+const OCTAHEDRAL: ShaderFile = shader_file("common/octahedral.wgsl");
+const FULLSCREEN: ShaderFile = shader_file("common/fullscreen.wgsl");
+const INDIRECT: ShaderFile = shader_file("lighting/indirect.wgsl");
+const NO_INDIRECT: ShaderFile = shader_file("lighting/no_indirect.wgsl");
+const LOCAL_LIGHTS: ShaderFile = shader_file("lighting/local_lights.wgsl");
+const NO_LOCAL_LIGHTS: ShaderFile = shader_file("lighting/no_local_lights.wgsl");
+const DEFERRED: ShaderFile = shader_file("lighting/deferred.wgsl");
+const FORWARD: ShaderFile = shader_file("lighting/forward.wgsl");
+
+/// What the deferred lighting reads of the bounce light (only with a reflective shadow map).
+pub const LIGHTING_INDIRECT: GroupLayout = GroupLayout {
+    label: "lighting.indirect",
+    bindings: &[binding("rsm_indirect", Resource::Texture)],
+};
+
+impl Program {
+    fn frame_group(local_lights: bool) -> (GroupLayout, (&'static str, &'static str)) {
+        match local_lights {
+            true => (FRAME_WITH_LOCAL_LIGHTS, LOCAL_LIGHTS),
+            false => (FRAME, NO_LOCAL_LIGHTS),
+        }
+    }
+
+    /// The deferred lighting; its groups are frame, G-buffer and, with `shadows`, the shadows, then
+    /// with `indirect` (which needs `shadows`: only a sun that casts has a reflective shadow map) the
+    /// bounce light.
+    pub fn deferred(local_lights: bool, shadows: bool, indirect: bool) -> Self {
+        assert!(
+            shadows || !indirect,
+            "bounce light without the sun's shadows"
+        );
+        let (frame, lights) = Self::frame_group(local_lights);
+        let (shadow_file, shadow_group) = Self::shadow_files(shadows);
+        Program {
+            label: "lighting.deferred",
+            files: vec![
+                OBJECT_WGSL,
+                FULLSCREEN,
+                shadow_file,
+                lights,
+                if indirect { INDIRECT } else { NO_INDIRECT },
+                DEFERRED,
+            ],
+            groups: [frame, GBUFFER]
+                .into_iter()
+                .chain(shadow_group)
+                .chain(indirect.then_some(LIGHTING_INDIRECT))
+                .collect(),
+        }
+    }
+
+    /// The forward lighting; its groups are frame, material and, with `shadows`, the shadows.
+    pub fn forward(local_lights: bool, shadows: bool) -> Self {
+        let (frame, lights) = Self::frame_group(local_lights);
+        let (shadow_file, shadow_group) = Self::shadow_files(shadows);
+        Program {
+            label: "lighting.forward",
+            files: vec![OBJECT_WGSL, OCTAHEDRAL, shadow_file, lights, FORWARD],
+            groups: [frame, MATERIAL].into_iter().chain(shadow_group).collect(),
+        }
+    }
+}
+
+/// Every variant of the lighting's programs (for the validation tests and the shader cache's key).
+pub(crate) fn programs() -> Vec<Program> {
+    vec![
+        Program::deferred(false, false, false),
+        Program::deferred(true, false, false),
+        Program::deferred(false, true, false),
+        Program::deferred(true, true, false),
+        Program::deferred(false, true, true),
+        Program::deferred(true, true, true),
+        Program::forward(false, false),
+        Program::forward(true, false),
+        Program::forward(false, true),
+        Program::forward(true, true),
+    ]
+}
