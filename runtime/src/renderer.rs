@@ -812,12 +812,20 @@ impl Renderer {
             );
             laps.lap(encoder, Pass::GrassGenerate);
         }
-        if let Some(shadows) = self.shadows.as_ref().filter(|s| s.draws_maps()) {
-            let casters: Vec<&dyn SunCaster> =
-                self.terrain.iter().map(|t| t as &dyn SunCaster).collect();
-            shadows.record(encoder, &self.scene, &casters, span(Pass::Shadows));
-            laps.lap(encoder, Pass::Shadows);
-        }
+        // The shadow maps: drawn this frame where a layer needs it, else as an earlier frame left them.
+        let shadow_maps = self
+            .shadows
+            .as_ref()
+            .map(|shadows| match shadows.draws_maps() {
+                true => {
+                    let casters: Vec<&dyn SunCaster> =
+                        self.terrain.iter().map(|t| t as &dyn SunCaster).collect();
+                    let maps = shadows.record(encoder, &self.scene, &casters, span(Pass::Shadows));
+                    laps.lap(encoder, Pass::Shadows);
+                    maps
+                }
+                false => shadows.maps(),
+            });
         if let Some(rsm) = self.rsm.as_ref().filter(|r| r.draws_map()) {
             let casters: Vec<&dyn crate::rsm::RsmCaster> = self
                 .terrain
@@ -833,7 +841,6 @@ impl Renderer {
             );
             laps.lap(encoder, Pass::RsmMap);
         }
-        let shadow_group = self.shadows.as_ref().map(|s| &s.group);
         self.gbuffer.record(
             encoder,
             &self.frame_group,
@@ -842,16 +849,18 @@ impl Renderer {
             span(Pass::GBuffer),
         );
         laps.lap(encoder, Pass::GBuffer);
-        if let Some(rsm) = &self.rsm {
-            rsm.record_gather(encoder, timer.and_then(|t| t.compute_pass(Pass::RsmGather)));
+        let bounce = self.rsm.as_ref().map(|rsm| {
+            let bounce =
+                rsm.record_gather(encoder, timer.and_then(|t| t.compute_pass(Pass::RsmGather)));
             laps.lap(encoder, Pass::RsmGather);
-        }
+            bounce
+        });
         self.lighting.record_deferred(
             encoder,
             &self.hdr.view,
             &self.frame_group,
-            shadow_group,
-            self.rsm.as_ref().map(Rsm::lighting_group),
+            shadow_maps,
+            bounce,
             span(Pass::LightingDeferred),
         );
         laps.lap(encoder, Pass::LightingDeferred);
@@ -859,7 +868,7 @@ impl Renderer {
             ocean.record_surface(
                 encoder,
                 &self.frame_group,
-                shadow_group,
+                shadow_maps,
                 (&self.hdr.texture, &self.hdr.view),
                 (
                     &self.gbuffer.targets.depth_texture,
@@ -890,7 +899,7 @@ impl Renderer {
                     depth: &self.gbuffer.targets.depth,
                 },
                 &self.frame_group,
-                shadow_group,
+                shadow_maps,
                 &self.scene,
                 span(Pass::LightingForward),
             );

@@ -213,34 +213,13 @@ pub fn mesh_pipeline_stages(
     (vertex, fragment): (&str, &str),
     targets: &[Option<wgpu::ColorTargetState>],
 ) -> wgpu::RenderPipeline {
-    let module = program.module(device);
-    let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().copied().map(Some).collect();
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(program.label),
-        bind_group_layouts: &groups,
-        immediate_size: 0,
-    });
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(program.label),
-        layout: Some(&layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some(vertex),
-            compilation_options: Default::default(),
-            buffers: &[Some(vertex_layout())],
-        },
-        primitive: mesh_primitive(),
-        depth_stencil: Some(depth_state(true)),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some(fragment),
-            compilation_options: Default::default(),
-            targets,
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+    program
+        .render_pipeline(vertex)
+        .buffers(&[Some(vertex_layout())])
+        .fragment(fragment, targets)
+        .primitive(mesh_primitive())
+        .depth(depth_state(true))
+        .build(device, groups)
 }
 
 /// A pipeline into the G-buffer's targets whose vertex stage `vertex` builds its vertices from
@@ -269,37 +248,15 @@ pub fn generated_pipeline_into(
     topology: wgpu::PrimitiveTopology,
     targets: &[Option<wgpu::ColorTargetState>],
 ) -> wgpu::RenderPipeline {
-    let module = program.module(device);
-    let layouts: Vec<Option<&wgpu::BindGroupLayout>> = layouts.iter().copied().map(Some).collect();
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(program.label),
-        bind_group_layouts: &layouts,
-        immediate_size: 0,
-    });
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(program.label),
-        layout: Some(&layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some(vertex),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: wgpu::PrimitiveState {
+    program
+        .render_pipeline(vertex)
+        .fragment(fragment, targets)
+        .primitive(wgpu::PrimitiveState {
             topology,
             ..mesh_primitive()
-        },
-        depth_stencil: Some(depth_state(true)),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some(fragment),
-            compilation_options: Default::default(),
-            targets,
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+        })
+        .depth(depth_state(true))
+        .build(device, layouts)
 }
 
 /// Triangle lists, counter-clockwise front faces; no culling, because glTF's double-sided materials and

@@ -12,8 +12,10 @@ pub mod shader;
 
 use crate::frame::SceneTargets;
 use crate::gbuffer::{self, Targets};
+use crate::rsm::BounceLight;
 use crate::scene::GpuScene;
 use crate::shaders::Program;
+use crate::shadows::ShadowMaps;
 
 use crate::gpu::HDR_FORMAT;
 
@@ -93,15 +95,15 @@ impl Lighting {
         self.gbuffer_group = gbuffer_group(device, &self.gbuffer_layout, targets);
     }
 
-    /// The deferred pass over the whole of `hdr` (`shadows`: the shadows' group, when it exists;
-    /// `indirect`: the bounce light's, when it exists).
+    /// The deferred pass over the whole of `hdr`, with the shadow maps and the bounce light when the
+    /// frame has them.
     pub fn record_deferred(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         hdr: &wgpu::TextureView,
         frame_group: &wgpu::BindGroup,
-        shadows: Option<&wgpu::BindGroup>,
-        indirect: Option<&wgpu::BindGroup>,
+        shadows: Option<ShadowMaps<'_>>,
+        bounce: Option<BounceLight<'_>>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -118,11 +120,11 @@ impl Lighting {
         pass.set_pipeline(&self.deferred);
         pass.set_bind_group(0, frame_group, &[]);
         pass.set_bind_group(1, &self.gbuffer_group, &[]);
-        if let Some(group) = shadows {
-            pass.set_bind_group(2, group, &[]);
+        if let Some(maps) = shadows {
+            pass.set_bind_group(2, maps.group, &[]);
         }
-        if let Some(group) = indirect {
-            pass.set_bind_group(3, group, &[]);
+        if let Some(bounce) = bounce {
+            pass.set_bind_group(3, bounce.group, &[]);
         }
         pass.draw(0..3, 0..1);
     }
@@ -134,7 +136,7 @@ impl Lighting {
         encoder: &mut wgpu::CommandEncoder,
         targets: SceneTargets<'_>,
         frame_group: &wgpu::BindGroup,
-        shadows: Option<&wgpu::BindGroup>,
+        shadows: Option<ShadowMaps<'_>>,
         scene: &GpuScene,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -152,8 +154,8 @@ impl Lighting {
         });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, frame_group, &[]);
-        if let Some(group) = shadows {
-            pass.set_bind_group(2, group, &[]);
+        if let Some(maps) = shadows {
+            pass.set_bind_group(2, maps.group, &[]);
         }
         gbuffer::draw_meshes(&mut pass, scene, &scene.forward_draws);
     }

@@ -2,9 +2,9 @@
 //! variants.
 
 use crate::gbuffer::shader::GBUFFER;
+use crate::rsm::shader::LIGHTING_INDIRECT;
 use crate::shaders::{
-    FRAME, FRAME_WITH_LOCAL_LIGHTS, GroupLayout, MATERIAL, Program, Resource, ShaderFile, binding,
-    shader_file,
+    FRAME, FRAME_WITH_LOCAL_LIGHTS, GroupLayout, MATERIAL, Program, ShaderFile, shader_file,
 };
 
 const OBJECT_WGSL: ShaderFile = shader_file("common/object.wgsl");
@@ -16,12 +16,6 @@ const LOCAL_LIGHTS: ShaderFile = shader_file("lighting/local_lights.wgsl");
 const NO_LOCAL_LIGHTS: ShaderFile = shader_file("lighting/no_local_lights.wgsl");
 const DEFERRED: ShaderFile = shader_file("lighting/deferred.wgsl");
 const FORWARD: ShaderFile = shader_file("lighting/forward.wgsl");
-
-/// What the deferred lighting reads of the bounce light (only with a reflective shadow map).
-pub const LIGHTING_INDIRECT: GroupLayout = GroupLayout {
-    label: "lighting.indirect",
-    bindings: &[binding("rsm_indirect", Resource::Texture)],
-};
 
 impl Program {
     fn frame_group(local_lights: bool) -> (GroupLayout, (&'static str, &'static str)) {

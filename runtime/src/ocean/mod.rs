@@ -19,6 +19,7 @@ use crate::Gpu;
 use crate::camera::Camera;
 use crate::gpu::{buffer, read_buffer};
 use crate::shaders::Program;
+use crate::shadows::ShadowMaps;
 use formats::ocean::{self as physics, Cascade, MAX_FFT_SIZE, Ocean as OceanFile};
 use shader::OceanMode;
 
@@ -485,7 +486,7 @@ impl Ocean {
         &self,
         encoder: &mut wgpu::CommandEncoder,
         frame_group: &wgpu::BindGroup,
-        shadow_group: Option<&wgpu::BindGroup>,
+        shadows: Option<ShadowMaps<'_>>,
         (hdr, hdr_view): (&wgpu::Texture, &wgpu::TextureView),
         (depth, depth_view): (&wgpu::Texture, &wgpu::TextureView),
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
@@ -514,7 +515,12 @@ impl Ocean {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame_group, &[]);
         pass.set_bind_group(1, &self.surface_group, &[]);
-        for (index, group) in (2..).zip(shadow_group.into_iter().chain(&self.sky_group)) {
+        for (index, group) in (2..).zip(
+            shadows
+                .map(|maps| maps.group)
+                .into_iter()
+                .chain(&self.sky_group),
+        ) {
             pass.set_bind_group(index, group, &[]);
         }
         let quads = self.settings.grid_quads.max(1);
@@ -535,47 +541,26 @@ fn surface_pipeline(
     color: wgpu::TextureFormat,
     depth: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
-    let module = program.module(device);
-    let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().copied().map(Some).collect();
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(program.label),
-        bind_group_layouts: &groups,
-        immediate_size: 0,
-    });
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(program.label),
-        layout: Some(&layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_ocean"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: wgpu::PrimitiveState {
+    let targets = [Some(wgpu::ColorTargetState {
+        format: color,
+        blend: None,
+        write_mask: wgpu::ColorWrites::ALL,
+    })];
+    program
+        .render_pipeline("vs_ocean")
+        .fragment("fs_ocean", &targets)
+        .primitive(wgpu::PrimitiveState {
             cull_mode: None,
             ..Default::default()
-        },
-        depth_stencil: Some(wgpu::DepthStencilState {
+        })
+        .depth(wgpu::DepthStencilState {
             format: depth,
             depth_write_enabled: Some(true),
             depth_compare: Some(wgpu::CompareFunction::Greater),
             stencil: Default::default(),
             bias: Default::default(),
-        }),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_ocean"),
-            compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format: color,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+        })
+        .build(device, groups)
 }
 
 #[cfg(test)]

@@ -362,7 +362,7 @@ impl Bindings {
                 view(&targets.indirect),
             ],
         );
-        let lighting = crate::lighting::shader::LIGHTING_INDIRECT.bind_group(
+        let lighting = shader::LIGHTING_INDIRECT.bind_group(
             device,
             &self.lighting,
             &[view(&targets.indirect)],
@@ -374,6 +374,13 @@ impl Bindings {
             lighting,
         }
     }
+}
+
+/// The frame's bounce light, as [`Rsm::record_gather`] leaves it: the resolved irradiance at full
+/// resolution, bound as the group `LIGHTING_INDIRECT` the deferred lighting reads.
+#[derive(Clone, Copy)]
+pub struct BounceLight<'a> {
+    pub group: &'a wgpu::BindGroup,
 }
 
 pub struct Rsm {
@@ -446,8 +453,7 @@ impl Rsm {
             gather: shader::RSM_GATHER.create(device, wgpu::ShaderStages::COMPUTE),
             blur: shader::RSM_BLUR.create(device, wgpu::ShaderStages::COMPUTE),
             resolve: shader::RSM_RESOLVE.create(device, wgpu::ShaderStages::COMPUTE),
-            lighting: crate::lighting::shader::LIGHTING_INDIRECT
-                .create(device, wgpu::ShaderStages::FRAGMENT),
+            lighting: shader::LIGHTING_INDIRECT.create(device, wgpu::ShaderStages::FRAGMENT),
         };
         let gather =
             Program::rsm_gather().compute_pipeline(device, &[&bindings.gather], "cs_gather");
@@ -487,14 +493,9 @@ impl Rsm {
         &self.view_layout
     }
 
-    /// The layout of the group the deferred lighting reads ([`Rsm::lighting_group`]).
+    /// The layout of the group the deferred lighting reads ([`BounceLight`]).
     pub fn lighting_layout(&self) -> &wgpu::BindGroupLayout {
         &self.bindings.lighting
-    }
-
-    /// The resolved bounce irradiance, for the deferred lighting.
-    pub fn lighting_group(&self) -> &wgpu::BindGroup {
-        &self.groups.lighting
     }
 
     /// Bytes of textures and buffers the bounce light holds.
@@ -604,12 +605,12 @@ impl Rsm {
     }
 
     /// Records the gather, the blur and the resolve (after the G-buffer, before the deferred
-    /// lighting).
+    /// lighting), which give this frame's bounce light.
     pub fn record_gather(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
-    ) {
+    ) -> BounceLight<'_> {
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("rsm.gather"),
             timestamp_writes: timestamps,
@@ -628,6 +629,9 @@ impl Rsm {
         pass.set_pipeline(&self.resolve);
         pass.set_bind_group(0, &self.groups.resolve, &[]);
         pass.dispatch_workgroups(full.0.div_ceil(8), full.1.div_ceil(8), 1);
+        BounceLight {
+            group: &self.groups.lighting,
+        }
     }
 
     /// The last frame's map, read back (waits for the GPU); empty before the first frame.

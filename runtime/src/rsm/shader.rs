@@ -15,6 +15,11 @@ const RSM_GATHER_WGSL: ShaderFile = shader_file("rsm/gather.wgsl");
 const RSM_RESOLVE_WGSL: ShaderFile = shader_file("rsm/resolve.wgsl");
 const RSM_BLUR_WGSL: ShaderFile = shader_file("rsm/blur.wgsl");
 
+/// What the deferred lighting reads of the bounce light (only with a reflective shadow map).
+pub const LIGHTING_INDIRECT: GroupLayout = GroupLayout {
+    label: "lighting.indirect",
+    bindings: &[binding("rsm_indirect", Resource::Texture)],
+};
 /// The reflective shadow map's pass: its view and the sun's light (after the frame and material groups).
 pub const RSM_VIEW: GroupLayout = GroupLayout {
     label: "rsm.view",

@@ -20,7 +20,7 @@ pub mod pcss;
 pub mod shader;
 
 pub use cascades::CascadeSettings;
-pub use pass::Shadows;
+pub use pass::{ShadowMaps, Shadows};
 
 /// What the shadow debug views show (the viewer's F6 cycles them).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -183,11 +183,19 @@ impl Caster {
     }
 }
 
+/// What the lighting reads of the shadows: the maps and their parameters, bound as the group
+/// `SHADOWS` (`Shadows::record` when it drew them this frame, else `Shadows::maps`: as the last frame
+/// that drew them left them).
+#[derive(Clone, Copy)]
+pub struct ShadowMaps<'a> {
+    pub group: &'a wgpu::BindGroup,
+}
+
 pub struct Shadows {
     settings: ShadowSettings,
     uniform: wgpu::Buffer,
     pub layout: wgpu::BindGroupLayout,
-    pub group: wgpu::BindGroup,
+    group: wgpu::BindGroup,
     sun: Option<Maps>,
     local: Option<Maps>,
     opaque_pipeline: wgpu::RenderPipeline,
@@ -239,25 +247,13 @@ pub fn caster_pipeline(
     stages: CasterStages<'_>,
     slope_bias: f32,
 ) -> wgpu::RenderPipeline {
-    let module = stages.program.module(device);
-    let layouts: Vec<Option<&wgpu::BindGroupLayout>> =
-        stages.layouts.iter().copied().map(Some).collect();
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(stages.label),
-        bind_group_layouts: &layouts,
-        immediate_size: 0,
-    });
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(stages.label),
-        layout: Some(&layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some(stages.vertex),
-            compilation_options: Default::default(),
-            buffers: stages.buffers,
-        },
-        primitive: gbuffer::mesh_primitive(),
-        depth_stencil: Some(wgpu::DepthStencilState {
+    let pipeline = stages
+        .program
+        .render_pipeline(stages.vertex)
+        .label(stages.label)
+        .buffers(stages.buffers)
+        .primitive(gbuffer::mesh_primitive())
+        .depth(wgpu::DepthStencilState {
             format: SHADOW_FORMAT,
             depth_write_enabled: Some(true),
             depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
@@ -268,17 +264,12 @@ pub fn caster_pipeline(
                 slope_scale: -slope_bias,
                 clamp: 0.0,
             },
-        }),
-        multisample: Default::default(),
-        fragment: stages.fragment.map(|entry| wgpu::FragmentState {
-            module: &module,
-            entry_point: Some(entry),
-            compilation_options: Default::default(),
-            targets: &[],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
+        });
+    match stages.fragment {
+        Some(entry) => pipeline.fragment(entry, &[]),
+        None => pipeline,
+    }
+    .build(device, stages.layouts)
 }
 
 /// The pack's meshes into a shadow map layer (`masked`: with alpha-masked materials' holes).
@@ -648,13 +639,19 @@ impl Shadows {
         !self.frame.passes.is_empty()
     }
 
+    /// The maps as the last frame that drew them left them (for a frame that draws none).
+    pub fn maps(&self) -> ShadowMaps<'_> {
+        ShadowMaps { group: &self.group }
+    }
+
+    /// Draws this frame's maps (those `prepare` found to fill: [`Shadows::draws_maps`]).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         scene: &GpuScene,
         sun_casters: &[&dyn SunCaster],
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
+    ) -> ShadowMaps<'_> {
         let passes = &self.frame.passes;
         for (k, p) in passes.iter().enumerate() {
             let maps = match p.sun {
@@ -708,5 +705,6 @@ impl Shadows {
                 }
             }
         }
+        self.maps()
     }
 }

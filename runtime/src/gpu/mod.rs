@@ -1,5 +1,7 @@
 //! The wgpu device: Vulkan first, then any backend that works, with the features the runtime needs.
 
+pub mod pipeline;
+
 /// Why no device could be made.
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {
