@@ -21,7 +21,7 @@ use crate::camera::Camera;
 use crate::clouds::{CloudLayerPass, CloudSky};
 use crate::frame::{FrameContext, HdrTarget, SceneTargets, Sun};
 use crate::frame_data::{self, MAX_DIRECTIONAL_LIGHTS};
-use crate::gbuffer::{GBuffer, GBufferDraw};
+use crate::gbuffer::{GBuffer, GBufferDraw, Targets as GBufferTargets};
 use crate::gpu::HDR_FORMAT;
 use crate::grass::Grass;
 use crate::lighting::Lighting;
@@ -97,6 +97,8 @@ pub struct Renderer {
     /// The frame's HDR target, which the lighting, ocean, sky and clouds draw into and the tonemap
     /// reads.
     hdr: HdrTarget,
+    /// The G-buffer's targets (remade only with the frame's size).
+    gbuffer_targets: GBufferTargets,
     tonemap: Tonemap,
     /// Only when the pack has a sky.
     sky: Option<SkyPass>,
@@ -270,13 +272,14 @@ impl Renderer {
             )),
             _ => None,
         };
-        let gbuffer = GBuffer::new(device, &frame_layout, &scene, size);
+        let gbuffer = GBuffer::new(device, &frame_layout, &scene);
+        let gbuffer_targets = GBufferTargets::new(device, size);
         let (rsm, lighting) = LightingInputs {
             device,
             scene: &scene,
             frame_layout: &frame_layout,
             frame_uniform: &frame_uniform,
-            gbuffer: &gbuffer.targets,
+            gbuffer: &gbuffer_targets,
             size,
         }
         .build(&settings.rsm, shadows.as_ref(), terrain.as_mut());
@@ -299,7 +302,7 @@ impl Renderer {
                     settings.sky,
                     &view,
                     &frame_uniform,
-                    &gbuffer.targets.depth,
+                    &gbuffer_targets.depth,
                     stars,
                 ))
             }
@@ -313,7 +316,7 @@ impl Renderer {
                 shadows.as_ref().map(|s| &s.layout),
                 sky.as_ref().map(|s| &s.luts),
                 size,
-                (HDR_FORMAT, gbuffer.targets.depth_texture.format()),
+                (HDR_FORMAT, gbuffer_targets.depth_texture.format()),
             )),
             _ => None,
         };
@@ -325,7 +328,7 @@ impl Renderer {
                 &settings.clouds,
                 f64::from(atmosphere.bottom_radius_km) * 1000.0,
                 &frame_uniform,
-                &gbuffer.targets.depth,
+                &gbuffer_targets.depth,
                 sky.as_ref().map(|s| CloudSky {
                     luts: &s.luts,
                     aerial_volume: s.aerial_volume(),
@@ -349,6 +352,7 @@ impl Renderer {
             local_lights,
             frame_group,
             gbuffer,
+            gbuffer_targets,
             lighting,
             hdr,
             tonemap,
@@ -484,7 +488,7 @@ impl Renderer {
             scene: &self.scene,
             frame_layout: &self.frame_layout,
             frame_uniform: &self.frame_uniform,
-            gbuffer: &self.gbuffer.targets,
+            gbuffer: &self.gbuffer_targets,
             size: self.size,
         }
         .build(
@@ -505,7 +509,7 @@ impl Renderer {
     /// The last frame's G-buffer depth (reversed Z, 0 where nothing was drawn), row-major (waits for
     /// the GPU).
     pub fn read_depth(&self, gpu: &Gpu) -> Vec<f32> {
-        let bytes = crate::capture::read_texture(gpu, &self.gbuffer.targets.depth_texture, 4);
+        let bytes = crate::capture::read_texture(gpu, &self.gbuffer_targets.depth_texture, 4);
         bytemuck::pod_collect_to_vec(&bytes)
     }
 
@@ -516,7 +520,7 @@ impl Renderer {
         let world_from_clip = camera
             .clip_from_world(width as f32 / height as f32)
             .inverse();
-        let normals = crate::capture::read_texture(gpu, self.gbuffer.targets.color[1].texture(), 4);
+        let normals = crate::capture::read_texture(gpu, self.gbuffer_targets.color[1].texture(), 4);
         let half = |k: usize| half::f16::from_le_bytes([normals[k], normals[k + 1]]).to_f32();
         self.read_depth(gpu)
             .into_iter()
@@ -547,16 +551,16 @@ impl Renderer {
             return;
         }
         self.size = size;
-        self.gbuffer.resize(&gpu.device, size);
+        self.gbuffer_targets = GBufferTargets::new(&gpu.device, size);
         if let Some(rsm) = &mut self.rsm {
             rsm.resize(
                 &gpu.device,
                 size,
                 &self.frame_uniform,
-                &self.gbuffer.targets,
+                &self.gbuffer_targets,
             );
         }
-        self.lighting.resize(&gpu.device, &self.gbuffer.targets);
+        self.lighting.resize(&gpu.device, &self.gbuffer_targets);
         self.hdr = HdrTarget::new(&gpu.device, size);
         self.tonemap.resize(&gpu.device, &self.hdr.view);
         if let Some(ocean) = &mut self.ocean {
@@ -566,7 +570,7 @@ impl Renderer {
             sky.resize(
                 &gpu.device,
                 &self.frame_uniform,
-                &self.gbuffer.targets.depth,
+                &self.gbuffer_targets.depth,
             );
         }
         if let Some(clouds) = &mut self.clouds {
@@ -574,7 +578,7 @@ impl Renderer {
                 &gpu.device,
                 size,
                 &self.frame_uniform,
-                &self.gbuffer.targets.depth,
+                &self.gbuffer_targets.depth,
             );
         }
     }
@@ -843,6 +847,7 @@ impl Renderer {
         }
         self.gbuffer.record(
             encoder,
+            &self.gbuffer_targets,
             &self.frame_group,
             &self.scene,
             &self.gbuffer_draws(),
@@ -871,8 +876,8 @@ impl Renderer {
                 shadow_maps,
                 (&self.hdr.texture, &self.hdr.view),
                 (
-                    &self.gbuffer.targets.depth_texture,
-                    &self.gbuffer.targets.depth,
+                    &self.gbuffer_targets.depth_texture,
+                    &self.gbuffer_targets.depth,
                 ),
                 span(Pass::OceanSurface),
             );
@@ -896,7 +901,7 @@ impl Renderer {
                 encoder,
                 SceneTargets {
                     hdr: &self.hdr.view,
-                    depth: &self.gbuffer.targets.depth,
+                    depth: &self.gbuffer_targets.depth,
                 },
                 &self.frame_group,
                 shadow_maps,

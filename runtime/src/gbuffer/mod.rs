@@ -100,9 +100,10 @@ pub trait GBufferDraw {
     );
 }
 
+/// The G-buffer pass of the pack's deferred meshes (and of what else draws into it: the terrain,
+/// the grass). Its targets are the renderer's ([`Targets`]).
 pub struct GBuffer {
     pipeline: wgpu::RenderPipeline,
-    pub targets: Targets,
 }
 
 impl GBuffer {
@@ -110,7 +111,6 @@ impl GBuffer {
         device: &wgpu::Device,
         frame_layout: &wgpu::BindGroupLayout,
         scene: &GpuScene,
-        size: (u32, u32),
     ) -> Self {
         let targets: Vec<Option<wgpu::ColorTargetState>> = COLOR_FORMATS
             .iter()
@@ -123,26 +123,20 @@ impl GBuffer {
             "fs_gbuffer",
             &targets,
         );
-        GBuffer {
-            pipeline,
-            targets: Targets::new(device, size),
-        }
+        GBuffer { pipeline }
     }
 
-    pub fn resize(&mut self, device: &wgpu::Device, size: (u32, u32)) {
-        self.targets = Targets::new(device, size);
-    }
-
+    /// Clears `targets` and draws every deferred surface into them.
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
+        targets: &Targets,
         frame_group: &wgpu::BindGroup,
         scene: &GpuScene,
         extra: &[&dyn GBufferDraw],
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = self
-            .targets
+        let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = targets
             .color
             .iter()
             .map(|view| {
@@ -156,7 +150,7 @@ impl GBuffer {
             label: Some("gbuffer"),
             color_attachments: &attachments,
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &self.targets.depth,
+                view: &targets.depth,
                 depth_ops: Some(wgpu::Operations {
                     load: wgpu::LoadOp::Clear(0.0),
                     store: wgpu::StoreOp::Store,
