@@ -322,6 +322,11 @@ pub struct Mode {
 }
 
 impl Mode {
+    /// `w` in whole cycles per repeat period (`w = cycles 2 pi / REPEAT_S`).
+    pub fn cycles_per_repeat(&self) -> u32 {
+        (self.omega * REPEAT_S / std::f64::consts::TAU).round() as u32
+    }
+
     /// `h^(k, t) = h0(k) exp(-i w t) + conj(h0(-k)) exp(i w t)` as (re, im).
     pub fn height_at(&self, t: f64) -> [f64; 2] {
         let (s, c) = (self.omega * t).sin_cos();

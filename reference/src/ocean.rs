@@ -113,6 +113,23 @@ pub fn relative_l2(a: impl IntoIterator<Item = f64>, b: impl IntoIterator<Item =
     (diff / norm).sqrt()
 }
 
+/// A deep-water sea's significant wave height `Hm0` (m) and peak period `Tp` (s) after wind `u10`
+/// (m/s, at 10 m) has blown over `fetch` metres, by the fetch-limited growth curves of the US Army
+/// Corps of Engineers' Coastal Engineering Manual (EM 1110-2-1100, Part II, Chapter 2, Eqs. II-2-36 to
+/// II-2-38): scaled by the friction velocity `u* = u10 sqrt(C_D)`, `C_D = 0.001 (1.1 + 0.035 u10)`,
+/// `g Hm0 / u*^2 = 4.13e-2 (g X / u*^2)^(1/2)` and `g Tp / u* = 0.651 (g X / u*^2)^(1/3)`, each capped at
+/// the fully developed sea (211.5 and 239.8). An empirical fit to measured growth, independent of the
+/// JONSWAP spectrum's shape fits that `formats::ocean::jonswap` transcribes.
+pub fn fetch_limited_cem(u10: f64, fetch: f64) -> (f64, f64) {
+    let g = formats::ocean::G;
+    let drag = 0.001 * (1.1 + 0.035 * u10);
+    let u_star = u10 * drag.sqrt();
+    let chi = g * fetch / (u_star * u_star);
+    let height = (4.13e-2 * chi.sqrt()).min(211.5) * u_star * u_star / g;
+    let period = (0.651 * chi.cbrt()).min(239.8) * u_star / g;
+    (height, period)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -161,5 +178,21 @@ mod tests {
             imaginary < 1e-12 * peak.max(1.0),
             "imaginary part {imaginary}"
         );
+    }
+}
+
+#[cfg(test)]
+mod growth_tests {
+    #[test]
+    fn the_growth_curves_give_the_manuals_worked_values() {
+        // Hand-worked from the equations: 10 m/s over 100 km, u* = 0.3808 m/s.
+        let (h, t) = super::fetch_limited_cem(10.0, 100_000.0);
+        assert!((h - 1.588).abs() < 0.005, "Hm0 {h}");
+        assert!((t - 4.78).abs() < 0.02, "Tp {t}");
+        // A long fetch reaches the fully developed cap.
+        let (h_long, t_long) = super::fetch_limited_cem(10.0, 1e9);
+        let u_star_sq = 100.0 * 0.001 * 1.45;
+        assert!((h_long - 211.5 * u_star_sq / formats::ocean::G).abs() < 1e-9);
+        assert!(t_long > t);
     }
 }

@@ -120,7 +120,8 @@ pub struct Renderer {
     uploaded: Residency,
     /// Seconds since the start, for what moves (the wind in the grass and the clouds, the waves); 0
     /// unless the viewer sets it.
-    time_s: f32,
+    /// Seconds since the start (f64: the ocean keeps its phases precise for hours).
+    time_s: f64,
     /// The scene's own sun, when its sky places it.
     scene_sun: Option<Vec3>,
     timer: Option<PassTimer>,
@@ -461,7 +462,7 @@ impl Renderer {
     }
 
     /// Sets the time (seconds) of what moves: the wind in the grass and the clouds, the waves.
-    pub fn set_time(&mut self, seconds: f32) {
+    pub fn set_time(&mut self, seconds: f64) {
         self.time_s = seconds;
     }
 
@@ -742,20 +743,20 @@ impl Renderer {
         // The sun casts while it lights the scene (the first directional light, the sky's sun).
         let to_sun = context.lit_sun().map(|sun| sun.toward);
         if let Some(ocean) = &self.ocean {
-            ocean.prepare(queue, camera, f64::from(self.time_s));
+            ocean.prepare(queue, camera, self.time_s);
         }
         if let Some(clouds) = &mut self.clouds {
             clouds.prepare(
                 queue,
                 camera,
                 context.clip_from_world,
-                f64::from(self.time_s),
+                self.time_s,
             );
         }
         if let Some(terrain) = &self.terrain {
             terrain.prepare(queue, camera, &context.clip_from_world, self.size.1);
             if let Some(grass) = &self.grass {
-                grass.prepare(queue, camera, &terrain.placement, self.time_s);
+                grass.prepare(queue, camera, &terrain.placement, self.time_s as f32);
             }
         }
         let (local_layers, shadow_draws) = match &mut self.shadows {

@@ -15,8 +15,8 @@ struct Ocean {
     slope_variance: vec4<f32>,
     /// Where the camera stands in each cascade's patch, in patches: cascades 0, 1 (xy, zw) and 2, 3.
     camera_uv: array<vec4<f32>, 2>,
-    /// Time (s, modulo the repeat period).
-    time_s: f32,
+    /// Time modulo the repeat period: whole seconds (below), the fraction of a second (last field).
+    time_whole_s: u32,
     choppiness: f32,
     /// The mean surface's height over the camera (m).
     surface_height_m: f32,
@@ -33,9 +33,11 @@ struct Ocean {
     /// Scattering, 1/m; the smallest roughness (GGX alpha) of the water.
     scattering_per_m: vec3<f32>,
     min_roughness: f32,
+    time_fraction_s: f32,
 }
 
-/// One mode of a cascade: h0(k) (xy) and conj(h0(-k)) (zw), metres; k (xy, rad/m) and w (z, rad/s).
+/// One mode of a cascade: h0(k) (xy) and conj(h0(-k)) (zw), metres; k (xy, rad/m), w (z, rad/s) and w
+/// in whole cycles per repeat period (w, an integer: w is rounded to a multiple of 2 pi / REPEAT_S).
 struct OceanMode {
     h0: vec4<f32>,
     k_omega: vec4<f32>,

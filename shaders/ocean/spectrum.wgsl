@@ -17,6 +17,23 @@ fn i_times(s: f32, z: vec2<f32>) -> vec2<f32> {
     return vec2<f32>(-s * z.y, s * z.x);
 }
 
+/// The period every mode repeats with, seconds (`formats::ocean::REPEAT_S`, checked by a test).
+const REPEAT_S: u32 = 3600u;
+
+/// (cos, sin) of the phase w t of a mode of `cycles` whole cycles per repeat period, t being the
+/// uniform's time modulo the period. The product w t reaches about 1e5 rad within the hour, where an
+/// f32 keeps only 0.008 rad; so the phase is counted in cycles: the whole seconds' part exactly, in
+/// integers modulo the period ((cycles mod P) s mod P, below 2^32 for any mode), the fraction of a
+/// second's part in f32 (a few cycles at most for any wave the defaults hold), and only the fraction
+/// of a cycle becomes an angle.
+fn rotation(cycles: f32) -> vec2<f32> {
+    let whole = ((u32(cycles) % REPEAT_S) * ocean.time_whole_s) % REPEAT_S;
+    let period = f32(REPEAT_S);
+    let turns = fract(f32(whole) / period + cycles * ocean.time_fraction_s / period);
+    let phase = 2.0 * PI * turns;
+    return vec2<f32>(cos(phase), sin(phase));
+}
+
 @compute @workgroup_size(8, 8, 1)
 fn ocean_spectrum(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = ocean.fft_size;
@@ -26,8 +43,7 @@ fn ocean_spectrum(@builtin(global_invocation_id) id: vec3<u32>) {
     let cascade = id.z;
     let texel = id.y * n + id.x;
     let mode = modes[cascade * n * n + texel];
-    let phase = mode.k_omega.z * ocean.time_s;
-    let turn = vec2<f32>(cos(phase), sin(phase));
+    let turn = rotation(mode.k_omega.w);
     let h = cmul(mode.h0.xy, vec2<f32>(turn.x, -turn.y)) + cmul(mode.h0.zw, turn);
     let k = mode.k_omega.xy;
     let kl = length(k);

@@ -288,7 +288,7 @@ fn time_frame(
         ..RenderSettings::default()
     };
     let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, size)?;
-    renderer.set_time(TIME_S as f32);
+    renderer.set_time(TIME_S);
     let camera = Camera::parse("0,20,0,20,18").map_err(anyhow::Error::msg)?;
     headless::render(gpu, &mut renderer, &camera, 2);
     let hdr = renderer.hdr().create_view(&Default::default());

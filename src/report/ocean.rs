@@ -17,6 +17,9 @@ use crate::output::Section;
 /// Simulations timed per setting (after one frame to warm up).
 const FRAMES: u32 = 4;
 const TIME_S: f64 = 1.7;
+/// Late in the hour the phases repeat with (`formats::ocean::REPEAT_S`), where `w t` reaches 1e5 rad:
+/// the default setting is measured there too.
+const LATE_TIMES_S: [f64; 2] = [600.0, 3599.0];
 
 /// What one setting measured.
 struct Measured {
@@ -33,6 +36,7 @@ fn measure_setting(
     file: &OceanFile,
     n: u32,
     cascades: u32,
+    time_s: f64,
 ) -> Result<Measured> {
     let mut settings = RenderSettings::default();
     settings.ocean.fft_size = n;
@@ -40,7 +44,7 @@ fn measure_setting(
     settings.ocean.grid_quads = 16;
     let size = (32, 18);
     let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, size)?;
-    renderer.set_time(TIME_S as f32);
+    renderer.set_time(time_s);
     let camera = Camera::parse("0,10,0,0,-20").map_err(anyhow::Error::msg)?;
     let target = runtime::gpu::texture_2d(
         &gpu.device,
@@ -75,7 +79,7 @@ fn measure_setting(
     let (mut worst, mut variance, mut slopes) = (0.0f64, 0.0, 0.0);
     for (c, cascade) in simulated.cascades.iter().enumerate() {
         let modes = ocean::uploaded_modes(file, c, cascade, n);
-        let (reference, _) = reference::ocean::fields(&modes, size, TIME_S, file.choppiness);
+        let (reference, _) = reference::ocean::fields(&modes, size, time_s, file.choppiness);
         for f in 0..reference::ocean::FIELDS.len() {
             let error = reference::ocean::relative_l2(
                 ocean::field(&fields, size, c, f),
@@ -123,7 +127,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     );
     for &n in sizes {
         for &cascades in cascade_counts {
-            let m = measure_setting(gpu, &pack, &file, n, cascades)?;
+            let m = measure_setting(gpu, &pack, &file, n, cascades, TIME_S)?;
             let hs_error = (m.hs_m / full_hs - 1.0).abs();
             eprintln!(
                 "ocean: N {n} x{cascades}: FFT {:.2e}, Hs {:.3} m ({:+.1}%), {:.1} ms",
@@ -174,6 +178,58 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             });
         }
     }
+    for time_s in LATE_TIMES_S {
+        let cascades = file.patch_sizes_m.len() as u32;
+        let m = measure_setting(gpu, &pack, &file, defaults.fft_size, cascades, time_s)?;
+        eprintln!("ocean: default at t {time_s} s: FFT {:.2e}", m.fft_rel_l2);
+        rows.push(Row {
+            technique: "ocean",
+            setting: format!("default t {time_s} s: FFT"),
+            gpu_ms: m.gpu_ms,
+            cpu_ms: m.wall_ms,
+            error: m.fft_rel_l2,
+            metric: "fft_rel_l2",
+            reference: "the same modes' fields by a direct f64 Fourier sum (reference::ocean)"
+                .into(),
+            details: serde_json::json!({
+                "fft_size": defaults.fft_size, "cascades": cascades, "time_s": time_s,
+            }),
+        });
+    }
+    // JONSWAP, the default spectrum, against an independent fetch-limited growth law: its full-band
+    // Hs and its peak period against the Coastal Engineering Manual's curves.
+    for (u10, fetch) in [(10.0, 100_000.0), (10.0, 10_000.0), (20.0, 100_000.0), (60.0, 100_000.0)] {
+        let start = Instant::now();
+        let sea = OceanFile {
+            wind_speed_ms: u10,
+            spectrum: Spectrum::Jonswap {
+                fetch_m: fetch,
+                gamma: 3.3,
+            },
+            ..OceanFile::default()
+        };
+        let hs = 4.0 * physics::full_band_variance(&sea).sqrt();
+        let tp = std::f64::consts::TAU / physics::jonswap_peak(u10, fetch);
+        let (cem_hs, cem_tp) = reference::ocean::fetch_limited_cem(u10, fetch);
+        // JONSWAP's own energy growth law (Hasselmann et al. 1973: g^2 E / U^4 = 1.6e-7 g X / U^2),
+        // which its shape fits do not integrate to.
+        let energy_law_hs = 4.0 * (1.6e-7 * physics::G * fetch / (u10 * u10)).sqrt() * u10 * u10
+            / physics::G;
+        rows.push(Row {
+            technique: "ocean",
+            setting: format!("JONSWAP {u10} m/s {} km", fetch / 1000.0),
+            gpu_ms: None,
+            cpu_ms: start.elapsed().as_secs_f64() * 1e3,
+            error: (hs / cem_hs - 1.0).abs(),
+            metric: "jonswap_hs_rel",
+            reference: "the Coastal Engineering Manual's fetch-limited growth curves (Hm0, Tp)".into(),
+            details: serde_json::json!({
+                "u10_ms": u10, "fetch_m": fetch, "hs_m": hs, "cem_hs_m": cem_hs,
+                "tp_s": tp, "cem_tp_s": cem_tp, "tp_rel": (tp / cem_tp - 1.0).abs(),
+                "jonswap_energy_law_hs_m": energy_law_hs,
+            }),
+        });
+    }
     // The spectrum itself: the Pierson-Moskowitz integral against its closed form.
     for u195 in [10.0, 20.0] {
         let start = Instant::now();
@@ -198,14 +254,26 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     }
     let intro = format!(
         "The default sea (JONSWAP, 10 m/s, 100 km fetch, cascades of {:?} m) simulated on the GPU at \
-         t = {TIME_S} s. `FFT` rows: the largest relative L2 error of the eight fields (displacement, \
+         t = {TIME_S} s, and the default setting also at t = {LATE_TIMES_S:?} s, late in the hour \
+         every mode repeats with (the GPU counts each mode's phase in whole cycles, exactly, so it \
+         stays as precise at 3599 s as at 1.7 s). `FFT` rows: the largest relative L2 error of the eight fields (displacement, \
          height, slopes, Jacobian terms) of every cascade against a direct f64 Fourier sum of the \
          same modes. `Hs` rows: the simulated significant wave height against the whole spectrum's \
          ({full_hs:.3} m): what the simulated band leaves out (one cascade misses the short waves, a \
          small N the middle of the band), within the spread of one random realization (a few \
          percent; the tests compare a realization with the integral over its own band instead). \
          The mean square slope (table below) shows what the finer cascades add: the short waves \
-         carry little height but most of the slope. The Pierson-Moskowitz rows check the \
+         carry little height but most of the slope. The `JONSWAP` rows set the default spectrum \
+         (Hasselmann et al. 1973's shape: alpha and the peak from the fetch, gamma 3.3) against an \
+         independent law, the Coastal Engineering Manual's fetch-limited growth curves (scaled by \
+         the friction velocity): the spectrum's full-band Hs against the curves' Hm0, and in the \
+         details its peak period against theirs and the Hs of JONSWAP's own energy growth law \
+         (g^2 E / U^4 = 1.6e-7 g X / U^2). The spectrum's shape fits integrate to 1.1 to 1.3 \
+         times the energy law's height (JONSWAP's fits of alpha and of the peak are not mutually \
+         consistent: the difference lies there, not in their transcription); the manual's curves \
+         match the energy law at 10 m/s (1.59 against 1.62 m over 100 km) and, with a drag that \
+         grows with the wind, exceed both in storms (14.2 m at 60 m/s against the spectrum's 10.5 m). \
+         The peak periods are 15-30% longer than the manual's. The Pierson-Moskowitz rows check the \
          spectrum's own integral. `wall ms` is the simulation alone (the mean of {FRAMES}).",
         file.patch_sizes_m
     );

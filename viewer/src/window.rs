@@ -223,7 +223,7 @@ struct Viewer {
     stats: FrameStats,
     presented: u32,
     /// Seconds of frames so far (what moves, the wind in the grass, follows it).
-    elapsed_s: f32,
+    elapsed_s: f64,
     minimised: bool,
     options: Options,
     /// Start-up times, reported once the first frame is presented.
@@ -405,7 +405,7 @@ impl Viewer {
     fn redraw(&mut self) -> anyhow::Result<Flow> {
         let dt = self.clock.tick();
         self.controls.fly(&mut self.camera, dt);
-        self.elapsed_s += dt;
+        self.elapsed_s += f64::from(dt);
         self.renderer.set_time(self.elapsed_s);
         if self.minimised {
             return Ok(Flow::Continue);

@@ -180,7 +180,8 @@ fn grid_warp(spacing: f64, extent: f64, quads: u32) -> f64 {
 }
 
 /// The modes of `cascade` as the GPU gets them: `formats::ocean::modes` rounded to f32 (kept in f64,
-/// so a reference can start from exactly what the GPU starts from).
+/// so a reference can start from exactly what the GPU starts from), but for `w`, which the GPU holds
+/// exactly as whole cycles per repeat period.
 pub fn uploaded_modes(
     file: &OceanFile,
     cascade_index: usize,
@@ -194,7 +195,7 @@ pub fn uploaded_modes(
             h0: m.h0.map(round),
             h0_minus_conj: m.h0_minus_conj.map(round),
             k: m.k.map(round),
-            omega: round(m.omega),
+            omega: m.omega,
         })
         .collect()
 }
@@ -275,7 +276,12 @@ impl Ocean {
                     .map(|m| OceanMode {
                         h0: [m.h0[0], m.h0[1], m.h0_minus_conj[0], m.h0_minus_conj[1]]
                             .map(|v| v as f32),
-                        k_omega: [m.k[0] as f32, m.k[1] as f32, m.omega as f32, 0.0],
+                        k_omega: [
+                            m.k[0] as f32,
+                            m.k[1] as f32,
+                            m.omega as f32,
+                            m.cycles_per_repeat() as f32,
+                        ],
                     }),
             );
             variances[index] = slope_variance(file, cascade, n) as f32;
@@ -423,6 +429,9 @@ impl Ocean {
         let snap = 2.0 * f64::from(self.settings.grid_spacing_m.max(1e-3));
         let centre = |v: f64| ((v / snap).round() * snap - v) as f32;
         let s = &self.settings;
+        // Modulo the period every mode repeats with, split so the GPU's phases stay precise (see
+        // `shaders/ocean/spectrum.wgsl`).
+        let time = time_s.rem_euclid(physics::REPEAT_S);
         let height = (camera.y - self.file.sea_level_m).max(0.0);
         let horizon = (2.0 * height * f64::from(PLANET_RADIUS_M)).sqrt();
         let extent = f64::from(s.grid_extent_m.max(1.0)).max(1.5 * horizon);
@@ -439,7 +448,7 @@ impl Ocean {
             patch_m: patch,
             slope_variance: self.slope_variance,
             camera_uv: [[uv[0], uv[1], uv[2], uv[3]], [uv[4], uv[5], uv[6], uv[7]]],
-            time_s: time_s.rem_euclid(physics::REPEAT_S) as f32,
+            time_whole_s: time.floor() as u32,
             choppiness: self.file.choppiness as f32,
             surface_height_m: (self.file.sea_level_m - camera.y) as f32,
             planet_radius_m: PLANET_RADIUS_M,
@@ -448,8 +457,10 @@ impl Ocean {
             grid_warp: warp as f32,
             absorption_per_m: self.file.absorption_per_m.map(|a| a as f32),
             debug_view: if s.debug_jacobian { 1.0 } else { 0.0 },
+            time_fraction_s: time.fract() as f32,
             scattering_per_m: self.file.scattering_per_m.map(|a| a as f32),
             min_roughness: s.min_roughness.clamp(1e-3, 1.0),
+            _pad: [0.0; 3],
         }
     }
 

@@ -61,7 +61,7 @@ gpu_struct! {
         pub patch_m: [f32; 4],
         pub slope_variance: [f32; 4],
         pub camera_uv: [[f32; 4]; 2],
-        pub time_s: f32,
+        pub time_whole_s: u32,
         pub choppiness: f32,
         pub surface_height_m: f32,
         pub planet_radius_m: f32,
@@ -72,9 +72,11 @@ gpu_struct! {
         pub debug_view: f32,
         pub scattering_per_m: [f32; 3],
         pub min_roughness: f32,
+        pub time_fraction_s: f32,
+        pub _pad: [f32; 3],
     }
 }
-const _: () = assert!(std::mem::size_of::<Ocean>() == 144);
+const _: () = assert!(std::mem::size_of::<Ocean>() == 160);
 
 gpu_struct! {
     /// One mode of an ocean cascade (`shaders/ocean/common.wgsl`).
@@ -135,4 +137,13 @@ pub(crate) fn programs() -> Vec<Program> {
 pub(crate) fn structs() -> Vec<crate::frame_data::StructLayout> {
     use crate::frame_data::layout;
     vec![layout::<Ocean>(), layout::<OceanMode>()]
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_wgsl_repeat_period_is_the_rust_one() {
+        let value = crate::shaders::wgsl_constant(&super::Program::ocean_simulate(), "REPEAT_S");
+        assert_eq!(value.map(f64::from), Some(formats::ocean::REPEAT_S));
+    }
 }

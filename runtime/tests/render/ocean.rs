@@ -22,7 +22,7 @@ fn settings(fft_size: u32) -> runtime::RenderSettings {
 fn rendered(
     pack: &runtime::Pack<memmap2::Mmap>,
     settings: runtime::RenderSettings,
-    time_s: f32,
+    time_s: f64,
     size: (u32, u32),
 ) -> (Renderer, headless::Frame) {
     let gpu = common::gpu().expect("checked by the caller");
@@ -37,6 +37,10 @@ fn rendered(
     (renderer, frame)
 }
 
+/// The times the report measures the FFT at: early, and late in the hour the phases wrap at, where
+/// `w t` is about 1e5 rad and an f32 product of the two would be off by 0.01 rad.
+const FFT_TIMES_S: [f64; 3] = [1.7, 600.0, 3599.0];
+
 #[test]
 fn gpu_fft_matches_the_f64_dft() {
     if common::gpu().is_none() {
@@ -45,26 +49,28 @@ fn gpu_fft_matches_the_f64_dft() {
     let dir = tempfile::tempdir().unwrap();
     let file = OceanFile::default();
     let pack = common::ocean_pack(dir.path(), Some(common::plain_sky()), file.clone());
-    let t = 1.7;
-    for n in [16u32, 64, 256] {
-        let (renderer, _) = rendered(&pack, settings(n), t as f32, (32, 18));
-        let simulated = renderer.ocean.as_ref().expect("the pack has an ocean");
-        let fields = simulated.read_fields(common::gpu().unwrap());
-        let n = n as usize;
-        for cascade in 0..simulated.cascades.len() {
-            let modes =
-                ocean::uploaded_modes(&file, cascade, &simulated.cascades[cascade], n as u32);
-            let (reference, _) = reference::ocean::fields(&modes, n, t, file.choppiness);
-            for (f, name) in reference::ocean::FIELDS.iter().enumerate() {
-                let error = reference::ocean::relative_l2(
-                    ocean::field(&fields, n, cascade, f),
-                    reference.iter().map(|r| r[f]),
-                );
-                eprintln!("N {n} cascade {cascade} {name}: relative L2 {error:.2e}");
-                assert!(
-                    error <= 1e-5,
-                    "N {n} cascade {cascade} {name}: relative L2 {error:.3e} > 1e-5"
-                );
+    for t in FFT_TIMES_S {
+        for n in [16u32, 64, 256] {
+            let (renderer, _) = rendered(&pack, settings(n), t, (32, 18));
+            let simulated = renderer.ocean.as_ref().expect("the pack has an ocean");
+            let fields = simulated.read_fields(common::gpu().unwrap());
+            let n = n as usize;
+            for cascade in 0..simulated.cascades.len() {
+                let modes =
+                    ocean::uploaded_modes(&file, cascade, &simulated.cascades[cascade], n as u32);
+                let (reference, _) = reference::ocean::fields(&modes, n, t, file.choppiness);
+                for (f, name) in reference::ocean::FIELDS.iter().enumerate() {
+                    let error = reference::ocean::relative_l2(
+                        ocean::field(&fields, n, cascade, f),
+                        reference.iter().map(|r| r[f]),
+                    );
+                    eprintln!("t {t} s N {n} cascade {cascade} {name}: relative L2 {error:.2e}");
+                    // The report's figure is 1.5e-6 at worst (lavapipe), at every time.
+                    assert!(
+                        error <= 2e-6,
+                        "t {t} s N {n} cascade {cascade} {name}: relative L2 {error:.3e} > 2e-6"
+                    );
+                }
             }
         }
     }
@@ -122,14 +128,14 @@ fn calm_and_storm_stay_finite_at_every_fft_size() {
         "wind 0 leaves a flat sea"
     );
 
-    // Every FFT size under a 40 m/s storm; the other spectra at one size.
+    // Every FFT size under the schema's strongest wind (60 m/s); the other spectra at one size.
     let storm = |spectrum| {
         common::ocean_pack(
             dir.path(),
             Some(common::plain_sky()),
             OceanFile {
                 spectrum,
-                wind_speed_ms: 40.0,
+                wind_speed_ms: 60.0,
                 choppiness: 2.0,
                 ..OceanFile::default()
             },
