@@ -88,9 +88,66 @@ gpu_struct! {
         /// `LOBE_DIFFUSE | LOBE_SPECULAR`, or one of them for a debug view.
         pub lobes: u32,
         pub directional: [DirectionalLight; MAX_DIRECTIONAL_LIGHTS],
+        /// 1 in the checking mode: every [`FiniteSite`] counts the non-finite values it meets.
+        pub check_finite: u32,
+        /// A test's switch: [`FiniteSite`] index + 1 makes a NaN at that site (0: none).
+        pub inject_nan: u32,
+        pub _pad: [u32; 2],
     }
 }
-const _: () = assert!(std::mem::size_of::<Frame>() == 432);
+const _: () = assert!(std::mem::size_of::<Frame>() == 448);
+
+/// The places that clamp a value to the HDR ceiling (`hdr_clamp` in `shaders/common/finite.wgsl`:
+/// the lit frame, the sky, the ocean, the clouds, the bounce light, emission). In the checking mode
+/// ([`crate::RenderSettings::check_finite`]) each counts the non-finite values it meets, by their bits,
+/// before clamping: a clamp turns a NaN into the ceiling (SPIR-V's FMin is undefined with a NaN and
+/// commonly returns the other operand), so the frame itself would look finite.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FiniteSite {
+    MaterialEmissive,
+    RsmMap,
+    RsmGather,
+    LightingDeferred,
+    OceanSurface,
+    SkyBackground,
+    CloudsMarch,
+    LightingForward,
+}
+
+impl FiniteSite {
+    pub const ALL: [FiniteSite; 8] = [
+        FiniteSite::MaterialEmissive,
+        FiniteSite::RsmMap,
+        FiniteSite::RsmGather,
+        FiniteSite::LightingDeferred,
+        FiniteSite::OceanSurface,
+        FiniteSite::SkyBackground,
+        FiniteSite::CloudsMarch,
+        FiniteSite::LightingForward,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            FiniteSite::MaterialEmissive => "material.emissive",
+            FiniteSite::RsmMap => "rsm.map",
+            FiniteSite::RsmGather => "rsm.gather",
+            FiniteSite::LightingDeferred => "lighting.deferred",
+            FiniteSite::OceanSurface => "ocean.surface",
+            FiniteSite::SkyBackground => "sky.background",
+            FiniteSite::CloudsMarch => "clouds.march",
+            FiniteSite::LightingForward => "lighting.forward",
+        }
+    }
+
+    /// Its counter's index, the WGSL constant `FINITE_<LABEL>` (dots as underscores).
+    pub fn index(self) -> u32 {
+        FiniteSite::ALL.iter().position(|&s| s == self).unwrap() as u32
+    }
+
+    pub(crate) fn wgsl_name(self) -> String {
+        format!("FINITE_{}", self.label().replace('.', "_").to_uppercase())
+    }
+}
 
 gpu_struct! {
     #[repr(C)]

@@ -31,6 +31,25 @@ impl Frame {
             Some((i as u32 % self.width, i as u32 / self.width, c))
         })
     }
+
+    /// What the frame shows of non-finite values, if any: the first non-finite HDR value and, in the
+    /// checking mode ([`RenderSettings::check_finite`]), every place that met one before clamping it
+    /// (a clamp hides a NaN from the frame itself, so outside the checking mode most go unseen).
+    pub fn non_finite(&self) -> Option<String> {
+        let sites = self.stats.non_finite_sites();
+        let texel = self.first_non_finite();
+        if sites.is_empty() && texel.is_none() {
+            return None;
+        }
+        let mut parts: Vec<String> = sites
+            .iter()
+            .map(|(site, count)| format!("{} met {count}", site.label()))
+            .collect();
+        if let Some((x, y, c)) = texel {
+            parts.push(format!("HDR pixel ({x}, {y}) channel {c}"));
+        }
+        Some(parts.join(", "))
+    }
 }
 
 /// Renders `frames` frames from `camera` (the last is read back) at the renderer's size. A renderer
@@ -168,8 +187,8 @@ pub fn run<B: AsRef<[u8]>>(
     }
     eprintln!("{}", frame.stats);
     eprintln!("{}", renderer.residency());
-    if let Some((x, y, c)) = frame.first_non_finite() {
-        eprintln!("warning: the HDR frame has a non-finite value at pixel ({x}, {y}), channel {c}");
+    if let Some(what) = frame.non_finite() {
+        eprintln!("warning: non-finite values in the frame: {what}");
     }
     capture::write_png(&request.png, frame.width, frame.height, &frame.rgba8)
         .with_context(|| format!("writing {}", request.png.display()))?;

@@ -19,8 +19,8 @@ use glam::Vec3;
 use crate::Gpu;
 use crate::camera::Camera;
 use crate::clouds::{CloudLayerPass, CloudSky};
-use crate::frame::{FrameContext, HdrTarget, SceneTargets, Sun};
-use crate::frame_data::{self, MAX_DIRECTIONAL_LIGHTS};
+use crate::frame::{FrameBuffers, FrameContext, HdrTarget, SceneTargets, Sun};
+use crate::frame_data::{self, FiniteSite, MAX_DIRECTIONAL_LIGHTS};
 use crate::gbuffer::{GBuffer, GBufferDraw, Targets as GBufferTargets};
 use crate::gpu::HDR_FORMAT;
 use crate::grass::Grass;
@@ -48,6 +48,22 @@ pub struct FrameStats {
     /// Milliseconds per pass, when the renderer times them (GPU timestamps, or wall-clock laps on
     /// a CPU adapter: [`crate::timing`]).
     pub gpu_passes: Vec<(Pass, f32)>,
+    /// In the checking mode ([`RenderSettings::check_finite`]), the non-finite values each place that
+    /// clamps to the HDR ceiling met this frame (waits for the GPU); `None` otherwise.
+    pub non_finite: Option<Vec<(FiniteSite, u32)>>,
+}
+
+impl FrameStats {
+    /// The places that met a non-finite value this frame, with their counts (none outside the
+    /// checking mode).
+    pub fn non_finite_sites(&self) -> Vec<(FiniteSite, u32)> {
+        self.non_finite
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|&(_, count)| count > 0)
+            .collect()
+    }
 }
 
 impl std::fmt::Display for FrameStats {
@@ -88,6 +104,8 @@ pub struct Renderer {
     pub scene: GpuScene,
     frame_layout: wgpu::BindGroupLayout,
     frame_uniform: wgpu::Buffer,
+    /// One counter per `FiniteSite` of the non-finite values met (the checking mode).
+    finite_counters: wgpu::Buffer,
     objects: wgpu::Buffer,
     /// Only when the scene has point or spot lights.
     local_lights: Option<wgpu::Buffer>,
@@ -134,7 +152,7 @@ struct LightingInputs<'a> {
     device: &'a wgpu::Device,
     scene: &'a GpuScene,
     frame_layout: &'a wgpu::BindGroupLayout,
-    frame_uniform: &'a wgpu::Buffer,
+    frame: FrameBuffers<'a>,
     gbuffer: &'a crate::gbuffer::Targets,
     size: (u32, u32),
 }
@@ -154,7 +172,7 @@ impl LightingInputs<'_> {
             rsm,
             shadows.is_some_and(Shadows::sun_casts),
             self.frame_layout,
-            self.frame_uniform,
+            self.frame,
             self.gbuffer,
             self.size,
         );
@@ -217,6 +235,18 @@ impl Renderer {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        let finite_counters = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame.finite_counters"),
+            size: 4 * frame_data::FiniteSite::ALL.len() as u64,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let frame_buffers = FrameBuffers {
+            uniform: &frame_uniform,
+            finite_counters: &finite_counters,
+        };
         let objects = storage(
             device,
             "frame.objects",
@@ -233,6 +263,7 @@ impl Renderer {
             frame_uniform.as_entire_binding(),
             objects.as_entire_binding(),
         ];
+        resources.push(finite_counters.as_entire_binding());
         resources.extend(local_lights.iter().map(|b| b.as_entire_binding()));
         let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some(frame_layout_desc.label),
@@ -279,7 +310,7 @@ impl Renderer {
             device,
             scene: &scene,
             frame_layout: &frame_layout,
-            frame_uniform: &frame_uniform,
+            frame: frame_buffers,
             gbuffer: &gbuffer_targets,
             size,
         }
@@ -302,7 +333,7 @@ impl Renderer {
                     atmosphere,
                     settings.sky,
                     &view,
-                    &frame_uniform,
+                    frame_buffers,
                     &gbuffer_targets.depth,
                     stars,
                 ))
@@ -328,7 +359,7 @@ impl Renderer {
                 &pack.cloud_noise(layer)?,
                 &settings.clouds,
                 f64::from(atmosphere.bottom_radius_km) * 1000.0,
-                &frame_uniform,
+                frame_buffers,
                 &gbuffer_targets.depth,
                 sky.as_ref().map(|s| CloudSky {
                     luts: &s.luts,
@@ -349,6 +380,7 @@ impl Renderer {
             scene,
             frame_layout,
             frame_uniform,
+            finite_counters,
             objects,
             local_lights,
             frame_group,
@@ -488,7 +520,10 @@ impl Renderer {
             device: &gpu.device,
             scene: &self.scene,
             frame_layout: &self.frame_layout,
-            frame_uniform: &self.frame_uniform,
+            frame: FrameBuffers {
+                uniform: &self.frame_uniform,
+                finite_counters: &self.finite_counters,
+            },
             gbuffer: &self.gbuffer_targets,
             size: self.size,
         }
@@ -553,13 +588,12 @@ impl Renderer {
         }
         self.size = size;
         self.gbuffer_targets = GBufferTargets::new(&gpu.device, size);
+        let frame = FrameBuffers {
+            uniform: &self.frame_uniform,
+            finite_counters: &self.finite_counters,
+        };
         if let Some(rsm) = &mut self.rsm {
-            rsm.resize(
-                &gpu.device,
-                size,
-                &self.frame_uniform,
-                &self.gbuffer_targets,
-            );
+            rsm.resize(&gpu.device, size, frame, &self.gbuffer_targets);
         }
         self.lighting.resize(&gpu.device, &self.gbuffer_targets);
         self.hdr = HdrTarget::new(&gpu.device, size);
@@ -568,19 +602,10 @@ impl Renderer {
             ocean.resize(&gpu.device, size);
         }
         if let Some(sky) = &mut self.sky {
-            sky.resize(
-                &gpu.device,
-                &self.frame_uniform,
-                &self.gbuffer_targets.depth,
-            );
+            sky.resize(&gpu.device, frame, &self.gbuffer_targets.depth);
         }
         if let Some(clouds) = &mut self.clouds {
-            clouds.resize(
-                &gpu.device,
-                size,
-                &self.frame_uniform,
-                &self.gbuffer_targets.depth,
-            );
+            clouds.resize(&gpu.device, size, frame, &self.gbuffer_targets.depth);
         }
     }
 
@@ -640,6 +665,9 @@ impl Renderer {
             local_count: self.scene.local.len() as u32,
             lobes: self.settings.lobes.mask(),
             directional,
+            check_finite: u32::from(self.settings.check_finite),
+            inject_nan: self.settings.inject_nan.map_or(0, |site| site.index() + 1),
+            _pad: [0; 2],
         };
         (frame, context)
     }
@@ -719,6 +747,13 @@ impl Renderer {
                 (Some(timer), true) => timer.read(&gpu.device),
                 _ => Vec::new(),
             },
+            non_finite: self.settings.check_finite.then(|| {
+                let counts: Vec<u32> = bytemuck::pod_collect_to_vec(&crate::gpu::read_buffer(
+                    gpu,
+                    &self.finite_counters,
+                ));
+                FiniteSite::ALL.iter().copied().zip(counts).collect()
+            }),
         }
     }
 
@@ -735,6 +770,13 @@ impl Renderer {
         let queue = &gpu.queue;
         let (frame, context) = self.frame_data(camera);
         queue.write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
+        if self.settings.check_finite {
+            queue.write_buffer(
+                &self.finite_counters,
+                0,
+                bytemuck::cast_slice(&[0u32; FiniteSite::ALL.len()]),
+            );
+        }
         queue.write_buffer(
             &self.objects,
             0,
@@ -746,12 +788,7 @@ impl Renderer {
             ocean.prepare(queue, camera, self.time_s);
         }
         if let Some(clouds) = &mut self.clouds {
-            clouds.prepare(
-                queue,
-                camera,
-                context.clip_from_world,
-                self.time_s,
-            );
+            clouds.prepare(queue, camera, context.clip_from_world, self.time_s);
         }
         if let Some(terrain) = &self.terrain {
             terrain.prepare(queue, camera, &context.clip_from_world, self.size.1);

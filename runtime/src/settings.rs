@@ -75,6 +75,13 @@ pub struct RenderSettings {
     /// Bytes the streaming writes to the GPU per frame at most, under a budget (one upload may pass
     /// it, so none waits for ever); the rest follows in later frames.
     pub upload_bytes_per_frame: u64,
+    /// The checking mode: every place that clamps a value to the HDR ceiling counts the non-finite
+    /// values it meets (by their bits, before the clamp hides them), and each frame's
+    /// [`crate::renderer::FrameStats::non_finite`] reads the counts (waiting for the GPU). For tests,
+    /// the report and debugging; off, the check costs one uniform branch per clamp.
+    pub check_finite: bool,
+    /// A test's switch: a NaN made at this place every frame, so a test can show the check sees one.
+    pub inject_nan: Option<crate::frame_data::FiniteSite>,
 }
 
 impl Default for RenderSettings {
@@ -97,6 +104,8 @@ impl Default for RenderSettings {
             rsm: crate::rsm::RsmSettings::default(),
             gpu_budget: None,
             upload_bytes_per_frame: crate::residency::UPLOAD_BYTES_PER_FRAME,
+            check_finite: false,
+            inject_nan: None,
         }
     }
 }

@@ -48,6 +48,9 @@ pub enum Resource {
     LutStorage,
     /// `var<storage, read_write>` of the named WGSL type.
     StorageReadWrite(&'static str),
+    /// `var<storage, read_write> NAME: array<atomic<u32>>`, written in the fragment and compute stages
+    /// alone (so a vertex-visible group may hold it): the non-finite counters of `common/finite.wgsl`.
+    Counters,
     /// `texture_depth_2d_array`: shadow maps, compared with `ComparisonSampler` or read with `textureLoad`.
     DepthTextureArray,
     /// A `sampler_comparison` (shadow maps' hardware 2x2 PCF).
@@ -79,12 +82,14 @@ pub struct GroupLayout {
     pub bindings: &'static [Binding],
 }
 
-/// Per-frame data and per-object transforms; the light list only when the scene has local lights.
+/// Per-frame data and per-object transforms; the light list only when the scene has local lights, last,
+/// so a program declared with [`FRAME`] runs in a pipeline laid out with [`FRAME_WITH_LOCAL_LIGHTS`].
 pub const FRAME: GroupLayout = GroupLayout {
     label: "frame",
     bindings: &[
         binding("frame", Resource::Uniform("Frame")),
         binding("objects", Resource::Storage("array<Object>")),
+        FINITE_COUNTERS,
     ],
 };
 pub const FRAME_WITH_LOCAL_LIGHTS: GroupLayout = GroupLayout {
@@ -92,9 +97,14 @@ pub const FRAME_WITH_LOCAL_LIGHTS: GroupLayout = GroupLayout {
     bindings: &[
         binding("frame", Resource::Uniform("Frame")),
         binding("objects", Resource::Storage("array<Object>")),
+        FINITE_COUNTERS,
         binding("local_lights", Resource::Storage("array<LocalLight>")),
     ],
 };
+
+/// The non-finite counters (`common/finite.wgsl`), last in every group whose passes clamp to the HDR
+/// ceiling.
+pub const FINITE_COUNTERS: Binding = binding("finite_counters", Resource::Counters);
 pub const MATERIAL: GroupLayout = GroupLayout {
     label: "material",
     bindings: &[
@@ -136,6 +146,9 @@ impl GroupLayout {
                 Resource::StorageReadWrite(ty) => {
                     format!("var<storage, read_write> {}: {ty};", b.name)
                 }
+                Resource::Counters => {
+                    format!("var<storage, read_write> {}: array<atomic<u32>>;", b.name)
+                }
                 Resource::DepthTextureArray => {
                     format!("var {}: texture_depth_2d_array;", b.name)
                 }
@@ -170,7 +183,12 @@ impl GroupLayout {
             .enumerate()
             .map(|(index, b)| wgpu::BindGroupLayoutEntry {
                 binding: index as u32,
-                visibility,
+                visibility: match b.resource {
+                    Resource::Counters => {
+                        visibility & (wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE)
+                    }
+                    _ => visibility,
+                },
                 ty: match b.resource {
                     Resource::Uniform(_) | Resource::Storage(_) => {
                         buffer(wgpu::BufferBindingType::Storage { read_only: true })
@@ -218,7 +236,7 @@ impl GroupLayout {
                         format: wgpu::TextureFormat::Rgba32Float,
                         view_dimension: wgpu::TextureViewDimension::D2,
                     },
-                    Resource::StorageReadWrite(_) => {
+                    Resource::StorageReadWrite(_) | Resource::Counters => {
                         buffer(wgpu::BufferBindingType::Storage { read_only: false })
                     }
                     Resource::DepthTextureArray => wgpu::BindingType::Texture {
@@ -351,8 +369,11 @@ fn rust_constants() -> String {
         ("MATERIAL_HAS_OCCLUSION", f::MATERIAL_HAS_OCCLUSION),
         ("MATERIAL_HAS_EMISSIVE", f::MATERIAL_HAS_EMISSIVE),
     ];
+    let sites = crate::frame_data::FiniteSite::ALL.map(|site| (site.wgsl_name(), site.index()));
     constants
         .iter()
+        .map(|&(name, value)| (name.to_owned(), value))
+        .chain(sites)
         .map(|(name, value)| format!("const {name}: u32 = {value}u;\n"))
         .collect()
 }
@@ -444,5 +465,17 @@ pub(crate) fn wgsl_constant(program: &Program, name: &str) -> Option<u32> {
     match module.global_expressions[constant.init] {
         naga::Expression::Literal(naga::Literal::U32(value)) => Some(value),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_frame_group_is_a_prefix_of_the_one_with_local_lights() {
+        let names = |g: &GroupLayout| g.bindings.iter().map(|b| b.name).collect::<Vec<_>>();
+        let with_lights = names(&FRAME_WITH_LOCAL_LIGHTS);
+        assert_eq!(names(&FRAME), with_lights[..FRAME.bindings.len()]);
     }
 }

@@ -1,5 +1,6 @@
 // import clouds/common.wgsl
 // import clouds/uniform.wgsl
+// import common/finite.wgsl
 // import common/frame.wgsl
 // The frame's march at low resolution: one ray through the centre of each block of full-resolution
 // pixels, up to the scene's surface there, its steps jittered per pixel and frame (interleaved
@@ -34,6 +35,6 @@ fn cs_march(@builtin(global_invocation_id) id: vec3<u32>) {
     let m = march_clouds(dir, limit, jitter);
     let uv = pixel * frame.inv_viewport;
     let seen = cloud_through_air(m, uv, dir);
-    textureStore(cloud_march_out, id.xy, vec4<f32>(min(seen.rgb * frame.exposure, vec3<f32>(HDR_MAX)), seen.a));
+    textureStore(cloud_march_out, id.xy, vec4<f32>(hdr_clamp(seen.rgb * frame.exposure, FINITE_CLOUDS_MARCH), seen.a));
     textureStore(cloud_depth_out, id.xy, vec4<f32>(m.depth * 0.001, min(limit, CLOUD_FAR) * 0.001, 0.0, 0.0));
 }

@@ -28,6 +28,10 @@ struct Frame {
     /// Which reflection lobes are shaded: `LOBE_DIFFUSE | LOBE_SPECULAR` normally, one alone for a debug view.
     lobes: u32,
     directional: array<DirectionalLight, 4>,
+    /// 1 in the checking mode (common/finite.wgsl counts the non-finite values each clamp meets).
+    check_finite: u32,
+    /// A test's switch: a clamp's `FINITE_*` index + 1 makes a NaN there (0: none).
+    inject_nan: u32,
 }
 
 /// Irradiance from the frame's ambient on a surface facing unit `n`, over pi: the radiance a white

@@ -1,4 +1,5 @@
 // import common/brdf.wgsl
+// import common/finite.wgsl
 // import common/frame.wgsl
 // import common/material_types.wgsl
 // Materials as every mesh pass reads them: the vertex stage and the surface at a fragment.
@@ -94,6 +95,6 @@ fn material_emissive(in: VertexOut) -> vec3<f32> {
     if has(MATERIAL_HAS_EMISSIVE) {
         e *= textureSample(emissive_texture, material_sampler, in.uv).rgb;
     }
-    return min(e, vec3<f32>(HDR_MAX));
+    return hdr_clamp(e, FINITE_MATERIAL_EMISSIVE);
 }
 

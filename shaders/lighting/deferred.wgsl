@@ -1,4 +1,5 @@
 // import common/brdf.wgsl
+// import common/finite.wgsl
 // import common/frame.wgsl
 // import common/octahedral.wgsl
 // import lighting/shade.wgsl
@@ -11,7 +12,7 @@ fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     if depth <= 0.0 {
         // Nothing drawn: the background is the ambient radiance until the sky arrives.
         let radiance = frame.ambient[0].rgb * 0.282095;
-        return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
+        return vec4<f32>(hdr_clamp(radiance * frame.exposure, FINITE_LIGHTING_DEFERRED), 1.0);
     }
     let position = frame_position(coord.xy, depth);
     var s: Surface;
@@ -25,5 +26,5 @@ fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     let v = normalize(-position);
     let radiance = shade(s, position, v, coord.xy) * frame.exposure + indirect_radiance(s, pixel)
         + textureLoad(gbuffer_emissive, pixel, 0).rgb;
-    return vec4<f32>(min(shadow_debug(radiance, position, coord.xy), vec3<f32>(HDR_MAX)), 1.0);
+    return vec4<f32>(hdr_clamp(shadow_debug(radiance, position, coord.xy), FINITE_LIGHTING_DEFERRED), 1.0);
 }

@@ -1,3 +1,4 @@
+// import common/finite.wgsl
 // import common/frame.wgsl
 // import gbuffer/material.wgsl
 // import lighting/shade.wgsl
@@ -8,5 +9,5 @@
 fn fs_forward(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     let s = material_surface(in, front);
     let radiance = shade(s, in.position, normalize(-in.position), in.clip.xy) * frame.exposure + material_emissive(in);
-    return vec4<f32>(min(shadow_debug(radiance, in.position, in.clip.xy), vec3<f32>(HDR_MAX)), 1.0);
+    return vec4<f32>(hdr_clamp(shadow_debug(radiance, in.position, in.clip.xy), FINITE_LIGHTING_FORWARD), 1.0);
 }

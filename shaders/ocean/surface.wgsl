@@ -1,4 +1,5 @@
 // import common/brdf.wgsl
+// import common/finite.wgsl
 // import common/frame.wgsl
 // import ocean/common.wgsl
 // The ocean's surface, drawn after the deferred lighting over its HDR result and depth: a camera-centred
@@ -202,5 +203,5 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
         // alpha 2 to tell the sea's pixels.
         return vec4<f32>(foam_from_jacobian(j), j, length(n), 2.0);
     }
-    return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 1.0);
+    return vec4<f32>(hdr_clamp(radiance * frame.exposure, FINITE_OCEAN_SURFACE), 1.0);
 }

@@ -1,3 +1,4 @@
+// import common/finite.wgsl
 // import common/frame.wgsl
 // import common/octahedral.wgsl
 // import rsm/uniform.wgsl
@@ -55,7 +56,7 @@ fn rsm_gather(x: vec3<f32>, n: vec3<f32>, rotation: f32) -> vec3<f32> {
         }
         e += rsm_texel_irradiance(vec2<i32>(t), x, n) * (sample.z * radius * radius);
     }
-    return min(e, vec3<f32>(HDR_MAX));
+    return hdr_clamp(e, FINITE_RSM_GATHER);
 }
 
 @compute @workgroup_size(8, 8, 1)

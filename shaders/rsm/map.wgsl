@@ -1,5 +1,5 @@
 // import gbuffer/material.wgsl
-// import rsm/uniform.wgsl
+// import rsm/texel.wgsl
 // The reflective shadow map's pass: every opaque and alpha-masked mesh seen from the sun (the map's
 // view), writing the radiosity and normal of the surface nearest the sun in each texel (the terrain
 // adds its own, `terrain/rsm.wgsl`).

@@ -42,19 +42,3 @@ fn rsm_source_pixel(low: vec2<i32>) -> vec2<i32> {
     let divisor = i32(rsm.resolution_divisor);
     return min(low * divisor + divisor / 2, vec2<i32>(rsm.full_size) - 1);
 }
-
-/// What the map's pass writes per texel.
-struct RsmOut {
-    /// Radiosity across the sun's beam, pre-exposed (rgb): illuminance times diffuse albedo.
-    @location(0) radiosity: vec4<f32>,
-    /// The surface's unit normal, octahedral (xy).
-    @location(1) normal: vec4<f32>,
-}
-
-/// The map's texel of a surface of diffuse `albedo` and unit normal `n` (facing the sun).
-fn rsm_texel(albedo: vec3<f32>, n: vec3<f32>) -> RsmOut {
-    var out: RsmOut;
-    out.radiosity = vec4<f32>(min(albedo * rsm.illuminance, vec3<f32>(HDR_MAX)), 1.0);
-    out.normal = vec4<f32>(oct_encode(n), 0.0, 0.0);
-    return out;
-}

@@ -1,3 +1,4 @@
+// import common/finite.wgsl
 // import common/frame.wgsl
 // import sky/aerial_lookup.wgsl
 // import sky/atmosphere.wgsl
@@ -81,11 +82,11 @@ fn fs_sky(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
             // the ground (surfaces there lie at the ground, to the air).
             let through = ground_transmittance(origin, toward, t_ground);
             let inscattered = sky_radiance(toward) * sky.sun_illuminance * frame.exposure;
-            return vec4<f32>(min(inscattered, vec3<f32>(HDR_MAX)), dot(through, vec3<f32>(1.0 / 3.0)));
+            return vec4<f32>(hdr_clamp(inscattered, FINITE_SKY_BACKGROUND), dot(through, vec3<f32>(1.0 / 3.0)));
         }
         let aerial = aerial_perspective(coord.xy * frame.inv_viewport, km);
         let inscattered = aerial.rgb * sky.sun_illuminance * frame.exposure;
-        return vec4<f32>(min(inscattered, vec3<f32>(HDR_MAX)), aerial.a);
+        return vec4<f32>(hdr_clamp(inscattered, FINITE_SKY_BACKGROUND), aerial.a);
     }
     let near = frame.world_from_clip * vec4<f32>(ndc, 1.0, 1.0);
     let view = normalize(near.xyz / near.w);
@@ -97,5 +98,5 @@ fn fs_sky(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     } else {
         radiance += stars(origin, view);
     }
-    return vec4<f32>(min(radiance * frame.exposure, vec3<f32>(HDR_MAX)), 0.0);
+    return vec4<f32>(hdr_clamp(radiance * frame.exposure, FINITE_SKY_BACKGROUND), 0.0);
 }

@@ -1,4 +1,4 @@
-// import rsm/uniform.wgsl
+// import rsm/texel.wgsl
 // import terrain/terrain.wgsl
 // The terrain into the reflective shadow map: every selected patch seen from the sun, its surface as
 // the G-buffer has it (a dielectric: all of its albedo is diffuse).

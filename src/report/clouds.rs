@@ -266,6 +266,12 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         technique: "clouds",
         title: "Clouds: ray-marched layer",
         intro,
+        shares: "Nearly everything: `reference::clouds` mirrors `shaders/clouds/common.wgsl` function by \
+            function (the density, the phase, the two-stream multiple-scattering term, the powder term, the \
+            ambient ramp, the distance cap) over the same baked noise, and the measured kernel is the \
+            unjittered, full-resolution march under a plain light, not the frame the viewer draws. The error \
+            measures the march's convergence to its own model, not the clouds' physics (a volumetric path \
+            tracer is issue 26's work still to do).",
         rows,
         tables: vec![table, resolution],
     })

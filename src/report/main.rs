@@ -17,6 +17,7 @@ mod output;
 mod rsm;
 mod shadows;
 mod sky;
+mod stability;
 mod terrain;
 
 use std::path::PathBuf;
@@ -37,7 +38,7 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long)]
     out: PathBuf,
-    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`, and
+    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`, `stability` and
     /// `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
@@ -64,7 +65,15 @@ pub struct Row {
 }
 
 /// The techniques measured, in the report's order.
-const TECHNIQUES: [&str; 6] = ["sky", "shadows", "terrain", "ocean", "clouds", "rsm"];
+const TECHNIQUES: [&str; 7] = [
+    "sky",
+    "shadows",
+    "terrain",
+    "ocean",
+    "clouds",
+    "rsm",
+    "stability",
+];
 
 fn main() -> Result<()> {
     // SAFETY: the first thing `main` does, before any thread or GPU instance exists.
@@ -114,6 +123,9 @@ fn main() -> Result<()> {
     }
     if wanted("rsm") {
         sections.push(rsm::measure(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("stability") {
+        sections.push(stability::measure(&gpu, &scratch, args.quick)?);
     }
     let bench = match args.bench || args.only.iter().any(|o| o == "bench") {
         true => Some(bench::measure(&scratch, args.quick)?),

@@ -198,7 +198,12 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     }
     // JONSWAP, the default spectrum, against an independent fetch-limited growth law: its full-band
     // Hs and its peak period against the Coastal Engineering Manual's curves.
-    for (u10, fetch) in [(10.0, 100_000.0), (10.0, 10_000.0), (20.0, 100_000.0), (60.0, 100_000.0)] {
+    for (u10, fetch) in [
+        (10.0, 100_000.0),
+        (10.0, 10_000.0),
+        (20.0, 100_000.0),
+        (60.0, 100_000.0),
+    ] {
         let start = Instant::now();
         let sea = OceanFile {
             wind_speed_ms: u10,
@@ -213,8 +218,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         let (cem_hs, cem_tp) = reference::ocean::fetch_limited_cem(u10, fetch);
         // JONSWAP's own energy growth law (Hasselmann et al. 1973: g^2 E / U^4 = 1.6e-7 g X / U^2),
         // which its shape fits do not integrate to.
-        let energy_law_hs = 4.0 * (1.6e-7 * physics::G * fetch / (u10 * u10)).sqrt() * u10 * u10
-            / physics::G;
+        let energy_law_hs =
+            4.0 * (1.6e-7 * physics::G * fetch / (u10 * u10)).sqrt() * u10 * u10 / physics::G;
         rows.push(Row {
             technique: "ocean",
             setting: format!("JONSWAP {u10} m/s {} km", fetch / 1000.0),
@@ -222,7 +227,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             cpu_ms: start.elapsed().as_secs_f64() * 1e3,
             error: (hs / cem_hs - 1.0).abs(),
             metric: "jonswap_hs_rel",
-            reference: "the Coastal Engineering Manual's fetch-limited growth curves (Hm0, Tp)".into(),
+            reference: "the Coastal Engineering Manual's fetch-limited growth curves (Hm0, Tp)"
+                .into(),
             details: serde_json::json!({
                 "u10_ms": u10, "fetch_m": fetch, "hs_m": hs, "cem_hs_m": cem_hs,
                 "tp_s": tp, "cem_tp_s": cem_tp, "tp_rel": (tp / cem_tp - 1.0).abs(),
@@ -281,6 +287,11 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         technique: "ocean",
         title: "Ocean: FFT waves",
         intro,
+        shares: "For the `FFT` rows, everything but the transform: the same modes (spectrum, spreading, random \
+            draws, dispersion rounded to whole cycles per hour), so the error is the GPU's f32 FFT and \
+            phase arithmetic alone. The `Hs` rows compare a realisation with its own spectrum's integral. \
+            The `JONSWAP` rows share nothing: the Coastal Engineering Manual's growth curves are an \
+            independent empirical law.",
         rows,
         tables: vec![table],
     })

@@ -11,6 +11,9 @@ pub struct Section {
     pub technique: &'static str,
     pub title: &'static str,
     pub intro: String,
+    /// What the reference has in common with the technique it checks (its model, data, shortcuts),
+    /// so a reader knows what the error measures.
+    pub shares: &'static str,
     pub rows: Vec<Row>,
     /// Extra Markdown tables.
     pub tables: Vec<String>,
@@ -41,8 +44,9 @@ pub fn write(
 
     let mut md = format!(
         "# Error against run time\n\nMeasured by `cargo run {}--bin report -- {}--out DIR` on \
-         {adapter}. Each technique is compared with a reference that does not share its shortcuts; \
-         `setting` = `default` rows are the shipped defaults.\n",
+         {adapter}. Each section says what its reference is and what it has in common with the \
+         technique it checks, so what its error measures; `setting` = `default` rows are the shipped \
+         defaults.\n",
         // A dev build (dependencies at opt-level 2, the reference at 3) measures the same errors; GPU
         // times come from timestamp queries either way.
         if cfg!(debug_assertions) {
@@ -61,7 +65,10 @@ pub fn write(
         );
     }
     for section in sections {
-        md.push_str(&format!("\n## {}\n\n{}\n\n", section.title, section.intro));
+        md.push_str(&format!(
+            "\n## {}\n\n{}\n\n**What the reference shares with the technique.** {}\n\n",
+            section.title, section.intro, section.shares
+        ));
         md.push_str("| setting | error | metric | GPU ms | wall ms |\n|---|---|---|---|---|\n");
         for row in &section.rows {
             let (error, unit) = shown_error(row);
@@ -138,6 +145,7 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
             })
             .y_desc(match section.rows.first().map(|r| shown_error(r).1) {
                 Some(" px") => "error (px)",
+                Some("") => "count",
                 _ => "error (%)",
             });
         } else {
@@ -192,8 +200,10 @@ fn register_font() -> bool {
 /// A row's error as the tables and plots show it: pixels for `*_px` metrics, else a percentage of the
 /// relative error.
 fn shown_error(row: &Row) -> (f64, &'static str) {
-    match row.metric.ends_with("_px") {
-        true => (row.error, " px"),
-        false => (100.0 * row.error, "%"),
+    match row.metric {
+        m if m.ends_with("_px") => (row.error, " px"),
+        // A count, as it is.
+        "non_finite" => (row.error, ""),
+        _ => (100.0 * row.error, "%"),
     }
 }

@@ -101,6 +101,10 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         technique: "rsm",
         title: "Reflective shadow map: one bounce of the sun",
         intro,
+        shares: "The map: the brute force sums the GPU's own map texels with the same flux, the same distance \
+            clamp and no visibility on either side, so the error measures the gather, blur and upsample, \
+            not the bounce itself (a one-bounce path tracer over the scene's triangles is issue 26's work \
+            still to do).",
         rows,
         tables: Vec::new(),
     })

@@ -131,6 +131,10 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         technique: "shadows",
         title: "Shadows: PCSS for the sun",
         intro,
+        shares: "The scene's geometry and the light's angular size only: the analytic penumbra of a straight \
+            edge under a disk light is exact geometry, with none of PCSS's blocker search, filter, taps, \
+            cascades or depth bias. The cases are the easy ones (one flat blocker, a light straight \
+            down); an oblique sun, overlapping blockers and tilted receivers are not measured yet.",
         rows,
         tables: vec![taps_table, table],
     })

@@ -373,6 +373,11 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
         technique: "sky",
         title: "Sky (after Hillaire 2020)",
         intro,
+        shares: "The atmosphere model (the Earth's and the atmosphere's radii, the density profiles, the \
+            Rayleigh, Mie and ozone coefficients, the phase functions, the ground's albedo) and a point \
+            sun for scattering. Not the LUTs, their parametrisations, the multiple-scattering field's \
+            approximation or the march's steps: the reference integrates single scattering along the ray \
+            and higher orders by its own quadrature.",
         rows,
         tables: vec![table],
     })

@@ -205,6 +205,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         technique: "terrain",
         title: "Terrain: quadtree LOD",
         intro,
+        shares: "The height map: the reference is the full-resolution surface of the same samples, so the \
+            error is the LOD's geometric simplification alone (the sampling of the height map is shared).",
         rows,
         tables: vec![table, distance_table],
     })

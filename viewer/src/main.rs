@@ -57,6 +57,10 @@ struct Args {
     /// Leave out the sun's bounce light (the reflective shadow map), to compare with it.
     #[arg(long)]
     no_rsm: bool,
+    /// Count the NaNs and infinities every place that clamps to the HDR ceiling meets (read each
+    /// frame, which waits for the GPU) and warn about them; headless, the last frame's are printed.
+    #[arg(long)]
+    check_finite: bool,
     /// GPU memory for the pack's textures and meshes, MiB: they are then uploaded as the view needs
     /// them (see `runtime::residency`). Without it, everything drawn is uploaded at start.
     #[arg(long, value_parser = parse_budget)]
@@ -139,6 +143,7 @@ fn main() -> Result<()> {
         settings.shadows.debug = debug;
     }
     settings.rsm.enabled = !args.no_rsm;
+    settings.check_finite = args.check_finite;
     settings.gpu_budget = args.gpu_budget;
 
     let start = Instant::now();

@@ -426,6 +426,9 @@ impl Viewer {
         if !read_timings {
             stats.gpu_passes = std::mem::take(&mut self.stats.gpu_passes);
         }
+        for (site, count) in stats.non_finite_sites() {
+            tracing::warn!("{count} non-finite values at {} this frame", site.label());
+        }
         self.stats = stats;
         if self.overlay.visible {
             let hud = Hud {
@@ -853,6 +856,13 @@ impl Hud<'_> {
                 }
                 for (pass, ms) in &self.stats.gpu_passes {
                     ui.label(format!("GPU {pass}: {ms:.2} ms"));
+                }
+                if self.stats.non_finite.is_some() {
+                    let sites = self.stats.non_finite_sites();
+                    ui.label(match sites.is_empty() {
+                        true => "non-finite values: none".to_owned(),
+                        false => format!("non-finite values: {sites:?}"),
+                    });
                 }
                 ui.separator();
                 let p = self.camera.position;

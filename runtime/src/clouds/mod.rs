@@ -21,6 +21,7 @@ use glam::{DVec3, Mat4, Vec3};
 
 use crate::Gpu;
 use crate::camera::Camera;
+use crate::frame::FrameBuffers;
 use crate::frame_data;
 use crate::gpu::{buffer, read_buffer};
 use crate::shaders::Program;
@@ -318,7 +319,7 @@ impl Bindings {
         &self,
         device: &wgpu::Device,
         t: &Targets,
-        frame_uniform: &wgpu::Buffer,
+        frame: FrameBuffers<'_>,
         depth: &wgpu::TextureView,
     ) -> Groups {
         let view = wgpu::BindingResource::TextureView;
@@ -328,7 +329,7 @@ impl Bindings {
             &self.march,
             &[
                 self.uniform.as_entire_binding(),
-                frame_uniform.as_entire_binding(),
+                frame.uniform.as_entire_binding(),
                 shape,
                 detail,
                 weather,
@@ -336,6 +337,7 @@ impl Bindings {
                 view(depth),
                 view(&t.march),
                 view(&t.march_depth),
+                frame.finite_counters.as_entire_binding(),
             ],
         );
         let resolve = |i: usize| {
@@ -344,7 +346,7 @@ impl Bindings {
                 &self.resolve,
                 &[
                     self.uniform.as_entire_binding(),
-                    frame_uniform.as_entire_binding(),
+                    frame.uniform.as_entire_binding(),
                     view(&t.march),
                     view(&t.march_depth),
                     view(&t.history[i]),
@@ -361,7 +363,7 @@ impl Bindings {
                 &self.composite,
                 &[
                     self.uniform.as_entire_binding(),
-                    frame_uniform.as_entire_binding(),
+                    frame.uniform.as_entire_binding(),
                     view(depth),
                     view(&t.march_depth),
                     view(&t.history[i]),
@@ -406,7 +408,7 @@ impl CloudLayerPass {
         noise: &CloudNoise<'_>,
         settings: &CloudSettings,
         planet_radius_m: f64,
-        frame_uniform: &wgpu::Buffer,
+        frame: FrameBuffers<'_>,
         depth: &wgpu::TextureView,
         sky: Option<CloudSky<'_>>,
         size: (u32, u32),
@@ -471,7 +473,7 @@ impl CloudLayerPass {
             Some(crate::sky::OVER_BLEND),
         );
         let targets = Targets::new(device, size, settings.resolution_divisor);
-        let groups = bindings.groups(device, &targets, frame_uniform, depth);
+        let groups = bindings.groups(device, &targets, frame, depth);
         CloudLayerPass {
             model: LayerModel {
                 file: layer.settings.clone(),
@@ -502,13 +504,11 @@ impl CloudLayerPass {
         &mut self,
         device: &wgpu::Device,
         size: (u32, u32),
-        frame_uniform: &wgpu::Buffer,
+        frame: FrameBuffers<'_>,
         depth: &wgpu::TextureView,
     ) {
         self.targets = Targets::new(device, size, self.model.settings.resolution_divisor);
-        self.groups = self
-            .bindings
-            .groups(device, &self.targets, frame_uniform, depth);
+        self.groups = self.bindings.groups(device, &self.targets, frame, depth);
         self.previous = None;
     }
 

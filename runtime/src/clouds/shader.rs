@@ -29,6 +29,7 @@ pub const CLOUDS_MARCH: GroupLayout = GroupLayout {
         binding("cloud_scene_depth", Resource::DepthTexture),
         binding("cloud_march_out", Resource::StorageTexture),
         binding("cloud_depth_out", Resource::StorageTexture),
+        crate::shaders::FINITE_COUNTERS,
     ],
 };
 /// The sky the clouds are lit by and seen through.

@@ -30,6 +30,14 @@ impl HdrTarget {
     }
 }
 
+/// The frame's buffers a technique's groups bind: the `Frame` parameters (`frame_data::Frame`) and
+/// the non-finite counters of the checking mode (`shaders/common/finite.wgsl`).
+#[derive(Clone, Copy)]
+pub struct FrameBuffers<'a> {
+    pub uniform: &'a wgpu::Buffer,
+    pub finite_counters: &'a wgpu::Buffer,
+}
+
 /// What a pass drawing over the lit frame draws into: the HDR target, depth-tested against the
 /// G-buffer's depth.
 #[derive(Clone, Copy)]

@@ -31,6 +31,7 @@ use glam::{DVec3, Vec3};
 
 use crate::Gpu;
 use crate::camera::Camera;
+use crate::frame::FrameBuffers;
 use crate::gbuffer::{self, Targets as GBufferTargets};
 use crate::scene::Draw;
 use crate::scene::GpuScene;
@@ -312,7 +313,7 @@ impl Bindings {
         device: &wgpu::Device,
         map: &Map,
         targets: &Targets,
-        frame_uniform: &wgpu::Buffer,
+        frame: FrameBuffers<'_>,
         gbuffer: &GBufferTargets,
     ) -> Groups {
         let view = wgpu::BindingResource::TextureView;
@@ -323,13 +324,14 @@ impl Bindings {
             &self.gather,
             &[
                 self.uniform.as_entire_binding(),
-                frame_uniform.as_entire_binding(),
+                frame.uniform.as_entire_binding(),
                 view(&gbuffer.depth),
                 view(gbuffer_normal),
                 view(radiosity),
                 view(normal),
                 view(depth),
                 view(&targets.gathered),
+                frame.finite_counters.as_entire_binding(),
             ],
         );
         let blur = |from: &wgpu::TextureView, to: &wgpu::TextureView| {
@@ -338,7 +340,7 @@ impl Bindings {
                 &self.blur,
                 &[
                     self.uniform.as_entire_binding(),
-                    frame_uniform.as_entire_binding(),
+                    frame.uniform.as_entire_binding(),
                     view(&gbuffer.depth),
                     view(gbuffer_normal),
                     wgpu::BindingResource::TextureView(from),
@@ -355,7 +357,7 @@ impl Bindings {
             &self.resolve,
             &[
                 self.uniform.as_entire_binding(),
-                frame_uniform.as_entire_binding(),
+                frame.uniform.as_entire_binding(),
                 view(&gbuffer.depth),
                 view(gbuffer_normal),
                 view(&targets.gathered),
@@ -418,7 +420,7 @@ impl Rsm {
         settings: &RsmSettings,
         sun_casts: bool,
         frame_layout: &wgpu::BindGroupLayout,
-        frame_uniform: &wgpu::Buffer,
+        frame: FrameBuffers<'_>,
         gbuffer: &GBufferTargets,
         size: (u32, u32),
     ) -> Option<Self> {
@@ -463,7 +465,7 @@ impl Rsm {
             Program::rsm_resolve().compute_pipeline(device, &[&bindings.resolve], "cs_resolve");
         let map = Map::new(device, settings.resolution);
         let targets = Targets::new(device, size, settings.resolution_divisor);
-        let groups = bindings.groups(device, &map, &targets, frame_uniform, gbuffer);
+        let groups = bindings.groups(device, &map, &targets, frame, gbuffer);
         Some(Rsm {
             settings,
             samples: pattern_array(&settings),
@@ -508,13 +510,13 @@ impl Rsm {
         &mut self,
         device: &wgpu::Device,
         size: (u32, u32),
-        frame_uniform: &wgpu::Buffer,
+        frame: FrameBuffers<'_>,
         gbuffer: &GBufferTargets,
     ) {
         self.targets = Targets::new(device, size, self.settings.resolution_divisor);
-        self.groups =
-            self.bindings
-                .groups(device, &self.map, &self.targets, frame_uniform, gbuffer);
+        self.groups = self
+            .bindings
+            .groups(device, &self.map, &self.targets, frame, gbuffer);
     }
 
     /// Forgets what the map holds, so the next frame draws it again (the casters' meshes or textures

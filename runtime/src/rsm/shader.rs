@@ -37,6 +37,7 @@ pub const RSM_GATHER: GroupLayout = GroupLayout {
         binding("rsm_normal", Resource::Texture),
         binding("rsm_depth", Resource::DepthTexture),
         binding("rsm_gathered_out", Resource::StorageTexture),
+        crate::shaders::FINITE_COUNTERS,
     ],
 };
 /// One direction of the reflective shadow map's blur at the gathered resolution.

@@ -10,6 +10,7 @@ use formats::pack::Pack;
 
 use super::{SkyLuts, SkySettings, SkyView};
 use crate::Gpu;
+use crate::frame::FrameBuffers;
 use crate::shaders::Program;
 
 pub struct SkyPass {
@@ -110,7 +111,7 @@ fn background_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     luts: &SkyLuts,
-    frame_uniform: &wgpu::Buffer,
+    frame: FrameBuffers<'_>,
     depth: &wgpu::TextureView,
     stars: &wgpu::TextureView,
     aerial: &wgpu::TextureView,
@@ -119,7 +120,7 @@ fn background_group(
         label: Some("sky.background"),
         layout,
         entries: &super::shader::SKY_BACKGROUND.bind(&[
-            frame_uniform.as_entire_binding(),
+            frame.uniform.as_entire_binding(),
             luts.uniform.as_entire_binding(),
             wgpu::BindingResource::TextureView(&luts.skyview),
             wgpu::BindingResource::TextureView(luts.transmittance()),
@@ -127,6 +128,7 @@ fn background_group(
             wgpu::BindingResource::TextureView(depth),
             wgpu::BindingResource::TextureView(stars),
             wgpu::BindingResource::TextureView(aerial),
+            frame.finite_counters.as_entire_binding(),
         ]),
     })
 }
@@ -137,7 +139,7 @@ impl SkyPass {
         atmosphere: Atmosphere,
         settings: SkySettings,
         view: &SkyView,
-        frame_uniform: &wgpu::Buffer,
+        frame: FrameBuffers<'_>,
         depth: &wgpu::TextureView,
         star_map: wgpu::TextureView,
     ) -> Self {
@@ -159,7 +161,7 @@ impl SkyPass {
             device,
             "cs_aerial",
             &[
-                frame_uniform.as_entire_binding(),
+                frame.uniform.as_entire_binding(),
                 luts.uniform.as_entire_binding(),
                 wgpu::BindingResource::TextureView(luts.transmittance()),
                 wgpu::BindingResource::TextureView(luts.multiscattering()),
@@ -170,7 +172,7 @@ impl SkyPass {
             device,
             &background_layout,
             &luts,
-            frame_uniform,
+            frame,
             depth,
             &star_map,
             &aerial_volume,
@@ -220,14 +222,14 @@ impl SkyPass {
     pub fn resize(
         &mut self,
         device: &wgpu::Device,
-        frame_uniform: &wgpu::Buffer,
+        frame: FrameBuffers<'_>,
         depth: &wgpu::TextureView,
     ) {
         self.background_group = background_group(
             device,
             &self.background_layout,
             &self.luts,
-            frame_uniform,
+            frame,
             depth,
             &self.star_map,
             &self.aerial_volume,

@@ -78,6 +78,7 @@ pub const SKY_BACKGROUND: GroupLayout = GroupLayout {
         binding("gbuffer_depth", Resource::DepthTexture),
         binding("star_map", Resource::TextureCube),
         binding("aerial_volume", Resource::Texture3d),
+        crate::shaders::FINITE_COUNTERS,
     ],
 };
 pub const SKY_AERIAL: GroupLayout = GroupLayout {

@@ -117,8 +117,9 @@ pub fn render(
     headless::render(gpu, &mut renderer, camera, 1)
 }
 
-/// Renders `view` ("x,y,z,yaw,pitch") of `pack` with `settings` and fails the test, naming the view, if
-/// the HDR frame holds a NaN or an infinity.
+/// Renders `view` ("x,y,z,yaw,pitch") of `pack` with `settings` in the checking mode and fails the
+/// test, naming the view, if any place that clamps to the HDR ceiling met a NaN or an infinity, or the
+/// HDR frame holds one.
 pub fn render_finite(
     gpu: &Gpu,
     pack: &Pack<memmap2::Mmap>,
@@ -126,12 +127,14 @@ pub fn render_finite(
     (name, view): (&str, &str),
     size: (u32, u32),
 ) -> headless::Frame {
+    let settings = RenderSettings {
+        check_finite: true,
+        ..settings
+    };
     let frame = render(gpu, pack, settings, &Camera::parse(view).unwrap(), size);
-    assert_eq!(
-        frame.first_non_finite(),
-        None,
-        "view {name}: non-finite HDR value (x, y, channel)"
-    );
+    if let Some(what) = frame.non_finite() {
+        panic!("view {name}: non-finite values: {what}");
+    }
     frame
 }
 

@@ -17,6 +17,7 @@ fn settings() -> RenderSettings {
         .and_then(|v| v.parse().ok());
     RenderSettings {
         exposure_ev100: ev.unwrap_or(RenderSettings::default().exposure_ev100),
+        check_finite: true,
         ..RenderSettings::default()
     }
 }
@@ -280,7 +281,7 @@ fn cloud_views_match_their_references() {
                 .unwrap();
         let view = runtime::Camera::parse(camera).unwrap();
         let frame = runtime::headless::render(gpu, &mut renderer, &view, CLOUD_FRAMES);
-        assert_eq!(frame.first_non_finite(), None, "{name}: non-finite HDR");
+        assert_eq!(frame.non_finite(), None, "{name}: non-finite values");
         compare(name, &frame, update, &mut failures);
     }
     assert!(

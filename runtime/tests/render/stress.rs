@@ -3,6 +3,7 @@
 
 use formats::scene::Shape;
 use glam::{DVec3, Mat4, Vec3};
+use runtime::frame_data::FiniteSite;
 use runtime::{Camera, RenderSettings};
 
 use crate::common::{self, Item, material};
@@ -24,6 +25,60 @@ fn demo_hdr_stays_finite_in_stress_views() {
     ];
     for (name, camera) in views {
         common::render_finite(gpu, &pack, RenderSettings::default(), (name, camera), SIZE);
+    }
+}
+
+/// A NaN made at each place that clamps to the HDR ceiling (the test switch `inject_nan`) is counted
+/// there, while the frame itself comes out finite: the clamp turns it into the ceiling, which is why
+/// every stability check reads the counters and not only the HDR values.
+#[test]
+fn an_injected_nan_is_counted_where_it_is_made() {
+    let Some(gpu) = common::gpu() else { return };
+    let pack = common::demo_pack();
+    // The house with its forward-drawn glass and the sky and clouds; the sea from high above.
+    let views = [("house", "0,1.7,6,0,5"), ("sea", "0,25000,0,0,-89")];
+    let mut hidden = 0;
+    for site in FiniteSite::ALL {
+        let settings = RenderSettings {
+            check_finite: true,
+            inject_nan: Some(site),
+            ..RenderSettings::default()
+        };
+        let mut counted = 0;
+        for (_, view) in views {
+            let frame = common::render(
+                gpu,
+                &pack,
+                settings.clone(),
+                &Camera::parse(view).unwrap(),
+                SIZE,
+            );
+            let sites = frame.stats.non_finite_sites();
+            assert!(
+                sites.iter().all(|&(s, _)| s == site),
+                "a NaN made at {} was counted at {sites:?}",
+                site.label()
+            );
+            counted += sites.iter().map(|&(_, n)| n).sum::<u32>();
+            hidden += u32::from(frame.first_non_finite().is_none());
+        }
+        assert!(
+            counted > 0,
+            "a NaN made at {} was not counted",
+            site.label()
+        );
+    }
+    eprintln!(
+        "{hidden} of {} frames with a NaN made in them had no non-finite HDR value",
+        2 * FiniteSite::ALL.len()
+    );
+    // Without the switch nothing is counted.
+    let settings = RenderSettings {
+        check_finite: true,
+        ..RenderSettings::default()
+    };
+    for (name, view) in views {
+        common::render_finite(gpu, &pack, settings.clone(), (name, view), SIZE);
     }
 }
 
@@ -88,12 +143,12 @@ fn extreme_packs_render_finite() {
         ("empty pack", &empty),
         ("zero scale, mirrored, light on a surface", &degenerate),
     ] {
-        let frame = common::render(gpu, pack, RenderSettings::default(), &camera, SIZE);
-        assert_eq!(
-            frame.first_non_finite(),
-            None,
-            "{name}: non-finite HDR value (x, y, channel)"
-        );
+        let settings = RenderSettings {
+            check_finite: true,
+            ..RenderSettings::default()
+        };
+        let frame = common::render(gpu, pack, settings, &camera, SIZE);
+        assert_eq!(frame.non_finite(), None, "{name}: non-finite values");
     }
 }
 
