@@ -45,7 +45,8 @@ fn the_bounce_is_within_a_tenth_of_the_brute_force_at_defaults() {
         "too little measured"
     );
     assert!(
-        m.rel_l1 < 0.10,
+        // 1.5 times the report's 4.0%.
+        m.rel_l1 < 0.06,
         "relative L1 {:.4} against the brute force",
         m.rel_l1
     );
@@ -85,7 +86,8 @@ fn the_floor_before_the_red_wall_turns_red_by_the_view_factor_and_no_more() {
         "near the wall: red {gpu_red:.1} lux (analytic {analytic_red:.1}), green {gpu_green:.2} lux"
     );
     assert!(
-        (gpu_red - analytic_red).abs() < 0.15 * analytic_red,
+        // 1.5 times the measured 4.5%.
+        (gpu_red - analytic_red).abs() < 0.0675 * analytic_red,
         "red {gpu_red:.1} lux against {analytic_red:.1} from the view factor"
     );
     assert!(

@@ -5,9 +5,10 @@
 use std::path::Path;
 use std::process::Command;
 
-/// What a bake's resident set holds besides the textures in flight: the binary, the allocator's
-/// arenas for two threads, the plan and manifest, the pack writer's buffer.
-const OVERHEAD_MIB: f64 = 48.0;
+/// What a bake's resident set may hold besides the textures in flight (the binary, the allocator's
+/// arenas for two threads, the plan and manifest, the pack writer's buffer): with the budget, 1.5 times
+/// the measured peak of 31.5 MiB.
+const OVERHEAD_MIB: f64 = 15.0;
 const BUDGET_MIB: u64 = 32;
 const SIDE: u32 = 512;
 
