@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use bake::shapes::WallBox;
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 use runtime::rsm::RsmSettings;
 use runtime::settings::Lobes;
@@ -38,7 +38,11 @@ pub fn experiment_settings(rsm: RsmSettings) -> RenderSettings {
 
 /// Writes `scene`'s pack into `scratch` and opens it.
 pub fn pack(scratch: &Path, scene: &WallBox) -> Result<Pack<runtime::Mmap>> {
-    let path = scratch.join(format!("wall-box-{}.pack", scene.sun_elevation_deg));
+    let path = scratch.join(format!(
+        "wall-box-{}{}.pack",
+        scene.sun_elevation_deg,
+        if scene.occluder { "-occluded" } else { "" }
+    ));
     scene.write(&path)?;
     Ok(Pack::open(&path)?)
 }
@@ -162,4 +166,82 @@ pub fn measure(
         texels: texels.len(),
         camera,
     })
+}
+
+/// `scene`'s own triangles (the meshes its pack holds, in world space) under its sun, for
+/// `reference::bounce`.
+pub fn traced_scene(scene: &WallBox) -> reference::bounce::Scene {
+    let mut triangles = Vec::new();
+    for item in scene.items() {
+        let Some(mesh) = bake::mesh::shapes::primitive(item.shape) else {
+            continue;
+        };
+        let [r, g, b, _] = item.material.base_color_factor;
+        let albedo = DVec3::new(f64::from(r), f64::from(g), f64::from(b));
+        let world = item.world_from_object.as_dmat4();
+        let corner =
+            |i: u32| world.transform_point3(Vec3::from(mesh.positions[i as usize]).as_dvec3());
+        for t in mesh.indices.chunks_exact(3) {
+            triangles.push(reference::bounce::Triangle::new(
+                corner(t[0]),
+                corner(t[1]),
+                corner(t[2]),
+                albedo,
+            ));
+        }
+    }
+    reference::bounce::Scene {
+        triangles,
+        to_sun: scene.to_sun().as_dvec3(),
+        sun_illuminance: DVec3::splat(f64::from(SUN_LUX)),
+    }
+}
+
+/// The bounce light measured against the path tracer.
+#[derive(Clone, Debug)]
+pub struct Traced {
+    /// Sum over the receivers and channels of |GPU - traced|, over the sum of the traced.
+    pub rel_l1: f64,
+    /// The figure's own uncertainty: the receivers' standard errors summed over the traced sum (the
+    /// noise-free `rel_l1` lies within it at one standard error a receiver, errors all one way).
+    pub rel_uncertainty: f64,
+    /// The brute force's own relative L1 against the traced (what the map itself misses: texel
+    /// discretisation, distance clamp, no visibility), to set against `rel_l1`.
+    pub brute_rel_l1: f64,
+    /// Per receiver: the traced irradiance and its standard error.
+    pub values: Vec<(DVec3, DVec3)>,
+    /// Wall time of the tracing, ms (f64 on the CPU, all cores).
+    pub ms: f64,
+}
+
+/// Path-traces one bounce at each of `m`'s receivers over `scene`'s triangles (`samples` rays each)
+/// and measures the GPU's bounce (and the brute force's) against it.
+pub fn trace(m: &Measured, scene: &WallBox, samples: u32) -> Traced {
+    let traced = traced_scene(scene);
+    let origin = m.camera.position;
+    let start = Instant::now();
+    let values: Vec<(DVec3, DVec3)> = m
+        .receivers
+        .par_iter()
+        .enumerate()
+        .map(|(i, r)| traced.one_bounce(r.position + origin, r.normal, samples, i as u64))
+        .collect();
+    let ms = start.elapsed().as_secs_f64() * 1e3;
+    let sum = |v: DVec3| v.x + v.y + v.z;
+    let total: f64 = values.iter().map(|(e, _)| sum(*e)).sum();
+    let l1 = |of: &dyn Fn(&Receiver) -> DVec3| -> f64 {
+        m.receivers
+            .iter()
+            .zip(&values)
+            .map(|(r, (e, _))| sum((of(r) - *e).abs()))
+            .sum::<f64>()
+            / total
+    };
+    Traced {
+        rel_l1: l1(&|r| r.gpu),
+        rel_uncertainty: values.iter().map(|(_, s)| sum(*s)).sum::<f64>() / total,
+        brute_rel_l1: l1(&|r| r.brute),
+        values,
+        ms,
+    }
 }

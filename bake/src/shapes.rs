@@ -178,6 +178,10 @@ pub struct WallBox {
     pub wall_albedo: [f32; 3],
     /// The sun's elevation over the floor, degrees; it shines along +x (onto the wall's face).
     pub sun_elevation_deg: f32,
+    /// A grey panel standing on the floor between the wall and the camera's side of the floor
+    /// ([`WallBox::OCCLUDER`]): it hides part of the wall from the floor behind it and shades the wall's
+    /// foot, which a bounce without visibility does not see.
+    pub occluder: bool,
 }
 
 impl Default for WallBox {
@@ -190,6 +194,7 @@ impl Default for WallBox {
             floor_albedo: [0.8, 0.8, 0.8],
             wall_albedo: [0.8, 0.05, 0.05],
             sun_elevation_deg: 40.0,
+            occluder: false,
         }
     }
 }
@@ -201,9 +206,25 @@ impl WallBox {
         Vec3::new(-e.cos(), e.sin(), 0.0)
     }
 
-    /// Writes the box's pack to `path`: the floor, the wall (10 cm thick) and a casting directional
-    /// light of colour white.
+    /// The occluder: its distance in front of the wall's face, height, half width along z, half
+    /// thickness (metres) and albedo.
+    pub const OCCLUDER: (f32, f32, f32, f32, [f32; 3]) = (1.0, 1.2, 1.0, 0.05, [0.5, 0.5, 0.5]);
+
+    /// Writes the box's pack to `path`: its [`WallBox::items`] and a casting directional light of
+    /// colour white.
     pub fn write(&self, path: &Path) -> anyhow::Result<()> {
+        let sun = Light {
+            color: [1.0; 3],
+            kind: pack::LightKind::Directional {
+                direction: (-self.to_sun()).to_array(),
+            },
+            cast_shadows: true,
+        };
+        write(path, &self.items(), &[(Vec3::ZERO, sun)], None)
+    }
+
+    /// The floor, the wall (10 cm thick) and, with [`WallBox::occluder`], the panel.
+    pub fn items(&self) -> Vec<Item> {
         let material = |[r, g, b]: [f32; 3]| Material {
             base_color_factor: [r, g, b, 1.0],
             metallic_factor: 0.0,
@@ -231,14 +252,19 @@ impl WallBox {
                 material(self.wall_albedo),
             ),
         ];
-        let sun = Light {
-            color: [1.0; 3],
-            kind: pack::LightKind::Directional {
-                direction: (-self.to_sun()).to_array(),
-            },
-            cast_shadows: true,
-        };
-        write(path, &items, &[(Vec3::ZERO, sun)], None)
+        let (distance, height, half_width, half_thickness, albedo) = Self::OCCLUDER;
+        let occluder = Item::new(
+            Shape::Cube,
+            Mat4::from_translation(Vec3::new(
+                self.wall_x - distance - half_thickness,
+                0.5 * height,
+                0.0,
+            )) * Mat4::from_scale(Vec3::new(half_thickness, 0.5 * height, half_width)),
+            material(albedo),
+        );
+        let mut items = items.to_vec();
+        items.extend(self.occluder.then_some(occluder));
+        items
     }
 
     /// The share of the light leaving the floor point `distance` metres in front of the wall (on

@@ -1,5 +1,7 @@
 //! The `rsm` section: the reflective shadow map's bounce in the wall box ([`scenes::bounce`]) against
-//! the brute force over every texel of the same map, over sample counts and gather resolutions.
+//! the brute force over every texel of the same map, over sample counts and gather resolutions (the
+//! gather's own error), and at the defaults against a one-bounce path tracer over the box's triangles,
+//! plain and with an occluder (the bounce's error).
 
 use std::path::Path;
 
@@ -46,7 +48,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         texels = m.texels;
         brute_ms = m.brute_ms;
         let setting = match rsm == defaults {
-            true => "default".to_string(),
+            true => "default: gather".to_string(),
             false => format!(
                 "{} samples, 1/{}{}",
                 rsm.samples,
@@ -61,7 +63,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             gpu_ms: m.gather_gpu_ms,
             cpu_ms: m.gather_ms,
             error: m.rel_l1,
-            metric: "indirect_rel_l1",
+            metric: "gather_rel_l1",
             reference: "the f64 brute force over every texel of the same map (reference::rsm)"
                 .into(),
             details: serde_json::json!({
@@ -75,6 +77,41 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             }),
         });
     }
+    // The bounce itself: the default settings against the path tracer, in the plain box and with a
+    // panel between the wall and the floor.
+    let traced_samples = if quick { 4096 } else { 16384 };
+    let mut traced_ms = 0.0;
+    for occluder in [false, true] {
+        let scene = WallBox { occluder, ..scene };
+        let pack = bounce::pack(scratch, &scene)?;
+        let m = bounce::measure(gpu, &pack, bounce::experiment_settings(defaults), stride)?;
+        let t = bounce::trace(&m, &scene, traced_samples);
+        traced_ms = t.ms;
+        let setting = if occluder { "occluded" } else { "default" };
+        eprintln!(
+            "rsm {setting}: relative L1 {:.4} (+- {:.4}) against the path tracer, brute force {:.4}",
+            t.rel_l1, t.rel_uncertainty, t.brute_rel_l1
+        );
+        rows.push(Row {
+            technique: "rsm",
+            setting: setting.into(),
+            gpu_ms: m.gather_gpu_ms,
+            cpu_ms: m.gather_ms,
+            error: t.rel_l1,
+            metric: "indirect_rel_l1",
+            reference:
+                "a one-bounce f64 path tracer over the scene's triangles, visibility on both \
+                        legs (reference::bounce)"
+                    .into(),
+            details: serde_json::json!({
+                "receivers": m.receivers.len(),
+                "samples_per_receiver": traced_samples,
+                "rel_uncertainty": t.rel_uncertainty,
+                "brute_force_rel_l1": t.brute_rel_l1,
+                "trace_ms": t.ms,
+            }),
+        });
+    }
     let intro = format!(
         "The wall box (a {}x{} m white floor, a red wall {} m high and {} m wide, the sun {} degrees \
          up on the wall, {} lux at exposure 1, no ambient) at {}x{} from `{}`: the bounce irradiance \
@@ -84,7 +121,16 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
          the CPU's cores). The error is the summed absolute difference over the summed \
          brute force (relative L1). The GPU reads `samples` texels per gathered pixel where the brute \
          force reads all {texels}; `wall ms` is the gather, blur and resolve passes alone, \
-         submitted and waited for. `1/N`: gathered at 1/N of the resolution along each axis.",
+         submitted and waited for. `1/N`: gathered at 1/N of the resolution along each axis. Those \
+         rows (`gather_rel_l1`) measure the gather, blur and upsample against the map they read. The \
+         `default` and `occluded` rows (`indirect_rel_l1`) measure the bounce itself at the default \
+         settings, against `reference::bounce`: {traced_samples} stratified cosine-distributed rays \
+         a receiver over the scene's own triangles, the sun's light at the surface they meet found \
+         with a shadow ray ({traced_ms:.0} ms on the CPU's cores); `occluded` adds a grey panel \
+         1.2 m high 1 m in front of the wall, which hides part of the wall from the floor behind it \
+         and shades the wall's foot. The details give each figure's uncertainty (the receivers' \
+         standard errors over the traced sum) and the brute force's own error against the tracer: \
+         what the map itself misses (no visibility on either leg).",
         2.0 * scene.floor_half_size,
         2.0 * scene.floor_half_size,
         scene.wall_height,
@@ -101,10 +147,11 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         technique: "rsm",
         title: "Reflective shadow map: one bounce of the sun",
         intro,
-        shares: "The map: the brute force sums the GPU's own map texels with the same flux, the same distance \
-            clamp and no visibility on either side, so the error measures the gather, blur and upsample, \
-            not the bounce itself (a one-bounce path tracer over the scene's triangles is issue 26's work \
-            still to do).",
+        shares: "For the `gather_rel_l1` rows, the map: the brute force sums the GPU's own map texels \
+            with the same flux, the same distance clamp and no visibility on either side, so those rows \
+            measure the gather, blur and upsample only. For the `indirect_rel_l1` rows, the scene \
+            alone (its triangles, albedos, the sun) and the Lambertian model: the path tracer has no \
+            map, texels, clamp or sampling pattern, and has visibility on both legs.",
         rows,
         tables: Vec::new(),
     })

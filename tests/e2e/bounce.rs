@@ -1,6 +1,7 @@
 //! Issue 10: the reflective shadow map's bounce in the wall box (a white floor, a red wall, a sun shining
 //! on the wall): against the brute force over every texel of the same map, against the wall's radiosity
-//! times the analytic view factor, and at its extremes.
+//! times the analytic view factor, against a path tracer over the box's triangles with and without a
+//! panel between the wall and the floor (issue 26), and at its extremes.
 
 use bake::shapes::WallBox;
 use glam::DVec3;
@@ -179,4 +180,44 @@ fn the_bounce_stays_finite_at_grazing_sun_no_samples_and_texels_of_no_area() {
             );
         }
     }
+}
+
+/// The bounce against `reference::bounce`'s path tracer over the box's own triangles (visibility on
+/// both legs), in the plain box and with a panel between the wall and the floor.
+#[test]
+fn the_bounce_against_the_path_tracer_with_and_without_an_occluder() {
+    let Some(gpu) = Gpu::for_tests() else { return };
+    let scratch = tempfile::tempdir().unwrap();
+    let mut errors = Vec::new();
+    for occluder in [false, true] {
+        let scene = WallBox {
+            occluder,
+            ..WallBox::default()
+        };
+        let pack = bounce::pack(scratch.path(), &scene).unwrap();
+        let settings = bounce::experiment_settings(RsmSettings::default());
+        let m = bounce::measure(gpu, &pack, settings, 4).unwrap();
+        let t = bounce::trace(&m, &scene, 4096);
+        eprintln!(
+            "occluder {occluder}: GPU relative L1 {:.4} (+- {:.4}), brute force {:.4}, over {} receivers ({:.0} ms)",
+            t.rel_l1,
+            t.rel_uncertainty,
+            t.brute_rel_l1,
+            m.receivers.len(),
+            t.ms
+        );
+        errors.push(t.rel_l1);
+    }
+    // 1.5 times what is measured here (3.98% and 17.7%; the renders and the seeds are fixed).
+    assert!(errors[0] < 0.06, "plain box: relative L1 {:.4}", errors[0]);
+    assert!(
+        errors[1] < 0.265,
+        "occluded box: relative L1 {:.4}",
+        errors[1]
+    );
+    // The map's bounce has no visibility: the panel it cannot see is where its error comes from.
+    assert!(
+        errors[1] > 3.0 * errors[0],
+        "the occluder changed nothing: {errors:?}"
+    );
 }
