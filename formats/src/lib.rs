@@ -14,6 +14,7 @@
 
 pub mod atmosphere;
 pub mod clouds;
+pub mod limits;
 pub mod ocean;
 pub mod pack;
 pub mod scene;

@@ -90,8 +90,8 @@ impl Default for RenderSettings {
         RenderSettings {
             exposure_ev100: 14.5,
             ambient: [4000.0, 4500.0, 5500.0],
-            sun_illuminance: 100_000.0,
-            local_light_flux: 800.0,
+            sun_illuminance: formats::limits::DIRECTIONAL_LUX_PER_UNIT,
+            local_light_flux: formats::limits::LOCAL_LUMENS_PER_UNIT,
             tonemapper: Tonemapper::AgX,
             lobes: Lobes::Both,
             sun: None,

@@ -36,8 +36,8 @@ struct Args {
     #[arg(long)]
     quick: bool,
     /// Folder for report.json, REPORT.md and the plots.
-    #[arg(long)]
-    out: PathBuf,
+    #[arg(long, required_unless_present = "write_sky_reference")]
+    out: Option<PathBuf>,
     /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`, `stability` and
     /// `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
@@ -46,6 +46,10 @@ struct Args {
     /// frame times.
     #[arg(long)]
     bench: bool,
+    /// Compute the quick report's sky reference with many walks and write it to
+    /// `src/report/sky_quick_reference.json` (about half an hour on two cores), then stop.
+    #[arg(long)]
+    write_sky_reference: bool,
 }
 
 /// One measurement: a technique at one setting against its reference.
@@ -87,6 +91,10 @@ fn main() -> Result<()> {
         return bench::first_frame_probe(pack.as_ref(), png.as_ref());
     }
     let args = Args::parse();
+    if args.write_sky_reference {
+        return sky::write_committed_reference();
+    }
+    let out = args.out.clone().expect("clap requires --out");
     let known = |o: &String| TECHNIQUES.contains(&o.as_str()) || o == "bench";
     if let Some(unknown) = args.only.iter().find(|o| !known(o)) {
         anyhow::bail!(
@@ -96,14 +104,13 @@ fn main() -> Result<()> {
     }
     let wanted = |technique: &str| args.only.is_empty() || args.only.iter().any(|o| o == technique);
     let start = Instant::now();
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let gpu = runtime::Gpu::headless().context("no GPU adapter for the report")?;
     let info = gpu.adapter.get_info();
     let adapter = format!("{} ({:?})", info.name, info.backend);
     eprintln!("report on {adapter}");
     // Later techniques add their sections here.
-    let scratch = args.out.join("scratch");
+    let scratch = out.join("scratch");
     std::fs::create_dir_all(&scratch).with_context(|| format!("creating {}", scratch.display()))?;
     let mut sections = Vec::new();
     if wanted("sky") {
@@ -143,7 +150,7 @@ fn main() -> Result<()> {
         }
     }
     output::write(
-        &args.out,
+        &out,
         &sections,
         bench.as_ref(),
         &adapter,
@@ -152,7 +159,7 @@ fn main() -> Result<()> {
     )?;
     eprintln!(
         "wrote {} in {:.0} s",
-        args.out.join("REPORT.md").display(),
+        out.join("REPORT.md").display(),
         start.elapsed().as_secs_f64()
     );
     Ok(())

@@ -6,9 +6,10 @@
 //! floor keeps black space seen from 100 km from dividing by zero). From the ground, views below the
 //! horizon meet it at once: there the directions cover the upper hemisphere.
 
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use formats::atmosphere::Atmosphere;
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
@@ -45,12 +46,157 @@ impl Plan {
         }
     }
 
+    /// Every (sun elevation, altitude) case.
+    fn cases(&self) -> Vec<(f64, f64)> {
+        self.suns
+            .iter()
+            .flat_map(|&s| self.altitudes.iter().map(move |&a| (s, a)))
+            .collect()
+    }
+
+    /// Every (case, direction) the reference computes, in order.
+    fn jobs(&self) -> Vec<(usize, usize)> {
+        self.cases()
+            .iter()
+            .enumerate()
+            .flat_map(|(c, &(_, altitude))| {
+                (0..self.directions_at(altitude).len()).map(move |d| (c, d))
+            })
+            .collect()
+    }
+
+    /// The reference at every job, `plan.paths` walks a direction (times [`TWILIGHT_PATHS`] at
+    /// twilight).
+    fn references(&self, atmosphere: &Atmosphere) -> Vec<reference::sky::Estimate> {
+        let sky = reference::sky::Sky::new(atmosphere);
+        let cases = self.cases();
+        self.jobs()
+            .par_iter()
+            .map(|&(c, d)| {
+                let (sun, altitude) = cases[c];
+                let seed = (c * 100_000 + d) as u64;
+                let view = self.directions_at(altitude)[d];
+                sky.radiance(
+                    altitude,
+                    view,
+                    direction(sun, 0.0),
+                    self.paths_at(sun),
+                    seed,
+                )
+            })
+            .collect()
+    }
+
+    /// A hash of everything the reference's values depend on: the plan, the atmosphere and the
+    /// reference's own source.
+    fn inputs_hash(&self, atmosphere: &Atmosphere) -> String {
+        let mut hasher = blake3::Hasher::new();
+        hasher.update(format!("{atmosphere:?}").as_bytes());
+        hasher.update(
+            format!(
+                "{:?} {:?} {:?} {:?} {} {TWILIGHT_PATHS}",
+                self.suns, self.altitudes, self.directions, self.sky_directions, self.paths
+            )
+            .as_bytes(),
+        );
+        hasher.update(include_str!("../../reference/src/sky.rs").as_bytes());
+        hasher.finalize().to_hex().to_string()
+    }
+
     fn directions_at(&self, altitude_km: f64) -> &[DVec3] {
         match altitude_km < 0.1 {
             true => &self.sky_directions,
             false => &self.directions,
         }
     }
+}
+
+/// The quick report's reference, computed once with [`COMMITTED_PATHS`] walks a direction and
+/// committed, so the quick report (CI's) decides the 2% bound without its own few walks' noise
+/// (3.9% at 96 walks, about 0.27% at 20 480); `report --write-sky-reference` regenerates it (about
+/// 35 minutes on two cores). A file whose inputs' hash differs from the code's is refused: stale.
+const COMMITTED_FILE: &str = "src/report/sky_quick_reference.json";
+const COMMITTED_PATHS: usize = 20_480;
+
+fn committed_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(COMMITTED_FILE)
+}
+
+/// The quick plan with the committed reference's walks.
+fn committed_plan() -> Plan {
+    Plan {
+        paths: COMMITTED_PATHS,
+        ..plan(true)
+    }
+}
+
+/// Computes the quick report's reference and writes it to [`COMMITTED_FILE`].
+pub fn write_committed_reference() -> Result<()> {
+    let atmosphere = Atmosphere::default();
+    let plan = committed_plan();
+    let start = Instant::now();
+    let estimates = plan.references(&atmosphere);
+    let values: Vec<[f64; 9]> = estimates
+        .iter()
+        .map(|e| {
+            let (s, m, x) = (e.single, e.multiple, e.multiple_error);
+            [s.x, s.y, s.z, m.x, m.y, m.z, x.x, x.y, x.z]
+        })
+        .collect();
+    let json = serde_json::json!({
+        "inputs_hash": plan.inputs_hash(&atmosphere),
+        "paths": COMMITTED_PATHS,
+        "seconds": start.elapsed().as_secs_f64(),
+        "estimates": values,
+    });
+    let path = committed_path();
+    let temporary = path.with_extension("json.partial");
+    std::fs::write(&temporary, serde_json::to_string(&json)?)
+        .with_context(|| format!("writing {}", temporary.display()))?;
+    std::fs::rename(&temporary, &path).with_context(|| format!("writing {}", path.display()))?;
+    eprintln!(
+        "wrote {} in {:.0} s",
+        path.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// The committed reference, checked against the code's inputs.
+fn committed_reference() -> Result<Vec<reference::sky::Estimate>> {
+    let atmosphere = Atmosphere::default();
+    let plan = committed_plan();
+    let path = committed_path();
+    let regenerate =
+        "regenerate it with `cargo run --release --bin report -- --write-sky-reference`";
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("reading {} ({regenerate})", path.display()))?;
+    let json: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{} is not JSON", path.display()))?;
+    if json["inputs_hash"].as_str() != Some(plan.inputs_hash(&atmosphere).as_str()) {
+        anyhow::bail!(
+            "{} is stale: the plan, the atmosphere or reference/src/sky.rs changed since it was \
+             written; {regenerate}",
+            path.display()
+        );
+    }
+    let estimates: Vec<[f64; 9]> = serde_json::from_value(json["estimates"].clone())
+        .with_context(|| format!("{}: no estimates", path.display()))?;
+    anyhow::ensure!(
+        estimates.len() == plan.jobs().len(),
+        "{}: {} estimates for {} directions; {regenerate}",
+        path.display(),
+        estimates.len(),
+        plan.jobs().len()
+    );
+    Ok(estimates
+        .iter()
+        .map(|v| reference::sky::Estimate {
+            single: DVec3::new(v[0], v[1], v[2]),
+            multiple: DVec3::new(v[3], v[4], v[5]),
+            multiple_error: DVec3::new(v[6], v[7], v[8]),
+        })
+        .collect())
 }
 
 fn plan(quick: bool) -> Plan {
@@ -226,47 +372,48 @@ fn time_skyview(gpu: &runtime::Gpu, luts: &SkyLuts) -> (Option<f64>, f64) {
 
 pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
     let atmosphere = Atmosphere::default();
-    let plan = plan(quick);
-    let cases: Vec<(f64, f64)> = plan
-        .suns
-        .iter()
-        .flat_map(|&s| plan.altitudes.iter().map(move |&a| (s, a)))
-        .collect();
-    eprintln!(
-        "sky: reference for {} cases x {} directions, {} paths each",
-        cases.len(),
-        plan.directions.len(),
-        plan.paths
-    );
+    let plan = match quick {
+        true => committed_plan(),
+        false => plan(false),
+    };
+    let cases = plan.cases();
+    let jobs = plan.jobs();
     let start = Instant::now();
-    let sky = reference::sky::Sky::new(&atmosphere);
-    let jobs: Vec<(usize, usize)> = cases
-        .iter()
-        .enumerate()
-        .flat_map(|(c, &(_, altitude))| {
-            (0..plan.directions_at(altitude).len()).map(move |d| (c, d))
-        })
-        .collect();
-    let flat: Vec<DVec3> = jobs
-        .par_iter()
-        .map(|&(c, d)| {
-            let (sun, altitude) = cases[c];
-            let seed = (c * 100_000 + d) as u64;
-            let view = plan.directions_at(altitude)[d];
-            sky.radiance(
-                altitude,
-                view,
-                direction(sun, 0.0),
-                plan.paths_at(sun),
-                seed,
-            )
-            .total()
-        })
-        .collect();
+    let flat = match quick {
+        true => {
+            eprintln!(
+                "sky: the committed reference ({COMMITTED_FILE}), {COMMITTED_PATHS} paths each"
+            );
+            committed_reference()?
+        }
+        false => {
+            eprintln!(
+                "sky: reference for {} cases x {} directions, {} paths each",
+                cases.len(),
+                plan.directions.len(),
+                plan.paths
+            );
+            plan.references(&atmosphere)
+        }
+    };
+    // The reference's own noise: the mean over every direction of its multiple scattering's standard
+    // error relative to its radiance (|.|_1, floored as the errors are), which the measured mean
+    // relative error carries on top of the LUT's.
+    let noise = {
+        let relative_noise: Vec<f64> = flat
+            .iter()
+            .map(|e| {
+                let sum = |v: DVec3| v.x + v.y + v.z;
+                sum(e.multiple_error) / sum(e.total()).max(1e-12)
+            })
+            .collect();
+        relative_noise.iter().sum::<f64>() / relative_noise.len() as f64
+    };
+    eprintln!("sky: reference noise {:.3}%", 100.0 * noise);
     // Per case, in direction order.
     let mut references: Vec<Vec<DVec3>> = vec![Vec::new(); cases.len()];
     for (&(c, _), r) in jobs.iter().zip(flat) {
-        references[c].push(r);
+        references[c].push(r.total());
     }
     let reference_s = start.elapsed().as_secs_f64();
     eprintln!("sky: reference took {reference_s:.1} s");
@@ -330,6 +477,7 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
             gpu_ms.map_or("no GPU timestamps".into(), |ms| format!("{ms:.3} ms GPU"))
         );
         let mut details = serde_json::json!({
+            "reference_rel_noise": noise,
             "max_rel_radiance": max,
             "skyview_size": [setting.skyview_size.0, setting.skyview_size.1],
             "skyview_steps": setting.skyview_steps,
@@ -360,10 +508,21 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
         "The sky's radiance as drawn (sky-view LUT) against `reference::sky`, over {} sun \
          elevations x {} observer altitudes x {} view directions (over the sphere; on the ground over \
          the upper hemisphere, as below the horizon the ground is met at once). `gpu_ms` is one sky-view LUT update (per frame); the transmittance and \
-         multiple-scattering LUTs are built once per atmosphere. The reference took {reference_s:.0} s.",
+         multiple-scattering LUTs are built once per atmosphere. {} The reference's own noise (the \
+         mean over the directions of its multiple scattering's standard error, relative) is \
+         {:.2}% (`reference_rel_noise` in the details).",
         plan.suns.len(),
         plan.altitudes.len(),
-        plan.directions.len()
+        plan.directions.len(),
+        match quick {
+            true => format!(
+                "The quick report reads the reference from {COMMITTED_FILE}, computed with \
+                 {COMMITTED_PATHS} walks a direction and checked against the code by a hash of its \
+                 inputs."
+            ),
+            false => format!("The reference took {reference_s:.0} s."),
+        },
+        100.0 * noise
     );
     let table = format!(
         "At the default settings, per case:\n\n| sun elevation (deg) | altitude (km) | mean | max | \

@@ -32,7 +32,7 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
                 mesh: c.section(cx, "MeshFilter", mesh_filter)?.flatten(),
                 renderer: c.section(cx, "MeshRenderer", mesh_renderer)?,
                 point_light: c.section(cx, "PointLight", |cx, f| {
-                    let color = f.req(cx, "color", vec3)?;
+                    let color = light_colour(cx, f, false)?;
                     let cast_shadows = f.opt(cx, "castShadows", boolean)?;
                     Ok(PointLight {
                         color,
@@ -41,7 +41,7 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
                 })?,
                 spot_light: c.section(cx, "SpotLight", |cx, f| {
                     Ok(SpotLight {
-                        color: f.req(cx, "color", vec3)?,
+                        color: light_colour(cx, f, false)?,
                         direction: f.req(cx, "direction", vec3)?,
                         cut_off: f.opt(cx, "cutOff", number)?,
                         outer_cut_off: f.opt(cx, "outerCutOff", number)?,
@@ -49,7 +49,7 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
                     })
                 })?,
                 direction_light: c.section(cx, "DirectionLight", |cx, f| {
-                    let color = f.req(cx, "color", vec3)?;
+                    let color = light_colour(cx, f, true)?;
                     let direction = f.req(cx, "direction", vec3)?;
                     let cast_shadows = f.opt(cx, "castShadows", boolean)?;
                     Ok(DirectionLight {
@@ -77,13 +77,30 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
     })
 }
 
+/// A light's `color`, refused where it cannot render sanely (`crate::limits`, in lux or candela).
+fn light_colour(cx: &mut Ctx, f: &mut Fields, directional: bool) -> Result<[f32; 3]> {
+    let colour = f.req(cx, "color", vec3)?;
+    match crate::limits::light_colour_problem(colour, directional) {
+        Some(problem) => Err(cx.invalid(&format!("{}.color", f.path), problem)),
+        None => Ok(colour),
+    }
+}
+
 pub(super) fn transform(cx: &mut Ctx, f: &mut Fields) -> Result<Transform> {
     let d = Transform::default();
-    Ok(Transform {
+    let transform = Transform {
         position: f.opt(cx, "position", vec3)?.unwrap_or(d.position),
         rotation_deg: f.opt(cx, "rotation", vec3)?.unwrap_or(d.rotation_deg),
         scale: f.opt(cx, "scale", vec3)?.unwrap_or(d.scale),
-    })
+    };
+    let position = transform.position.map(f64::from);
+    if let Some(problem) = crate::limits::position_problem(position) {
+        return Err(cx.invalid(&format!("{}.position", f.path), problem));
+    }
+    if let Some(problem) = crate::limits::scale_problem(transform.scale) {
+        return Err(cx.invalid(&format!("{}.scale", f.path), problem));
+    }
+    Ok(transform)
 }
 
 pub(super) fn mesh_filter(cx: &mut Ctx, f: &mut Fields) -> Result<Option<MeshSource>> {

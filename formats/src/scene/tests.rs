@@ -810,3 +810,33 @@ fn bad_input_names_file_and_key() {
         .to_string();
     assert_eq!(e, "s.json: `objects.a` must be a string, found a number");
 }
+
+#[test]
+fn lights_and_transforms_that_cannot_render_are_refused_in_physical_units() {
+    let light = |kind: &str, colour: &str| {
+        format!(
+            r#"{{"name": "l", "components": {{"{kind}": {{"color": {colour}, "direction": [0, -1, 0]}}}}}}"#
+        )
+    };
+    let e = err(&light("PointLight", "[1e38, 1, 1]"));
+    assert!(
+        e.contains("inline.json") && e.contains("components.PointLight.color") && e.contains("cd"),
+        "{e}"
+    );
+    let e = err(&light("DirectionLight", "[20, 20, 20]"));
+    assert!(
+        e.contains("components.DirectionLight.color") && e.contains("lx"),
+        "{e}"
+    );
+    let e = err(&light("SpotLight", "[-1, 0, 0]"));
+    assert!(e.contains("negative"), "{e}");
+    // The original's brightest (colour 1 to a few) pass.
+    inline(&light("PointLight", "[3, 2, 1]")).unwrap();
+    let e = err(r#"{"name": "o", "components": {"Transform": {"scale": [1, 1e30, 1]}}}"#);
+    assert!(e.contains("components.Transform.scale"), "{e}");
+    let e = err(r#"{"name": "o", "components": {"Transform": {"position": [0, 0, 5e7]}}}"#);
+    assert!(
+        e.contains("components.Transform.position") && e.contains(" m "),
+        "{e}"
+    );
+}
