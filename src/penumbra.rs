@@ -236,6 +236,234 @@ pub fn measure(
     })
 }
 
+/// A soft-shadow case PCSS approximates (issue 26): blockers at heights of their own, an oblique sun,
+/// a tilted receiver, against [`reference::bounce::visible_fraction`]'s ray-traced disk.
+#[derive(Clone, Debug)]
+pub struct HardCase {
+    pub name: &'static str,
+    /// The sun's elevation and azimuth (from +x toward +z), degrees.
+    pub sun_elevation_deg: f32,
+    pub sun_azimuth_deg: f32,
+    /// Each blocker: a box's centre and half extents, metres.
+    pub blockers: Vec<(Vec3, Vec3)>,
+    /// The receiving plane's tilt about z, degrees (it passes through the origin).
+    pub receiver_tilt_deg: f32,
+}
+
+/// The cases measured: the easy one (to compare with), an oblique sun, two overlapping blockers at
+/// different heights, a tilted receiver; each has an edge of shadow through the view.
+pub fn hard_cases() -> Vec<HardCase> {
+    let slab = |centre: [f32; 3], half: [f32; 3]| (Vec3::from(centre), Vec3::from(half));
+    vec![
+        HardCase {
+            name: "the easy case: sun straight down, blocker 1 m up",
+            sun_elevation_deg: 90.0,
+            sun_azimuth_deg: 0.0,
+            blockers: vec![slab([-1.0, 1.0, 0.0], [1.0, 0.005, 1.0])],
+            receiver_tilt_deg: 0.0,
+        },
+        HardCase {
+            name: "oblique sun (45 deg), blocker 1 m up",
+            sun_elevation_deg: 45.0,
+            sun_azimuth_deg: 0.0,
+            // Covers x in [-1, 1] at 1 m; its shadow's edge falls at x = 0.
+            blockers: vec![slab([0.0, 1.0, 0.0], [1.0, 0.005, 1.0])],
+            receiver_tilt_deg: 0.0,
+        },
+        HardCase {
+            name: "two blockers, 0.6 and 2 m up, crossing",
+            sun_elevation_deg: 90.0,
+            sun_azimuth_deg: 0.0,
+            blockers: vec![
+                slab([-1.0, 0.6, 0.0], [1.0, 0.005, 2.0]),
+                slab([0.0, 2.0, -1.0], [2.0, 0.005, 1.0]),
+            ],
+            receiver_tilt_deg: 0.0,
+        },
+        HardCase {
+            name: "tilted receiver (30 deg), blocker 1 m up",
+            sun_elevation_deg: 90.0,
+            sun_azimuth_deg: 0.0,
+            blockers: vec![slab([-1.0, 1.0, 0.0], [1.0, 0.005, 1.0])],
+            receiver_tilt_deg: 30.0,
+        },
+    ]
+}
+
+impl HardCase {
+    fn to_sun(&self) -> Vec3 {
+        let (e, a) = (
+            self.sun_elevation_deg.to_radians(),
+            self.sun_azimuth_deg.to_radians(),
+        );
+        Vec3::new(e.cos() * a.cos(), e.sin(), e.cos() * a.sin())
+    }
+
+    fn receiver_normal(&self) -> Vec3 {
+        Mat4::from_rotation_z(self.receiver_tilt_deg.to_radians()).transform_vector3(Vec3::Y)
+    }
+
+    fn items(&self) -> Vec<bake::shapes::Item> {
+        let material = Material {
+            base_color_factor: [ALBEDO, ALBEDO, ALBEDO, 1.0],
+            metallic_factor: 0.0,
+            roughness_factor: 1.0,
+            ..Material::default()
+        };
+        let receiver = bake::shapes::Item::new(
+            Shape::Plane,
+            Mat4::from_rotation_z(self.receiver_tilt_deg.to_radians())
+                * Mat4::from_scale(Vec3::new(20.0, 1.0, 20.0)),
+            material.clone(),
+        );
+        std::iter::once(receiver)
+            .chain(self.blockers.iter().map(|&(centre, half)| {
+                bake::shapes::Item::new(
+                    Shape::Cube,
+                    Mat4::from_translation(centre) * Mat4::from_scale(half),
+                    material.clone(),
+                )
+            }))
+            .collect()
+    }
+}
+
+/// A hard case measured: the lit fraction pixel by pixel against the ray-traced one.
+#[derive(Clone, Debug)]
+pub struct HardMeasured {
+    /// Mean |GPU - traced| lit fraction over the penumbra's pixels (traced between 2% and 98%).
+    pub penumbra_fraction_err: f64,
+    /// The same over the pixels the traced disk sees whole or not at all (acne, leaks, overreach).
+    pub outside_fraction_err: f64,
+    pub penumbra_pixels: usize,
+    /// Mean GPU - traced lit fraction over the penumbra's pixels: above 0, the GPU's shadow is lighter
+    /// there (too narrow or shifted toward the umbra), below, darker.
+    pub penumbra_signed_err: f64,
+    /// Wall time of the frame, ms.
+    pub frame_ms: f64,
+}
+
+/// Renders `case` with `settings` (see [`experiment_settings`]) and measures its lit fraction at
+/// every second pixel of every second row of the receiver against the ray-traced disk.
+pub fn measure_hard(
+    gpu: &Gpu,
+    scratch: &Path,
+    case: &HardCase,
+    settings: &RenderSettings,
+) -> Result<HardMeasured> {
+    use rayon::prelude::*;
+    let to_sun = case.to_sun();
+    let sun = Light {
+        color: [1.0; 3],
+        kind: LightKind::Directional {
+            direction: (-to_sun).to_array(),
+        },
+        cast_shadows: true,
+    };
+    let file: String = case
+        .name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+        .collect();
+    let path = scratch.join(format!("penumbra-hard-{file}.pack"));
+    bake::shapes::write(&path, &case.items(), &[(Vec3::ZERO, sun)], None)?;
+    let pack = Pack::open(&path)?;
+    let angular_radius = f64::from(
+        settings
+            .shadows
+            .sun_angular_radius_deg
+            .unwrap_or(formats::atmosphere::Atmosphere::default().sun_angular_radius_deg),
+    )
+    .to_radians();
+    let mut renderer = Renderer::new(gpu, &pack, settings.clone(), headless::OUTPUT_FORMAT, SIZE)?;
+    let camera = Camera {
+        position: DVec3::new(0.0, 0.4, 0.0),
+        pitch: -90.0,
+        ..Camera::default()
+    };
+    headless::render(gpu, &mut renderer, &camera, 1);
+    let start = Instant::now();
+    let frame = headless::render(gpu, &mut renderer, &camera, 1);
+    let frame_ms = start.elapsed().as_secs_f64() * 1e3;
+    let surfaces = renderer.read_surfaces(gpu, &camera);
+    // The blockers' triangles, for the reference (the receiver cannot shadow itself: a plane).
+    let triangles: Vec<reference::bounce::Triangle> = case
+        .items()
+        .iter()
+        .skip(1)
+        .flat_map(|item| {
+            let mesh = bake::mesh::shapes::primitive(item.shape).expect("a cube");
+            let world = item.world_from_object.as_dmat4();
+            let corner =
+                |i: u32| world.transform_point3(Vec3::from(mesh.positions[i as usize]).as_dvec3());
+            mesh.indices
+                .chunks_exact(3)
+                .map(|t| {
+                    reference::bounce::Triangle::new(
+                        corner(t[0]),
+                        corner(t[1]),
+                        corner(t[2]),
+                        DVec3::ZERO,
+                    )
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let normal = case.receiver_normal();
+    let lit = f64::from(ALBEDO) / std::f64::consts::PI
+        * f64::from(settings.sun_illuminance)
+        * f64::from(normal.dot(to_sun).max(0.0));
+    let pixels: Vec<usize> = (0..SIZE.1)
+        .step_by(2)
+        .flat_map(|y| {
+            (0..SIZE.0)
+                .step_by(2)
+                .map(move |x| (y * SIZE.0 + x) as usize)
+        })
+        .filter(|&k| {
+            surfaces[k].is_some_and(|(p, n)| {
+                let world = p.as_dvec3() + camera.position;
+                n.dot(normal) > 0.99 && world.dot(normal.as_dvec3()).abs() < 1e-3
+            })
+        })
+        .collect();
+    let pairs: Vec<(f64, f64)> = pixels
+        .par_iter()
+        .map(|&k| {
+            let (p, _) = surfaces[k].expect("filtered");
+            let world = p.as_dvec3() + camera.position + normal.as_dvec3() * 1e-4;
+            let traced = reference::bounce::visible_fraction(
+                &triangles,
+                world,
+                to_sun.as_dvec3(),
+                angular_radius,
+                1024,
+            );
+            (f64::from(frame.hdr[k][1]) / lit, traced)
+        })
+        .collect();
+    let (mut penumbra, mut outside) = ((0.0, 0usize), (0.0, 0usize));
+    let mut signed = 0.0;
+    for &(gpu, traced) in &pairs {
+        if traced > 0.02 && traced < 0.98 {
+            signed += gpu - traced;
+        }
+        let slot = match traced > 0.02 && traced < 0.98 {
+            true => &mut penumbra,
+            false => &mut outside,
+        };
+        slot.0 += (gpu - traced).abs();
+        slot.1 += 1;
+    }
+    Ok(HardMeasured {
+        penumbra_fraction_err: penumbra.0 / penumbra.1.max(1) as f64,
+        outside_fraction_err: outside.0 / outside.1.max(1) as f64,
+        penumbra_pixels: penumbra.1,
+        penumbra_signed_err: signed / penumbra.1.max(1) as f64,
+        frame_ms,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

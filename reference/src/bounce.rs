@@ -131,6 +131,37 @@ impl Scene {
     }
 }
 
+/// The share of a sun disk of `angular_radius` radians around unit `to_sun` seen from `point` past
+/// `triangles` (each ray tested against every one): `samples` (rounded down to a square) stratified
+/// directions uniform over the disk's solid angle. The ray-traced reference for soft shadows: exact
+/// geometry, none of a shadow map's depth, filter or blocker search.
+pub fn visible_fraction(
+    triangles: &[Triangle],
+    point: DVec3,
+    to_sun: DVec3,
+    angular_radius: f64,
+    samples: u32,
+) -> f64 {
+    let side = (f64::from(samples).sqrt() as u32).max(1);
+    let (t, b) = orthonormal(to_sun);
+    let cos_max = angular_radius.cos();
+    let mut seen = 0u32;
+    for i in 0..side {
+        for j in 0..side {
+            // Uniform over the cap's solid angle: cos theta uniform in [cos_max, 1].
+            let u1 = (f64::from(i) + 0.5) / f64::from(side);
+            let u2 = (f64::from(j) + 0.5) / f64::from(side);
+            let cos_theta = 1.0 - u1 * (1.0 - cos_max);
+            let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+            let phi = std::f64::consts::TAU * u2;
+            let dir =
+                t * (sin_theta * phi.cos()) + b * (sin_theta * phi.sin()) + to_sun * cos_theta;
+            seen += u32::from(!triangles.iter().any(|tri| tri.hit(point, dir).is_some()));
+        }
+    }
+    f64::from(seen) / f64::from(side * side)
+}
+
 /// Two unit vectors perpendicular to unit `n` and to each other.
 fn orthonormal(n: DVec3) -> (DVec3, DVec3) {
     let helper = if n.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
@@ -167,6 +198,17 @@ mod tests {
         };
         let (e, error) = scene.one_bounce(DVec3::ZERO, DVec3::Y, 1024, 7);
         assert!((e.x - 500.0).abs() < 1.0, "{e} +- {error}");
+    }
+
+    #[test]
+    fn a_half_plane_hides_half_the_disk_under_its_edge() {
+        // A blocker over x < 0 at 1 m: straight under its edge half the disk is seen, far out all.
+        let blocker = square([-1e3, 0.0], 1.0, [-1e3, 1e3], 0.5);
+        let a = 2f64.to_radians();
+        let f = |x: f64| visible_fraction(&blocker, DVec3::new(x, 0.0, 0.0), DVec3::Y, a, 4096);
+        assert!((f(0.0) - 0.5).abs() < 0.02, "{}", f(0.0));
+        assert_eq!(f(0.1), 1.0);
+        assert_eq!(f(-0.1), 0.0);
     }
 
     #[test]

@@ -35,7 +35,8 @@ struct Shadows {
     blocker_range: f32,
     /// The smallest filter radius, texels.
     min_filter_texels: f32,
-    /// Normal offset at grazing incidence, texels (times the sine of the incidence angle).
+    /// Lookup offset at grazing incidence, texels (times the sine of the incidence angle): toward the
+    /// sun in its cascades, along the normal for local lights.
     normal_offset_texels: f32,
     /// PCF radius of point and spot lights' maps, texels.
     local_filter_texels: f32,
@@ -96,8 +97,12 @@ fn sun_cascade_shadow(i: u32, position: vec3<f32>, normal: vec3<f32>, rotation: 
     if n_dot_l <= 0.0 {
         return 0.0;
     }
+    // As far as a normal offset would go, but toward the sun, not along the normal: a normal offset
+    // moves the lookup sideways by its sine part and with it the shadow's edge, a centimetre and a
+    // half at 45 degrees (issue 26's oblique case); toward the sun it changes only the depth.
     let sine = sqrt(max(1.0 - n_dot_l * n_dot_l, 0.0));
-    let p = position + normal * (shadows.normal_offset_texels * c.texel_size * sine);
+    let to_light = frame.directional[0].to_light.xyz;
+    let p = position + to_light * (shadows.normal_offset_texels * c.texel_size * sine);
     let clip = c.clip_from_world * vec4<f32>(p, 1.0);
     let uv = clip.xy * vec2<f32>(0.5, -0.5) + 0.5;
     let gradient = receiver_plane_gradient(c.clip_from_world, normal);

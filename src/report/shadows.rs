@@ -114,6 +114,35 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             }),
         });
     }
+    // Where PCSS is approximate: against the ray-traced disk, pixel by pixel.
+    let hard_settings = penumbra::experiment_settings(RenderSettings::default(), WIDE_LIGHT_DEG);
+    for case in penumbra::hard_cases() {
+        let m = penumbra::measure_hard(gpu, scratch, &case, &hard_settings)?;
+        eprintln!(
+            "shadows: {}: {:.4} (signed {:+.4})",
+            case.name, m.penumbra_fraction_err, m.penumbra_signed_err
+        );
+        rows.push(Row {
+            technique: "shadows",
+            setting: case.name.into(),
+            gpu_ms: None,
+            cpu_ms: m.frame_ms,
+            error: m.penumbra_fraction_err,
+            metric: "penumbra_fraction_err",
+            reference: format!(
+                "the ray-traced visible fraction of the {WIDE_LIGHT_DEG}-degree disk at each pixel \
+                 (reference::bounce::visible_fraction, 1024 directions)"
+            ),
+            details: serde_json::json!({
+                "penumbra_pixels": m.penumbra_pixels,
+                "signed_err": m.penumbra_signed_err,
+                "outside_fraction_err": m.outside_fraction_err,
+                "sun_elevation_deg": case.sun_elevation_deg,
+                "receiver_tilt_deg": case.receiver_tilt_deg,
+                "blockers": case.blockers.len(),
+            }),
+        });
+    }
     let intro = format!(
         "The sun's PCSS against the analytic penumbra: a 1 cm thick square occluder over a plane, lit \
          straight down by a disk light of {WIDE_LIGHT_DEG} degrees' angular radius; the rendered \
@@ -123,7 +152,14 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
          about 1.5 cm: with the sun's own 0.27 degrees, penumbrae narrower than that come out as wide \
          as the filter's one-texel floor (the table's last rows). `GPU ms` is the shadow and deferred \
          lighting passes where the adapter has timestamps; `wall ms` a whole frame with its cascades drawn \
-         (the mean of 4).",
+         (the mean of 4). The last rows (`penumbra_fraction_err`) are where PCSS is approximate: the \
+         easy case again, an oblique sun (45 degrees), two crossing blockers 0.6 and 2 m up, a \
+         receiver tilted 30 degrees, each against the ray-traced visibility of the same disk at \
+         every second pixel: the mean absolute difference of the lit fraction over the penumbra's \
+         pixels (traced between 2% and 98%), in points of lit fraction. Two blockers at different \
+         heights are PCSS's known limit (one mean blocker depth for both); the oblique sun and the \
+         tilted receiver measured 11.6 and 10.2 points before the sun's lookup offset went toward \
+         the sun instead of along the normal (which had moved the shadow's edge sideways).",
         penumbra::SIZE.0,
         penumbra::SIZE.1
     );
@@ -132,9 +168,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         title: "Shadows: PCSS for the sun",
         intro,
         shares: "The scene's geometry and the light's angular size only: the analytic penumbra of a straight \
-            edge under a disk light is exact geometry, with none of PCSS's blocker search, filter, taps, \
-            cascades or depth bias. The cases are the easy ones (one flat blocker, a light straight \
-            down); an oblique sun, overlapping blockers and tilted receivers are not measured yet.",
+            edge under a disk light, and the ray-traced disk of the hard cases, are exact geometry, with \
+            none of PCSS's blocker search, filter, taps, cascades or depth bias.",
         rows,
         tables: vec![taps_table, table],
     })

@@ -28,3 +28,43 @@ fn penumbrae_match_the_analytic_width_at_three_heights() {
         );
     }
 }
+
+/// Issue 26: where PCSS is approximate. An oblique sun, two crossing blockers at different heights, a
+/// tilted receiver, each against the ray-traced visibility of the 2-degree disk pixel by pixel.
+#[test]
+fn hard_cases_against_the_ray_traced_disk() {
+    let Some(gpu) = Gpu::for_tests() else { return };
+    let scratch = tempfile::tempdir().unwrap();
+    let settings = penumbra::experiment_settings(RenderSettings::default(), 2.0);
+    // 1.5 times what is measured (the report's rows): 1.4, 5.6, 5.2 and 1.3 points of lit fraction;
+    // before the sun's offset went toward it instead of along the normal, 11.6 and 10.2 for the
+    // oblique sun and the tilted receiver.
+    let bounds = [0.021, 0.084, 0.078, 0.0195];
+    for (case, bound) in penumbra::hard_cases().iter().zip(bounds) {
+        let m = penumbra::measure_hard(gpu, scratch.path(), case, &settings).unwrap();
+        eprintln!(
+            "{}: mean |lit fraction error| {:.4} (signed {:+.4}) over {} penumbra pixels, {:.4} outside",
+            case.name,
+            m.penumbra_fraction_err,
+            m.penumbra_signed_err,
+            m.penumbra_pixels,
+            m.outside_fraction_err
+        );
+        assert!(
+            m.penumbra_pixels > 200,
+            "{}: too little penumbra",
+            case.name
+        );
+        assert!(
+            m.penumbra_fraction_err < bound,
+            "{}: mean |lit fraction error| {:.4}",
+            case.name,
+            m.penumbra_fraction_err
+        );
+        assert!(
+            m.outside_fraction_err < 0.01,
+            "{}: acne or leaks",
+            case.name
+        );
+    }
+}

@@ -67,8 +67,9 @@ pub struct ShadowSettings {
     pub blocker_range: f32,
     /// The sun's filter radius is never below this, texels (antialiased edges under hard contact).
     pub min_filter_texels: f32,
-    /// Receivers move along their normal by this many texels at grazing incidence (times the sine
-    /// of the angle of incidence).
+    /// Receivers move by this many texels at grazing incidence (times the sine of the angle of
+    /// incidence) before their lookup: toward the sun in its cascades (a move along the normal would
+    /// shift the shadow's edge sideways), along the normal in local lights' maps.
     pub normal_offset_texels: f32,
     /// Slope-scaled depth bias of the caster passes, in units of the depth slope.
     pub slope_bias: f32,
