@@ -168,11 +168,11 @@ pub fn measure(
     })
 }
 
-/// `scene`'s own triangles (the meshes its pack holds, in world space) under its sun, for
-/// `reference::bounce`.
-pub fn traced_scene(scene: &WallBox) -> reference::bounce::Scene {
+/// The triangles of `items`' meshes (the shapes a pack of them holds) in world space, each with its
+/// material's base colour as its albedo, for `reference::bounce`.
+pub fn triangles(items: &[bake::shapes::Item]) -> Vec<reference::bounce::Triangle> {
     let mut triangles = Vec::new();
-    for item in scene.items() {
+    for item in items {
         let Some(mesh) = bake::mesh::shapes::primitive(item.shape) else {
             continue;
         };
@@ -190,8 +190,14 @@ pub fn traced_scene(scene: &WallBox) -> reference::bounce::Scene {
             ));
         }
     }
+    triangles
+}
+
+/// `scene`'s own triangles (the meshes its pack holds, in world space) under its sun, for
+/// `reference::bounce`.
+pub fn traced_scene(scene: &WallBox) -> reference::bounce::Scene {
     reference::bounce::Scene {
-        triangles,
+        triangles: triangles(&scene.items()),
         to_sun: scene.to_sun().as_dvec3(),
         sun_illuminance: DVec3::splat(f64::from(SUN_LUX)),
     }

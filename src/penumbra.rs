@@ -135,6 +135,15 @@ pub fn experiment_settings(
     settings
 }
 
+/// The sun's angular radius `settings` draw its shadows with, radians.
+fn sun_angular_radius(settings: &RenderSettings) -> f64 {
+    let degrees = settings
+        .shadows
+        .sun_angular_radius_deg
+        .unwrap_or(formats::atmosphere::Atmosphere::default().sun_angular_radius_deg);
+    f64::from(degrees).to_radians()
+}
+
 /// Renders and measures the penumbra under an occluder at `height` metres with `settings` (see
 /// [`experiment_settings`]); the pack is written to `scratch`.
 pub fn measure(
@@ -144,13 +153,7 @@ pub fn measure(
     settings: &RenderSettings,
 ) -> Result<Penumbra> {
     let pack = pack(scratch, height)?;
-    let angular_radius = f64::from(
-        settings
-            .shadows
-            .sun_angular_radius_deg
-            .unwrap_or(formats::atmosphere::Atmosphere::default().sun_angular_radius_deg),
-    )
-    .to_radians();
+    let angular_radius = sun_angular_radius(settings);
     let lit = f64::from(ALBEDO) / std::f64::consts::PI * f64::from(settings.sun_illuminance);
     let mut renderer = Renderer::new(gpu, &pack, settings.clone(), headless::OUTPUT_FORMAT, SIZE)?;
     let camera = Camera {
@@ -368,13 +371,7 @@ pub fn measure_hard(
     let path = scratch.join(format!("penumbra-hard-{file}.pack"));
     bake::shapes::write(&path, &case.items(), &[(Vec3::ZERO, sun)], None)?;
     let pack = Pack::open(&path)?;
-    let angular_radius = f64::from(
-        settings
-            .shadows
-            .sun_angular_radius_deg
-            .unwrap_or(formats::atmosphere::Atmosphere::default().sun_angular_radius_deg),
-    )
-    .to_radians();
+    let angular_radius = sun_angular_radius(settings);
     let mut renderer = Renderer::new(gpu, &pack, settings.clone(), headless::OUTPUT_FORMAT, SIZE)?;
     let camera = Camera {
         position: DVec3::new(0.0, 0.4, 0.0),
@@ -387,28 +384,7 @@ pub fn measure_hard(
     let frame_ms = start.elapsed().as_secs_f64() * 1e3;
     let surfaces = renderer.read_surfaces(gpu, &camera);
     // The blockers' triangles, for the reference (the receiver cannot shadow itself: a plane).
-    let triangles: Vec<reference::bounce::Triangle> = case
-        .items()
-        .iter()
-        .skip(1)
-        .flat_map(|item| {
-            let mesh = bake::mesh::shapes::primitive(item.shape).expect("a cube");
-            let world = item.world_from_object.as_dmat4();
-            let corner =
-                |i: u32| world.transform_point3(Vec3::from(mesh.positions[i as usize]).as_dvec3());
-            mesh.indices
-                .chunks_exact(3)
-                .map(|t| {
-                    reference::bounce::Triangle::new(
-                        corner(t[0]),
-                        corner(t[1]),
-                        corner(t[2]),
-                        DVec3::ZERO,
-                    )
-                })
-                .collect::<Vec<_>>()
-        })
-        .collect();
+    let triangles = crate::bounce::triangles(&case.items()[1..]);
     let normal = case.receiver_normal();
     let lit = f64::from(ALBEDO) / std::f64::consts::PI
         * f64::from(settings.sun_illuminance)

@@ -104,6 +104,20 @@ fn measure_setting(
     })
 }
 
+/// The row of the GPU FFT's error against the f64 Fourier sum.
+fn fft_row(setting: String, m: &Measured, details: serde_json::Value) -> Row {
+    Row {
+        technique: "ocean",
+        setting,
+        gpu_ms: m.gpu_ms,
+        cpu_ms: m.wall_ms,
+        error: m.fft_rel_l2,
+        metric: "fft_rel_l2",
+        reference: "the same modes' fields by a direct f64 Fourier sum (reference::ocean)".into(),
+        details,
+    }
+}
+
 pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Section> {
     let file = OceanFile::default();
     let path = scratch.join("ocean.pack");
@@ -155,17 +169,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
                 "fft_size": n, "cascades": cascades, "hs_m": m.hs_m, "full_band_hs_m": full_hs,
                 "mean_square_slope": m.slope_variance,
             });
-            rows.push(Row {
-                technique: "ocean",
-                setting: format!("{label}: FFT"),
-                gpu_ms: m.gpu_ms,
-                cpu_ms: m.wall_ms,
-                error: m.fft_rel_l2,
-                metric: "fft_rel_l2",
-                reference: "the same modes' fields by a direct f64 Fourier sum (reference::ocean)"
-                    .into(),
-                details: details.clone(),
-            });
+            rows.push(fft_row(format!("{label}: FFT"), &m, details.clone()));
             rows.push(Row {
                 technique: "ocean",
                 setting: format!("{label}: Hs"),
@@ -182,19 +186,10 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         let cascades = file.patch_sizes_m.len() as u32;
         let m = measure_setting(gpu, &pack, &file, defaults.fft_size, cascades, time_s)?;
         eprintln!("ocean: default at t {time_s} s: FFT {:.2e}", m.fft_rel_l2);
-        rows.push(Row {
-            technique: "ocean",
-            setting: format!("default t {time_s} s: FFT"),
-            gpu_ms: m.gpu_ms,
-            cpu_ms: m.wall_ms,
-            error: m.fft_rel_l2,
-            metric: "fft_rel_l2",
-            reference: "the same modes' fields by a direct f64 Fourier sum (reference::ocean)"
-                .into(),
-            details: serde_json::json!({
-                "fft_size": defaults.fft_size, "cascades": cascades, "time_s": time_s,
-            }),
+        let details = serde_json::json!({
+            "fft_size": defaults.fft_size, "cascades": cascades, "time_s": time_s,
         });
+        rows.push(fft_row(format!("default t {time_s} s: FFT"), &m, details));
     }
     // JONSWAP, the default spectrum, against an independent fetch-limited growth law: its full-band
     // Hs and its peak period against the Coastal Engineering Manual's curves.
