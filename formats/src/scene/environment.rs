@@ -12,19 +12,19 @@ pub fn parse_terrain(bytes: &[u8], file: &Path) -> Result<(TerrainFile, Vec<Warn
             .section(cx, "material", texture_map)?
             .unwrap_or_default();
         let shader = top.opt(cx, "shader", string)?;
-        let grass = top.opt(cx, "grass", boolean)?.unwrap_or(false);
+        let grass = top.or(cx, "grass", boolean, false)?;
         let positive = |cx: &mut Ctx, key: &str, value: f32| match value > 0.0 {
             true => Ok(value),
             false => Err(cx.invalid(key, format!("is {value}; it must be > 0"))),
         };
-        let sample_spacing_m = top.opt(cx, "sampleSpacing", number)?.unwrap_or(1.0);
+        let sample_spacing_m = top.or(cx, "sampleSpacing", number, 1.0)?;
         let sample_spacing_m = positive(cx, "sampleSpacing", sample_spacing_m)?;
         let height_scale = top.opt(cx, "heightScale", number)?;
         if let Some(scale) = height_scale {
             positive(cx, "heightScale", scale)?;
         }
         let height_offset = top.opt(cx, "heightOffset", number)?;
-        let center_m = top.opt(cx, "center", vec2_f64)?.unwrap_or([0.0; 2]);
+        let center_m = top.or(cx, "center", vec2_f64, [0.0; 2])?;
         let procedural = top.section(cx, "procedural", procedural)?;
         let (height_scale_m, height_offset_m) = match procedural {
             None => (
@@ -71,8 +71,8 @@ pub fn parse_terrain(bytes: &[u8], file: &Path) -> Result<(TerrainFile, Vec<Warn
 
 pub(super) fn procedural(cx: &mut Ctx, f: &mut Fields) -> Result<ProceduralTerrain> {
     let defaults = ProceduralTerrain::default();
-    let seed = f.opt(cx, "seed", unsigned)?.unwrap_or(defaults.seed);
-    let samples = f.opt(cx, "samples", unsigned)?.unwrap_or(defaults.samples);
+    let seed = f.or(cx, "seed", unsigned, defaults.seed)?;
+    let samples = f.or(cx, "samples", unsigned, defaults.samples)?;
     let power_of_two_plus_one = samples >= 3 && (samples - 1).is_power_of_two();
     if !power_of_two_plus_one || samples > PROCEDURAL_MAX_SAMPLES {
         return Err(cx.invalid(

@@ -24,7 +24,7 @@ pub fn parse_scene(bytes: &[u8], file: &Path) -> Result<(SceneFile, Vec<Warning>
 pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warning>)> {
     read(bytes, file, |cx, top| {
         let name = top.req(cx, "name", string)?;
-        let is_deferred = top.opt(cx, "isDeferred", boolean)?.unwrap_or(true);
+        let is_deferred = top.or(cx, "isDeferred", boolean, true)?;
         let object = top.section(cx, "components", |cx, c| {
             Ok(ObjectFile {
                 name,
@@ -59,9 +59,7 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
                     })
                 })?,
                 camera: c.section(cx, "Camera", |cx, f| {
-                    let field_of_view = f
-                        .opt(cx, "fieldOfView", number)?
-                        .unwrap_or(DEFAULT_FIELD_OF_VIEW);
+                    let field_of_view = f.or(cx, "fieldOfView", number, DEFAULT_FIELD_OF_VIEW)?;
                     if !(field_of_view > 0.0 && field_of_view < 180.0) {
                         return Err(cx.invalid(
                             "components.Camera.fieldOfView",
@@ -89,9 +87,9 @@ fn light_colour(cx: &mut Ctx, f: &mut Fields, directional: bool) -> Result<[f32;
 pub(super) fn transform(cx: &mut Ctx, f: &mut Fields) -> Result<Transform> {
     let d = Transform::default();
     let transform = Transform {
-        position: f.opt(cx, "position", vec3)?.unwrap_or(d.position),
-        rotation_deg: f.opt(cx, "rotation", vec3)?.unwrap_or(d.rotation_deg),
-        scale: f.opt(cx, "scale", vec3)?.unwrap_or(d.scale),
+        position: f.or(cx, "position", vec3, d.position)?,
+        rotation_deg: f.or(cx, "rotation", vec3, d.rotation_deg)?,
+        scale: f.or(cx, "scale", vec3, d.scale)?,
     };
     let position = transform.position.map(f64::from);
     if let Some(problem) = crate::limits::position_problem(position) {
@@ -130,10 +128,7 @@ pub(super) fn mesh_filter(cx: &mut Ctx, f: &mut Fields) -> Result<Option<MeshSou
 pub(super) fn mesh_renderer(cx: &mut Ctx, f: &mut Fields) -> Result<MeshRenderer> {
     let material = f.section(cx, "material", |cx, m| {
         let textures = m.section(cx, "textures", texture_map)?.unwrap_or_default();
-        Ok((
-            textures,
-            m.opt(cx, "hasSubSurface", boolean)?.unwrap_or(false),
-        ))
+        Ok((textures, m.or(cx, "hasSubSurface", boolean, false)?))
     })?;
     let (textures, has_subsurface) = material.unwrap_or_default();
     Ok(MeshRenderer {

@@ -8,7 +8,7 @@ use super::*;
 pub fn parse_ocean(bytes: &[u8], file: &Path) -> Result<(Ocean, Vec<Warning>)> {
     read(bytes, file, |cx, top| {
         let d = Ocean::default();
-        let name = top.opt(cx, "name", string)?.unwrap_or(d.name);
+        let name = top.or(cx, "name", string, d.name)?;
         let spectrum = top.opt(cx, "spectrum", spectrum_kind)?;
         let fetch = top.opt(cx, "fetch", number_f64)?;
         let gamma = top.opt(cx, "gamma", number_f64)?;
@@ -47,29 +47,15 @@ pub fn parse_ocean(bytes: &[u8], file: &Path) -> Result<(Ocean, Vec<Warning>)> {
         let ocean = Ocean {
             name,
             spectrum,
-            wind_speed_ms: top
-                .opt(cx, "windSpeed", number_f64)?
-                .unwrap_or(d.wind_speed_ms),
-            wind_direction_deg: top
-                .opt(cx, "windDirection", number_f64)?
-                .unwrap_or(d.wind_direction_deg),
-            depth_m: top.opt(cx, "depth", number_f64)?.unwrap_or(d.depth_m),
-            choppiness: top
-                .opt(cx, "choppiness", number_f64)?
-                .unwrap_or(d.choppiness),
-            sea_level_m: top
-                .opt(cx, "seaLevel", number_f64)?
-                .unwrap_or(d.sea_level_m),
-            patch_sizes_m: top
-                .opt(cx, "patchSizes", numbers_f64)?
-                .unwrap_or(d.patch_sizes_m),
-            seed: top.opt(cx, "seed", seed)?.unwrap_or(d.seed),
-            absorption_per_m: top
-                .opt(cx, "absorption", rgb_f64)?
-                .unwrap_or(d.absorption_per_m),
-            scattering_per_m: top
-                .opt(cx, "scattering", rgb_f64)?
-                .unwrap_or(d.scattering_per_m),
+            wind_speed_ms: top.or(cx, "windSpeed", number_f64, d.wind_speed_ms)?,
+            wind_direction_deg: top.or(cx, "windDirection", number_f64, d.wind_direction_deg)?,
+            depth_m: top.or(cx, "depth", number_f64, d.depth_m)?,
+            choppiness: top.or(cx, "choppiness", number_f64, d.choppiness)?,
+            sea_level_m: top.or(cx, "seaLevel", number_f64, d.sea_level_m)?,
+            patch_sizes_m: top.or(cx, "patchSizes", numbers_f64, d.patch_sizes_m)?,
+            seed: top.or(cx, "seed", seed, d.seed)?,
+            absorption_per_m: top.or(cx, "absorption", rgb_f64, d.absorption_per_m)?,
+            scattering_per_m: top.or(cx, "scattering", rgb_f64, d.scattering_per_m)?,
         };
         let problems = ocean.problems();
         match problems.is_empty() {

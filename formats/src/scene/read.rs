@@ -351,6 +351,17 @@ impl<'j> Fields<'j> {
             .transpose()
     }
 
+    /// The key's value, or `default` where the file leaves it out.
+    pub(super) fn or<T>(
+        &mut self,
+        cx: &mut Ctx,
+        key: &str,
+        read: fn(&mut Ctx, &str, &Json) -> Result<T>,
+        default: T,
+    ) -> Result<T> {
+        Ok(self.opt(cx, key, read)?.unwrap_or(default))
+    }
+
     pub(super) fn req<T>(
         &mut self,
         cx: &mut Ctx,
