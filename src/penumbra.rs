@@ -20,9 +20,16 @@ use runtime::{Camera, Gpu, RenderSettings, Renderer, headless};
 /// The frame the profile is measured on.
 pub const SIZE: (u32, u32) = (256, 144);
 /// The camera's height above the plane, metres (under the occluder, looking straight down): 0.3, or
-/// 60% of the occluder's height below that.
-fn camera_height(occluder: f64) -> f64 {
-    (0.6 * occluder).min(0.3)
+/// 60% of the occluder's height below that, or lower still where a pixel would span more than a
+/// quarter of the analytic 10%-90% width under a disk of `angular_radius` radians (the sun's own
+/// penumbrae, a few millimetres wide).
+fn camera_height(occluder: f64, angular_radius: f64) -> f64 {
+    let distance = occluder - f64::from(THICKNESS) / 2.0;
+    let fov_y = f64::from(Camera::default().fov_y).to_radians();
+    let view_width_per_height = 2.0 * (fov_y / 2.0).tan() * f64::from(SIZE.0) / f64::from(SIZE.1);
+    let quarter_width = analytic_width(distance, angular_radius) / 4.0;
+    let close_enough = quarter_width * f64::from(SIZE.0) / view_width_per_height;
+    (0.6 * occluder).min(0.3).min(close_enough)
 }
 /// The occluder's thickness, metres.
 const THICKNESS: f32 = 0.01;
@@ -156,9 +163,12 @@ pub fn measure(
     let angular_radius = sun_angular_radius(settings);
     let lit = f64::from(ALBEDO) / std::f64::consts::PI * f64::from(settings.sun_illuminance);
     let mut renderer = Renderer::new(gpu, &pack, settings.clone(), headless::OUTPUT_FORMAT, SIZE)?;
+    let above = camera_height(height, angular_radius);
     let camera = Camera {
-        position: DVec3::new(0.0, camera_height(height), 0.0),
+        position: DVec3::new(0.0, above, 0.0),
         pitch: -90.0,
+        // A close camera's near plane comes closer too, so the receiver stays in view.
+        near: Camera::default().near.min(0.25 * above as f32),
         ..Camera::default()
     };
     // A warm-up frame, then the measured one; then the timed ones, the camera moving by half a
@@ -193,7 +203,7 @@ pub fn measure(
     let profile: Vec<(f64, f64)> = (0..SIZE.0)
         .map(|x| {
             let ndc = (f64::from(x) + 0.5) / f64::from(SIZE.0) * 2.0 - 1.0;
-            let world_x = ndc * tan_half * aspect * camera_height(height);
+            let world_x = ndc * tan_half * aspect * above;
             let mean = (0..SIZE.1)
                 .map(|y| f64::from(frame.hdr[(y * SIZE.0 + x) as usize][1]))
                 .sum::<f64>()

@@ -118,35 +118,56 @@ fn sample_weather(bytes: &[u8], u: [f64; 2]) -> [f64; 2] {
     })
 }
 
+/// The GPU's octaves of multiple scattering (`CLOUD_OCTAVE*` in `shaders/clouds/common.wgsl`).
+const OCTAVES: usize = 4;
+const OCTAVE_EXTINCTION: f64 = 0.35;
+const OCTAVE_CONTRIBUTION: f64 = 0.6;
+const OCTAVE_ECCENTRICITY: f64 = 0.0;
+
 fn henyey_greenstein(mu: f64, g: f64) -> f64 {
     let g2 = g * g;
     (1.0 - g2) / (4.0 * std::f64::consts::PI * (1.0 + g2 - 2.0 * g * mu).max(1e-6).powf(1.5))
 }
 
-impl Field<'_> {
+impl<'a> Field<'a> {
+    /// The layer `clouds` over the pack's `noise` seen from a camera at world `camera` (metres)
+    /// after `time_s` seconds of wind: the origins the runtime's uniform gets.
+    pub fn seen_from(
+        clouds: &'a Clouds,
+        noise: &formats::pack::CloudNoise<'a>,
+        planet_radius_m: f64,
+        camera: DVec3,
+        time_s: f64,
+    ) -> Self {
+        let at = camera.to_array();
+        Field {
+            clouds,
+            noise: Noise {
+                shape: noise.shape,
+                detail: noise.detail,
+                weather: noise.weather,
+            },
+            planet_radius_m,
+            camera_altitude_m: camera.y.max(0.0),
+            origins: [
+                clouds.shape_scale_m,
+                clouds.detail_scale_m,
+                clouds.weather_scale_m,
+            ]
+            .map(|scale| clouds.noise_origin(at, time_s, scale)),
+        }
+    }
+
     /// Altitude above the ground of camera-relative point `p` (m).
     pub fn altitude(&self, p: DVec3) -> f64 {
         let c = DVec3::new(0.0, -(self.planet_radius_m + self.camera_altitude_m), 0.0);
         (p - c).length() - self.planet_radius_m
     }
 
-    /// Distances along unit `dir` to the sphere `h` metres above the ground, nearest first.
+    /// Distances along unit `dir` from the camera to the sphere `h` metres above the ground, nearest
+    /// first.
     fn sphere_hits(&self, dir: DVec3, h: f64) -> Option<(f64, f64)> {
-        let r = self.planet_radius_m;
-        let a = self.camera_altitude_m;
-        let b = (r + a) * dir.y;
-        let c = (a - h) * (2.0 * r + a + h);
-        let disc = b * b - c;
-        if disc < 0.0 {
-            return None;
-        }
-        let s = disc.sqrt();
-        let q = if b >= 0.0 { -b - s } else { -b + s };
-        if q.abs() < 1e-12 {
-            return Some((0.0, 0.0));
-        }
-        let (t0, t1) = (q, c / q);
-        Some((t0.min(t1), t0.max(t1)))
+        self.sphere_hits_from(DVec3::ZERO, dir, h)
     }
 
     /// The part of the ray inside the layer (near, far), empty when far <= near.
@@ -209,11 +230,30 @@ impl Field<'_> {
     }
 
     /// The dual-lobe phase.
-    fn phase(&self, mu: f64) -> f64 {
+    pub(crate) fn phase(&self, mu: f64) -> f64 {
+        self.phase_scaled(mu, 1.0)
+    }
+
+    /// The dual-lobe phase with both eccentricities scaled by `eccentricity`.
+    fn phase_scaled(&self, mu: f64, eccentricity: f64) -> f64 {
         let c = self.clouds;
-        let forward = henyey_greenstein(mu, c.phase_forward);
-        let backward = henyey_greenstein(mu, c.phase_backward);
+        let forward = henyey_greenstein(mu, c.phase_forward * eccentricity);
+        let backward = henyey_greenstein(mu, c.phase_backward * eccentricity);
         backward + (forward - backward) * c.phase_blend
+    }
+
+    /// The sun's light scattered per unit scattering coefficient and illuminance at optical depth
+    /// `tau` from it, by the GPU's octaves (`cloud_sun_scattering`).
+    fn sun_scattering(&self, tau: f64, mu: f64) -> f64 {
+        let (mut extinction, mut contribution, mut eccentricity) = (1.0, 1.0, 1.0);
+        let mut sum = 0.0;
+        for _ in 0..OCTAVES {
+            sum += contribution * self.phase_scaled(mu, eccentricity) * (-extinction * tau).exp();
+            extinction *= OCTAVE_EXTINCTION;
+            contribution *= OCTAVE_CONTRIBUTION;
+            eccentricity *= OCTAVE_ECCENTRICITY;
+        }
+        sum
     }
 
     /// Optical depth from `p` toward the sun over `length` metres, `steps` equal midpoint steps.
@@ -225,25 +265,17 @@ impl Field<'_> {
         sum * ds * self.clouds.extinction_per_m
     }
 
-    /// Radiance scattered at `p` toward the camera per unit scattering coefficient: single
-    /// scattering of the sun, its multiple scattering by diffusion with the powder term, and the
-    /// ambient (`cloud_in_scattering` in `shaders/clouds/common.wgsl`).
+    /// Radiance scattered at `p` toward the camera per unit scattering coefficient: the sun by
+    /// octaves over the light march's optical depth, and the ambient (uniform here, so the GPU's
+    /// blend from the light below to the light above is the ambient itself; `cloud_in_scattering`
+    /// in `shaders/clouds/common.wgsl`).
     fn in_scattering(&self, p: DVec3, mu: f64, light: &Light, light_march: (f64, usize)) -> DVec3 {
-        let c = self.clouds;
         let mut direct = DVec3::ZERO;
         if light.sun_illuminance.max_element() > 0.0 {
             let tau = self.light_optical_depth(p, light.to_sun, light_march.0, light_march.1);
-            let beer = (-tau).exp();
-            let g = c.phase_backward + (c.phase_forward - c.phase_backward) * c.phase_blend;
-            let diffused = (1.0 / (1.0 + 0.75 * (1.0 - g) * tau) - beer).max(0.0);
-            let k = saturate(0.5 + 0.5 * mu);
-            let powder = (1.0 - (-2.0 * tau).exp()) * (1.0 - k) + k;
-            let single = self.phase(mu) * beer;
-            direct =
-                light.sun_illuminance * (single + diffused * powder / (2.0 * std::f64::consts::PI));
+            direct = light.sun_illuminance * self.sun_scattering(tau, mu);
         }
-        let hf = saturate((self.altitude(p) - c.bottom_m) / (c.top_m - c.bottom_m));
-        direct + light.ambient * (0.3 + 0.7 * hf)
+        direct + light.ambient
     }
 
     /// The march along unit `dir` up to `limit` metres and `max_distance` past the layer's entry,

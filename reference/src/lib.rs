@@ -5,6 +5,8 @@
 //!   tracing) for the runtime's Hillaire 2020 sky.
 //! - [`clouds`]: transmittance and radiance of the cloud layer along rays, by a fine f64 march over the
 //!   same baked noise the GPU samples.
+//! - [`cloud_paths`]: the cloud layer's light by volumetric path tracing (every scattering order, the
+//!   phase function alone) over the same density field.
 //! - [`ocean`]: the ocean's height, displacement, slope and Jacobian fields by a direct f64 Fourier sum.
 //! - [`rsm`]: one bounce of indirect light from a reflective shadow map, gathered from every texel or
 //!   from Dachsbacher and Stamminger's sampling pattern, energy-correct.
@@ -12,6 +14,7 @@
 //!   legs (what the reflective shadow map approximates, without the map).
 
 pub mod bounce;
+pub mod cloud_paths;
 pub mod clouds;
 pub mod ocean;
 pub mod rsm;

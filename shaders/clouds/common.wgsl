@@ -95,11 +95,16 @@ fn henyey_greenstein(mu: f32, g: f32) -> f32 {
     return (1.0 - g2) / (4.0 * PI * pow(max(1.0 + g2 - 2.0 * g * mu, 1e-6), 1.5));
 }
 
+// The dual-lobe phase at cosine `mu`, both lobes' eccentricities scaled by `eccentricity`.
+fn cloud_phase_scaled(mu: f32, eccentricity: f32) -> f32 {
+    let forward = henyey_greenstein(mu, clouds.g_forward * eccentricity);
+    let backward = henyey_greenstein(mu, clouds.g_backward * eccentricity);
+    return mix(backward, forward, clouds.forward_weight);
+}
+
 // The dual-lobe phase at cosine `mu`.
 fn cloud_phase(mu: f32) -> f32 {
-    let forward = henyey_greenstein(mu, clouds.g_forward);
-    let backward = henyey_greenstein(mu, clouds.g_backward);
-    return mix(backward, forward, clouds.forward_weight);
+    return cloud_phase_scaled(mu, 1.0);
 }
 
 // Optical depth from `p` toward the sun over the light march's length, in steps doubling in length,
@@ -118,29 +123,48 @@ fn light_optical_depth(p: vec3<f32>, to_sun: vec3<f32>) -> f32 {
     return tau * clouds.extinction_per_m;
 }
 
+// Multiple scattering by octaves (Wrenninge, "Art-directable multiple volumetric scattering", 2015):
+// octave i adds the sun's light attenuated by the optical depth scaled by EXTINCTION^i, weighted by
+// CONTRIBUTION^i, through the phase with eccentricity scaled by ECCENTRICITY^i; octave 0 is single
+// scattering. The three factors were chosen against the volumetric path tracer (reference::
+// cloud_paths, the report's clouds section) for the frame's mean radiance; the sum is not energy-
+// conserving at a thin lit edge (2.2 times single scattering at tau 0), where little is seen.
+const CLOUD_OCTAVES: u32 = 4u;
+const CLOUD_OCTAVE_EXTINCTION: f32 = 0.35;
+const CLOUD_OCTAVE_CONTRIBUTION: f32 = 0.6;
+const CLOUD_OCTAVE_ECCENTRICITY: f32 = 0.0;
+
+// The sun's light scattered toward the camera per unit of scattering coefficient and of illuminance,
+// at optical depth `tau` from the light and cosine `mu`, by octaves.
+fn cloud_sun_scattering(tau: f32, mu: f32) -> f32 {
+    var sum = 0.0;
+    var extinction = 1.0;
+    var contribution = 1.0;
+    var eccentricity = 1.0;
+    for (var i = 0u; i < CLOUD_OCTAVES; i += 1u) {
+        sum += contribution * cloud_phase_scaled(mu, eccentricity) * exp(-extinction * tau);
+        extinction *= CLOUD_OCTAVE_EXTINCTION;
+        contribution *= CLOUD_OCTAVE_CONTRIBUTION;
+        eccentricity *= CLOUD_OCTAVE_ECCENTRICITY;
+    }
+    return sum;
+}
+
 // Radiance scattered at `p` (altitude `h`) toward the camera per unit of scattering coefficient
 // (nits), from the sun and the sky:
-// - single scattering: the sun through the light march's optical depth `tau` (Beer-Lambert), by the
-//   dual-lobe phase `phase`;
-// - multiple scattering, by diffusion: of the sun's light that reaches `p`, the share that scattered
-//   on the way is `T_d(tau) - exp(-tau)` with the two-stream transmittance `T_d = 1 / (1 + 3/4 (1 -
-//   g) tau)` (g the phase's mean cosine), spread over about a hemisphere (`1 / 2 pi`), and dimmed by
-//   the powder term (Schneider 2015) just inside the lit side, where little has scattered inward yet,
-//   seen away from the sun;
-// - the sky's ambient, dimmer toward the layer's bottom.
-fn cloud_in_scattering(p: vec3<f32>, h: f32, mu: f32, phase: f32) -> vec3<f32> {
+// - the sun through the light march's optical depth `tau`, by octaves (cloud_sun_scattering);
+// - the ambient: at the layer's bottom the light from below (the frame's irradiance facing down), at
+//   its top the light from above, between the two by height.
+fn cloud_in_scattering(p: vec3<f32>, h: f32, mu: f32) -> vec3<f32> {
     let sun = cloud_sun_illuminance(p);
     var direct = vec3<f32>(0.0);
     if any(sun > vec3<f32>(0.0)) {
         let tau = light_optical_depth(p, cloud_sun_direction());
-        let beer = exp(-tau);
-        let g = mix(clouds.g_backward, clouds.g_forward, clouds.forward_weight);
-        let diffused = max(1.0 / (1.0 + 0.75 * (1.0 - g) * tau) - beer, 0.0);
-        let powder = mix(1.0 - exp(-2.0 * tau), 1.0, saturate(0.5 + 0.5 * mu));
-        direct = sun * (phase * beer + diffused * powder / (2.0 * PI));
+        direct = sun * cloud_sun_scattering(tau, mu);
     }
     let hf = saturate((h - clouds.bottom_m) / (clouds.top_m - clouds.bottom_m));
-    return direct + cloud_ambient() * mix(0.3, 1.0, hf);
+    let ambient = mix(cloud_ambient(vec3<f32>(0.0, -1.0, 0.0)), cloud_ambient(vec3<f32>(0.0, 1.0, 0.0)), hf);
+    return direct + ambient;
 }
 
 // Where step `k` of `steps` ends on [near, far]: lengths growing in proportion to the distance from
@@ -178,7 +202,6 @@ fn march_clouds(dir: vec3<f32>, limit: f32, jitter: f32) -> CloudMarch {
     }
     m.depth = far;
     let mu = dot(dir, cloud_sun_direction());
-    let phase = cloud_phase(mu);
     let steps = f32(max(clouds.view_steps, 1u));
     let albedo = clouds.albedo;
     var start = near;
@@ -193,7 +216,7 @@ fn march_clouds(dir: vec3<f32>, limit: f32, jitter: f32) -> CloudMarch {
         if d > 0.0 {
             let step_t = exp(-clouds.extinction_per_m * d * dt);
             let absorbed = m.transmittance * (1.0 - step_t);
-            m.radiance += absorbed * albedo * cloud_in_scattering(p, h, mu, phase);
+            m.radiance += absorbed * albedo * cloud_in_scattering(p, h, mu);
             lost += absorbed * t;
             m.transmittance *= step_t;
             if m.transmittance < CLOUD_EARLY_EXIT {
@@ -204,6 +227,12 @@ fn march_clouds(dir: vec3<f32>, limit: f32, jitter: f32) -> CloudMarch {
     }
     if m.transmittance < 0.9999 {
         m.depth = lost / (1.0 - m.transmittance);
+    }
+    if m.transmittance < CLOUD_EARLY_EXIT {
+        // Stopped early: the cloud is taken as opaque, the rest of it scattering as the part marched
+        // did (what lies behind would add less than CLOUD_EARLY_EXIT).
+        m.radiance /= 1.0 - m.transmittance;
+        m.transmittance = 0.0;
     }
     return m;
 }

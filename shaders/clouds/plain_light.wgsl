@@ -12,8 +12,9 @@ fn cloud_sun_illuminance(p: vec3<f32>) -> vec3<f32> {
     return select(vec3<f32>(0.0), frame.directional[0].illuminance.rgb, frame.directional_count > 0u);
 }
 
-fn cloud_ambient() -> vec3<f32> {
-    return ambient_irradiance(vec3<f32>(0.0, 1.0, 0.0));
+// The ambient's irradiance over pi facing `n` (nits).
+fn cloud_ambient(n: vec3<f32>) -> vec3<f32> {
+    return ambient_irradiance(n);
 }
 
 fn cloud_through_air(m: CloudMarch, uv: vec2<f32>, dir: vec3<f32>) -> vec4<f32> {

@@ -23,8 +23,9 @@ fn cloud_sun_illuminance(p: vec3<f32>) -> vec3<f32> {
     return sky.sun_illuminance * transmittance_to_space(position, sky.sun_direction);
 }
 
-fn cloud_ambient() -> vec3<f32> {
-    return ambient_irradiance(vec3<f32>(0.0, 1.0, 0.0));
+// The ambient's irradiance over pi facing `n` (nits).
+fn cloud_ambient(n: vec3<f32>) -> vec3<f32> {
+    return ambient_irradiance(n);
 }
 
 // Transmittance of the air from the observer `km` kilometres along unit `dir`: two transmittances to

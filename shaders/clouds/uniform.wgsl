@@ -53,7 +53,8 @@ struct Clouds {
     _pad: f32,
 }
 
-// Below this transmittance a ray stops marching (what lies behind adds less than it).
+// Below this transmittance a ray stops marching and the cloud counts as opaque (what lies behind adds
+// less than it).
 const CLOUD_EARLY_EXIT: f32 = 0.01;
 // A distance standing for "no surface" (the sky), metres.
 const CLOUD_FAR: f32 = 1e7;

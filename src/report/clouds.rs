@@ -1,8 +1,10 @@
-//! The `clouds` section: the GPU's march (its few steps growing with distance, its doubling light
-//! steps) against the f64 reference march of the same field (4096 equal steps, a fine light march), per
-//! step count: the transmittance's mean absolute error (`transmittance_mean_abs`) and the radiance's
-//! relative error (`radiance_rel_err`) along rays from below, inside and above the layer; and the
-//! frame's cloud passes timed per step count and resolution.
+//! The `clouds` section: the frame the viewer draws against the volumetric path tracer
+//! (`cloud_frame`: `radiance_rel_cloudy`, `transmittance_abs_cloudy` over the cloudy pixels, per
+//! view-march step count); then the GPU's march alone (its few steps growing with distance, its
+//! doubling light steps) against the f64 march of the same model (4096 equal steps, a fine light
+//! march), per step count: the transmittance's mean absolute error (`transmittance_mean_abs`) and the
+//! radiance's relative error (`radiance_rel_err`) along rays from below, inside and above the layer,
+//! a measure of convergence only; and the frame's cloud passes timed per step count and resolution.
 
 use std::path::Path;
 use std::time::Instant;
@@ -14,6 +16,7 @@ use runtime::clouds::{self, CloudSettings, MeasureLight};
 use runtime::{Camera, RenderSettings, Renderer, headless};
 
 use crate::Row;
+use crate::cloud_frame;
 use crate::output::Section;
 
 const PLANET_RADIUS_M: f64 = 6_360_000.0;
@@ -63,14 +66,7 @@ fn errors(gpu_result: &[[f32; 4]], references: &[Reference]) -> (f64, f64) {
 pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Section> {
     let file = CloudsFile::default();
     let path = scratch.join("clouds.pack");
-    let ground = bake::shapes::Item::new(
-        formats::scene::Shape::Plane,
-        glam::Mat4::from_scale(Vec3::splat(40_000.0)),
-        formats::pack::Material {
-            base_color_factor: [0.3, 0.3, 0.3, 1.0],
-            ..Default::default()
-        },
-    );
+    let ground = cloud_frame::ground();
     let environment = bake::shapes::Environment {
         sky: Some(formats::pack::Sky {
             name: "sky".into(),
@@ -98,23 +94,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     let mut references: Vec<(DVec3, Vec<Reference>)> = Vec::new();
     for (_, altitude, lo, hi) in reference::clouds::VANTAGES {
         let camera = DVec3::new(1234.0, altitude, -777.0);
-        let at = camera.to_array();
-        let field = reference::clouds::Field {
-            clouds: &file,
-            noise: reference::clouds::Noise {
-                shape: noise.shape,
-                detail: noise.detail,
-                weather: noise.weather,
-            },
-            planet_radius_m: PLANET_RADIUS_M,
-            camera_altitude_m: altitude,
-            origins: [
-                file.shape_scale_m,
-                file.detail_scale_m,
-                file.weather_scale_m,
-            ]
-            .map(|scale| file.noise_origin(at, TIME_S, scale)),
-        };
+        let field =
+            reference::clouds::Field::seen_from(&file, &noise, PLANET_RADIUS_M, camera, TIME_S);
         use rayon::prelude::*;
         let refs = reference::clouds::directions(rays_per_vantage, lo, hi)
             .into_par_iter()
@@ -145,7 +126,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         &[16, 32, 64, 96, 128, 256]
     };
     let light_counts: &[u32] = if quick { &[6] } else { &[3, 6, 12] };
-    let mut rows = Vec::new();
+    let mut rows: Vec<Row> = Vec::new();
     let mut table = String::from(
         "Per view-march steps and light-march steps: the mean absolute transmittance error and the \
          radiance's mean absolute error over its mean, against the f64 march (4096 equal steps, 256 \
@@ -262,19 +243,125 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         reference_ms / 1e3,
         defaults.light_distance_m,
     );
+    let (frame_rows, frame_table, frame_intro) = frame_rows(gpu, scratch, quick)?;
+    rows.splice(0..0, frame_rows);
     Ok(Section {
         technique: "clouds",
         title: "Clouds: ray-marched layer",
-        intro,
-        shares: "Nearly everything: `reference::clouds` mirrors `shaders/clouds/common.wgsl` function by \
-            function (the density, the phase, the two-stream multiple-scattering term, the powder term, the \
-            ambient ramp, the distance cap) over the same baked noise, and the measured kernel is the \
-            unjittered, full-resolution march under a plain light, not the frame the viewer draws. The error \
-            measures the march's convergence to its own model, not the clouds' physics (a volumetric path \
-            tracer is issue 26's work still to do).",
+        intro: format!("{frame_intro}\n\n{intro}"),
+        shares: "The frame rows (`radiance_rel_cloudy`, `transmittance_abs_cloudy`): the baked density \
+            field alone (`reference::clouds::Field::density`, the same noise filtered as the GPU filters \
+            it) and the light's model (a sun of fixed illuminance, a uniform ambient); the path tracer \
+            follows every scattering order with the phase function alone, so the GPU's two-stream \
+            multiple scattering, powder term, ambient ramp, light-march length, distance cap, steps, \
+            half resolution, jitter, history and upsampling are all inside the error. Not measured: the \
+            sky-lit frame (the sun through the atmosphere, the sky's radiance, the air in front of the \
+            clouds), which the path tracer does not model. The march rows (`: T`, `: L`) share nearly \
+            everything: `reference::clouds` mirrors `shaders/clouds/common.wgsl` function by function, \
+            so they measure the march's convergence to its own model, not the clouds' physics.",
         rows,
-        tables: vec![table, resolution],
+        tables: vec![frame_table, table, resolution],
     })
+}
+
+/// The frame against the volumetric path tracer (`cloud_frame`), per view-march step count: rows,
+/// a table and the paragraph introducing them.
+fn frame_rows(
+    gpu: &runtime::Gpu,
+    scratch: &Path,
+    quick: bool,
+) -> Result<(Vec<Row>, String, String)> {
+    let defaults = CloudSettings::default();
+    let steps: &[u32] = if quick {
+        &[32, 96]
+    } else {
+        &[16, 32, 64, 96, 128, 256]
+    };
+    let settings: Vec<CloudSettings> = steps
+        .iter()
+        .map(|&steps| CloudSettings { steps, ..defaults })
+        .collect();
+    let measured = cloud_frame::measure(gpu, scratch, &settings)?;
+    let mut rows = Vec::new();
+    let mut table = String::from(
+        "The frame against the volumetric path tracer over the cloudy pixels, per view-march steps \
+         (light steps at the default): the radiance's relative L1 error, its bias in the mean (the \
+         reference's standard error of it after the sign), the transmittance's mean absolute error, \
+         and the wall time of the cloud passes at 256x144:\n\n\
+         | steps | radiance error | radiance bias | transmittance error | frame ms |\n\
+         |---|---|---|---|---|\n",
+    );
+    for (clouds, e) in &measured.errors {
+        eprintln!(
+            "clouds: the frame at {} steps: L {:.1}% (bias {:+.1}%, reference noise {:.1}%), T {:.4}, {:.1} ms",
+            clouds.steps,
+            100.0 * e.radiance_rel,
+            100.0 * e.radiance_bias,
+            100.0 * e.reference_rel_noise,
+            e.transmittance_abs,
+            e.frame_ms
+        );
+        table.push_str(&format!(
+            "| {} | {:.1}% | {:+.1}% +- {:.1}% | {:.4} | {:.1} |\n",
+            clouds.steps,
+            100.0 * e.radiance_rel,
+            100.0 * e.radiance_bias,
+            100.0 * e.bias_se,
+            e.transmittance_abs,
+            e.frame_ms
+        ));
+        let details = serde_json::json!({
+            "steps": clouds.steps, "light_steps": clouds.light_steps,
+            "radiance_rel_cloudy": e.radiance_rel, "transmittance_abs_cloudy": e.transmittance_abs,
+            "radiance_bias": e.radiance_bias, "reference_rel_noise": e.reference_rel_noise,
+            "reference_bias_se": e.bias_se, "cloudy_pixels": e.cloudy_pixels,
+            "reference_paths": cloud_frame::PATHS, "views": cloud_frame::VIEWS.map(|v| v.0),
+        });
+        let setting = match clouds.steps == defaults.steps {
+            true => "default".to_string(),
+            false => format!("frame, {} steps", clouds.steps),
+        };
+        let reference = format!(
+            "the volumetric path tracer (reference::cloud_paths), {} paths a pixel",
+            cloud_frame::PATHS
+        );
+        for (metric, error) in [
+            ("radiance_rel_cloudy", e.radiance_rel),
+            ("transmittance_abs_cloudy", e.transmittance_abs),
+        ] {
+            rows.push(Row {
+                technique: "clouds",
+                setting: setting.clone(),
+                gpu_ms: None,
+                cpu_ms: e.frame_ms,
+                error,
+                metric,
+                reference: reference.clone(),
+                details: details.clone(),
+            });
+        }
+    }
+    let (w, h) = cloud_frame::SIZE;
+    let intro = format!(
+        "**The frame.** The default layer in the frame the viewer draws ({w}x{h}, the march at half \
+         resolution, jittered and resolved over {} frames, upsampled and blended by the composite; \
+         its light and transmittance read from the composite drawn over black and over white), from \
+         below the layer (300 m, looking 40 degrees up) and above it (6 km, 45 degrees down), under \
+         a scene without a sky's light (the sun 40 degrees up, 100 klx, unattenuated; a uniform \
+         ambient), against a volumetric path tracer of the same density field: delta tracking, every \
+         scattering order, the dual-lobe phase alone, the sun by next-event estimation with ratio-tracked \
+         transmittance out of the layer, the ambient where paths leave it. Every {}th pixel along each \
+         axis ({} in all) with {} paths each (the committed run took {:.0} s on two cores); the cloudy \
+         pixels are those whose reference transmittance is below {}. `reference_rel_noise` in the \
+         details is the most the reference's own noise adds to the radiance error.",
+        defaults.history_frames + 2,
+        cloud_frame::STRIDE,
+        measured.pixels,
+        cloud_frame::PATHS,
+        measured.reference_s,
+        cloud_frame::CLOUDY_BELOW,
+    );
+    Ok((rows, table, intro))
 }
 
 /// Wall time (ms) of the cloud passes of one frame of `pack` at `settings` and `size`, looking up at
@@ -297,6 +384,12 @@ fn time_frame(
     renderer.set_time(TIME_S);
     let camera = Camera::parse("0,20,0,20,18").map_err(anyhow::Error::msg)?;
     headless::render(gpu, &mut renderer, &camera, 2);
+    time_cloud_passes(gpu, &renderer)
+}
+
+/// Wall time (ms) of the cloud passes (march, resolve, composite) of `renderer`'s next frame from
+/// its last camera, submitted and waited for: the mean of [`FRAMES`].
+pub fn time_cloud_passes(gpu: &runtime::Gpu, renderer: &Renderer) -> Result<f64> {
     let hdr = renderer.hdr().create_view(&Default::default());
     let layer = renderer.clouds.as_ref().expect("the pack has clouds");
     let start = Instant::now();

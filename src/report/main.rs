@@ -11,7 +11,9 @@
 //! speed (`"bench"` in report.json, see `bench.rs`); `--only bench` measures that alone.
 
 mod bench;
+mod cloud_frame;
 mod clouds;
+mod committed;
 mod ocean;
 mod output;
 mod rsm;
@@ -36,7 +38,7 @@ struct Args {
     #[arg(long)]
     quick: bool,
     /// Folder for report.json, REPORT.md and the plots.
-    #[arg(long, required_unless_present = "write_sky_reference")]
+    #[arg(long, required_unless_present_any = ["write_sky_reference", "write_cloud_reference"])]
     out: Option<PathBuf>,
     /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`, `stability` and
     /// `bench`), e.g. while working on one.
@@ -50,6 +52,10 @@ struct Args {
     /// `src/report/sky_quick_reference.json` (about half an hour on two cores), then stop.
     #[arg(long)]
     write_sky_reference: bool,
+    /// Path-trace the clouds' reference for the frame and write it to
+    /// `src/report/cloud_frame_reference.json`, then stop.
+    #[arg(long)]
+    write_cloud_reference: bool,
 }
 
 /// One measurement: a technique at one setting against its reference.
@@ -93,6 +99,14 @@ fn main() -> Result<()> {
     let args = Args::parse();
     if args.write_sky_reference {
         return sky::write_committed_reference();
+    }
+    if args.write_cloud_reference {
+        let scratch = std::env::temp_dir().join(format!("report-clouds-{}", std::process::id()));
+        std::fs::create_dir_all(&scratch)
+            .with_context(|| format!("creating {}", scratch.display()))?;
+        let written = cloud_frame::write_committed_reference(&scratch);
+        std::fs::remove_dir_all(&scratch).ok();
+        return written;
     }
     let out = args.out.clone().expect("clap requires --out");
     let known = |o: &String| TECHNIQUES.contains(&o.as_str()) || o == "bench";

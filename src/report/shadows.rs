@@ -36,6 +36,13 @@ fn settings(quick: bool) -> Vec<(String, RenderSettings)> {
             }),
         ));
     }
+    out.push((
+        "4 cascades, no contact cascade".to_string(),
+        with(&|s| {
+            s.shadows.cascades.count = 4;
+            s.shadows.cascades.contact_depth = 0.0;
+        }),
+    ));
     let cascades: &[u32] = if quick { &[2] } else { &[2, 3, 6, 8] };
     for &count in cascades {
         out.push((
@@ -58,6 +65,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
          analytic one (noise and bias together; fewer taps are noisier):\n\n| setting | width \
          error | rms | wall ms |\n|---|---|---|---|\n",
     );
+    let mut sun_rows = Vec::new();
     for (name, base) in settings(quick) {
         let s = penumbra::experiment_settings(base.clone(), WIDE_LIGHT_DEG);
         let measured: Vec<Penumbra> = HEIGHTS
@@ -88,8 +96,27 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             // The sun itself: narrow penumbrae meet the first cascade's texels.
             let sun = formats::atmosphere::Atmosphere::default().sun_angular_radius_deg;
             let s = penumbra::experiment_settings(base.clone(), sun);
-            for h in [0.5, 1.0, 4.0, 16.0] {
-                table.push_str(&row_of(sun, &penumbra::measure(gpu, scratch, h, &s)?));
+            for h in [0.25, 0.5, 1.0, 4.0, 16.0] {
+                let p = penumbra::measure(gpu, scratch, h, &s)?;
+                table.push_str(&row_of(sun, &p));
+                if h == 0.5 || h == 1.0 {
+                    sun_rows.push(Row {
+                        technique: "shadows",
+                        setting: format!("real sun {h} m"),
+                        gpu_ms: p.gpu_ms,
+                        cpu_ms: p.frame_ms,
+                        error: p.relative_error(),
+                        metric: "penumbra_rel_err",
+                        reference: format!(
+                            "the analytic visible fraction of the sun's disk ({sun} deg radius) \
+                             across a straight edge, 10%-90% width"
+                        ),
+                        details: serde_json::json!({
+                            "height_m": h, "measured_m": p.measured, "analytic_m": p.analytic,
+                            "rms_fraction_error": p.rms_fraction_error,
+                        }),
+                    });
+                }
             }
         }
         rows.push(Row {
@@ -114,6 +141,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             }),
         });
     }
+    rows.append(&mut sun_rows);
     // Where PCSS is approximate: against the ray-traced disk, pixel by pixel.
     let hard_settings = penumbra::experiment_settings(RenderSettings::default(), WIDE_LIGHT_DEG);
     for case in penumbra::hard_cases() {
@@ -148,9 +176,13 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
          straight down by a disk light of {WIDE_LIGHT_DEG} degrees' angular radius; the rendered \
          profile across the occluder's edge (the lit fraction per column, {}x{} frame) crosses 10% and \
          90% some width apart, compared with the analytic width, at heights {HEIGHTS:?} m; the error \
-         is the mean relative difference. The cascades span 300 m, so the first cascade's texel is \
-         about 1.5 cm: with the sun's own 0.27 degrees, penumbrae narrower than that come out as wide \
-         as the filter's one-texel floor (the table's last rows). `GPU ms` is the shadow and deferred \
+         is the mean relative difference. The camera looks straight down from under the occluder, 0.3 m \
+         above the plane or closer (a pixel spans at most a quarter of the analytic width), so the \
+         penumbra lies in the contact cascade (the first, to 0.5 m of view depth, texels under a \
+         millimetre); the row without it (4 cascades over 300 m, the first's texel about 1.5 cm) is \
+         how the shadows further off fare, and measured 775% and 335% for the sun's own 0.27 degrees \
+         at 0.5 and 1 m before the contact cascade. The `real sun` rows and the table's 0.27-degree \
+         lines are the sun's own disk. `GPU ms` is the shadow and deferred \
          lighting passes where the adapter has timestamps; `wall ms` a whole frame with its cascades drawn \
          (the mean of 4). The last rows (`penumbra_fraction_err`) are where PCSS is approximate: the \
          easy case again, an oblique sun (45 degrees), two crossing blockers 0.6 and 2 m up, a \

@@ -6,16 +6,16 @@
 //! floor keeps black space seen from 100 km from dividing by zero). From the ground, views below the
 //! horizon meet it at once: there the directions cover the upper hemisphere.
 
-use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use formats::atmosphere::Atmosphere;
 use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 use runtime::sky::{SkyLuts, SkySettings, SkyView};
 
 use crate::Row;
+use crate::committed::Committed;
 use crate::output::Section;
 
 /// A unit vector at `elevation` above the horizon and `azimuth` (0 toward -Z, 90 toward -X).
@@ -115,12 +115,11 @@ impl Plan {
 /// committed, so the quick report (CI's) decides the 2% bound without its own few walks' noise
 /// (3.9% at 96 walks, about 0.27% at 20 480); `report --write-sky-reference` regenerates it (about
 /// 35 minutes on two cores). A file whose inputs' hash differs from the code's is refused: stale.
-const COMMITTED_FILE: &str = "src/report/sky_quick_reference.json";
+const COMMITTED: Committed = Committed {
+    file: "src/report/sky_quick_reference.json",
+    flag: "--write-sky-reference",
+};
 const COMMITTED_PATHS: usize = 20_480;
-
-fn committed_path() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(COMMITTED_FILE)
-}
 
 /// The quick plan with the committed reference's walks.
 fn committed_plan() -> Plan {
@@ -130,7 +129,7 @@ fn committed_plan() -> Plan {
     }
 }
 
-/// Computes the quick report's reference and writes it to [`COMMITTED_FILE`].
+/// Computes the quick report's reference and writes it to the committed file.
 pub fn write_committed_reference() -> Result<()> {
     let atmosphere = Atmosphere::default();
     let plan = committed_plan();
@@ -143,22 +142,12 @@ pub fn write_committed_reference() -> Result<()> {
             [s.x, s.y, s.z, m.x, m.y, m.z, x.x, x.y, x.z]
         })
         .collect();
-    let json = serde_json::json!({
-        "inputs_hash": plan.inputs_hash(&atmosphere),
-        "paths": COMMITTED_PATHS,
-        "seconds": start.elapsed().as_secs_f64(),
-        "estimates": values,
-    });
-    let path = committed_path();
-    let temporary = path.with_extension("json.partial");
-    std::fs::write(&temporary, serde_json::to_string(&json)?)
-        .with_context(|| format!("writing {}", temporary.display()))?;
-    std::fs::rename(&temporary, &path).with_context(|| format!("writing {}", path.display()))?;
-    eprintln!(
-        "wrote {} in {:.0} s",
-        path.display(),
-        start.elapsed().as_secs_f64()
-    );
+    let seconds = start.elapsed().as_secs_f64();
+    COMMITTED.write(
+        &plan.inputs_hash(&atmosphere),
+        serde_json::json!({ "paths": COMMITTED_PATHS, "seconds": seconds, "estimates": values }),
+    )?;
+    eprintln!("the sky's reference took {seconds:.0} s");
     Ok(())
 }
 
@@ -166,29 +155,18 @@ pub fn write_committed_reference() -> Result<()> {
 fn committed_reference() -> Result<Vec<reference::sky::Estimate>> {
     let atmosphere = Atmosphere::default();
     let plan = committed_plan();
-    let path = committed_path();
-    let regenerate =
-        "regenerate it with `cargo run --release --bin report -- --write-sky-reference`";
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("reading {} ({regenerate})", path.display()))?;
-    let json: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("{} is not JSON", path.display()))?;
-    if json["inputs_hash"].as_str() != Some(plan.inputs_hash(&atmosphere).as_str()) {
-        anyhow::bail!(
-            "{} is stale: the plan, the atmosphere or reference/src/sky.rs changed since it was \
-             written; {regenerate}",
-            path.display()
-        );
+    let json = COMMITTED.read(
+        &plan.inputs_hash(&atmosphere),
+        "the plan, the atmosphere or reference/src/sky.rs",
+    )?;
+    let estimates: Vec<[f64; 9]> = COMMITTED.field(&json, "estimates")?;
+    if estimates.len() != plan.jobs().len() {
+        return Err(COMMITTED.mismatch(&format!(
+            "{} estimates for {} directions",
+            estimates.len(),
+            plan.jobs().len()
+        )));
     }
-    let estimates: Vec<[f64; 9]> = serde_json::from_value(json["estimates"].clone())
-        .with_context(|| format!("{}: no estimates", path.display()))?;
-    anyhow::ensure!(
-        estimates.len() == plan.jobs().len(),
-        "{}: {} estimates for {} directions; {regenerate}",
-        path.display(),
-        estimates.len(),
-        plan.jobs().len()
-    );
     Ok(estimates
         .iter()
         .map(|v| reference::sky::Estimate {
@@ -382,7 +360,8 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
     let flat = match quick {
         true => {
             eprintln!(
-                "sky: the committed reference ({COMMITTED_FILE}), {COMMITTED_PATHS} paths each"
+                "sky: the committed reference ({}), {COMMITTED_PATHS} paths each",
+                COMMITTED.file
             );
             committed_reference()?
         }
@@ -516,9 +495,10 @@ pub fn measure(gpu: &runtime::Gpu, quick: bool) -> Result<Section> {
         plan.directions.len(),
         match quick {
             true => format!(
-                "The quick report reads the reference from {COMMITTED_FILE}, computed with \
+                "The quick report reads the reference from {}, computed with \
                  {COMMITTED_PATHS} walks a direction and checked against the code by a hash of its \
-                 inputs."
+                 inputs.",
+                COMMITTED.file
             ),
             false => format!("The reference took {reference_s:.0} s."),
         },

@@ -588,6 +588,41 @@ impl CloudLayerPass {
     }
 }
 
+impl CloudLayerPass {
+    /// The composite of the last resolved frame over a target of the frame's `size` cleared to grey
+    /// `background`, read back (waits for the GPU): the clouds exactly as the frame blends them, for
+    /// measurements. Over black a pixel holds the clouds' light (pre-exposed); over white, that plus
+    /// their transmittance.
+    pub fn read_composite(&self, gpu: &Gpu, size: (u32, u32), background: f64) -> Vec<[f32; 4]> {
+        let texture = crate::gpu::texture_2d(
+            &gpu.device,
+            "clouds.composite.read",
+            size,
+            crate::gpu::HDR_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let view = texture.create_view(&Default::default());
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        let clear = wgpu::Color {
+            r: background,
+            g: background,
+            b: background,
+            a: 1.0,
+        };
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("clouds.composite.clear"),
+            color_attachments: &[Some(crate::gpu::attachment(
+                &view,
+                wgpu::LoadOp::Clear(clear),
+            ))],
+            ..Default::default()
+        });
+        self.record_composite(&mut encoder, &view, None);
+        gpu.queue.submit([encoder.finish()]);
+        crate::capture::read_hdr(gpu, &texture)
+    }
+}
+
 /// The light of a measurement: the sun (toward it, and its illuminance in lux) and a uniform ambient
 /// radiance (nits), as a scene without a sky has them.
 #[derive(Clone, Copy, Debug)]

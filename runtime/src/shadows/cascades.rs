@@ -28,17 +28,23 @@ pub struct CascadeSettings {
     /// How far toward the sun beyond a cascade's sphere casters are kept, metres (a tower outside
     /// the view still shadows it).
     pub caster_margin: f32,
+    /// View depth a small first cascade ends at, metres (0: none): its texels, a millimetre or so,
+    /// resolve the sun's own penumbrae (a few millimetres wide under a blocker half a metre up) near
+    /// the camera. The other `count - 1` cascades split the rest as the practical scheme splits the
+    /// whole range into `count - 1`, so they keep their texels whether it is there or not.
+    pub contact_depth: f32,
 }
 
 impl Default for CascadeSettings {
     fn default() -> Self {
         CascadeSettings {
-            count: 4,
+            count: 5,
             lambda: 0.8,
             max_distance: 300.0,
             resolution: 2048,
             blend: 0.1,
             caster_margin: 200.0,
+            contact_depth: 0.5,
         }
     }
 }
@@ -74,6 +80,22 @@ pub fn split_distances(near: f32, far: f32, count: u32, lambda: f32) -> Vec<f32>
             lambda * logarithmic + (1.0 - lambda) * uniform
         })
         .collect()
+}
+
+/// The split depths of `settings` from view depth `near`: a contact cascade to `contact_depth` (where
+/// it ends before the practical scheme's first split), then the practical scheme's `count - 1`.
+pub fn cascade_splits(near: f32, settings: &CascadeSettings) -> Vec<f32> {
+    let count = settings.count.clamp(1, 8);
+    let contact = settings.contact_depth;
+    if count > 1 && contact > near {
+        let rest = split_distances(near, settings.max_distance, count - 1, settings.lambda);
+        if rest[1] > contact {
+            let mut splits = vec![rest[0], contact];
+            splits.extend_from_slice(&rest[1..]);
+            return splits;
+        }
+    }
+    split_distances(near, settings.max_distance, count, settings.lambda)
 }
 
 /// The smallest sphere around the frustum slice between view depths `d0` and `d1` whose corners lie
@@ -113,12 +135,7 @@ pub fn fit_cascades(
     let k = half_fov * (1.0 + f64::from(aspect).powi(2)).sqrt();
     let view_axis = camera.forward().as_dvec3();
     let resolution = f64::from(settings.resolution.max(1));
-    let splits = split_distances(
-        camera.near,
-        settings.max_distance,
-        settings.count.clamp(1, 8),
-        settings.lambda,
-    );
+    let splits = cascade_splits(camera.near, settings);
     splits
         .windows(2)
         .map(|w| {
@@ -230,6 +247,35 @@ mod tests {
         }
     }
 
+    #[test]
+    fn a_contact_cascade_leaves_the_others_as_they_were() {
+        let settings = CascadeSettings::default();
+        let with = cascade_splits(0.05, &settings);
+        let without = split_distances(0.05, 300.0, settings.count - 1, settings.lambda);
+        assert_eq!(with.len(), without.len() + 1);
+        assert!((with[0] - 0.05).abs() < 1e-6 && with[1] == 0.5, "{with:?}");
+        assert_eq!(with[2..], without[1..]);
+        // No contact cascade where the practical split ends sooner, or where it is turned off.
+        for other in [
+            CascadeSettings {
+                max_distance: 1.0,
+                ..settings
+            },
+            CascadeSettings {
+                contact_depth: 0.0,
+                ..settings
+            },
+        ] {
+            let plain = split_distances(0.05, other.max_distance, 5, 0.8);
+            assert_eq!(cascade_splits(0.05, &other), plain);
+        }
+        // Its texels are fine enough for the sun's penumbra under a blocker half a metre up (about
+        // 3 mm from 10% to 90%) to span a few of them.
+        let camera = camera();
+        let contact = fit_cascades(&camera, 16.0 / 9.0, sun(60.0, 40.0), &settings)[0];
+        assert!(contact.texel_size < 0.001, "{} m", contact.texel_size);
+    }
+
     /// The corners of view slice `cascade` in camera-relative world space.
     fn slice_corners(camera: &Camera, aspect: f32, cascade: &Cascade) -> Vec<Vec3> {
         let h = (camera.fov_y.to_radians() * 0.5).tan();
@@ -253,7 +299,7 @@ mod tests {
                 sun(elevation, 40.0),
                 &Default::default(),
             );
-            assert_eq!(cascades.len(), 4);
+            assert_eq!(cascades.len(), 5);
             for cascade in &cascades {
                 for corner in slice_corners(&camera, 16.0 / 9.0, cascade) {
                     let clip = cascade.clip_from_world.project_point3(corner);
@@ -285,11 +331,14 @@ mod tests {
     fn sub_texel_camera_moves_and_turns_move_no_texel() {
         let to_sun = sun(35.0, 120.0);
         let start = camera();
-        let point = start.position + DVec3::new(3.0, -20.0, -8.0);
-        for i in 0..4 {
+        let offset = DVec3::new(3.0, -20.0, -8.0);
+        let cascades = fit_cascades(&start, 1.5, to_sun, &Default::default());
+        for (i, cascade) in cascades.iter().enumerate() {
+            // A point within the cascade's reach (the contact cascade is a metre or so across).
+            let reach = offset.length().min(0.25 * f64::from(cascade.width));
+            let point = start.position + offset.normalize() * reach;
             let (x0, y0) = texel_of(&start, to_sun, point, i);
-            let texel =
-                f64::from(fit_cascades(&start, 1.5, to_sun, &Default::default())[i].texel_size);
+            let texel = f64::from(cascade.texel_size);
             for (step, turn) in [(0.3, 0.0), (0.05, 7.0), (0.45, -3.0)] {
                 let moved = Camera {
                     position: start.position + DVec3::new(step, -step, 0.5 * step) * texel,
@@ -301,7 +350,10 @@ mod tests {
                 // place within it.
                 for (a, b) in [(x0, x1), (y0, y1)] {
                     let phase = (b - a) - (b - a).round();
-                    assert!(phase.abs() < 2e-3, "cascade {i}: {a} -> {b}");
+                    // Within f32's precision of the eye's standoff (the caster margin, 200 m, holds
+                    // to about 1e-5 m): a hundredth of the contact cascade's sub-millimetre texels.
+                    let tolerance = (2e-3f64).max(1e-5 / texel);
+                    assert!(phase.abs() < tolerance, "cascade {i}: {a} -> {b}");
                 }
             }
         }

@@ -244,7 +244,10 @@ fn a_moving_camera_leaves_no_trails() {
         mean < 0.03,
         "the moving camera's frame differs by {mean} of the mean"
     );
-    assert!(p99 < 0.15, "99th percentile {p99}: a trail");
+    // The bound has room above the measured 0.168 (octave multiple scattering brightened the dim
+    // bases, where relative differences are largest); the comparison with a fresh frame below is the
+    // trail's test proper.
+    assert!(p99 < 0.2, "99th percentile {p99}: a trail");
     assert!(
         mean < 3.0 * fresh_mean && p99 < 2.0 * fresh_p99,
         "moving {mean} / {p99} against a fresh frame's {fresh_mean} / {fresh_p99}"

@@ -321,21 +321,5 @@ pub fn reference_field<'a>(
     camera: glam::DVec3,
     time_s: f64,
 ) -> reference::clouds::Field<'a> {
-    let at = camera.to_array();
-    reference::clouds::Field {
-        clouds: file,
-        noise: reference::clouds::Noise {
-            shape: noise.shape,
-            detail: noise.detail,
-            weather: noise.weather,
-        },
-        planet_radius_m: 6_360_000.0,
-        camera_altitude_m: camera.y.max(0.0),
-        origins: [
-            file.shape_scale_m,
-            file.detail_scale_m,
-            file.weather_scale_m,
-        ]
-        .map(|scale| file.noise_origin(at, time_s, scale)),
-    }
+    reference::clouds::Field::seen_from(file, noise, 6_360_000.0, camera, time_s)
 }
