@@ -8,7 +8,7 @@ use formats::pack::{HeightMap, Texture};
 use serde::{Deserialize, Serialize};
 
 use crate::cache::{Cache, Entry, KeyBuilder};
-use crate::mesh::{BuiltSubMesh, MaterialDesc, ModelCamera};
+use crate::mesh::{BuiltSubMesh, MaterialDesc, ModelCamera, ModelLight};
 use crate::terrain::{self, LodNodes};
 use crate::write::{BakedTerrain, ImportedMesh};
 
@@ -45,6 +45,7 @@ fn section(entry: &Entry, index: usize) -> Result<&[u8], String> {
 struct MeshMeta {
     materials: Vec<MaterialDesc>,
     cameras: Vec<ModelCamera>,
+    lights: Vec<ModelLight>,
     warnings: Vec<String>,
     source_bytes: u64,
     /// Per sub-mesh: its material (vertices and indices are sections 2i and 2i + 1).
@@ -78,6 +79,7 @@ pub fn store_mesh(
     let meta = MeshMeta {
         materials: mesh.materials.clone(),
         cameras: mesh.cameras.clone(),
+        lights: mesh.lights.clone(),
         warnings: mesh.warnings.clone(),
         source_bytes: mesh.source_bytes,
         submeshes: mesh.submeshes.iter().map(|s| s.material).collect(),
@@ -129,6 +131,7 @@ pub fn load_mesh(cache: &Cache, entry: &Entry) -> Result<ImportedMesh, String> {
         submeshes,
         materials: meta.materials,
         cameras: meta.cameras,
+        lights: meta.lights,
         warnings: meta.warnings,
         source_bytes: meta.source_bytes,
     })

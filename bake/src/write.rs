@@ -15,8 +15,8 @@ use crate::BakeError;
 use crate::cache::Cache;
 use crate::cached;
 use crate::mesh::{
-    self, BuiltSubMesh, ChannelUse, ImportedModel, MaterialDesc, ModelCamera, ModelSpace,
-    TextureSource, TextureUse,
+    self, BuiltSubMesh, ChannelUse, ImportedModel, MaterialDesc, ModelCamera, ModelLight,
+    ModelSpace, TextureSource, TextureUse,
 };
 use crate::paths::Root;
 use crate::plan::{MeshKey, Plan};
@@ -31,6 +31,7 @@ pub struct ImportedMesh {
     pub submeshes: Vec<BuiltSubMesh>,
     pub materials: Vec<MaterialDesc>,
     pub cameras: Vec<ModelCamera>,
+    pub lights: Vec<ModelLight>,
     pub warnings: Vec<String>,
     pub source_bytes: u64,
 }
@@ -138,6 +139,7 @@ pub fn import_meshes(
                 submeshes,
                 materials: model.materials,
                 cameras: model.cameras,
+                lights: model.lights,
                 warnings,
                 source_bytes: model.source_bytes,
             };
@@ -323,9 +325,9 @@ fn pack_mesh(name: String, submeshes: &[BuiltSubMesh]) -> (Mesh, Vec<u8>, Vec<u8
     (mesh, vertices, indices)
 }
 
-/// `name`, or `name (2)`, `name (3)`, ... if a camera has it already.
-fn unique_name(cameras: &[Camera], name: String) -> String {
-    let taken = |n: &str| cameras.iter().any(|c| c.name == n);
+/// `name`, or with " (2)", " (3)", ... after it where one of `items` (named by `name_of`) has it.
+fn unique_name<T>(items: &[T], name_of: fn(&T) -> &str, name: String) -> String {
+    let taken = |n: &str| items.iter().any(|c| name_of(c) == n);
     if !taken(&name) {
         return name;
     }
@@ -388,7 +390,7 @@ pub fn assemble(
     let mut mesh_index = vec![None; imported.len()];
     let mut descs: Vec<MaterialDesc> = Vec::new();
     for camera in &plan.cameras {
-        let name = unique_name(&manifest.cameras, camera.name.clone());
+        let name = unique_name(&manifest.cameras, |c| &c.name, camera.name.clone());
         match place_camera(name, camera.world_from_camera, camera.fov_y) {
             Ok(placed) => manifest.cameras.push(placed),
             Err(problem) => warnings.push(format!("{}: {problem}", root.display(&camera.file))),
@@ -445,7 +447,7 @@ pub fn assemble(
                 };
                 let world_from_camera = object.world_from_object * camera.model_from_camera;
                 let placed = place_camera(
-                    unique_name(&manifest.cameras, name),
+                    unique_name(&manifest.cameras, |c| &c.name, name),
                     world_from_camera,
                     camera.fov_y,
                 );
@@ -464,6 +466,35 @@ pub fn assemble(
             lights: object.lights.clone(),
             deferred: object.deferred,
         });
+        if let Some((m, _)) = &object.mesh {
+            // A model's lights: an object each, at the light's world position.
+            for light in &imported[*m].lights {
+                let world_from_light = object.world_from_object * light.model_from_light;
+                let position = world_from_light.w_axis.truncate();
+                if let Some(problem) =
+                    formats::limits::position_problem(position.as_dvec3().to_array())
+                {
+                    return Err(BakeError::new(
+                        &object.file,
+                        format!("light \"{}\" {problem}", light.name),
+                    ));
+                }
+                let name = match plan.objects.len() {
+                    1 => light.name.clone(),
+                    _ => format!("{}/{}", object.name, light.name),
+                };
+                manifest.objects.push(Object {
+                    name: unique_name(&manifest.objects, |o| &o.name, name),
+                    world_from_object: Mat4::from_translation(position).to_cols_array(),
+                    mesh: None,
+                    lights: vec![mesh::transformed_light(
+                        &light.light,
+                        object.world_from_object,
+                    )],
+                    deferred: true,
+                });
+            }
+        }
     }
     let terrain_material = plan
         .terrain

@@ -36,10 +36,12 @@ fn hard_cases_against_the_ray_traced_disk() {
     let Some(gpu) = Gpu::for_tests() else { return };
     let scratch = tempfile::tempdir().unwrap();
     let settings = penumbra::experiment_settings(RenderSettings::default(), 2.0);
-    // 1.5 times what is measured (the report's rows): 1.4, 5.6, 5.2 and 1.3 points of lit fraction;
+    // 1.5 times what is measured (the report's rows): 2.1, 4.7, 5.6 and 2.1 points of lit fraction
+    // since the contact cascade (its sub-millimetre texels spread the filter's taps over a 7 cm
+    // penumbra: noisier where it is wide, 1.4 and 1.3 points before in the easy and tilted cases);
     // before the sun's offset went toward it instead of along the normal, 11.6 and 10.2 for the
     // oblique sun and the tilted receiver.
-    let bounds = [0.021, 0.084, 0.078, 0.0195];
+    let bounds = [0.031, 0.07, 0.084, 0.031];
     for (case, bound) in penumbra::hard_cases().iter().zip(bounds) {
         let m = penumbra::measure_hard(gpu, scratch.path(), case, &settings).unwrap();
         eprintln!(

@@ -94,6 +94,9 @@ pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
             let json = &gltf.as_json().cameras[camera.index()];
             import_camera(&node, camera.index(), json, model_from_node, &mut model);
         }
+        if let Some(light) = node.light() {
+            import_light(&node, &light, model_from_node, &mut model)?;
+        }
         if let Some(mesh) = node.mesh() {
             let transform = match node.skin() {
                 Some(_) => {
@@ -176,6 +179,77 @@ fn import_camera(
         model_from_camera,
         fov_y,
     });
+}
+
+/// A `KHR_lights_punctual` light at a node: its colour times its intensity (directional lux, point
+/// and spot candela) over the runtime's per-unit scale (`formats::limits`), shining down the node's -Z,
+/// casting shadows (glTF says nothing of shadows, and a sun that casts none looks wrong). A light past
+/// the limits refuses the model; a range is not kept (the renderer windows the inverse-square falloff
+/// at its own cutoff), with a warning.
+fn import_light(
+    node: &gltf::Node,
+    light: &gltf::khr_lights_punctual::Light,
+    model_from_light: Mat4,
+    model: &mut ImportedModel,
+) -> Result<()> {
+    use formats::pack::LightKind;
+    use gltf::khr_lights_punctual::Kind;
+    let name = light
+        .name()
+        .or(node.name())
+        .map_or_else(|| format!("light {}", light.index()), str::to_owned);
+    if !model_from_light.is_finite() {
+        return Err(format!("light \"{name}\" has a non-finite transform"));
+    }
+    let directional = matches!(light.kind(), Kind::Directional);
+    let per_unit = match directional {
+        true => f64::from(formats::limits::DIRECTIONAL_LUX_PER_UNIT),
+        false => formats::limits::intensity_per_unit_cd(),
+    };
+    let intensity = f64::from(light.intensity());
+    if !intensity.is_finite() || intensity < 0.0 {
+        return Err(format!(
+            "light \"{name}\" has an intensity of {intensity}; it must be finite and not negative"
+        ));
+    }
+    let color = light
+        .color()
+        .map(|c| (f64::from(c) * intensity / per_unit) as f32);
+    if let Some(problem) = formats::limits::light_colour_problem(color, directional) {
+        let unit = if directional { "lx" } else { "cd" };
+        return Err(format!(
+            "light \"{name}\" (intensity {intensity} {unit}) {problem}"
+        ));
+    }
+    if let Some(range) = light.range() {
+        model.warnings.push(format!(
+            "light \"{name}\": its range ({range} m) is not kept; the renderer fades inverse-square light at its own cutoff"
+        ));
+    }
+    let down = [0.0, 0.0, -1.0];
+    let kind = match light.kind() {
+        Kind::Directional => LightKind::Directional { direction: down },
+        Kind::Point => LightKind::Point,
+        Kind::Spot {
+            inner_cone_angle,
+            outer_cone_angle,
+        } => LightKind::Spot {
+            direction: down,
+            cos_inner: inner_cone_angle.cos(),
+            cos_outer: outer_cone_angle.cos(),
+        },
+    };
+    let light = formats::pack::Light {
+        color,
+        kind,
+        cast_shadows: true,
+    };
+    model.lights.push(super::ModelLight {
+        name,
+        model_from_light,
+        light: super::transformed_light(&light, model_from_light),
+    });
+    Ok(())
 }
 
 /// `gltf::Gltf::from_slice`, with two inputs that crash gltf 1.4 refused first: a GLB header whose

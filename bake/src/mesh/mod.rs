@@ -195,6 +195,18 @@ pub struct ModelCamera {
     pub fov_y: f32,
 }
 
+/// A light of a model (glTF's `KHR_lights_punctual`), in model space and the pack's units (a colour
+/// over the runtime's per-unit scales, `formats::limits`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelLight {
+    pub name: String,
+    /// Model space from the light's node: the light stands at its origin.
+    #[serde(with = "columns")]
+    pub model_from_light: glam::Mat4,
+    /// The light, its direction (directional and spot) in model space.
+    pub light: formats::pack::Light,
+}
+
 /// A matrix as its 16 column-major values.
 mod columns {
     use serde::{Deserialize, Serialize};
@@ -264,6 +276,7 @@ pub struct ImportedModel {
     pub primitives: Vec<Primitive>,
     pub materials: Vec<MaterialDesc>,
     pub cameras: Vec<ModelCamera>,
+    pub lights: Vec<ModelLight>,
     pub warnings: Vec<String>,
     /// External textures the model names but the bake root lacks, e.g. `"wood.png" (material Table,
     /// base colour)`. Their slots are empty, a base colour a checker; bake refuses the model unless
@@ -301,6 +314,40 @@ impl ImportedModel {
         for camera in &mut self.cameras {
             camera.model_from_camera = transform * camera.model_from_camera;
         }
+        for light in &mut self.lights {
+            light.model_from_light = transform * light.model_from_light;
+            light.light = transformed_light(&light.light, transform);
+        }
+    }
+}
+
+/// `light` with its direction carried by `transform` (and kept unit).
+pub fn transformed_light(light: &formats::pack::Light, transform: Mat4) -> formats::pack::Light {
+    use formats::pack::LightKind;
+    let carry = |d: [f32; 3]| {
+        transform
+            .transform_vector3(glam::Vec3::from(d))
+            .normalize_or(glam::Vec3::NEG_Y)
+            .to_array()
+    };
+    let kind = match light.kind {
+        LightKind::Point => LightKind::Point,
+        LightKind::Directional { direction } => LightKind::Directional {
+            direction: carry(direction),
+        },
+        LightKind::Spot {
+            direction,
+            cos_inner,
+            cos_outer,
+        } => LightKind::Spot {
+            direction: carry(direction),
+            cos_inner,
+            cos_outer,
+        },
+    };
+    formats::pack::Light {
+        kind,
+        ..light.clone()
     }
 }
 

@@ -7,6 +7,7 @@ mod oracle;
 mod cache;
 mod cli;
 mod fbx;
+mod gltf_lights;
 mod malformed;
 mod memory;
 mod obj;
