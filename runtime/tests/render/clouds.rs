@@ -100,8 +100,9 @@ fn march_transmittance_matches_the_f64_reference() {
     eprintln!("largest: {:?}", &sorted[sorted.len() - 10..]);
     assert!(worst.0 < 0.25, "worst ray: {}", worst.1);
     assert!(cloudy > errors.len() / 4, "only {cloudy} rays meet a cloud");
-    // 1.5 times the report's 0.79%.
-    assert!(mean < 0.012, "mean |transmittance error| {mean}");
+    // 1.5 times the 0.70% measured here (the README's figure; 0.79% before an early-stopped ray
+    // counted as opaque).
+    assert!(mean < 0.0105, "mean |transmittance error| {mean}");
 }
 
 /// A sunlit ground 40 km across under the sky and `clouds`.
