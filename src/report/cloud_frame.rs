@@ -202,15 +202,10 @@ pub fn write_committed_reference(scratch: &Path) -> Result<()> {
     Ok(())
 }
 
-/// One reference pixel: radiance, its standard error, transmittance.
-struct Pixel {
-    radiance: DVec3,
-    se: DVec3,
-    transmittance: f64,
-}
-
 /// The committed reference and the seconds it took.
-fn committed(noise: &formats::pack::CloudNoise<'_>) -> Result<(Vec<Pixel>, f64)> {
+fn committed(
+    noise: &formats::pack::CloudNoise<'_>,
+) -> Result<(Vec<reference::cloud_paths::Estimate>, f64)> {
     let json = COMMITTED.read(
         &inputs_hash(noise),
         "the plan, the layer, the baked noise or reference/src/cloud_paths.rs or clouds.rs",
@@ -226,10 +221,11 @@ fn committed(noise: &formats::pack::CloudNoise<'_>) -> Result<(Vec<Pixel>, f64)>
     let seconds: f64 = COMMITTED.field(&json, "seconds")?;
     let pixels = estimates
         .iter()
-        .map(|v| Pixel {
+        .map(|v| reference::cloud_paths::Estimate {
             radiance: DVec3::new(v[0], v[1], v[2]),
-            se: DVec3::new(v[3], v[4], v[5]),
+            radiance_se: DVec3::new(v[3], v[4], v[5]),
             transmittance: v[6],
+            paths: PATHS,
         })
         .collect();
     Ok((pixels, seconds))
@@ -301,8 +297,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, settings: &[CloudSettings]) -
                 diff += (l - r.radiance).abs().element_sum();
                 level += r.radiance.element_sum();
                 bias += (l - r.radiance).element_sum();
-                noise_sum += r.se.element_sum();
-                variance += (r.se * r.se).element_sum();
+                noise_sum += r.radiance_se.element_sum();
+                variance += (r.radiance_se * r.radiance_se).element_sum();
                 t_sum += (t - r.transmittance).abs();
                 cloudy += 1;
             }

@@ -586,9 +586,7 @@ impl CloudLayerPass {
         pass.set_bind_group(0, &self.groups.composite[1 - self.history_read()], &[]);
         pass.draw(0..3, 0..1);
     }
-}
 
-impl CloudLayerPass {
     /// The composite of the last resolved frame over a target of the frame's `size` cleared to grey
     /// `background`, read back (waits for the GPU): the clouds exactly as the frame blends them, for
     /// measurements. Over black a pixel holds the clouds' light (pre-exposed); over white, that plus
