@@ -11,8 +11,9 @@ fn penumbrae_match_the_analytic_width_at_three_heights() {
     let Some(gpu) = Gpu::for_tests() else { return };
     let scratch = tempfile::tempdir().unwrap();
     let settings = penumbra::experiment_settings(RenderSettings::default(), 2.0);
-    // At most 1.5 times the report's figures (4.4%, 2.1% and 1.3%; the renders are deterministic).
-    for (height, bound) in [(1.0, 0.066), (2.0, 0.032), (4.0, 0.02)] {
+    // At most 1.5 times the report's figures (2.1%, 1.7% and 1.1% in the contact cascade; 4.4%, 2.1%
+    // and 1.3% before it; the renders are deterministic).
+    for (height, bound) in [(1.0, 0.0315), (2.0, 0.0255), (4.0, 0.0165)] {
         let p = penumbra::measure(gpu, scratch.path(), height, &settings).unwrap();
         eprintln!(
             "height {height} m: measured {:.4} m, analytic {:.4} m, error {:.1}%",
