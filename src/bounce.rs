@@ -28,7 +28,7 @@ pub const SUN_LUX: f32 = 1000.0;
 pub fn experiment_settings(rsm: RsmSettings) -> RenderSettings {
     RenderSettings {
         exposure_ev100: RenderSettings::ev100_for_exposure(1.0),
-        ambient: [0.0; 3],
+        ambient: runtime::settings::Ambient::Uniform([0.0; 3]),
         sun_illuminance: SUN_LUX,
         lobes: Lobes::DiffuseOnly,
         rsm,

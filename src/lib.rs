@@ -1,6 +1,7 @@
 //! The root package: the `demo` binary, the `report` binary and the end-to-end tests (`tests/`), and
-//! the experiments the report and the tests share ([`penumbra`], [`bounce`]).
+//! the experiments the report and the tests share ([`penumbra`], [`bounce`], [`cycles`]).
 
 pub mod bounce;
+pub mod cycles;
 pub mod demo;
 pub mod penumbra;

@@ -137,7 +137,7 @@ pub fn experiment_settings(
     settings.shadows.sun_angular_radius_deg = Some(angular_radius_deg);
     settings.lobes = Lobes::DiffuseOnly;
     settings.exposure_ev100 = RenderSettings::ev100_for_exposure(1.0);
-    settings.ambient = [0.0; 3];
+    settings.ambient = runtime::settings::Ambient::Uniform([0.0; 3]);
     settings.rsm.enabled = false;
     settings
 }

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 use crate::BakeError;
 
 /// Part of every key: a new tool version or cache layout rebuilds everything.
-pub const TOOL_VERSION: &str = concat!("bake ", env!("CARGO_PKG_VERSION"), "; cache 2");
+pub const TOOL_VERSION: &str = concat!("bake ", env!("CARGO_PKG_VERSION"), "; cache 3");
 
 const MAGIC: &[u8; 8] = b"SCNCACHE";
 const LAYOUT_VERSION: u32 = 1;

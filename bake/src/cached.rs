@@ -8,7 +8,7 @@ use formats::pack::{HeightMap, Texture};
 use serde::{Deserialize, Serialize};
 
 use crate::cache::{Cache, Entry, KeyBuilder};
-use crate::mesh::{BuiltSubMesh, MaterialDesc, ModelCamera, ModelLight};
+use crate::mesh::{BuiltSubMesh, MaterialDesc, ModelCamera, ModelLight, ModelNode};
 use crate::terrain::{self, LodNodes};
 use crate::write::{BakedTerrain, ImportedMesh};
 
@@ -46,10 +46,11 @@ struct MeshMeta {
     materials: Vec<MaterialDesc>,
     cameras: Vec<ModelCamera>,
     lights: Vec<ModelLight>,
+    nodes: Vec<ModelNode>,
     warnings: Vec<String>,
     source_bytes: u64,
-    /// Per sub-mesh: its material (vertices and indices are sections 2i and 2i + 1).
-    submeshes: Vec<Option<usize>>,
+    /// Per sub-mesh: its part and material (vertices and indices are sections 2i and 2i + 1).
+    submeshes: Vec<(usize, Option<usize>)>,
     /// Every file the import read after the model itself, with its blake3.
     reads: Vec<(PathBuf, String)>,
 }
@@ -80,9 +81,14 @@ pub fn store_mesh(
         materials: mesh.materials.clone(),
         cameras: mesh.cameras.clone(),
         lights: mesh.lights.clone(),
+        nodes: mesh.nodes.clone(),
         warnings: mesh.warnings.clone(),
         source_bytes: mesh.source_bytes,
-        submeshes: mesh.submeshes.iter().map(|s| s.material).collect(),
+        submeshes: mesh
+            .submeshes
+            .iter()
+            .map(|s| (s.part, s.material))
+            .collect(),
         reads: reads
             .iter()
             .map(|(path, hash)| (path.clone(), hash.to_hex().to_string()))
@@ -118,8 +124,9 @@ pub fn load_mesh(cache: &Cache, entry: &Entry) -> Result<ImportedMesh, String> {
         .submeshes
         .iter()
         .enumerate()
-        .map(|(i, &material)| {
+        .map(|(i, &(part, material))| {
             Ok(BuiltSubMesh {
+                part,
                 material,
                 vertices: bytemuck::pod_collect_to_vec(section(entry, 2 * i)?),
                 indices: bytemuck::pod_collect_to_vec(section(entry, 2 * i + 1)?),
@@ -132,6 +139,7 @@ pub fn load_mesh(cache: &Cache, entry: &Entry) -> Result<ImportedMesh, String> {
         materials: meta.materials,
         cameras: meta.cameras,
         lights: meta.lights,
+        nodes: meta.nodes,
         warnings: meta.warnings,
         source_bytes: meta.source_bytes,
     })

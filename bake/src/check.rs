@@ -217,7 +217,16 @@ pub fn check(scene_path: &Path, root: &Root) -> Result<CheckReport, BakeError> {
     {
         let user = format!("terrain \"{}\"", terrain.name);
         if let Some(folder) = &terrain.height_map {
-            let height_map = format!("{}/heightMap.png", scene::normalize_path(folder));
+            // heightMap.txt when there is one (bake reads it first), else heightMap.png.
+            let folder = scene::normalize_path(folder);
+            let raw = format!("{folder}/heightMap.txt");
+            let has_raw = root
+                .resolve_raw_any_case(&raw, &mut Vec::new())
+                .is_ok_and(|p| p.is_file());
+            let height_map = match has_raw {
+                true => raw,
+                false => format!("{folder}/heightMap.png"),
+            };
             reference(&mut report, &height_map, Kind::Texture, &user);
         }
         for texture in terrain.material.values() {

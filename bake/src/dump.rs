@@ -1,7 +1,8 @@
 //! `bake dump`: a pack's manifest as stable text or JSON, for diffs and tests.
 //!
-//! Objects come in pack order (itself deterministic) with, per sub-mesh, vertex and index counts, the
-//! material and the world-space AABB. Meshes and textures are identified by the blake3 of their data, and
+//! Objects come in pack order (itself deterministic) with their position (the JSON adds the whole
+//! `world_from_object`, column-major) and, per sub-mesh, vertex and index counts, the material and the
+//! world-space AABB. Meshes and textures are identified by the blake3 of their data, and
 //! their source names appear only with `sources`, so the same content baked from different containers
 //! (`.gltf`, `.glb`, embedded) dumps identically. The terrain shows its size, tiles, placement and scale,
 //! LOD levels (`nodes_x x nodes_z`), short hashes of its tiles, LOD levels and normals, and its height
@@ -93,6 +94,7 @@ pub fn to_json<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> Value {
                 "mesh": o.mesh.as_ref().map(|i| i.mesh),
                 "deferred": o.deferred,
                 "position": world.w_axis.truncate().to_array(),
+                "world_from_object": o.world_from_object,
                 "submeshes": submeshes,
                 "lights": lights,
             })
@@ -155,6 +157,9 @@ pub fn to_json<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> Value {
     }
     if let Some(ocean) = &m.ocean {
         doc["ocean"] = json!([ocean_json(ocean)]);
+    }
+    if let Some(nits) = m.ambient {
+        doc["ambient"] = json!([{ "radiance_nits": nits }]);
     }
     if let Some(clouds) = &m.clouds {
         doc["clouds"] = json!([clouds_json(pack, clouds)]);
@@ -287,6 +292,7 @@ pub fn to_text<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> String {
         "sky",
         "ocean",
         "clouds",
+        "ambient",
     ];
     for section in sections {
         let Some(items) = doc.get(section).and_then(Value::as_array) else {
@@ -298,7 +304,8 @@ pub fn to_text<B: AsRef<[u8]>>(pack: &Pack<B>, sources: bool) -> String {
             let scalars: Vec<String> = map
                 .iter()
                 .filter(|(k, v)| {
-                    !v.is_null() && !matches!(k.as_str(), "submeshes" | "lights")
+                    !v.is_null()
+                        && !matches!(k.as_str(), "submeshes" | "lights" | "world_from_object")
                         || (k.as_str() == "submeshes" && v.is_number())
                 })
                 .map(|(k, v)| format!("{k}={}", text_value(v)))

@@ -103,6 +103,9 @@ pub struct BakeOptions {
     pub cache: Option<PathBuf>,
     /// Estimated working bytes of the textures encoded at once ([`encode`]).
     pub memory_budget: u64,
+    /// The ambient light the pack asks for; `None` leaves it to the scene (its sky, else the
+    /// runtime's default).
+    pub ambient: Option<formats::ambient::AmbientChoice>,
 }
 
 /// The default [`BakeOptions::memory_budget`]: 2 GiB.
@@ -118,6 +121,7 @@ impl Default for BakeOptions {
             allow_missing: false,
             cache: None,
             memory_budget: DEFAULT_MEMORY_BUDGET,
+            ambient: None,
         }
     }
 }
@@ -280,10 +284,13 @@ fn bake_in_pool(
     progress.stage("plan");
     let root = resolve_root(input, options.root.as_deref())?;
     let input = std::path::absolute(input).map_err(|e| BakeError::new(input, e))?;
-    let plan = match plan::is_model(&input) {
+    let mut plan = match plan::is_model(&input) {
         true => plan::plan_model(&input, &root)?,
         false => plan::plan_scene(&input, &root, options.allow_missing)?,
     };
+    if let Some(ambient) = options.ambient {
+        plan.set_ambient(ambient, &input);
+    }
     for warning in &plan.warnings {
         progress.warn(warning);
     }

@@ -55,6 +55,11 @@ struct BakeArgs {
     /// Print, per product, whether it was reused from the cache or rebuilt, and why.
     #[arg(long)]
     explain: bool,
+    /// The ambient light the pack asks for: `none`, `sky` (the scene's sky, or the default one
+    /// where it has none), or a uniform radiance in nits, `L` or `R,G,B` (default: the scene's sky,
+    /// else the viewer's 5 knits). glTF has no word for it.
+    #[arg(long, value_name = "none|sky|NITS|R,G,B")]
+    ambient: Option<formats::ambient::AmbientChoice>,
 }
 
 #[derive(clap::Args)]
@@ -142,6 +147,7 @@ fn run() -> Result<ExitCode> {
                     (false, None) => default_cache(),
                 },
                 memory_budget: args.memory_budget.saturating_mul(1 << 20),
+                ambient: args.ambient,
             };
             let summary = bake::bake(&input, &output, &options)?;
             if args.explain {

@@ -6,6 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
+use formats::ambient::AmbientChoice;
 use formats::pack::{AlphaMode, Light, LightKind, Material};
 use formats::scene::{self, MeshSource, ObjectFile, Shape, TextureSlot};
 use formats::unity;
@@ -55,6 +56,8 @@ pub struct Plan {
     pub sky: Option<PlannedSky>,
     pub ocean: Option<formats::ocean::Ocean>,
     pub clouds: Option<formats::clouds::Clouds>,
+    /// The uniform ambient radiance the pack asks for, nits (`bake --ambient`).
+    pub ambient: Option<[f32; 3]>,
     /// The scene's own viewpoints: its main camera first, then objects with a Camera, in scene order.
     pub cameras: Vec<PlannedCamera>,
 }
@@ -97,6 +100,25 @@ pub fn is_model(path: &Path) -> bool {
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     matches!(ext.as_deref(), Some("gltf" | "glb" | "fbx" | "obj"))
+}
+
+impl Plan {
+    /// Sets the ambient `bake --ambient` chose: `Sky` adds the default sky where the scene has none
+    /// (`file` names the input, for messages).
+    pub fn set_ambient(&mut self, ambient: AmbientChoice, file: &Path) {
+        match ambient {
+            AmbientChoice::None => self.ambient = Some([0.0; 3]),
+            AmbientChoice::Uniform(nits) => self.ambient = Some(nits),
+            AmbientChoice::Sky => {
+                self.sky.get_or_insert_with(|| PlannedSky {
+                    name: "sky".into(),
+                    file: file.to_owned(),
+                    skybox: None,
+                    sun: None,
+                });
+            }
+        }
+    }
 }
 
 /// A one-object scene: the model at the origin.

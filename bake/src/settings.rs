@@ -2,15 +2,18 @@
 //! and our ocean and clouds files.
 //!
 //! Terrain: its `heightMap` folder holds `heightMap.png` (grey, 8 or 16 bits; stored as its 16-bit
-//! samples, see `formats::pack::HeightMap`) and, optionally, `normalMap.png` (a normal texture), or
+//! samples, see `formats::pack::HeightMap`) or `heightMap.txt` (the original's final format, used
+//! when present: see [`read_height_map`]) and, optionally, `normalMap.png` (a normal texture), or
 //! `procedural` asks for a generated map (see [`crate::terrain`]); `sampleSpacing`, `heightScale`,
-//! `heightOffset` and `center` place it (see `formats::scene`); its `material` slots are read like a
-//! MeshRenderer's; `grass` is the original's string flag. Sky: its
+//! `heightOffset` and `center` place it, with defaults per kind of map (see `formats::scene`); its
+//! `material` slots are read like a MeshRenderer's; `grass` is the original's string flag, and so is
+//! `ocean`, which gives the scene a default ocean unless it names an ocean file. Sky: its
 //! `skybox` folder holds six face images named `right`, `left`, `top`, `bottom`, `front`, `back` (the
 //! original's names, for +X, -X, +Y, -Y, +Z, -Z) or ending in `px`, `nx`/`mx`, `py`, `ny`/`my`, `pz`,
 //! `nz`/`mz` (as cube-map exports and the Tycho star map name them), any case.
 //!
 //! Ocean: its settings go into the manifest as they are (see `formats::scene`); it names no other files.
+//! A scene with both an ocean file and a terrain saying `"ocean": "true"` takes the file's settings.
 //! Clouds: likewise, and bake makes their noise (see [`crate::clouds`]).
 //!
 //! A missing folder or image is an error naming the file that refers to it; under `--allow-missing` the
@@ -43,7 +46,8 @@ pub struct PlannedTerrain {
 /// Where a terrain's samples come from.
 #[derive(Clone, Debug, PartialEq)]
 pub enum HeightSource {
-    /// `heightMap.png`.
+    /// `heightMap.png`, or `heightMap.txt` (raw floats); [`read_height_map`] tells them apart by
+    /// extension.
     Image(PathBuf),
     Procedural(scene::ProceduralTerrain),
 }
@@ -67,6 +71,10 @@ const FACES: [(&str, &[&str]); 6] = [
     ("back", &["nz", "mz"]),
 ];
 const IMAGE_EXTENSIONS: [&str; 3] = ["png", "jpg", "jpeg"];
+/// The original's final height map: raw little-endian f32, text only in name.
+const RAW_HEIGHT_MAP: &str = "heightMap.txt";
+/// Bytes of `heightMap.txt` read at a time (the file, 256 MiB, is never held whole).
+const RAW_CHUNK_BYTES: usize = 1 << 20;
 
 /// Reads a settings file named by the scene (`raw` as written there).
 fn read_settings(raw: &str, root: &Root, plan: &mut Plan) -> Result<(PathBuf, Vec<u8>), BakeError> {
@@ -109,6 +117,10 @@ pub fn plan_terrain(
         scene::parse_terrain(&bytes, &path).map_err(|e| BakeError::message(e.to_string()))?;
     plan.warnings
         .extend(warnings.iter().map(ToString::to_string));
+    if file.ocean {
+        terrain_ocean(&path, root, plan);
+    }
+    let spacing_m = |default: f32| file.sample_spacing_m.unwrap_or(default);
     let mut planned = PlannedTerrain {
         name: file.name.clone(),
         file: path.clone(),
@@ -116,17 +128,36 @@ pub fn plan_terrain(
         material: MaterialDesc::default(),
         grass: file.grass,
         scale: terrain::Scale {
-            spacing_m: file.sample_spacing_m,
-            height_scale_m: file.height_scale_m,
-            height_offset_m: file.height_offset_m,
+            spacing_m: spacing_m(1.0),
+            height_scale_m: scene::PROCEDURAL_HEIGHT_SCALE_M,
+            height_offset_m: scene::PROCEDURAL_HEIGHT_OFFSET_M,
         },
         center_m: file.center_m,
     };
     if file.procedural.is_none() {
-        match height_map_files(&file, &path, root, allow_missing, plan)? {
-            Some(height_map) => planned.heights = HeightSource::Image(height_map),
-            None => return Ok(None),
-        }
+        let Some(height_map) = height_map_files(&file, &path, root, allow_missing, plan)? else {
+            return Ok(None);
+        };
+        planned.scale = match is_raw(&height_map) {
+            false => terrain::Scale {
+                spacing_m: spacing_m(1.0),
+                height_scale_m: file.height_scale_m.unwrap_or(scene::DEFAULT_HEIGHT_SCALE_M),
+                height_offset_m: file.height_offset_m.unwrap_or(0.0),
+            },
+            true => {
+                let range = raw_range(&height_map).map_err(|e| {
+                    BakeError::new(&height_map, e)
+                        .in_root(root)
+                        .referenced_by(&[&root.display(&path)])
+                })?;
+                range.scale(
+                    spacing_m(scene::RAW_SAMPLE_SPACING_M),
+                    file.height_scale_m.unwrap_or(scene::RAW_HEIGHT_SCALE_M),
+                    file.height_offset_m.unwrap_or(scene::RAW_HEIGHT_OFFSET_M),
+                )
+            }
+        };
+        planned.heights = HeightSource::Image(height_map);
     }
     if file.shader.as_deref().is_some_and(|s| s != "pbr") {
         plan.warnings.push(format!(
@@ -148,8 +179,25 @@ pub fn plan_terrain(
     Ok(Some(planned))
 }
 
-/// The terrain's `heightMap.png`; `None` when missing under `allow_missing`. A `normalMap.png` beside
-/// it is noted and left out: the runtime's normals come from the heights.
+/// The terrain's `"ocean": "true"`: a default ocean, unless the scene's own ocean file came first
+/// (it wins either way: [`plan_ocean`] replaces this one).
+fn terrain_ocean(terrain: &Path, root: &Root, plan: &mut Plan) {
+    match plan.ocean {
+        Some(_) => plan.warnings.push(ocean_twice(&root.display(terrain))),
+        None => plan.ocean = Some(formats::ocean::Ocean::default()),
+    }
+}
+
+/// The warning when both the terrain (`terrain`, as shown) and an ocean file give the scene an ocean.
+fn ocean_twice(terrain: &str) -> String {
+    format!(
+        "{terrain}: \"ocean\": \"true\" is overridden by the scene's ocean file, whose settings are used"
+    )
+}
+
+/// The terrain's `heightMap.txt`, else its `heightMap.png`; `None` when neither is there under
+/// `allow_missing`. A `normalMap.png` beside it is noted and left out: the runtime's normals come
+/// from the heights.
 fn height_map_files(
     file: &scene::TerrainFile,
     path: &Path,
@@ -165,10 +213,22 @@ fn height_map_files(
         &mut plan.warnings,
     )
     .and_then(|dir| {
+        let raw = root.resolve_any_case(&dir, RAW_HEIGHT_MAP, &mut plan.warnings)?;
         let image = root.resolve_any_case(&dir, "heightMap.png", &mut plan.warnings)?;
-        match image.is_file() {
-            true => Ok((dir, image)),
-            false => Err(format!("{} is missing", root.display(&image))),
+        match (raw.is_file(), image.is_file()) {
+            (true, png) => {
+                if png {
+                    plan.warnings.push(format!(
+                        "{}: {} is not baked; {} is (as the original's loader read it)",
+                        root.display(path),
+                        root.display(&image),
+                        root.display(&raw)
+                    ));
+                }
+                Ok((dir, raw))
+            }
+            (false, true) => Ok((dir, image)),
+            (false, false) => Err(format!("{} is missing", root.display(&image))),
         }
     });
     let (dir, height_map) = match height_map {
@@ -243,6 +303,14 @@ pub fn plan_ocean(
         scene::parse_ocean(&bytes, &path).map_err(|e| BakeError::message(e.to_string()))?;
     plan.warnings
         .extend(warnings.iter().map(ToString::to_string));
+    // Only a terrain's `"ocean": "true"` plans an ocean before this file.
+    if plan.ocean.is_some() {
+        let terrain = plan
+            .terrain
+            .as_ref()
+            .map_or("the terrain file".into(), |t| root.display(&t.file));
+        plan.warnings.push(ocean_twice(&terrain));
+    }
     Ok(ocean)
 }
 
@@ -307,8 +375,12 @@ pub(crate) fn skybox_faces(dir: &Path, root: &Root) -> Result<[PathBuf; 6], Stri
     Ok(faces.try_into().expect("six faces"))
 }
 
-/// A height map image's samples: 16-bit grey as it is, 8-bit grey widened by 257 (255 -> 65535).
+/// A height map's samples. An image (`heightMap.png`): 16-bit grey as it is, 8-bit grey widened by
+/// 257 (255 -> 65535). A `.txt` (`heightMap.txt`): [`read_raw_height_map`].
 pub fn read_height_map(path: &Path) -> Result<terrain::Samples, String> {
+    if is_raw(path) {
+        return read_raw_height_map(path, raw_range(path)?);
+    }
     let bytes = crate::mesh::read_limited(path)?;
     let image = texture::decode(&bytes, &Limits::default()).map_err(|e| e.to_string())?;
     let (width, height) = (image.width(), image.height());
@@ -339,9 +411,152 @@ pub fn read_height_map(path: &Path) -> Result<terrain::Samples, String> {
     })
 }
 
+/// Whether `path` is a raw height map (`heightMap.txt`) rather than an image.
+fn is_raw(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("txt"))
+}
+
+/// The 16-bit grid a raw height map is stored on: `[lowest, highest]` sample values, the original's
+/// [0, 1] widened to every sample the file holds, in 65535 steps. A map within [0, 1] is stored as
+/// `heightMap.png` would hold it (sample 1.0 is 65535), and no sample is ever clamped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RawRange {
+    pub lowest: f32,
+    pub highest: f32,
+}
+
+impl RawRange {
+    /// The stored samples' scale: `spacing_m`, and `height_scale_m` metres per 1.0 of a raw sample
+    /// from `height_offset_m` at 0, per 16-bit step.
+    pub fn scale(
+        &self,
+        spacing_m: f32,
+        height_scale_m: f32,
+        height_offset_m: f32,
+    ) -> terrain::Scale {
+        let (lowest, span) = (f64::from(self.lowest), self.span());
+        let metres_per_unit = f64::from(height_scale_m);
+        terrain::Scale {
+            spacing_m,
+            height_scale_m: (metres_per_unit * span / 65535.0) as f32,
+            height_offset_m: (f64::from(height_offset_m) + metres_per_unit * lowest) as f32,
+        }
+    }
+
+    fn span(&self) -> f64 {
+        f64::from(self.highest) - f64::from(self.lowest)
+    }
+
+    /// The 16-bit sample nearest `value` (within the range).
+    fn quantise(&self, value: f32) -> u16 {
+        let unit = (f64::from(value) - f64::from(self.lowest)) / self.span();
+        (unit * 65535.0).round().clamp(0.0, 65535.0) as u16
+    }
+}
+
+/// Reads `heightMap.txt` chunk by chunk, calling `each` with each chunk's samples in file order,
+/// after checking its size (exactly `RAW_HEIGHT_MAP_SIDE^2` little-endian f32) and that every sample
+/// is finite (an error names the first that is not).
+fn for_each_raw_chunk(path: &Path, mut each: impl FnMut(&[f32])) -> Result<(), String> {
+    use std::io::Read;
+    let side = u64::from(scene::RAW_HEIGHT_MAP_SIDE);
+    let expected = side * side * 4;
+    let mut file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let found = file.metadata().map_err(|e| e.to_string())?.len();
+    if found != expected {
+        return Err(format!(
+            "{found} bytes; a raw height map is {side} x {side} little-endian f32 samples, {expected} bytes"
+        ));
+    }
+    let mut samples = vec![0f32; RAW_CHUNK_BYTES / 4];
+    for chunk in 0..expected / RAW_CHUNK_BYTES as u64 {
+        file.read_exact(bytemuck::cast_slice_mut(&mut samples))
+            .map_err(|e| e.to_string())?;
+        // The file is little-endian: a no-op on a little-endian host.
+        for s in &mut samples {
+            *s = f32::from_bits(u32::from_le(s.to_bits()));
+        }
+        if let Some(k) = samples.iter().position(|s| !s.is_finite()) {
+            let at = chunk * samples.len() as u64 + k as u64;
+            return Err(format!(
+                "sample {at} (row {}, column {}) is {}; height samples must be finite",
+                at / side,
+                at % side,
+                samples[k]
+            ));
+        }
+        each(&samples);
+    }
+    Ok(())
+}
+
+/// The grid `heightMap.txt`'s samples are stored on (one pass over the file, checking it).
+pub fn raw_range(path: &Path) -> Result<RawRange, String> {
+    let mut range = RawRange {
+        lowest: 0.0,
+        highest: 1.0,
+    };
+    for_each_raw_chunk(path, |samples| {
+        for &s in samples {
+            range.lowest = range.lowest.min(s);
+            range.highest = range.highest.max(s);
+        }
+    })?;
+    Ok(range)
+}
+
+/// `heightMap.txt`, the original's final height map: `RAW_HEIGHT_MAP_SIDE` rows of as many
+/// little-endian f32 samples, row 0 first, each row's samples along +x and the rows along +z (as an
+/// image's), no header; each sample stored as the nearest step of `range` (at most half a step off:
+/// 0.53 mm at the original's 70 m per unit over [0, 1]). Streamed: only the 16-bit samples (128 MiB)
+/// are held.
+pub fn read_raw_height_map(path: &Path, range: RawRange) -> Result<terrain::Samples, String> {
+    let side = scene::RAW_HEIGHT_MAP_SIDE;
+    let mut data = Vec::with_capacity(side as usize * side as usize);
+    for_each_raw_chunk(path, |samples| {
+        data.extend(samples.iter().map(|&s| range.quantise(s)))
+    })?;
+    Ok(terrain::Samples {
+        width: side,
+        height: side,
+        data,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The original's [0, 1] lands on the 16-bit range as `heightMap.png`'s would, at its 70 m and
+    /// -20 m; wider files widen the grid instead of clamping, with heights kept.
+    #[test]
+    fn raw_samples_keep_their_heights_on_the_16_bit_grid() {
+        let original = RawRange {
+            lowest: 0.0,
+            highest: 1.0,
+        };
+        let scale = original.scale(scene::RAW_SAMPLE_SPACING_M, 70.0, -20.0);
+        assert_eq!(scale.height_scale_m, (70.0f64 / 65535.0) as f32);
+        assert_eq!(scale.height_offset_m, -20.0);
+        assert_eq!([0.0, 1.0].map(|s| original.quantise(s)), [0, 65535]);
+        let wide = RawRange {
+            lowest: -0.5,
+            highest: 2.0,
+        };
+        let scale = wide.scale(1.0, 70.0, -20.0);
+        for (range, scale) in [(original, original.scale(1.0, 70.0, -20.0)), (wide, scale)] {
+            let step = f64::from(scale.height_scale_m);
+            for s in [range.lowest, 0.25, 0.5, 0.999_9, range.highest] {
+                let stored = f64::from(scale.height_offset_m) + step * f64::from(range.quantise(s));
+                let exact = 70.0 * f64::from(s) - 20.0;
+                assert!(
+                    (stored - exact).abs() <= 0.5 * step + 1e-5,
+                    "{s}: {stored} m, not {exact} m"
+                );
+            }
+        }
+    }
 
     #[test]
     fn cube_export_names_find_their_faces() {

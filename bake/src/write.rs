@@ -16,7 +16,7 @@ use crate::cache::Cache;
 use crate::cached;
 use crate::mesh::{
     self, BuiltSubMesh, ChannelUse, ImportedModel, MaterialDesc, ModelCamera, ModelLight,
-    ModelSpace, TextureSource, TextureUse,
+    ModelNode, ModelSpace, TextureSource, TextureUse,
 };
 use crate::paths::Root;
 use crate::plan::{MeshKey, Plan};
@@ -28,10 +28,13 @@ use crate::texture::Role;
 pub struct ImportedMesh {
     /// Textures the model names but the root lacks (baked without them under `--allow-missing`).
     pub missing: Vec<String>,
+    /// Every part's sub-meshes, by part.
     pub submeshes: Vec<BuiltSubMesh>,
     pub materials: Vec<MaterialDesc>,
     pub cameras: Vec<ModelCamera>,
     pub lights: Vec<ModelLight>,
+    /// Empty: one object draws part 0 (a flattened import). Otherwise an object per node.
+    pub nodes: Vec<ModelNode>,
     pub warnings: Vec<String>,
     pub source_bytes: u64,
 }
@@ -107,7 +110,9 @@ pub fn import_meshes(
                     mesh::fbx::import(path, root, *space)
                 }
                 MeshKey::Model(path, _) if mesh::obj::is_obj(path) => mesh::obj::import(path, root),
-                MeshKey::Model(path, _) => mesh::gltf::import(path, root),
+                MeshKey::Model(path, space) => {
+                    mesh::gltf::import(path, root, *space == ModelSpace::Authored)
+                }
                 MeshKey::Shape(shape) => Ok(ImportedModel {
                     primitives: mesh::shapes::primitive(*shape).into_iter().collect(),
                     ..ImportedModel::default()
@@ -140,6 +145,7 @@ pub fn import_meshes(
                 materials: model.materials,
                 cameras: model.cameras,
                 lights: model.lights,
+                nodes: model.nodes,
                 warnings,
                 source_bytes: model.source_bytes,
             };
@@ -277,7 +283,7 @@ fn bounds(vertices: &[Vertex]) -> ([f32; 3], [f32; 3]) {
 
 /// Concatenates sub-meshes into one vertex and one index blob; 16-bit indices when every sub-mesh fits.
 /// The index blob is padded to a multiple of 4 bytes (GPU copies need it).
-fn pack_mesh(name: String, submeshes: &[BuiltSubMesh]) -> (Mesh, Vec<u8>, Vec<u8>) {
+fn pack_mesh(name: String, submeshes: &[&BuiltSubMesh]) -> (Mesh, Vec<u8>, Vec<u8>) {
     let wide = submeshes.iter().any(|s| s.vertices.len() > 1 << 16);
     let index_format = if wide {
         IndexFormat::U32
@@ -386,8 +392,8 @@ pub fn assemble(
         ..Manifest::default()
     };
     let mut mesh_blobs = Vec::new();
-    // Plan mesh index -> manifest mesh index (meshes without triangles are left out).
-    let mut mesh_index = vec![None; imported.len()];
+    // (Plan mesh index, part) -> manifest mesh index (meshes without triangles are left out).
+    let mut mesh_index = std::collections::HashMap::new();
     let mut descs: Vec<MaterialDesc> = Vec::new();
     for camera in &plan.cameras {
         let name = unique_name(&manifest.cameras, |c| &c.name, camera.name.clone());
@@ -397,46 +403,71 @@ pub fn assemble(
         }
     }
     for object in &plan.objects {
-        let mut instance = None;
-        if let Some((m, material_override)) = &object.mesh {
+        let by_node = object
+            .mesh
+            .as_ref()
+            .is_some_and(|(m, _)| !imported[*m].nodes.is_empty());
+        let mut instance = |part: usize| -> Option<MeshInstance> {
+            let (m, material_override) = object.mesh.as_ref()?;
             let source = &imported[*m];
-            if source.submeshes.is_empty() {
+            let submeshes: Vec<&BuiltSubMesh> =
+                source.submeshes.iter().filter(|s| s.part == part).collect();
+            if submeshes.is_empty() {
                 warnings.push(format!(
                     "{}: object \"{}\" has a mesh without triangles; it is left out",
                     root.display(&object.file),
                     object.name
                 ));
-            } else {
-                let index = *mesh_index[*m].get_or_insert_with(|| {
-                    let (mesh, vertices, indices) =
-                        pack_mesh(key_label(&plan.meshes[*m], root), &source.submeshes);
-                    manifest.meshes.push(mesh);
-                    mesh_blobs.push((vertices, indices));
-                    manifest.meshes.len() as u32 - 1
-                });
-                let materials = source
-                    .submeshes
-                    .iter()
-                    .map(|sub| {
-                        let desc = match (material_override, sub.material) {
-                            (Some(desc), _) => desc.clone(),
-                            (None, Some(i)) => source.materials[i].clone(),
-                            (None, None) => MaterialDesc {
-                                params: Material {
-                                    name: "default".into(),
-                                    ..Material::default()
-                                },
-                                ..MaterialDesc::default()
-                            },
-                        };
-                        intern(&mut descs, desc)
-                    })
-                    .collect();
-                instance = Some(MeshInstance {
-                    mesh: index,
-                    materials,
-                });
+                return None;
             }
+            let index = *mesh_index.entry((*m, part)).or_insert_with(|| {
+                let label = key_label(&plan.meshes[*m], root);
+                let name = match by_node {
+                    true => format!("{label}#{part}"),
+                    false => label,
+                };
+                let (mesh, vertices, indices) = pack_mesh(name, &submeshes);
+                manifest.meshes.push(mesh);
+                mesh_blobs.push((vertices, indices));
+                manifest.meshes.len() as u32 - 1
+            });
+            let materials = submeshes
+                .iter()
+                .map(|sub| {
+                    let desc = match (material_override, sub.material) {
+                        (Some(desc), _) => desc.clone(),
+                        (None, Some(i)) => source.materials[i].clone(),
+                        (None, None) => MaterialDesc {
+                            params: Material {
+                                name: "default".into(),
+                                ..Material::default()
+                            },
+                            ..MaterialDesc::default()
+                        },
+                    };
+                    intern(&mut descs, desc)
+                })
+                .collect();
+            Some(MeshInstance {
+                mesh: index,
+                materials,
+            })
+        };
+        // A model baked node by node: an object per node, named as the node (after the object too
+        // in a scene of several).
+        let mut placed = Vec::new();
+        match object.mesh.as_ref().map(|(m, _)| &imported[*m].nodes) {
+            Some(nodes) if by_node => {
+                for node in nodes {
+                    let name = match plan.objects.len() {
+                        1 => node.name.clone(),
+                        _ => format!("{}/{}", object.name, node.name),
+                    };
+                    let world = object.world_from_object * node.model_from_node;
+                    placed.push((name, world, instance(node.part)));
+                }
+            }
+            _ => placed.push((object.name.clone(), object.world_from_object, instance(0))),
         }
         if let Some((m, _)) = &object.mesh {
             for camera in &imported[*m].cameras {
@@ -459,13 +490,19 @@ pub fn assemble(
                 }
             }
         }
-        manifest.objects.push(Object {
-            name: object.name.clone(),
-            world_from_object: object.world_from_object.to_cols_array(),
-            mesh: instance,
-            lights: object.lights.clone(),
-            deferred: object.deferred,
-        });
+        for (i, (name, world_from_object, mesh)) in placed.into_iter().enumerate() {
+            manifest.objects.push(Object {
+                name: unique_name(&manifest.objects, |o| &o.name, name),
+                world_from_object: world_from_object.to_cols_array(),
+                mesh,
+                // The object's own lights (a scene object's components) go with its first node.
+                lights: match i {
+                    0 => object.lights.clone(),
+                    _ => Vec::new(),
+                },
+                deferred: object.deferred,
+            });
+        }
         if let Some((m, _)) = &object.mesh {
             // A model's lights: an object each, at the light's world position.
             for light in &imported[*m].lights {
@@ -579,6 +616,7 @@ pub fn assemble(
         sun: sky.sun,
     });
     manifest.ocean = plan.ocean.clone();
+    manifest.ambient = plan.ambient;
     let mut cloud_blobs = None;
     if let (Some(settings), Some(noise)) = (&plan.clouds, clouds) {
         manifest.clouds = Some(CloudLayer {

@@ -137,11 +137,12 @@ pub struct Renderer {
     /// Without a budget: the pack's content uploaded at start (the sky's star faces left out).
     uploaded: Residency,
     /// Seconds since the start, for what moves (the wind in the grass and the clouds, the waves); 0
-    /// unless the viewer sets it.
-    /// Seconds since the start (f64: the ocean keeps its phases precise for hours).
+    /// unless the viewer sets it (f64: the ocean keeps its phases precise for hours).
     time_s: f64,
     /// The scene's own sun, when its sky places it.
     scene_sun: Option<Vec3>,
+    /// The uniform ambient the pack asks for, when it does (`Manifest::ambient`).
+    scene_ambient: Option<[f32; 3]>,
     timer: Option<PassTimer>,
     size: (u32, u32),
     pub startup: StartupTimes,
@@ -203,6 +204,22 @@ fn storage(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     })
+}
+
+/// The frame's ambient as a uniform radiance in nits, or `None` where the sky's light is it, for the
+/// setting, the pack's own ambient and whether it has a sky (see [`crate::settings::Ambient`]).
+fn uniform_ambient(
+    setting: crate::settings::Ambient,
+    scene: Option<[f32; 3]>,
+    sky: bool,
+) -> Option<[f32; 3]> {
+    use crate::settings::{Ambient, DEFAULT_AMBIENT_NITS};
+    match setting {
+        Ambient::Scene if sky => None,
+        Ambient::Scene => Some(scene.unwrap_or(DEFAULT_AMBIENT_NITS)),
+        Ambient::Sky => (!sky).then_some([0.0; 3]),
+        Ambient::Uniform(nits) => Some(nits),
+    }
 }
 
 impl Renderer {
@@ -400,6 +417,7 @@ impl Renderer {
             uploaded,
             time_s: 0.0,
             scene_sun,
+            scene_ambient: pack.manifest().ambient,
             timer,
             size,
             startup: StartupTimes { upload, pipelines },
@@ -657,7 +675,7 @@ impl Renderer {
         let frame = frame_data::Frame {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
-            ambient: frame_data::uniform_ambient(self.settings.ambient),
+            ambient: frame_data::uniform_ambient(self.uniform_ambient().unwrap_or([0.0; 3])),
             viewport: [width as f32, height as f32],
             inv_viewport: [1.0 / width as f32, 1.0 / height as f32],
             exposure: self.settings.exposure(),
@@ -670,6 +688,15 @@ impl Renderer {
             _pad: [0; 2],
         };
         (frame, context)
+    }
+
+    /// The frame's ambient as a uniform radiance in nits, or `None` where the sky's light is it.
+    fn uniform_ambient(&self) -> Option<[f32; 3]> {
+        uniform_ambient(
+            self.settings.ambient,
+            self.scene_ambient,
+            self.sky.is_some(),
+        )
     }
 
     /// Where the sun stands now (the settings' override, else the scene's).
@@ -828,7 +855,9 @@ impl Renderer {
                 &self.sky_view(camera),
                 frame.world_from_clip,
                 &self.frame_uniform,
-                std::mem::offset_of!(frame_data::Frame, ambient) as u64,
+                self.uniform_ambient()
+                    .is_none()
+                    .then_some(std::mem::offset_of!(frame_data::Frame, ambient) as u64),
                 timer.and_then(|t| t.compute_pass(Pass::SkyLuts)),
             );
             laps.lap(encoder, Pass::SkyLuts);
@@ -976,5 +1005,33 @@ fn sky_view(
     SkyView {
         sun_direction: sun,
         altitude_km: camera.map_or(0.0, |c| (c.position.y / 1000.0) as f32),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::uniform_ambient;
+    use crate::settings::{Ambient, DEFAULT_AMBIENT_NITS};
+
+    #[test]
+    fn the_ambient_is_the_settings_over_the_packs_over_the_default() {
+        let own = Some([7.0; 3]);
+        // The scene's: its sky, else its own radiance, else the default.
+        assert_eq!(uniform_ambient(Ambient::Scene, own, true), None);
+        assert_eq!(uniform_ambient(Ambient::Scene, own, false), own);
+        assert_eq!(
+            uniform_ambient(Ambient::Scene, None, false),
+            Some(DEFAULT_AMBIENT_NITS)
+        );
+        // The sky's light, or none without a sky.
+        assert_eq!(uniform_ambient(Ambient::Sky, own, true), None);
+        assert_eq!(uniform_ambient(Ambient::Sky, own, false), Some([0.0; 3]));
+        // A uniform radiance over everything, under a sky too.
+        for sky in [false, true] {
+            assert_eq!(
+                uniform_ambient(Ambient::Uniform([2.0; 3]), own, sky),
+                Some([2.0; 3])
+            );
+        }
     }
 }

@@ -37,12 +37,40 @@ impl Lobes {
     }
 }
 
+/// A uniform ambient of about 5 knits, bluish: an overcast-bright day's sky light, for packs that set
+/// no ambient and have no sky.
+pub const DEFAULT_AMBIENT_NITS: [f32; 3] = [4000.0, 4500.0, 5500.0];
+
+/// Where the light that reaches every surface from everywhere (the ambient) comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Ambient {
+    /// The pack's choice: its sky's light when it has a sky, else the uniform radiance it carries
+    /// (`bake --ambient`), else [`DEFAULT_AMBIENT_NITS`].
+    Scene,
+    /// The sky's light (image-based, from the atmosphere); black in a pack without a sky.
+    Sky,
+    /// A uniform radiance in nits, under a sky too; `[0; 3]` for none.
+    Uniform([f32; 3]),
+}
+
+impl From<formats::ambient::AmbientChoice> for Ambient {
+    /// A tool's `--ambient`: its choice over the scene's.
+    fn from(choice: formats::ambient::AmbientChoice) -> Self {
+        use formats::ambient::AmbientChoice;
+        match choice {
+            AmbientChoice::None => Ambient::Uniform([0.0; 3]),
+            AmbientChoice::Uniform(nits) => Ambient::Uniform(nits),
+            AmbientChoice::Sky => Ambient::Sky,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
     /// Camera exposure, EV at ISO 100; the HDR target holds radiance * 1 / (1.2 * 2^EV100).
     pub exposure_ev100: f32,
-    /// Uniform ambient radiance, nits, for scenes without a sky (with one, the sky's light replaces it).
-    pub ambient: [f32; 3],
+    /// Where the ambient light comes from (see [`Ambient`]; command-line `--ambient`).
+    pub ambient: Ambient,
     /// Illuminance of a directional light of colour (1, 1, 1), lux (direct sunlight is about 100 000).
     /// With a sky, its first directional light is the sun instead, lit through the atmosphere.
     pub sun_illuminance: f32,
@@ -85,11 +113,12 @@ pub struct RenderSettings {
 }
 
 impl Default for RenderSettings {
-    /// A sunny day: sun 100 klx, an overcast-bright ambient of 5 knits, exposure EV100 14.5.
+    /// A sunny day: sun 100 klx, the scene's ambient (without a sky or one of its own, an
+    /// overcast-bright 5 knits), exposure EV100 14.5.
     fn default() -> Self {
         RenderSettings {
             exposure_ev100: 14.5,
-            ambient: [4000.0, 4500.0, 5500.0],
+            ambient: Ambient::Scene,
             sun_illuminance: formats::limits::DIRECTIONAL_LUX_PER_UNIT,
             local_light_flux: formats::limits::LOCAL_LUMENS_PER_UNIT,
             tonemapper: Tonemapper::AgX,

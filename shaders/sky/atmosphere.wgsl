@@ -43,6 +43,9 @@ struct Sky {
     skyview_residual_samples: u32,
     _pad0: u32,
     _pad1: u32,
+    // Rotation from world directions to the star map's frame: the stars' turn with the time of day
+    // (formats::time_of_day).
+    stars_from_world: mat3x3<f32>,
 }
 
 struct Medium {

@@ -29,11 +29,12 @@ fn sun_disk(view: vec3<f32>) -> vec3<f32> {
     return centre * darkening * transmittance_to_space(observer_position(), sky.sun_direction);
 }
 
-// The night sky's star map, seen through the atmosphere: faint light that the day's sky outshines
-// on its own, so no blend factor is needed. The cube is indexed in Unity's axes (z negated), as the
-// original bound its faces.
+// The night sky's star map, turned to the time of day, seen through the atmosphere: faint light that
+// the day's sky outshines on its own, so no blend factor is needed. The cube is indexed in Unity's
+// axes (z negated), as the original bound its faces.
 fn stars(origin: vec3<f32>, view: vec3<f32>) -> vec3<f32> {
-    let texel = textureSampleLevel(star_map, lut_sampler, vec3<f32>(view.xy, -view.z), 0.0).rgb;
+    let s = sky.stars_from_world * view;
+    let texel = textureSampleLevel(star_map, lut_sampler, vec3<f32>(s.xy, -s.z), 0.0).rgb;
     return texel * sky.star_radiance * transmittance_to_space(origin, view);
 }
 

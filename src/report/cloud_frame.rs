@@ -50,7 +50,7 @@ fn light() -> reference::clouds::Light {
     reference::clouds::Light {
         to_sun: DVec3::new(0.3, 0.643, -0.705).normalize(),
         sun_illuminance: DVec3::splat(f64::from(formats::limits::DIRECTIONAL_LUX_PER_UNIT)),
-        ambient: DVec3::from(RenderSettings::default().ambient.map(f64::from)),
+        ambient: DVec3::from(runtime::settings::DEFAULT_AMBIENT_NITS.map(f64::from)),
     }
 }
 

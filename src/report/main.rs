@@ -14,6 +14,7 @@ mod bench;
 mod cloud_frame;
 mod clouds;
 mod committed;
+mod frame;
 mod ocean;
 mod output;
 mod rsm;
@@ -40,8 +41,8 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long, required_unless_present_any = ["write_sky_reference", "write_cloud_reference"])]
     out: Option<PathBuf>,
-    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`, `stability` and
-    /// `bench`), e.g. while working on one.
+    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`, `stability`,
+    /// `frame` and `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// Also measure the pipeline's speed: bake throughput and speedup, rebakes, time to first frame,
@@ -75,7 +76,7 @@ pub struct Row {
 }
 
 /// The techniques measured, in the report's order.
-const TECHNIQUES: [&str; 7] = [
+const TECHNIQUES: [&str; 8] = [
     "sky",
     "shadows",
     "terrain",
@@ -83,6 +84,7 @@ const TECHNIQUES: [&str; 7] = [
     "clouds",
     "rsm",
     "stability",
+    "frame",
 ];
 
 fn main() -> Result<()> {
@@ -147,6 +149,9 @@ fn main() -> Result<()> {
     }
     if wanted("stability") {
         sections.push(stability::measure(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("frame") {
+        sections.push(frame::measure(&gpu, &scratch, &out)?);
     }
     let bench = match args.bench || args.only.iter().any(|o| o == "bench") {
         true => Some(bench::measure(&scratch, args.quick)?),

@@ -100,8 +100,13 @@ fn flight_helmet_bakes_per_material_with_bc_quality_per_role() {
     let source_materials = gltf["materials"].as_array().unwrap().len();
     assert_eq!(source_materials, 6);
     assert_eq!(m.materials.len(), source_materials);
-    assert_eq!(m.meshes.len(), 1);
-    assert_eq!(m.meshes[0].submeshes.len(), 6, "one sub-mesh per material");
+    // Six nodes, each with its own glTF mesh of one material: an object, a mesh and a sub-mesh each.
+    let source_meshes = gltf["meshes"].as_array().unwrap().len();
+    assert_eq!(source_meshes, 6);
+    assert_eq!(m.meshes.len(), source_meshes, "one pack mesh per glTF mesh");
+    assert_eq!(m.objects.len(), 6, "one object per node");
+    let submeshes: usize = m.meshes.iter().map(|mesh| mesh.submeshes.len()).sum();
+    assert_eq!(submeshes, 6, "one sub-mesh per material");
     assert_eq!(
         m.textures.len(),
         source_images,

@@ -1,6 +1,6 @@
-//! Node hierarchy flattening checked against an independent oracle: every baked vertex position must be
-//! a source position moved by its node's world matrix, composed here from the JSON's TRS / matrix
-//! properties with glam, and every source position must appear in the bake.
+//! The node hierarchy checked against an independent oracle: every baked vertex position, moved by its
+//! object's world matrix, must be a source position moved by its node's world matrix, composed here from
+//! the JSON's TRS / matrix properties with glam, and every source position must appear in the bake.
 
 use crate::common;
 
@@ -54,7 +54,7 @@ fn key(p: Vec3) -> [i64; 3] {
 }
 
 #[test]
-fn deep_hierarchy_flattens_to_the_same_world_positions() {
+fn deep_hierarchy_bakes_to_the_same_world_positions() {
     let model = common::testdata(
         "gltf/assimp/test/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb",
     );
@@ -77,13 +77,18 @@ fn deep_hierarchy_flattens_to_the_same_world_positions() {
     let out = dir.path().join("engine.pack");
     common::bake(&model, &out, 2, bake::Quality::Fast);
     let pack = Pack::open(&out).unwrap();
-    let mesh = &pack.manifest().meshes[0];
-    let baked: HashSet<[i64; 3]> = pack
-        .vertices(mesh)
-        .unwrap()
-        .iter()
-        .map(|v| key(Vec3::from(v.position)))
-        .collect();
+    // Each node an object drawing its glTF mesh in the node's space, at the node's world transform.
+    let mut baked = HashSet::new();
+    for object in &pack.manifest().objects {
+        let Some(instance) = &object.mesh else {
+            continue;
+        };
+        let world = Mat4::from_cols_array(&object.world_from_object);
+        let mesh = &pack.manifest().meshes[instance.mesh as usize];
+        for v in pack.vertices(mesh).unwrap().iter() {
+            baked.insert(key(world.transform_point3(Vec3::from(v.position))));
+        }
+    }
     assert!(expected.len() > 1000, "{} source positions", expected.len());
     assert_eq!(
         baked, expected,

@@ -1,10 +1,12 @@
 //! End-to-end tests through the libraries (bake -> pack -> render), one binary: each module was a
 //! test binary of its own, and linking each against wgpu, egui and the encoders cost CI minutes.
 
+mod blender_export;
 mod bounce;
 mod cameras;
 mod common;
 mod containers_and_determinism;
+mod cycles;
 mod dds;
 mod demo;
 mod flight_helmet;

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{Result, anyhow};
+use anyhow::{Result, anyhow, bail};
 use clap::Parser;
 use runtime::shadows::ShadowDebug;
 use runtime::{Camera, Pack, RenderSettings, headless};
@@ -46,6 +46,11 @@ struct Args {
     /// Exposure, EV at ISO 100.
     #[arg(long, allow_hyphen_values = true)]
     ev100: Option<f32>,
+    /// The ambient light, over the pack's: `none`, `sky` (the pack's sky; refused without one), or a
+    /// uniform radiance in nits, `L` or `R,G,B`. Default: the pack's sky, else the ambient it was
+    /// baked with (`bake --ambient`), else 5 knits.
+    #[arg(long, value_name = "none|sky|NITS|R,G,B")]
+    ambient: Option<formats::ambient::AmbientChoice>,
     /// "elevation,azimuth" of the sun in degrees (azimuth 0 toward -Z, 90 toward -X), over the scene's
     /// time of day.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_sun)]
@@ -149,6 +154,15 @@ fn main() -> Result<()> {
     let start = Instant::now();
     let pack = Pack::open(&args.pack)?;
     let open = start.elapsed();
+    if let Some(ambient) = args.ambient {
+        if ambient == formats::ambient::AmbientChoice::Sky && pack.manifest().sky.is_none() {
+            bail!(
+                "--ambient sky: {} has no sky (bake it with --ambient sky)",
+                args.pack.display()
+            );
+        }
+        settings.ambient = ambient.into();
+    }
     // Without --camera: the pack's first named camera, if it has one.
     let first_named = pack.manifest().cameras.first().map(|c| c.name.clone());
     let camera = match args.camera.as_deref().or(first_named.as_deref()) {

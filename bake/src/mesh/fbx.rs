@@ -168,6 +168,7 @@ impl Importer<'_> {
             let material = material.map(|m| self.material(m));
             let mut primitive = Primitive {
                 material,
+                part: 0,
                 normals: mesh.vertex_normal.exists.then(Vec::new),
                 uvs: mesh.vertex_uv.exists.then(Vec::new),
                 ..Primitive::default()

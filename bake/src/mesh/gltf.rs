@@ -2,8 +2,10 @@
 //!
 //! The `gltf` crate parses and validates the JSON (indices between objects); buffers and images are
 //! loaded here so every URI is resolved inside the bake root and every size is bounded before anything is
-//! allocated. The node hierarchy is flattened into model space; skinned meshes are taken in their bind pose
-//! (the mesh's own vertices, node transform ignored as the spec requires for skinned nodes).
+//! allocated. A model baked on its own is imported node by node (each node with a mesh becomes an object
+//! at its world transform from the hierarchy, each glTF mesh one pack mesh that its nodes share); one
+//! that a scene's object places is flattened into model space. Skinned meshes are taken in their bind
+//! pose (the mesh's own vertices, node transform ignored as the spec requires for skinned nodes).
 //!
 //! Validation policy: what this importer reads must be valid, or the model is refused — the asset version,
 //! the GLB container, buffer views against their buffers and the stride rules, the node graph (a forest,
@@ -29,9 +31,10 @@ const MAX_NODE_DEPTH: usize = 128;
 
 type Result<T> = std::result::Result<T, String>;
 
-/// Imports the model at `path` (inside `root`). Errors are messages without the file name; the caller
-/// adds it.
-pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
+/// Imports the model at `path` (inside `root`): flattened into model space, or `by_node`, each node
+/// with a mesh a [`super::ModelNode`] and each glTF mesh a part in its own space (shared by the nodes
+/// that name it). Errors are messages without the file name; the caller adds it.
+pub fn import(path: &Path, root: &Root, by_node: bool) -> Result<ImportedModel> {
     let bytes = super::read_limited(path)?;
     let gltf = parse(&bytes)?;
     let base = path.parent().unwrap_or(root.dir());
@@ -76,6 +79,8 @@ pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
         }
     };
     let mut skinned = false;
+    // By node: the glTF mesh of each part.
+    let mut parts: Vec<usize> = Vec::new();
     let mut stack: Vec<(gltf::Node, Mat4, usize)> = roots
         .into_iter()
         .rev()
@@ -108,15 +113,42 @@ pub fn import(path: &Path, root: &Root) -> Result<ImportedModel> {
             if !transform.is_finite() {
                 return Err(format!("node {} has a non-finite transform", node.index()));
             }
-            for primitive in mesh.primitives() {
-                let context = |e: String| {
-                    format!("mesh {} primitive {}: {e}", mesh.index(), primitive.index())
-                };
-                if let Some(mut p) =
-                    import_primitive(&primitive, &buffers, &mut model.warnings).map_err(context)?
-                {
-                    p.transform(transform);
-                    model.primitives.push(p);
+            // By node: each glTF mesh is one part, imported once, in its own space.
+            let part = match by_node {
+                true => match parts.iter().position(|&m| m == mesh.index()) {
+                    Some(part) => Some((part, false)),
+                    None => {
+                        parts.push(mesh.index());
+                        Some((parts.len() - 1, true))
+                    }
+                },
+                false => None,
+            };
+            if let Some((part, _)) = part {
+                let name = node
+                    .name()
+                    .or(mesh.name())
+                    .map_or_else(|| format!("node {}", node.index()), str::to_owned);
+                model.nodes.push(super::ModelNode {
+                    name,
+                    model_from_node: transform,
+                    part,
+                });
+            }
+            if part.is_none_or(|(_, first)| first) {
+                for primitive in mesh.primitives() {
+                    let context = |e: String| {
+                        format!("mesh {} primitive {}: {e}", mesh.index(), primitive.index())
+                    };
+                    if let Some(mut p) = import_primitive(&primitive, &buffers, &mut model.warnings)
+                        .map_err(context)?
+                    {
+                        match part {
+                            Some((part, _)) => p.part = part,
+                            None => p.transform(transform),
+                        }
+                        model.primitives.push(p);
+                    }
                 }
             }
         }
@@ -604,6 +636,7 @@ fn import_primitive(
     };
     Ok(Some(Primitive {
         material: primitive.material().index(),
+        part: 0,
         positions,
         normals,
         tangents,

@@ -23,6 +23,8 @@ use crate::texture::Role;
 pub struct Primitive {
     /// Index into the import's materials; `None` uses the default material.
     pub material: Option<usize>,
+    /// Which of the import's parts it belongs to ([`ImportedModel::nodes`]); 0 for a flattened import.
+    pub part: usize,
     pub positions: Vec<[f32; 3]>,
     pub normals: Option<Vec<[f32; 3]>>,
     pub tangents: Option<Vec<[f32; 4]>>,
@@ -270,10 +272,24 @@ pub enum ModelSpace {
     Unity,
 }
 
+/// A node of a model imported node by node: an object of its own in the pack, drawing one part
+/// (a glTF mesh, shared by every node that names it) in the node's space.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelNode {
+    pub name: String,
+    #[serde(with = "columns")]
+    pub model_from_node: glam::Mat4,
+    /// Index into the parts ([`Primitive::part`]).
+    pub part: usize,
+}
+
 /// What an importer returns.
 #[derive(Clone, Debug, Default)]
 pub struct ImportedModel {
     pub primitives: Vec<Primitive>,
+    /// Empty for a flattened import: every primitive is in model space, part 0, drawn by one object.
+    /// Otherwise the nodes that draw the parts, each primitive in its part's own space.
+    pub nodes: Vec<ModelNode>,
     pub materials: Vec<MaterialDesc>,
     pub cameras: Vec<ModelCamera>,
     pub lights: Vec<ModelLight>,
@@ -306,10 +322,15 @@ pub fn missing_texture(
 }
 
 impl ImportedModel {
-    /// Applies a new-model-from-model transform to every primitive and camera.
+    /// Applies a new-model-from-model transform to every primitive (or node), camera and light.
     pub fn transform(&mut self, transform: Mat4) {
-        for primitive in &mut self.primitives {
-            primitive.transform(transform);
+        if self.nodes.is_empty() {
+            for primitive in &mut self.primitives {
+                primitive.transform(transform);
+            }
+        }
+        for node in &mut self.nodes {
+            node.model_from_node = transform * node.model_from_node;
         }
         for camera in &mut self.cameras {
             camera.model_from_camera = transform * camera.model_from_camera;
@@ -351,27 +372,33 @@ pub fn transformed_light(light: &formats::pack::Light, transform: Mat4) -> forma
     }
 }
 
-/// The triangles of one material, ready for the pack.
+/// The triangles of one material of one part, ready for the pack.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BuiltSubMesh {
+    pub part: usize,
     pub material: Option<usize>,
     pub vertices: Vec<Vertex>,
     pub indices: Vec<u32>,
 }
 
-/// Groups primitives by material (ascending, the default material last) and completes their vertices.
+/// Groups primitives by part, then by material (ascending, the default material last), and completes
+/// their vertices.
 pub fn build(primitives: Vec<Primitive>) -> Result<Vec<BuiltSubMesh>, String> {
     let mut groups: Vec<BuiltSubMesh> = Vec::new();
     let mut sorted: Vec<Primitive> = primitives
         .into_iter()
         .filter(|p| !p.indices.is_empty())
         .collect();
-    sorted.sort_by_key(|p| p.material.map_or(usize::MAX, |m| m));
+    sorted.sort_by_key(|p| (p.part, p.material.map_or(usize::MAX, |m| m)));
     for primitive in sorted {
-        let material = primitive.material;
+        let (part, material) = (primitive.part, primitive.material);
         let (vertices, indices) = complete(primitive)?;
-        if groups.last().is_none_or(|g| g.material != material) {
+        if groups
+            .last()
+            .is_none_or(|g| (g.part, g.material) != (part, material))
+        {
             groups.push(BuiltSubMesh {
+                part,
                 material,
                 vertices: Vec::new(),
                 indices: Vec::new(),
@@ -492,6 +519,7 @@ fn unweld(p: &Primitive) -> Primitive {
     let pick = |i: &u32| *i as usize;
     Primitive {
         material: p.material,
+        part: p.part,
         positions: p.indices.iter().map(|i| p.positions[pick(i)]).collect(),
         normals: p
             .normals
@@ -592,6 +620,7 @@ mod tests {
     fn quad(uvs: bool) -> Primitive {
         Primitive {
             material: Some(0),
+            part: 0,
             positions: vec![
                 [0.0, 0.0, 0.0],
                 [1.0, 0.0, 0.0],

@@ -260,6 +260,7 @@ fn primitive(
     });
     Ok(Primitive {
         material,
+        part: 0,
         positions,
         normals,
         tangents: None,

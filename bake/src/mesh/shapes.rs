@@ -75,6 +75,7 @@ fn quad(centre: [f32; 3], normal: [f32; 3], u: [f32; 3], v: [f32; 3]) -> Primiti
     };
     Primitive {
         material: None,
+        part: 0,
         positions: vec![
             corner(-1.0, -1.0),
             corner(1.0, -1.0),

@@ -7,7 +7,7 @@ mod oracle;
 mod cache;
 mod cli;
 mod fbx;
-mod gltf_lights;
+mod gltf_scenes;
 mod malformed;
 mod memory;
 mod obj;

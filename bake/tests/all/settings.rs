@@ -2,7 +2,8 @@
 //! go into the pack: the height samples unchanged (the real Puget Sound map is in `terrain.rs`), the
 //! material's textures (not the source's normal map: normals come from the heights), the grass flag, and the six skybox faces in cube order; missing folders are
 //! errors naming the file, or, under `--allow-missing`, left out and listed. The ocean file's settings go
-//! into the manifest as written; a bad one is an error naming the file and the key. So do the clouds
+//! into the manifest as written (a terrain's `"ocean": "true"` gives the default ocean when the scene
+//! names no ocean file); a bad one is an error naming the file and the key. So do the clouds
 //! file's, with three noise blobs that only a scene with clouds gets.
 
 use std::path::Path;
@@ -195,6 +196,64 @@ fn the_ocean_goes_into_the_pack() {
          gamma=3.3 name=\"sea\" patch_sizes_m=[256.0 41.0 7.3] scattering_per_m=[0.0008 0.0025 0.0025] \
          sea_level_m=-2.5 seed=7 spectrum=\"jonswap\" wind_direction_deg=30.0 wind_speed_ms=7.0"
     );
+}
+
+/// The original's `"ocean": "true"` on the terrain gives the scene an ocean of the default settings;
+/// a scene that names its own ocean file as well takes the file's, with a warning naming both.
+#[test]
+fn the_terrains_ocean_flag_gives_a_default_ocean_unless_the_scene_has_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = ocean_scene(dir.path(), r#"{"name":"sea","windSpeed":4}"#);
+    std::fs::write(
+        dir.path().join("terrain.json"),
+        r#"{"name":"island","procedural":{"samples":9},"ocean":"true"}"#,
+    )
+    .unwrap();
+    let bake_scene = |scene: &str| {
+        std::fs::write(&input, scene).unwrap();
+        let out = dir.path().join("out.pack");
+        let summary = bake::bake(&input, &out, &options(false)).unwrap();
+        let pack = Pack::open(&out).unwrap();
+        (
+            pack.manifest().ocean.clone(),
+            bake::dump::to_text(&pack, false),
+            summary.warnings,
+        )
+    };
+
+    let (ocean, dump, warnings) =
+        bake_scene(r#"{"objects":{"Cube":"cube.json"},"terrain":"./terrain.json"}"#);
+    assert_eq!(ocean, Some(Ocean::default()));
+    assert!(
+        dump.contains("ocean[0]") && dump.contains("name=\"ocean\""),
+        "{dump}"
+    );
+    assert!(
+        warnings.iter().all(|w| !w.contains("ocean")),
+        "{warnings:?}"
+    );
+
+    let (ocean, _, warnings) = bake_scene(
+        r#"{"objects":{"Cube":"cube.json"},"terrain":"./terrain.json","ocean":"settings/ocean.json"}"#,
+    );
+    let ocean = ocean.unwrap();
+    assert_eq!((ocean.name.as_str(), ocean.wind_speed_ms), ("sea", 4.0));
+    assert!(
+        warnings.iter().any(|w| w.starts_with(
+            "terrain.json: \"ocean\": \"true\" is overridden by the scene's ocean file"
+        )),
+        "{warnings:?}"
+    );
+
+    // No flag, no ocean.
+    std::fs::write(
+        dir.path().join("terrain.json"),
+        r#"{"name":"island","procedural":{"samples":9},"ocean":"false"}"#,
+    )
+    .unwrap();
+    let (ocean, _, _) =
+        bake_scene(r#"{"objects":{"Cube":"cube.json"},"terrain":"./terrain.json"}"#);
+    assert_eq!(ocean, None);
 }
 
 #[test]

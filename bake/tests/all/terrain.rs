@@ -263,3 +263,180 @@ fn the_cli_exits_non_zero_on_a_bad_terrain() {
     );
     assert!(!out.exists());
 }
+
+/// Samples along a side of `heightMap.txt`.
+const RAW_SIDE: u64 = formats::scene::RAW_HEIGHT_MAP_SIDE as u64;
+
+/// Writes the scene's `heightMap/heightMap.txt`: `bytes` long (a full map is `RAW_SIDE^2 * 4`),
+/// zeroes but for `samples` (sample index, value), little-endian f32. Sparse: the zeroes take no disk.
+fn raw_height_map(dir: &Path, bytes: u64, samples: &[(u64, f32)]) -> PathBuf {
+    use std::io::{Seek, SeekFrom, Write};
+    let folder = dir.join("heightMap");
+    std::fs::create_dir_all(&folder).unwrap();
+    let path = folder.join("heightMap.txt");
+    let mut file = std::fs::File::create(&path).unwrap();
+    file.set_len(bytes).unwrap();
+    for &(index, value) in samples {
+        file.seek(SeekFrom::Start(index * 4)).unwrap();
+        file.write_all(&value.to_le_bytes()).unwrap();
+    }
+    path
+}
+
+/// The original's final terrain, `heightMap.txt` (8192^2 raw f32), with no placement of ours: the
+/// plan places it where the original drew it, a 400 m square centred on the origin (its corner at
+/// -200 m), heights `70 * sample - 20` m on the 16-bit grid of [0, 1] as `heightMap.png` would be,
+/// and the samples bake reads (`read_height_map`, what the terrain stage calls) keep their heights to
+/// half a step; `bake check` lists the .txt. A whole bake of the map takes 28-54 s in the test
+/// profile on two cores (10 s in release; the LOD pyramid is most of it), so this checks the plan and
+/// the read, and the bake path runs on the bad maps below, which fail before the terrain stage.
+#[test]
+fn the_originals_raw_height_map_is_placed_where_the_original_drew_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let (row, column) = (4000, 123);
+    let samples = [
+        (0, 1.0),
+        (row * RAW_SIDE + column, 0.5),
+        (RAW_SIDE * RAW_SIDE - 1, 0.25),
+    ];
+    let raw = raw_height_map(dir.path(), RAW_SIDE * RAW_SIDE * 4, &samples);
+    // A heightMap.png beside it is left for the .txt, as the original's loader did.
+    height_map(dir.path(), |to| {
+        image::GrayImage::from_pixel(4, 4, image::Luma([9]))
+            .save(to)
+            .unwrap()
+    });
+    let input = scene(dir.path(), r#"{"name":"island","heightMap":"heightMap"}"#);
+    let root = bake::paths::Root::new(dir.path()).unwrap();
+    let start = Instant::now();
+    let plan = bake::plan::plan_scene(&input, &root, false).unwrap();
+    let planned = start.elapsed().as_secs_f64();
+    assert!(
+        plan.warnings
+            .iter()
+            .any(|w| w.contains("heightMap/heightMap.png is not baked")),
+        "{:?}",
+        plan.warnings
+    );
+    let t = plan.terrain.unwrap();
+    assert_eq!(
+        t.heights,
+        bake::settings::HeightSource::Image(raw.canonicalize().unwrap())
+    );
+    let scale = t.scale;
+    assert_eq!(scale.spacing_m, 400.0 / 8191.0);
+    assert_eq!(
+        (scale.height_scale_m, scale.height_offset_m),
+        (70.0 / 65535.0, -20.0)
+    );
+    assert_eq!(t.center_m, [0.0; 2]);
+    // The pack's corner (bake::write::assemble): the centre less half the map.
+    let corner = t.center_m[0] - 8191.0 / 2.0 * f64::from(scale.spacing_m);
+    assert!((corner + 200.0).abs() < 1e-4, "{corner}");
+    let report = bake::check::check(&input, &root).unwrap();
+    assert_eq!(
+        report
+            .files
+            .get("heightMap/heightMap.txt")
+            .map(|r| &r.status),
+        Some(&bake::check::Status::Ok),
+        "{report}"
+    );
+
+    let start = Instant::now();
+    let read = bake::settings::read_height_map(&raw).unwrap();
+    println!(
+        "heightMap.txt 8192x8192: planned in {planned:.2} s, read in {:.2} s",
+        start.elapsed().as_secs_f64()
+    );
+    assert_eq!((read.width, read.height), (8192, 8192));
+    let metres = |i: u64| {
+        f64::from(scale.height_offset_m)
+            + f64::from(scale.height_scale_m) * f64::from(read.data[i as usize])
+    };
+    let half_step = 0.5 * 70.0 / 65535.0 + 1e-5;
+    for (i, sample) in samples.into_iter().chain([(1, 0.0)]) {
+        let expected = 70.0 * f64::from(sample) - 20.0;
+        assert!(
+            (metres(i) - expected).abs() <= half_step,
+            "sample {i}: {} m, not {expected} m",
+            metres(i)
+        );
+    }
+}
+
+/// Sample index and value pairs a `heightMap.txt` is written with.
+type Samples<'a> = &'a [(u64, f32)];
+
+/// A `heightMap.txt` of the wrong size or with a non-finite sample is refused, naming the file, the
+/// sizes or the sample, and nothing is written.
+#[test]
+fn a_bad_raw_height_map_is_refused_naming_it() {
+    let full = RAW_SIDE * RAW_SIDE * 4;
+    let terrain = r#"{"name":"t","heightMap":"heightMap"}"#;
+    // (file bytes, samples set, the error).
+    let cases: [(u64, Samples, String); 3] = [
+        (
+            1000,
+            &[],
+            format!(
+                "heightMap/heightMap.txt: 1000 bytes; a raw height map is 8192 x 8192 little-endian f32 samples, {full} bytes (referenced by terrain.json)"
+            ),
+        ),
+        (
+            full + 4,
+            &[],
+            format!("heightMap/heightMap.txt: {} bytes;", full + 4),
+        ),
+        (
+            full,
+            &[(3 * RAW_SIDE + 7, f32::NAN)],
+            format!(
+                "heightMap/heightMap.txt: sample {} (row 3, column 7) is NaN; height samples must be finite (referenced by terrain.json)",
+                3 * RAW_SIDE + 7
+            ),
+        ),
+    ];
+    for (bytes, samples, expected) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        raw_height_map(dir.path(), bytes, samples);
+        let input = scene(dir.path(), terrain);
+        let out = dir.path().join("out.pack");
+        let error = bake::bake(&input, &out, &options(1))
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains(&expected), "{error}\nexpected {expected}");
+        assert!(!out.exists());
+    }
+}
+
+/// The raw map's grid widens to a file's samples past the original's [0, 1] (here 2 and -1) instead
+/// of clamping them, and the terrain file's `heightScale`, `heightOffset` and `sampleSpacing` count
+/// per 1.0 of a raw sample.
+#[test]
+fn a_raw_height_map_past_the_unit_range_keeps_its_heights() {
+    let dir = tempfile::tempdir().unwrap();
+    let raw = raw_height_map(dir.path(), RAW_SIDE * RAW_SIDE * 4, &[(5, 2.0), (6, -1.0)]);
+    let input = scene(
+        dir.path(),
+        r#"{"name":"t","heightMap":"heightMap","heightScale":10,"heightOffset":5,"sampleSpacing":2}"#,
+    );
+    let root = bake::paths::Root::new(dir.path()).unwrap();
+    let plan = bake::plan::plan_scene(&input, &root, false).unwrap();
+    let scale = plan.terrain.unwrap().scale;
+    // 10 m per unit over [-1, 2], from 5 - 10 m.
+    assert_eq!(scale.spacing_m, 2.0);
+    assert_eq!(scale.height_offset_m, -5.0);
+    assert!((scale.height_scale_m - 30.0 / 65535.0).abs() < 1e-9);
+    let samples = bake::settings::read_height_map(&raw).unwrap();
+    let metres =
+        |i: usize| scale.height_offset_m + scale.height_scale_m * f32::from(samples.data[i]);
+    let half_step = 0.5 * scale.height_scale_m + 1e-4;
+    for (i, expected) in [(5, 25.0), (6, -5.0), (7, 5.0)] {
+        assert!(
+            (metres(i) - expected).abs() <= half_step,
+            "{i}: {} m",
+            metres(i)
+        );
+    }
+}

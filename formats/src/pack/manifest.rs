@@ -29,6 +29,10 @@ pub struct Manifest {
     /// The scene's cloud layer, when it has one: its settings and the noise bake made for them.
     #[serde(default)]
     pub clouds: Option<CloudLayer>,
+    /// The uniform ambient radiance the scene asks for, nits (`[0; 3]` for none; `bake --ambient`),
+    /// when it asks; a pack with a sky is lit by the sky instead unless the runtime is told otherwise.
+    #[serde(default)]
+    pub ambient: Option<[f32; 3]>,
     /// Filled by the writer.
     pub blobs: Vec<Blob>,
 }

@@ -98,6 +98,7 @@ fn sample_pack() -> Vec<u8> {
         }),
         ocean: Some(crate::ocean::Ocean::default()),
         clouds: Some(clouds),
+        ambient: Some([1.0, 2.0, 3.0]),
         blobs: Vec::new(),
     };
     writer.finish(manifest).unwrap();

@@ -13,53 +13,46 @@ pub fn parse_terrain(bytes: &[u8], file: &Path) -> Result<(TerrainFile, Vec<Warn
             .unwrap_or_default();
         let shader = top.opt(cx, "shader", string)?;
         let grass = top.or(cx, "grass", boolean, false)?;
-        let positive = |cx: &mut Ctx, key: &str, value: f32| match value > 0.0 {
-            true => Ok(value),
-            false => Err(cx.invalid(key, format!("is {value}; it must be > 0"))),
+        let ocean = top.or(cx, "ocean", boolean, false)?;
+        let positive = |cx: &mut Ctx, key: &str, value: Option<f32>| match value {
+            Some(v) if v <= 0.0 => Err(cx.invalid(key, format!("is {v}; it must be > 0"))),
+            _ => Ok(value),
         };
-        let sample_spacing_m = top.or(cx, "sampleSpacing", number, 1.0)?;
+        let sample_spacing_m = top.opt(cx, "sampleSpacing", number)?;
         let sample_spacing_m = positive(cx, "sampleSpacing", sample_spacing_m)?;
-        let height_scale = top.opt(cx, "heightScale", number)?;
-        if let Some(scale) = height_scale {
-            positive(cx, "heightScale", scale)?;
-        }
-        let height_offset = top.opt(cx, "heightOffset", number)?;
+        let height_scale_m = top.opt(cx, "heightScale", number)?;
+        let height_scale_m = positive(cx, "heightScale", height_scale_m)?;
+        let height_offset_m = top.opt(cx, "heightOffset", number)?;
         let center_m = top.or(cx, "center", vec2_f64, [0.0; 2])?;
         let procedural = top.section(cx, "procedural", procedural)?;
-        let (height_scale_m, height_offset_m) = match procedural {
-            None => (
-                height_scale.unwrap_or(DEFAULT_HEIGHT_SCALE_M),
-                height_offset.unwrap_or(0.0),
-            ),
-            Some(_) => {
-                if height_map.is_some() {
+        if procedural.is_some() {
+            if height_map.is_some() {
+                return Err(cx.invalid(
+                    "procedural",
+                    "and `heightMap` are both given; a terrain has one height map".into(),
+                ));
+            }
+            for (key, given, recipe) in [
+                ("heightScale", height_scale_m, PROCEDURAL_HEIGHT_SCALE_M),
+                ("heightOffset", height_offset_m, PROCEDURAL_HEIGHT_OFFSET_M),
+            ] {
+                if let Some(value) = given.filter(|v| *v != recipe) {
                     return Err(cx.invalid(
-                        "procedural",
-                        "and `heightMap` are both given; a terrain has one height map".into(),
+                        key,
+                        format!(
+                            "is {value}, but a `procedural` height map is stored with {key} {recipe}; leave it out"
+                        ),
                     ));
                 }
-                for (key, given, recipe) in [
-                    ("heightScale", height_scale, PROCEDURAL_HEIGHT_SCALE_M),
-                    ("heightOffset", height_offset, PROCEDURAL_HEIGHT_OFFSET_M),
-                ] {
-                    if let Some(value) = given.filter(|v| *v != recipe) {
-                        return Err(cx.invalid(
-                            key,
-                            format!(
-                                "is {value}, but a `procedural` height map is stored with {key} {recipe}; leave it out"
-                            ),
-                        ));
-                    }
-                }
-                (PROCEDURAL_HEIGHT_SCALE_M, PROCEDURAL_HEIGHT_OFFSET_M)
             }
-        };
+        }
         Ok(TerrainFile {
             name,
             height_map,
             material,
             shader,
             grass,
+            ocean,
             sample_spacing_m,
             height_scale_m,
             height_offset_m,
@@ -96,11 +89,13 @@ pub fn parse_sky(bytes: &[u8], file: &Path) -> Result<(SkyFile, Vec<Warning>)> {
             })
         })?;
         let time = top.section(cx, "time", |cx, f| {
-            Ok(crate::time_of_day::SunSetting::Time {
-                hour: f.req(cx, "hour", number)?,
-                day_of_year: f.req(cx, "dayOfYear", number)?,
-                latitude_deg: f.req(cx, "latitude", number)?,
-            })
+            Ok(crate::time_of_day::SunSetting::Time(
+                crate::time_of_day::SkyTime {
+                    hour: f.req(cx, "hour", number)?,
+                    day_of_year: f.req(cx, "dayOfYear", number)?,
+                    latitude_deg: f.req(cx, "latitude", number)?,
+                },
+            ))
         })?;
         if angles.is_some() && time.is_some() {
             cx.warn("both `sun` and `time` are given; `time` is ignored".into());

@@ -5,8 +5,8 @@
 //!   path, "main_camera": path}`;
 //! - an object, `{"name", "components": {"Transform", "MeshFilter", "MeshRenderer", "PointLight",
 //!   "SpotLight", "DirectionLight", "Camera"}, "isDeferred"}`;
-//! - the terrain `{"name", "heightMap": folder, "material": {slot: path}, "shader", "grass"}` and the sky
-//!   `{"name", "skybox": folder, "sun", "time"}`;
+//! - the terrain `{"name", "heightMap": folder, "material": {slot: path}, "shader", "grass", "ocean"}`
+//!   and the sky `{"name", "skybox": folder, "sun", "time"}`;
 //! - the ocean and the clouds (ours, see below).
 //!
 //! Our additions, all optional, so every file of the original still loads:
@@ -17,15 +17,23 @@
 //! - The sky's time of day, either `"sun": {"elevation": degrees, "azimuth": degrees}` (azimuth as
 //!   the headless `--sun` reads it: 0 toward Unity's +Z, north, and 90 toward Unity's -X, west) or
 //!   `"time": {"hour": local solar time 0..24, "dayOfYear": 1..366, "latitude": degrees, north
-//!   positive}`; see [`crate::time_of_day`]. `sun` wins when both are given (with a warning).
+//!   positive}`; see [`crate::time_of_day`], which also turns the star map with `time`. `sun` wins
+//!   when both are given (with a warning).
 //! - `"castShadows": bool` on `PointLight`, `SpotLight` and `DirectionLight`. Absent, the sun casts
 //!   (the original always shadowed it) and point and spot lights do not (a lamp costs nothing unless
 //!   asked for).
-//! - The terrain's placement and scale: `"sampleSpacing"` (metres between adjacent samples, default 1),
-//!   `"heightScale"` (metres per unit of a 16-bit sample, default 70 / 65535: the original's 70 m over
-//!   the full 16-bit range), `"heightOffset"` (metres of sample value 0, default 0) and `"center"`
-//!   (`[x, z]`, world metres of the map's centre, default `[0, 0]`). Spacing and scale must be finite
-//!   and > 0, offset and centre finite.
+//! - The terrain's placement and scale: `"sampleSpacing"` (metres between adjacent samples),
+//!   `"heightScale"` (metres per unit of a sample), `"heightOffset"` (metres of sample value 0) and
+//!   `"center"` (`[x, z]`, world metres of the map's centre, default `[0, 0]`). Spacing and scale must
+//!   be finite and > 0, offset and centre finite. What is left out takes the height map's defaults:
+//!   for `heightMap.png`, spacing 1 and scale 70 / 65535 per 16-bit step (the original's 70 m over the
+//!   full range), offset 0; for `heightMap.txt` (the original's final loader: [`RAW_HEIGHT_MAP_SIDE`]
+//!   squared raw floats), the original's placement: spacing [`RAW_SAMPLE_SPACING_M`] (a 400 m square),
+//!   scale [`RAW_HEIGHT_SCALE_M`] per 1.0 of a sample and offset [`RAW_HEIGHT_OFFSET_M`], so a height
+//!   is `70 * sample - 20` m. A folder holding both uses `heightMap.txt`, as the original did.
+//! - `"ocean": "true"` on the terrain (a string, like the original's `grass`): the scene has an ocean
+//!   of `Ocean::default()`'s settings. A scene that also names an ocean file takes that file's
+//!   settings (with a warning).
 //! - `"procedural": {"seed": u32 (default 1), "samples": n (a power of two plus one in [3, 8193],
 //!   default 2049)}` instead of `heightMap`: bake generates an `n x n` height map from a documented
 //!   recipe (see `bake::terrain`). The recipe stores heights at [`PROCEDURAL_HEIGHT_SCALE_M`] per unit
@@ -288,17 +296,23 @@ pub const DEFAULT_FIELD_OF_VIEW: f32 = 60.0;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TerrainFile {
     pub name: String,
-    /// Folder holding heightMap.png and normalMap.png, as written.
+    /// Folder holding heightMap.png (or heightMap.txt) and normalMap.png, as written.
     pub height_map: Option<String>,
     pub material: BTreeMap<TextureSlot, String>,
     pub shader: Option<String>,
     pub grass: bool,
-    /// Our addition, `sampleSpacing`: metres between adjacent samples along x and z, > 0.
-    pub sample_spacing_m: f32,
-    /// Our addition, `heightScale`: metres per unit of a 16-bit sample, > 0.
-    pub height_scale_m: f32,
-    /// Our addition, `heightOffset`: height of sample value 0, metres.
-    pub height_offset_m: f32,
+    /// `"ocean": "true"` (a string, like `grass`): the scene gets an ocean of `Ocean::default()`'s
+    /// settings unless it names an ocean file of its own.
+    pub ocean: bool,
+    /// Our addition, `sampleSpacing`: metres between adjacent samples along x and z, > 0; `None`
+    /// takes the height map's default (see the module docs).
+    pub sample_spacing_m: Option<f32>,
+    /// Our addition, `heightScale`: metres per unit of a sample (a 16-bit step of `heightMap.png`,
+    /// 1.0 of `heightMap.txt`), > 0; `None` takes the height map's default.
+    pub height_scale_m: Option<f32>,
+    /// Our addition, `heightOffset`: height of sample value 0, metres; `None` takes the height map's
+    /// default.
+    pub height_offset_m: Option<f32>,
     /// Our addition, `center`: world x and z of the map's centre, metres.
     pub center_m: [f64; 2],
     /// Our addition: a generated height map instead of `height_map`.
@@ -325,6 +339,15 @@ impl Default for ProceduralTerrain {
 
 /// The original's height scale: 70 m over the full 16-bit range, metres per unit.
 pub const DEFAULT_HEIGHT_SCALE_M: f32 = 70.0 / 65535.0;
+/// Samples along each side of `heightMap.txt`, the original's final height map (raw f32).
+pub const RAW_HEIGHT_MAP_SIDE: u32 = 8192;
+/// `heightMap.txt`'s default spacing, metres: the original drew its samples over [-1, 1] scaled by
+/// 200, a 400 m square.
+pub const RAW_SAMPLE_SPACING_M: f32 = 400.0 / (RAW_HEIGHT_MAP_SIDE - 1) as f32;
+/// `heightMap.txt`'s default height scale, metres per 1.0 of a sample (the original's 70).
+pub const RAW_HEIGHT_SCALE_M: f32 = 70.0;
+/// `heightMap.txt`'s default height of sample value 0, metres (the original shifted it 20 m down).
+pub const RAW_HEIGHT_OFFSET_M: f32 = -20.0;
 /// Metres per unit of the procedural height map's samples (1/64 m: 1.6 cm steps, exact in binary).
 pub const PROCEDURAL_HEIGHT_SCALE_M: f32 = 1.0 / 64.0;
 /// Height of the procedural height map's sample value 0, metres: 0 m is sample 4096 exactly, and the

@@ -235,16 +235,39 @@ fn terrain_and_sky() {
     assert!(!t.grass && t.material.is_empty());
 }
 
+/// The original's `"ocean": "true"` on the terrain, a string like its `grass`; a real boolean reads
+/// too, absent is no ocean, and anything else is an error naming the key.
+#[test]
+fn the_terrains_ocean_flag() {
+    let path = Path::new("settings/terrain.json");
+    let ocean = |json: &str| parse_terrain(json.as_bytes(), path).map(|(t, w)| (t.ocean, w));
+    let (on, warnings) = ocean(r#"{"name":"t","heightMap":"h","ocean":"true"}"#).unwrap();
+    assert!(on && warnings.is_empty(), "{warnings:?}");
+    assert!(ocean(r#"{"name":"t","ocean":true}"#).unwrap().0);
+    assert!(!ocean(r#"{"name":"t","ocean":"false"}"#).unwrap().0);
+    assert!(!ocean(r#"{"name":"t"}"#).unwrap().0);
+    let error = ocean(r#"{"name":"t","ocean":"deep"}"#)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.starts_with("settings/terrain.json: `ocean`"),
+        "{error}"
+    );
+}
+
 #[test]
 fn terrain_settings_and_their_defaults() {
     let path = Path::new("asset/terrain.json");
     let parse = |json: &str| parse_terrain(json.as_bytes(), path).map(|(t, _)| t);
+    // Left out, the height map's kind decides (bake: heightMap.png or heightMap.txt).
     let t = parse(r#"{"name":"t","heightMap":"h"}"#).unwrap();
     assert_eq!(
         (t.sample_spacing_m, t.height_scale_m, t.height_offset_m),
-        (1.0, 70.0 / 65535.0, 0.0)
+        (None, None, None)
     );
     assert_eq!((t.center_m, t.procedural), ([0.0; 2], None));
+    assert_eq!(RAW_SAMPLE_SPACING_M, 400.0 / 8191.0);
+    assert_eq!((RAW_HEIGHT_SCALE_M, RAW_HEIGHT_OFFSET_M), (70.0, -20.0));
     let t = parse(
         r#"{"name":"t","heightMap":"h","sampleSpacing":160,"heightScale":0.1,
             "heightOffset":-12.5,"center":[1e7,-250.25]}"#,
@@ -252,18 +275,16 @@ fn terrain_settings_and_their_defaults() {
     .unwrap();
     assert_eq!(
         (t.sample_spacing_m, t.height_scale_m, t.height_offset_m),
-        (160.0, 0.1, -12.5)
+        (Some(160.0), Some(0.1), Some(-12.5))
     );
     assert_eq!(t.center_m, [1e7, -250.25]);
 
     let t = parse(r#"{"name":"t","procedural":{}}"#).unwrap();
     assert_eq!(t.procedural, Some(ProceduralTerrain::default()));
-    assert_eq!(
-        (t.height_scale_m, t.height_offset_m),
-        (PROCEDURAL_HEIGHT_SCALE_M, PROCEDURAL_HEIGHT_OFFSET_M)
-    );
+    assert_eq!((t.height_scale_m, t.height_offset_m), (None, None));
     let t =
         parse(r#"{"name":"t","procedural":{"seed":7,"samples":129},"heightOffset":-64}"#).unwrap();
+    assert_eq!(t.height_offset_m, Some(PROCEDURAL_HEIGHT_OFFSET_M));
     assert_eq!(
         t.procedural,
         Some(ProceduralTerrain {

@@ -18,7 +18,7 @@
 pub mod shader;
 
 use formats::atmosphere::Atmosphere;
-use glam::Vec3;
+use glam::{Mat3, Vec3};
 
 use crate::Gpu;
 use crate::shaders::Program;
@@ -92,6 +92,8 @@ pub struct SkyView {
 
 pub struct SkyLuts {
     settings: SkySettings,
+    /// The star map's rotation into the world (the time of day's; identity until set).
+    world_from_stars: std::cell::Cell<Mat3>,
     pub uniform: wgpu::Buffer,
     pub sampler: wgpu::Sampler,
     transmittance: wgpu::TextureView,
@@ -157,8 +159,19 @@ fn mie_legendre_moments(g: f32) -> [f32; 3] {
     std::array::from_fn(|l| (moments[l + 1] / moments[0]) as f32)
 }
 
-/// The uniform for `atmosphere` seen as `view` with `settings`.
-fn uniform_data(atmosphere: &Atmosphere, settings: &SkySettings, view: &SkyView) -> shader::Sky {
+/// WGSL's `mat3x3<f32>` of `m`: its columns, each padded to 16 bytes.
+fn wgsl_mat3(m: Mat3) -> [[f32; 4]; 3] {
+    [m.x_axis, m.y_axis, m.z_axis].map(|c| c.extend(0.0).to_array())
+}
+
+/// The uniform for `atmosphere` seen as `view` with `settings`, the star map turned by
+/// `world_from_stars`.
+fn uniform_data(
+    atmosphere: &Atmosphere,
+    settings: &SkySettings,
+    view: &SkyView,
+    world_from_stars: Mat3,
+) -> shader::Sky {
     let g = atmosphere.mie_g.clamp(
         -formats::atmosphere::MAX_MIE_G,
         formats::atmosphere::MAX_MIE_G,
@@ -192,6 +205,8 @@ fn uniform_data(atmosphere: &Atmosphere, settings: &SkySettings, view: &SkyView)
         mie_forward: mie[2],
         skyview_residual_samples: settings.skyview_residual_samples,
         _pad: [0; 2],
+        // A rotation's inverse is its transpose.
+        stars_from_world: wgsl_mat3(world_from_stars.transpose()),
         // 0 switches the aerial perspective off (background.wgsl).
         aerial_distance_km: match settings.aerial_perspective {
             true => settings.aerial_distance_km.max(1e-3),
@@ -323,7 +338,7 @@ impl SkyLuts {
         gpu.queue.write_buffer(
             &uniform,
             0,
-            bytemuck::bytes_of(&uniform_data(atmosphere, &settings, view)),
+            bytemuck::bytes_of(&uniform_data(atmosphere, &settings, view, Mat3::IDENTITY)),
         );
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("sky.lut_sampler"),
@@ -379,6 +394,7 @@ impl SkyLuts {
 
         SkyLuts {
             settings,
+            world_from_stars: std::cell::Cell::new(Mat3::IDENTITY),
             uniform,
             sampler,
             transmittance,
@@ -395,8 +411,23 @@ impl SkyLuts {
 
     /// Writes the uniform for a new view (the sky-view LUT follows at the next `record_skyview`).
     pub fn set_view(&self, queue: &wgpu::Queue, atmosphere: &Atmosphere, view: &SkyView) {
-        let data = uniform_data(atmosphere, &self.settings, view);
+        let data = uniform_data(
+            atmosphere,
+            &self.settings,
+            view,
+            self.world_from_stars.get(),
+        );
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
+    }
+
+    /// Turns the star map: `world_from_stars` is a rotation, the time of day's
+    /// (`formats::time_of_day::SkyTime::world_from_stars`). Only the uniform's rotation is written;
+    /// no LUT depends on it.
+    pub fn set_stars(&self, queue: &wgpu::Queue, world_from_stars: Mat3) {
+        self.world_from_stars.set(world_from_stars);
+        let field = wgsl_mat3(world_from_stars.transpose());
+        let offset = std::mem::offset_of!(shader::Sky, stars_from_world) as u64;
+        queue.write_buffer(&self.uniform, offset, bytemuck::bytes_of(&field));
     }
 
     /// Recomputes the sky-view LUT.

@@ -1,5 +1,6 @@
 //! The sky in the frame: after the deferred pass, the sky-view LUT, the sun's disk and the star map
-//! (the pack's skybox as a cube) fill the pixels no surface covers, and the aerial-perspective volume
+//! (the pack's skybox as a cube, turned to the time of day by [`SkyPass::set_stars`]: the uniform's
+//! `stars_from_world`, see `formats::time_of_day`) fill the pixels no surface covers, and the aerial-perspective volume
 //! (a froxel grid of in-scattered light and transmittance) lies over the surfaces; a one-thread
 //! compute pass turns the sky (and the ground below the horizon) into the spherical harmonics of the
 //! ambient radiance the lighting uses (copied into the frame uniform's `ambient`), so the sky lights
@@ -238,8 +239,8 @@ impl SkyPass {
 
     /// The sky-view LUT and the aerial-perspective volume for this frame's view (`world_from_clip` is
     /// the frame's camera), and the ambient the sky gives, copied into the frame uniform at
-    /// `ambient_offset` (before the passes that read it). When neither the view nor the camera moved
-    /// since the last call, only the copy is recorded.
+    /// `ambient_offset` when the frame takes the sky's ambient (before the passes that read it). When
+    /// neither the view nor the camera moved since the last call, only the copy is recorded.
     #[allow(clippy::too_many_arguments)]
     pub fn record_luts(
         &self,
@@ -248,7 +249,7 @@ impl SkyPass {
         view: &SkyView,
         world_from_clip: [[f32; 4]; 4],
         frame_uniform: &wgpu::Buffer,
-        ambient_offset: u64,
+        ambient_offset: Option<u64>,
         timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>,
     ) {
         let key = (*view, world_from_clip);
@@ -274,13 +275,21 @@ impl SkyPass {
                 pass.dispatch_workgroups(x.div_ceil(8), y.div_ceil(8), 1);
             }
         }
-        encoder.copy_buffer_to_buffer(
-            &self.ambient_buffer,
-            0,
-            frame_uniform,
-            ambient_offset,
-            AMBIENT_BYTES,
-        );
+        if let Some(offset) = ambient_offset {
+            encoder.copy_buffer_to_buffer(
+                &self.ambient_buffer,
+                0,
+                frame_uniform,
+                offset,
+                AMBIENT_BYTES,
+            );
+        }
+    }
+
+    /// Turns the star map to the time of day: `world_from_stars` from
+    /// `formats::time_of_day::SkyTime::world_from_stars` (the identity leaves the map as drawn).
+    pub fn set_stars(&self, queue: &wgpu::Queue, world_from_stars: glam::Mat3) {
+        self.luts.set_stars(queue, world_from_stars);
     }
 
     /// The sky behind the scene, into `hdr` (loaded, not cleared).

@@ -157,6 +157,9 @@ gpu_struct! {
         /// Henyey-Greenstein samples per texel of the observer's field correction.
         pub skyview_residual_samples: u32,
         pub _pad: [u32; 2],
+        /// Rotation from world directions to the star map's frame (`formats::time_of_day`), as
+        /// WGSL's `mat3x3<f32>`: three columns, each padded to 16 bytes.
+        pub stars_from_world: [[f32; 4]; 3],
     }
 }
 

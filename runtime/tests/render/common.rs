@@ -101,7 +101,7 @@ pub fn material(base: f32, metallic: f32, roughness: f32) -> Material {
 pub fn unit_exposure(ambient: f32) -> RenderSettings {
     RenderSettings {
         exposure_ev100: RenderSettings::ev100_for_exposure(1.0),
-        ambient: [ambient; 3],
+        ambient: runtime::settings::Ambient::Uniform([ambient; 3]),
         ..RenderSettings::default()
     }
 }

@@ -313,7 +313,9 @@ fn bounce_views_match_their_references() {
     for (name, bounce) in BOUNCE_VIEWS {
         let mut settings = settings();
         settings.rsm.enabled = bounce;
-        settings.ambient = settings.ambient.map(|c| 0.1 * c);
+        settings.ambient = runtime::settings::Ambient::Uniform(
+            runtime::settings::DEFAULT_AMBIENT_NITS.map(|c| 0.1 * c),
+        );
         let frame = common::render_finite(gpu, &pack, settings, (name, "0,1.3,1.2,-110,-22"), SIZE);
         compare(name, &frame, update, &mut failures);
         frames.push(rgb(&frame.rgba8));

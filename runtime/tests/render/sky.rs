@@ -273,6 +273,257 @@ fn stars_show_only_in_the_dark() {
     assert_eq!(day, 0, "stars by day");
 }
 
+/// The demo's night sky as one sky pass alone draws it (nothing in front), seen by `camera` with the
+/// sun 18 degrees down, a frame per star-map rotation (`SkyPass::set_stars` between frames, the view
+/// unchanged, as a clock moves it): the HDR target's luminance in nits (exposure 1), row by row.
+fn night_sky(
+    gpu: &runtime::Gpu,
+    pack: &runtime::Pack<runtime::Mmap>,
+    rotations: &[glam::Mat3],
+    camera: &runtime::Camera,
+    (width, height): (u32, u32),
+) -> Vec<Vec<f32>> {
+    use runtime::frame_data::{FiniteSite, Frame};
+    let device = &gpu.device;
+    let buffer = |label, size, usage| {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage,
+            mapped_at_creation: false,
+        })
+    };
+    let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+    let frame_uniform = buffer("test.frame", std::mem::size_of::<Frame>() as u64, storage);
+    let counters = buffer(
+        "test.finite_counters",
+        4 * FiniteSite::ALL.len() as u64,
+        storage | wgpu::BufferUsages::COPY_SRC,
+    );
+    let target = |label, format, usage| {
+        runtime::gpu::texture_2d(device, label, (width, height), format, usage)
+            .create_view(&Default::default())
+    };
+    let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+    let depth = target("test.depth", runtime::gbuffer::DEPTH_FORMAT, attachment);
+    let hdr_texture = runtime::gpu::texture_2d(
+        device,
+        "test.hdr",
+        (width, height),
+        runtime::gpu::HDR_FORMAT,
+        attachment | wgpu::TextureUsages::COPY_SRC,
+    );
+    let hdr = hdr_texture.create_view(&Default::default());
+    let view = SkyView {
+        sun_direction: direction(-18.0, 180.0).as_vec3(),
+        altitude_km: (camera.position.y / 1000.0) as f32,
+    };
+    let frame_buffers = runtime::frame::FrameBuffers {
+        uniform: &frame_uniform,
+        finite_counters: &counters,
+    };
+    let stars =
+        runtime::sky::star_map(gpu, pack, &mut runtime::scene::UploadStats::default()).unwrap();
+    let sky = runtime::sky::SkyPass::new(
+        gpu,
+        formats::atmosphere::Atmosphere::default(),
+        SkySettings::default(),
+        &view,
+        frame_buffers,
+        &depth,
+        stars,
+    );
+    let clip_from_world = camera.clip_from_world(width as f32 / height as f32);
+    let frame = Frame {
+        clip_from_world: clip_from_world.to_cols_array_2d(),
+        world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
+        viewport: [width as f32, height as f32],
+        inv_viewport: [1.0 / width as f32, 1.0 / height as f32],
+        exposure: 1.0,
+        ..Frame::default()
+    };
+    gpu.queue
+        .write_buffer(&frame_uniform, 0, bytemuck::bytes_of(&frame));
+    let row_bytes = width * 8;
+    let frame_of = |world_from_stars: glam::Mat3| {
+        sky.set_stars(&gpu.queue, world_from_stars);
+        let mut encoder = device.create_command_encoder(&Default::default());
+        // Depth 0 everywhere: reversed Z's infinity, no surface.
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("test.clear"),
+            color_attachments: &[Some(runtime::gpu::attachment(
+                &hdr,
+                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            ))],
+            depth_stencil_attachment: Some(runtime::gpu::depth_attachment(
+                &depth,
+                wgpu::LoadOp::Clear(0.0),
+            )),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        sky.record_luts(
+            gpu,
+            &mut encoder,
+            &view,
+            frame.world_from_clip,
+            &frame_uniform,
+            Some(std::mem::offset_of!(Frame, ambient) as u64),
+            None,
+        );
+        sky.record_background(&mut encoder, &hdr, None);
+        let readback =
+            runtime::gpu::readback_buffer(device, "test.readback", u64::from(row_bytes * height));
+        encoder.copy_texture_to_buffer(
+            hdr_texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(row_bytes),
+                    rows_per_image: None,
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        let bytes = runtime::gpu::submit_and_read(gpu, encoder, &readback);
+        let halves: Vec<f32> = bytemuck::pod_collect_to_vec::<u8, u16>(&bytes)
+            .into_iter()
+            .map(|bits| half::f16::from_bits(bits).to_f32())
+            .collect();
+        halves
+            .chunks_exact(4)
+            .map(|t| 0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2])
+            .collect()
+    };
+    rotations.iter().map(|&m| frame_of(m)).collect()
+}
+
+/// Pixels brighter than their eight neighbours and than `floor` nits: the stars' peaks.
+fn star_peaks(luminance: &[f32], (width, height): (u32, u32), floor: f32) -> Vec<(i32, i32)> {
+    let at = |x: i32, y: i32| luminance[(y * width as i32 + x) as usize];
+    let mut peaks = Vec::new();
+    for y in 1..height as i32 - 1 {
+        for x in 1..width as i32 - 1 {
+            let c = at(x, y);
+            let around = (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)));
+            if c > floor
+                && around
+                    .filter(|&d| d != (0, 0))
+                    .all(|(dx, dy)| c > at(x + dx, y + dy))
+            {
+                peaks.push((x, y));
+            }
+        }
+    }
+    peaks
+}
+
+/// Checks that the stars of `frames[1]` are those of `frames[0]` carried from the time `before` to
+/// `after` (each a luminance frame of `size` seen by `camera`): of the first frame's star peaks that
+/// stay in view, at least 80% have a peak within 2 px of where the CPU rotation takes them, and
+/// fewer than 20% have one where they were.
+fn assert_stars_carried(
+    frames: &[Vec<f32>],
+    [before, after]: [formats::time_of_day::SkyTime; 2],
+    camera: &runtime::Camera,
+    size: (u32, u32),
+) {
+    // About 25 times the night sky's median (4e-5 nits at exposure 1): a star.
+    let median = {
+        let mut sorted = frames[0].clone();
+        sorted.sort_by(f32::total_cmp);
+        sorted[sorted.len() / 2]
+    };
+    // The second frame's at half that: a star sampled between the map's texels dims.
+    let first = star_peaks(&frames[0], size, 25.0 * median);
+    let second = star_peaks(&frames[1], size, 12.5 * median);
+    // Pixel centre -> view direction -> star map -> the later time -> pixel.
+    let clip_from_world = camera.clip_from_world(size.0 as f32 / size.1 as f32);
+    let world_from_clip = clip_from_world.inverse();
+    let moved = after.world_from_stars() * before.world_from_stars().transpose();
+    let to_pixel = |(x, y): (i32, i32)| {
+        let ndc = Vec3::new(
+            (x as f32 + 0.5) / size.0 as f32 * 2.0 - 1.0,
+            1.0 - (y as f32 + 0.5) / size.1 as f32 * 2.0,
+            1.0,
+        );
+        let view = world_from_clip.project_point3(ndc).normalize();
+        let clip = clip_from_world * (moved * view).extend(0.0);
+        (
+            (clip.x / clip.w + 1.0) * 0.5 * size.0 as f32,
+            (1.0 - clip.y / clip.w) * 0.5 * size.1 as f32,
+        )
+    };
+    let near = |peaks: &[(i32, i32)], (px, py): (f32, f32), radius: f32| {
+        peaks.iter().any(|&(x, y)| {
+            let (dx, dy) = (x as f32 + 0.5 - px, y as f32 + 0.5 - py);
+            dx * dx + dy * dy <= radius * radius
+        })
+    };
+    let inside = |(px, py): (f32, f32)| {
+        px > 2.0 && py > 2.0 && px < size.0 as f32 - 2.0 && py < size.1 as f32 - 2.0
+    };
+    let predicted: Vec<(f32, f32)> = first
+        .iter()
+        .map(|&p| to_pixel(p))
+        .filter(|&p| inside(p))
+        .collect();
+    let found = predicted.iter().filter(|&&p| near(&second, p, 2.0)).count();
+    let stayed = first
+        .iter()
+        .filter(|&&(x, y)| near(&second, (x as f32 + 0.5, y as f32 + 0.5), 2.0))
+        .count();
+    println!(
+        "{} stars, then {}; {found} of {} where the rotation carries them, {stayed} where they were",
+        first.len(),
+        second.len(),
+        predicted.len()
+    );
+    assert!(predicted.len() >= 10, "{} stars to follow", predicted.len());
+    assert!(
+        found as f32 >= 0.8 * predicted.len() as f32,
+        "{found} of {} stars where the rotation carries them",
+        predicted.len()
+    );
+    assert!(
+        (stayed as f32) < 0.2 * first.len() as f32,
+        "{stayed} of {} stars stayed put",
+        first.len()
+    );
+}
+
+/// The time of day 22:00 and twenty minutes later at latitude 45 (5 degrees about the pole).
+fn evening() -> [formats::time_of_day::SkyTime; 2] {
+    [22.0, 22.0 + 1.0 / 3.0].map(|hour| formats::time_of_day::SkyTime {
+        hour,
+        day_of_year: 300.0,
+        latitude_deg: 45.0,
+    })
+}
+
+/// The stars turn with the time of day: twenty minutes later, looking south, each star of the demo's
+/// night sky is where the CPU rotation (`formats::time_of_day::SkyTime::world_from_stars`) carries
+/// it, not where it was (`SkyPass::set_stars` between two frames of one sky pass).
+#[test]
+fn the_stars_turn_with_the_time_of_day() {
+    let Some(gpu) = crate::common::gpu() else {
+        return;
+    };
+    let pack = crate::common::demo_pack();
+    let size = (160, 90);
+    let camera = runtime::Camera::parse("0,1.7,0,180,35").unwrap();
+    let times = evening();
+    let rotations = times.map(|t| t.world_from_stars());
+    let frames = night_sky(gpu, &pack, &rotations, &camera, size);
+    assert_stars_carried(&frames, times, &camera, size);
+}
+
 /// Aerial perspective: a black plane 200 m below the camera reaching 20 km hazes toward the sky's
 /// brightness with distance. Down the image's centre column, the light the air adds (the frame with
 /// aerial perspective less the frame without) grows with the ground's distance, the ground 8 km away
@@ -425,6 +676,7 @@ fn ambient_follows_the_sky_and_the_ground() {
     let settings = runtime::RenderSettings {
         sun: Some(sun),
         lobes: runtime::settings::Lobes::DiffuseOnly,
+        ambient: runtime::settings::Ambient::Sky,
         ..common::unit_exposure(0.0)
     };
     let size = (32, 32);

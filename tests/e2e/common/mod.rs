@@ -67,3 +67,39 @@ pub fn render_finite<B: AsRef<[u8]>>(
     );
     Some((renderer.features(), frame))
 }
+
+/// Runs `blender -b --factory-startup --python tools/blender/SCRIPT -- ARGS` and panics with its output
+/// when it fails; `None` (with a note) where Blender is not installed and `CI` is not set (under CI,
+/// which installs it, a missing Blender fails the test).
+pub fn blender(script: &str, args: &[&std::ffi::OsStr]) -> Option<()> {
+    if std::process::Command::new("blender")
+        .arg("--version")
+        .output()
+        .is_err()
+    {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must have Blender (.ci/run installs it: apt-get install blender)"
+        );
+        eprintln!("no blender: {script} not run, its test not checked");
+        return None;
+    }
+    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tools/blender")
+        .join(script);
+    let output = std::process::Command::new("blender")
+        .args(["-b", "--factory-startup", "--python"])
+        .arg(&script)
+        .arg("--")
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{} failed:\n{}\n{}",
+        script.display(),
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    Some(())
+}

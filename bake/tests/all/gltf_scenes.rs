@@ -1,5 +1,7 @@
-//! glTF's `KHR_lights_punctual` lights baked into the pack: physical units over the runtime's per-unit
-//! scales, world positions and directions from the node hierarchy, and a clear refusal past the limits.
+//! A glTF scene baked into the pack: every node with a mesh an object at its world transform from the
+//! hierarchy (nodes naming one mesh share it), and `KHR_lights_punctual` lights in physical units over
+//! the runtime's per-unit scales, world positions and directions from the hierarchy, and a clear refusal
+//! past the limits.
 
 use std::path::Path;
 
@@ -8,7 +10,8 @@ use glam::{Quat, Vec3};
 
 /// One triangle under a parent node turned 90 degrees about +Y and lifted 2 m, holding three lights:
 /// a directional one tilted 30 degrees about +X, a point at (1, 0, 0) of the parent, a spot at
-/// (0, 3, 0) of the parent pointing down its -Z. `sun_lux` is the directional one's intensity.
+/// (0, 3, 0) of the parent pointing down its -Z; a second node, "copy", draws the triangle again at
+/// (5, 0, 0) of the parent, scaled 2. `sun_lux` is the directional one's intensity.
 fn write_gltf(path: &Path, sun_lux: f32) {
     let positions: [[f32; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]];
     let bytes: Vec<u8> = positions
@@ -32,11 +35,12 @@ fn write_gltf(path: &Path, sun_lux: f32) {
         "scenes": [{"nodes": [0]}],
         "nodes": [
             {"name": "rig", "translation": [0.0, 2.0, 0.0], "rotation": turn.to_array(),
-             "children": [1, 2, 3, 4]},
+             "children": [1, 2, 3, 4, 5]},
             {"name": "floor", "mesh": 0},
             {"rotation": tilt.to_array(), "extensions": {"KHR_lights_punctual": {"light": 0}}},
             {"translation": [1.0, 0.0, 0.0], "extensions": {"KHR_lights_punctual": {"light": 1}}},
-            {"translation": [0.0, 3.0, 0.0], "extensions": {"KHR_lights_punctual": {"light": 2}}}
+            {"translation": [0.0, 3.0, 0.0], "extensions": {"KHR_lights_punctual": {"light": 2}}},
+            {"name": "copy", "mesh": 0, "translation": [5.0, 0.0, 0.0], "scale": [2.0, 2.0, 2.0]}
         ],
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
         "buffers": [{"uri": format!("data:application/octet-stream;base64,{}",
@@ -135,8 +139,45 @@ fn punctual_lights_bake_in_physical_units_where_their_nodes_put_them() {
         "{direction:?}"
     );
     assert!((lamp.color[0] - 50.0 * per_cd).abs() < 1e-5);
-    // The mesh is still there.
-    assert!(manifest.objects.iter().any(|o| o.mesh.is_some()));
+}
+
+#[test]
+fn every_node_with_a_mesh_is_an_object_at_its_world_transform_sharing_the_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("nodes.gltf");
+    write_gltf(&path, 3415.0);
+    let manifest = bake(&path).unwrap();
+    let drawn: Vec<_> = manifest
+        .objects
+        .iter()
+        .filter(|o| o.mesh.is_some())
+        .collect();
+    let names: Vec<&str> = drawn.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names, ["floor", "copy"]);
+    // One pack mesh, in the glTF mesh's own space, drawn by both.
+    assert_eq!(manifest.meshes.len(), 1);
+    assert!(drawn.iter().all(|o| o.mesh.as_ref().unwrap().mesh == 0));
+    let mesh = &manifest.meshes[0];
+    assert!(close(Vec3::from(mesh.aabb_min), Vec3::new(0.0, 0.0, -1.0)));
+    assert!(close(Vec3::from(mesh.aabb_max), Vec3::new(1.0, 0.0, 0.0)));
+    let rig = glam::Mat4::from_rotation_translation(
+        Quat::from_rotation_y(90f32.to_radians()),
+        Vec3::new(0.0, 2.0, 0.0),
+    );
+    let copy = rig
+        * glam::Mat4::from_scale_rotation_translation(
+            Vec3::splat(2.0),
+            Quat::IDENTITY,
+            Vec3::X * 5.0,
+        );
+    for (object, expected) in drawn.iter().zip([rig, copy]) {
+        let world = glam::Mat4::from_cols_array(&object.world_from_object);
+        assert!(
+            world.abs_diff_eq(expected, 1e-5),
+            "{}: {world} against {expected}",
+            object.name
+        );
+    }
 }
 
 #[test]
@@ -150,4 +191,30 @@ fn a_light_past_the_limits_is_refused_with_its_name_and_the_file() {
         "{error}"
     );
     assert!(!path.with_extension("pack").exists(), "a pack was written");
+}
+
+#[test]
+fn the_ambient_a_gltf_scene_is_baked_with_reaches_the_pack() {
+    use formats::ambient::AmbientChoice;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("ambient.gltf");
+    write_gltf(&path, 3415.0);
+    let with = |ambient: Option<AmbientChoice>| {
+        let out = dir.path().join("ambient.pack");
+        let options = bake::BakeOptions {
+            quality: bake::Quality::Fast,
+            threads: Some(1),
+            ambient,
+            ..bake::BakeOptions::default()
+        };
+        bake::bake(&path, &out, &options).unwrap();
+        formats::pack::Pack::open(&out).unwrap().manifest().clone()
+    };
+    let plain = with(None);
+    assert!(plain.ambient.is_none() && plain.sky.is_none());
+    assert_eq!(with(Some(AmbientChoice::None)).ambient, Some([0.0; 3]));
+    let uniform = with(Some(AmbientChoice::Uniform([683.0, 500.0, 100.0])));
+    assert_eq!(uniform.ambient, Some([683.0, 500.0, 100.0]));
+    let sky = with(Some(AmbientChoice::Sky));
+    assert!(sky.ambient.is_none() && sky.sky.is_some(), "{:?}", sky.sky);
 }
