@@ -11,12 +11,16 @@ scenes=("$@")
 if [ ${#scenes[@]} -eq 0 ]; then
   scenes=(sun_direct sun_bounce room helmet ambient units)
 fi
+log="$(mktemp)"
+trap 'rm -f "$log"' EXIT
 for scene in "${scenes[@]}"; do
   out="src/report/cycles/$scene"
-  mkdir -p "$out"
-  # Blender exits 0 when a --python script raises; the script's own exit code comes through with this.
-  blender -b --factory-startup --python-exit-code 1 --python tools/blender/reference_scenes.py \
-    -- "$scene" "$out" >"$out/blender.log" 2>&1 || { tail -n 30 "$out/blender.log" >&2; exit 1; }
-  grep '^reference_scenes:' "$out/blender.log"
-  rm "$out/blender.log"
+  # Blender exits 0 when a --python script raises, unless told an exit code for it.
+  if ! blender -b --factory-startup --python-exit-code 1 --python tools/blender/reference_scenes.py \
+    -- "$scene" "$out" >"$log" 2>&1; then
+    tail -n 30 "$log" >&2
+    echo "cycles-references: $scene failed" >&2
+    exit 1
+  fi
+  grep '^reference_scenes:' "$log"
 done

@@ -3,7 +3,7 @@
 //! the runtime's per-unit scales, world positions and directions from the hierarchy, and a clear refusal
 //! past the limits.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use formats::pack::LightKind;
 use glam::{Quat, Vec3};
@@ -57,11 +57,23 @@ fn base64_of(bytes: &[u8]) -> String {
     base64::engine::general_purpose::STANDARD.encode(bytes)
 }
 
-fn bake(input: &Path) -> Result<formats::pack::Manifest, String> {
+/// A temporary folder holding [`write_gltf`]'s scene as `file`.
+fn scene(file: &str, sun_lux: f32) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(file);
+    write_gltf(&path, sun_lux);
+    (dir, path)
+}
+
+fn bake(
+    input: &Path,
+    ambient: Option<formats::ambient::AmbientChoice>,
+) -> Result<formats::pack::Manifest, String> {
     let out = input.with_extension("pack");
     let options = bake::BakeOptions {
         quality: bake::Quality::Fast,
         threads: Some(1),
+        ambient,
         ..bake::BakeOptions::default()
     };
     bake::bake(input, &out, &options).map_err(|e| e.to_string())?;
@@ -74,10 +86,8 @@ fn close(a: Vec3, b: Vec3) -> bool {
 
 #[test]
 fn punctual_lights_bake_in_physical_units_where_their_nodes_put_them() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("lit.gltf");
-    write_gltf(&path, 3415.0);
-    let manifest = bake(&path).unwrap();
+    let (_dir, path) = scene("lit.gltf", 3415.0);
+    let manifest = bake(&path, None).unwrap();
     let light = |name: &str| {
         let object = manifest
             .objects
@@ -143,10 +153,8 @@ fn punctual_lights_bake_in_physical_units_where_their_nodes_put_them() {
 
 #[test]
 fn every_node_with_a_mesh_is_an_object_at_its_world_transform_sharing_the_mesh() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("nodes.gltf");
-    write_gltf(&path, 3415.0);
-    let manifest = bake(&path).unwrap();
+    let (_dir, path) = scene("nodes.gltf", 3415.0);
+    let manifest = bake(&path, None).unwrap();
     let drawn: Vec<_> = manifest
         .objects
         .iter()
@@ -182,10 +190,8 @@ fn every_node_with_a_mesh_is_an_object_at_its_world_transform_sharing_the_mesh()
 
 #[test]
 fn a_light_past_the_limits_is_refused_with_its_name_and_the_file() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("blinding.gltf");
-    write_gltf(&path, 1e9);
-    let error = bake(&path).map(|_| ()).unwrap_err();
+    let (_dir, path) = scene("blinding.gltf", 1e9);
+    let error = bake(&path, None).map(|_| ()).unwrap_err();
     assert!(
         error.contains("blinding.gltf") && error.contains("light \"sun\"") && error.contains("lx"),
         "{error}"
@@ -196,20 +202,8 @@ fn a_light_past_the_limits_is_refused_with_its_name_and_the_file() {
 #[test]
 fn the_ambient_a_gltf_scene_is_baked_with_reaches_the_pack() {
     use formats::ambient::AmbientChoice;
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("ambient.gltf");
-    write_gltf(&path, 3415.0);
-    let with = |ambient: Option<AmbientChoice>| {
-        let out = dir.path().join("ambient.pack");
-        let options = bake::BakeOptions {
-            quality: bake::Quality::Fast,
-            threads: Some(1),
-            ambient,
-            ..bake::BakeOptions::default()
-        };
-        bake::bake(&path, &out, &options).unwrap();
-        formats::pack::Pack::open(&out).unwrap().manifest().clone()
-    };
+    let (_dir, path) = scene("ambient.gltf", 3415.0);
+    let with = |ambient| bake(&path, ambient).unwrap();
     let plain = with(None);
     assert!(plain.ambient.is_none() && plain.sky.is_none());
     assert_eq!(with(Some(AmbientChoice::None)).ambient, Some([0.0; 3]));
