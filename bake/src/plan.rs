@@ -115,6 +115,7 @@ impl Plan {
                     file: file.to_owned(),
                     skybox: None,
                     sun: None,
+                    time: None,
                 });
             }
         }

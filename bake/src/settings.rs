@@ -59,6 +59,8 @@ pub struct PlannedSky {
     /// +X, -X, +Y, -Y, +Z, -Z.
     pub skybox: Option<[PathBuf; 6]>,
     pub sun: Option<formats::time_of_day::SunAngles>,
+    /// The sky file's `time`, which turns the stars (when `sun` does not override it).
+    pub time: Option<formats::time_of_day::SkyTime>,
 }
 
 /// Face names of the skybox in cube order: the original's word, then the suffixes cube exports use.
@@ -289,6 +291,7 @@ pub fn plan_sky(
         file: path,
         skybox,
         sun: file.sun.map(|s| s.angles()),
+        time: file.sun.and_then(|s| s.time()),
     })
 }
 

@@ -614,6 +614,7 @@ pub fn assemble(
                 .map(|p| texture_index(&file_texture(p, Role::Emissive)))
         }),
         sun: sky.sun,
+        time: sky.time,
     });
     manifest.ocean = plan.ocean.clone();
     manifest.ambient = plan.ambient;

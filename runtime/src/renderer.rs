@@ -345,7 +345,7 @@ impl Renderer {
             Some(_) => {
                 let view = sky_view(&settings, scene_sun, &scene, None);
                 let stars = crate::sky::star_map(gpu, pack, &mut scene.stats)?;
-                Some(SkyPass::new(
+                let sky = SkyPass::new(
                     gpu,
                     atmosphere,
                     settings.sky,
@@ -353,7 +353,11 @@ impl Renderer {
                     frame_buffers,
                     &gbuffer_targets.depth,
                     stars,
-                ))
+                );
+                if let Some(time) = pack.manifest().sky.as_ref().and_then(|s| s.time) {
+                    sky.set_stars(&gpu.queue, time.world_from_stars());
+                }
+                Some(sky)
             }
         };
         let ocean = match &pack.manifest().ocean {

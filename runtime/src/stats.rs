@@ -139,6 +139,7 @@ mod tests {
                 name: "sky".into(),
                 skybox: Some([3, 4, 5, 6, 7, 8]),
                 sun: None,
+                time: None,
             }),
             ..Manifest::default()
         };

@@ -72,6 +72,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             name: "sky".into(),
             skybox: None,
             sun: None,
+            time: None,
         }),
         clouds: Some(file.clone()),
         ..Default::default()

@@ -13,34 +13,45 @@ use crate::output::Section;
 const NOTES: [(&str, &str); 5] = [
     (
         "sun_direct",
-        "The sun (5 W/m2, 3415 lx) on a white floor, a red cube and a gold sphere, direct light only \
-         (Cycles' max bounces 0, a black world). What differs: our GGX uses Schlick's Fresnel and the \
-         height-correlated Smith term, Cycles' Principled BSDF its own; the sun's disk (0.53 degrees) \
-         softens shadows by PCSS here and by sampling there.",
+        "The sun (5 W/m2, 3415 lx, a disk of 0.53 degrees) on a white floor, a red cube and a gold \
+         sphere, direct light only (Cycles' max bounces 0, a black world). What differs: our GGX uses \
+         Schlick's Fresnel and the height-correlated Smith term, Cycles' Principled BSDF its own; the \
+         sun's disk softens shadows by PCSS here and by sampling there. The dielectrics have roughness \
+         0.25, where Principled's Burley diffuse meets Lambert (glTF's) for light from the viewer's \
+         side; at 0.5 its grazing retro-reflection made the far floor up to 7% brighter (this scene \
+         3.9%, the helmet's 8.7%): a difference of BRDF definitions, not of rendering.",
     ),
     (
         "sun_bounce",
         "The same scene with one bounce (Cycles' max bounces 1) against our reflective shadow map. \
-         What our frame does not model: the bounce off what the sun's map does not see (only sunlit \
-         texels send light), the bounce's own occlusion (the map gathers without visibility), and \
-         specular bounces (the gold sphere's reflections of the floor and the cube).",
+         What our frame does not model: specular bounces (the gold sphere mirrors the sunlit floor and \
+         the cube in Cycles, and focuses the sun into a caustic on the floor), and the bounce's occlusion (the map gathers without \
+         visibility); the cube's faces get less of the floor's bounce from ours. Cycles' own noise is \
+         highest here (fireflies from the caustic).",
     ),
     (
         "room",
-        "A closed room lit by a point light and a spot light (radius 0, so punctual), direct only.",
+        "A closed room lit by a point light and a spot light (radius 0, so punctual), direct only. \
+         What differs: the spot's edge (glTF's falloff, a smoothstep of the cosine between the cones, \
+         against Blender's spot blend, which the exporter turns into an inner cone), the ring of error \
+         around its pool of light.",
     ),
     (
         "helmet",
-        "FlightHelmet (shared test data, its textures at 256 px) on a floor under the sun, direct only.",
+        "FlightHelmet (shared test data; its meshes decimated to 0.6 and its textures at 256 px so the \
+         glTF stays under 2 MB, the same for both) on a floor under the sun, direct only. What differs: \
+         texture filtering (our BC-compressed mip chains against Cycles' full-resolution lookups at each \
+         pixel's centre) along the helmet's fine detail, and the lenses' alpha (Cycles blends them; \
+         ours draws blended materials opaque).",
     ),
     (
         "ambient",
         "Spheres of albedo 0.5 and 1 on a floor in a uniform world of 1 W/(m2 sr) (683 nits), no \
          lights, no bounces: the ambient alone. What our frame does not model: occlusion of the \
-         ambient (our uniform ambient reaches every point from the whole sphere, so the floor under a \
-         sphere and the spheres' lower halves, which Cycles shades by the visible sky alone, come out \
-         too bright), and the floor's own horizon (a surface sees the uniform world over its \
-         hemisphere in both).",
+         ambient. Our uniform ambient reaches every point from its whole hemisphere, so the floor \
+         under and around the spheres and the spheres' lower halves, which Cycles lights by the part \
+         of the world they see, come out too bright (the bias is +8%); away from the spheres the floor \
+         agrees.",
     ),
 ];
 
@@ -80,7 +91,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, out: &Path) -> Result<Section
             c.luminance_rel_mean, c.luminance_rel_bias, c.flip_mean, c.measured
         );
         table.push_str(&format!(
-            "| {name} | {:.1}% | {:+.1}% | {:.3} | {} ({}) | {:.0} ms | {samples} samples, {bounces} bounces, {seconds:.0} s, noise {:.2}% |\n",
+            "| {name} | {:.1}% | {:+.1}% | {:.3} | {} ({}) | {:.0} ms | {samples} samples, max bounces {bounces}, {seconds:.0} s, noise {:.2}% |\n",
             100.0 * c.luminance_rel_mean,
             100.0 * c.luminance_rel_bias,
             c.flip_mean,

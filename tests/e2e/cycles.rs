@@ -28,9 +28,31 @@ fn frame_within(name: &str, bound: f64) {
     );
 }
 
+// The report's figures (docs/report/report.json, technique `frame`), each bound 1.5x its figure.
+
 #[test]
 fn sun_direct_matches_cycles() {
-    frame_within("sun_direct", 1.5 * 0.039);
+    frame_within("sun_direct", 1.5 * 0.0168);
+}
+
+#[test]
+fn sun_bounce_matches_cycles_as_reported() {
+    frame_within("sun_bounce", 1.5 * 0.0739);
+}
+
+#[test]
+fn room_matches_cycles() {
+    frame_within("room", 1.5 * 0.0266);
+}
+
+#[test]
+fn helmet_matches_cycles() {
+    frame_within("helmet", 1.5 * 0.0163);
+}
+
+#[test]
+fn ambient_matches_cycles_as_reported() {
+    frame_within("ambient", 1.5 * 0.166);
 }
 
 /// Cycles, run again on the smallest scene with few samples, gives the committed EXR back to within

@@ -73,6 +73,23 @@ LOCAL_CANDELA_PER_UNIT = 800.0 / (4.0 * math.pi)
 # How closely the written Transform must rebuild the glTF world matrix, relative to its largest entry.
 TOLERANCE = 1e-6
 
+def export_glb(path, **options):
+    """Blender's glTF exporter to a .glb at `path` (+Y up, modifiers applied) with `options`, e.g.
+    `export_lights=True`. The scripts beside this one export through it too."""
+    bpy.ops.export_scene.gltf(
+        filepath=path, export_format="GLB", export_yup=True, export_apply=True, **options
+    )
+
+
+def clear_scene():
+    """Removes every object and the data blocks they leave unused (for scripts that build a scene)."""
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    for blocks in (bpy.data.meshes, bpy.data.lights, bpy.data.cameras, bpy.data.materials):
+        for block in list(blocks):
+            blocks.remove(block)
+
+
 # Name of the throwaway object that carries a mesh to the glTF exporter.
 CARRIER_NAME = "export_unity.carrier"
 
@@ -324,15 +341,7 @@ def export_mesh(obj, path):
             o.select_set(False)
         carrier.select_set(True)
         view_layer.objects.active = carrier
-        bpy.ops.export_scene.gltf(
-            filepath=path,
-            use_selection=True,
-            export_format="GLB",
-            export_lights=False,
-            export_cameras=False,
-            export_yup=True,
-            export_apply=True,
-        )
+        export_glb(path, use_selection=True, export_lights=False, export_cameras=False)
     finally:
         bpy.data.objects.remove(carrier)
         bpy.data.meshes.remove(mesh)

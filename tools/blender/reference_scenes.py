@@ -47,6 +47,9 @@ import time
 
 import bpy
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import export_unity  # noqa: E402  (found beside this file)
 from mathutils import Matrix, Vector
 
 WIDTH, HEIGHT = 256, 144
@@ -86,16 +89,15 @@ UNIT_NOTES = [
 ]
 
 
-def clear_scene():
-    """Removes every object and the data blocks they leave unused."""
-    for obj in list(bpy.data.objects):
-        bpy.data.objects.remove(obj)
-    for blocks in (bpy.data.meshes, bpy.data.lights, bpy.data.cameras, bpy.data.materials):
-        for block in list(blocks):
-            blocks.remove(block)
+# The dielectrics' roughness. Blender 3.4's Principled diffuse is Burley's, whose grazing factor
+# F_D90 = 0.5 + 2 roughness cos^2(theta_d) is 1 (Lambert, glTF's diffuse) for light from the viewer's
+# side at roughness 0.25; at 0.5 the far floors of the sun scenes came out up to 7% brighter than
+# Lambert's (sun_direct 3.9%, helmet 8.7% against our frame), a difference of BRDF definitions, not of
+# rendering.
+DIFFUSE_ROUGHNESS = 0.25
 
 
-def principled(name, colour, metallic=0.0, roughness=0.5, specular=0.5):
+def principled(name, colour, metallic=0.0, roughness=DIFFUSE_ROUGHNESS, specular=0.5):
     """A Principled BSDF material (GGX, subsurface 0) with these factors."""
     material = bpy.data.materials.new(name)
     material.use_nodes = True
@@ -177,7 +179,7 @@ def set_world(radiance):
 
 
 def sun_floor_objects():
-    """The sun scenes' floor (albedo 0.8, roughness 0.5), red cube and gold sphere."""
+    """The sun scenes' floor (albedo 0.8), red cube and gold sphere."""
     floor = principled("Floor", (0.8, 0.8, 0.8))
     red = principled("Red", (0.8, 0.05, 0.05))
     gold = principled("Gold", (1.0, 0.766, 0.336), metallic=1.0, roughness=0.3)
@@ -283,7 +285,7 @@ def build_helmet(work_dir):
 
 
 def build_ambient():
-    """Spheres of albedo 0.5 and 1.0 on a floor of albedo 0.5 (all roughness 0.5, dielectric), lit only
+    """Spheres of albedo 0.5 and 1.0 on a floor of albedo 0.5 (all dielectric), lit only
     by a uniform white world of radiance 1 (Blender units); no lights; direct light only (the world
     lights each surface once)."""
     half = principled("Half", (0.5, 0.5, 0.5))
@@ -517,18 +519,6 @@ def scene_facts():
     return facts
 
 
-def export_glb(path):
-    """The whole scene as a glb (lights, cameras, +Y up, modifiers applied, images as they are)."""
-    bpy.ops.export_scene.gltf(
-        filepath=path,
-        export_format="GLB",
-        export_lights=True,
-        export_cameras=True,
-        export_yup=True,
-        export_apply=True,
-    )
-
-
 def parse_args(argv):
     """(scene, out_dir, samples or None) from the arguments after `--`."""
     args = argv[argv.index("--") + 1 :] if "--" in argv else []
@@ -554,13 +544,13 @@ def main():
     samples = samples or default_samples
     os.makedirs(out_dir, exist_ok=True)
     with tempfile.TemporaryDirectory() as work_dir:
-        clear_scene()
+        export_unity.clear_scene()
         facts = build(work_dir) if name == "helmet" else build()
         set_world(facts["world_radiance"])
         configure_render(samples, facts.pop("bounces"), SEED)
         bpy.context.view_layer.update()
         glb = os.path.join(out_dir, "scene.glb")
-        export_glb(glb)
+        export_unity.export_glb(glb, export_lights=True, export_cameras=True)
         reference = os.path.join(out_dir, "reference.exr")
         seconds = render_to(reference, SEED)
         second = os.path.join(work_dir, "second.exr")

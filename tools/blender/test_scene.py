@@ -40,15 +40,6 @@ LOOK_CORRECTION = Matrix.Rotation(math.radians(-90.0), 4, "X")
 WATTS_TO_LUMENS = 683.0
 
 
-def clear_scene():
-    """Removes every object and the data blocks they leave unused."""
-    for obj in list(bpy.data.objects):
-        bpy.data.objects.remove(obj)
-    for blocks in (bpy.data.meshes, bpy.data.lights, bpy.data.cameras, bpy.data.materials):
-        for block in list(blocks):
-            blocks.remove(block)
-
-
 def principled(name, colour, metallic=0.0, roughness=0.5):
     """A material whose Principled BSDF has these factors."""
     material = bpy.data.materials.new(name)
@@ -226,7 +217,7 @@ def main():
         print("usage: blender -b --factory-startup --python test_scene.py -- OUT_DIR", file=sys.stderr)
         sys.exit(2)
     out_dir = os.path.abspath(args[0])
-    clear_scene()
+    export_unity.clear_scene()
     build()
     unity_dir = os.path.join(out_dir, "unity")
     try:
@@ -234,13 +225,8 @@ def main():
     except export_unity.ExportError as e:
         print(f"test_scene: error: {e}", file=sys.stderr)
         sys.exit(1)
-    bpy.ops.export_scene.gltf(
-        filepath=os.path.join(out_dir, "scene.glb"),
-        export_format="GLB",
-        export_lights=True,
-        export_cameras=True,
-        export_yup=True,
-        export_apply=True,
+    export_unity.export_glb(
+        os.path.join(out_dir, "scene.glb"), export_lights=True, export_cameras=True
     )
     with open(os.path.join(out_dir, "expected.json"), "w") as f:
         json.dump({"objects": expected_objects(unity_dir)}, f, indent=2)

@@ -180,6 +180,10 @@ pub struct Sky {
     /// Where the sun stands, when the scene says (see `crate::time_of_day`).
     #[serde(default)]
     pub sun: Option<crate::time_of_day::SunAngles>,
+    /// The sky file's time of day, when it gives one (its `time`, not overridden by a `sun`): the star
+    /// map turns with it (`crate::time_of_day::SkyTime::world_from_stars`); `None` draws it unturned.
+    #[serde(default)]
+    pub time: Option<crate::time_of_day::SkyTime>,
 }
 
 /// The scene's cloud layer: its settings (see `crate::clouds` for the density field they define) and

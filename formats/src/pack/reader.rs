@@ -509,6 +509,9 @@ fn validate_sky(m: &Manifest, sky: &super::Sky) -> std::result::Result<(), Strin
             return Err(format!("sun: {problem}"));
         }
     }
+    if let Some(problem) = sky.time.and_then(|t| t.problem()) {
+        return Err(format!("time: {problem}"));
+    }
     let Some(faces) = sky.skybox else {
         return Ok(());
     };

@@ -95,6 +95,7 @@ fn sample_pack() -> Vec<u8> {
                 elevation_deg: 30.0,
                 azimuth_deg: 200.0,
             }),
+            time: None,
         }),
         ocean: Some(crate::ocean::Ocean::default()),
         clouds: Some(clouds),

@@ -83,6 +83,7 @@ pub fn plain_sky() -> formats::pack::Sky {
         name: "sky".into(),
         skybox: None,
         sun: None,
+        time: None,
     }
 }
 

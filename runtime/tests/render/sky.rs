@@ -524,6 +524,60 @@ fn the_stars_turn_with_the_time_of_day() {
     assert_stars_carried(&frames, times, &camera, size);
 }
 
+/// Through a pack: a sky file's `time` turns the renderer's stars. The demo's star map baked with the
+/// evening's two times, rendered by the renderer under the sun the time places (below the horizon).
+#[test]
+fn a_sky_files_time_turns_the_frames_stars() {
+    let Some(gpu) = crate::common::gpu() else {
+        return;
+    };
+    let size = (160, 90);
+    let camera = runtime::Camera::parse("0,1.7,0,180,35").unwrap();
+    let stars = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets_src/demo/stars");
+    let times = evening();
+    let frames: Vec<Vec<f32>> = times
+        .iter()
+        .map(|t| {
+            let dir = tempfile::tempdir().unwrap();
+            std::fs::create_dir(dir.path().join("stars")).unwrap();
+            for face in std::fs::read_dir(&stars).unwrap() {
+                let face = face.unwrap().path();
+                std::fs::copy(&face, dir.path().join("stars").join(face.file_name().unwrap()))
+                    .unwrap();
+            }
+            std::fs::write(
+                dir.path().join("sky.json"),
+                format!(
+                    r#"{{"name":"sky","skybox":"./stars/","time":{{"hour":{},"dayOfYear":{},"latitude":{}}}}}"#,
+                    t.hour, t.day_of_year, t.latitude_deg
+                ),
+            )
+            .unwrap();
+            let scene = dir.path().join("scene.json");
+            std::fs::write(&scene, r#"{"objects":{},"sky":"sky.json"}"#).unwrap();
+            let out = dir.path().join("stars.pack");
+            let options = bake::BakeOptions {
+                quality: bake::Quality::Fast,
+                ..Default::default()
+            };
+            bake::bake(&scene, &out, &options).unwrap();
+            let pack = runtime::Pack::open(&out).unwrap();
+            assert_eq!(pack.manifest().sky.as_ref().unwrap().time, Some(*t));
+            let settings = runtime::RenderSettings {
+                exposure_ev100: runtime::RenderSettings::default().exposure_ev100 - 18.5,
+                ..runtime::RenderSettings::default()
+            };
+            let frame = common::render(gpu, &pack, settings, &camera, size);
+            frame
+                .hdr
+                .iter()
+                .map(|t| 0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2])
+                .collect()
+        })
+        .collect();
+    assert_stars_carried(&frames, times, &camera, size);
+}
+
 /// Aerial perspective: a black plane 200 m below the camera reaching 20 km hazes toward the sky's
 /// brightness with distance. Down the image's centre column, the light the air adds (the frame with
 /// aerial perspective less the frame without) grows with the ground's distance, the ground 8 km away

@@ -88,7 +88,13 @@ pub fn blender(script: &str, args: &[&std::ffi::OsStr]) -> Option<()> {
         .join("tools/blender")
         .join(script);
     let output = std::process::Command::new("blender")
-        .args(["-b", "--factory-startup", "--python-exit-code", "1", "--python"])
+        .args([
+            "-b",
+            "--factory-startup",
+            "--python-exit-code",
+            "1",
+            "--python",
+        ])
         .arg(&script)
         .arg("--")
         .args(args)
