@@ -1,6 +1,7 @@
 //! `demo`: bakes the bundled demo scene when its pack is missing, older than its sources or unreadable
-//! by this build, then opens it in the viewer window. Without a display it renders the demo view to a
-//! PNG instead and says where it is.
+//! by this build, then opens it in the viewer window (the number keys jump to its named cameras).
+//! Without a display it renders the demo view to a PNG instead and says where it is, and beside it
+//! every named camera's view (`gallery-<name>.png`).
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -78,12 +79,27 @@ fn main() -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
     let (pack, open) = open_or_bake(&args.pack, false)?;
+    // The gallery: every camera the pack names, beside the demo frame.
+    let gallery_dir = args.out.parent().unwrap_or(Path::new(".")).to_owned();
+    let views = pack
+        .manifest()
+        .cameras
+        .iter()
+        .map(|c| {
+            let camera = runtime::Camera::named(&pack, &c.name).map_err(anyhow::Error::msg)?;
+            Ok((
+                camera,
+                gallery_dir.join(format!("gallery-{}.png", file_stem(&c.name))),
+            ))
+        })
+        .collect::<Result<Vec<_>>>()?;
     let request = Capture {
         camera: scenes::demo::camera(),
         size: SIZE,
         frames: 1,
         png: args.out.clone(),
         exr: None,
+        views,
     };
     headless::run(&pack, RenderSettings::default(), &request, launch, open)?;
     println!(
@@ -93,6 +109,19 @@ fn main() -> Result<()> {
             .display()
     );
     Ok(())
+}
+
+/// A camera's name as a file name: lower case, runs of anything but letters and digits as one `-`.
+fn file_stem(name: &str) -> String {
+    let mut stem = String::new();
+    for c in name.chars() {
+        match c.is_ascii_alphanumeric() {
+            true => stem.push(c.to_ascii_lowercase()),
+            false if !stem.ends_with('-') => stem.push('-'),
+            false => {}
+        }
+    }
+    stem.trim_matches('-').to_owned()
 }
 
 /// Maps the demo pack, baking it first when it is missing, stale or from another pack version.

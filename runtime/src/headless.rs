@@ -112,6 +112,9 @@ pub struct Capture {
     pub png: PathBuf,
     /// The linear HDR frame (pre-exposed radiance), OpenEXR.
     pub exr: Option<PathBuf>,
+    /// More views, each rendered as the first (`frames` frames) by the same renderer after it and
+    /// written as a PNG: a gallery.
+    pub views: Vec<(Camera, PathBuf)>,
 }
 
 /// Wall time of the start-up steps before the renderer exists, for the start-up report.
@@ -197,6 +200,16 @@ pub fn run<B: AsRef<[u8]>>(
         capture::write_exr(path, frame.width, frame.height, &frame.hdr)
             .with_context(|| format!("writing {}", path.display()))?;
         println!("wrote {}", path.display());
+    }
+    for (camera, png) in &request.views {
+        let view = render_streamed(&gpu, &mut renderer, pack, camera, request.frames.max(1))
+            .context("streaming the pack")?;
+        if let Some(what) = view.non_finite() {
+            eprintln!("warning: non-finite values in {}: {what}", png.display());
+        }
+        capture::write_png(png, view.width, view.height, &view.rgba8)
+            .with_context(|| format!("writing {}", png.display()))?;
+        println!("wrote {}", png.display());
     }
     Ok(frame)
 }

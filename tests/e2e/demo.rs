@@ -235,4 +235,28 @@ fn demo_without_a_display_writes_the_png() {
         "the frame is not one flat colour"
     );
     assert!(pack.exists(), "the pack was baked where --pack says");
+    // The gallery: a frame per named camera beside it, each said.
+    let cameras = runtime::Pack::open(&pack)
+        .unwrap()
+        .manifest()
+        .cameras
+        .clone();
+    assert!(cameras.len() >= 2, "{} named cameras", cameras.len());
+    for camera in &cameras {
+        let stem: String = camera
+            .name
+            .to_ascii_lowercase()
+            .split(|c: char| !c.is_ascii_alphanumeric())
+            .filter(|w| !w.is_empty())
+            .collect::<Vec<_>>()
+            .join("-");
+        let view = dir.path().join(format!("gallery-{stem}.png"));
+        assert!(
+            stdout.contains(&format!("wrote {}", view.display())),
+            "says it wrote {}: {stdout}",
+            view.display()
+        );
+        let image = image::open(&view).unwrap().to_rgb8();
+        assert_eq!(image.dimensions(), (1280, 720), "{}", view.display());
+    }
 }

@@ -199,6 +199,7 @@ fn main() -> Result<()> {
         frames: args.frames.unwrap_or(1),
         png: args.out,
         exr: args.hdr_out,
+        views: Vec::new(),
     };
     headless::run(&pack, settings, &capture, launch, open)?;
     Ok(())

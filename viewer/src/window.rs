@@ -360,6 +360,15 @@ impl Viewer {
                 };
                 println!("bounce light: {state}");
             }
+            KeyCode::Digit1
+            | KeyCode::Digit2
+            | KeyCode::Digit3
+            | KeyCode::Digit4
+            | KeyCode::Digit5
+            | KeyCode::Digit6
+            | KeyCode::Digit7
+            | KeyCode::Digit8
+            | KeyCode::Digit9 => self.switch_camera(code),
             KeyCode::F12 | KeyCode::KeyP => match self.screenshot() {
                 Ok(path) => println!("wrote {}", path.display()),
                 Err(error) => eprintln!("screenshot failed: {error:#}"),
@@ -367,6 +376,38 @@ impl Viewer {
             _ => {}
         }
         Flow::Continue
+    }
+
+    /// Jumps to the pack's camera that the number key `code` names (1 the first), saying which.
+    fn switch_camera(&mut self, code: KeyCode) {
+        const DIGITS: [KeyCode; 9] = [
+            KeyCode::Digit1,
+            KeyCode::Digit2,
+            KeyCode::Digit3,
+            KeyCode::Digit4,
+            KeyCode::Digit5,
+            KeyCode::Digit6,
+            KeyCode::Digit7,
+            KeyCode::Digit8,
+            KeyCode::Digit9,
+        ];
+        let index = DIGITS.iter().position(|&d| d == code).unwrap_or(0);
+        let cameras = &self.pack.manifest().cameras;
+        let Some(named) = cameras.get(index) else {
+            println!(
+                "camera {}: the pack has {} named camera(s)",
+                index + 1,
+                cameras.len()
+            );
+            return;
+        };
+        match Camera::named(&self.pack, &named.name) {
+            Ok(camera) => {
+                println!("camera {}: {}", index + 1, named.name);
+                self.camera = camera;
+            }
+            Err(error) => eprintln!("camera {}: {error}", index + 1),
+        }
     }
 
     /// Looking around lasts while the button that started it is held; it does not start over the overlay.
