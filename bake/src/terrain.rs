@@ -448,6 +448,9 @@ fn smoothstep(lo: f64, hi: f64, x: f64) -> f64 {
 
 /// Heights the recipe stays within, metres.
 pub const PROCEDURAL_RANGE_M: (f64, f64) = (-40.0, 600.0);
+/// The recipe's version, in the bake cache's key of a procedural terrain (which else holds only the
+/// seed and the size): raise it whenever [`procedural_height`] changes, or a bake reuses the old heights.
+pub const PROCEDURAL_VERSION: u32 = 1;
 /// Radius of the flat pad at the map's centre, and where it has blended into the landscape, metres.
 pub const PAD_RADII_M: (f64, f64) = (150.0, 400.0);
 

@@ -194,7 +194,9 @@ pub fn bake_terrain(
             cache.note_source(path, &hash);
             hash.as_bytes().to_vec()
         }
-        HeightSource::Procedural(recipe) => format!("{recipe:?}").into_bytes(),
+        HeightSource::Procedural(recipe) => {
+            format!("{recipe:?} recipe {}", terrain::PROCEDURAL_VERSION).into_bytes()
+        }
     };
     let key = cached::terrain_key(&heights, &t.scale);
     let name = format!("\"{}\"", t.name);
