@@ -58,16 +58,6 @@ impl Scene {
         let text = std::fs::read_to_string(&path).with_context(|| path.display().to_string())?;
         serde_json::from_str(&text).with_context(|| path.display().to_string())
     }
-
-    /// The reference's uniform world radiance in Blender's units (W/(m2 sr)), 0 for a black world.
-    pub fn world_radiance(&self) -> Result<f64> {
-        Ok(self.meta()?["world_radiance"].as_f64().unwrap_or(0.0))
-    }
-
-    /// Whether the reference follows light past its first bounce (Cycles' max bounces above 0).
-    pub fn bounces(&self) -> Result<bool> {
-        Ok(self.meta()?["max_bounces"].as_u64().unwrap_or(0) > 0)
-    }
 }
 
 /// A linear RGB image, row-major from the top.
@@ -119,7 +109,9 @@ pub struct Ours {
 /// radiance in nits) and renders it from its camera at exposure 1, the bounce light on where the
 /// reference follows a bounce.
 pub fn render_ours(gpu: &Gpu, scene: &Scene, scratch: &Path) -> Result<Ours> {
-    let world_nits = scene.world_radiance()? * LUMENS_PER_WATT;
+    let meta = scene.meta()?;
+    // The reference's uniform world radiance in Blender's units (W/(m2 sr)), 0 for a black world.
+    let world_nits = meta["world_radiance"].as_f64().unwrap_or(0.0) * LUMENS_PER_WATT;
     let ambient = match world_nits > 0.0 {
         true => formats::ambient::AmbientChoice::Uniform([world_nits as f32; 3]),
         false => formats::ambient::AmbientChoice::None,
@@ -143,7 +135,8 @@ pub fn render_ours(gpu: &Gpu, scene: &Scene, scratch: &Path) -> Result<Ours> {
         exposure_ev100: RenderSettings::ev100_for_exposure(1.0),
         ..RenderSettings::default()
     };
-    settings.rsm.enabled = scene.bounces()?;
+    // The bounce light where the reference follows light past its first bounce.
+    settings.rsm.enabled = meta["max_bounces"].as_u64().unwrap_or(0) > 0;
     settings.check_finite = true;
     let mut renderer = Renderer::new(gpu, &pack, settings, headless::OUTPUT_FORMAT, SIZE)?;
     // The second frame is timed: it sees the pipelines warm.
