@@ -1,7 +1,8 @@
 //! The root package: the `demo` binary, the `report` binary and the end-to-end tests (`tests/`), and
-//! the experiments the report and the tests share ([`penumbra`], [`bounce`], [`cycles`]).
+//! the experiments the report and the tests share ([`penumbra`], [`bounce`], [`cycles`], [`coverage`]).
 
 pub mod bounce;
+pub mod coverage;
 pub mod cycles;
 pub mod demo;
 pub mod penumbra;

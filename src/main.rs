@@ -1,7 +1,7 @@
 //! `demo`: bakes the bundled demo scene when its pack is missing, older than its sources or unreadable
 //! by this build, then opens it in the viewer window (the number keys jump to its named cameras).
 //! Without a display it renders the demo view to a PNG instead and says where it is, and beside it
-//! every named camera's view (`gallery-<name>.png`).
+//! every named camera's view at its own time of day (`gallery-<name>.png`).
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result};
 use clap::Parser;
 use runtime::headless::{self, Capture};
-use runtime::{Pack, RenderSettings};
+use runtime::{Pack, RenderSettings, Shot};
 use viewer::window::{self, ViewerError};
 
 #[derive(Parser)]
@@ -61,6 +61,7 @@ fn main() -> Result<()> {
             pack,
             settings: RenderSettings::default(),
             camera: scenes::demo::camera(),
+            shot: Shot::SCENE,
             size: SIZE,
             launch,
             open,
@@ -79,22 +80,23 @@ fn main() -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
     let (pack, open) = open_or_bake(&args.pack, false)?;
-    // The gallery: every camera the pack names, beside the demo frame.
+    // The gallery: every camera the pack names, at its own time of day, beside the demo frame.
     let gallery_dir = args.out.parent().unwrap_or(Path::new(".")).to_owned();
     let views = pack
         .manifest()
         .cameras
         .iter()
         .map(|c| {
-            let camera = runtime::Camera::named(&pack, &c.name).map_err(anyhow::Error::msg)?;
-            Ok((
-                camera,
-                gallery_dir.join(format!("gallery-{}.png", file_stem(&c.name))),
-            ))
+            Ok(headless::View {
+                camera: runtime::Camera::named(&pack, &c.name).map_err(anyhow::Error::msg)?,
+                shot: Shot::of(c),
+                png: gallery_dir.join(format!("gallery-{}.png", file_stem(&c.name))),
+            })
         })
         .collect::<Result<Vec<_>>>()?;
     let request = Capture {
         camera: scenes::demo::camera(),
+        shot: Shot::SCENE,
         size: SIZE,
         frames: 1,
         png: args.out.clone(),

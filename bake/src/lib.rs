@@ -21,6 +21,7 @@ pub mod check;
 pub mod clouds;
 pub mod dump;
 pub mod encode;
+pub mod ground;
 pub mod mesh;
 pub mod paths;
 pub mod plan;

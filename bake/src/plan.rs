@@ -71,6 +71,11 @@ pub struct PlannedCamera {
     pub world_from_camera: Mat4,
     /// Vertical, degrees.
     pub fov_y: f32,
+    /// The camera's own time of day (its Camera component's `sun` or `time`); `None` keeps the
+    /// scene's.
+    pub sun: Option<formats::time_of_day::SunSetting>,
+    /// Its component's `exposure`, EV100.
+    pub exposure_ev100: Option<f32>,
 }
 
 impl Plan {
@@ -258,6 +263,8 @@ fn plan_main_camera(plan: &mut Plan, raw: &str, root: &Root) -> Result<(), BakeE
         file: path,
         world_from_camera: unity::world_from_unity(&object.transform),
         fov_y,
+        sun: object.camera.and_then(|c| c.sun),
+        exposure_ev100: object.camera.and_then(|c| c.exposure_ev100),
     });
     Ok(())
 }
@@ -281,6 +288,8 @@ fn plan_object(
             file: path.to_owned(),
             world_from_camera: world_from_object,
             fov_y: camera.field_of_view,
+            sun: camera.sun,
+            exposure_ev100: camera.exposure_ev100,
         });
     }
     let mut lights = Vec::new();

@@ -41,6 +41,9 @@ pub struct PlannedTerrain {
     pub scale: terrain::Scale,
     /// World x and z of the map's centre, metres.
     pub center_m: [f64; 2],
+    /// The terrain file's `sandTop` and `snowLine`, metres.
+    pub sand_top_m: Option<f32>,
+    pub snow_line_m: Option<f32>,
 }
 
 /// Where a terrain's samples come from.
@@ -135,6 +138,8 @@ pub fn plan_terrain(
             height_offset_m: scene::PROCEDURAL_HEIGHT_OFFSET_M,
         },
         center_m: file.center_m,
+        sand_top_m: file.sand_top_m,
+        snow_line_m: file.snow_line_m,
     };
     if file.procedural.is_none() {
         let Some(height_map) = height_map_files(&file, &path, root, allow_missing, plan)? else {

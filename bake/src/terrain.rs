@@ -28,18 +28,26 @@
 //! seed, the spacing and the position (metres, relative to the map's centre), built from 2D gradient
 //! noise with quintic fades over an integer hash, evaluated in f64 with `+ - * /`, `sqrt` and
 //! conversions to and from integers only (all exact or exactly rounded by IEEE 754), so every platform and thread count gives the same bytes:
-//! - hills: 5 octaves of fBm, wavelength 1200 m, 0 to 80 m;
-//! - mountains: 6 octaves of ridged multifractal noise, wavelength 3000 m, through a smoothstep from
-//!   0 to 0.7 (rounded summits) to up to 520 m, where a 6 km wavelength mask noise is above -0.3 (in
-//!   full above 0.3);
-//! - sea: beyond a shore 650 m toward +z from the centre (moved by up to +-200 m by 2 km noise) the
-//!   ground sinks over 300 m to a sea bed at -40 m;
-//! - pad: within 150 m of the centre the height is exactly 0 m (a house stands there), blending to
-//!   the landscape by 400 m (a smoothstep of the distance).
+//! - coast: a shoreline across the map [`SHORE_M`] toward -z from the centre, straight before the
+//!   house and wandering up to +-80 m (900 m noise) further out, curving away (`5e-5 x^2`) into a bay.
+//!   Seaward the bed falls from 1 m under [`PROCEDURAL_SEA_LEVEL_M`] to -60 m over 500 m. Landward a
+//!   beach rises 4.5 m over 50 m (the waterline 11 m in), then a bluff, 30 to 80 m wide by 700 m
+//!   noise (its steep stretches are rock), climbs to a terrace at -6 m, which rises to 0 m at the pad;
+//! - pad: within [`PAD_RADIUS_M`] of the centre the height is exactly 0 m (a house stands there),
+//!   blending into the rest over the next 60 m;
+//! - hills: 5 octaves of fBm, wavelength 1100 m, 0 to 60 m, rising with the distance from the house
+//!   (from the pad to 700 m) and from the coast (over 500 m inland);
+//! - a massif: a peaked cone of radius 2.6 km about [`SUMMIT_M`], up to 1050 m times 0.6 to 1
+//!   (6 octaves of ridged multifractal noise, wavelength 2200 m), plus up to 120 m of ridges
+//!   anywhere inland; the summit stands near 840 m;
+//! - a valley: the hills and the massif sink by up to 60% along a line from the coast east of the
+//!   house to the massif's flank (a Lorentzian profile 450 m wide);
+//! - island: within 800 m of the map's edge the ground sinks to the -60 m sea bed, so the ocean
+//!   surrounds the map.
 //!
-//! Heights are clamped to [-40, 600] m and stored at `formats::scene::PROCEDURAL_HEIGHT_SCALE_M` (1/64
+//! Heights are clamped to [-60, 940] m and stored at `formats::scene::PROCEDURAL_HEIGHT_SCALE_M` (1/64
 //! m) per unit from `PROCEDURAL_HEIGHT_OFFSET_M` (-64 m), so 0 m is sample 4096 exactly. Features are
-//! sized in metres: a 2049-sample map 5 m apart spans the 10 km the demo wants.
+//! sized in metres for a map about 10 km across: the demo's 4097 samples 2.5 m apart.
 //!
 //! Limits: tiles and pyramid hold the whole map in memory (a 8193^2 map takes about 0.5 GB with its
 //! normals); the pyramid's error is vertical only (the runtime projects it).
@@ -447,34 +455,75 @@ fn smoothstep(lo: f64, hi: f64, x: f64) -> f64 {
 }
 
 /// Heights the recipe stays within, metres.
-pub const PROCEDURAL_RANGE_M: (f64, f64) = (-40.0, 600.0);
+pub const PROCEDURAL_RANGE_M: (f64, f64) = (-60.0, 940.0);
 /// The recipe's version, in the bake cache's key of a procedural terrain (which else holds only the
 /// seed and the size): raise it whenever [`procedural_height`] changes, or a bake reuses the old heights.
-pub const PROCEDURAL_VERSION: u32 = 1;
-/// Radius of the flat pad at the map's centre, and where it has blended into the landscape, metres.
-pub const PAD_RADII_M: (f64, f64) = (150.0, 400.0);
+pub const PROCEDURAL_VERSION: u32 = 2;
+/// Where the recipe's beach meets the water, metres: a scene's ocean should lie at this `seaLevel`.
+pub const PROCEDURAL_SEA_LEVEL_M: f64 = -20.0;
+/// Radius of the flat pad at the map's centre, metres: the height is exactly 0 within it.
+pub const PAD_RADIUS_M: f64 = 40.0;
+/// The shore's distance toward -z from the map's centre, metres, where it passes closest.
+pub const SHORE_M: f64 = 200.0;
+/// The summit's place (x, z) from the map's centre and the massif's radius, metres.
+pub const SUMMIT_M: (f64, f64, f64) = (1800.0, 2700.0, 2600.0);
 
-/// The recipe's height at `(x, z)` metres from the map's centre, metres (see the module docs).
-pub fn procedural_height(x: f64, z: f64, seed: u32) -> f64 {
+/// The recipe's height at `(x, z)` metres from the centre of a map reaching `half_m` metres from its
+/// centre along x and z, metres (see the module docs).
+pub fn procedural_height(x: f64, z: f64, half_m: f64, seed: u32) -> f64 {
+    let land = inland_height(x, z, seed);
+    // An island: within 800 m of the map's edge the ground sinks to the sea bed.
+    let bed = PROCEDURAL_RANGE_M.0;
+    bed + smoothstep(0.0, 800.0, half_m - x.abs().max(z.abs())) * (land - bed)
+}
+
+/// The recipe's height away from the map's edges.
+fn inland_height(x: f64, z: f64, seed: u32) -> f64 {
     let distance = (x * x + z * z).sqrt();
-    let pad = smoothstep(PAD_RADII_M.0, PAD_RADII_M.1, distance);
-    if pad == 0.0 {
+    if distance <= PAD_RADIUS_M {
         return 0.0;
     }
-    // Every noise has its own seeds: hills, mountains, their mask and the shore.
+    // Every noise has its own seeds: hills, ridges, the shore's line, the bluff.
     let seeds = [0u32, 100, 200, 300].map(|k| hash(i64::from(k), 0, seed));
-    let hills = 40.0 * (1.0 + fbm((x / 1200.0, z / 1200.0), 5, seeds[0]));
-    let mask = smoothstep(-0.3, 0.3, noise(x / 6000.0, z / 6000.0, seeds[2]));
-    let mountains = match mask > 0.0 {
-        // Crests of the ridged noise seldom pass 0.7; the smoothstep rounds them off there.
-        true => 520.0 * mask * smoothstep(0.0, 0.7, ridged((x / 3000.0, z / 3000.0), 6, seeds[1])),
-        false => 0.0,
+    // The coast: a shoreline across the map, straight before the house and wandering further out,
+    // curving away into a bay.
+    let wander = 80.0 * fbm((x / 900.0, 0.37), 3, seeds[2]) * smoothstep(150.0, 900.0, x.abs());
+    let shore = -SHORE_M - 5.0e-5 * x * x + wander;
+    let inland = z - shore;
+    let sea = PROCEDURAL_SEA_LEVEL_M;
+    if inland < 0.0 {
+        // Shallow water over sand, then the sea bed falling to -60 m over 500 m.
+        return (sea - 1.0 - 39.0 * smoothstep(0.0, 500.0, -inland)).max(PROCEDURAL_RANGE_M.0);
+    }
+    // The beach rises 4.5 m over 50 m (the waterline 11 m inland); a bluff, 30 to 80 m wide (its
+    // steep stretches bare rock), climbs to a terrace at -6 m, which rises to the pad's 0 m.
+    let beach_top = sea + 3.5;
+    let terrace = -6.0;
+    let bluff_top = 80.0 + 50.0 * smoothstep(-0.4, 0.4, fbm((x / 700.0, 5.1), 2, seeds[3]));
+    let meadow = SHORE_M - PAD_RADIUS_M;
+    let coast = match inland {
+        i if i < 50.0 => sea - 1.0 + 4.5 * i / 50.0,
+        i if i < bluff_top => beach_top + (terrace - beach_top) * smoothstep(50.0, bluff_top, i),
+        i => terrace * (1.0 - smoothstep(bluff_top, meadow, i)),
     };
-    let land = 2.0 + hills + mountains;
-    let shore = z - 650.0 - 200.0 * fbm((x / 2000.0, 0.5), 2, seeds[3]);
-    let sea = smoothstep(0.0, 300.0, shore);
-    let ground = land + sea * (PROCEDURAL_RANGE_M.0 - land);
-    (pad * ground).clamp(PROCEDURAL_RANGE_M.0, PROCEDURAL_RANGE_M.1)
+    // Behind the house and beside it the hills and the massif rise.
+    let away = smoothstep(PAD_RADIUS_M, 700.0, distance) * smoothstep(meadow, 500.0, inland);
+    let pad = smoothstep(PAD_RADIUS_M, PAD_RADIUS_M + 60.0, distance);
+    if away == 0.0 {
+        return pad * coast;
+    }
+    let hills = 30.0 * (1.0 + fbm((x / 1100.0, z / 1100.0), 5, seeds[0]));
+    let (dx, dz) = (x - SUMMIT_M.0, z - SUMMIT_M.1);
+    let t = ((dx * dx + dz * dz).sqrt() / SUMMIT_M.2).min(1.0);
+    // A peak, not a dome: the cone falls steepest at its top and flattens to its foot.
+    let cone = (1.0 - t) * (1.0 - t);
+    let ridges = ridged((x / 2200.0, z / 2200.0), 6, seeds[1]);
+    let massif = 1050.0 * cone * (0.6 + 0.4 * ridges) + 120.0 * smoothstep(0.2, 0.8, ridges);
+    // A valley from the massif's flank down to the coast east of the house.
+    let across = (x - 300.0 - 0.15 * z) / 450.0;
+    let valley = 1.0 - 0.6 / (1.0 + across * across) * smoothstep(-200.0, 600.0, z);
+    let land = coast + away * valley * (hills + massif);
+    (pad * land).clamp(PROCEDURAL_RANGE_M.0, PROCEDURAL_RANGE_M.1)
 }
 
 /// The recipe's `samples x samples` height map, `spacing_m` metres apart, in its 16-bit form
@@ -494,7 +543,7 @@ pub fn procedural(recipe: ProceduralTerrain, spacing_m: f32) -> Samples {
             let z = (j as f64 - half) * spacing;
             for (i, sample) in row.iter_mut().enumerate() {
                 let x = (i as f64 - half) * spacing;
-                let metres = procedural_height(x, z, recipe.seed);
+                let metres = procedural_height(x, z, half * spacing, recipe.seed);
                 *sample = ((metres - offset) / scale).round().clamp(0.0, 65535.0) as u16;
             }
         });
@@ -761,7 +810,7 @@ mod tests {
     }
 
     #[test]
-    fn the_recipe_is_deterministic_with_a_flat_pad_a_sea_and_mountains() {
+    fn the_recipe_is_deterministic_with_a_flat_pad_a_coast_and_a_summit() {
         // 10.24 km at 40 m a sample; twice, once on one thread.
         let recipe = ProceduralTerrain {
             seed: 1,
@@ -781,30 +830,32 @@ mod tests {
             f64::from(PROCEDURAL_HEIGHT_OFFSET_M)
                 + f64::from(PROCEDURAL_HEIGHT_SCALE_M) * f64::from(s)
         };
-        let centre = 128.0;
-        let mut pad = 0;
-        for j in 0..257 {
-            for i in 0..257 {
-                let distance = 40.0 * f64::hypot(f64::from(i) - centre, f64::from(j) - centre);
-                if distance <= 150.0 {
-                    assert_eq!(metres(a.at(i, j)), 0.0, "({i}, {j}) on the pad");
-                    pad += 1;
-                }
-            }
-        }
-        assert!(pad >= 45, "{pad} samples on the pad");
         let (lo, hi) = (
             metres(*a.data.iter().min().unwrap()),
             metres(*a.data.iter().max().unwrap()),
         );
-        let below = a.data.iter().filter(|&&s| metres(s) < 0.0).count();
-        println!("heights {lo} to {hi} m, {below} samples below 0 m");
+        let below = a.data.iter().filter(|&&s| metres(s) < PROCEDURAL_SEA_LEVEL_M).count();
+        println!("heights {lo} to {hi} m, {below} samples under the sea");
         assert!(lo >= PROCEDURAL_RANGE_M.0 && hi <= PROCEDURAL_RANGE_M.1);
-        assert!(lo <= -35.0, "a sea bed near -40 m: {lo}");
-        assert!(hi >= 400.0, "mountains: {hi}");
-        assert!(below > 257 * 257 / 10, "{below} samples under the sea");
-        // The pad blends out by 400 m: beyond it the ground is not all flat.
-        let ring = (0..257).filter(|&i| 40.0 * (f64::from(i) - centre).abs() > 400.0);
-        assert!(ring.clone().any(|i| a.at(i, 128) != 4096));
+        assert!(hi >= 750.0, "a summit above the demo's snow line and clouds: {hi}");
+        assert!(below > 257 * 257 / 5, "{below} samples under the sea");
+        // An island: the map's edges are sea bed.
+        for k in 0..257 {
+            for (i, j) in [(k, 0), (k, 256), (0, k), (256, k)] {
+                assert_eq!(metres(a.at(i, j)), PROCEDURAL_RANGE_M.0, "edge ({i}, {j})");
+            }
+        }
+        // The pad is flat; toward -z the ground falls to a beach and into the sea.
+        let half = 5120.0;
+        let h = |x: f64, z: f64| procedural_height(x, z, half, 1);
+        for (x, z) in [(0.0, 0.0), (39.0, 0.0), (0.0, -39.0), (-27.0, 27.0)] {
+            assert_eq!(h(x, z), 0.0, "({x}, {z}) on the pad");
+        }
+        let profile: Vec<f64> = (0..=300).map(|k| h(0.0, -f64::from(k))).collect();
+        assert!(profile.windows(2).all(|w| w[1] <= w[0]), "downhill toward the sea");
+        let waterline = profile.iter().position(|&y| y < PROCEDURAL_SEA_LEVEL_M).unwrap();
+        let beach = SHORE_M as usize - 50..SHORE_M as usize;
+        assert!(beach.contains(&waterline), "the waterline {waterline} m out, on the beach");
+        assert!(h(0.0, -SHORE_M - 600.0) < PROCEDURAL_SEA_LEVEL_M - 30.0, "open sea");
     }
 }

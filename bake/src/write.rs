@@ -5,9 +5,11 @@
 use std::path::PathBuf;
 
 use formats::pack::{
+    GroundLayers,
     Camera, CloudLayer, HeightMap, IndexFormat, LodLevel, Manifest, Material, Mesh, MeshInstance,
     Object, PackWriter, Sky, SubMesh, Terrain, TerrainLod, TextureChannel, Vertex,
 };
+use formats::time_of_day::SunSetting;
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
@@ -22,7 +24,7 @@ use crate::paths::Root;
 use crate::plan::{MeshKey, Plan};
 use crate::progress::Progress;
 use crate::settings::{self, HeightSource};
-use crate::terrain;
+use crate::{ground, terrain};
 use crate::texture::Role;
 
 pub struct ImportedMesh {
@@ -345,9 +347,16 @@ fn unique_name<T>(items: &[T], name_of: fn(&T) -> &str, name: String) -> String 
         .expect("a free name")
 }
 
-/// A camera at `world_from_camera` (looking down its -Z) as position, yaw and pitch. Roll is dropped
-/// (the viewer has none); a camera whose view direction collapses under the transform is refused.
-fn place_camera(name: String, world_from_camera: Mat4, fov_y: f32) -> Result<Camera, String> {
+/// A camera at `world_from_camera` (looking down its -Z) as position, yaw and pitch, with its own
+/// time of day if it has one. Roll is dropped (the viewer has none); a camera whose view direction
+/// collapses under the transform is refused.
+fn place_camera(
+    name: String,
+    world_from_camera: Mat4,
+    fov_y: f32,
+    time_of_day: Option<SunSetting>,
+    exposure_ev100: Option<f32>,
+) -> Result<Camera, String> {
     let forward = world_from_camera
         .transform_vector3(Vec3::NEG_Z)
         .normalize_or_zero();
@@ -363,7 +372,18 @@ fn place_camera(name: String, world_from_camera: Mat4, fov_y: f32) -> Result<Cam
         yaw: (-forward.x).atan2(-forward.z).to_degrees(),
         pitch: forward.y.clamp(-1.0, 1.0).asin().to_degrees(),
         fov_y,
+        sun: time_of_day.map(|s| s.angles()),
+        time: time_of_day.and_then(|s| s.time()),
+        exposure_ev100,
     })
+}
+
+/// A ground layer's generated texture, as a texture made in memory (see [`ground`]).
+fn ground_texture(layer: ground::Layer, map: &str, png: Vec<u8>, role: Role) -> TextureUse {
+    TextureUse {
+        source: TextureSource::embedded(format!("ground {} {map} (generated)", layer.name()), png),
+        role,
+    }
 }
 
 /// Interns `item` into `list` by equality, returning its index.
@@ -399,7 +419,13 @@ pub fn assemble(
     let mut descs: Vec<MaterialDesc> = Vec::new();
     for camera in &plan.cameras {
         let name = unique_name(&manifest.cameras, |c| &c.name, camera.name.clone());
-        match place_camera(name, camera.world_from_camera, camera.fov_y) {
+        match place_camera(
+            name,
+            camera.world_from_camera,
+            camera.fov_y,
+            camera.sun,
+            camera.exposure_ev100,
+        ) {
             Ok(placed) => manifest.cameras.push(placed),
             Err(problem) => warnings.push(format!("{}: {problem}", root.display(&camera.file))),
         }
@@ -479,10 +505,13 @@ pub fn assemble(
                     _ => format!("{}/{}", object.name, camera.name),
                 };
                 let world_from_camera = object.world_from_object * camera.model_from_camera;
+                // glTF has no time of day or exposure: a model's cameras keep the scene's.
                 let placed = place_camera(
                     unique_name(&manifest.cameras, |c| &c.name, name),
                     world_from_camera,
                     camera.fov_y,
+                    None,
+                    None,
                 );
                 match placed {
                     Ok(placed) => manifest.cameras.push(placed),
@@ -605,6 +634,16 @@ pub fn assemble(
                     .collect(),
             },
             normals: 0,
+            layers: Some(GroundLayers {
+                albedo: ground::LAYERS.map(|layer| {
+                    texture_index(&ground_texture(layer, "albedo", layer.albedo_png(), Role::Albedo))
+                }),
+                normal: ground::LAYERS.map(|layer| {
+                    texture_index(&ground_texture(layer, "normal", layer.normal_png(), Role::Normal))
+                }),
+            }),
+            sand_top_m: t.sand_top_m,
+            snow_line_m: t.snow_line_m,
         });
         terrain_blobs = Some(baked.baked);
     }

@@ -39,7 +39,7 @@ pub enum SunSetting {
     Time(SkyTime),
 }
 
-/// A moment and a place: the sky file's `time`.
+/// A moment and a place: the sky file's (or a Camera component's) `time`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SkyTime {
     /// Local solar time, hours in [0, 24].

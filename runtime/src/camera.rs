@@ -1,8 +1,12 @@
 //! The camera: a position in metres (f64, so kilometres from the origin stay exact) and yaw / pitch in
 //! degrees. Yaw turns about +Y, 0 looking toward -Z and 90 toward -X; pitch is positive upward. Rendering
 //! is camera-relative: the view matrix has no translation, objects and lights are moved by -position.
+//!
+//! A named camera may also bring its own time of day ([`Shot`], from the pack camera's `sun` and
+//! `time`), which [`crate::Renderer::set_shot`] applies.
 
-use glam::{DVec3, Mat4, Vec3};
+use formats::time_of_day::{SkyTime, SunAngles};
+use glam::{DVec3, Mat3, Mat4, Vec3};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
@@ -87,9 +91,9 @@ impl Camera {
         pack: &formats::pack::Pack<B>,
         text: &str,
     ) -> Result<Self, String> {
-        match text.contains(',') {
-            true => Self::parse(text),
-            false => Self::named(pack, text),
+        match names_a_camera(text) {
+            true => Self::named(pack, text),
+            false => Self::parse(text),
         }
     }
 
@@ -118,6 +122,64 @@ impl Camera {
     /// Clip space from camera-relative world space.
     pub fn clip_from_world(&self, aspect: f32) -> Mat4 {
         self.clip_from_view(aspect) * self.world_from_view().transpose()
+    }
+}
+
+/// Whether a camera argument is a name rather than `"x,y,z,yaw,pitch"`.
+fn names_a_camera(text: &str) -> bool {
+    !text.contains(',')
+}
+
+/// What a named camera brings besides its place: its time of day (the pack camera's `sun` and
+/// `time`; with no `sun`, the scene's: its sky's sun and stars) and its exposure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shot {
+    /// Where the sun stands; `None`: the scene's time of day, `time` included.
+    pub sun: Option<SunAngles>,
+    /// The moment and place the star map turns to (`SkyTime::world_from_stars`); `None` with a
+    /// `sun` draws the map unturned, as a sky given as angles does.
+    pub time: Option<SkyTime>,
+    /// EV100 to expose at; `None`: the renderer's settings.
+    pub exposure_ev100: Option<f32>,
+}
+
+impl Shot {
+    /// The scene's own time of day, at the settings' exposure.
+    pub const SCENE: Shot = Shot {
+        sun: None,
+        time: None,
+        exposure_ev100: None,
+    };
+
+    /// The pack camera's own time of day and exposure (the scene's and the settings' when its file
+    /// gave none).
+    pub fn of(camera: &formats::pack::Camera) -> Self {
+        Shot {
+            sun: camera.sun,
+            time: camera.time,
+            exposure_ev100: camera.exposure_ev100,
+        }
+    }
+
+    /// The time of day of the camera `text` gives, read as [`Camera::from_arg`] reads it: a named
+    /// camera's own; the scene's for `"x,y,z,yaw,pitch"` (and for a name the pack lacks, which
+    /// `from_arg` refuses).
+    pub fn from_arg<B: AsRef<[u8]>>(pack: &formats::pack::Pack<B>, text: &str) -> Self {
+        let cameras = &pack.manifest().cameras;
+        match names_a_camera(text) {
+            true => cameras
+                .iter()
+                .find(|c| c.name == text)
+                .map_or(Self::SCENE, Self::of),
+            false => Self::SCENE,
+        }
+    }
+
+    /// The star map's rotation to the world when this time of day is the camera's own (`time`'s,
+    /// else unturned); `None` for the scene's.
+    pub fn world_from_stars(&self) -> Option<Mat3> {
+        self.sun
+            .map(|_| self.time.map_or(Mat3::IDENTITY, |t| t.world_from_stars()))
     }
 }
 

@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 
-use crate::camera::Camera;
+use crate::camera::{Camera, Shot};
 use crate::renderer::{FrameStats, Renderer};
 use crate::settings::RenderSettings;
 use crate::{Gpu, Pack, capture};
@@ -105,6 +105,8 @@ fn render_with(
 /// What to capture, and where.
 pub struct Capture {
     pub camera: Camera,
+    /// The time of day the capture shows: a named camera's own, else [`Shot::SCENE`].
+    pub shot: Shot,
     pub size: (u32, u32),
     /// Frames rendered before the read-back (at least 1).
     pub frames: u32,
@@ -112,9 +114,18 @@ pub struct Capture {
     pub png: PathBuf,
     /// The linear HDR frame (pre-exposed radiance), OpenEXR.
     pub exr: Option<PathBuf>,
-    /// More views, each rendered as the first (`frames` frames) by the same renderer after it and
-    /// written as a PNG: a gallery.
-    pub views: Vec<(Camera, PathBuf)>,
+    /// More views, each rendered as the first (`frames` frames) by the same renderer after it, at its
+    /// own time of day, and written as a PNG: a gallery.
+    pub views: Vec<View>,
+}
+
+/// One view of a gallery ([`Capture::views`]).
+pub struct View {
+    pub camera: Camera,
+    /// A named camera's own time of day, else [`Shot::SCENE`].
+    pub shot: Shot,
+    /// Where its tonemapped frame goes.
+    pub png: PathBuf,
 }
 
 /// Wall time of the start-up steps before the renderer exists, for the start-up report.
@@ -174,6 +185,7 @@ pub fn run<B: AsRef<[u8]>>(
     };
     let mut renderer = Renderer::new(&gpu, pack, settings, OUTPUT_FORMAT, request.size)
         .context("uploading the pack")?;
+    renderer.set_shot(&gpu, request.shot);
     // The first frame alone, so the report times it; then the rest, the last of which is kept.
     let mut frame = render_streamed(&gpu, &mut renderer, pack, &request.camera, 1)
         .context("streaming the pack")?;
@@ -201,7 +213,13 @@ pub fn run<B: AsRef<[u8]>>(
             .with_context(|| format!("writing {}", path.display()))?;
         println!("wrote {}", path.display());
     }
-    for (camera, png) in &request.views {
+    for View {
+        camera,
+        shot,
+        png,
+    } in &request.views
+    {
+        renderer.set_shot(&gpu, *shot);
         let view = render_streamed(&gpu, &mut renderer, pack, camera, request.frames.max(1))
             .context("streaming the pack")?;
         if let Some(what) = view.non_finite() {

@@ -34,7 +34,7 @@ pub mod terrain;
 pub mod timing;
 pub mod tonemap;
 
-pub use camera::Camera;
+pub use camera::{Camera, Shot};
 pub use formats::pack::{Pack, PackError};
 pub use gpu::{Gpu, GpuError};
 pub use memmap2::Mmap;

@@ -14,10 +14,10 @@
 use std::time::{Duration, Instant};
 
 use formats::pack::Pack;
-use glam::Vec3;
+use glam::{Mat3, Vec3};
 
 use crate::Gpu;
-use crate::camera::Camera;
+use crate::camera::{Camera, Shot};
 use crate::clouds::{CloudLayerPass, CloudSky};
 use crate::frame::{FrameBuffers, FrameContext, HdrTarget, SceneTargets, Sun};
 use crate::frame_data::{self, FiniteSite, MAX_DIRECTIONAL_LIGHTS};
@@ -141,6 +141,15 @@ pub struct Renderer {
     time_s: f64,
     /// The scene's own sun, when its sky places it.
     scene_sun: Option<Vec3>,
+    /// The sky's star map rotation to the world (its `time`'s, identity without one).
+    scene_stars: Mat3,
+    /// The sun of the camera's own time of day ([`Renderer::set_shot`]), over the scene's.
+    camera_sun: Option<Vec3>,
+    /// The settings' sun as the renderer was made (the command line's `--sun`), which a camera's time
+    /// of day goes back to.
+    settings_sun: Option<formats::time_of_day::SunAngles>,
+    /// The exposure the renderer was made with, which a shot without one goes back to.
+    settings_ev100: f32,
     /// The uniform ambient the pack asks for, when it does (`Manifest::ambient`).
     scene_ambient: Option<[f32; 3]>,
     timer: Option<PassTimer>,
@@ -297,7 +306,7 @@ impl Renderer {
             &objects,
         );
         let mut terrain = match &pack.manifest().terrain {
-            Some(t) => Some(Terrain::new(
+            Some(t) if settings.terrain.enabled => Some(Terrain::new(
                 gpu,
                 pack,
                 t,
@@ -305,7 +314,7 @@ impl Renderer {
                 &frame_layout,
                 &settings.terrain,
             )?),
-            None => None,
+            _ => None,
         };
         if let (Some(terrain), Some(shadows)) = (&mut terrain, &shadows) {
             let views = shadows.sun_layer_views();
@@ -340,6 +349,12 @@ impl Renderer {
             .as_ref()
             .and_then(|s| s.sun)
             .map(|sun| sun.toward_sun());
+        let scene_stars = pack
+            .manifest()
+            .sky
+            .as_ref()
+            .and_then(|s| s.time)
+            .map_or(Mat3::IDENTITY, |time| time.world_from_stars());
         let sky = match pack.manifest().sky {
             None => None,
             Some(_) => {
@@ -354,9 +369,7 @@ impl Renderer {
                     &gbuffer_targets.depth,
                     stars,
                 );
-                if let Some(time) = pack.manifest().sky.as_ref().and_then(|s| s.time) {
-                    sky.set_stars(&gpu.queue, time.world_from_stars());
-                }
+                sky.set_stars(&gpu.queue, scene_stars);
                 Some(sky)
             }
         };
@@ -396,6 +409,8 @@ impl Renderer {
             .map(|budget| Streaming::new(pack, &scene, budget, settings.upload_bytes_per_frame));
         let timer = PassTimer::new(gpu);
         let pipelines = start.elapsed();
+        let settings_sun = settings.sun;
+        let settings_ev100 = settings.exposure_ev100;
         Ok(Renderer {
             settings,
             scene,
@@ -421,6 +436,10 @@ impl Renderer {
             uploaded,
             time_s: 0.0,
             scene_sun,
+            scene_stars,
+            camera_sun: None,
+            settings_sun,
+            settings_ev100,
             scene_ambient: pack.manifest().ambient,
             timer,
             size,
@@ -703,20 +722,43 @@ impl Renderer {
         )
     }
 
-    /// Where the sun stands now (the settings' override, else the scene's).
+    /// Where the sun stands now (the settings' override, else the camera's time of day, else the
+    /// scene's).
     pub fn sun(&self) -> formats::time_of_day::SunAngles {
-        let view = sky_view(&self.settings, self.scene_sun, &self.scene, None);
+        let view = sky_view(&self.settings, self.own_sun(), &self.scene, None);
         formats::time_of_day::SunAngles::from_toward_sun(view.sun_direction)
     }
 
-    /// Moves the sun (the viewer's time-of-day keys).
+    /// Moves the sun (the viewer's time-of-day keys), over the scene's and the camera's.
     pub fn set_sun(&mut self, sun: formats::time_of_day::SunAngles) {
         self.settings.sun = Some(sun);
     }
 
+    /// Shows the scene at a camera's time of day ([`Shot::of`] a pack camera): its sun and its
+    /// stars (turned to its `time`, unturned with a `sun` alone); [`Shot::SCENE`] goes back to
+    /// the scene's own, the sky's sun and star rotation. The settings' sun the renderer was made with
+    /// (`--sun`, a user's explicit choice) still wins over a camera's, while moves made since by
+    /// [`Renderer::set_sun`] are dropped, so the sun keys go on from the camera's sun. Without a sky
+    /// the scene's own lights light it and nothing changes. The shot's exposure replaces the
+    /// settings' (a shot without one goes back to the exposure the renderer was made with).
+    pub fn set_shot(&mut self, gpu: &Gpu, shot: Shot) {
+        self.settings.sun = self.settings_sun;
+        self.settings.exposure_ev100 = shot.exposure_ev100.unwrap_or(self.settings_ev100);
+        self.camera_sun = shot.sun.map(|sun| sun.toward_sun());
+        if let Some(sky) = &self.sky {
+            let world_from_stars = shot.world_from_stars().unwrap_or(self.scene_stars);
+            sky.set_stars(&gpu.queue, world_from_stars);
+        }
+    }
+
+    /// The sun under the settings' override: the camera's time of day's, else the scene's.
+    fn own_sun(&self) -> Option<Vec3> {
+        self.camera_sun.or(self.scene_sun)
+    }
+
     /// Where the sky is seen from for `camera`.
     fn sky_view(&self, camera: &Camera) -> SkyView {
-        sky_view(&self.settings, self.scene_sun, &self.scene, Some(camera))
+        sky_view(&self.settings, self.own_sun(), &self.scene, Some(camera))
     }
 
     /// Renders one frame from `camera` into `output` (a view of a target in the output format) and
@@ -990,19 +1032,19 @@ impl Renderer {
     }
 }
 
-/// The sky's view: the sun from the settings' override, else the scene's sky, else its first
-/// directional light, else 45 degrees up; the altitude is the camera's height above y = 0 (the
-/// ground), in kilometres.
+/// The sky's view: the sun from the settings' override, else `own_sun` (the camera's time of day or
+/// the scene's sky), else the scene's first directional light, else 45 degrees up; the altitude is
+/// the camera's height above y = 0 (the ground), in kilometres.
 fn sky_view(
     settings: &RenderSettings,
-    scene_sun: Option<Vec3>,
+    own_sun: Option<Vec3>,
     scene: &GpuScene,
     camera: Option<&Camera>,
 ) -> SkyView {
     let sun = settings
         .sun
         .map(|s| s.toward_sun())
-        .or(scene_sun)
+        .or(own_sun)
         .or_else(|| scene.directional.first().map(|l| l.to_light))
         .and_then(|v| v.try_normalize())
         .unwrap_or(Vec3::new(0.0, 1.0, -1.0).normalize());

@@ -134,6 +134,9 @@ mod tests {
                     levels: Vec::new(),
                 },
                 normals: 0,
+                layers: None,
+                sand_top_m: None,
+                snow_line_m: None,
             }),
             sky: Some(Sky {
                 name: "sky".into(),

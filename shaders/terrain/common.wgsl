@@ -20,7 +20,8 @@ struct Terrain {
     camera_offset_m: vec2<f32>,
     /// The camera's world height, metres.
     camera_height_m: f32,
-    _pad0: f32,
+    /// 1 when the ground's layer textures are bound, else 0 (the layers' plain colours).
+    ground_layers: u32,
     /// Metres between samples, metres per 16-bit unit, metres of unit 0.
     spacing_m: f32,
     height_scale_m: f32,
@@ -45,9 +46,11 @@ struct Terrain {
     snow_line_m: f32,
     rock_normal_y: f32,
     tile_m: f32,
-    /// The camera's world x and z modulo `tile_m` (metres), so tiled textures line up far away.
+    /// The camera's world x and z, and its height, modulo the far scale's tile (`tile_m * FAR_TILES`,
+    /// metres), so tiled textures line up far away.
     tile_offset_m: vec2<f32>,
-    _pad3: vec2<f32>,
+    tile_offset_y_m: f32,
+    _pad3: f32,
     levels: array<TerrainLevel, 16>,
 }
 

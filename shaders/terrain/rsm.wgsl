@@ -10,6 +10,6 @@ fn vs_terrain_rsm(@builtin(vertex_index) vertex: u32, @builtin(instance_index) i
 
 @fragment
 fn fs_terrain_rsm(in: TerrainOut) -> RsmOut {
-    let s = terrain_surface(in);
+    let s = terrain_surface(in, false);
     return rsm_texel(s.base_color, s.normal);
 }

@@ -9,7 +9,7 @@ use std::time::Instant;
 use anyhow::{Result, anyhow, bail};
 use clap::Parser;
 use runtime::shadows::ShadowDebug;
-use runtime::{Camera, Pack, RenderSettings, headless};
+use runtime::{Camera, Pack, RenderSettings, Shot, headless};
 use viewer::window::{self, ViewerError};
 
 #[derive(Parser)]
@@ -28,7 +28,7 @@ struct Args {
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
     size: (u32, u32),
     /// "x,y,z,yaw,pitch" (metres and degrees; yaw about +Y, 0 toward -Z, 90 toward -X; pitch up), or the
-    /// name of one of the pack's cameras.
+    /// name of one of the pack's cameras (shown at its own time of day, when it has one).
     #[arg(long, allow_hyphen_values = true)]
     camera: Option<String>,
     /// Tonemapped frame (PNG), headless.
@@ -52,7 +52,7 @@ struct Args {
     #[arg(long, value_name = "none|sky|NITS|R,G,B")]
     ambient: Option<formats::ambient::AmbientChoice>,
     /// "elevation,azimuth" of the sun in degrees (azimuth 0 toward -Z, 90 toward -X), over the scene's
-    /// time of day.
+    /// and the cameras' time of day.
     #[arg(long, allow_hyphen_values = true, value_parser = parse_sun)]
     sun: Option<formats::time_of_day::SunAngles>,
     /// A shadow debug view (the window's F6): `cascades` (each cascade tinted), `sun-maps` or
@@ -165,9 +165,17 @@ fn main() -> Result<()> {
     }
     // Without --camera: the pack's first named camera, if it has one.
     let first_named = pack.manifest().cameras.first().map(|c| c.name.clone());
-    let camera = match args.camera.as_deref().or(first_named.as_deref()) {
-        None => Camera::default(),
-        Some(text) => Camera::from_arg(&pack, text).map_err(anyhow::Error::msg)?,
+    let (camera, shot) = match args.camera.as_deref().or(first_named.as_deref()) {
+        None => (Camera::default(), Shot::SCENE),
+        Some(text) => (
+            Camera::from_arg(&pack, text).map_err(anyhow::Error::msg)?,
+            Shot::from_arg(&pack, text),
+        ),
+    };
+    // An explicit --ev beats the camera's exposure, as --sun beats its time of day.
+    let shot = Shot {
+        exposure_ev100: shot.exposure_ev100.filter(|_| args.ev100.is_none()),
+        ..shot
     };
     if !args.headless {
         let name = args.pack.file_name().map_or_else(
@@ -183,6 +191,7 @@ fn main() -> Result<()> {
             pack,
             settings,
             camera,
+            shot,
             size: args.size,
             launch,
             open,
@@ -195,6 +204,7 @@ fn main() -> Result<()> {
     }
     let capture = headless::Capture {
         camera,
+        shot,
         size: args.size,
         frames: args.frames.unwrap_or(1),
         png: args.out,

@@ -15,6 +15,7 @@
 //! | mouse wheel                  | scale the flying speed (x1.25 a notch)                 |
 //! | [ / ]                        | lower / raise the sun by 2 degrees                     |
 //! | , / .                        | turn the sun by 10 degrees (azimuth)                   |
+//! | 1 to 9                       | jump to the pack's named camera, at its time of day    |
 //! | F1 or H                      | show / hide the overlay                                |
 //! | F6                           | shadow debug views, in turn                            |
 //! | F7                           | the sun's bounce light (reflective shadow map) off / on |
@@ -46,7 +47,7 @@ use winit::window::{Window, WindowId};
 use runtime::headless::Launch;
 use runtime::renderer::FrameStats;
 use runtime::residency::Residency;
-use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, capture};
+use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, Shot, capture};
 
 /// What [`run`] does besides showing the pack.
 #[derive(Clone, Debug, Default)]
@@ -123,6 +124,8 @@ pub struct Startup {
     pub settings: RenderSettings,
     /// Where the free-fly camera starts.
     pub camera: Camera,
+    /// The time of day it starts at: a named camera's own, else [`Shot::SCENE`].
+    pub shot: Shot,
     /// The window's inner size, pixels.
     pub size: (u32, u32),
     /// When the process started, and how long mapping the pack took (for the start-up report).
@@ -236,6 +239,7 @@ impl Viewer {
             pack,
             settings,
             camera,
+            shot,
             size,
             launch,
             open,
@@ -268,7 +272,7 @@ impl Viewer {
                     )
                 })?;
         surface.configure(&gpu.device, &config);
-        let renderer = Renderer::new(
+        let mut renderer = Renderer::new(
             &gpu,
             &pack,
             settings,
@@ -276,6 +280,7 @@ impl Viewer {
             (config.width, config.height),
         )
         .context("uploading the pack")?;
+        renderer.set_shot(&gpu, shot);
         let overlay = Overlay::new(&window, &gpu, config.format);
         Ok(Viewer {
             pack,
@@ -378,7 +383,9 @@ impl Viewer {
         Flow::Continue
     }
 
-    /// Jumps to the pack's camera that the number key `code` names (1 the first), saying which.
+    /// Jumps to the pack's camera that the number key `code` names (1 the first), saying which, and
+    /// shows its time of day (the scene's when it has none; `--sun` still wins, and the sun keys go
+    /// on from there).
     fn switch_camera(&mut self, code: KeyCode) {
         const DIGITS: [KeyCode; 9] = [
             KeyCode::Digit1,
@@ -403,8 +410,14 @@ impl Viewer {
         };
         match Camera::named(&self.pack, &named.name) {
             Ok(camera) => {
-                println!("camera {}: {}", index + 1, named.name);
+                let when = match named.sun {
+                    Some(_) => " at its own time of day",
+                    None => "",
+                };
+                println!("camera {}: {}{when}", index + 1, named.name);
                 self.camera = camera;
+                self.renderer
+                    .set_shot(&self.gpu, Shot::of(named));
             }
             Err(error) => eprintln!("camera {}: {error}", index + 1),
         }
@@ -707,7 +720,7 @@ impl Controls {
 // The egui overlay.
 
 /// The key help shown in the overlay (the table in the module documentation).
-const KEY_HELP: [&str; 12] = [
+const KEY_HELP: [&str; 13] = [
     "W A S D: fly",
     "E / Space, Q / Ctrl: up, down",
     "Shift: x5 speed",
@@ -715,6 +728,7 @@ const KEY_HELP: [&str; 12] = [
     "wheel: speed",
     "[ / ]: sun lower, higher",
     ", / .: sun azimuth",
+    "1 to 9: named cameras",
     "F1 / H: overlay",
     "F6: shadow debug views",
     "F7: bounce light off / on",

@@ -65,7 +65,26 @@ pub struct Terrain {
     /// (x, z; y = sqrt(1 - x^2 - z^2) >= 0), level 0 `width x height`, each next level
     /// `max(1, w >> 1) x max(1, h >> 1)`, row-major, row 0 first, levels one after another.
     pub normals: u32,
+    /// The ground's layers, when bake made them: see [`GroundLayers`].
+    pub layers: Option<GroundLayers>,
+    /// Sand below this height, metres (the terrain file's `sandTop`); `None`: the renderer's default.
+    pub sand_top_m: Option<f32>,
+    /// Snow above this height on gentle slopes, metres (`snowLine`); `None`: the renderer's default.
+    pub snow_line_m: Option<f32>,
 }
+
+/// The ground's layers, in the order sand, grass, rock, snow: indices into `textures` of each layer's
+/// albedo (`Bc7RgbaUnormSrgb`, linear roughness in alpha) and tangent-space normal (`Bc5RgUnorm`, x
+/// along world +x, y along world +z when the texture lies flat), all one size and mip count and tiling,
+/// so the runtime stacks them as texture arrays.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct GroundLayers {
+    pub albedo: [u32; GROUND_LAYER_COUNT],
+    pub normal: [u32; GROUND_LAYER_COUNT],
+}
+
+/// Layers of [`GroundLayers`]: sand, grass, rock, snow.
+pub const GROUND_LAYER_COUNT: usize = 4;
 
 /// Height samples as the source image holds them: `width x height` unsigned 16-bit values, cut into
 /// square tiles of `tile_size` samples (the last column and row of tiles narrower), no overlap.
@@ -201,7 +220,8 @@ pub struct CloudLayer {
     pub weather: u32,
 }
 
-/// A named viewpoint (a glTF camera node placed in the world). No roll: the viewer's camera has none.
+/// A named viewpoint (a scene's camera object, or a glTF camera node, placed in the world). No roll:
+/// the viewer's camera has none.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Camera {
     pub name: String,
@@ -213,6 +233,18 @@ pub struct Camera {
     pub pitch: f32,
     /// Vertical field of view, degrees, (0, 180).
     pub fov_y: f32,
+    /// Where the sun stands seen from this camera, when its Camera component gives a time of day
+    /// (`sun` or `time`, see `crate::time_of_day`); `None` keeps the scene's (the sky's). glTF
+    /// cameras have none.
+    #[serde(default)]
+    pub sun: Option<crate::time_of_day::SunAngles>,
+    /// The camera's time of day, when its component gives one as `time` (not overridden by a `sun`):
+    /// the star map turns with it, as with [`Sky::time`]; with `sun` only, the map is drawn unturned.
+    #[serde(default)]
+    pub time: Option<crate::time_of_day::SkyTime>,
+    /// The EV100 this camera is seen at (its component's `exposure`); `None` keeps the renderer's.
+    #[serde(default)]
+    pub exposure_ev100: Option<f32>,
 }
 
 /// A range of bytes in the file.

@@ -27,7 +27,7 @@ pub use writer::{PackWriter, WriteError};
 /// File magic: identifies a pack regardless of its extension.
 pub const MAGIC: [u8; 8] = *b"SCNPACK\0";
 /// Bumped on any change to the header, the manifest schema or a blob layout.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// Alignment of every blob's start, in bytes (a page, so blobs map and page in independently).
 pub const BLOB_ALIGN: u64 = 4096;
 /// Size of the fixed header, in bytes.

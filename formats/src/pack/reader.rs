@@ -455,6 +455,39 @@ fn validate_terrain(m: &Manifest, t: &super::Terrain) -> std::result::Result<(),
     if t.material as usize >= m.materials.len() {
         return Err(format!("material {} does not exist", t.material));
     }
+    let lines = [t.sand_top_m, t.snow_line_m];
+    finite(&lines.iter().flatten().copied().collect::<Vec<_>>(), "sand top and snow line")?;
+    if let Some(layers) = &t.layers {
+        validate_layers(m, layers)?;
+    }
+    Ok(())
+}
+
+/// The ground's layers exist, have their formats and share one size and mip count.
+fn validate_layers(m: &Manifest, layers: &super::GroundLayers) -> std::result::Result<(), String> {
+    use super::TextureFormat::{Bc5RgUnorm, Bc7RgbaUnormSrgb};
+    let mut shape = None;
+    for (indices, format) in [(layers.albedo, Bc7RgbaUnormSrgb), (layers.normal, Bc5RgUnorm)] {
+        for index in indices {
+            let texture = m
+                .textures
+                .get(index as usize)
+                .ok_or_else(|| format!("ground layer texture {index} does not exist"))?;
+            if texture.format != format {
+                return Err(format!(
+                    "ground layer texture {index} is {:?}, expected {format:?}",
+                    texture.format
+                ));
+            }
+            let this = (texture.width, texture.height, texture.mips.len());
+            if *shape.get_or_insert(this) != this {
+                return Err(format!(
+                    "ground layer texture {index} is {}x{} with {} levels, unlike the others",
+                    this.0, this.1, this.2
+                ));
+            }
+        }
+    }
     Ok(())
 }
 
@@ -500,18 +533,7 @@ fn validate_clouds(m: &Manifest, c: &CloudLayer) -> std::result::Result<(), Stri
 }
 
 fn validate_sky(m: &Manifest, sky: &super::Sky) -> std::result::Result<(), String> {
-    if let Some(sun) = sky.sun {
-        let setting = crate::time_of_day::SunSetting::Angles {
-            elevation_deg: sun.elevation_deg,
-            azimuth_deg: sun.azimuth_deg,
-        };
-        if let Some(problem) = setting.problem() {
-            return Err(format!("sun: {problem}"));
-        }
-    }
-    if let Some(problem) = sky.time.and_then(|t| t.problem()) {
-        return Err(format!("time: {problem}"));
-    }
+    validate_time_of_day(sky.sun, sky.time)?;
     let Some(faces) = sky.skybox else {
         return Ok(());
     };
@@ -529,7 +551,28 @@ fn validate_sky(m: &Manifest, sky: &super::Sky) -> std::result::Result<(), Strin
     Ok(())
 }
 
+/// A sky's or a camera's `sun` and `time`, in the ranges their files allow.
+fn validate_time_of_day(
+    sun: Option<crate::time_of_day::SunAngles>,
+    time: Option<crate::time_of_day::SkyTime>,
+) -> std::result::Result<(), String> {
+    if let Some(sun) = sun {
+        let setting = crate::time_of_day::SunSetting::Angles {
+            elevation_deg: sun.elevation_deg,
+            azimuth_deg: sun.azimuth_deg,
+        };
+        if let Some(problem) = setting.problem() {
+            return Err(format!("sun: {problem}"));
+        }
+    }
+    match time.and_then(|t| t.problem()) {
+        Some(problem) => Err(format!("time: {problem}")),
+        None => Ok(()),
+    }
+}
+
 fn validate_camera(c: &super::Camera) -> std::result::Result<(), String> {
+    validate_time_of_day(c.sun, c.time)?;
     finite(&c.position, "position")?;
     finite(&[c.yaw, c.pitch, c.fov_y], "yaw, pitch or field of view")?;
     if !(-90.0..=90.0).contains(&c.pitch) {
@@ -540,6 +583,10 @@ fn validate_camera(c: &super::Camera) -> std::result::Result<(), String> {
             "field of view {} is outside (0, 180) degrees",
             c.fov_y
         ));
+    }
+    let (lo, hi) = crate::scene::EXPOSURE_RANGE_EV100;
+    if let Some(ev) = c.exposure_ev100.filter(|ev| !(lo..=hi).contains(ev)) {
+        return Err(format!("exposure EV100 {ev} is outside [{lo}, {hi}]"));
     }
     Ok(())
 }

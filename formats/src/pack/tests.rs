@@ -86,7 +86,19 @@ fn sample_pack() -> Vec<u8> {
             blob: texture_blob,
             mips,
         }],
-        cameras: vec![camera("sample")],
+        // One with its own time of day, so the round trip carries it.
+        cameras: vec![Camera {
+            sun: Some(crate::time_of_day::SunAngles {
+                elevation_deg: -12.0,
+                azimuth_deg: 80.0,
+            }),
+            time: Some(crate::time_of_day::SkyTime {
+                hour: 20.5,
+                day_of_year: 172.0,
+                latitude_deg: 47.6,
+            }),
+            ..camera("sample")
+        }],
         terrain: Some(terrain),
         sky: Some(Sky {
             name: "s".into(),
@@ -147,6 +159,9 @@ fn sample_terrain(writer: &mut PackWriter) -> Terrain {
             }],
         },
         normals,
+        layers: None,
+        sand_top_m: None,
+        snow_line_m: None,
     }
 }
 
@@ -341,6 +356,9 @@ fn camera(name: &str) -> Camera {
         yaw: 30.0,
         pitch: -10.0,
         fov_y: 45.0,
+        sun: None,
+        time: None,
+        exposure_ev100: None,
     }
 }
 
@@ -443,6 +461,19 @@ fn semantic_errors_name_the_problem() {
             "position is not finite",
         ),
         (
+            Box::new(|m| {
+                m.cameras.push(Camera {
+                    time: Some(crate::time_of_day::SkyTime {
+                        hour: 25.0,
+                        day_of_year: 1.0,
+                        latitude_deg: 0.0,
+                    }),
+                    ..camera("a")
+                })
+            }),
+            "camera 1 (a): time: hour 25 is outside",
+        ),
+        (
             Box::new(|m| m.cameras.extend([camera("a"), camera("a")])),
             "\"a\" is used twice",
         ),
@@ -476,6 +507,19 @@ fn semantic_errors_name_the_problem() {
         (
             Box::new(|m| m.terrain.as_mut().unwrap().lod.patch_quads = 12),
             "LOD patch of 12 quads is not a power of two in [2, 256]",
+        ),
+        (
+            Box::new(|m| {
+                m.terrain.as_mut().unwrap().layers = Some(crate::pack::GroundLayers {
+                    albedo: [0; 4],
+                    normal: [0, 0, 0, 7],
+                })
+            }),
+            "terrain (t): ground layer texture 0 is",
+        ),
+        (
+            Box::new(|m| m.terrain.as_mut().unwrap().snow_line_m = Some(f32::NAN)),
+            "terrain (t): sand top and snow line is not finite",
         ),
         (
             Box::new(|m| {

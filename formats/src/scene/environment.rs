@@ -1,8 +1,9 @@
-//! The terrain and sky files.
+//! The terrain and sky files, and the time of day the sky shares with cameras.
 
 use super::objects::texture_map;
 use super::read::*;
 use super::*;
+use crate::time_of_day::{SkyTime, SunSetting};
 
 pub fn parse_terrain(bytes: &[u8], file: &Path) -> Result<(TerrainFile, Vec<Warning>)> {
     read(bytes, file, |cx, top| {
@@ -25,6 +26,16 @@ pub fn parse_terrain(bytes: &[u8], file: &Path) -> Result<(TerrainFile, Vec<Warn
         let height_offset_m = top.opt(cx, "heightOffset", number)?;
         let center_m = top.or(cx, "center", vec2_f64, [0.0; 2])?;
         let procedural = top.section(cx, "procedural", procedural)?;
+        let sand_top_m = top.opt(cx, "sandTop", number)?;
+        let snow_line_m = top.opt(cx, "snowLine", number)?;
+        if let (Some(sand), Some(snow)) = (sand_top_m, snow_line_m)
+            && snow <= sand
+        {
+            return Err(cx.invalid(
+                "snowLine",
+                format!("is {snow}; it must lie above `sandTop` ({sand})"),
+            ));
+        }
         if procedural.is_some() {
             if height_map.is_some() {
                 return Err(cx.invalid(
@@ -58,6 +69,8 @@ pub fn parse_terrain(bytes: &[u8], file: &Path) -> Result<(TerrainFile, Vec<Warn
             height_offset_m,
             center_m,
             procedural,
+            sand_top_m,
+            snow_line_m,
         })
     })
 }
@@ -82,31 +95,41 @@ pub fn parse_sky(bytes: &[u8], file: &Path) -> Result<(SkyFile, Vec<Warning>)> {
     read(bytes, file, |cx, top| {
         let name = top.req(cx, "name", string)?;
         let skybox = top.opt(cx, "skybox", string)?;
-        let angles = top.section(cx, "sun", |cx, f| {
-            Ok(crate::time_of_day::SunSetting::Angles {
-                elevation_deg: f.req(cx, "elevation", number)?,
-                azimuth_deg: f.req(cx, "azimuth", number)?,
-            })
-        })?;
-        let time = top.section(cx, "time", |cx, f| {
-            Ok(crate::time_of_day::SunSetting::Time(
-                crate::time_of_day::SkyTime {
-                    hour: f.req(cx, "hour", number)?,
-                    day_of_year: f.req(cx, "dayOfYear", number)?,
-                    latitude_deg: f.req(cx, "latitude", number)?,
-                },
-            ))
-        })?;
-        if angles.is_some() && time.is_some() {
-            cx.warn("both `sun` and `time` are given; `time` is ignored".into());
-        }
-        let sun = angles.or(time);
-        if let Some(problem) = sun
-            .as_ref()
-            .and_then(crate::time_of_day::SunSetting::problem)
-        {
-            return Err(cx.invalid("sun", problem));
-        }
+        let sun = time_of_day(cx, top)?;
         Ok(SkyFile { name, skybox, sun })
     })
+}
+
+/// The time of day an object gives with `"sun"` (angles) or `"time"` (a moment and a place), as the
+/// sky file and a Camera component do: `sun` wins when both are given (with a warning), and a value
+/// out of range is an error naming the key it came from.
+pub(super) fn time_of_day(cx: &mut Ctx, f: &mut Fields) -> Result<Option<SunSetting>> {
+    let angles = f.section(cx, "sun", |cx, f| {
+        Ok(SunSetting::Angles {
+            elevation_deg: f.req(cx, "elevation", number)?,
+            azimuth_deg: f.req(cx, "azimuth", number)?,
+        })
+    })?;
+    let time = f.section(cx, "time", |cx, f| {
+        Ok(SunSetting::Time(SkyTime {
+            hour: f.req(cx, "hour", number)?,
+            day_of_year: f.req(cx, "dayOfYear", number)?,
+            latitude_deg: f.req(cx, "latitude", number)?,
+        }))
+    })?;
+    let (sun_key, time_key) = (join(&f.path, "sun"), join(&f.path, "time"));
+    if angles.is_some() && time.is_some() {
+        cx.warn(format!(
+            "both `{sun_key}` and `{time_key}` are given; `{time_key}` is ignored"
+        ));
+    }
+    let (key, setting) = match (angles, time) {
+        (Some(angles), _) => (sun_key, angles),
+        (None, Some(time)) => (time_key, time),
+        (None, None) => return Ok(None),
+    };
+    match setting.problem() {
+        Some(problem) => Err(cx.invalid(&key, problem)),
+        None => Ok(Some(setting)),
+    }
 }

@@ -13,7 +13,10 @@
 //! - `main_camera` (which the original never read) names an object file whose Transform places the
 //!   scene's first camera; any object with a `"Camera": {"fieldOfView": degrees}` component (Unity's
 //!   vertical field of view, default 60) is a named camera too. Cameras look along the object's Unity
-//!   +Z (forward), +Y up.
+//!   +Z (forward), +Y up. A Camera may also give its own time of day, `"sun"` or `"time"` with the
+//!   sky's keys, ranges and rule (below): the viewer, the gallery and the window's number keys show
+//!   that camera at that time (the sun, and the stars with `time`), and a camera without one at the
+//!   scene's.
 //! - The sky's time of day, either `"sun": {"elevation": degrees, "azimuth": degrees}` (azimuth as
 //!   the headless `--sun` reads it: 0 toward Unity's +Z, north, and 90 toward Unity's -X, west) or
 //!   `"time": {"hour": local solar time 0..24, "dayOfYear": 1..366, "latitude": degrees, north
@@ -40,6 +43,12 @@
 //!   from [`PROCEDURAL_HEIGHT_OFFSET_M`] (so 0 m is a sample value exactly); a `heightScale` or
 //!   `heightOffset` that says otherwise is an error, and so is giving both `procedural` and
 //!   `heightMap`.
+//! - The terrain's ground layers: `"sandTop"` (sand below this height, metres) and `"snowLine"` (snow
+//!   above it on gentle slopes, metres, above `sandTop`); left out, the renderer's defaults apply.
+//!   Between them grass, and rock on steep slopes. The terrain's `material` slots (`material.albedo`,
+//!   `material.roughness`, `material.occlusion`; the rest are read but unused) detail every layer at
+//!   once, as a tiled multiplier around 0.5 (albedo and roughness) or an occlusion map; bake makes
+//!   each layer's own textures (see `bake::ground`).
 //! - The scene's `"ocean"` file, read into [`crate::ocean::Ocean`]; every key is optional and a missing
 //!   one takes `Ocean::default()`'s value: `"name"` (default `"ocean"`),
 //!   `"spectrum"` (`"jonswap"`, the default, `"phillips"` or `"pierson-moskowitz"`), `"windSpeed"`
@@ -288,7 +297,16 @@ pub struct ObjectFile {
 pub struct CameraComponent {
     /// Vertical field of view, degrees.
     pub field_of_view: f32,
+    /// Our addition: the camera's own time of day, read as the sky's (see the module docs); `None`
+    /// keeps the scene's.
+    pub sun: Option<crate::time_of_day::SunSetting>,
+    /// Our addition, `exposure`: the EV100 the camera is seen at, in [`EXPOSURE_RANGE_EV100`];
+    /// `None` keeps the renderer's.
+    pub exposure_ev100: Option<f32>,
 }
+
+/// EV100 a camera's `exposure` may take: a starlit night (-6) to the sun's disc (24).
+pub const EXPOSURE_RANGE_EV100: (f32, f32) = (-6.0, 24.0);
 
 /// Unity's default vertical field of view, degrees.
 pub const DEFAULT_FIELD_OF_VIEW: f32 = 60.0;
@@ -317,6 +335,11 @@ pub struct TerrainFile {
     pub center_m: [f64; 2],
     /// Our addition: a generated height map instead of `height_map`.
     pub procedural: Option<ProceduralTerrain>,
+    /// Our addition, `sandTop`: sand below this height, metres; `None` leaves it to the renderer.
+    pub sand_top_m: Option<f32>,
+    /// Our addition, `snowLine`: snow above this height (on gentle slopes), metres, above `sandTop`;
+    /// `None` leaves it to the renderer.
+    pub snow_line_m: Option<f32>,
 }
 
 /// The parameters of bake's procedural height map (see the module docs).

@@ -66,7 +66,20 @@ pub fn parse_object(bytes: &[u8], file: &Path) -> Result<(ObjectFile, Vec<Warnin
                             format!("{field_of_view} is outside (0, 180) degrees"),
                         ));
                     }
-                    Ok(CameraComponent { field_of_view })
+                    let sun = super::environment::time_of_day(cx, f)?;
+                    let exposure_ev100 = f.opt(cx, "exposure", number)?;
+                    let (lo, hi) = EXPOSURE_RANGE_EV100;
+                    if let Some(ev) = exposure_ev100.filter(|ev| !(lo..=hi).contains(ev)) {
+                        return Err(cx.invalid(
+                            "components.Camera.exposure",
+                            format!("EV100 {ev} is outside [{lo}, {hi}]"),
+                        ));
+                    }
+                    Ok(CameraComponent {
+                        field_of_view,
+                        sun,
+                        exposure_ev100,
+                    })
                 })?,
                 is_deferred,
             })

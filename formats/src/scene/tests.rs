@@ -278,6 +278,9 @@ fn terrain_settings_and_their_defaults() {
         (Some(160.0), Some(0.1), Some(-12.5))
     );
     assert_eq!(t.center_m, [1e7, -250.25]);
+    assert_eq!((t.sand_top_m, t.snow_line_m), (None, None));
+    let t = parse(r#"{"name":"t","sandTop":-16,"snowLine":"620"}"#).unwrap();
+    assert_eq!((t.sand_top_m, t.snow_line_m), (Some(-16.0), Some(620.0)));
 
     let t = parse(r#"{"name":"t","procedural":{}}"#).unwrap();
     assert_eq!(t.procedural, Some(ProceduralTerrain::default()));
@@ -309,6 +312,10 @@ fn terrain_settings_and_their_defaults() {
         (
             r#"{"name":"t","heightScale":0}"#,
             "asset/terrain.json: `heightScale` is 0; it must be > 0",
+        ),
+        (
+            r#"{"name":"t","sandTop":5,"snowLine":5}"#,
+            "asset/terrain.json: `snowLine` is 5; it must lie above `sandTop` (5)",
         ),
         (
             r#"{"name":"t","center":[0]}"#,
@@ -383,7 +390,9 @@ fn our_optional_fields() {
     assert_eq!(
         camera(r#"{"name":"c","components":{"Camera":{}}}"#).unwrap(),
         Some(CameraComponent {
-            field_of_view: DEFAULT_FIELD_OF_VIEW
+            field_of_view: DEFAULT_FIELD_OF_VIEW,
+            sun: None,
+            exposure_ev100: None,
         })
     );
     assert_eq!(
@@ -398,6 +407,101 @@ fn our_optional_fields() {
         .to_string();
     assert!(
         error.contains("fieldOfView") && error.contains("outside"),
+        "{error}"
+    );
+}
+
+/// A Camera component reads `sun` and `time` as the sky file does: the same keys and ranges, `sun`
+/// winning over `time` with a warning, and an error naming the file and the component's key.
+#[test]
+fn cameras_with_their_own_time_of_day() {
+    let camera = |component: &str| {
+        let json = format!(r#"{{"name":"c","components":{{"Camera":{component}}}}}"#);
+        inline(&json).map(|(o, warnings)| (o.camera.unwrap(), warnings))
+    };
+    let (dusk, warnings) =
+        camera(r#"{"fieldOfView":40,"time":{"hour":20.5,"dayOfYear":172,"latitude":47.6}}"#)
+            .unwrap();
+    let time = crate::time_of_day::SkyTime {
+        hour: 20.5,
+        day_of_year: 172.0,
+        latitude_deg: 47.6,
+    };
+    assert_eq!(
+        dusk,
+        CameraComponent {
+            field_of_view: 40.0,
+            sun: Some(crate::time_of_day::SunSetting::Time(time)),
+            exposure_ev100: None,
+        }
+    );
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let sun = dusk.sun.unwrap().angles();
+    assert!(
+        sun.elevation_deg.abs() < 5.0 && sun.azimuth_deg < 180.0,
+        "a summer sunset in the north-west: {sun:?}"
+    );
+
+    let (night, _) = camera(r#"{"exposure":-4}"#).unwrap();
+    assert_eq!((night.sun, night.exposure_ev100), (None, Some(-4.0)));
+
+    let (angles, _) = camera(r#"{"sun":{"elevation":-10,"azimuth":"45"}}"#).unwrap();
+    assert_eq!(angles.field_of_view, DEFAULT_FIELD_OF_VIEW);
+    assert_eq!(
+        angles.sun,
+        Some(crate::time_of_day::SunSetting::Angles {
+            elevation_deg: -10.0,
+            azimuth_deg: 45.0,
+        })
+    );
+
+    let (both, warnings) = camera(
+        r#"{"sun":{"elevation":30,"azimuth":200},
+            "time":{"hour":9,"dayOfYear":100,"latitude":40}}"#,
+    )
+    .unwrap();
+    assert_eq!(both.sun.unwrap().time(), None, "`sun` wins");
+    let both_warning = "both `components.Camera.sun` and `components.Camera.time` are given; \
+                        `components.Camera.time` is ignored";
+    assert!(
+        warnings.iter().any(|w| w.message == both_warning),
+        "{warnings:?}"
+    );
+
+    for (component, key, problem) in [
+        (
+            r#"{"time":{"hour":25,"dayOfYear":1,"latitude":0}}"#,
+            "components.Camera.time",
+            "hour 25 is outside [0, 24]",
+        ),
+        (
+            r#"{"time":{"hour":12,"dayOfYear":1,"latitude":-91}}"#,
+            "components.Camera.time",
+            "latitude -91 is outside [-90, 90]",
+        ),
+        (
+            r#"{"sun":{"elevation":95,"azimuth":0}}"#,
+            "components.Camera.sun",
+            "elevation 95 is outside [-90, 90]",
+        ),
+        (
+            r#"{"exposure":30}"#,
+            "components.Camera.exposure",
+            "EV100 30 is outside [-6, 24]",
+        ),
+    ] {
+        let error = camera(component).unwrap_err().to_string();
+        assert_eq!(
+            error,
+            format!("asset/objects/inline.json: `{key}` {problem}"),
+            "{component}"
+        );
+    }
+    let error = camera(r#"{"time":{"hour":12,"latitude":0}}"#)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("inline.json") && error.contains("components.Camera.time.dayOfYear"),
         "{error}"
     );
 }

@@ -126,9 +126,11 @@ impl SceneCopies {
         depth: wgpu::TextureFormat,
     ) -> Self {
         let usage = wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::TEXTURE_BINDING;
+        // The depth is read back too, by tests that ask where the ocean drew.
+        let depth_usage = usage | wgpu::TextureUsages::COPY_SRC;
         SceneCopies {
             color: crate::gpu::texture_2d(device, "ocean.scene_color", size, hdr, usage),
-            depth: crate::gpu::texture_2d(device, "ocean.scene_depth", size, depth, usage),
+            depth: crate::gpu::texture_2d(device, "ocean.scene_depth", size, depth, depth_usage),
         }
     }
 }
@@ -542,6 +544,13 @@ impl Ocean {
     /// cascade, plane 0 then plane 1, each `N x N` vec4 row-major; waits for the GPU).
     pub fn read_fields(&self, gpu: &Gpu) -> Vec<[f32; 4]> {
         bytemuck::pod_collect_to_vec(&read_buffer(gpu, &self.fft))
+    }
+
+    /// The depth under the surface in the last submitted frame (what the scene drew before the
+    /// ocean; reversed Z, row-major; waits for the GPU): where the frame's depth differs, the ocean
+    /// drew.
+    pub fn read_depth_under(&self, gpu: &Gpu) -> Vec<f32> {
+        bytemuck::pod_collect_to_vec(&crate::capture::read_texture(gpu, &self.copies.depth, 4))
     }
 }
 

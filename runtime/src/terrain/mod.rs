@@ -32,23 +32,29 @@ use shader::{LodDispatch, LodDraws, MAX_TERRAIN_LEVELS};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TerrainSettings {
+    /// False: no terrain (nor grass) even where the pack has one.
+    pub enabled: bool,
     /// Pixels of geometric error a node may show before it splits (the LOD threshold).
     pub pixel_error: f32,
     /// Nodes each of the two selection lists holds; a full list stops splitting (never a hole).
     pub list_capacity: u32,
-    /// Sand up to this height, metres: the shore (the demo's sea lies below -1 m, its house at 0 m).
+    /// Sand up to this height, metres: the shore; where the pack's terrain gives none (its file's
+    /// `sandTop`).
     pub sand_top_m: f32,
-    /// Snow from this height, metres (on slopes gentler than `rock_normal_y`).
+    /// Snow from this height, metres (on slopes gentler than `rock_normal_y`); where the pack's
+    /// terrain gives none (`snowLine`).
     pub snow_line_m: f32,
     /// Rock where the surface normal's y falls below this (0.7: slopes steeper than about 45 degrees).
     pub rock_normal_y: f32,
-    /// Metres one repeat of the terrain material's textures spans.
+    /// Metres one repeat of the ground's layer textures and the terrain material's spans near the
+    /// camera (far away the layers repeat every `FAR_TILES` of it).
     pub tile_m: f32,
 }
 
 impl Default for TerrainSettings {
     fn default() -> Self {
         TerrainSettings {
+            enabled: true,
             pixel_error: 1.0,
             list_capacity: 4096,
             sand_top_m: -1.0,
@@ -162,6 +168,12 @@ pub struct Terrain {
     /// Heights (`R16Uint`) and normals (`Rg8Snorm`, mipmapped), for the casters' groups and grass.
     pub(crate) heights_view: wgpu::TextureView,
     pub(crate) normals_view: wgpu::TextureView,
+    /// The ground's layers: albedo with roughness, and normals, each a four-layer array.
+    ground: [wgpu::TextureView; 2],
+    /// Whether `ground` holds the pack's layers (else 1x1 stand-ins, and the layers' plain colours).
+    has_ground: bool,
+    /// Sand top and snow line, metres: the pack's, else the settings'.
+    lines_m: (f32, f32),
     patches_all: wgpu::Buffer,
     caster: Option<Caster>,
     /// The draw into the reflective shadow map, when there is one: its pipeline and the draw group
@@ -255,6 +267,8 @@ impl Terrain {
         gpu_bytes += h.byte_len();
         let normals = upload_normals(gpu, pack, terrain)?;
         gpu_bytes += pack.blob(terrain.normals)?.len() as u64;
+        let (ground, ground_bytes) = upload_ground(gpu, pack, terrain)?;
+        gpu_bytes += ground_bytes;
         let node_bytes: Vec<u8> = terrain
             .lod
             .levels
@@ -387,6 +401,8 @@ impl Terrain {
                 wgpu::BindingResource::TextureView(&normals_view),
                 patches_visible.as_entire_binding(),
                 wgpu::BindingResource::Sampler(&sampler),
+                wgpu::BindingResource::TextureView(&ground[0]),
+                wgpu::BindingResource::TextureView(&ground[1]),
             ],
         );
         let draw_pipeline = crate::gbuffer::generated_pipeline(
@@ -429,6 +445,12 @@ impl Terrain {
             caster_layout,
             heights_view,
             normals_view,
+            ground,
+            has_ground: terrain.layers.is_some(),
+            lines_m: (
+                terrain.sand_top_m.unwrap_or(settings.sand_top_m),
+                terrain.snow_line_m.unwrap_or(settings.snow_line_m),
+            ),
             patches_all,
             caster: None,
             rsm: None,
@@ -459,6 +481,8 @@ impl Terrain {
                 wgpu::BindingResource::TextureView(&self.normals_view),
                 self.patches_all.as_entire_binding(),
                 wgpu::BindingResource::Sampler(&self.sampler),
+                wgpu::BindingResource::TextureView(&self.ground[0]),
+                wgpu::BindingResource::TextureView(&self.ground[1]),
             ],
         );
         let pipeline = crate::gbuffer::generated_pipeline_into(
@@ -524,7 +548,9 @@ impl Terrain {
         let (cell, offset) = p.camera_cell(camera.position);
         let pixels_per_tan =
             viewport_height as f32 / (2.0 * (camera.fov_y.to_radians() * 0.5).tan());
+        // Offsets modulo the far scale's tile line both scales up.
         let tile = f64::from(s.tile_m.max(1e-3));
+        let far_tile = tile * f64::from(shader::FAR_TILES);
         let mut levels = [[0; 4]; MAX_TERRAIN_LEVELS];
         for (slot, l) in levels.iter_mut().zip(&p.levels) {
             *slot = [l[0], l[1], l[2], 0];
@@ -534,7 +560,7 @@ impl Terrain {
             last_cell: [p.size.0 as i32 - 1, p.size.1 as i32 - 1],
             camera_offset_m: offset,
             camera_height_m: camera.position.y as f32,
-            _pad0: 0.0,
+            ground_layers: u32::from(self.has_ground),
             spacing_m: p.spacing_m as f32,
             height_scale_m: p.height_scale_m,
             height_offset_m: p.height_offset_m,
@@ -547,15 +573,16 @@ impl Terrain {
             node_capacity: self.capacity,
             final_capacity: self.final_capacity,
             frustum: frustum_planes(clip_from_world),
-            sand_top_m: s.sand_top_m,
-            snow_line_m: s.snow_line_m,
+            sand_top_m: self.lines_m.0,
+            snow_line_m: self.lines_m.1,
             rock_normal_y: s.rock_normal_y,
             tile_m: tile as f32,
             tile_offset_m: [
-                camera.position.x.rem_euclid(tile) as f32,
-                camera.position.z.rem_euclid(tile) as f32,
+                camera.position.x.rem_euclid(far_tile) as f32,
+                camera.position.z.rem_euclid(far_tile) as f32,
             ],
-            _pad3: [0.0; 2],
+            tile_offset_y_m: camera.position.y.rem_euclid(far_tile) as f32,
+            _pad3: 0.0,
             levels,
         }
     }
@@ -699,6 +726,49 @@ fn terrain_sampler(gpu: &Gpu) -> wgpu::Sampler {
         anisotropy_clamp: if software { 1 } else { 8 },
         ..Default::default()
     })
+}
+
+/// The ground's layer textures as two four-layer arrays (albedo with roughness, then normals) and
+/// their bytes, or 1x1 stand-ins when the pack has none (the shader then draws the layers' plain
+/// colours).
+fn upload_ground<B: AsRef<[u8]>>(
+    gpu: &Gpu,
+    pack: &Pack<B>,
+    terrain: &pack::Terrain,
+) -> Result<([wgpu::TextureView; 2], u64), pack::PackError> {
+    let layers = pack::GROUND_LAYER_COUNT as u32;
+    let Some(ground) = &terrain.layers else {
+        let stand_in = || {
+            crate::gpu::texture_2d_array(
+                &gpu.device,
+                "terrain.ground_stand_in",
+                (1, 1, layers),
+                wgpu::TextureFormat::Rgba8Unorm,
+                wgpu::TextureUsages::TEXTURE_BINDING,
+            )
+            .create_view(&Default::default())
+        };
+        return Ok(([stand_in(), stand_in()], 0));
+    };
+    let m = pack.manifest();
+    let mut stats = crate::scene::UploadStats::default();
+    let mut upload = |indices: &[u32; pack::GROUND_LAYER_COUNT], label: &str| {
+        let first = &m.textures[indices[0] as usize];
+        let array = crate::scene::bc_texture(gpu, first, label, layers);
+        for (layer, &index) in indices.iter().enumerate() {
+            let texture = &m.textures[index as usize];
+            crate::scene::write_mips(gpu, pack, texture, &array, layer as u32, &mut stats)?;
+        }
+        Ok::<_, pack::PackError>(array.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        }))
+    };
+    let views = [
+        upload(&ground.albedo, "terrain.ground_albedo")?,
+        upload(&ground.normal, "terrain.ground_normal")?,
+    ];
+    Ok((views, stats.texture_bytes))
 }
 
 /// Writes `bytes` (rows of `size[0]` texels of `texel_bytes`) into `texture`'s `mip` at `origin`.

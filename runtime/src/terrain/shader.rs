@@ -85,6 +85,8 @@ pub const TERRAIN_DRAW: GroupLayout = GroupLayout {
         binding("terrain_normals", Resource::Texture),
         binding("patches", Resource::Storage("array<TerrainNode>")),
         binding("terrain_sampler", Resource::Sampler),
+        binding("ground_albedo", Resource::TextureArray),
+        binding("ground_normal", Resource::TextureArray),
     ],
 };
 /// The terrain's draw into one sun shadow-map layer.
@@ -98,6 +100,9 @@ pub const TERRAIN_CASTER: GroupLayout = GroupLayout {
     ],
 };
 
+/// Tiles of the ground's near scale in one of its far scale (`shaders/terrain/terrain.wgsl`).
+pub const FAR_TILES: f32 = 8.0;
+
 /// Levels the terrain's quadtree can have (`shaders/terrain/common.wgsl`).
 pub const MAX_TERRAIN_LEVELS: usize = 16;
 
@@ -109,7 +114,8 @@ gpu_struct! {
         pub last_cell: [i32; 2],
         pub camera_offset_m: [f32; 2],
         pub camera_height_m: f32,
-        pub _pad0: f32,
+        /// 1 when the ground's layer textures are bound, else 0 (their plain colours).
+        pub ground_layers: u32,
         pub spacing_m: f32,
         pub height_scale_m: f32,
         pub height_offset_m: f32,
@@ -126,8 +132,10 @@ gpu_struct! {
         pub snow_line_m: f32,
         pub rock_normal_y: f32,
         pub tile_m: f32,
+        /// The camera's x and z, and below its y, modulo the far scale's tile (`tile_m * FAR_TILES`).
         pub tile_offset_m: [f32; 2],
-        pub _pad3: [f32; 2],
+        pub tile_offset_y_m: f32,
+        pub _pad3: f32,
         pub levels: [[u32; 4]; MAX_TERRAIN_LEVELS],
     }
 }
