@@ -18,7 +18,7 @@
 //! a smooth untextured slope under haze measures.
 
 use anyhow::{Result, bail};
-use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, headless};
+use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, Shot, headless};
 
 /// Terrain pixels a 5x5 window needs for its local contrast to count.
 pub const MIN_WINDOW_PIXELS: usize = 13;
@@ -64,7 +64,12 @@ impl Coverage {
 
     /// Share of the frame's pixels that are flat terrain (local contrast below [`FLAT_CONTRAST`]).
     pub fn flat_terrain(&self) -> f64 {
-        let flat = self.contrast.iter().flatten().filter(|&&c| c < FLAT_CONTRAST).count();
+        let flat = self
+            .contrast
+            .iter()
+            .flatten()
+            .filter(|&&c| c < FLAT_CONTRAST)
+            .count();
         flat as f64 / self.classes.len() as f64
     }
 
@@ -83,13 +88,15 @@ impl Coverage {
     }
 }
 
-/// Measures `camera`'s view of `pack` at `size` after `frames` frames, rendered with `settings`
-/// (their grass, then their terrain switched off for the other renders).
+/// Measures `camera`'s view of `pack` at `shot`'s time of day and exposure, at `size` after
+/// `frames` frames, rendered with `settings` (their grass, then their terrain switched off for the
+/// other renders).
 pub fn measure<B: AsRef<[u8]>>(
     gpu: &Gpu,
     pack: &Pack<B>,
     settings: &RenderSettings,
     camera: &Camera,
+    shot: Shot,
     size: (u32, u32),
     frames: u32,
 ) -> Result<Coverage> {
@@ -98,6 +105,7 @@ pub fn measure<B: AsRef<[u8]>>(
     }
     let format = headless::OUTPUT_FORMAT;
     let mut full = Renderer::new(gpu, pack, settings.clone(), format, size)?;
+    full.set_shot(gpu, shot);
     let frame = headless::render_streamed(gpu, &mut full, pack, camera, frames)?;
     let depth = full.read_depth(gpu);
     let under_ocean = full.ocean.as_ref().map(|o| o.read_depth_under(gpu));
@@ -105,6 +113,7 @@ pub fn measure<B: AsRef<[u8]>>(
     let mut without = settings.clone();
     let depth_without = |without: &RenderSettings| -> Result<Vec<f32>> {
         let mut renderer = Renderer::new(gpu, pack, without.clone(), format, size)?;
+        renderer.set_shot(gpu, shot);
         headless::render_streamed(gpu, &mut renderer, pack, camera, frames)?;
         Ok(renderer.read_depth(gpu))
     };
@@ -116,7 +125,12 @@ pub fn measure<B: AsRef<[u8]>>(
     let classes: Vec<Class> = (0..depth.len())
         .map(|k| match () {
             _ if depth[k] == 0.0 => Class::Sky,
-            _ if under_ocean.as_ref().is_some_and(|under| under[k] != depth[k]) => Class::Ocean,
+            _ if under_ocean
+                .as_ref()
+                .is_some_and(|under| under[k] != depth[k]) =>
+            {
+                Class::Ocean
+            }
             _ if no_grass[k] != depth[k] => Class::Grass,
             _ if no_terrain[k] != no_grass[k] => Class::Terrain,
             _ => Class::Mesh,
@@ -126,8 +140,7 @@ pub fn measure<B: AsRef<[u8]>>(
         .rgba8
         .chunks_exact(4)
         .map(|p| {
-            (0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2]))
-                / 255.0
+            (0.2126 * f64::from(p[0]) + 0.7152 * f64::from(p[1]) + 0.0722 * f64::from(p[2])) / 255.0
         })
         .collect();
     let contrast = local_contrast(&luma, &classes, frame.width as usize, frame.height as usize);
@@ -180,10 +193,17 @@ mod tests {
         let contrast = local_contrast(&checker, &classes, w, h);
         // A full 5x5 window holds 12 of one and 13 of the other: sigma = sqrt(p (1 - p)).
         let full = contrast[3 * w + 3].unwrap();
-        assert!((full - (12.0f64 / 25.0 * 13.0 / 25.0).sqrt()).abs() < 1e-12, "{full}");
+        assert!(
+            (full - (12.0f64 / 25.0 * 13.0 / 25.0).sqrt()).abs() < 1e-12,
+            "{full}"
+        );
         // Corners see 3x3 = 9 pixels, too few.
         assert_eq!(contrast[0], None);
         let sky = vec![Class::Sky; w * h];
-        assert!(local_contrast(&checker, &sky, w, h).iter().all(Option::is_none));
+        assert!(
+            local_contrast(&checker, &sky, w, h)
+                .iter()
+                .all(Option::is_none)
+        );
     }
 }

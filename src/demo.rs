@@ -246,11 +246,17 @@ fn newest_or_epoch(dir: &Path) -> std::time::SystemTime {
     newest(dir).unwrap_or(std::time::SystemTime::UNIX_EPOCH)
 }
 
-/// Whether `pack` is missing or older than any demo source file (a cheap pre-check; bake itself is
-/// deterministic, so a spurious rebake only costs time).
+/// Whether `pack` is missing, older than any demo source file or older than the running program (a
+/// new build may bake differently, e.g. a changed terrain recipe; the bake cache makes the rebake of
+/// what did not change cheap). A cheap pre-check: bake is deterministic, so a spurious rebake only
+/// costs time.
 pub fn needs_bake(pack: &Path) -> bool {
+    let program = std::env::current_exe()
+        .and_then(std::fs::metadata)
+        .and_then(|m| m.modified())
+        .unwrap_or(std::time::SystemTime::UNIX_EPOCH);
     match std::fs::metadata(pack).and_then(|m| m.modified()) {
-        Ok(built) => newest_or_epoch(&demo_dir()) > built,
+        Ok(built) => newest_or_epoch(&demo_dir()).max(program) > built,
         Err(_) => true,
     }
 }

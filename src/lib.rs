@@ -1,8 +1,9 @@
 //! The root package: the `demo` binary, the `report` binary and the end-to-end tests (`tests/`), and
-//! the experiments the report and the tests share ([`penumbra`], [`bounce`], [`cycles`], [`coverage`]).
+//! the experiments the report and the tests share ([`penumbra`], [`bounce`], [`cycles`], [`coverage`]) and the README's [`gallery`].
 
 pub mod bounce;
 pub mod coverage;
 pub mod cycles;
 pub mod demo;
+pub mod gallery;
 pub mod penumbra;

@@ -1,7 +1,8 @@
 //! `demo`: bakes the bundled demo scene when its pack is missing, older than its sources or unreadable
-//! by this build, then opens it in the viewer window (the number keys jump to its named cameras).
-//! Without a display it renders the demo view to a PNG instead and says where it is, and beside it
-//! every named camera's view at its own time of day (`gallery-<name>.png`).
+//! by this build, then opens it in the viewer window at its main camera (the number keys jump to its
+//! named cameras). Without a display it renders the main camera's view to a PNG instead and says
+//! where it is, and beside it every named camera's view at its own time of day
+//! (`gallery-<name>.png`). `--gallery DIR` writes the README's gallery (`scenes::gallery`).
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -33,6 +34,10 @@ struct Args {
     /// Rewrite the demo's generated textures in assets_src/demo/ and exit.
     #[arg(long)]
     generate_assets: bool,
+    /// Write the README's gallery into this folder (every camera as JPEG at 1280x720, and what
+    /// each shows in coverage.md) and exit.
+    #[arg(long)]
+    gallery: Option<PathBuf>,
 }
 
 /// The window size, and the size of the PNG rendered without one.
@@ -52,6 +57,21 @@ fn main() -> Result<()> {
         return Ok(());
     }
     let (pack, open) = open_or_bake(&args.pack, args.rebake)?;
+    if let Some(dir) = &args.gallery {
+        let gpu = runtime::Gpu::headless().context("creating the GPU device")?;
+        scenes::gallery::write(&gpu, &pack, dir)?;
+        return Ok(());
+    }
+    // The demo opens at the pack's first camera (the scene's main camera), at its own time of day.
+    let main = pack
+        .manifest()
+        .cameras
+        .first()
+        .context("the demo pack has no camera")?;
+    let (camera, shot) = (
+        runtime::Camera::named(&pack, &main.name).map_err(anyhow::Error::msg)?,
+        Shot::of(main),
+    );
     if !args.headless {
         let options = window::Options {
             title: "scenes demo".into(),
@@ -60,8 +80,8 @@ fn main() -> Result<()> {
         let startup = window::Startup {
             pack,
             settings: RenderSettings::default(),
-            camera: scenes::demo::camera(),
-            shot: Shot::SCENE,
+            camera,
+            shot,
             size: SIZE,
             launch,
             open,
@@ -90,13 +110,16 @@ fn main() -> Result<()> {
             Ok(headless::View {
                 camera: runtime::Camera::named(&pack, &c.name).map_err(anyhow::Error::msg)?,
                 shot: Shot::of(c),
-                png: gallery_dir.join(format!("gallery-{}.png", file_stem(&c.name))),
+                png: gallery_dir.join(format!(
+                    "gallery-{}.png",
+                    scenes::gallery::file_stem(&c.name)
+                )),
             })
         })
         .collect::<Result<Vec<_>>>()?;
     let request = Capture {
-        camera: scenes::demo::camera(),
-        shot: Shot::SCENE,
+        camera,
+        shot,
         size: SIZE,
         frames: 1,
         png: args.out.clone(),
@@ -111,19 +134,6 @@ fn main() -> Result<()> {
             .display()
     );
     Ok(())
-}
-
-/// A camera's name as a file name: lower case, runs of anything but letters and digits as one `-`.
-fn file_stem(name: &str) -> String {
-    let mut stem = String::new();
-    for c in name.chars() {
-        match c.is_ascii_alphanumeric() {
-            true => stem.push(c.to_ascii_lowercase()),
-            false if !stem.ends_with('-') => stem.push('-'),
-            false => {}
-        }
-    }
-    stem.trim_matches('-').to_owned()
 }
 
 /// Maps the demo pack, baking it first when it is missing, stale or from another pack version.

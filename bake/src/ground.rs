@@ -21,8 +21,14 @@
 use glam::DVec3;
 use image::{ImageFormat, Rgb, RgbImage, Rgba, RgbaImage};
 
+use crate::terrain::hash;
+
 /// Texels along a layer texture's side.
 pub const SIZE: u32 = 512;
+/// The generator's version, in the key of a bake's record (`crate::record`): raise it whenever the
+/// textures change, or a rebake of an unchanged scene keeps the old pack. (The textures' encodings are
+/// cached by content and need no version.)
+pub const VERSION: u32 = 1;
 
 /// One ground layer, in the pack's order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -61,14 +67,16 @@ impl Layer {
                 let height = (0.4 + 0.8 * smooth(-0.5, 0.5, patches)) * ripple + 1.2 * grains;
                 let light = DVec3::new(0.50, 0.42, 0.30);
                 let dark = DVec3::new(0.33, 0.27, 0.19);
-                let albedo = light.lerp(dark, (0.35 + 0.5 * grains + 0.3 * patches).clamp(0.0, 1.0));
+                let albedo =
+                    light.lerp(dark, (0.35 + 0.5 * grains + 0.3 * patches).clamp(0.0, 1.0));
                 (height, albedo, 0.9 + 0.05 * grains)
             }
             Layer::Grass => {
                 let clumps = n(16, 4, 1);
                 let dry = smooth(-0.1, 0.5, n(6, 3, 2));
                 let soil = smooth(0.35, 0.7, n(24, 3, 3));
-                let green = DVec3::new(0.07, 0.15, 0.035).lerp(DVec3::new(0.13, 0.22, 0.05), 0.5 + 0.5 * clumps);
+                let green = DVec3::new(0.05, 0.12, 0.025)
+                    .lerp(DVec3::new(0.15, 0.25, 0.06), 0.5 + 0.5 * clumps);
                 let albedo = green
                     .lerp(DVec3::new(0.22, 0.22, 0.08), 0.7 * dry)
                     .lerp(DVec3::new(0.13, 0.09, 0.05), soil);
@@ -88,7 +96,8 @@ impl Layer {
             Layer::Snow => {
                 let drifts = n(6, 5, 1);
                 let hollow = smooth(-0.6, 0.2, -drifts);
-                let albedo = DVec3::new(0.86, 0.88, 0.92).lerp(DVec3::new(0.66, 0.73, 0.85), 0.5 * hollow);
+                let albedo =
+                    DVec3::new(0.86, 0.88, 0.92).lerp(DVec3::new(0.66, 0.73, 0.85), 0.5 * hollow);
                 (3.0 * drifts, albedo, 0.45 + 0.1 * drifts)
             }
         }
@@ -151,24 +160,28 @@ fn smooth(lo: f64, hi: f64, x: f64) -> f64 {
     t * t * (3.0 - 2.0 * t)
 }
 
-/// Hash of a lattice point.
-fn hash(x: u32, y: u32, seed: u32) -> u32 {
-    let mut h = seed ^ x.wrapping_mul(0x8da6_b343) ^ y.wrapping_mul(0xd816_3841);
-    h ^= h >> 16;
-    h = h.wrapping_mul(0x7feb_352d);
-    h ^= h >> 15;
-    h = h.wrapping_mul(0x846c_a68b);
-    h ^ (h >> 16)
-}
-
 /// Sixteen unit gradients, 22.5 degrees apart (cos and sin of k pi / 8, written out so no libm call
 /// decides the bytes).
 const GRADIENTS: [(f64, f64); 16] = {
     let (c1, s1) = (0.923_879_532_511_286_7, 0.382_683_432_365_089_8);
     let d = std::f64::consts::FRAC_1_SQRT_2;
     [
-        (1.0, 0.0), (c1, s1), (d, d), (s1, c1), (0.0, 1.0), (-s1, c1), (-d, d), (-c1, s1),
-        (-1.0, 0.0), (-c1, -s1), (-d, -d), (-s1, -c1), (0.0, -1.0), (s1, -c1), (d, -d), (c1, -s1),
+        (1.0, 0.0),
+        (c1, s1),
+        (d, d),
+        (s1, c1),
+        (0.0, 1.0),
+        (-s1, c1),
+        (-d, d),
+        (-c1, s1),
+        (-1.0, 0.0),
+        (-c1, -s1),
+        (-d, -d),
+        (-s1, -c1),
+        (0.0, -1.0),
+        (s1, -c1),
+        (d, -d),
+        (c1, -s1),
     ]
 };
 
@@ -182,7 +195,7 @@ fn noise(u: f64, v: f64, cells: u32, seed: u32) -> f64 {
     let corner = |dx: u32, dy: u32| {
         let cx = (ix as u32 + dx) % cells;
         let cy = (iy as u32 + dy) % cells;
-        let (gx, gy) = GRADIENTS[(hash(cx, cy, seed) >> 28) as usize];
+        let (gx, gy) = GRADIENTS[(hash(i64::from(cx), i64::from(cy), seed) >> 28) as usize];
         gx * (fx - f64::from(dx)) + gy * (fy - f64::from(dy))
     };
     let fade = |t: f64| t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
@@ -213,14 +226,22 @@ mod tests {
         for layer in LAYERS {
             // The texel past the last column and row is the first one again: compare the jump across
             // the seam with the jumps inside.
-            let step = |a: (u32, u32), b: (u32, u32)| (layer.texel(a.0, a.1).0 - layer.texel(b.0, b.1).0).abs();
+            let step = |a: (u32, u32), b: (u32, u32)| {
+                (layer.texel(a.0, a.1).0 - layer.texel(b.0, b.1).0).abs()
+            };
             let mut seam: f64 = 0.0;
             let mut inside: f64 = 0.0;
             for k in 0..SIZE {
-                seam = seam.max(step((SIZE - 1, k), (0, k))).max(step((k, SIZE - 1), (k, 0)));
+                seam = seam
+                    .max(step((SIZE - 1, k), (0, k)))
+                    .max(step((k, SIZE - 1), (k, 0)));
                 inside = inside.max(step((SIZE / 2 - 1, k), (SIZE / 2, k)));
             }
-            assert!(seam <= 1.5 * inside, "{}: seam {seam}, inside {inside}", layer.name());
+            assert!(
+                seam <= 1.5 * inside,
+                "{}: seam {seam}, inside {inside}",
+                layer.name()
+            );
         }
     }
 
@@ -241,7 +262,10 @@ mod tests {
             for (x, y) in [(0, 0), (100, 300), (511, 17), (256, 256)] {
                 let (h, albedo, roughness) = layer.texel(x, y);
                 assert!(h.is_finite());
-                assert!(albedo.min_element() >= 0.0 && albedo.max_element() <= 0.95, "{albedo}");
+                assert!(
+                    albedo.min_element() >= 0.0 && albedo.max_element() <= 0.95,
+                    "{albedo}"
+                );
                 assert!((0.3..=1.0).contains(&roughness), "{roughness}");
             }
         }

@@ -1,9 +1,11 @@
 //! What each output was last baked from, so a rebake with nothing changed writes nothing.
 //!
 //! A bake is a pure function of its plan (everything the scene and object files say, after paths are
-//! resolved: the [`Plan`], as its `Debug` text), the options that shape the output, and the bytes of
-//! every file read after planning (models and what they pull in, textures, height maps). The record,
-//! keyed by the input, the output, the options and the plan, lists those files with their blake3 and
+//! resolved: the [`Plan`], as its `Debug` text), the options that shape the output, the bytes of
+//! every file read after planning (models and what they pull in, textures, height maps) and the
+//! versions of what bake generates from code (the procedural terrain's recipe,
+//! [`crate::terrain::PROCEDURAL_VERSION`], and the ground's layer textures, [`crate::ground::VERSION`]).
+//! The record, keyed by the input, the output, the options, the plan and those versions, lists those files with their blake3 and
 //! the header of the pack written. A rebake plans (reading the small description files), re-hashes the
 //! listed files (reading them whole: a timestamp is never trusted) and, when all match and the output
 //! still carries the recorded header, stops there.
@@ -36,6 +38,8 @@ pub fn key(input: &Path, output: &Path, options: &impl std::fmt::Debug, plan: &P
         .debug("output", &output)
         .debug("options", options)
         .debug("plan", plan)
+        .debug("terrain recipe", &crate::terrain::PROCEDURAL_VERSION)
+        .debug("ground layers", &crate::ground::VERSION)
 }
 
 fn record_path(cache: &Cache, key: &KeyBuilder) -> Option<PathBuf> {

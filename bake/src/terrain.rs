@@ -34,7 +34,8 @@
 //!   beach rises 4.5 m over 50 m (the waterline 11 m in), then a bluff, 30 to 80 m wide by 700 m
 //!   noise (its steep stretches are rock), climbs to a terrace at -6 m, which rises to 0 m at the pad;
 //! - pad: within [`PAD_RADIUS_M`] of the centre the height is exactly 0 m (a house stands there),
-//!   blending into the rest over the next 60 m;
+//!   blending into the rest over the next 60 m; above the bluff the meadow undulates by up to 0.6 m
+//!   (3 octaves of fBm, wavelength 30 m);
 //! - hills: 5 octaves of fBm, wavelength 1100 m, 0 to 60 m, rising with the distance from the house
 //!   (from the pad to 700 m) and from the coast (over 500 m inland);
 //! - a massif: a peaked cone of radius 2.6 km about [`SUMMIT_M`], up to 1050 m times 0.6 to 1
@@ -362,8 +363,9 @@ pub fn normals(samples: &Samples, scale: Scale) -> Vec<u8> {
     }
 }
 
-/// An integer hash of a lattice point (a murmur-style finaliser): the noise's only randomness.
-fn hash(x: i64, z: i64, seed: u32) -> u32 {
+/// An integer hash of a lattice point (a murmur-style finaliser): the noise's only randomness (the
+/// ground's textures use it too).
+pub(crate) fn hash(x: i64, z: i64, seed: u32) -> u32 {
     let mut h = seed
         ^ (x as u32).wrapping_mul(0x8da6_b343)
         ^ (z as u32).wrapping_mul(0xd816_3841)
@@ -458,7 +460,7 @@ fn smoothstep(lo: f64, hi: f64, x: f64) -> f64 {
 pub const PROCEDURAL_RANGE_M: (f64, f64) = (-60.0, 940.0);
 /// The recipe's version, in the bake cache's key of a procedural terrain (which else holds only the
 /// seed and the size): raise it whenever [`procedural_height`] changes, or a bake reuses the old heights.
-pub const PROCEDURAL_VERSION: u32 = 2;
+pub const PROCEDURAL_VERSION: u32 = 3;
 /// Where the recipe's beach meets the water, metres: a scene's ocean should lie at this `seaLevel`.
 pub const PROCEDURAL_SEA_LEVEL_M: f64 = -20.0;
 /// Radius of the flat pad at the map's centre, metres: the height is exactly 0 within it.
@@ -483,8 +485,8 @@ fn inland_height(x: f64, z: f64, seed: u32) -> f64 {
     if distance <= PAD_RADIUS_M {
         return 0.0;
     }
-    // Every noise has its own seeds: hills, ridges, the shore's line, the bluff.
-    let seeds = [0u32, 100, 200, 300].map(|k| hash(i64::from(k), 0, seed));
+    // Every noise has its own seeds: hills, ridges, the shore's line, the bluff, the meadow.
+    let seeds = [0u32, 100, 200, 300, 400].map(|k| hash(i64::from(k), 0, seed));
     // The coast: a shoreline across the map, straight before the house and wandering further out,
     // curving away into a bay.
     let wander = 80.0 * fbm((x / 900.0, 0.37), 3, seeds[2]) * smoothstep(150.0, 900.0, x.abs());
@@ -504,7 +506,13 @@ fn inland_height(x: f64, z: f64, seed: u32) -> f64 {
     let coast = match inland {
         i if i < 50.0 => sea - 1.0 + 4.5 * i / 50.0,
         i if i < bluff_top => beach_top + (terrace - beach_top) * smoothstep(50.0, bluff_top, i),
-        i => terrace * (1.0 - smoothstep(bluff_top, meadow, i)),
+        // The meadow undulates by up to 0.6 m (30 m noise), so its grass catches the light.
+        i => {
+            let bumps = 0.6
+                * fbm((x / 30.0, z / 30.0), 3, seeds[4])
+                * smoothstep(bluff_top, bluff_top + 30.0, i);
+            terrace * (1.0 - smoothstep(bluff_top, meadow, i)) + bumps
+        }
     };
     // Behind the house and beside it the hills and the massif rise.
     let away = smoothstep(PAD_RADIUS_M, 700.0, distance) * smoothstep(meadow, 500.0, inland);
@@ -834,10 +842,17 @@ mod tests {
             metres(*a.data.iter().min().unwrap()),
             metres(*a.data.iter().max().unwrap()),
         );
-        let below = a.data.iter().filter(|&&s| metres(s) < PROCEDURAL_SEA_LEVEL_M).count();
+        let below = a
+            .data
+            .iter()
+            .filter(|&&s| metres(s) < PROCEDURAL_SEA_LEVEL_M)
+            .count();
         println!("heights {lo} to {hi} m, {below} samples under the sea");
         assert!(lo >= PROCEDURAL_RANGE_M.0 && hi <= PROCEDURAL_RANGE_M.1);
-        assert!(hi >= 750.0, "a summit above the demo's snow line and clouds: {hi}");
+        assert!(
+            hi >= 750.0,
+            "a summit above the demo's snow line and clouds: {hi}"
+        );
         assert!(below > 257 * 257 / 5, "{below} samples under the sea");
         // An island: the map's edges are sea bed.
         for k in 0..257 {
@@ -852,10 +867,24 @@ mod tests {
             assert_eq!(h(x, z), 0.0, "({x}, {z}) on the pad");
         }
         let profile: Vec<f64> = (0..=300).map(|k| h(0.0, -f64::from(k))).collect();
-        assert!(profile.windows(2).all(|w| w[1] <= w[0]), "downhill toward the sea");
-        let waterline = profile.iter().position(|&y| y < PROCEDURAL_SEA_LEVEL_M).unwrap();
+        // Downhill toward the sea, but for the meadow's bumps (up to 0.6 m up or down).
+        let mut lowest = f64::INFINITY;
+        for (k, &y) in profile.iter().enumerate() {
+            assert!(y <= lowest + 1.2, "{k} m out: {y} m, after {lowest} m");
+            lowest = lowest.min(y);
+        }
+        let waterline = profile
+            .iter()
+            .position(|&y| y < PROCEDURAL_SEA_LEVEL_M)
+            .unwrap();
         let beach = SHORE_M as usize - 50..SHORE_M as usize;
-        assert!(beach.contains(&waterline), "the waterline {waterline} m out, on the beach");
-        assert!(h(0.0, -SHORE_M - 600.0) < PROCEDURAL_SEA_LEVEL_M - 30.0, "open sea");
+        assert!(
+            beach.contains(&waterline),
+            "the waterline {waterline} m out, on the beach"
+        );
+        assert!(
+            h(0.0, -SHORE_M - 600.0) < PROCEDURAL_SEA_LEVEL_M - 30.0,
+            "open sea"
+        );
     }
 }

@@ -5,9 +5,8 @@
 use std::path::PathBuf;
 
 use formats::pack::{
-    GroundLayers,
-    Camera, CloudLayer, HeightMap, IndexFormat, LodLevel, Manifest, Material, Mesh, MeshInstance,
-    Object, PackWriter, Sky, SubMesh, Terrain, TerrainLod, TextureChannel, Vertex,
+    Camera, CloudLayer, GroundLayers, HeightMap, IndexFormat, LodLevel, Manifest, Material, Mesh,
+    MeshInstance, Object, PackWriter, Sky, SubMesh, Terrain, TerrainLod, TextureChannel, Vertex,
 };
 use formats::time_of_day::SunSetting;
 use glam::{Mat4, Vec3};
@@ -24,8 +23,8 @@ use crate::paths::Root;
 use crate::plan::{MeshKey, Plan};
 use crate::progress::Progress;
 use crate::settings::{self, HeightSource};
-use crate::{ground, terrain};
 use crate::texture::Role;
+use crate::{ground, terrain};
 
 pub struct ImportedMesh {
     /// Textures the model names but the root lacks (baked without them under `--allow-missing`).
@@ -636,10 +635,20 @@ pub fn assemble(
             normals: 0,
             layers: Some(GroundLayers {
                 albedo: ground::LAYERS.map(|layer| {
-                    texture_index(&ground_texture(layer, "albedo", layer.albedo_png(), Role::Albedo))
+                    texture_index(&ground_texture(
+                        layer,
+                        "albedo",
+                        layer.albedo_png(),
+                        Role::Albedo,
+                    ))
                 }),
                 normal: ground::LAYERS.map(|layer| {
-                    texture_index(&ground_texture(layer, "normal", layer.normal_png(), Role::Normal))
+                    texture_index(&ground_texture(
+                        layer,
+                        "normal",
+                        layer.normal_png(),
+                        Role::Normal,
+                    ))
                 }),
             }),
             sand_top_m: t.sand_top_m,

@@ -213,12 +213,7 @@ pub fn run<B: AsRef<[u8]>>(
             .with_context(|| format!("writing {}", path.display()))?;
         println!("wrote {}", path.display());
     }
-    for View {
-        camera,
-        shot,
-        png,
-    } in &request.views
-    {
+    for View { camera, shot, png } in &request.views {
         renderer.set_shot(&gpu, *shot);
         let view = render_streamed(&gpu, &mut renderer, pack, camera, request.frames.max(1))
             .context("streaming the pack")?;

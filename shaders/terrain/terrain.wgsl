@@ -124,7 +124,7 @@ fn terrain_surface(in: TerrainOut, detailed: bool) -> TerrainSurface {
     let height = in.position.y + terrain.camera_height_m;
     // Large-scale variation, from world metres (the map's sample coordinates): hides the tiling.
     let world = in.map_uv * vec2<f32>(terrain.last_cell + 1) * terrain.spacing_m;
-    let broad = 0.6 * value_noise(world / 47.0) + 0.4 * value_noise(world / 211.0 + 17.0);
+    let broad = 0.4 * value_noise(world / 13.0 + 3.0) + 0.35 * value_noise(world / 47.0) + 0.25 * value_noise(world / 211.0 + 17.0);
     let patches = value_noise(world / 90.0 + 5.0);
     // Blend weights: smooth steps a few metres wide so layer edges do not alias, moved by the
     // variation so the lines wander.
@@ -193,7 +193,7 @@ fn terrain_surface(in: TerrainOut, detailed: bool) -> TerrainSurface {
     }
     // Dry patches in the grass, and the broad variation's light and shade.
     let dry = 0.5 * smoothstep(0.55, 0.85, patches) * w[LAYER_GRASS];
-    var base = mix(layer.rgb, vec3<f32>(0.24, 0.22, 0.09), dry) * mix(0.78, 1.22, broad) * material.base_color_factor.rgb;
+    var base = mix(layer.rgb, vec3<f32>(0.24, 0.22, 0.09), dry) * mix(0.7, 1.3, broad) * material.base_color_factor.rgb;
     if has(MATERIAL_HAS_BASE_COLOR) {
         // Detail: the texture's variation around its mean, so the layer colours stay in charge.
         base *= 2.0 * textureSample(base_color_texture, terrain_sampler, in.tile_uv).rgb;

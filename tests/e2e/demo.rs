@@ -54,8 +54,24 @@ fn demo_pack_holds_the_scene() {
     assert_eq!(m.materials.len(), drawn + 1);
     assert_eq!(
         m.textures.len(),
-        scenes::demo::textures().len(),
-        "every texture once"
+        scenes::demo::textures().len() + 2 * formats::pack::GROUND_LAYER_COUNT,
+        "every texture once, and the ground's layers (albedo and normal each)"
+    );
+    let layers = terrain
+        .layers
+        .as_ref()
+        .expect("bake made the ground's layers");
+    for &index in layers.albedo.iter().chain(&layers.normal) {
+        assert!(
+            m.textures[index as usize].name.starts_with("ground "),
+            "{}",
+            m.textures[index as usize].name
+        );
+    }
+    assert_eq!(
+        (terrain.sand_top_m, terrain.snow_line_m),
+        (Some(-16.0), Some(620.0)),
+        "the terrain file's sandTop and snowLine"
     );
 
     let object = |name: &str| m.objects.iter().find(|o| o.name == name).unwrap();
@@ -128,16 +144,43 @@ fn demo_pack_holds_the_scene() {
     );
     assert_eq!(direction, [0.0, -1.0, 0.0]);
 
-    // The scene's cameras: its main camera (the golden images' overview) first, then the camera object.
+    // The scene's cameras: its main camera first, then the camera objects in scene order, each
+    // but the main one and the living room at its own time of day.
     let names: Vec<&str> = m.cameras.iter().map(|c| c.name.as_str()).collect();
-    assert_eq!(names, ["Overview", "Living_Room_View"]);
-    let overview = runtime::Camera::named(&pack, "Overview").unwrap();
-    let code = scenes::demo::camera();
+    assert_eq!(
+        names,
+        [
+            "House_At_Noon",
+            "Living_Room_View",
+            "Coast_At_Sunset",
+            "Above_The_Clouds",
+            "Night_Stars",
+            "Sea_Glints",
+            "Wide_From_400m"
+        ]
+    );
+    for camera in &m.cameras[2..] {
+        let time = camera
+            .time
+            .unwrap_or_else(|| panic!("{} has a time", camera.name));
+        assert_eq!((time.day_of_year, time.latitude_deg), (172.0, 47.0));
+        assert_eq!(
+            camera.sun,
+            Some(formats::time_of_day::SunSetting::Time(time).angles())
+        );
+    }
+    let night = m.cameras.iter().find(|c| c.name == "Night_Stars").unwrap();
+    assert!(night.sun.unwrap().elevation_deg < -10.0 && night.exposure_ev100 == Some(-4.0));
+    let main = &m.cameras[0];
+    assert_eq!(
+        (main.sun, main.time, main.exposure_ev100),
+        (None, None, None)
+    );
     assert!(
-        overview.position.distance(code.position) < 1e-5
-            && (overview.yaw - code.yaw).abs() < 1e-4
-            && (overview.pitch - code.pitch).abs() < 1e-4,
-        "the main camera is the demo's view: {overview:?} vs {code:?}"
+        (glam::Vec3::from(main.position) - glam::Vec3::new(3.0, 9.0, 24.0)).length() < 1e-5
+            && (main.yaw - 10.0).abs() < 1e-4
+            && (main.pitch + 7.0).abs() < 1e-4,
+        "Unity's position and rotation flipped: {main:?}"
     );
     // The sky's sun stands where the directional light comes from, until the sky drives the light.
     let sun = m
@@ -167,13 +210,18 @@ fn demo_pack_holds_the_scene() {
         (ocean.wind_speed_ms, ocean.wind_direction_deg, ocean.depth_m),
         (7.0, 30.0, 60.0)
     );
-    assert_eq!((ocean.sea_level_m, ocean.seed), (-2.5, 7));
+    assert_eq!((ocean.sea_level_m, ocean.seed), (-20.0, 7));
+    assert_eq!(
+        ocean.sea_level_m,
+        bake::terrain::PROCEDURAL_SEA_LEVEL_M,
+        "the sea meets the recipe's beach"
+    );
     assert_eq!(ocean.patch_sizes_m, [256.0, 41.0, 7.3]);
 
     let stats = runtime::SceneStats::of(&pack);
     assert_eq!(
         (stats.objects, stats.draws, stats.lights, stats.textures),
-        (29, 22, 6, 9)
+        (34, 22, 6, 9)
     );
     let sphere_triangles = 64 * 32 * 2 - 2 * 64;
     // The ground plane, 18 cubes (the brick cube and the house's walls, floor, roof, door and furniture)

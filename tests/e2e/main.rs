@@ -9,6 +9,7 @@ mod containers_and_determinism;
 mod cycles;
 mod dds;
 mod demo;
+mod demo_world;
 mod flight_helmet;
 mod hierarchy_and_skins;
 mod pack_corruption;

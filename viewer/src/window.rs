@@ -416,8 +416,7 @@ impl Viewer {
                 };
                 println!("camera {}: {}{when}", index + 1, named.name);
                 self.camera = camera;
-                self.renderer
-                    .set_shot(&self.gpu, Shot::of(named));
+                self.renderer.set_shot(&self.gpu, Shot::of(named));
             }
             Err(error) => eprintln!("camera {}: {error}", index + 1),
         }

@@ -456,7 +456,10 @@ fn validate_terrain(m: &Manifest, t: &super::Terrain) -> std::result::Result<(),
         return Err(format!("material {} does not exist", t.material));
     }
     let lines = [t.sand_top_m, t.snow_line_m];
-    finite(&lines.iter().flatten().copied().collect::<Vec<_>>(), "sand top and snow line")?;
+    finite(
+        &lines.iter().flatten().copied().collect::<Vec<_>>(),
+        "sand top and snow line",
+    )?;
     if let Some(layers) = &t.layers {
         validate_layers(m, layers)?;
     }
@@ -467,7 +470,10 @@ fn validate_terrain(m: &Manifest, t: &super::Terrain) -> std::result::Result<(),
 fn validate_layers(m: &Manifest, layers: &super::GroundLayers) -> std::result::Result<(), String> {
     use super::TextureFormat::{Bc5RgUnorm, Bc7RgbaUnormSrgb};
     let mut shape = None;
-    for (indices, format) in [(layers.albedo, Bc7RgbaUnormSrgb), (layers.normal, Bc5RgUnorm)] {
+    for (indices, format) in [
+        (layers.albedo, Bc7RgbaUnormSrgb),
+        (layers.normal, Bc5RgUnorm),
+    ] {
         for index in indices {
             let texture = m
                 .textures

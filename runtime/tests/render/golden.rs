@@ -46,7 +46,12 @@ pub const SKY_VIEWS: [(&str, &str, [f32; 2], f32); 4] = [
 /// 400 m under a low sun (their shadows on each other, LOD into the distance).
 pub const TERRAIN_VIEWS: [(&str, &str, [f32; 2], f32); 2] = [
     ("terrain_grass_close", "6,0.9,12,150,-6", [35.0, 200.0], 0.0),
-    ("terrain_wide_shadows", "0,400,0,0,-15", [15.0, 120.0], 0.0),
+    (
+        "terrain_wide_shadows",
+        "0,400,0,160,-15",
+        [15.0, 120.0],
+        0.0,
+    ),
 ];
 
 /// Shadow views: as the sky views, with a shadow debug view. The sun low over the objects (cascades
@@ -156,6 +161,33 @@ fn demo_views_match_their_references() {
         settings.shadows.debug = debug;
         let frame = common::render_finite(gpu, &pack, settings, (name, camera), SIZE);
         compare(name, &frame, update, &mut failures);
+    }
+    assert!(
+        failures.is_empty(),
+        "golden images differ:\n{}",
+        failures.join("\n")
+    );
+}
+
+/// Every camera the demo names (the README's gallery), at its own time of day and exposure:
+/// `camera_<name>.png`. Frames as the gallery renders them, a few so the clouds' history settles.
+#[test]
+fn demo_cameras_match_their_references() {
+    let Some(gpu) = common::gpu() else { return };
+    let pack = common::demo_pack();
+    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let mut failures = Vec::new();
+    let format = runtime::headless::OUTPUT_FORMAT;
+    let mut renderer = runtime::Renderer::new(gpu, &pack, settings(), format, SIZE).unwrap();
+    for named in &pack.manifest().cameras {
+        let camera = runtime::Camera::named(&pack, &named.name).unwrap();
+        renderer.set_shot(gpu, runtime::Shot::of(named));
+        let frame = runtime::headless::render(gpu, &mut renderer, &camera, 4);
+        if let Some(what) = frame.non_finite() {
+            panic!("camera {}: non-finite values: {what}", named.name);
+        }
+        let name = format!("camera_{}", named.name.to_ascii_lowercase());
+        compare(&name, &frame, update, &mut failures);
     }
     assert!(
         failures.is_empty(),
