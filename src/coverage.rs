@@ -188,7 +188,11 @@ mod tests {
         let (w, h) = (8, 8);
         let classes = vec![Class::Terrain; w * h];
         let flat = local_contrast(&vec![0.4; w * h], &classes, w, h);
-        assert!(flat.iter().all(|c| c.unwrap() < 1e-12));
+        assert!(flat.iter().flatten().all(|c| *c < 1e-6), "{flat:?}");
+        // Windows clipped to 3, 4 or 5 pixels a side: those of 5x5, 5x4, 4x4 and 5x3 hold 13 or more.
+        let (five, four, three) = (4, 2, 2);
+        let counted = (five + four) * (five + four) + 2 * five * three;
+        assert_eq!(flat.iter().flatten().count(), counted);
         let checker: Vec<f64> = (0..w * h).map(|k| ((k % w + k / w) % 2) as f64).collect();
         let contrast = local_contrast(&checker, &classes, w, h);
         // A full 5x5 window holds 12 of one and 13 of the other: sigma = sqrt(p (1 - p)).

@@ -316,6 +316,9 @@ impl Renderer {
             )?),
             _ => None,
         };
+        if let Some(terrain) = &terrain {
+            scene.stats.texture_bytes += terrain.ground_upload_bytes;
+        }
         if let (Some(terrain), Some(shadows)) = (&mut terrain, &shadows) {
             let views = shadows.sun_layer_views();
             terrain.attach_sun_shadows(device, &views, shadows.settings().slope_bias);

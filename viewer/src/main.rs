@@ -186,6 +186,7 @@ fn main() -> Result<()> {
             title: format!("{name} - viewer"),
             max_frames: args.frames,
             screenshot_after: args.screenshot_after,
+            fixed_exposure: args.ev100.is_some(),
         };
         let startup = window::Startup {
             pack,

@@ -58,6 +58,9 @@ pub struct Options {
     pub max_frames: Option<u32>,
     /// Write a screenshot once this many frames are presented (scripted runs).
     pub screenshot_after: Option<u32>,
+    /// The settings' exposure was chosen by the user (`--ev100`): a named camera's own exposure does
+    /// not replace it when the number keys switch to it.
+    pub fixed_exposure: bool,
 }
 
 /// Why [`run`] failed.
@@ -416,7 +419,13 @@ impl Viewer {
                 };
                 println!("camera {}: {}{when}", index + 1, named.name);
                 self.camera = camera;
-                self.renderer.set_shot(&self.gpu, Shot::of(named));
+                let shot = Shot::of(named);
+                let exposure_ev100 = shot.exposure_ev100.filter(|_| !self.options.fixed_exposure);
+                let shot = Shot {
+                    exposure_ev100,
+                    ..shot
+                };
+                self.renderer.set_shot(&self.gpu, shot);
             }
             Err(error) => eprintln!("camera {}: {error}", index + 1),
         }

@@ -124,9 +124,13 @@ fn terrain_and_sky_go_into_the_pack() {
             (8, TextureFormat::Bc7RgbaUnormSrgb)
         );
     }
-    // The terrain's and sky's textures are in the pack; the source's normal map is not (the runtime
-    // derives normals from the heights).
-    assert_eq!(m.textures.len(), 1 + 6, "albedo, six faces");
+    // The terrain's and sky's textures are in the pack, and the ground's layers bake made; the
+    // source's normal map is not (the runtime derives normals from the heights).
+    assert_eq!(
+        m.textures.len(),
+        1 + 6 + 2 * formats::pack::GROUND_LAYER_COUNT,
+        "albedo, six faces, the ground's albedo and normal layers"
+    );
     assert!(
         m.textures.iter().all(|t| !t.name.contains("normalMap")),
         "no normal map"

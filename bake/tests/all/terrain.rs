@@ -132,8 +132,13 @@ fn the_procedural_terrain_bakes_the_same_bytes_on_any_thread_count() {
     assert_eq!((t.height_scale_m, t.height_offset_m), (1.0 / 64.0, -64.0));
     assert_eq!(t.origin_m, [500.0 - 128.0 * 40.0, -250.0 - 128.0 * 40.0]);
     let root = pack.lod_nodes(t.lod.levels.last().unwrap()).unwrap()[0];
-    assert!(root[0] >= -40.0 && root[0] < 0.0, "a sea: {root:?}");
-    assert!(root[1] > 0.0 && root[1] <= 600.0, "{root:?}");
+    let (lowest, highest) = bake::terrain::PROCEDURAL_RANGE_M;
+    let sea = bake::terrain::PROCEDURAL_SEA_LEVEL_M;
+    assert!(
+        f64::from(root[0]) == lowest && f64::from(root[0]) < sea,
+        "a sea: {root:?}"
+    );
+    assert!(root[1] > 0.0 && f64::from(root[1]) <= highest, "{root:?}");
     // The centre sample stands on the pad at exactly 0 m: 64 * 64 units above -64 m.
     let samples = pack.height_samples(t).unwrap();
     assert_eq!(samples[128 * 257 + 128], 4096);

@@ -181,6 +181,9 @@ pub struct Terrain {
     rsm: Option<(wgpu::RenderPipeline, wgpu::BindGroup)>,
     /// Bytes of textures and buffers the terrain holds.
     pub gpu_bytes: u64,
+    /// BC bytes of the ground's layer textures written from the pack (the renderer counts them with
+    /// the scene's uploads).
+    pub ground_upload_bytes: u64,
 }
 
 /// The terrain's draw into the sun's shadow maps: one group per layer.
@@ -455,6 +458,7 @@ impl Terrain {
             caster: None,
             rsm: None,
             gpu_bytes,
+            ground_upload_bytes: ground_bytes,
         })
     }
 

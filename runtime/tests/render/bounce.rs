@@ -5,8 +5,10 @@ use runtime::{Camera, Renderer, headless};
 
 use crate::common;
 
-/// The terrain reflects into the map beside the meshes: over the demo's grass the map holds green
-/// texels (the meshes are brick, white, gold and glass), facing up.
+/// The terrain reflects into the map beside the meshes: around the house the demo's meadow fills
+/// most of the map with green texels facing up (the meshes are brick, white, gold and glass; the
+/// garden patch under them is a mesh too, 8 m across in a map about 60 m wide). The meadow's plain
+/// colour, dry patches mixed in, under the sun: green over red by 1.2 to 1.4.
 #[test]
 fn the_terrain_reflects_the_sun_into_the_map() {
     let Some(gpu) = common::gpu() else { return };
@@ -25,11 +27,12 @@ fn the_terrain_reflects_the_sun_into_the_map() {
     let green = map
         .texels
         .iter()
-        .filter(|t| t.flux.y > 1.3 * t.flux.x && t.flux.y > 2.0 * t.flux.z && t.normal.y > 0.5)
+        .filter(|t| t.flux.y > 1.1 * t.flux.x && t.flux.y > 2.0 * t.flux.z && t.normal.y > 0.5)
         .count();
     eprintln!("{green} green texels of {}", map.texels.len());
+    // 96% measure so; the bound is two thirds.
     assert!(
-        green * 4 > map.texels.len(),
+        green * 3 > 2 * map.texels.len(),
         "{green} green texels of {}",
         map.texels.len()
     );
