@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use formats::pack::{LightKind, Pack, TextureFormat};
+use formats::pack::{LightKind, TextureFormat};
 
 #[test]
 fn committed_demo_textures_match_the_generator() {
@@ -21,10 +21,7 @@ fn committed_demo_textures_match_the_generator() {
 
 #[test]
 fn demo_pack_holds_the_scene() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("demo.pack");
-    common::bake(&scenes::demo::demo_scene(), &out, 2, bake::Quality::Fast);
-    let pack = Pack::open(&out).unwrap();
+    let pack = common::demo_pack();
     pack.verify_contents().unwrap();
     let m = pack.manifest();
     let names: Vec<&str> = m.objects.iter().map(|o| o.name.as_str()).collect();

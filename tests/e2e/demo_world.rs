@@ -17,18 +17,10 @@ const MIN_OCEAN: f64 = 0.065;
 /// Largest share of a view that may be flat terrain (the 10%; the worst view measures 6.7%).
 const MAX_FLAT: f64 = 0.10;
 
-/// The demo baked into `dir`.
-fn demo_pack(dir: &std::path::Path) -> runtime::Pack<runtime::Mmap> {
-    let out = dir.join("demo.pack");
-    common::bake(&scenes::demo::demo_scene(), &out, 2, bake::Quality::Fast);
-    runtime::Pack::open(&out).unwrap()
-}
-
 #[test]
 fn every_camera_shows_its_world_and_no_flat_terrain() {
     let Some(gpu) = common::gpu() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let pack = demo_pack(dir.path());
+    let pack = common::demo_pack();
     let views = gallery::coverage(&gpu, &pack).unwrap();
     assert!(views.len() >= 6, "{} cameras", views.len());
 
@@ -78,8 +70,8 @@ fn every_camera_shows_its_world_and_no_flat_terrain() {
 #[test]
 fn the_contrast_measure_tells_textured_from_plain_terrain() {
     let Some(gpu) = common::gpu() else { return };
+    let pack = common::demo_pack();
     let dir = tempfile::tempdir().unwrap();
-    let pack = demo_pack(dir.path());
     let (_, camera, shot) = gallery::views(&pack).unwrap().remove(0);
     let measure = |pack: &runtime::Pack<runtime::Mmap>| {
         let settings = runtime::RenderSettings::default();

@@ -26,6 +26,18 @@ pub fn bake(
         .unwrap_or_else(|e| panic!("bake of {} failed: {e}", input.display()))
 }
 
+/// The demo scene baked once per test binary (2 threads, fast BC7) into Cargo's scratch folder for
+/// tests: its 4097^2 terrain makes each bake take seconds.
+pub fn demo_pack() -> runtime::Pack<runtime::Mmap> {
+    static BAKED: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    let path = BAKED.get_or_init(|| {
+        let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("e2e-demo.pack");
+        bake(&scenes::demo::demo_scene(), &out, 2, bake::Quality::Fast);
+        out
+    });
+    runtime::Pack::open(path).unwrap()
+}
+
 /// The GPU for tests that also render, or `None` (with a note) when there is none and `CI` is not set;
 /// under CI a missing adapter fails the test.
 pub fn gpu() -> Option<runtime::Gpu> {
