@@ -3,7 +3,9 @@
 // import gbuffer/targets.wgsl
 // import terrain/patch.wgsl
 // The terrain into the G-buffer: patches from the LOD selection, shaded by a blend of sand, grass, rock
-// and snow by height and slope, each optionally detailed by the terrain material's tiled textures.
+// and snow by height and slope, each with the ground's layer textures when the pack has them (bake's
+// `ground` module; rock projected three ways), and all detailed by the terrain material's tiled
+// textures when it has any.
 
 struct TerrainOut {
     @builtin(position) clip: vec4<f32>,
