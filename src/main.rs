@@ -102,21 +102,14 @@ fn main() -> Result<()> {
     let (pack, open) = open_or_bake(&args.pack, false)?;
     // The gallery: every camera the pack names, at its own time of day, beside the demo frame.
     let gallery_dir = args.out.parent().unwrap_or(Path::new(".")).to_owned();
-    let views = pack
-        .manifest()
-        .cameras
-        .iter()
-        .map(|c| {
-            Ok(headless::View {
-                camera: runtime::Camera::named(&pack, &c.name).map_err(anyhow::Error::msg)?,
-                shot: Shot::of(c),
-                png: gallery_dir.join(format!(
-                    "gallery-{}.png",
-                    scenes::gallery::file_stem(&c.name)
-                )),
-            })
+    let views = scenes::gallery::views(&pack)?
+        .into_iter()
+        .map(|(name, camera, shot)| headless::View {
+            camera,
+            shot,
+            png: gallery_dir.join(format!("gallery-{}.png", scenes::gallery::file_stem(&name))),
         })
-        .collect::<Result<Vec<_>>>()?;
+        .collect();
     let request = Capture {
         camera,
         shot,
