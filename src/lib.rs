@@ -5,5 +5,7 @@ pub mod bounce;
 pub mod coverage;
 pub mod cycles;
 pub mod demo;
+pub mod far_shadow;
 pub mod gallery;
 pub mod penumbra;
+pub mod post;

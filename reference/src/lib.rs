@@ -10,9 +10,12 @@
 //! - [`ocean`]: the ocean's height, displacement, slope and Jacobian fields by a direct f64 Fourier sum.
 //! - [`rsm`]: one bounce of indirect light from a reflective shadow map, gathered from every texel or
 //!   from Dachsbacher and Stamminger's sampling pattern, energy-correct.
+//! - [`bloom`]: bloom's chain of down- and upsamples in f64 (the same kernel: a check of the GPU's
+//!   implementation).
 //! - [`bounce`]: one bounce of sunlight path-traced over a scene's triangles, with visibility on both
 //!   legs (what the reflective shadow map approximates, without the map).
 
+pub mod bloom;
 pub mod bounce;
 pub mod cloud_paths;
 pub mod clouds;

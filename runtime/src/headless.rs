@@ -202,6 +202,15 @@ pub fn run<B: AsRef<[u8]>>(
     }
     eprintln!("{}", frame.stats);
     eprintln!("{}", renderer.residency());
+    eprintln!(
+        "exposure: EV100 {:.2}, {}",
+        renderer.exposure_ev100(),
+        match renderer.measured_log2_nits() {
+            Some(log2) => format!("auto (frame mean {:.1} nits)", 2f32.powf(log2)),
+            None if renderer.settings().auto_exposure.enabled => "auto (no measure yet)".into(),
+            None => "fixed".into(),
+        }
+    );
     if let Some(what) = frame.non_finite() {
         eprintln!("warning: non-finite values in the frame: {what}");
     }

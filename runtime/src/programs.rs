@@ -16,6 +16,8 @@ pub fn all() -> Vec<Program> {
         crate::clouds::shader::programs(),
         crate::lighting::shader::programs(),
         crate::rsm::shader::programs(),
+        crate::bloom::shader::programs(),
+        crate::exposure::shader::programs(),
         crate::tonemap::shader::programs(),
         crate::sky::shader::programs(),
     ]
@@ -192,6 +194,8 @@ mod tests {
             crate::shadows::shader::structs(),
             crate::sky::shader::structs(),
             crate::terrain::shader::structs(),
+            crate::bloom::shader::structs(),
+            crate::exposure::shader::structs(),
             crate::tonemap::shader::structs(),
         ]
         .concat()

@@ -7,8 +7,8 @@
 //!   -> grass blades (if it grows) -> shadow maps (if a light casts) -> reflective shadow map (if the
 //!   sun casts) -> gbuffer (meshes, terrain, grass) -> bounce gather (if a reflective shadow map)
 //!   -> lighting.deferred -> ocean surface (if an ocean) -> sky background and aerial perspective (if a
-//!   sky) -> clouds march, resolve and composite (if clouds) -> lighting.forward (if any) -> tonemap
-//!   -> output
+//!   sky) -> clouds march, resolve and composite (if clouds) -> lighting.forward (if any) -> bloom
+//!   (if on) -> auto exposure's measure (if on) -> tonemap -> output
 //! ```
 
 use std::time::{Duration, Instant};
@@ -17,8 +17,10 @@ use formats::pack::Pack;
 use glam::{Mat3, Vec3};
 
 use crate::Gpu;
+use crate::bloom::Bloom;
 use crate::camera::{Camera, Shot};
 use crate::clouds::{CloudLayerPass, CloudSky};
+use crate::exposure::AutoExposure;
 use crate::frame::{FrameBuffers, FrameContext, HdrTarget, SceneTargets, Sun};
 use crate::frame_data::{self, FiniteSite, MAX_DIRECTIONAL_LIGHTS};
 use crate::gbuffer::{GBuffer, GBufferDraw, Targets as GBufferTargets};
@@ -118,6 +120,13 @@ pub struct Renderer {
     /// The G-buffer's targets (remade only with the frame's size).
     gbuffer_targets: GBufferTargets,
     tonemap: Tonemap,
+    /// Only when the settings keep it; it writes the display's HDR target the tonemap reads (else
+    /// the tonemap reads `hdr`).
+    bloom: Option<Bloom>,
+    /// Only when the settings ask for it.
+    auto_exposure: Option<AutoExposure>,
+    /// The renderer's clock at the last frame (auto exposure's time step).
+    last_frame_s: Option<f64>,
     /// Only when the pack has a sky.
     sky: Option<SkyPass>,
     /// Only when some light casts shadows.
@@ -297,7 +306,7 @@ impl Renderer {
             entries: &frame_layout_desc.bind(&resources),
         });
         let atmosphere = formats::atmosphere::Atmosphere::default();
-        let shadows = Shadows::new(
+        let mut shadows = Shadows::new(
             device,
             &scene,
             &settings.shadows,
@@ -319,9 +328,19 @@ impl Renderer {
         if let Some(terrain) = &terrain {
             scene.stats.texture_bytes += terrain.ground_upload_bytes;
         }
-        if let (Some(terrain), Some(shadows)) = (&mut terrain, &shadows) {
+        if let (Some(terrain), Some(shadows)) = (&mut terrain, &mut shadows) {
             let views = shadows.sun_layer_views();
             terrain.attach_sun_shadows(device, &views, shadows.settings().slope_bias);
+            let p = &terrain.placement;
+            let far = crate::shadows::far::FarTerrain {
+                heights: &terrain.heights_view,
+                size: p.size,
+                spacing_m: p.spacing_m,
+                height_scale_m: p.height_scale_m,
+                height_offset_m: p.height_offset_m,
+                origin_m: p.origin_m,
+            };
+            shadows.attach_far(device, &far, settings.shadows.far);
         }
         let grass = match (&terrain, &pack.manifest().terrain) {
             (Some(terrain), Some(t)) if t.grass && settings.grass.enabled => Some(Grass::new(
@@ -345,7 +364,16 @@ impl Renderer {
         }
         .build(&settings.rsm, shadows.as_ref(), terrain.as_mut());
         let hdr = HdrTarget::new(device, size);
-        let tonemap = Tonemap::new(gpu, output_format, &hdr.view, settings.tonemapper);
+        let bloom = settings
+            .bloom
+            .enabled
+            .then(|| Bloom::new(gpu, settings.bloom, &hdr.view, size));
+        let display = bloom.as_ref().map_or(&hdr.view, |b| &b.display.view);
+        let tonemap = Tonemap::new(gpu, output_format, display, settings.tonemapper);
+        let auto_exposure = settings
+            .auto_exposure
+            .enabled
+            .then(|| AutoExposure::new(gpu, settings.auto_exposure, display, size));
         let scene_sun = pack
             .manifest()
             .sky
@@ -428,6 +456,9 @@ impl Renderer {
             lighting,
             hdr,
             tonemap,
+            bloom,
+            auto_exposure,
+            last_frame_s: None,
             sky,
             shadows,
             rsm,
@@ -472,6 +503,12 @@ impl Renderer {
         }
         if self.lighting.has_forward() {
             out.push("lighting.forward");
+        }
+        if self.bloom.is_some() {
+            out.push("bloom");
+        }
+        if self.auto_exposure.is_some() {
+            out.push("exposure.auto");
         }
         out.push("tonemap");
         if self.timer.is_some() {
@@ -550,6 +587,47 @@ impl Renderer {
         out
     }
 
+    /// Turns the terrain's shadow past the cascades off or on (the viewer's F10; a pack without a
+    /// terrain or a casting sun has none to turn on).
+    pub fn set_far_shadows(&mut self, enabled: bool) {
+        self.settings.shadows.far.enabled = enabled;
+        if let Some(shadows) = &mut self.shadows {
+            shadows.set_far_enabled(enabled);
+        }
+    }
+
+    /// Whether the terrain casts shadows past the cascades in this renderer.
+    pub fn has_far_shadows(&self) -> bool {
+        self.shadows.as_ref().is_some_and(|s| s.far().is_some())
+    }
+
+    /// Changes bloom's and auto exposure's settings (the viewer's F8 and F9): each is made, remade
+    /// or freed as its `enabled` says, and the tonemap reads the right target.
+    pub fn set_post(
+        &mut self,
+        gpu: &Gpu,
+        bloom: crate::bloom::BloomSettings,
+        auto_exposure: crate::exposure::AutoExposureSettings,
+    ) {
+        if bloom != self.settings.bloom {
+            self.settings.bloom = bloom;
+            self.bloom = bloom
+                .enabled
+                .then(|| Bloom::new(gpu, bloom, &self.hdr.view, self.size));
+        }
+        let display = self
+            .bloom
+            .as_ref()
+            .map_or(&self.hdr.view, |b| &b.display.view);
+        self.tonemap.resize(&gpu.device, display);
+        if auto_exposure != self.settings.auto_exposure || self.auto_exposure.is_some() {
+            self.settings.auto_exposure = auto_exposure;
+            self.auto_exposure = auto_exposure
+                .enabled
+                .then(|| AutoExposure::new(gpu, auto_exposure, display, self.size));
+        }
+    }
+
     /// Turns the sun's bounce light on or off (the viewer's F7): off frees its map and targets and
     /// builds the lighting without its read; on makes them again where the scene has a sun casting
     /// onto meshes.
@@ -620,9 +698,47 @@ impl Renderer {
             .collect()
     }
 
-    /// The HDR target (Rgba16Float, pre-exposed radiance) of the last frame.
+    /// The HDR target (Rgba16Float, pre-exposed radiance) of the last frame: the scene's light,
+    /// before bloom.
     pub fn hdr(&self) -> &wgpu::Texture {
         &self.hdr.texture
+    }
+
+    /// The HDR target the tonemap read in the last frame: [`Renderer::hdr`] with bloom, when it is
+    /// on; the same texture otherwise.
+    pub fn display_hdr(&self) -> &wgpu::Texture {
+        self.bloom
+            .as_ref()
+            .map_or(&self.hdr.texture, |b| &b.display.texture)
+    }
+
+    /// The exposure of the next frame, EV100 (auto exposure's, when it is on).
+    pub fn exposure_ev100(&self) -> f32 {
+        self.settings.exposure_ev100
+    }
+
+    /// Auto exposure's last measure of the frame's mean luminance (log2 nits), when it is on and a
+    /// measure has come back.
+    pub fn measured_log2_nits(&self) -> Option<f32> {
+        self.auto_exposure.as_ref().and_then(|e| e.measured_log2)
+    }
+
+    /// Moves the exposure toward auto exposure's newest measure (when it is on and one has come
+    /// back), by the time since the last frame (all the way where the clock stood still).
+    fn adapt_exposure(&mut self, gpu: &Gpu) {
+        let Some(exposure) = &mut self.auto_exposure else {
+            return;
+        };
+        let dt = match self.last_frame_s {
+            Some(last) if self.time_s > last => Some(self.time_s - last),
+            _ => None,
+        };
+        self.last_frame_s = Some(self.time_s);
+        if let Some(mean_log2) = exposure.take_measure(gpu) {
+            let s = exposure.settings();
+            let target = s.target_ev100(mean_log2);
+            self.settings.exposure_ev100 = s.adapt(self.settings.exposure_ev100, target, dt);
+        }
     }
 
     pub fn resize(&mut self, gpu: &Gpu, size: (u32, u32)) {
@@ -641,7 +757,17 @@ impl Renderer {
         }
         self.lighting.resize(&gpu.device, &self.gbuffer_targets);
         self.hdr = HdrTarget::new(&gpu.device, size);
-        self.tonemap.resize(&gpu.device, &self.hdr.view);
+        if let Some(bloom) = &mut self.bloom {
+            bloom.resize(&gpu.device, &self.hdr.view, size);
+        }
+        let display = self
+            .bloom
+            .as_ref()
+            .map_or(&self.hdr.view, |b| &b.display.view);
+        self.tonemap.resize(&gpu.device, display);
+        if let Some(exposure) = &mut self.auto_exposure {
+            exposure.resize(&gpu.device, display, size);
+        }
         if let Some(ocean) = &mut self.ocean {
             ocean.resize(&gpu.device, size);
         }
@@ -809,7 +935,10 @@ impl Renderer {
     /// The counts of a frame [`Renderer::record`] recorded, once its encoder is submitted; with
     /// `read_timings`, waits for the GPU and reads the passes' timestamps (where the adapter has them;
     /// a CPU adapter's laps need [`Renderer::render`]).
-    pub fn submitted(&self, gpu: &Gpu, recorded: Recorded, read_timings: bool) -> FrameStats {
+    pub fn submitted(&mut self, gpu: &Gpu, recorded: Recorded, read_timings: bool) -> FrameStats {
+        if let Some(exposure) = &mut self.auto_exposure {
+            exposure.submitted();
+        }
         let scene = &self.scene;
         let resident =
             |draws: &[crate::scene::Draw]| draws.iter().filter(|d| scene.is_resident(d)).count();
@@ -843,6 +972,7 @@ impl Renderer {
         output: &wgpu::TextureView,
         laps: &mut Laps<'_>,
     ) -> Recorded {
+        self.adapt_exposure(gpu);
         let queue = &gpu.queue;
         let (frame, context) = self.frame_data(camera);
         queue.write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
@@ -931,6 +1061,9 @@ impl Renderer {
                 timer.and_then(|t| t.compute_pass(Pass::GrassGenerate)),
             );
             laps.lap(encoder, Pass::GrassGenerate);
+        }
+        if let Some(shadows) = &mut self.shadows {
+            shadows.record_far(encoder);
         }
         // The shadow maps: drawn this frame where a layer needs it, else as an earlier frame left them.
         let shadow_maps = self
@@ -1025,6 +1158,19 @@ impl Renderer {
                 span(Pass::LightingForward),
             );
             laps.lap(encoder, Pass::LightingForward);
+        }
+        if let Some(bloom) = &self.bloom {
+            bloom.record(encoder, &self.hdr.texture, span(Pass::Bloom));
+            laps.lap(encoder, Pass::Bloom);
+        }
+        if let Some(exposure) = &mut self.auto_exposure {
+            exposure.record(
+                queue,
+                encoder,
+                context.exposure,
+                timer.and_then(|t| t.compute_pass(Pass::Exposure)),
+            );
+            laps.lap(encoder, Pass::Exposure);
         }
         self.tonemap.record(encoder, output, span(Pass::Tonemap));
         laps.lap(encoder, Pass::Tonemap);

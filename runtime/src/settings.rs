@@ -94,6 +94,11 @@ pub struct RenderSettings {
     pub clouds: crate::clouds::CloudSettings,
     /// Map, samples and resolution of the sun's bounce light (used when the sun casts onto meshes).
     pub rsm: crate::rsm::RsmSettings,
+    /// The light scattered around what is bright (on by default).
+    pub bloom: crate::bloom::BloomSettings,
+    /// The exposure measured from the frame (off by default: a fixed `exposure_ev100`, so frames
+    /// reproduce; the viewer's window turns it on unless `--ev100` fixes the exposure).
+    pub auto_exposure: crate::exposure::AutoExposureSettings,
     /// Bytes of GPU memory for the pack's content: the scene's textures (resident mip levels) and
     /// meshes (vertex and index buffers). Render targets, shadow maps, LUTs and the terrain's, sky's,
     /// ocean's and clouds' own data are not counted. `None`: everything drawn is uploaded at start;
@@ -131,6 +136,8 @@ impl Default for RenderSettings {
             ocean: crate::ocean::OceanSettings::default(),
             clouds: crate::clouds::CloudSettings::default(),
             rsm: crate::rsm::RsmSettings::default(),
+            bloom: crate::bloom::BloomSettings::default(),
+            auto_exposure: crate::exposure::AutoExposureSettings::default(),
             gpu_budget: None,
             upload_bytes_per_frame: crate::residency::UPLOAD_BYTES_PER_FRAME,
             check_finite: false,

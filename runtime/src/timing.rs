@@ -32,12 +32,14 @@ pub enum Pass {
     CloudsMarch,
     CloudsComposite,
     LightingForward,
+    Bloom,
+    Exposure,
     Tonemap,
 }
 
 impl Pass {
     /// Every pass, in frame order.
-    pub const ALL: [Pass; 15] = [
+    pub const ALL: [Pass; 17] = [
         Pass::SkyLuts,
         Pass::OceanSimulate,
         Pass::TerrainLod,
@@ -52,6 +54,8 @@ impl Pass {
         Pass::CloudsMarch,
         Pass::CloudsComposite,
         Pass::LightingForward,
+        Pass::Bloom,
+        Pass::Exposure,
         Pass::Tonemap,
     ];
 
@@ -72,6 +76,8 @@ impl Pass {
             Pass::CloudsMarch => "clouds.march",
             Pass::CloudsComposite => "clouds.composite",
             Pass::LightingForward => "lighting.forward",
+            Pass::Bloom => "bloom",
+            Pass::Exposure => "exposure",
             Pass::Tonemap => "tonemap",
         }
     }

@@ -26,5 +26,5 @@ fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     let v = normalize(-position);
     let radiance = shade(s, position, v, coord.xy) * frame.exposure + indirect_radiance(s, pixel)
         + textureLoad(gbuffer_emissive, pixel, 0).rgb;
-    return vec4<f32>(hdr_clamp(shadow_debug(radiance, position, coord.xy), FINITE_LIGHTING_DEFERRED), 1.0);
+    return vec4<f32>(hdr_clamp(shadow_debug(radiance, position, s.normal, coord.xy), FINITE_LIGHTING_DEFERRED), 1.0);
 }

@@ -9,5 +9,5 @@
 fn fs_forward(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     let s = material_surface(in, front);
     let radiance = shade(s, in.position, normalize(-in.position), in.clip.xy) * frame.exposure + material_emissive(in);
-    return vec4<f32>(hdr_clamp(shadow_debug(radiance, in.position, in.clip.xy), FINITE_LIGHTING_FORWARD), 1.0);
+    return vec4<f32>(hdr_clamp(shadow_debug(radiance, in.position, s.normal, in.clip.xy), FINITE_LIGHTING_FORWARD), 1.0);
 }

@@ -9,6 +9,6 @@ fn local_shadow(light: LocalLight, position: vec3<f32>, normal: vec3<f32>, pixel
     return 1.0;
 }
 
-fn shadow_debug(radiance: vec3<f32>, position: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
+fn shadow_debug(radiance: vec3<f32>, position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
     return radiance;
 }

@@ -55,6 +55,15 @@ struct Shadows {
     taps: array<vec4<f32>, 64>,
     /// Point and spot lights' PCF taps, two per element (xy, zw).
     local_tap_pairs: array<vec4<f32>, 32>,
+    /// The far map (shadows/far.wgsl): the camera's offset from the terrain's first sample (x, z),
+    /// 1 / the map's texel size (metres), the camera's world height.
+    far_lookup: vec4<f32>,
+    /// The far map's bias (metres a receiver may stand below the shadow's top and stay lit), its
+    /// texel size, 1 when it holds this frame's sun (else 0: no far shadow), unused.
+    far_params: vec4<f32>,
+    /// The terrain's height samples: metres apart, metres per unit, the height of 0; and how far
+    /// toward the sun the lighting marches them itself before the far map takes over, metres.
+    far_terrain: vec4<f32>,
 }
 
 /// Relative depth bias of point and spot maps (reversed depth grows toward the light).
@@ -137,6 +146,67 @@ fn sun_cascade_shadow(i: u32, position: vec3<f32>, normal: vec3<f32>, rotation: 
     return lit / f32(max(shadows.filter_taps, 1u));
 }
 
+/// The far map's texel `t`, clamped to the map.
+fn far_texel(t: vec2<i32>) -> vec4<f32> {
+    let size = vec2<i32>(textureDimensions(far_shadow_map));
+    return textureLoad(far_shadow_map, clamp(t, vec2<i32>(0), size - 1), 0);
+}
+
+/// The terrain's height at terrain-local `p` (metres from its first sample), bilinear over its
+/// samples.
+fn far_height(p: vec2<f32>) -> f32 {
+    let f = p / shadows.far_terrain.x;
+    let i = vec2<i32>(floor(f));
+    let t = f - floor(f);
+    let last = vec2<i32>(textureDimensions(far_heights)) - 1;
+    let a = f32(textureLoad(far_heights, clamp(i, vec2<i32>(0), last), 0).r);
+    let b = f32(textureLoad(far_heights, clamp(i + vec2<i32>(1, 0), vec2<i32>(0), last), 0).r);
+    let c = f32(textureLoad(far_heights, clamp(i + vec2<i32>(0, 1), vec2<i32>(0), last), 0).r);
+    let d = f32(textureLoad(far_heights, clamp(i + vec2<i32>(1, 1), vec2<i32>(0), last), 0).r);
+    return shadows.far_terrain.z + shadows.far_terrain.y * mix(mix(a, b, t.x), mix(c, d, t.x), t.y);
+}
+
+/// The sun's visibility at camera-relative `position` from the terrain alone, past the cascades: the
+/// receiver lifted onto the terrain where the drawn mesh lies below it, then the terrain within
+/// `far_terrain.w` metres toward the sun marched here, sample by sample, and what lies beyond read
+/// from the far map (the top of the shadow that farther terrain casts, bilinear between texels; a
+/// penumbra as tall as the sun's disk seen from the caster). 1 without a far map or off it.
+fn far_shadow(position: vec3<f32>) -> f32 {
+    if shadows.far_params.z == 0.0 {
+        return 1.0;
+    }
+    let p = position.xz + shadows.far_lookup.xy;
+    let size = vec2<f32>(textureDimensions(far_shadow_map));
+    let local = p * shadows.far_lookup.z - 0.5;
+    if any(local < vec2<f32>(-0.5)) || any(local > size - 0.5) {
+        return 1.0;
+    }
+    let to_sun = frame.directional[0].to_light.xyz;
+    let horizontal = max(length(to_sun.xz), 1e-6);
+    let along = to_sun.xz / horizontal;
+    let tan_elevation = to_sun.y / horizontal;
+    let height = max(position.y + shadows.far_lookup.w, far_height(p)) + 0.1;
+    // The near terrain, sample by sample.
+    let step = shadows.far_terrain.x;
+    var near = -1e9;
+    for (var t = step; t <= shadows.far_terrain.w; t += step) {
+        near = max(near, far_height(p + along * t) - t * tan_elevation);
+    }
+    let near_lit = clamp(height - near + 0.5, 0.0, 1.0);
+    // The far terrain, from the map.
+    let i = vec2<i32>(floor(local));
+    let f = local - floor(local);
+    let m = mix(
+        mix(far_texel(i), far_texel(i + vec2<i32>(1, 0)), f.x),
+        mix(far_texel(i + vec2<i32>(0, 1)), far_texel(i + vec2<i32>(1, 1)), f.x),
+        f.y
+    );
+    // Half the penumbra's height: the caster's distance times tan(the sun's radius), a metre at least.
+    let half = max(m.y * shadows.sun_tan_radius, 1.0);
+    let far_lit = clamp((height + shadows.far_params.x - m.x) / (2.0 * half) + 0.5, 0.0, 1.0);
+    return min(near_lit, far_lit);
+}
+
 /// The cascade holding view depth `depth` (`cascade_count` past the last).
 fn cascade_at(depth: f32) -> u32 {
     var i = 0u;
@@ -156,7 +226,7 @@ fn sun_shadow(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
     let depth = dot(position, shadows.view_forward);
     let i = cascade_at(depth);
     if i >= shadows.cascade_count {
-        return 1.0;
+        return far_shadow(position);
     }
     let rotation = tap_rotation(pixel);
     let far = shadows.cascades[i].far;
@@ -173,7 +243,12 @@ fn sun_shadow(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
     }
     var visible = visibility[0];
     if t > 0.0 {
-        visible = mix(visible, visibility[1], clamp(t, 0.0, 1.0));
+        // Past the last cascade's band the far map takes over.
+        var next = visibility[1];
+        if i + 1u >= shadows.cascade_count {
+            next = far_shadow(position);
+        }
+        visible = mix(visible, next, clamp(t, 0.0, 1.0));
     }
     return visible;
 }
@@ -221,9 +296,13 @@ fn local_shadow(light: LocalLight, position: vec3<f32>, normal: vec3<f32>, pixel
     return lit / f32(max(shadows.local_taps, 1u));
 }
 
-/// The debug views over pre-exposed `radiance`: each cascade tinted its own colour, or the maps inset
-/// along the bottom of the view (one square per layer, depth as grey).
-fn shadow_debug(radiance: vec3<f32>, position: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
+/// The debug views over pre-exposed `radiance`: each cascade tinted its own colour, the maps inset
+/// along the bottom of the view (one square per layer, depth as grey), or the sun's visibility at
+/// the surface (unit `normal`).
+fn shadow_debug(radiance: vec3<f32>, position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
+    if shadows.debug == 4u {
+        return vec3<f32>(sun_shadow(position, normal, pixel));
+    }
     if shadows.debug == 1u && shadows.sun_casts != 0u {
         let colours = array<vec3<f32>, 8>(
             vec3<f32>(1.0, 0.3, 0.3), vec3<f32>(0.3, 1.0, 0.3), vec3<f32>(0.3, 0.3, 1.0), vec3<f32>(1.0, 1.0, 0.3),

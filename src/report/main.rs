@@ -14,9 +14,11 @@ mod bench;
 mod cloud_frame;
 mod clouds;
 mod committed;
+mod far_shadows;
 mod frame;
 mod ocean;
 mod output;
+mod post;
 mod rsm;
 mod shadows;
 mod sky;
@@ -41,8 +43,8 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long, required_unless_present_any = ["write_sky_reference", "write_cloud_reference"])]
     out: Option<PathBuf>,
-    /// Measure only these techniques (`sky`, `shadows`, `terrain`, `ocean`, `clouds`, `rsm`, `stability`,
-    /// `frame` and `bench`), e.g. while working on one.
+    /// Measure only these techniques (`sky`, `shadows`, `far_shadows`, `terrain`, `ocean`, `clouds`, `rsm`, `bloom`,
+    /// `exposure`, `stability`, `frame` and `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// Also measure the pipeline's speed: bake throughput and speedup, rebakes, time to first frame,
@@ -76,16 +78,37 @@ pub struct Row {
 }
 
 /// The techniques measured, in the report's order.
-const TECHNIQUES: [&str; 8] = [
+const TECHNIQUES: [&str; 11] = [
     "sky",
     "shadows",
+    "far_shadows",
     "terrain",
     "ocean",
     "clouds",
     "rsm",
+    "bloom",
+    "exposure",
     "stability",
     "frame",
 ];
+
+/// The demo baked once into `scratch` (fast quality) for the sections that render its views.
+pub fn demo_pack(scratch: &std::path::Path) -> Result<runtime::Pack<runtime::Mmap>> {
+    let path = scratch.join("demo.pack");
+    if !path.exists() {
+        let options = bake::BakeOptions {
+            quality: bake::Quality::Fast,
+            ..Default::default()
+        };
+        bake::bake(
+            &scenes::demo::demo_dir().join("scene.json"),
+            &path,
+            &options,
+        )
+        .context("baking the demo")?;
+    }
+    Ok(runtime::Pack::open(&path)?)
+}
 
 fn main() -> Result<()> {
     // SAFETY: the first thing `main` does, before any thread or GPU instance exists.
@@ -135,6 +158,9 @@ fn main() -> Result<()> {
     if wanted("shadows") {
         sections.push(shadows::measure(&gpu, &scratch, args.quick)?);
     }
+    if wanted("far_shadows") {
+        sections.push(far_shadows::measure(&gpu, &scratch, args.quick)?);
+    }
     if wanted("terrain") {
         sections.push(terrain::measure(&gpu, &scratch, args.quick)?);
     }
@@ -146,6 +172,12 @@ fn main() -> Result<()> {
     }
     if wanted("rsm") {
         sections.push(rsm::measure(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("bloom") {
+        sections.push(post::measure_bloom(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("exposure") {
+        sections.push(post::measure_exposure(&gpu, &scratch, args.quick)?);
     }
     if wanted("stability") {
         sections.push(stability::measure(&gpu, &scratch, args.quick)?);

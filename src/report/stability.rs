@@ -81,18 +81,7 @@ fn look(renderer: &mut Renderer, gpu: &runtime::Gpu, camera: &Camera, sun: Vec3)
 }
 
 pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Section> {
-    let pack_path = scratch.join("stability-demo.pack");
-    let options = bake::BakeOptions {
-        quality: bake::Quality::Fast,
-        ..Default::default()
-    };
-    bake::bake(
-        &scenes::demo::demo_dir().join("scene.json"),
-        &pack_path,
-        &options,
-    )
-    .context("baking the demo for the stability sweep")?;
-    let pack = runtime::Pack::open(&pack_path)?;
+    let pack = crate::demo_pack(scratch).context("the demo for the stability sweep")?;
     let size = if quick { (32, 18) } else { (96, 54) };
     let settings = RenderSettings {
         check_finite: true,

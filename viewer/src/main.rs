@@ -43,9 +43,16 @@ struct Args {
     /// In a window, write `screenshot-<unix time>.png` once this many frames are presented.
     #[arg(long, conflicts_with = "headless")]
     screenshot_after: Option<u32>,
-    /// Exposure, EV at ISO 100.
+    /// Exposure, EV at ISO 100 (fixed: no auto exposure).
     #[arg(long, allow_hyphen_values = true)]
     ev100: Option<f32>,
+    /// `auto`: measured from the frame and adapted (the window's default); `fixed`: the camera's or
+    /// the default EV100 14.5 (headless's default, so frames reproduce). `--ev100` fixes it.
+    #[arg(long, value_enum, conflicts_with = "ev100")]
+    exposure: Option<ExposureMode>,
+    /// Leave out bloom (the window's F8).
+    #[arg(long)]
+    no_bloom: bool,
     /// The ambient light, over the pack's: `none`, `sky` (the pack's sky; refused without one), or a
     /// uniform radiance in nits, `L` or `R,G,B`. Default: the pack's sky, else the ambient it was
     /// baked with (`bake --ambient`), else 5 knits.
@@ -56,7 +63,8 @@ struct Args {
     #[arg(long, allow_hyphen_values = true, value_parser = parse_sun)]
     sun: Option<formats::time_of_day::SunAngles>,
     /// A shadow debug view (the window's F6): `cascades` (each cascade tinted), `sun-maps` or
-    /// `local-maps` (the maps inset along the bottom).
+    /// `local-maps` (the maps inset along the bottom), `sun-visibility` (the sun's visibility, white
+    /// where lit; use `--ev100` -0.26 and `--no-bloom` to see it as it is).
     #[arg(long, value_parser = parse_shadow_debug)]
     shadow_debug: Option<ShadowDebug>,
     /// Leave out the sun's bounce light (the reflective shadow map), to compare with it.
@@ -70,6 +78,12 @@ struct Args {
     /// them (see `runtime::residency`). Without it, everything drawn is uploaded at start.
     #[arg(long, value_parser = parse_budget)]
     gpu_budget: Option<u64>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum ExposureMode {
+    Auto,
+    Fixed,
 }
 
 /// Bytes of a budget given in MiB (fractions allowed, 0 included).
@@ -92,9 +106,10 @@ fn parse_shadow_debug(text: &str) -> Result<ShadowDebug, String> {
         "cascades" => Ok(ShadowDebug::Cascades),
         "sun-maps" => Ok(ShadowDebug::SunMaps),
         "local-maps" => Ok(ShadowDebug::LocalMaps),
+        "sun-visibility" => Ok(ShadowDebug::SunVisibility),
         "off" => Ok(ShadowDebug::Off),
         _ => Err(format!(
-            "shadow debug view \"{text}\": expected cascades, sun-maps, local-maps or off"
+            "shadow debug view \"{text}\": expected cascades, sun-maps, local-maps, sun-visibility or off"
         )),
     }
 }
@@ -148,6 +163,12 @@ fn main() -> Result<()> {
         settings.shadows.debug = debug;
     }
     settings.rsm.enabled = !args.no_rsm;
+    settings.bloom.enabled = !args.no_bloom;
+    let default_mode = match args.headless || args.ev100.is_some() {
+        true => ExposureMode::Fixed,
+        false => ExposureMode::Auto,
+    };
+    settings.auto_exposure.enabled = args.exposure.unwrap_or(default_mode) == ExposureMode::Auto;
     settings.check_finite = args.check_finite;
     settings.gpu_budget = args.gpu_budget;
 

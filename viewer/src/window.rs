@@ -19,6 +19,9 @@
 //! | F1 or H                      | show / hide the overlay                                |
 //! | F6                           | shadow debug views, in turn                            |
 //! | F7                           | the sun's bounce light (reflective shadow map) off / on |
+//! | F8                           | bloom off / on                                         |
+//! | F9                           | auto exposure on / off (off: the EV it had reached)    |
+//! | F10                          | the terrain's shadows past the cascades off / on       |
 //! | F12 or P                     | write `screenshot-<unix time>.png` (without overlay)   |
 //! | Esc                          | close                                                  |
 //!
@@ -368,6 +371,42 @@ impl Viewer {
                 };
                 println!("bounce light: {state}");
             }
+            KeyCode::F8 => {
+                let settings = self.renderer.settings();
+                let bloom = runtime::bloom::BloomSettings {
+                    enabled: !settings.bloom.enabled,
+                    ..settings.bloom
+                };
+                let auto = settings.auto_exposure;
+                self.renderer.set_post(&self.gpu, bloom, auto);
+                self.features = self.renderer.features();
+                println!("bloom: {}", if bloom.enabled { "on" } else { "off" });
+            }
+            KeyCode::F10 => {
+                let enabled = !self.renderer.settings().shadows.far.enabled;
+                self.renderer.set_far_shadows(enabled);
+                let state = match (enabled, self.renderer.has_far_shadows()) {
+                    (false, _) => "off",
+                    (true, true) => "on",
+                    (true, false) => "on, but this scene has no terrain under a casting sun",
+                };
+                println!("far terrain shadows: {state}");
+            }
+            KeyCode::F9 => {
+                let settings = self.renderer.settings();
+                let auto = runtime::exposure::AutoExposureSettings {
+                    enabled: !settings.auto_exposure.enabled,
+                    ..settings.auto_exposure
+                };
+                let bloom = settings.bloom;
+                self.renderer.set_post(&self.gpu, bloom, auto);
+                self.features = self.renderer.features();
+                println!(
+                    "auto exposure: {} (EV100 {:.1})",
+                    if auto.enabled { "on" } else { "off" },
+                    self.renderer.exposure_ev100()
+                );
+            }
             KeyCode::Digit1
             | KeyCode::Digit2
             | KeyCode::Digit3
@@ -500,6 +539,11 @@ impl Viewer {
                 camera: &self.camera,
                 speed: self.controls.speed,
                 features: &self.features,
+                exposure: (
+                    self.renderer.exposure_ev100(),
+                    self.renderer.settings().auto_exposure.enabled,
+                    self.renderer.measured_log2_nits(),
+                ),
             };
             self.overlay.draw(
                 &self.window,
@@ -728,7 +772,7 @@ impl Controls {
 // The egui overlay.
 
 /// The key help shown in the overlay (the table in the module documentation).
-const KEY_HELP: [&str; 13] = [
+const KEY_HELP: [&str; 16] = [
     "W A S D: fly",
     "E / Space, Q / Ctrl: up, down",
     "Shift: x5 speed",
@@ -740,6 +784,9 @@ const KEY_HELP: [&str; 13] = [
     "F1 / H: overlay",
     "F6: shadow debug views",
     "F7: bounce light off / on",
+    "F8: bloom off / on",
+    "F9: auto exposure on / off",
+    "F10: far terrain shadows off / on",
     "F12 / P: screenshot",
     "Esc: close",
 ];
@@ -797,6 +844,8 @@ struct Hud<'a> {
     camera: &'a Camera,
     speed: f32,
     features: &'a [&'static str],
+    /// The exposure (EV100), whether it is measured, and the last measure (log2 nits).
+    exposure: (f32, bool, Option<f32>),
 }
 
 impl Overlay {
@@ -935,6 +984,15 @@ impl Hud<'_> {
                     self.camera.yaw, self.camera.pitch
                 ));
                 ui.label(format!("speed {:.2} m/s", self.speed));
+                let (ev, auto, measured) = self.exposure;
+                ui.label(match (auto, measured) {
+                    (true, Some(log2)) => format!(
+                        "exposure EV100 {ev:.1}, auto (frame mean {:.0} nits)",
+                        2f32.powf(log2)
+                    ),
+                    (true, None) => format!("exposure EV100 {ev:.1}, auto"),
+                    (false, _) => format!("exposure EV100 {ev:.1}, fixed"),
+                });
                 ui.separator();
                 ui.label(format!("features: {}", self.features.join(", ")));
                 egui::CollapsingHeader::new("keys").show(ui, |ui| {

@@ -23,7 +23,8 @@ impl HdrTarget {
             HDR_FORMAT,
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST,
         );
         let view = texture.create_view(&Default::default());
         HdrTarget { texture, view }

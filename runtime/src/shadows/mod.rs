@@ -14,6 +14,7 @@
 //! Every map stores reversed depth (nearer the light is greater), like the view's depth buffer.
 
 pub mod cascades;
+pub mod far;
 pub mod local;
 pub mod pass;
 pub mod pcss;
@@ -33,6 +34,9 @@ pub enum ShadowDebug {
     SunMaps,
     /// The point and spot maps inset along the bottom of the view.
     LocalMaps,
+    /// The sun's visibility (1 lit, 0 shadowed) in place of the lit surface, unexposed: what the
+    /// report's far-shadow check reads.
+    SunVisibility,
 }
 
 impl ShadowDebug {
@@ -41,7 +45,8 @@ impl ShadowDebug {
             ShadowDebug::Off => ShadowDebug::Cascades,
             ShadowDebug::Cascades => ShadowDebug::SunMaps,
             ShadowDebug::SunMaps => ShadowDebug::LocalMaps,
-            ShadowDebug::LocalMaps => ShadowDebug::Off,
+            ShadowDebug::LocalMaps => ShadowDebug::SunVisibility,
+            ShadowDebug::SunVisibility => ShadowDebug::Off,
         }
     }
 
@@ -51,6 +56,7 @@ impl ShadowDebug {
             ShadowDebug::Cascades => 1,
             ShadowDebug::SunMaps => 2,
             ShadowDebug::LocalMaps => 3,
+            ShadowDebug::SunVisibility => 4,
         }
     }
 }
@@ -86,6 +92,8 @@ pub struct ShadowSettings {
     pub local_filter_texels: f32,
     /// Near plane of point and spot views, metres.
     pub local_near: f32,
+    /// The terrain's shadow past the cascades (used when the pack has a terrain and its sun casts).
+    pub far: far::FarShadowSettings,
     pub debug: ShadowDebug,
 }
 
@@ -108,6 +116,7 @@ impl Default for ShadowSettings {
             local_taps: 16,
             local_filter_texels: 1.5,
             local_near: 0.05,
+            far: far::FarShadowSettings::default(),
             debug: ShadowDebug::Off,
         }
     }

@@ -213,6 +213,35 @@ pub struct Shadows {
     /// The camera, aspect and sun the cascades were last drawn for: the same again draws nothing.
     sun_contents: Option<(Camera, f32, Vec3)>,
     frame: ShadowFrame,
+    /// The terrain's shadow past the cascades (only with a terrain and a casting sun).
+    far: Option<super::far::FarShadow>,
+    /// 1x1 stand-ins bound where a map does not exist, and the sampler: what the group is remade
+    /// from when the far map arrives.
+    unused_sun: wgpu::TextureView,
+    unused_local: wgpu::TextureView,
+    sampler: wgpu::Sampler,
+}
+
+/// The lighting's group: the uniform, the sun's, local lights' and far maps, the comparison sampler.
+fn shadows_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniform: &wgpu::Buffer,
+    [sun, local, far, heights]: [&wgpu::TextureView; 4],
+    sampler: &wgpu::Sampler,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(super::shader::SHADOWS.label),
+        layout,
+        entries: &super::shader::SHADOWS.bind(&[
+            uniform.as_entire_binding(),
+            wgpu::BindingResource::TextureView(sun),
+            wgpu::BindingResource::TextureView(local),
+            wgpu::BindingResource::Sampler(sampler),
+            wgpu::BindingResource::TextureView(far),
+            wgpu::BindingResource::TextureView(heights),
+        ]),
+    })
 }
 
 /// Whether the scene's sun casts: its first directional light says so, or, without one, the sky's sun
@@ -378,22 +407,24 @@ impl Shadows {
                 objects,
             )
         });
-        let unused_sun;
-        let unused_local;
-        let sun_view = match &sun_maps {
-            Some(maps) => &maps.array_view,
-            None => {
-                unused_sun = Maps::unused(device, "shadows.sun_maps.unused");
-                &unused_sun
-            }
-        };
-        let local_view = match &local_maps {
-            Some(maps) => &maps.array_view,
-            None => {
-                unused_local = Maps::unused(device, "shadows.local_maps.unused");
-                &unused_local
-            }
-        };
+        let unused_sun = Maps::unused(device, "shadows.sun_maps.unused");
+        let unused_local = Maps::unused(device, "shadows.local_maps.unused");
+        let unused_far = crate::gpu::texture_2d(
+            device,
+            "shadows.far.unused",
+            (1, 1),
+            wgpu::TextureFormat::Rgba32Float,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&Default::default());
+        let unused_heights = crate::gpu::texture_2d(
+            device,
+            "shadows.far_heights.unused",
+            (1, 1),
+            wgpu::TextureFormat::R16Uint,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&Default::default());
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("shadows.uniform"),
             size: std::mem::size_of::<super::shader::Shadows>() as u64,
@@ -408,16 +439,18 @@ impl Shadows {
             ..Default::default()
         });
         let layout = super::shader::SHADOWS.create(device, wgpu::ShaderStages::FRAGMENT);
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(super::shader::SHADOWS.label),
-            layout: &layout,
-            entries: &super::shader::SHADOWS.bind(&[
-                uniform.as_entire_binding(),
-                wgpu::BindingResource::TextureView(sun_view),
-                wgpu::BindingResource::TextureView(local_view),
-                wgpu::BindingResource::Sampler(&sampler),
-            ]),
-        });
+        let group = shadows_group(
+            device,
+            &layout,
+            &uniform,
+            [
+                sun_maps.as_ref().map_or(&unused_sun, |m| &m.array_view),
+                local_maps.as_ref().map_or(&unused_local, |m| &m.array_view),
+                &unused_far,
+                &unused_heights,
+            ],
+            &sampler,
+        );
         let layouts = [&caster_layout, &scene.material_layout];
         let sun_tan_radius = settings
             .sun_angular_radius_deg
@@ -447,7 +480,63 @@ impl Shadows {
             local_contents: vec![None; local_layers as usize],
             sun_contents: None,
             frame: ShadowFrame::default(),
+            far: None,
+            unused_sun,
+            unused_local,
+            sampler,
         })
+    }
+
+    /// Shadows the terrain casts past the cascades (when its sun casts and `settings` keep them):
+    /// makes the far map and binds it.
+    pub fn attach_far(
+        &mut self,
+        device: &wgpu::Device,
+        terrain: &super::far::FarTerrain<'_>,
+        settings: super::far::FarShadowSettings,
+    ) {
+        if !settings.enabled || self.sun.is_none() {
+            return;
+        }
+        let far = super::far::FarShadow::new(device, terrain, settings);
+        self.group = shadows_group(
+            device,
+            &self.layout,
+            &self.uniform,
+            [
+                self.sun
+                    .as_ref()
+                    .map_or(&self.unused_sun, |m| &m.array_view),
+                self.local
+                    .as_ref()
+                    .map_or(&self.unused_local, |m| &m.array_view),
+                &far.view,
+                &far.heights,
+            ],
+            &self.sampler,
+        );
+        self.far = Some(far);
+    }
+
+    /// The far map, when there is one.
+    pub fn far(&self) -> Option<&super::far::FarShadow> {
+        self.far.as_ref()
+    }
+
+    /// Turns the far map's shadow off or on (the viewer's F10) where there is a far map; off, the
+    /// terrain's shadows end with the cascades again.
+    pub fn set_far_enabled(&mut self, enabled: bool) {
+        self.settings.far.enabled = enabled;
+        if let Some(far) = &mut self.far {
+            far.settings.enabled = enabled;
+        }
+    }
+
+    /// Bakes the far map when the sun moved since it was made.
+    pub fn record_far(&mut self, encoder: &mut wgpu::CommandEncoder) {
+        if let Some(far) = &mut self.far {
+            far.record(encoder);
+        }
     }
 
     /// The kinds of map this scene has, for the feature list.
@@ -458,6 +547,9 @@ impl Shadows {
         }
         if self.local.is_some() {
             out.push("shadows.local");
+        }
+        if self.far.is_some() {
+            out.push("shadows.far");
         }
         out
     }
@@ -529,7 +621,16 @@ impl Shadows {
             local_params: [[0.0; 4]; MAX_LOCAL_SHADOW_LAYERS],
             taps: self.taps,
             local_tap_pairs: self.local_tap_pairs,
+            far_lookup: [0.0; 4],
+            far_params: [0.0; 4],
+            far_terrain: [0.0; 4],
         };
+        if let (Some(far), Some(to_sun)) =
+            (self.far.as_mut().filter(|f| f.settings.enabled), to_sun)
+        {
+            far.prepare(queue, to_sun);
+            (data.far_lookup, data.far_params, data.far_terrain) = far.lookup(camera.position);
+        }
 
         let mut frame = ShadowFrame::default();
         if let (Some(maps), Some(to_sun)) = (&self.sun, to_sun) {

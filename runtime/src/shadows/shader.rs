@@ -21,6 +21,8 @@ pub const SHADOWS: GroupLayout = GroupLayout {
         binding("sun_shadow_maps", Resource::DepthTextureArray),
         binding("local_shadow_maps", Resource::DepthTextureArray),
         binding("shadow_sampler", Resource::ComparisonSampler),
+        binding("far_shadow_map", Resource::Lut),
+        binding("far_heights", Resource::UintTexture),
     ],
 };
 /// One shadow map layer's view and the objects' transforms, for the caster pass.
@@ -76,6 +78,9 @@ gpu_struct! {
         pub local_params: [[f32; 4]; MAX_LOCAL_SHADOW_LAYERS],
         pub taps: [[f32; 4]; MAX_SHADOW_TAPS],
         pub local_tap_pairs: [[f32; 4]; MAX_SHADOW_TAPS / 2],
+        pub far_lookup: [f32; 4],
+        pub far_params: [f32; 4],
+        pub far_terrain: [f32; 4],
     }
 }
 
@@ -111,7 +116,7 @@ impl Program {
 
 /// Every variant of the shadows's programs (for the validation tests and the shader cache's key).
 pub(crate) fn programs() -> Vec<Program> {
-    vec![Program::shadow_caster()]
+    vec![Program::shadow_caster(), Program::far_shadow()]
 }
 
 /// Its GPU structs' layouts, from their Rust declarations.
@@ -122,5 +127,6 @@ pub(crate) fn structs() -> Vec<crate::frame_data::StructLayout> {
         layout::<ShadowCascade>(),
         layout::<Shadows>(),
         layout::<ShadowView>(),
+        layout::<super::far::FarShadowBake>(),
     ]
 }

@@ -39,6 +39,7 @@ fn features_follow_the_pack() {
             "gbuffer",
             "lighting.deferred",
             "lighting.directional",
+            "bloom",
             "tonemap"
         ]
     );
@@ -55,6 +56,7 @@ fn features_follow_the_pack() {
             "gbuffer",
             "lighting.deferred",
             "sky",
+            "bloom",
             "tonemap"
         ]
     );
@@ -72,6 +74,7 @@ fn features_follow_the_pack() {
             "lighting.deferred",
             "lighting.directional",
             "sky",
+            "bloom",
             "tonemap"
         ]
     );
@@ -79,7 +82,7 @@ fn features_follow_the_pack() {
     let unlit = common::build_pack(dir.path(), &[sphere()], &[]);
     assert_eq!(
         features(&unlit),
-        ["gbuffer", "lighting.deferred", "tonemap"]
+        ["gbuffer", "lighting.deferred", "bloom", "tonemap"]
     );
 
     let lamp = common::build_pack(
@@ -94,6 +97,7 @@ fn features_follow_the_pack() {
             "lighting.deferred",
             "lighting.directional",
             "lighting.local_lights",
+            "bloom",
             "tonemap"
         ]
     );
@@ -129,6 +133,7 @@ fn features_follow_the_pack() {
             "gbuffer",
             "lighting.deferred",
             "lighting.forward",
+            "bloom",
             "tonemap"
         ]
     );
@@ -297,5 +302,61 @@ fn the_bounce_turns_off_and_on_again() {
     assert_eq!(
         renderer.rsm.as_ref().unwrap().read_indirect(gpu).len(),
         48 * 30
+    );
+}
+
+/// Bloom and auto exposure follow their settings: bloom (on by default) writes the display's target
+/// the tonemap reads; off, neither exists and the tonemap reads the HDR target; the viewer's F8 and
+/// F9 (`Renderer::set_post`) make and free them.
+#[test]
+fn bloom_and_auto_exposure_follow_their_switches() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let sphere = Item::new(Shape::Sphere, Mat4::IDENTITY, material(0.5, 0.0, 0.5));
+    let pack = common::build_pack(
+        dir.path(),
+        &[sphere],
+        &[common::sun(Vec3::new(0.0, -1.0, -0.3))],
+    );
+    let mut settings = common::unit_exposure(1.0);
+    settings.bloom.enabled = false;
+    let mut renderer =
+        Renderer::new(gpu, &pack, settings, headless::OUTPUT_FORMAT, (64, 64)).unwrap();
+    let has = |r: &Renderer, f: &str| r.features().contains(&f);
+    assert!(!has(&renderer, "bloom") && !has(&renderer, "exposure.auto"));
+    assert!(renderer.display_hdr() == renderer.hdr());
+    let bloom = runtime::bloom::BloomSettings::default();
+    let auto = runtime::exposure::AutoExposureSettings {
+        enabled: true,
+        ..Default::default()
+    };
+    renderer.set_post(gpu, bloom, auto);
+    assert!(has(&renderer, "bloom") && has(&renderer, "exposure.auto"));
+    assert!(renderer.display_hdr() != renderer.hdr());
+    let camera = runtime::Camera::parse("0,0,3,0,0").unwrap();
+    let ev = renderer.exposure_ev100();
+    for _ in 0..4 {
+        headless::render(gpu, &mut renderer, &camera, 1);
+    }
+    assert!(
+        renderer.measured_log2_nits().is_some(),
+        "no measure came back"
+    );
+    assert_ne!(renderer.exposure_ev100(), ev, "the exposure did not move");
+    renderer.set_post(
+        gpu,
+        runtime::bloom::BloomSettings {
+            enabled: false,
+            ..bloom
+        },
+        runtime::exposure::AutoExposureSettings::default(),
+    );
+    assert!(!has(&renderer, "bloom") && !has(&renderer, "exposure.auto"));
+    let settled = renderer.exposure_ev100();
+    headless::render(gpu, &mut renderer, &camera, 1);
+    assert_eq!(
+        renderer.exposure_ev100(),
+        settled,
+        "off keeps the EV it reached"
     );
 }
