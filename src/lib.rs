@@ -2,6 +2,7 @@
 //! the experiments the report and the tests share ([`penumbra`], [`bounce`], [`cycles`], [`coverage`]) and the README's [`gallery`].
 
 pub mod bounce;
+pub mod cloud_shadow;
 pub mod coverage;
 pub mod cycles;
 pub mod demo;

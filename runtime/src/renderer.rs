@@ -435,6 +435,11 @@ impl Renderer {
             )),
             _ => None,
         };
+        if let (Some(clouds), Some(shadows)) = (&clouds, &mut shadows)
+            && let Some(map) = &clouds.shadow
+        {
+            shadows.attach_clouds(device, &map.view);
+        }
         let streaming = settings
             .gpu_budget
             .map(|budget| Streaming::new(pack, &scene, budget, settings.upload_bytes_per_frame));
@@ -498,8 +503,11 @@ impl Renderer {
         if self.sky.is_some() {
             out.push("sky");
         }
-        if self.clouds.is_some() {
+        if let Some(clouds) = &self.clouds {
             out.push("clouds");
+            if clouds.shadow.is_some() {
+                out.push("clouds.shadow");
+            }
         }
         if self.lighting.has_forward() {
             out.push("lighting.forward");
@@ -1002,6 +1010,15 @@ impl Renderer {
                 grass.prepare(queue, camera, &terrain.placement, self.time_s as f32);
             }
         }
+        if let Some(clouds) = &mut self.clouds
+            && let Some(map) = &mut clouds.shadow
+        {
+            map.prepare(queue, to_sun);
+            if let Some(shadows) = &mut self.shadows {
+                let f = &clouds.model.file;
+                shadows.cloud_lookup = map.lookup(camera.position.y, f.bottom_m, f.top_m);
+            }
+        }
         let (local_layers, shadow_draws) = match &mut self.shadows {
             Some(shadows) => {
                 let frame = shadows.prepare(queue, camera, context.aspect, to_sun, &self.scene);
@@ -1064,6 +1081,9 @@ impl Renderer {
         }
         if let Some(shadows) = &mut self.shadows {
             shadows.record_far(encoder);
+        }
+        if let Some(map) = self.clouds.as_ref().and_then(|c| c.shadow.as_ref()) {
+            map.record(encoder);
         }
         // The shadow maps: drawn this frame where a layer needs it, else as an earlier frame left them.
         let shadow_maps = self

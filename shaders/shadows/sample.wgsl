@@ -64,6 +64,10 @@ struct Shadows {
     /// The terrain's height samples: metres apart, metres per unit, the height of 0; and how far
     /// toward the sun the lighting marches them itself before the far map takes over, metres.
     far_terrain: vec4<f32>,
+    /// The clouds' shadow map (clouds/shadow.wgsl), centred on the camera: 1 / its extent (metres),
+    /// the layer's bottom relative to the camera's height, 1 when it holds this frame's clouds (else
+    /// 0: no cloud shadow), the layer's thickness (metres).
+    cloud_lookup: vec4<f32>,
 }
 
 /// Relative depth bias of point and spot maps (reversed depth grows toward the light).
@@ -207,6 +211,35 @@ fn far_shadow(position: vec3<f32>) -> f32 {
     return min(near_lit, far_lit);
 }
 
+/// The clouds' transmittance of the sun's light at camera-relative `position`: where the sun's ray
+/// from it meets the layer's bottom, from the clouds' map (bilinear); a receiver inside the layer
+/// keeps the part of it above itself (the layer taken as uniform through its height). 1 without a
+/// cloud map or off it.
+fn cloud_shadow(position: vec3<f32>) -> f32 {
+    let c = shadows.cloud_lookup;
+    if c.z == 0.0 {
+        return 1.0;
+    }
+    let to_sun = frame.directional[0].to_light.xyz;
+    let rise = c.y - position.y;
+    let q = position.xz + to_sun.xz * (max(rise, 0.0) / max(to_sun.y, 0.05));
+    let size = vec2<f32>(textureDimensions(cloud_shadow_map));
+    let local = (q * c.x + 0.5) * size - 0.5;
+    if any(local < vec2<f32>(-0.5)) || any(local > size - 0.5) {
+        return 1.0;
+    }
+    let i = vec2<i32>(floor(local));
+    let f = local - floor(local);
+    let last = vec2<i32>(size) - 1;
+    let a = textureLoad(cloud_shadow_map, clamp(i, vec2<i32>(0), last), 0).r;
+    let b = textureLoad(cloud_shadow_map, clamp(i + vec2<i32>(1, 0), vec2<i32>(0), last), 0).r;
+    let d = textureLoad(cloud_shadow_map, clamp(i + vec2<i32>(0, 1), vec2<i32>(0), last), 0).r;
+    let e = textureLoad(cloud_shadow_map, clamp(i + vec2<i32>(1, 1), vec2<i32>(0), last), 0).r;
+    let t = mix(mix(a, b, f.x), mix(d, e, f.x), f.y);
+    let above = clamp((c.w + rise) / max(c.w, 1.0), 0.0, 1.0);
+    return pow(clamp(t, 0.0, 1.0), above);
+}
+
 /// The cascade holding view depth `depth` (`cascade_count` past the last).
 fn cascade_at(depth: f32) -> u32 {
     var i = 0u;
@@ -217,9 +250,14 @@ fn cascade_at(depth: f32) -> u32 {
 }
 
 /// The sun's visibility at camera-relative `position` with unit normal `normal` (1 lit, 0 shadowed), seen
-/// at `pixel`: from its cascade, blended into the next (or into no shadow past the last) over the
-/// blend band at the cascade's far end.
+/// at `pixel`: what the scene lets through (`sun_occlusion`) times what the clouds do.
 fn sun_shadow(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
+    return sun_occlusion(position, normal, pixel) * cloud_shadow(position);
+}
+
+/// The scene's shadow of the sun at `position`: from its cascade, blended into the next (or into the
+/// terrain's far shadow past the last) over the blend band at the cascade's far end.
+fn sun_occlusion(position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> f32 {
     if shadows.sun_casts == 0u {
         return 1.0;
     }
@@ -301,7 +339,10 @@ fn local_shadow(light: LocalLight, position: vec3<f32>, normal: vec3<f32>, pixel
 /// the surface (unit `normal`).
 fn shadow_debug(radiance: vec3<f32>, position: vec3<f32>, normal: vec3<f32>, pixel: vec2<f32>) -> vec3<f32> {
     if shadows.debug == 4u {
-        return vec3<f32>(sun_shadow(position, normal, pixel));
+        return vec3<f32>(sun_occlusion(position, normal, pixel));
+    }
+    if shadows.debug == 5u {
+        return vec3<f32>(cloud_shadow(position));
     }
     if shadows.debug == 1u && shadows.sun_casts != 0u {
         let colours = array<vec3<f32>, 8>(

@@ -12,6 +12,7 @@
 
 mod bench;
 mod cloud_frame;
+mod cloud_shadows;
 mod clouds;
 mod committed;
 mod far_shadows;
@@ -43,7 +44,8 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long, required_unless_present_any = ["write_sky_reference", "write_cloud_reference"])]
     out: Option<PathBuf>,
-    /// Measure only these techniques (`sky`, `shadows`, `far_shadows`, `terrain`, `ocean`, `clouds`, `rsm`, `bloom`,
+    /// Measure only these techniques (`sky`, `shadows`, `far_shadows`, `terrain`, `ocean`, `clouds`, `cloud_shadows`, `rsm`,
+    /// `bloom`,
     /// `exposure`, `stability`, `frame` and `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
@@ -78,13 +80,14 @@ pub struct Row {
 }
 
 /// The techniques measured, in the report's order.
-const TECHNIQUES: [&str; 11] = [
+const TECHNIQUES: [&str; 12] = [
     "sky",
     "shadows",
     "far_shadows",
     "terrain",
     "ocean",
     "clouds",
+    "cloud_shadows",
     "rsm",
     "bloom",
     "exposure",
@@ -169,6 +172,9 @@ fn main() -> Result<()> {
     }
     if wanted("clouds") {
         sections.push(clouds::measure(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("cloud_shadows") {
+        sections.push(cloud_shadows::measure(&gpu, &scratch, args.quick)?);
     }
     if wanted("rsm") {
         sections.push(rsm::measure(&gpu, &scratch, args.quick)?);

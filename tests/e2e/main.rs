@@ -4,6 +4,7 @@
 mod blender_export;
 mod bounce;
 mod cameras;
+mod cloud_shadows;
 mod common;
 mod containers_and_determinism;
 mod cycles;

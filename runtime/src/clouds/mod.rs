@@ -16,6 +16,7 @@
 //! this exists.
 
 pub mod shader;
+pub mod shadow;
 
 use glam::{DVec3, Mat4, Vec3};
 
@@ -50,6 +51,8 @@ pub struct CloudSettings {
     pub history_frames: u32,
     /// Jitter the steps per pixel and frame (off: each sample at its step's middle).
     pub jitter: bool,
+    /// The shadow the layer casts on what lies below it.
+    pub shadow: shadow::CloudShadowSettings,
 }
 
 impl Default for CloudSettings {
@@ -65,6 +68,7 @@ impl Default for CloudSettings {
             max_distance_m: 120_000.0,
             history_frames: 16,
             jitter: true,
+            shadow: shadow::CloudShadowSettings::default(),
         }
     }
 }
@@ -390,6 +394,8 @@ pub struct CloudLayerPass {
     /// Frames prepared so far, and the last one's view (None after a resize: no history).
     frame: u64,
     previous: Option<CloudView>,
+    /// The layer's shadow on the sun's light (when its settings keep it).
+    pub shadow: Option<shadow::CloudShadowMap>,
 }
 
 /// What the march reads of the sky, when the scene has one.
@@ -474,6 +480,21 @@ impl CloudLayerPass {
         );
         let targets = Targets::new(device, size, settings.resolution_divisor);
         let groups = bindings.groups(device, &targets, frame, depth);
+        let shadow = settings.shadow.enabled.then(|| {
+            let [shape, detail, weather, sampler] = bindings.noise.resources();
+            shadow::CloudShadowMap::new(
+                device,
+                settings.shadow,
+                [
+                    bindings.uniform.as_entire_binding(),
+                    frame.uniform.as_entire_binding(),
+                    shape,
+                    detail,
+                    weather,
+                    sampler,
+                ],
+            )
+        });
         CloudLayerPass {
             model: LayerModel {
                 file: layer.settings.clone(),
@@ -489,6 +510,7 @@ impl CloudLayerPass {
             groups,
             frame: 0,
             previous: None,
+            shadow,
         }
     }
 
@@ -496,6 +518,10 @@ impl CloudLayerPass {
     pub fn gpu_bytes(&self) -> u64 {
         self.bindings.noise.bytes
             + self.targets.bytes()
+            + self
+                .shadow
+                .as_ref()
+                .map_or(0, shadow::CloudShadowMap::bytes)
             + std::mem::size_of::<shader::Clouds>() as u64
     }
 

@@ -15,6 +15,7 @@ const CLOUDS_MARCH_WGSL: ShaderFile = shader_file("clouds/march.wgsl");
 const CLOUDS_RESOLVE_WGSL: ShaderFile = shader_file("clouds/resolve.wgsl");
 const CLOUDS_COMPOSITE_WGSL: ShaderFile = shader_file("clouds/composite.wgsl");
 const CLOUDS_MEASURE_WGSL: ShaderFile = shader_file("clouds/measure.wgsl");
+const CLOUDS_SHADOW_WGSL: ShaderFile = shader_file("clouds/shadow.wgsl");
 
 /// The clouds' march: the layer's noise, the scene's depth, and the low-resolution targets it writes.
 pub const CLOUDS_MARCH: GroupLayout = GroupLayout {
@@ -87,6 +88,36 @@ pub const CLOUDS_MEASURE: GroupLayout = GroupLayout {
         ),
     ],
 };
+
+/// The clouds' shadow map: the layer's noise and the map it writes.
+pub const CLOUDS_SHADOW: GroupLayout = GroupLayout {
+    label: "clouds.shadow",
+    bindings: &[
+        binding("clouds", Resource::Uniform("Clouds")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("cloud_shape", Resource::Texture3d),
+        binding("cloud_detail", Resource::Texture3d),
+        binding("cloud_weather_map", Resource::Texture),
+        binding("cloud_sampler", Resource::Sampler),
+        binding("cloud_shadow", Resource::Uniform("CloudShadow")),
+        binding("cloud_shadow_out", Resource::StorageTexture),
+    ],
+};
+
+gpu_struct! {
+    /// The clouds' shadow map's parameters (`shaders/clouds/shadow.wgsl`).
+    #[repr(C)]
+    #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+    pub struct CloudShadow {
+        pub to_sun: [f32; 3],
+        pub extent_m: f32,
+        pub size: u32,
+        pub steps: u32,
+        pub _pad0: u32,
+        pub _pad1: u32,
+    }
+}
+const _: () = assert!(std::mem::size_of::<CloudShadow>() == 32);
 
 gpu_struct! {
     /// One mode of an ocean cascade (`Mode` in `shaders/ocean/common.wgsl`).
@@ -169,6 +200,15 @@ impl Program {
         }
     }
 
+    /// The clouds' shadow map (`cs_cloud_shadow`).
+    pub fn clouds_shadow() -> Self {
+        Program {
+            label: "clouds.shadow",
+            files: vec![CLOUDS_PLAIN_LIGHT, CLOUDS_SHADOW_WGSL],
+            groups: vec![CLOUDS_SHADOW],
+        }
+    }
+
     /// The clouds' march along given rays under the frame's plain light (`cs_measure`).
     pub fn clouds_measure() -> Self {
         Program {
@@ -187,6 +227,7 @@ pub(crate) fn programs() -> Vec<Program> {
         Program::clouds_resolve(),
         Program::clouds_composite(),
         Program::clouds_measure(),
+        Program::clouds_shadow(),
     ]
 }
 
@@ -194,5 +235,5 @@ pub(crate) fn programs() -> Vec<Program> {
 #[cfg(test)]
 pub(crate) fn structs() -> Vec<crate::frame_data::StructLayout> {
     use crate::frame_data::layout;
-    vec![layout::<Clouds>()]
+    vec![layout::<Clouds>(), layout::<CloudShadow>()]
 }

@@ -34,9 +34,11 @@ pub enum ShadowDebug {
     SunMaps,
     /// The point and spot maps inset along the bottom of the view.
     LocalMaps,
-    /// The sun's visibility (1 lit, 0 shadowed) in place of the lit surface, unexposed: what the
-    /// report's far-shadow check reads.
+    /// The sun's visibility through the scene (1 lit, 0 shadowed; the clouds left out) in place of
+    /// the lit surface, unexposed: what the report's far-shadow check reads.
     SunVisibility,
+    /// The clouds' transmittance of the sun's light, unexposed: what the cloud-shadow check reads.
+    CloudTransmittance,
 }
 
 impl ShadowDebug {
@@ -46,7 +48,8 @@ impl ShadowDebug {
             ShadowDebug::Cascades => ShadowDebug::SunMaps,
             ShadowDebug::SunMaps => ShadowDebug::LocalMaps,
             ShadowDebug::LocalMaps => ShadowDebug::SunVisibility,
-            ShadowDebug::SunVisibility => ShadowDebug::Off,
+            ShadowDebug::SunVisibility => ShadowDebug::CloudTransmittance,
+            ShadowDebug::CloudTransmittance => ShadowDebug::Off,
         }
     }
 
@@ -57,6 +60,7 @@ impl ShadowDebug {
             ShadowDebug::SunMaps => 2,
             ShadowDebug::LocalMaps => 3,
             ShadowDebug::SunVisibility => 4,
+            ShadowDebug::CloudTransmittance => 5,
         }
     }
 }

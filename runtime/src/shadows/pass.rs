@@ -215,19 +215,23 @@ pub struct Shadows {
     frame: ShadowFrame,
     /// The terrain's shadow past the cascades (only with a terrain and a casting sun).
     far: Option<super::far::FarShadow>,
-    /// 1x1 stand-ins bound where a map does not exist, and the sampler: what the group is remade
-    /// from when the far map arrives.
-    unused_sun: wgpu::TextureView,
-    unused_local: wgpu::TextureView,
+    /// The clouds' shadow map, when the pack has a cloud layer.
+    clouds: Option<wgpu::TextureView>,
+    /// Where the clouds' map lies this frame (`shaders/shadows/sample.wgsl` `cloud_lookup`), set by
+    /// the renderer before [`Shadows::prepare`].
+    pub cloud_lookup: [f32; 4],
+    /// What the group is remade from when the far or cloud map arrives.
+    unused: Unused,
     sampler: wgpu::Sampler,
 }
 
-/// The lighting's group: the uniform, the sun's, local lights' and far maps, the comparison sampler.
+/// The lighting's group: the uniform, the sun's and local lights' maps, the comparison sampler, the
+/// far map and the terrain's heights, the clouds' shadow map.
 fn shadows_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     uniform: &wgpu::Buffer,
-    [sun, local, far, heights]: [&wgpu::TextureView; 4],
+    [sun, local, far, heights, clouds]: [&wgpu::TextureView; 5],
     sampler: &wgpu::Sampler,
 ) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -240,8 +244,40 @@ fn shadows_group(
             wgpu::BindingResource::Sampler(sampler),
             wgpu::BindingResource::TextureView(far),
             wgpu::BindingResource::TextureView(heights),
+            wgpu::BindingResource::TextureView(clouds),
         ]),
     })
+}
+
+/// 1x1 stand-ins bound where a map does not exist.
+struct Unused {
+    sun: wgpu::TextureView,
+    local: wgpu::TextureView,
+    far: wgpu::TextureView,
+    heights: wgpu::TextureView,
+    clouds: wgpu::TextureView,
+}
+
+impl Unused {
+    fn new(device: &wgpu::Device) -> Self {
+        let plain = |label, format| {
+            crate::gpu::texture_2d(
+                device,
+                label,
+                (1, 1),
+                format,
+                wgpu::TextureUsages::TEXTURE_BINDING,
+            )
+            .create_view(&Default::default())
+        };
+        Unused {
+            sun: Maps::unused(device, "shadows.sun_maps.unused"),
+            local: Maps::unused(device, "shadows.local_maps.unused"),
+            far: plain("shadows.far.unused", wgpu::TextureFormat::Rgba32Float),
+            heights: plain("shadows.far_heights.unused", wgpu::TextureFormat::R16Uint),
+            clouds: plain("shadows.clouds.unused", crate::gpu::HDR_FORMAT),
+        }
+    }
 }
 
 /// Whether the scene's sun casts: its first directional light says so, or, without one, the sky's sun
@@ -407,24 +443,7 @@ impl Shadows {
                 objects,
             )
         });
-        let unused_sun = Maps::unused(device, "shadows.sun_maps.unused");
-        let unused_local = Maps::unused(device, "shadows.local_maps.unused");
-        let unused_far = crate::gpu::texture_2d(
-            device,
-            "shadows.far.unused",
-            (1, 1),
-            wgpu::TextureFormat::Rgba32Float,
-            wgpu::TextureUsages::TEXTURE_BINDING,
-        )
-        .create_view(&Default::default());
-        let unused_heights = crate::gpu::texture_2d(
-            device,
-            "shadows.far_heights.unused",
-            (1, 1),
-            wgpu::TextureFormat::R16Uint,
-            wgpu::TextureUsages::TEXTURE_BINDING,
-        )
-        .create_view(&Default::default());
+        let unused = Unused::new(device);
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("shadows.uniform"),
             size: std::mem::size_of::<super::shader::Shadows>() as u64,
@@ -444,10 +463,11 @@ impl Shadows {
             &layout,
             &uniform,
             [
-                sun_maps.as_ref().map_or(&unused_sun, |m| &m.array_view),
-                local_maps.as_ref().map_or(&unused_local, |m| &m.array_view),
-                &unused_far,
-                &unused_heights,
+                sun_maps.as_ref().map_or(&unused.sun, |m| &m.array_view),
+                local_maps.as_ref().map_or(&unused.local, |m| &m.array_view),
+                &unused.far,
+                &unused.heights,
+                &unused.clouds,
             ],
             &sampler,
         );
@@ -481,8 +501,9 @@ impl Shadows {
             sun_contents: None,
             frame: ShadowFrame::default(),
             far: None,
-            unused_sun,
-            unused_local,
+            clouds: None,
+            cloud_lookup: [0.0; 4],
+            unused,
             sampler,
         })
     }
@@ -498,24 +519,34 @@ impl Shadows {
         if !settings.enabled || self.sun.is_none() {
             return;
         }
-        let far = super::far::FarShadow::new(device, terrain, settings);
+        self.far = Some(super::far::FarShadow::new(device, terrain, settings));
+        self.rebind(device);
+    }
+
+    /// The clouds' shadow on the sun's light (`crate::clouds` makes the map each frame).
+    pub fn attach_clouds(&mut self, device: &wgpu::Device, map: &wgpu::TextureView) {
+        if self.sun.is_none() {
+            return;
+        }
+        self.clouds = Some(map.clone());
+        self.rebind(device);
+    }
+
+    fn rebind(&mut self, device: &wgpu::Device) {
+        let u = &self.unused;
         self.group = shadows_group(
             device,
             &self.layout,
             &self.uniform,
             [
-                self.sun
-                    .as_ref()
-                    .map_or(&self.unused_sun, |m| &m.array_view),
-                self.local
-                    .as_ref()
-                    .map_or(&self.unused_local, |m| &m.array_view),
-                &far.view,
-                &far.heights,
+                self.sun.as_ref().map_or(&u.sun, |m| &m.array_view),
+                self.local.as_ref().map_or(&u.local, |m| &m.array_view),
+                self.far.as_ref().map_or(&u.far, |f| &f.view),
+                self.far.as_ref().map_or(&u.heights, |f| &f.heights),
+                self.clouds.as_ref().unwrap_or(&u.clouds),
             ],
             &self.sampler,
         );
-        self.far = Some(far);
     }
 
     /// The far map, when there is one.
@@ -624,6 +655,10 @@ impl Shadows {
             far_lookup: [0.0; 4],
             far_params: [0.0; 4],
             far_terrain: [0.0; 4],
+            cloud_lookup: match (self.clouds.is_some(), to_sun) {
+                (true, Some(_)) => self.cloud_lookup,
+                _ => [0.0; 4],
+            },
         };
         if let (Some(far), Some(to_sun)) =
             (self.far.as_mut().filter(|f| f.settings.enabled), to_sun)

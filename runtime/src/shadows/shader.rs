@@ -23,6 +23,7 @@ pub const SHADOWS: GroupLayout = GroupLayout {
         binding("shadow_sampler", Resource::ComparisonSampler),
         binding("far_shadow_map", Resource::Lut),
         binding("far_heights", Resource::UintTexture),
+        binding("cloud_shadow_map", Resource::Texture),
     ],
 };
 /// One shadow map layer's view and the objects' transforms, for the caster pass.
@@ -81,6 +82,7 @@ gpu_struct! {
         pub far_lookup: [f32; 4],
         pub far_params: [f32; 4],
         pub far_terrain: [f32; 4],
+        pub cloud_lookup: [f32; 4],
     }
 }
 

@@ -1,0 +1,38 @@
+//! The clouds' shadow on the ground (`scenes::cloud_shadow`) against an f64 march of the same
+//! density, with the bound at 1.5 times the quick report's figure (docs/report/quick, section
+//! `cloud_shadows`).
+
+use crate::common;
+
+use runtime::RenderSettings;
+use scenes::cloud_shadow;
+
+/// Mean |renderer - reference| transmittance over both views: 0.0117 measured.
+const MEAN_ABS: f64 = 0.0175;
+
+#[test]
+fn clouds_shade_the_ground_as_their_density_says() {
+    let Some(gpu) = common::gpu() else { return };
+    let pack = common::demo_pack();
+    let mean = |views: &[cloud_shadow::ViewCheck]| {
+        let n: usize = views.iter().map(|v| v.sampled).sum();
+        views
+            .iter()
+            .map(|v| v.mean_abs * v.sampled as f64)
+            .sum::<f64>()
+            / n as f64
+    };
+    let views =
+        cloud_shadow::measure(&gpu, &pack, RenderSettings::default(), (256, 144), 3).unwrap();
+    assert!(
+        views.iter().all(|v| v.sampled > 5000 && v.shaded > 0.2),
+        "both views look at ground under broken cloud: {views:?}"
+    );
+    let error = mean(&views);
+    assert!(error <= MEAN_ABS, "mean |dT| {error:.4}: {views:?}");
+    // The measure sees a missing shadow.
+    let mut off = RenderSettings::default();
+    off.clouds.shadow.enabled = false;
+    let views = cloud_shadow::measure(&gpu, &pack, off, (256, 144), 3).unwrap();
+    assert!(mean(&views) > 0.1, "without the shadow: {views:?}");
+}
