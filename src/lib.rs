@@ -8,5 +8,6 @@ pub mod cycles;
 pub mod demo;
 pub mod far_shadow;
 pub mod gallery;
+pub mod ibl;
 pub mod penumbra;
 pub mod post;

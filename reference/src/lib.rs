@@ -7,6 +7,7 @@
 //!   same baked noise the GPU samples.
 //! - [`cloud_paths`]: the cloud layer's light by volumetric path tracing (every scattering order, the
 //!   phase function alone) over the same density field.
+//! - [`ibl`]: the ambient's specular reflection, Monte Carlo over the full GGX BRDF (no split sum).
 //! - [`ocean`]: the ocean's height, displacement, slope and Jacobian fields by a direct f64 Fourier sum.
 //! - [`rsm`]: one bounce of indirect light from a reflective shadow map, gathered from every texel or
 //!   from Dachsbacher and Stamminger's sampling pattern, energy-correct.
@@ -19,6 +20,7 @@ pub mod bloom;
 pub mod bounce;
 pub mod cloud_paths;
 pub mod clouds;
+pub mod ibl;
 pub mod ocean;
 pub mod rsm;
 pub mod sky;

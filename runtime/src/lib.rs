@@ -3,7 +3,7 @@
 //! [`renderer::Renderer::record`] into an application's own encoder).
 //!
 //! Techniques, one module each with a shader folder of the same name and a `shader.rs` holding its
-//! bind-group layouts, programs and GPU structs: [`bloom`], [`clouds`], [`exposure`] (auto exposure), [`gbuffer`], [`grass`], [`lighting`],
+//! bind-group layouts, programs and GPU structs: [`bloom`], [`clouds`], [`exposure`] (auto exposure), [`gbuffer`], [`grass`], [`ibl`] (the sky's specular light), [`lighting`],
 //! [`ocean`], [`rsm`], [`shadows`], [`sky`], [`terrain`], [`tonemap`]; the GPU structs they share in
 //! [`frame_data`], how shaders are declared in [`shaders`], every program gathered in [`programs`]. [`headless`] renders without a
 //! window; the `viewer` crate opens one (this crate has no windowing dependency). [`residency`] keeps
@@ -20,6 +20,7 @@ pub mod gbuffer;
 pub mod gpu;
 pub mod grass;
 pub mod headless;
+pub mod ibl;
 pub mod lighting;
 pub mod ocean;
 pub mod programs;

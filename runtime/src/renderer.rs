@@ -129,6 +129,8 @@ pub struct Renderer {
     last_frame_s: Option<f64>,
     /// Only when the pack has a sky.
     sky: Option<SkyPass>,
+    /// Only when the pack has a sky whose light is the ambient.
+    ibl: Option<crate::ibl::Ibl>,
     /// Only when some light casts shadows.
     shadows: Option<Shadows>,
     /// Only when the sun casts onto meshes and the settings keep the bounce light.
@@ -174,6 +176,8 @@ struct LightingInputs<'a> {
     frame: FrameBuffers<'a>,
     gbuffer: &'a crate::gbuffer::Targets,
     size: (u32, u32),
+    /// The sky's radiance cube's layout, when there is one.
+    ibl: Option<&'a wgpu::BindGroupLayout>,
 }
 
 impl LightingInputs<'_> {
@@ -210,6 +214,7 @@ impl LightingInputs<'_> {
             self.gbuffer,
             shadows.map(|s| &s.layout),
             rsm.as_ref().map(Rsm::lighting_layout),
+            self.ibl,
         );
         (rsm, lighting)
     }
@@ -354,26 +359,6 @@ impl Renderer {
         };
         let gbuffer = GBuffer::new(device, &frame_layout, &scene);
         let gbuffer_targets = GBufferTargets::new(device, size);
-        let (rsm, lighting) = LightingInputs {
-            device,
-            scene: &scene,
-            frame_layout: &frame_layout,
-            frame: frame_buffers,
-            gbuffer: &gbuffer_targets,
-            size,
-        }
-        .build(&settings.rsm, shadows.as_ref(), terrain.as_mut());
-        let hdr = HdrTarget::new(device, size);
-        let bloom = settings
-            .bloom
-            .enabled
-            .then(|| Bloom::new(gpu, settings.bloom, &hdr.view, size));
-        let display = bloom.as_ref().map_or(&hdr.view, |b| &b.display.view);
-        let tonemap = Tonemap::new(gpu, output_format, display, settings.tonemapper);
-        let auto_exposure = settings
-            .auto_exposure
-            .enabled
-            .then(|| AutoExposure::new(gpu, settings.auto_exposure, display, size));
         let scene_sun = pack
             .manifest()
             .sky
@@ -404,6 +389,51 @@ impl Renderer {
                 Some(sky)
             }
         };
+        // The sky's radiance cube, where the sky's light is the ambient.
+        let ibl = match &sky {
+            // Its group is the lighting's fifth (after the shadows and the bounce light).
+            Some(_) if device.limits().max_bind_groups < 5 => {
+                eprintln!(
+                    "warning: this GPU binds 4 groups at most: no radiance cube from the sky"
+                );
+                None
+            }
+            Some(sky)
+                if settings.ibl.enabled
+                    && uniform_ambient(settings.ambient, pack.manifest().ambient, true)
+                        .is_none() =>
+            {
+                Some(crate::ibl::Ibl::new(
+                    gpu,
+                    settings.ibl,
+                    &sky.luts,
+                    crate::ibl::Ibl::layout(device),
+                ))
+            }
+            _ => None,
+        };
+
+        let (rsm, lighting) = LightingInputs {
+            device,
+            scene: &scene,
+            frame_layout: &frame_layout,
+            frame: frame_buffers,
+            gbuffer: &gbuffer_targets,
+            size,
+            ibl: ibl.as_ref().map(|i| &i.layout),
+        }
+        .build(&settings.rsm, shadows.as_ref(), terrain.as_mut());
+        let hdr = HdrTarget::new(device, size);
+        let bloom = settings
+            .bloom
+            .enabled
+            .then(|| Bloom::new(gpu, settings.bloom, &hdr.view, size));
+        let display = bloom.as_ref().map_or(&hdr.view, |b| &b.display.view);
+        let tonemap = Tonemap::new(gpu, output_format, display, settings.tonemapper);
+        let auto_exposure = settings
+            .auto_exposure
+            .enabled
+            .then(|| AutoExposure::new(gpu, settings.auto_exposure, display, size));
         let ocean = match &pack.manifest().ocean {
             Some(file) if settings.ocean.enabled => Some(Ocean::new(
                 gpu,
@@ -465,6 +495,7 @@ impl Renderer {
             auto_exposure,
             last_frame_s: None,
             sky,
+            ibl,
             shadows,
             rsm,
             terrain,
@@ -502,6 +533,9 @@ impl Renderer {
         }
         if self.sky.is_some() {
             out.push("sky");
+        }
+        if self.ibl.is_some() {
+            out.push("ibl");
         }
         if let Some(clouds) = &self.clouds {
             out.push("clouds");
@@ -595,6 +629,31 @@ impl Renderer {
         out
     }
 
+    /// The sky's radiance (nits, the sun's disk left out) toward each unit direction for the last
+    /// frame's view, as the sky pass reads it (its sky-view LUT); `None` without a sky.
+    pub fn probe_sky(&self, gpu: &Gpu, directions: &[Vec3]) -> Option<Vec<Vec3>> {
+        let sky = self.sky.as_ref()?;
+        let scale = self.settings.sky.sun_illuminance_lux;
+        Some(
+            sky.luts
+                .probe(gpu, directions)
+                .into_iter()
+                .map(|r| r * scale)
+                .collect(),
+        )
+    }
+
+    /// The lighting's ambient specular reflection for each case from the sky's radiance cube (after
+    /// a frame); `None` without a cube.
+    pub fn measure_ibl(&self, gpu: &Gpu, cases: &[crate::ibl::SpecularCase]) -> Option<Vec<Vec3>> {
+        let ibl = self.ibl.as_ref()?;
+        Some(ibl.measure(
+            gpu,
+            [&self.frame_uniform, &self.objects, &self.finite_counters],
+            cases,
+        ))
+    }
+
     /// Turns the terrain's shadow past the cascades off or on (the viewer's F10; a pack without a
     /// terrain or a casting sun has none to turn on).
     pub fn set_far_shadows(&mut self, enabled: bool) {
@@ -656,6 +715,7 @@ impl Renderer {
             },
             gbuffer: &self.gbuffer_targets,
             size: self.size,
+            ibl: self.ibl.as_ref().map(|i| &i.layout),
         }
         .build(
             &self.settings.rsm,
@@ -1056,6 +1116,9 @@ impl Renderer {
                     .then_some(std::mem::offset_of!(frame_data::Frame, ambient) as u64),
                 timer.and_then(|t| t.compute_pass(Pass::SkyLuts)),
             );
+            if let Some(ibl) = &self.ibl {
+                ibl.record(encoder, &self.sky_view(camera));
+            }
             laps.lap(encoder, Pass::SkyLuts);
         }
         if let Some(ocean) = &self.ocean {
@@ -1135,6 +1198,7 @@ impl Renderer {
             &self.frame_group,
             shadow_maps,
             bounce,
+            self.ibl.as_ref().map(|i| &i.group),
             span(Pass::LightingDeferred),
         );
         laps.lap(encoder, Pass::LightingDeferred);
@@ -1174,6 +1238,7 @@ impl Renderer {
                 },
                 &self.frame_group,
                 shadow_maps,
+                self.ibl.as_ref().map(|i| &i.group),
                 &self.scene,
                 span(Pass::LightingForward),
             );

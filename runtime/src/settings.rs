@@ -94,6 +94,9 @@ pub struct RenderSettings {
     pub clouds: crate::clouds::CloudSettings,
     /// Map, samples and resolution of the sun's bounce light (used when the sun casts onto meshes).
     pub rsm: crate::rsm::RsmSettings,
+    /// The sky's prefiltered radiance cube for the ambient's specular light (used when the pack has a
+    /// sky whose light is the ambient).
+    pub ibl: crate::ibl::IblSettings,
     /// The light scattered around what is bright (on by default).
     pub bloom: crate::bloom::BloomSettings,
     /// The exposure measured from the frame (off by default: a fixed `exposure_ev100`, so frames
@@ -136,6 +139,7 @@ impl Default for RenderSettings {
             ocean: crate::ocean::OceanSettings::default(),
             clouds: crate::clouds::CloudSettings::default(),
             rsm: crate::rsm::RsmSettings::default(),
+            ibl: crate::ibl::IblSettings::default(),
             bloom: crate::bloom::BloomSettings::default(),
             auto_exposure: crate::exposure::AutoExposureSettings::default(),
             gpu_budget: None,

@@ -79,19 +79,3 @@ fn env_brdf_approx(roughness: f32, n_dot_v: f32) -> vec2<f32> {
     let a004 = min(r.x * r.x, exp2(-9.28 * n_dot_v)) * r.x + r.y;
     return vec2<f32>(-1.04, 1.04) * a004 + r.zw;
 }
-
-/// Reflected radiance under the frame's ambient: the diffuse lobe takes the irradiance on the normal,
-/// the specular lobe the ambient's cosine-blurred radiance around the mirror direction (exact for a
-/// uniform ambient, a rough stand-in for a prefiltered environment otherwise).
-fn ambient(s: Surface, v: vec3<f32>) -> Lobes {
-    let diffuse_radiance = ambient_irradiance(s.normal);
-    let specular_radiance = ambient_irradiance(reflect(-v, s.normal));
-    let n_dot_v = max(dot(s.normal, v), 1e-4);
-    let ab = env_brdf_approx(max(s.roughness, MIN_ROUGHNESS), n_dot_v);
-    let f0 = surface_f0(s);
-    let single = f0 * ab.x + ab.y;
-    // Single scattering loses energy on rough surfaces; scale it back by 1 / (A + B) for F0 = 1.
-    let specular = single * (1.0 + f0 * (1.0 / max(ab.x + ab.y, 1e-3) - 1.0));
-    let diffuse = s.base_color * (1.0 - s.metallic) * (vec3<f32>(1.0) - specular);
-    return Lobes(diffuse * diffuse_radiance * s.occlusion, specular * specular_radiance * s.occlusion);
-}

@@ -1,4 +1,5 @@
 // import common/brdf.wgsl
+// import lighting/ambient.wgsl
 // import common/frame.wgsl
 // Direct and ambient lighting of one surface point, in nits (before exposure).
 

@@ -17,6 +17,7 @@ mod clouds;
 mod committed;
 mod far_shadows;
 mod frame;
+mod ibl;
 mod ocean;
 mod output;
 mod post;
@@ -44,7 +45,7 @@ struct Args {
     /// Folder for report.json, REPORT.md and the plots.
     #[arg(long, required_unless_present_any = ["write_sky_reference", "write_cloud_reference"])]
     out: Option<PathBuf>,
-    /// Measure only these techniques (`sky`, `shadows`, `far_shadows`, `terrain`, `ocean`, `clouds`, `cloud_shadows`, `rsm`,
+    /// Measure only these techniques (`sky`, `ibl`, `shadows`, `far_shadows`, `terrain`, `ocean`, `clouds`, `cloud_shadows`, `rsm`,
     /// `bloom`,
     /// `exposure`, `stability`, `frame` and `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
@@ -80,8 +81,9 @@ pub struct Row {
 }
 
 /// The techniques measured, in the report's order.
-const TECHNIQUES: [&str; 12] = [
+const TECHNIQUES: [&str; 13] = [
     "sky",
+    "ibl",
     "shadows",
     "far_shadows",
     "terrain",
@@ -157,6 +159,9 @@ fn main() -> Result<()> {
     let mut sections = Vec::new();
     if wanted("sky") {
         sections.push(sky::measure(&gpu, args.quick)?);
+    }
+    if wanted("ibl") {
+        sections.push(ibl::measure(&gpu, &scratch, args.quick)?);
     }
     if wanted("shadows") {
         sections.push(shadows::measure(&gpu, &scratch, args.quick)?);

@@ -14,6 +14,7 @@ mod demo_world;
 mod far_shadows;
 mod flight_helmet;
 mod hierarchy_and_skins;
+mod ibl;
 mod pack_corruption;
 mod post;
 mod seed_scene;

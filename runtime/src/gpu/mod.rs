@@ -59,7 +59,13 @@ impl Gpu {
             pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
                 label: Some("runtime.device"),
                 required_features: Self::features_for(&adapter),
-                required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
+                // Up to 8 bind groups where the adapter has them (every Vulkan, Metal and D3D12
+                // device does): the deferred lighting with shadows, the bounce light and the sky's
+                // radiance cube binds 5.
+                required_limits: wgpu::Limits {
+                    max_bind_groups: adapter.limits().max_bind_groups.clamp(4, 8),
+                    ..wgpu::Limits::default().using_resolution(adapter.limits())
+                },
                 ..Default::default()
             }))?;
         Self::from_parts(instance, adapter, device, queue)

@@ -4,7 +4,8 @@
 //!
 //! Model (shaders/common/brdf.wgsl): Lambert + GGX / height-correlated Smith / Schlick for directional,
 //! point and spot lights in physical units (see `settings`), plus a uniform ambient term with the
-//! split-sum environment BRDF and multiple-scattering compensation, and, where the sun has a reflective
+//! split-sum environment BRDF and multiple-scattering compensation (its specular light from the sky's
+//! prefiltered radiance cube where there is one, `crate::ibl`), and, where the sun has a reflective
 //! shadow map (`crate::rsm`), its bounce on the diffuse lobe. Point and spot lights exist only when
 //! the pack has them: otherwise no light buffer is made and the shaders are built without the loop.
 
@@ -25,6 +26,8 @@ pub struct Lighting {
     deferred: wgpu::RenderPipeline,
     /// Only when the scene has forward draws.
     forward: Option<wgpu::RenderPipeline>,
+    /// With the sky's radiance cube: its group's index in the deferred and the forward pipelines.
+    ibl_groups: Option<(u32, u32)>,
 }
 
 fn gbuffer_group(
@@ -53,25 +56,30 @@ impl Lighting {
         targets: &Targets,
         shadow_layout: Option<&wgpu::BindGroupLayout>,
         indirect_layout: Option<&wgpu::BindGroupLayout>,
+        ibl_layout: Option<&wgpu::BindGroupLayout>,
     ) -> Self {
         let local_lights = !scene.local.is_empty();
         let shadows = shadow_layout.is_some();
+        let ibl = ibl_layout.is_some();
         let gbuffer_layout =
             crate::gbuffer::shader::GBUFFER.create(device, wgpu::ShaderStages::FRAGMENT);
         let groups: Vec<&wgpu::BindGroupLayout> = [frame_layout, &gbuffer_layout]
             .into_iter()
             .chain(shadow_layout)
             .chain(indirect_layout)
+            .chain(ibl_layout)
             .collect();
-        let deferred = Program::deferred(local_lights, shadows, indirect_layout.is_some())
+        let deferred = Program::deferred(local_lights, shadows, indirect_layout.is_some(), ibl)
             .fullscreen_pipeline(device, &groups, "fs_deferred", HDR_FORMAT);
+        let deferred_ibl_group = 2 + u32::from(shadows) + u32::from(indirect_layout.is_some());
         let forward = (!scene.forward_draws.is_empty()).then(|| {
             gbuffer::mesh_pipeline_with(
                 device,
-                &Program::forward(local_lights, shadows),
+                &Program::forward(local_lights, shadows, ibl),
                 &[frame_layout, &scene.material_layout]
                     .into_iter()
                     .chain(shadow_layout)
+                    .chain(ibl_layout)
                     .collect::<Vec<_>>(),
                 "fs_forward",
                 &[Some(HDR_FORMAT.into())],
@@ -83,6 +91,7 @@ impl Lighting {
             gbuffer_group,
             deferred,
             forward,
+            ibl_groups: ibl.then_some((deferred_ibl_group, 2 + u32::from(shadows))),
         }
     }
 
@@ -104,6 +113,7 @@ impl Lighting {
         frame_group: &wgpu::BindGroup,
         shadows: Option<ShadowMaps<'_>>,
         bounce: Option<BounceLight<'_>>,
+        ibl: Option<&wgpu::BindGroup>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -126,6 +136,9 @@ impl Lighting {
         if let Some(bounce) = bounce {
             pass.set_bind_group(3, bounce.group, &[]);
         }
+        if let (Some((index, _)), Some(group)) = (self.ibl_groups, ibl) {
+            pass.set_bind_group(index, group, &[]);
+        }
         pass.draw(0..3, 0..1);
     }
 
@@ -137,6 +150,7 @@ impl Lighting {
         targets: SceneTargets<'_>,
         frame_group: &wgpu::BindGroup,
         shadows: Option<ShadowMaps<'_>>,
+        ibl: Option<&wgpu::BindGroup>,
         scene: &GpuScene,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -156,6 +170,9 @@ impl Lighting {
         pass.set_bind_group(0, frame_group, &[]);
         if let Some(maps) = shadows {
             pass.set_bind_group(2, maps.group, &[]);
+        }
+        if let (Some((_, index)), Some(group)) = (self.ibl_groups, ibl) {
+            pass.set_bind_group(index, group, &[]);
         }
         gbuffer::draw_meshes(&mut pass, scene, &scene.forward_draws);
     }

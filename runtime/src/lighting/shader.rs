@@ -27,14 +27,15 @@ impl Program {
 
     /// The deferred lighting; its groups are frame, G-buffer and, with `shadows`, the shadows, then
     /// with `indirect` (which needs `shadows`: only a sun that casts has a reflective shadow map) the
-    /// bounce light.
-    pub fn deferred(local_lights: bool, shadows: bool, indirect: bool) -> Self {
+    /// bounce light, then with `ibl` the sky's radiance cube.
+    pub fn deferred(local_lights: bool, shadows: bool, indirect: bool, ibl: bool) -> Self {
         assert!(
             shadows || !indirect,
             "bounce light without the sun's shadows"
         );
         let (frame, lights) = Self::frame_group(local_lights);
         let (shadow_file, shadow_group) = Self::shadow_files(shadows);
+        let (ibl_file, ibl_group) = Self::ibl_files(ibl);
         Program {
             label: "lighting.deferred",
             files: vec![
@@ -42,6 +43,7 @@ impl Program {
                 FULLSCREEN,
                 shadow_file,
                 lights,
+                ibl_file,
                 if indirect { INDIRECT } else { NO_INDIRECT },
                 DEFERRED,
             ],
@@ -49,34 +51,48 @@ impl Program {
                 .into_iter()
                 .chain(shadow_group)
                 .chain(indirect.then_some(LIGHTING_INDIRECT))
+                .chain(ibl_group)
                 .collect(),
         }
     }
 
-    /// The forward lighting; its groups are frame, material and, with `shadows`, the shadows.
-    pub fn forward(local_lights: bool, shadows: bool) -> Self {
+    /// The forward lighting; its groups are frame, material and, with `shadows`, the shadows, then
+    /// with `ibl` the sky's radiance cube.
+    pub fn forward(local_lights: bool, shadows: bool, ibl: bool) -> Self {
         let (frame, lights) = Self::frame_group(local_lights);
         let (shadow_file, shadow_group) = Self::shadow_files(shadows);
+        let (ibl_file, ibl_group) = Self::ibl_files(ibl);
         Program {
             label: "lighting.forward",
-            files: vec![OBJECT_WGSL, OCTAHEDRAL, shadow_file, lights, FORWARD],
-            groups: [frame, MATERIAL].into_iter().chain(shadow_group).collect(),
+            files: vec![
+                OBJECT_WGSL,
+                OCTAHEDRAL,
+                shadow_file,
+                lights,
+                ibl_file,
+                FORWARD,
+            ],
+            groups: [frame, MATERIAL]
+                .into_iter()
+                .chain(shadow_group)
+                .chain(ibl_group)
+                .collect(),
         }
     }
 }
 
 /// Every variant of the lighting's programs (for the validation tests and the shader cache's key).
 pub(crate) fn programs() -> Vec<Program> {
-    vec![
-        Program::deferred(false, false, false),
-        Program::deferred(true, false, false),
-        Program::deferred(false, true, false),
-        Program::deferred(true, true, false),
-        Program::deferred(false, true, true),
-        Program::deferred(true, true, true),
-        Program::forward(false, false),
-        Program::forward(true, false),
-        Program::forward(false, true),
-        Program::forward(true, true),
-    ]
+    let mut out = Vec::new();
+    for ibl in [false, true] {
+        for local in [false, true] {
+            for (shadows, indirect) in [(false, false), (true, false), (true, true)] {
+                out.push(Program::deferred(local, shadows, indirect, ibl));
+            }
+            for shadows in [false, true] {
+                out.push(Program::forward(local, shadows, ibl));
+            }
+        }
+    }
+    out
 }

@@ -1,0 +1,121 @@
+//! The `ibl` section ([`scenes::ibl`]): the lighting's ambient specular reflection from the sky's
+//! prefiltered radiance cube against a Monte Carlo integral of the full GGX BRDF over the sky's
+//! radiance, over the cube's size and the prefilter's samples.
+
+use std::path::Path;
+
+use anyhow::Result;
+use runtime::ibl::IblSettings;
+use runtime::{Camera, RenderSettings};
+use scenes::ibl;
+
+use crate::Row;
+use crate::output::Section;
+
+pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Section> {
+    let pack = crate::demo_pack(scratch)?;
+    let camera = Camera::parse("0,2,10,0,0").map_err(anyhow::Error::msg)?;
+    let defaults = IblSettings::default();
+    let mut cases = vec![defaults];
+    let sizes: &[u32] = if quick { &[16] } else { &[16, 32, 128] };
+    let samples: &[u32] = if quick { &[32] } else { &[16, 32, 64, 256] };
+    cases.extend(sizes.iter().map(|&size| IblSettings { size, ..defaults }));
+    cases.extend(samples.iter().map(|&samples| IblSettings {
+        samples,
+        ..defaults
+    }));
+    let mut rows = Vec::new();
+    for setting in cases {
+        let mut settings = RenderSettings::default();
+        settings.ibl = setting;
+        let start = std::time::Instant::now();
+        let checks = ibl::measure(gpu, &pack, settings, &camera)?;
+        let ms = start.elapsed().as_secs_f64() * 1e3;
+        let errors: Vec<f64> = checks.iter().map(ibl::CaseCheck::relative_error).collect();
+        if std::env::var_os("IBL_DETAIL").is_some() && setting == defaults {
+            for c in &checks {
+                eprintln!(
+                    "sun {:?} n {:.2?} v {:.2?} r {} f0 {}: technique {:.1?} reference {:.1?} ({:+.1}%)",
+                    c.sun,
+                    c.case.normal.to_array(),
+                    c.case.view.to_array(),
+                    c.case.roughness,
+                    c.case.f0,
+                    c.technique.to_array(),
+                    c.reference.to_array(),
+                    100.0 * (c.technique.y / c.reference.y - 1.0)
+                );
+            }
+        }
+        let mean = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
+        let worst = checks
+            .iter()
+            .zip(&errors)
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(c, e)| {
+                serde_json::json!({
+                    "error": e, "normal": c.case.normal.to_array(), "view": c.case.view.to_array(),
+                    "roughness": c.case.roughness, "f0": c.case.f0, "sun": c.sun,
+                })
+            });
+        let by_roughness: serde_json::Map<String, serde_json::Value> = [0.1f32, 0.35, 0.6, 1.0]
+            .iter()
+            .map(|&r| {
+                let e: Vec<f64> = checks
+                    .iter()
+                    .zip(&errors)
+                    .filter(|(c, _)| c.case.roughness == r)
+                    .map(|(_, e)| *e)
+                    .collect();
+                (
+                    format!("{r}"),
+                    serde_json::json!(e.iter().sum::<f64>() / e.len().max(1) as f64),
+                )
+            })
+            .collect();
+        let label = match setting == defaults {
+            true => "default".to_string(),
+            false => format!(
+                "{} texels, {} mips, {} samples",
+                setting.size, setting.mips, setting.samples
+            ),
+        };
+        eprintln!("ibl {label}: mean relative {mean:.4}");
+        rows.push(Row {
+            technique: "ibl",
+            setting: label,
+            gpu_ms: None,
+            cpu_ms: ms,
+            error: mean,
+            metric: "specular_rel",
+            reference:
+                "Monte Carlo over the full GGX BRDF of the sky's radiance (4096 samples a case)"
+                    .into(),
+            details: serde_json::json!({
+                "size": setting.size, "mips": setting.mips, "samples": setting.samples,
+                "cases": checks.len(), "worst": worst, "mean_by_roughness": by_roughness,
+            }),
+        });
+    }
+    Ok(Section {
+        technique: "ibl",
+        title: "Specular light from the sky",
+        intro: format!(
+            "The ambient's specular lobe from the sky's radiance cube (`runtime::ibl`: {} texels a face, \
+             {} mips from roughness 0 to 1, {} GGX samples a texel) with the split-sum environment \
+             BRDF. `specular_rel`: the mean |technique - reference| / reference of the reflected \
+             radiance's luminance over {} cases (6 normals, 3 views, 4 roughnesses, metals of F0 1 \
+             and 0.04) under a morning and a low sun. `cpu_ms`: the whole measure of a setting.",
+            defaults.size,
+            defaults.mips,
+            defaults.samples,
+            ibl::cases(0.0).len() * ibl::SUNS.len()
+        ),
+        shares: "The sky's radiance, read from the same sky-view LUT the cube is made from (the sky \
+                 section measures that LUT against the f64 atmosphere), and the ground's model below \
+                 the horizon. Not shared: the cube's texels and mips, the prefilter's samples and its \
+                 normal = view assumption, the split sum and Karis' fit of its BRDF term.",
+        rows,
+        tables: Vec::new(),
+    })
+}
