@@ -37,6 +37,8 @@ pub struct ViewCheck {
     pub mean_reference: f64,
     pub shaded: f64,
     pub reference_ms: f64,
+    /// What the renderer made for the pack (`Renderer::features`).
+    pub features: Vec<&'static str>,
 }
 
 /// The settings of the measure: the clouds' transmittance in place of light, nothing else over the
@@ -136,6 +138,7 @@ pub fn measure<B: AsRef<[u8]>>(
             mean_reference: pairs.iter().map(|(r, _)| r).sum::<f64>() / n,
             shaded: pairs.iter().filter(|(r, _)| *r < 0.9).count() as f64 / n,
             reference_ms: start.elapsed().as_secs_f64() * 1e3,
+            features: renderer.features(),
         });
     }
     Ok(out)

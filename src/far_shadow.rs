@@ -55,6 +55,8 @@ pub struct ViewCheck {
     pub false_shadow: usize,
     /// Wall time of the reference's march, ms.
     pub reference_ms: f64,
+    /// What the renderer made for the pack (`Renderer::features`).
+    pub features: Vec<&'static str>,
 }
 
 impl ViewCheck {
@@ -183,6 +185,7 @@ pub fn measure<B: AsRef<[u8]>>(
             shadowed: judged.iter().filter(|j| j.0).count(),
             false_shadow: judged.iter().filter(|j| j.1 && !j.0).count(),
             reference_ms: start.elapsed().as_secs_f64() * 1e3,
+            features: renderer.features(),
         });
     }
     Ok(out)

@@ -28,6 +28,11 @@ fn clouds_shade_the_ground_as_their_density_says() {
         views.iter().all(|v| v.sampled > 5000 && v.shaded > 0.2),
         "both views look at ground under broken cloud: {views:?}"
     );
+    assert!(
+        views[0].features.contains(&"clouds.shadow"),
+        "{:?}",
+        views[0].features
+    );
     let error = mean(&views);
     assert!(error <= MEAN_ABS, "mean |dT| {error:.4}: {views:?}");
     // The measure sees a missing shadow.
@@ -35,4 +40,8 @@ fn clouds_shade_the_ground_as_their_density_says() {
     off.clouds.shadow.enabled = false;
     let views = cloud_shadow::measure(&gpu, &pack, off, (256, 144), 3).unwrap();
     assert!(mean(&views) > 0.1, "without the shadow: {views:?}");
+    assert!(
+        !views[0].features.contains(&"clouds.shadow"),
+        "off, no map is made"
+    );
 }

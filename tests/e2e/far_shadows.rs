@@ -23,6 +23,11 @@ fn hills_shadow_the_terrain_past_the_cascades() {
     let (wrong, sampled) = total(&views);
     assert!(sampled > 20_000, "{sampled} pixels past 300 m");
     assert!(
+        views[0].features.contains(&"shadows.far"),
+        "{:?}",
+        views[0].features
+    );
+    assert!(
         views.iter().all(|v| v.shadowed > 200),
         "every view has terrain shadows past the cascades: {views:?}"
     );
@@ -33,4 +38,8 @@ fn hills_shadow_the_terrain_past_the_cascades() {
     let views = far_shadow::measure(&gpu, &pack, cascades_only, (256, 144), 2).unwrap();
     let (wrong, _) = total(&views);
     assert!(wrong > 0.2, "cascades alone: {:.2}% wrong", 100.0 * wrong);
+    assert!(
+        !views[0].features.contains(&"shadows.far"),
+        "off, no far map is made"
+    );
 }

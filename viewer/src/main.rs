@@ -63,8 +63,8 @@ struct Args {
     #[arg(long, allow_hyphen_values = true, value_parser = parse_sun)]
     sun: Option<formats::time_of_day::SunAngles>,
     /// A shadow debug view (the window's F6): `cascades` (each cascade tinted), `sun-maps` or
-    /// `local-maps` (the maps inset along the bottom), `sun-visibility` (the sun's visibility, white
-    /// where lit; use `--ev100` -0.26 and `--no-bloom` to see it as it is).
+    /// `local-maps` (the maps inset along the bottom), `sun-visibility` (the sun's visibility through the
+    /// scene, unexposed: white where lit; with `--no-bloom` as it is) or `cloud-transmittance`.
     #[arg(long, value_parser = parse_shadow_debug)]
     shadow_debug: Option<ShadowDebug>,
     /// Leave out the sun's bounce light (the reflective shadow map), to compare with it.
@@ -107,9 +107,10 @@ fn parse_shadow_debug(text: &str) -> Result<ShadowDebug, String> {
         "sun-maps" => Ok(ShadowDebug::SunMaps),
         "local-maps" => Ok(ShadowDebug::LocalMaps),
         "sun-visibility" => Ok(ShadowDebug::SunVisibility),
+        "cloud-transmittance" => Ok(ShadowDebug::CloudTransmittance),
         "off" => Ok(ShadowDebug::Off),
         _ => Err(format!(
-            "shadow debug view \"{text}\": expected cascades, sun-maps, local-maps, sun-visibility or off"
+            "shadow debug view \"{text}\": expected cascades, sun-maps, local-maps, sun-visibility, cloud-transmittance or off"
         )),
     }
 }

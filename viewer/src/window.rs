@@ -388,7 +388,9 @@ impl Viewer {
                 let state = match (enabled, self.renderer.has_far_shadows()) {
                     (false, _) => "off",
                     (true, true) => "on",
-                    (true, false) => "on, but this scene has no terrain under a casting sun",
+                    (true, false) => {
+                        "on, but none was made (no terrain under a casting sun, or off at start)"
+                    }
                 };
                 println!("far terrain shadows: {state}");
             }

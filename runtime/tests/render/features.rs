@@ -325,6 +325,34 @@ fn bloom_and_auto_exposure_follow_their_switches() {
     let has = |r: &Renderer, f: &str| r.features().contains(&f);
     assert!(!has(&renderer, "bloom") && !has(&renderer, "exposure.auto"));
     assert!(renderer.display_hdr() == renderer.hdr());
+    // Without a sky, a terrain or clouds: no radiance cube, far map or cloud shadow map.
+    for f in ["ibl", "shadows.far", "clouds.shadow"] {
+        assert!(!has(&renderer, f), "{f} in {:?}", renderer.features());
+    }
+    let sky = common::build_pack_with_sky(
+        dir.path(),
+        &[Item::new(
+            Shape::Sphere,
+            Mat4::IDENTITY,
+            material(0.5, 0.0, 0.5),
+        )],
+        &[],
+        Some(common::plain_sky()),
+    );
+    let lit_by_sky = Renderer::new(
+        gpu,
+        &sky,
+        runtime::RenderSettings::default(),
+        headless::OUTPUT_FORMAT,
+        (64, 64),
+    )
+    .unwrap();
+    assert!(has(&lit_by_sky, "ibl"), "{:?}", lit_by_sky.features());
+    let mut uniform = runtime::RenderSettings::default();
+    uniform.ambient = runtime::settings::Ambient::Uniform([1000.0; 3]);
+    let lit_uniformly =
+        Renderer::new(gpu, &sky, uniform, headless::OUTPUT_FORMAT, (64, 64)).unwrap();
+    assert!(!has(&lit_uniformly, "ibl"), "a uniform ambient has no cube");
     let bloom = runtime::bloom::BloomSettings::default();
     let auto = runtime::exposure::AutoExposureSettings {
         enabled: true,
