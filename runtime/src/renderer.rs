@@ -1195,10 +1195,12 @@ impl Renderer {
         self.lighting.record_deferred(
             encoder,
             &self.hdr.view,
-            &self.frame_group,
-            shadow_maps,
-            bounce,
-            self.ibl.as_ref().map(|i| &i.group),
+            crate::lighting::LightSources {
+                frame: &self.frame_group,
+                shadows: shadow_maps,
+                bounce,
+                ibl: self.ibl.as_ref().map(|i| &i.group),
+            },
             span(Pass::LightingDeferred),
         );
         laps.lap(encoder, Pass::LightingDeferred);
@@ -1236,9 +1238,12 @@ impl Renderer {
                     hdr: &self.hdr.view,
                     depth: &self.gbuffer_targets.depth,
                 },
-                &self.frame_group,
-                shadow_maps,
-                self.ibl.as_ref().map(|i| &i.group),
+                crate::lighting::LightSources {
+                    frame: &self.frame_group,
+                    shadows: shadow_maps,
+                    bounce: None,
+                    ibl: self.ibl.as_ref().map(|i| &i.group),
+                },
                 &self.scene,
                 span(Pass::LightingForward),
             );

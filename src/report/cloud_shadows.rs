@@ -26,8 +26,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         enabled: false,
         ..defaults
     });
-    let resolutions: &[u32] = if quick { &[256] } else { &[128, 256, 1024] };
-    let steps: &[u32] = if quick { &[8] } else { &[8, 24, 48] };
+    let resolutions: &[u32] = if quick { &[] } else { &[128, 256, 1024] };
+    let steps: &[u32] = if quick { &[] } else { &[8, 24, 48] };
     cases.extend(resolutions.iter().map(|&resolution| CloudShadowSettings {
         resolution,
         ..defaults

@@ -20,7 +20,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     };
     let defaults = FarShadowSettings::default();
     let resolutions: &[u32] = if quick {
-        &[256, 512]
+        &[512]
     } else {
         &[128, 256, 512, 1024, 2048]
     };
@@ -31,12 +31,14 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             ..defaults
         })
         .collect();
-    cases.push(FarShadowSettings {
-        bias_m: 1.0,
-        bias_texels: 0.5,
-        ..defaults
-    });
-    let near: &[u32] = if quick { &[0, 32] } else { &[0, 4, 8, 32, 64] };
+    if !quick {
+        cases.push(FarShadowSettings {
+            bias_m: 1.0,
+            bias_texels: 0.5,
+            ..defaults
+        });
+    }
+    let near: &[u32] = if quick { &[0] } else { &[0, 4, 8, 32, 64] };
     for &near_samples in near {
         cases.push(FarShadowSettings {
             near_samples,

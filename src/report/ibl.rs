@@ -17,8 +17,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     let camera = Camera::parse("0,2,10,0,0").map_err(anyhow::Error::msg)?;
     let defaults = IblSettings::default();
     let mut cases = vec![defaults];
-    let sizes: &[u32] = if quick { &[16] } else { &[16, 32, 128] };
-    let samples: &[u32] = if quick { &[32] } else { &[16, 32, 64, 256] };
+    let sizes: &[u32] = if quick { &[] } else { &[16, 32, 128] };
+    let samples: &[u32] = if quick { &[] } else { &[16, 32, 64, 256] };
     cases.extend(sizes.iter().map(|&size| IblSettings { size, ..defaults }));
     cases.extend(samples.iter().map(|&samples| IblSettings {
         samples,
@@ -26,8 +26,10 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     }));
     let mut rows = Vec::new();
     for setting in cases {
-        let mut settings = RenderSettings::default();
-        settings.ibl = setting;
+        let settings = RenderSettings {
+            ibl: setting,
+            ..RenderSettings::default()
+        };
         let start = std::time::Instant::now();
         let checks = ibl::measure(gpu, &pack, settings, &camera)?;
         let ms = start.elapsed().as_secs_f64() * 1e3;

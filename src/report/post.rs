@@ -24,7 +24,7 @@ fn view(pack: &runtime::Pack<runtime::Mmap>, name: &str) -> Result<(Camera, Shot
 pub fn measure_bloom(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Section> {
     let size = if quick { (256, 144) } else { (640, 360) };
     let defaults = BloomSettings::default();
-    let levels: &[u32] = if quick { &[3, 6] } else { &[2, 3, 4, 5, 6, 7] };
+    let levels: &[u32] = if quick { &[6] } else { &[2, 3, 4, 5, 6, 7] };
     let mut rows = Vec::new();
     for &n in levels {
         let settings = BloomSettings {

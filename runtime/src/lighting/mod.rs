@@ -20,6 +20,15 @@ use crate::shadows::ShadowMaps;
 
 use crate::gpu::HDR_FORMAT;
 
+/// What the lighting's passes read besides the G-buffer and the scene: the frame's group and, where
+/// the frame has them, the shadow maps, the bounce light and the sky's radiance cube.
+pub struct LightSources<'a> {
+    pub frame: &'a wgpu::BindGroup,
+    pub shadows: Option<ShadowMaps<'a>>,
+    pub bounce: Option<BounceLight<'a>>,
+    pub ibl: Option<&'a wgpu::BindGroup>,
+}
+
 pub struct Lighting {
     gbuffer_layout: wgpu::BindGroupLayout,
     gbuffer_group: wgpu::BindGroup,
@@ -104,18 +113,21 @@ impl Lighting {
         self.gbuffer_group = gbuffer_group(device, &self.gbuffer_layout, targets);
     }
 
-    /// The deferred pass over the whole of `hdr`, with the shadow maps and the bounce light when the
-    /// frame has them.
+    /// The deferred pass over the whole of `hdr`, with the shadow maps, the bounce light and the sky's
+    /// radiance cube when the frame has them.
     pub fn record_deferred(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         hdr: &wgpu::TextureView,
-        frame_group: &wgpu::BindGroup,
-        shadows: Option<ShadowMaps<'_>>,
-        bounce: Option<BounceLight<'_>>,
-        ibl: Option<&wgpu::BindGroup>,
+        sources: LightSources<'_>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        let LightSources {
+            frame: frame_group,
+            shadows,
+            bounce,
+            ibl,
+        } = sources;
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("lighting.deferred"),
             color_attachments: &[Some(crate::gpu::attachment(
@@ -148,12 +160,16 @@ impl Lighting {
         &self,
         encoder: &mut wgpu::CommandEncoder,
         targets: SceneTargets<'_>,
-        frame_group: &wgpu::BindGroup,
-        shadows: Option<ShadowMaps<'_>>,
-        ibl: Option<&wgpu::BindGroup>,
+        sources: LightSources<'_>,
         scene: &GpuScene,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        let LightSources {
+            frame: frame_group,
+            shadows,
+            ibl,
+            ..
+        } = sources;
         let SceneTargets { hdr, depth } = targets;
         let Some(pipeline) = &self.forward else {
             return;

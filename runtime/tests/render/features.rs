@@ -348,8 +348,10 @@ fn bloom_and_auto_exposure_follow_their_switches() {
     )
     .unwrap();
     assert!(has(&lit_by_sky, "ibl"), "{:?}", lit_by_sky.features());
-    let mut uniform = runtime::RenderSettings::default();
-    uniform.ambient = runtime::settings::Ambient::Uniform([1000.0; 3]);
+    let uniform = runtime::RenderSettings {
+        ambient: runtime::settings::Ambient::Uniform([1000.0; 3]),
+        ..runtime::RenderSettings::default()
+    };
     let lit_uniformly =
         Renderer::new(gpu, &sky, uniform, headless::OUTPUT_FORMAT, (64, 64)).unwrap();
     assert!(!has(&lit_uniformly, "ibl"), "a uniform ambient has no cube");
