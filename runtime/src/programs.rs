@@ -20,6 +20,7 @@ pub fn all() -> Vec<Program> {
         crate::bloom::shader::programs(),
         crate::exposure::shader::programs(),
         crate::tonemap::shader::programs(),
+        crate::antialias::shader::programs(),
         crate::sky::shader::programs(),
     ]
     .concat()
@@ -199,6 +200,7 @@ mod tests {
             crate::bloom::shader::structs(),
             crate::exposure::shader::structs(),
             crate::tonemap::shader::structs(),
+            crate::antialias::shader::structs(),
         ]
         .concat()
     }

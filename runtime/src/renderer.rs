@@ -8,7 +8,7 @@
 //!   sun casts) -> gbuffer (meshes, terrain, grass) -> bounce gather (if a reflective shadow map)
 //!   -> lighting.deferred -> ocean surface (if an ocean) -> sky background and aerial perspective (if a
 //!   sky) -> clouds march, resolve and composite (if clouds) -> lighting.forward (if any) -> bloom
-//!   (if on) -> auto exposure's measure (if on) -> tonemap -> output
+//!   (if on) -> auto exposure's measure (if on) -> tonemap -> FXAA (if on) -> output
 //! ```
 
 use std::time::{Duration, Instant};
@@ -17,6 +17,7 @@ use formats::pack::Pack;
 use glam::{Mat3, Vec3};
 
 use crate::Gpu;
+use crate::antialias::Antialias;
 use crate::bloom::Bloom;
 use crate::camera::{Camera, Shot};
 use crate::clouds::{CloudLayerPass, CloudSky};
@@ -125,6 +126,10 @@ pub struct Renderer {
     bloom: Option<Bloom>,
     /// Only when the settings ask for it.
     auto_exposure: Option<AutoExposure>,
+    /// Only when the settings keep it: the tonemap then writes its input.
+    antialias: Option<Antialias>,
+    /// The format frames are rendered into (the anti-aliasing's, or else the tonemap's, target).
+    output_format: wgpu::TextureFormat,
     /// The renderer's clock at the last frame (auto exposure's time step).
     last_frame_s: Option<f64>,
     /// Only when the pack has a sky.
@@ -429,7 +434,15 @@ impl Renderer {
             .enabled
             .then(|| Bloom::new(gpu, settings.bloom, &hdr.view, size));
         let display = bloom.as_ref().map_or(&hdr.view, |b| &b.display.view);
-        let tonemap = Tonemap::new(gpu, output_format, display, settings.tonemapper);
+        let antialias = settings
+            .antialias
+            .enabled
+            .then(|| Antialias::new(gpu, settings.antialias, output_format, size));
+        let tonemap_format = match antialias {
+            Some(_) => crate::antialias::INPUT_FORMAT,
+            None => output_format,
+        };
+        let tonemap = Tonemap::new(gpu, tonemap_format, display, settings.tonemapper);
         let auto_exposure = settings
             .auto_exposure
             .enabled
@@ -493,6 +506,8 @@ impl Renderer {
             tonemap,
             bloom,
             auto_exposure,
+            antialias,
+            output_format,
             last_frame_s: None,
             sky,
             ibl,
@@ -553,6 +568,9 @@ impl Renderer {
             out.push("exposure.auto");
         }
         out.push("tonemap");
+        if self.antialias.is_some() {
+            out.push("antialias.fxaa");
+        }
         if self.timer.is_some() {
             out.push("timing");
         }
@@ -666,6 +684,20 @@ impl Renderer {
     /// Whether the terrain casts shadows past the cascades in this renderer.
     pub fn has_far_shadows(&self) -> bool {
         self.shadows.as_ref().is_some_and(|s| s.far().is_some())
+    }
+
+    /// Turns FXAA on or off (the viewer's F11): the tonemap is made again for its new target.
+    pub fn set_antialias(&mut self, gpu: &Gpu, settings: crate::antialias::AntialiasSettings) {
+        self.settings.antialias = settings;
+        self.antialias = settings
+            .enabled
+            .then(|| Antialias::new(gpu, settings, self.output_format, self.size));
+        let format = match self.antialias {
+            Some(_) => crate::antialias::INPUT_FORMAT,
+            None => self.output_format,
+        };
+        let display = self.bloom.as_ref().map_or(&self.hdr.view, |b| &b.display.view);
+        self.tonemap = Tonemap::new(gpu, format, display, self.settings.tonemapper);
     }
 
     /// Changes bloom's and auto exposure's settings (the viewer's F8 and F9): each is made, remade
@@ -835,6 +867,9 @@ impl Renderer {
         self.tonemap.resize(&gpu.device, display);
         if let Some(exposure) = &mut self.auto_exposure {
             exposure.resize(&gpu.device, display, size);
+        }
+        if let Some(antialias) = &mut self.antialias {
+            antialias.resize(gpu, size);
         }
         if let Some(ocean) = &mut self.ocean {
             ocean.resize(&gpu.device, size);
@@ -1262,8 +1297,19 @@ impl Renderer {
             );
             laps.lap(encoder, Pass::Exposure);
         }
-        self.tonemap.record(encoder, output, span(Pass::Tonemap));
-        laps.lap(encoder, Pass::Tonemap);
+        match &self.antialias {
+            Some(antialias) => {
+                self.tonemap
+                    .record(encoder, &antialias.input, span(Pass::Tonemap));
+                laps.lap(encoder, Pass::Tonemap);
+                antialias.record(encoder, output, span(Pass::Antialias));
+                laps.lap(encoder, Pass::Antialias);
+            }
+            None => {
+                self.tonemap.record(encoder, output, span(Pass::Tonemap));
+                laps.lap(encoder, Pass::Tonemap);
+            }
+        }
         if let Some(timer) = timer {
             timer.resolve(encoder);
         }

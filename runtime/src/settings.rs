@@ -97,6 +97,8 @@ pub struct RenderSettings {
     /// The sky's prefiltered radiance cube for the ambient's specular light (used when the pack has a
     /// sky whose light is the ambient).
     pub ibl: crate::ibl::IblSettings,
+    /// FXAA over the tonemapped frame (on by default).
+    pub antialias: crate::antialias::AntialiasSettings,
     /// The light scattered around what is bright (on by default).
     pub bloom: crate::bloom::BloomSettings,
     /// The exposure measured from the frame (off by default: a fixed `exposure_ev100`, so frames
@@ -140,6 +142,7 @@ impl Default for RenderSettings {
             clouds: crate::clouds::CloudSettings::default(),
             rsm: crate::rsm::RsmSettings::default(),
             ibl: crate::ibl::IblSettings::default(),
+            antialias: crate::antialias::AntialiasSettings::default(),
             bloom: crate::bloom::BloomSettings::default(),
             auto_exposure: crate::exposure::AutoExposureSettings::default(),
             gpu_budget: None,

@@ -35,11 +35,12 @@ pub enum Pass {
     Bloom,
     Exposure,
     Tonemap,
+    Antialias,
 }
 
 impl Pass {
     /// Every pass, in frame order.
-    pub const ALL: [Pass; 17] = [
+    pub const ALL: [Pass; 18] = [
         Pass::SkyLuts,
         Pass::OceanSimulate,
         Pass::TerrainLod,
@@ -57,6 +58,7 @@ impl Pass {
         Pass::Bloom,
         Pass::Exposure,
         Pass::Tonemap,
+        Pass::Antialias,
     ];
 
     /// The pass's name in reports, the overlay and the bench (its module, then what it does).
@@ -79,6 +81,7 @@ impl Pass {
             Pass::Bloom => "bloom",
             Pass::Exposure => "exposure",
             Pass::Tonemap => "tonemap",
+            Pass::Antialias => "antialias",
         }
     }
 

@@ -10,6 +10,7 @@
 //! shadows` (a comma-separated list) measures only those techniques. `--bench` adds the pipeline's
 //! speed (`"bench"` in report.json, see `bench.rs`); `--only bench` measures that alone.
 
+mod antialias;
 mod bench;
 mod cloud_frame;
 mod cloud_shadows;
@@ -47,7 +48,7 @@ struct Args {
     out: Option<PathBuf>,
     /// Measure only these techniques (`sky`, `ibl`, `shadows`, `far_shadows`, `terrain`, `ocean`, `clouds`, `cloud_shadows`, `rsm`,
     /// `bloom`,
-    /// `exposure`, `stability`, `frame` and `bench`), e.g. while working on one.
+    /// `exposure`, `antialias`, `stability`, `frame` and `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// Also measure the pipeline's speed: bake throughput and speedup, rebakes, time to first frame,
@@ -81,7 +82,7 @@ pub struct Row {
 }
 
 /// The techniques measured, in the report's order.
-const TECHNIQUES: [&str; 13] = [
+const TECHNIQUES: [&str; 14] = [
     "sky",
     "ibl",
     "shadows",
@@ -93,6 +94,7 @@ const TECHNIQUES: [&str; 13] = [
     "rsm",
     "bloom",
     "exposure",
+    "antialias",
     "stability",
     "frame",
 ];
@@ -189,6 +191,9 @@ fn main() -> Result<()> {
     }
     if wanted("exposure") {
         sections.push(post::measure_exposure(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("antialias") {
+        sections.push(antialias::measure(&gpu, &scratch, args.quick)?);
     }
     if wanted("stability") {
         sections.push(stability::measure(&gpu, &scratch, args.quick)?);

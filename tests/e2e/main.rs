@@ -1,6 +1,7 @@
 //! End-to-end tests through the libraries (bake -> pack -> render), one binary: each module was a
 //! test binary of its own, and linking each against wgpu, egui and the encoders cost CI minutes.
 
+mod antialias;
 mod blender_export;
 mod bounce;
 mod cameras;

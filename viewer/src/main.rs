@@ -53,6 +53,9 @@ struct Args {
     /// Leave out bloom (the window's F8).
     #[arg(long)]
     no_bloom: bool,
+    /// Leave out the anti-aliasing, FXAA (the window's F11).
+    #[arg(long)]
+    no_aa: bool,
     /// The ambient light, over the pack's: `none`, `sky` (the pack's sky; refused without one), or a
     /// uniform radiance in nits, `L` or `R,G,B`. Default: the pack's sky, else the ambient it was
     /// baked with (`bake --ambient`), else 5 knits.
@@ -165,6 +168,7 @@ fn main() -> Result<()> {
     }
     settings.rsm.enabled = !args.no_rsm;
     settings.bloom.enabled = !args.no_bloom;
+    settings.antialias.enabled = !args.no_aa;
     let default_mode = match args.headless || args.ev100.is_some() {
         true => ExposureMode::Fixed,
         false => ExposureMode::Auto,

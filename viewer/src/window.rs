@@ -22,6 +22,7 @@
 //! | F8                           | bloom off / on                                         |
 //! | F9                           | auto exposure on / off (off: the EV it had reached)    |
 //! | F10                          | the terrain's shadows past the cascades off / on       |
+//! | F11                          | anti-aliasing (FXAA) off / on                          |
 //! | F12 or P                     | write `screenshot-<unix time>.png` (without overlay)   |
 //! | Esc                          | close                                                  |
 //!
@@ -381,6 +382,19 @@ impl Viewer {
                 self.renderer.set_post(&self.gpu, bloom, auto);
                 self.features = self.renderer.features();
                 println!("bloom: {}", if bloom.enabled { "on" } else { "off" });
+            }
+            KeyCode::F11 => {
+                let settings = self.renderer.settings().antialias;
+                let enabled = !settings.enabled;
+                self.renderer.set_antialias(
+                    &self.gpu,
+                    runtime::antialias::AntialiasSettings {
+                        enabled,
+                        ..settings
+                    },
+                );
+                self.features = self.renderer.features();
+                println!("anti-aliasing: {}", if enabled { "FXAA" } else { "off" });
             }
             KeyCode::F10 => {
                 let enabled = !self.renderer.settings().shadows.far.enabled;
@@ -774,7 +788,7 @@ impl Controls {
 // The egui overlay.
 
 /// The key help shown in the overlay (the table in the module documentation).
-const KEY_HELP: [&str; 16] = [
+const KEY_HELP: [&str; 17] = [
     "W A S D: fly",
     "E / Space, Q / Ctrl: up, down",
     "Shift: x5 speed",
@@ -789,6 +803,7 @@ const KEY_HELP: [&str; 16] = [
     "F8: bloom off / on",
     "F9: auto exposure on / off",
     "F10: far terrain shadows off / on",
+    "F11: anti-aliasing off / on",
     "F12 / P: screenshot",
     "Esc: close",
 ];

@@ -273,7 +273,9 @@ pub fn dfg_table() -> Vec<[f32; 2]> {
                 bias += fc * visible;
             }
             let n = DFG_SAMPLES as f64;
-            out.push([(scale / n) as f32, (bias / n) as f32]);
+            // The albedo is at most 1; at n.v near 0 the estimator's spread passes it by a percent.
+            let total = ((scale + bias) / n).max(1.0);
+            out.push([(scale / n / total) as f32, (bias / n / total) as f32]);
         }
     }
     out

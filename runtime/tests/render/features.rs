@@ -40,7 +40,8 @@ fn features_follow_the_pack() {
             "lighting.deferred",
             "lighting.directional",
             "bloom",
-            "tonemap"
+            "tonemap",
+            "antialias.fxaa"
         ]
     );
 
@@ -57,7 +58,8 @@ fn features_follow_the_pack() {
             "lighting.deferred",
             "sky",
             "bloom",
-            "tonemap"
+            "tonemap",
+            "antialias.fxaa"
         ]
     );
     // The scene's own sun decides for the sky's.
@@ -75,14 +77,15 @@ fn features_follow_the_pack() {
             "lighting.directional",
             "sky",
             "bloom",
-            "tonemap"
+            "tonemap",
+            "antialias.fxaa"
         ]
     );
 
     let unlit = common::build_pack(dir.path(), &[sphere()], &[]);
     assert_eq!(
         features(&unlit),
-        ["gbuffer", "lighting.deferred", "bloom", "tonemap"]
+        ["gbuffer", "lighting.deferred", "bloom", "tonemap", "antialias.fxaa"]
     );
 
     let lamp = common::build_pack(
@@ -98,7 +101,8 @@ fn features_follow_the_pack() {
             "lighting.directional",
             "lighting.local_lights",
             "bloom",
-            "tonemap"
+            "tonemap",
+            "antialias.fxaa"
         ]
     );
 
@@ -134,7 +138,8 @@ fn features_follow_the_pack() {
             "lighting.deferred",
             "lighting.forward",
             "bloom",
-            "tonemap"
+            "tonemap",
+            "antialias.fxaa"
         ]
     );
 }

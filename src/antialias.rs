@@ -1,0 +1,119 @@
+//! Anti-aliasing measured (the report's `antialias` section and the e2e test): a view of the demo
+//! rendered at its size with and without FXAA against the same view rendered at 4x4 its size without
+//! it and box-filtered down (16 samples a pixel, averaged in linear light), by FLIP (nv-flip, at its
+//! default 67 pixels per degree). Bloom is left out of all three (its widest level depends on the
+//! frame's size); what else depends on the size (the terrain's and grass's level of detail, the
+//! clouds' half-resolution march) stays in, so the frame without anti-aliasing gives the floor.
+
+use anyhow::Result;
+use runtime::timing::Pass;
+use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, Shot, headless};
+
+/// Samples along each axis of the supersampled reference.
+pub const FACTOR: u32 = 4;
+
+/// One view's figures.
+#[derive(Clone, Debug)]
+pub struct AaCheck {
+    pub name: String,
+    /// Mean FLIP of the frame with FXAA, and without any anti-aliasing, against the reference.
+    pub flip_fxaa: f64,
+    pub flip_none: f64,
+    /// FXAA's pass time, ms (a GPU timestamp, or a wall-clock lap on a CPU adapter).
+    pub fxaa_ms: Option<f64>,
+}
+
+fn srgb_to_linear(v: u8) -> f64 {
+    let c = f64::from(v) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn linear_to_srgb(v: f64) -> u8 {
+    let c = v.clamp(0.0, 1.0);
+    let s = if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0).round() as u8
+}
+
+/// `rgba8` of `size` times `factor` a side, box-filtered down to `size` in linear light, as RGB8.
+pub fn downsample(rgba8: &[u8], size: (u32, u32), factor: u32) -> Vec<u8> {
+    let (w, h) = (size.0 as usize, size.1 as usize);
+    let f = factor as usize;
+    let big_w = w * f;
+    let mut out = Vec::with_capacity(w * h * 3);
+    for y in 0..h {
+        for x in 0..w {
+            for c in 0..3 {
+                let mut sum = 0.0;
+                for dy in 0..f {
+                    for dx in 0..f {
+                        let k = ((y * f + dy) * big_w + x * f + dx) * 4 + c;
+                        sum += srgb_to_linear(rgba8[k]);
+                    }
+                }
+                out.push(linear_to_srgb(sum / (f * f) as f64));
+            }
+        }
+    }
+    out
+}
+
+fn rgb(rgba8: &[u8]) -> Vec<u8> {
+    rgba8.chunks(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
+fn flip(reference: &[u8], test: &[u8], size: (u32, u32)) -> f64 {
+    let reference = nv_flip::FlipImageRgb8::with_data(size.0, size.1, reference);
+    let test = nv_flip::FlipImageRgb8::with_data(size.0, size.1, test);
+    let error = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec();
+    error.iter().map(|&v| f64::from(v)).sum::<f64>() / error.len() as f64
+}
+
+/// Renders each named camera of `pack` at `size` with `base`'s anti-aliasing, without it, and at
+/// [`FACTOR`] times the size without it (2 frames each, the camera's own time of day and EV), and
+/// compares.
+pub fn measure<B: AsRef<[u8]>>(
+    gpu: &Gpu,
+    pack: &Pack<B>,
+    base: RenderSettings,
+    cameras: &[&str],
+    size: (u32, u32),
+) -> Result<Vec<AaCheck>> {
+    let mut base = base;
+    base.bloom.enabled = false;
+    let render = |settings: RenderSettings, camera: &Camera, shot: Shot, size: (u32, u32)| {
+        let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, size)?;
+        renderer.set_shot(gpu, shot);
+        anyhow::Ok(headless::render(gpu, &mut renderer, camera, 2))
+    };
+    let mut out = Vec::new();
+    for &name in cameras {
+        let camera = Camera::named(pack, name).map_err(anyhow::Error::msg)?;
+        let shot = Shot::from_arg(pack, name);
+        let mut off = base.clone();
+        off.antialias.enabled = false;
+        let big = (size.0 * FACTOR, size.1 * FACTOR);
+        let reference = downsample(&render(off.clone(), &camera, shot, big)?.rgba8, size, FACTOR);
+        let fxaa = render(base.clone(), &camera, shot, size)?;
+        let none = render(off, &camera, shot, size)?;
+        out.push(AaCheck {
+            name: name.to_string(),
+            flip_fxaa: flip(&reference, &rgb(&fxaa.rgba8), size),
+            flip_none: flip(&reference, &rgb(&none.rgba8), size),
+            fxaa_ms: fxaa
+                .stats
+                .gpu_passes
+                .iter()
+                .find(|(p, _)| *p == Pass::Antialias)
+                .map(|(_, ms)| f64::from(*ms)),
+        });
+    }
+    Ok(out)
+}
