@@ -100,7 +100,11 @@ pub fn measure<B: AsRef<[u8]>>(
         let mut off = base.clone();
         off.antialias.enabled = false;
         let big = (size.0 * FACTOR, size.1 * FACTOR);
-        let reference = downsample(&render(off.clone(), &camera, shot, big)?.rgba8, size, FACTOR);
+        let reference = downsample(
+            &render(off.clone(), &camera, shot, big)?.rgba8,
+            size,
+            FACTOR,
+        );
         let fxaa = render(base.clone(), &camera, shot, size)?;
         let none = render(off, &camera, shot, size)?;
         out.push(AaCheck {

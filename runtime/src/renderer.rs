@@ -696,7 +696,10 @@ impl Renderer {
             Some(_) => crate::antialias::INPUT_FORMAT,
             None => self.output_format,
         };
-        let display = self.bloom.as_ref().map_or(&self.hdr.view, |b| &b.display.view);
+        let display = self
+            .bloom
+            .as_ref()
+            .map_or(&self.hdr.view, |b| &b.display.view);
         self.tonemap = Tonemap::new(gpu, format, display, self.settings.tonemapper);
     }
 

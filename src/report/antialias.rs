@@ -15,7 +15,12 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     let cameras: &[&str] = if quick {
         &["House_At_Noon"]
     } else {
-        &["House_At_Noon", "Coast_At_Sunset", "Sea_Glints", "Wide_From_400m"]
+        &[
+            "House_At_Noon",
+            "Coast_At_Sunset",
+            "Sea_Glints",
+            "Wide_From_400m",
+        ]
     };
     let size = (256, 144);
     let start = std::time::Instant::now();

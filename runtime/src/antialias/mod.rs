@@ -67,7 +67,8 @@ impl Antialias {
             std::mem::size_of::<Fxaa>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
-        let pipeline = Program::fxaa().fullscreen_pipeline(device, &[&layout], "fs_fxaa", output_format);
+        let pipeline =
+            Program::fxaa().fullscreen_pipeline(device, &[&layout], "fs_fxaa", output_format);
         let (input, group) = Self::targets(gpu, &settings, &layout, &sampler, &uniform, size);
         Antialias {
             settings,

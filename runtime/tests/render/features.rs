@@ -85,7 +85,13 @@ fn features_follow_the_pack() {
     let unlit = common::build_pack(dir.path(), &[sphere()], &[]);
     assert_eq!(
         features(&unlit),
-        ["gbuffer", "lighting.deferred", "bloom", "tonemap", "antialias.fxaa"]
+        [
+            "gbuffer",
+            "lighting.deferred",
+            "bloom",
+            "tonemap",
+            "antialias.fxaa"
+        ]
     );
 
     let lamp = common::build_pack(
