@@ -1,7 +1,8 @@
 //! The root package: the `demo` binary, the `report` binary and the end-to-end tests (`tests/`), and
-//! the experiments the report and the tests share ([`penumbra`], [`bounce`], [`cycles`], [`coverage`]) and the README's [`gallery`].
+//! the experiments the report and the tests share ([`penumbra`], [`bounce`], [`ao`], [`cycles`], [`coverage`]) and the README's [`gallery`].
 
 pub mod antialias;
+pub mod ao;
 pub mod bounce;
 pub mod cloud_shadow;
 pub mod coverage;

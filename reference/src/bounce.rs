@@ -35,7 +35,7 @@ impl Triangle {
     }
 
     /// Where along `dir` from `origin` the ray meets the triangle (Moller-Trumbore), if it does.
-    fn hit(&self, origin: DVec3, dir: DVec3) -> Option<f64> {
+    pub fn hit(&self, origin: DVec3, dir: DVec3) -> Option<f64> {
         let p = dir.cross(self.e2);
         let det = self.e1.dot(p);
         if det.abs() < 1e-14 {
@@ -163,7 +163,7 @@ pub fn visible_fraction(
 }
 
 /// Two unit vectors perpendicular to unit `n` and to each other.
-fn orthonormal(n: DVec3) -> (DVec3, DVec3) {
+pub fn orthonormal(n: DVec3) -> (DVec3, DVec3) {
     let helper = if n.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
     let t = n.cross(helper).normalize();
     (t, n.cross(t))

@@ -13,9 +13,11 @@
 //!   from Dachsbacher and Stamminger's sampling pattern, energy-correct.
 //! - [`bloom`]: bloom's chain of down- and upsamples in f64 (the same kernel: a check of the GPU's
 //!   implementation).
+//! - [`ao`]: ambient occlusion (obscurance within a radius) ray-traced over a scene's triangles.
 //! - [`bounce`]: one bounce of sunlight path-traced over a scene's triangles, with visibility on both
 //!   legs (what the reflective shadow map approximates, without the map).
 
+pub mod ao;
 pub mod bloom;
 pub mod bounce;
 pub mod cloud_paths;

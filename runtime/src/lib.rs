@@ -3,13 +3,14 @@
 //! [`renderer::Renderer::record`] into an application's own encoder).
 //!
 //! Techniques, one module each with a shader folder of the same name and a `shader.rs` holding its
-//! bind-group layouts, programs and GPU structs: [`antialias`] (FXAA), [`bloom`], [`clouds`], [`exposure`] (auto exposure), [`gbuffer`], [`grass`], [`ibl`] (the sky's specular light), [`lighting`],
+//! bind-group layouts, programs and GPU structs: [`antialias`] (FXAA), [`ao`] (ambient occlusion), [`bloom`], [`clouds`], [`exposure`] (auto exposure), [`gbuffer`], [`grass`], [`ibl`] (the sky's specular light), [`lighting`],
 //! [`ocean`], [`rsm`], [`shadows`], [`sky`], [`terrain`], [`tonemap`]; the GPU structs they share in
 //! [`frame_data`], how shaders are declared in [`shaders`], every program gathered in [`programs`]. [`headless`] renders without a
 //! window; the `viewer` crate opens one (this crate has no windowing dependency). [`residency`] keeps
 //! the pack's textures and meshes on the GPU under a memory budget, when the settings give one.
 
 pub mod antialias;
+pub mod ao;
 pub mod bloom;
 pub mod camera;
 pub mod capture;

@@ -21,6 +21,7 @@ pub fn all() -> Vec<Program> {
         crate::exposure::shader::programs(),
         crate::tonemap::shader::programs(),
         crate::antialias::shader::programs(),
+        crate::ao::shader::programs(),
         crate::sky::shader::programs(),
     ]
     .concat()
@@ -201,6 +202,7 @@ mod tests {
             crate::exposure::shader::structs(),
             crate::tonemap::shader::structs(),
             crate::antialias::shader::structs(),
+            crate::ao::shader::structs(),
         ]
         .concat()
     }

@@ -5,7 +5,8 @@
 //! (with a GPU budget, before the frame: [`Renderer::stream`] uploads and evicts what the view needs)
 //! frame data -> sky LUTs (if a sky) -> ocean FFT (if an ocean) -> terrain LOD (if a terrain)
 //!   -> grass blades (if it grows) -> shadow maps (if a light casts) -> reflective shadow map (if the
-//!   sun casts) -> gbuffer (meshes, terrain, grass) -> bounce gather (if a reflective shadow map)
+//!   sun casts) -> gbuffer (meshes, terrain, grass) -> ambient occlusion (if meshes) -> bounce
+//!   gather (if a reflective shadow map)
 //!   -> lighting.deferred -> ocean surface (if an ocean) -> sky background and aerial perspective (if a
 //!   sky) -> clouds march, resolve and composite (if clouds) -> lighting.forward (if any) -> bloom
 //!   (if on) -> auto exposure's measure (if on) -> tonemap -> FXAA (if on) -> output
@@ -18,6 +19,7 @@ use glam::{Mat3, Vec3};
 
 use crate::Gpu;
 use crate::antialias::Antialias;
+use crate::ao::Ao;
 use crate::bloom::Bloom;
 use crate::camera::{Camera, Shot};
 use crate::clouds::{CloudLayerPass, CloudSky};
@@ -27,7 +29,7 @@ use crate::frame_data::{self, FiniteSite, MAX_DIRECTIONAL_LIGHTS};
 use crate::gbuffer::{GBuffer, GBufferDraw, Targets as GBufferTargets};
 use crate::gpu::HDR_FORMAT;
 use crate::grass::Grass;
-use crate::lighting::Lighting;
+use crate::lighting::{Lighting, SourceLayouts};
 use crate::ocean::Ocean;
 use crate::residency::{Residency, Streaming};
 use crate::rsm::Rsm;
@@ -140,6 +142,8 @@ pub struct Renderer {
     shadows: Option<Shadows>,
     /// Only when the sun casts onto meshes and the settings keep the bounce light.
     pub rsm: Option<Rsm>,
+    /// Only when the scene draws meshes into the G-buffer and the settings keep the occlusion.
+    pub ao: Option<Ao>,
     /// Only when the pack has a terrain.
     pub terrain: Option<Terrain>,
     /// Only when the terrain grows grass.
@@ -183,6 +187,8 @@ struct LightingInputs<'a> {
     size: (u32, u32),
     /// The sky's radiance cube's layout, when there is one.
     ibl: Option<&'a wgpu::BindGroupLayout>,
+    /// The ambient occlusion's layout, when there is one.
+    ao: Option<&'a wgpu::BindGroupLayout>,
 }
 
 impl LightingInputs<'_> {
@@ -217,12 +223,29 @@ impl LightingInputs<'_> {
             self.frame_layout,
             self.scene,
             self.gbuffer,
-            shadows.map(|s| &s.layout),
-            rsm.as_ref().map(Rsm::lighting_layout),
-            self.ibl,
+            SourceLayouts {
+                shadows: shadows.map(|s| &s.layout),
+                indirect: rsm.as_ref().map(Rsm::lighting_layout),
+                ibl: self.ibl,
+                ao: self.ao,
+            },
         );
         (rsm, lighting)
     }
+}
+
+/// Whether the ambient occlusion can be made: the scene draws meshes into the G-buffer, and the GPU
+/// binds the deferred lighting's six groups (frame, G-buffer, shadows, bounce, radiance cube,
+/// occlusion; every Vulkan, Metal and D3D12 GPU binds 8).
+fn ao_possible(device: &wgpu::Device, scene: &GpuScene) -> bool {
+    if scene.deferred_draws.is_empty() {
+        return false;
+    }
+    let enough = device.limits().max_bind_groups >= 6;
+    if !enough {
+        eprintln!("warning: this GPU binds fewer than 6 groups: no ambient occlusion");
+    }
+    enough
 }
 
 fn storage(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
@@ -418,6 +441,14 @@ impl Renderer {
             _ => None,
         };
 
+        let ao = Ao::new(
+            gpu,
+            settings.ao,
+            ao_possible(device, &scene),
+            frame_buffers,
+            &gbuffer_targets,
+            size,
+        );
         let (rsm, lighting) = LightingInputs {
             device,
             scene: &scene,
@@ -426,6 +457,7 @@ impl Renderer {
             gbuffer: &gbuffer_targets,
             size,
             ibl: ibl.as_ref().map(|i| &i.layout),
+            ao: ao.as_ref().map(Ao::lighting_layout),
         }
         .build(&settings.rsm, shadows.as_ref(), terrain.as_mut());
         let hdr = HdrTarget::new(device, size);
@@ -513,6 +545,7 @@ impl Renderer {
             ibl,
             shadows,
             rsm,
+            ao,
             terrain,
             grass,
             ocean,
@@ -539,7 +572,9 @@ impl Renderer {
         out.extend(self.ocean.iter().map(|_| "ocean"));
         out.extend(self.shadows.iter().flat_map(Shadows::features));
         out.extend(self.rsm.iter().map(|_| "rsm"));
-        out.extend(["gbuffer", "lighting.deferred"]);
+        out.push("gbuffer");
+        out.extend(self.ao.iter().map(|_| "ao"));
+        out.push("lighting.deferred");
         if !self.scene.directional.is_empty() {
             out.push("lighting.directional");
         }
@@ -751,11 +786,45 @@ impl Renderer {
             gbuffer: &self.gbuffer_targets,
             size: self.size,
             ibl: self.ibl.as_ref().map(|i| &i.layout),
+            ao: self.ao.as_ref().map(Ao::lighting_layout),
         }
         .build(
             &self.settings.rsm,
             self.shadows.as_ref(),
             self.terrain.as_mut(),
+        );
+    }
+
+    /// Turns the ambient occlusion on or off (the viewer's O): off frees its targets and builds the
+    /// deferred lighting without its read; on makes them again where the scene draws meshes.
+    pub fn set_ao(&mut self, gpu: &Gpu, enabled: bool) {
+        if self.settings.ao.enabled == enabled {
+            return;
+        }
+        self.settings.ao.enabled = enabled;
+        self.ao = None;
+        self.ao = Ao::new(
+            gpu,
+            self.settings.ao,
+            ao_possible(&gpu.device, &self.scene),
+            FrameBuffers {
+                uniform: &self.frame_uniform,
+                finite_counters: &self.finite_counters,
+            },
+            &self.gbuffer_targets,
+            self.size,
+        );
+        self.lighting = Lighting::new(
+            &gpu.device,
+            &self.frame_layout,
+            &self.scene,
+            &self.gbuffer_targets,
+            SourceLayouts {
+                shadows: self.shadows.as_ref().map(|s| &s.layout),
+                indirect: self.rsm.as_ref().map(Rsm::lighting_layout),
+                ibl: self.ibl.as_ref().map(|i| &i.layout),
+                ao: self.ao.as_ref().map(Ao::lighting_layout),
+            },
         );
     }
 
@@ -857,6 +926,9 @@ impl Renderer {
         };
         if let Some(rsm) = &mut self.rsm {
             rsm.resize(&gpu.device, size, frame, &self.gbuffer_targets);
+        }
+        if let Some(ao) = &mut self.ao {
+            ao.resize(gpu, size, frame, &self.gbuffer_targets);
         }
         self.lighting.resize(&gpu.device, &self.gbuffer_targets);
         self.hdr = HdrTarget::new(&gpu.device, size);
@@ -1224,6 +1296,11 @@ impl Renderer {
             span(Pass::GBuffer),
         );
         laps.lap(encoder, Pass::GBuffer);
+        let ao = self.ao.as_ref().map(|ao| {
+            let occlusion = ao.record(encoder, timer.and_then(|t| t.compute_pass(Pass::Ao)));
+            laps.lap(encoder, Pass::Ao);
+            occlusion
+        });
         let bounce = self.rsm.as_ref().map(|rsm| {
             let bounce =
                 rsm.record_gather(encoder, timer.and_then(|t| t.compute_pass(Pass::RsmGather)));
@@ -1238,6 +1315,7 @@ impl Renderer {
                 shadows: shadow_maps,
                 bounce,
                 ibl: self.ibl.as_ref().map(|i| &i.group),
+                ao,
             },
             span(Pass::LightingDeferred),
         );
@@ -1281,6 +1359,7 @@ impl Renderer {
                     shadows: shadow_maps,
                     bounce: None,
                     ibl: self.ibl.as_ref().map(|i| &i.group),
+                    ao: None,
                 },
                 &self.scene,
                 span(Pass::LightingForward),

@@ -97,6 +97,8 @@ pub struct RenderSettings {
     /// The sky's prefiltered radiance cube for the ambient's specular light (used when the pack has a
     /// sky whose light is the ambient).
     pub ibl: crate::ibl::IblSettings,
+    /// GTAO over the G-buffer on the ambient light (used when the scene draws meshes).
+    pub ao: crate::ao::AoSettings,
     /// FXAA over the tonemapped frame (on by default).
     pub antialias: crate::antialias::AntialiasSettings,
     /// The light scattered around what is bright (on by default).
@@ -142,6 +144,7 @@ impl Default for RenderSettings {
             clouds: crate::clouds::CloudSettings::default(),
             rsm: crate::rsm::RsmSettings::default(),
             ibl: crate::ibl::IblSettings::default(),
+            ao: crate::ao::AoSettings::default(),
             antialias: crate::antialias::AntialiasSettings::default(),
             bloom: crate::bloom::BloomSettings::default(),
             auto_exposure: crate::exposure::AutoExposureSettings::default(),

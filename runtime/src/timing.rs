@@ -25,6 +25,7 @@ pub enum Pass {
     Shadows,
     RsmMap,
     GBuffer,
+    Ao,
     RsmGather,
     LightingDeferred,
     OceanSurface,
@@ -40,7 +41,7 @@ pub enum Pass {
 
 impl Pass {
     /// Every pass, in frame order.
-    pub const ALL: [Pass; 18] = [
+    pub const ALL: [Pass; 19] = [
         Pass::SkyLuts,
         Pass::OceanSimulate,
         Pass::TerrainLod,
@@ -48,6 +49,7 @@ impl Pass {
         Pass::Shadows,
         Pass::RsmMap,
         Pass::GBuffer,
+        Pass::Ao,
         Pass::RsmGather,
         Pass::LightingDeferred,
         Pass::OceanSurface,
@@ -71,6 +73,7 @@ impl Pass {
             Pass::Shadows => "shadows",
             Pass::RsmMap => "rsm.map",
             Pass::GBuffer => "gbuffer",
+            Pass::Ao => "ao",
             Pass::RsmGather => "rsm.gather",
             Pass::LightingDeferred => "lighting.deferred",
             Pass::OceanSurface => "ocean.surface",

@@ -22,5 +22,14 @@ fn ambient(s: Surface, v: vec3<f32>) -> Lobes {
     // Single scattering loses energy on rough surfaces; scale it back by 1 / (A + B) for F0 = 1.
     let specular = single * (1.0 + f0 * (1.0 / max(ab.x + ab.y, 1e-3) - 1.0));
     let diffuse = s.base_color * (1.0 - s.metallic) * (vec3<f32>(1.0) - specular);
-    return Lobes(diffuse * diffuse_radiance * s.occlusion, specular * specular_radiance * s.occlusion);
+    return Lobes(diffuse * diffuse_radiance * s.occlusion, specular * specular_radiance * specular_occlusion(s, n_dot_v));
+}
+
+/// The specular lobe's share of the ambient left by the surface's occlusion (Lagarde and de Rousiers
+/// 2014, with GGX's alpha as their roughness): the diffuse occlusion on a rough surface; on a smooth
+/// one less seen head-on (its narrow lobe looks out of the open cone) and more at a grazing angle;
+/// 1 where nothing occludes.
+fn specular_occlusion(s: Surface, n_dot_v: f32) -> f32 {
+    let a = max(s.roughness, MIN_ROUGHNESS) * max(s.roughness, MIN_ROUGHNESS);
+    return clamp(pow(n_dot_v + s.occlusion, exp2(-16.0 * a - 1.0)) - 1.0 + s.occlusion, 0.0, 1.0);
 }

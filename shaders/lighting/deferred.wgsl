@@ -24,7 +24,10 @@ fn fs_deferred(@builtin(position) coord: vec4<f32>) -> @location(0) vec4<f32> {
     s.occlusion = m.z;
     s.translucency = m.w;
     let v = normalize(-position);
-    let radiance = shade(s, position, v, coord.xy) * frame.exposure + indirect_radiance(s, pixel)
+    // The occlusion pass's visibility dims the ambient alone (shade's direct light ignores it).
+    var lit = s;
+    lit.occlusion = s.occlusion * ambient_visibility(pixel);
+    let radiance = shade(lit, position, v, coord.xy) * frame.exposure + indirect_radiance(s, pixel)
         + textureLoad(gbuffer_emissive, pixel, 0).rgb;
     return vec4<f32>(hdr_clamp(shadow_debug(radiance, position, s.normal, coord.xy), FINITE_LIGHTING_DEFERRED), 1.0);
 }

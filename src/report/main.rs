@@ -11,6 +11,7 @@
 //! speed (`"bench"` in report.json, see `bench.rs`); `--only bench` measures that alone.
 
 mod antialias;
+mod ao;
 mod bench;
 mod cloud_frame;
 mod cloud_shadows;
@@ -47,7 +48,7 @@ struct Args {
     #[arg(long, required_unless_present_any = ["write_sky_reference", "write_cloud_reference"])]
     out: Option<PathBuf>,
     /// Measure only these techniques (`sky`, `ibl`, `shadows`, `far_shadows`, `terrain`, `ocean`, `clouds`, `cloud_shadows`, `rsm`,
-    /// `bloom`,
+    /// `ao`, `bloom`,
     /// `exposure`, `antialias`, `stability`, `frame` and `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
@@ -82,7 +83,7 @@ pub struct Row {
 }
 
 /// The techniques measured, in the report's order.
-const TECHNIQUES: [&str; 14] = [
+const TECHNIQUES: [&str; 15] = [
     "sky",
     "ibl",
     "shadows",
@@ -92,6 +93,7 @@ const TECHNIQUES: [&str; 14] = [
     "clouds",
     "cloud_shadows",
     "rsm",
+    "ao",
     "bloom",
     "exposure",
     "antialias",
@@ -185,6 +187,9 @@ fn main() -> Result<()> {
     }
     if wanted("rsm") {
         sections.push(rsm::measure(&gpu, &scratch, args.quick)?);
+    }
+    if wanted("ao") {
+        sections.push(ao::measure(&gpu, &scratch, args.quick)?);
     }
     if wanted("bloom") {
         sections.push(post::measure_bloom(&gpu, &scratch, args.quick)?);

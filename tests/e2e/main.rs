@@ -2,6 +2,7 @@
 //! test binary of its own, and linking each against wgpu, egui and the encoders cost CI minutes.
 
 mod antialias;
+mod ao;
 mod blender_export;
 mod bounce;
 mod cameras;

@@ -56,6 +56,9 @@ struct Args {
     /// Leave out the anti-aliasing, FXAA (the window's F11).
     #[arg(long)]
     no_aa: bool,
+    /// Leave out the ambient occlusion, GTAO (the window's O).
+    #[arg(long)]
+    no_ao: bool,
     /// The ambient light, over the pack's: `none`, `sky` (the pack's sky; refused without one), or a
     /// uniform radiance in nits, `L` or `R,G,B`. Default: the pack's sky, else the ambient it was
     /// baked with (`bake --ambient`), else 5 knits.
@@ -169,6 +172,7 @@ fn main() -> Result<()> {
     settings.rsm.enabled = !args.no_rsm;
     settings.bloom.enabled = !args.no_bloom;
     settings.antialias.enabled = !args.no_aa;
+    settings.ao.enabled = !args.no_ao;
     let default_mode = match args.headless || args.ev100.is_some() {
         true => ExposureMode::Fixed,
         false => ExposureMode::Auto,

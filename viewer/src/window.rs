@@ -23,6 +23,7 @@
 //! | F9                           | auto exposure on / off (off: the EV it had reached)    |
 //! | F10                          | the terrain's shadows past the cascades off / on       |
 //! | F11                          | anti-aliasing (FXAA) off / on                          |
+//! | O                            | ambient occlusion (GTAO) off / on                      |
 //! | F12 or P                     | write `screenshot-<unix time>.png` (without overlay)   |
 //! | Esc                          | close                                                  |
 //!
@@ -395,6 +396,17 @@ impl Viewer {
                 );
                 self.features = self.renderer.features();
                 println!("anti-aliasing: {}", if enabled { "FXAA" } else { "off" });
+            }
+            KeyCode::KeyO => {
+                let enabled = !self.renderer.settings().ao.enabled;
+                self.renderer.set_ao(&self.gpu, enabled);
+                self.features = self.renderer.features();
+                let state = match (enabled, self.renderer.ao.is_some()) {
+                    (false, _) => "off",
+                    (true, true) => "on",
+                    (true, false) => "on, but none was made (no meshes)",
+                };
+                println!("ambient occlusion: {state}");
             }
             KeyCode::F10 => {
                 let enabled = !self.renderer.settings().shadows.far.enabled;
@@ -788,7 +800,7 @@ impl Controls {
 // The egui overlay.
 
 /// The key help shown in the overlay (the table in the module documentation).
-const KEY_HELP: [&str; 17] = [
+const KEY_HELP: [&str; 18] = [
     "W A S D: fly",
     "E / Space, Q / Ctrl: up, down",
     "Shift: x5 speed",
@@ -804,6 +816,7 @@ const KEY_HELP: [&str; 17] = [
     "F9: auto exposure on / off",
     "F10: far terrain shadows off / on",
     "F11: anti-aliasing off / on",
+    "O: ambient occlusion off / on",
     "F12 / P: screenshot",
     "Esc: close",
 ];

@@ -11,6 +11,7 @@
 
 pub mod shader;
 
+use crate::ao::AmbientOcclusion;
 use crate::frame::SceneTargets;
 use crate::gbuffer::{self, Targets};
 use crate::rsm::BounceLight;
@@ -21,12 +22,22 @@ use crate::shadows::ShadowMaps;
 use crate::gpu::HDR_FORMAT;
 
 /// What the lighting's passes read besides the G-buffer and the scene: the frame's group and, where
-/// the frame has them, the shadow maps, the bounce light and the sky's radiance cube.
+/// the frame has them, the shadow maps, the bounce light, the sky's radiance cube and the ambient
+/// occlusion (the deferred pass's alone).
 pub struct LightSources<'a> {
     pub frame: &'a wgpu::BindGroup,
     pub shadows: Option<ShadowMaps<'a>>,
     pub bounce: Option<BounceLight<'a>>,
     pub ibl: Option<&'a wgpu::BindGroup>,
+    pub ao: Option<AmbientOcclusion<'a>>,
+}
+
+/// The optional groups' layouts the lighting is built with.
+pub struct SourceLayouts<'a> {
+    pub shadows: Option<&'a wgpu::BindGroupLayout>,
+    pub indirect: Option<&'a wgpu::BindGroupLayout>,
+    pub ibl: Option<&'a wgpu::BindGroupLayout>,
+    pub ao: Option<&'a wgpu::BindGroupLayout>,
 }
 
 pub struct Lighting {
@@ -37,6 +48,8 @@ pub struct Lighting {
     forward: Option<wgpu::RenderPipeline>,
     /// With the sky's radiance cube: its group's index in the deferred and the forward pipelines.
     ibl_groups: Option<(u32, u32)>,
+    /// With the ambient occlusion: its group's index in the deferred pipeline.
+    ao_group: Option<u32>,
 }
 
 fn gbuffer_group(
@@ -63,10 +76,14 @@ impl Lighting {
         frame_layout: &wgpu::BindGroupLayout,
         scene: &GpuScene,
         targets: &Targets,
-        shadow_layout: Option<&wgpu::BindGroupLayout>,
-        indirect_layout: Option<&wgpu::BindGroupLayout>,
-        ibl_layout: Option<&wgpu::BindGroupLayout>,
+        layouts: SourceLayouts<'_>,
     ) -> Self {
+        let SourceLayouts {
+            shadows: shadow_layout,
+            indirect: indirect_layout,
+            ibl: ibl_layout,
+            ao: ao_layout,
+        } = layouts;
         let local_lights = !scene.local.is_empty();
         let shadows = shadow_layout.is_some();
         let ibl = ibl_layout.is_some();
@@ -77,10 +94,18 @@ impl Lighting {
             .chain(shadow_layout)
             .chain(indirect_layout)
             .chain(ibl_layout)
+            .chain(ao_layout)
             .collect();
-        let deferred = Program::deferred(local_lights, shadows, indirect_layout.is_some(), ibl)
-            .fullscreen_pipeline(device, &groups, "fs_deferred", HDR_FORMAT);
+        let deferred = Program::deferred(
+            local_lights,
+            shadows,
+            indirect_layout.is_some(),
+            ibl,
+            ao_layout.is_some(),
+        )
+        .fullscreen_pipeline(device, &groups, "fs_deferred", HDR_FORMAT);
         let deferred_ibl_group = 2 + u32::from(shadows) + u32::from(indirect_layout.is_some());
+        let ao_group = ao_layout.map(|_| deferred_ibl_group + u32::from(ibl));
         let forward = (!scene.forward_draws.is_empty()).then(|| {
             gbuffer::mesh_pipeline_with(
                 device,
@@ -101,6 +126,7 @@ impl Lighting {
             deferred,
             forward,
             ibl_groups: ibl.then_some((deferred_ibl_group, 2 + u32::from(shadows))),
+            ao_group,
         }
     }
 
@@ -113,8 +139,8 @@ impl Lighting {
         self.gbuffer_group = gbuffer_group(device, &self.gbuffer_layout, targets);
     }
 
-    /// The deferred pass over the whole of `hdr`, with the shadow maps, the bounce light and the sky's
-    /// radiance cube when the frame has them.
+    /// The deferred pass over the whole of `hdr`, with the shadow maps, the bounce light, the sky's
+    /// radiance cube and the ambient occlusion when the frame has them.
     pub fn record_deferred(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -127,6 +153,7 @@ impl Lighting {
             shadows,
             bounce,
             ibl,
+            ao,
         } = sources;
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("lighting.deferred"),
@@ -150,6 +177,9 @@ impl Lighting {
         }
         if let (Some((index, _)), Some(group)) = (self.ibl_groups, ibl) {
             pass.set_bind_group(index, group, &[]);
+        }
+        if let (Some(index), Some(ao)) = (self.ao_group, ao) {
+            pass.set_bind_group(index, ao.group, &[]);
         }
         pass.draw(0..3, 0..1);
     }

@@ -1,6 +1,7 @@
 //! What the lighting's shaders see: the bind-group layouts and programs of its passes and their
 //! variants.
 
+use crate::ao::shader::LIGHTING_AO;
 use crate::gbuffer::shader::GBUFFER;
 use crate::rsm::shader::LIGHTING_INDIRECT;
 use crate::shaders::{
@@ -12,6 +13,8 @@ const OCTAHEDRAL: ShaderFile = shader_file("common/octahedral.wgsl");
 const FULLSCREEN: ShaderFile = shader_file("common/fullscreen.wgsl");
 const INDIRECT: ShaderFile = shader_file("lighting/indirect.wgsl");
 const NO_INDIRECT: ShaderFile = shader_file("lighting/no_indirect.wgsl");
+const AO: ShaderFile = shader_file("lighting/ao.wgsl");
+const NO_AO: ShaderFile = shader_file("lighting/no_ao.wgsl");
 const LOCAL_LIGHTS: ShaderFile = shader_file("lighting/local_lights.wgsl");
 const NO_LOCAL_LIGHTS: ShaderFile = shader_file("lighting/no_local_lights.wgsl");
 const DEFERRED: ShaderFile = shader_file("lighting/deferred.wgsl");
@@ -27,8 +30,14 @@ impl Program {
 
     /// The deferred lighting; its groups are frame, G-buffer and, with `shadows`, the shadows, then
     /// with `indirect` (which needs `shadows`: only a sun that casts has a reflective shadow map) the
-    /// bounce light, then with `ibl` the sky's radiance cube.
-    pub fn deferred(local_lights: bool, shadows: bool, indirect: bool, ibl: bool) -> Self {
+    /// bounce light, then with `ibl` the sky's radiance cube, then with `ao` the ambient occlusion.
+    pub fn deferred(
+        local_lights: bool,
+        shadows: bool,
+        indirect: bool,
+        ibl: bool,
+        ao: bool,
+    ) -> Self {
         assert!(
             shadows || !indirect,
             "bounce light without the sun's shadows"
@@ -45,6 +54,7 @@ impl Program {
                 lights,
                 ibl_file,
                 if indirect { INDIRECT } else { NO_INDIRECT },
+                if ao { AO } else { NO_AO },
                 DEFERRED,
             ],
             groups: [frame, GBUFFER]
@@ -52,6 +62,7 @@ impl Program {
                 .chain(shadow_group)
                 .chain(indirect.then_some(LIGHTING_INDIRECT))
                 .chain(ibl_group)
+                .chain(ao.then_some(LIGHTING_AO))
                 .collect(),
         }
     }
@@ -87,7 +98,9 @@ pub(crate) fn programs() -> Vec<Program> {
     for ibl in [false, true] {
         for local in [false, true] {
             for (shadows, indirect) in [(false, false), (true, false), (true, true)] {
-                out.push(Program::deferred(local, shadows, indirect, ibl));
+                for ao in [false, true] {
+                    out.push(Program::deferred(local, shadows, indirect, ibl, ao));
+                }
             }
             for shadows in [false, true] {
                 out.push(Program::forward(local, shadows, ibl));

@@ -37,6 +37,7 @@ fn features_follow_the_pack() {
         features(&sun_only),
         [
             "gbuffer",
+            "ao",
             "lighting.deferred",
             "lighting.directional",
             "bloom",
@@ -55,6 +56,7 @@ fn features_follow_the_pack() {
             "shadows.sun",
             "rsm",
             "gbuffer",
+            "ao",
             "lighting.deferred",
             "sky",
             "bloom",
@@ -73,6 +75,7 @@ fn features_follow_the_pack() {
         features(&quiet_sky),
         [
             "gbuffer",
+            "ao",
             "lighting.deferred",
             "lighting.directional",
             "sky",
@@ -87,6 +90,7 @@ fn features_follow_the_pack() {
         features(&unlit),
         [
             "gbuffer",
+            "ao",
             "lighting.deferred",
             "bloom",
             "tonemap",
@@ -103,6 +107,7 @@ fn features_follow_the_pack() {
         features(&lamp),
         [
             "gbuffer",
+            "ao",
             "lighting.deferred",
             "lighting.directional",
             "lighting.local_lights",
@@ -139,6 +144,27 @@ fn features_follow_the_pack() {
     let with_forward = common::build_pack(dir.path(), &[sphere(), forward], &[]);
     assert_eq!(
         features(&with_forward),
+        [
+            "gbuffer",
+            "ao",
+            "lighting.deferred",
+            "lighting.forward",
+            "bloom",
+            "tonemap",
+            "antialias.fxaa"
+        ]
+    );
+    // Meshes drawn forward alone give the ambient occlusion nothing to read: no pass.
+    let forward_only = common::build_pack(
+        dir.path(),
+        &[Item {
+            deferred: false,
+            ..sphere()
+        }],
+        &[],
+    );
+    assert_eq!(
+        features(&forward_only),
         [
             "gbuffer",
             "lighting.deferred",
@@ -400,4 +426,91 @@ fn bloom_and_auto_exposure_follow_their_switches() {
         settled,
         "off keeps the EV it reached"
     );
+}
+
+/// The ambient occlusion follows its switch (the viewer's O, `Renderer::set_ao`): off, no pass and a
+/// brighter crease under the same ambient; on again, the pass and the darker crease come back. It
+/// dims the ambient alone: with no ambient the frame is the same either way.
+#[test]
+fn ambient_occlusion_follows_its_switch_and_dims_the_ambient_alone() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    // A box on a floor: the floor's pixels around the box's foot are occluded.
+    let floor = Item::new(
+        Shape::Plane,
+        Mat4::from_scale(Vec3::new(4.0, 1.0, 4.0)),
+        material(0.8, 0.0, 1.0),
+    );
+    let cube = Item::new(
+        Shape::Cube,
+        Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)),
+        material(0.8, 0.0, 1.0),
+    );
+    let pack = common::build_pack(dir.path(), &[floor, cube], &[]);
+    let camera = runtime::Camera::parse("0,3,5,0,-30").unwrap();
+    let mut settings = common::unit_exposure(1.0);
+    settings.ambient = runtime::settings::Ambient::Uniform([0.5; 3]);
+    settings.bloom.enabled = false;
+    settings.antialias.enabled = false;
+    let mut renderer = Renderer::new(
+        gpu,
+        &pack,
+        settings.clone(),
+        headless::OUTPUT_FORMAT,
+        (96, 64),
+    )
+    .unwrap();
+    assert!(renderer.features().contains(&"ao") && renderer.ao.is_some());
+    let luminance = |r: &mut Renderer| -> f64 {
+        let frame = headless::render(gpu, r, &camera, 1);
+        let hdr = runtime::capture::read_hdr(gpu, r.hdr());
+        assert_eq!(frame.rgba8.len(), hdr.len() * 4);
+        hdr.iter().map(|p| f64::from(p[1])).sum::<f64>()
+    };
+    let with = luminance(&mut renderer);
+    let visibility = renderer.ao.as_ref().unwrap().read_visibility(gpu);
+    let hidden = visibility.iter().filter(|&&v| v < 0.7).count();
+    assert!(hidden > 20, "only {hidden} pixels occluded");
+    assert!(
+        visibility
+            .iter()
+            .all(|v| v.is_finite() && (0.0..=1.0).contains(v))
+    );
+    renderer.set_ao(gpu, false);
+    assert!(!renderer.features().contains(&"ao") && renderer.ao.is_none());
+    let without = luminance(&mut renderer);
+    assert!(
+        without > with * 1.01,
+        "no dimming: {with} against {without}"
+    );
+    renderer.set_ao(gpu, true);
+    assert!(renderer.ao.is_some());
+    assert_eq!(
+        luminance(&mut renderer),
+        with,
+        "on again is not the same frame"
+    );
+
+    settings.ambient = runtime::settings::Ambient::Uniform([0.0; 3]);
+    settings.sun_illuminance = 1000.0;
+    let lit = common::build_pack(
+        dir.path(),
+        &[
+            Item::new(
+                Shape::Plane,
+                Mat4::from_scale(Vec3::new(4.0, 1.0, 4.0)),
+                material(0.8, 0.0, 1.0),
+            ),
+            Item::new(
+                Shape::Cube,
+                Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)),
+                material(0.8, 0.0, 1.0),
+            ),
+        ],
+        &[common::sun(Vec3::new(0.3, -1.0, -0.4))],
+    );
+    let mut direct = Renderer::new(gpu, &lit, settings, headless::OUTPUT_FORMAT, (96, 64)).unwrap();
+    let on = luminance(&mut direct);
+    direct.set_ao(gpu, false);
+    assert_eq!(luminance(&mut direct), on, "the occlusion dimmed the sun");
 }
