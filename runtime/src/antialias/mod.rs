@@ -142,19 +142,12 @@ impl Antialias {
         output: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("antialias.fxaa"),
-            color_attachments: &[Some(crate::gpu::attachment(
-                output,
-                wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-            ))],
-            depth_stencil_attachment: None,
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &self.group, &[]);
-        pass.draw(0..3, 0..1);
+        crate::gpu::fullscreen_pass(
+            encoder,
+            "antialias.fxaa",
+            output,
+            (&self.pipeline, &self.group),
+            timestamps,
+        );
     }
 }

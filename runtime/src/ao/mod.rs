@@ -104,19 +104,6 @@ struct Targets {
     lighting: wgpu::BindGroup,
 }
 
-fn target(device: &wgpu::Device, label: &str, size: (u32, u32)) -> wgpu::TextureView {
-    crate::gpu::texture_2d(
-        device,
-        label,
-        size,
-        wgpu::TextureFormat::Rgba16Float,
-        wgpu::TextureUsages::STORAGE_BINDING
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC,
-    )
-    .create_view(&Default::default())
-}
-
 impl Targets {
     fn new(
         device: &wgpu::Device,
@@ -126,8 +113,8 @@ impl Targets {
         gbuffer: &GBufferTargets,
         size: (u32, u32),
     ) -> Self {
-        let raw = target(device, "ao.raw", size);
-        let filtered = target(device, "ao.visibility", size);
+        let raw = crate::gpu::storage_target(device, "ao.raw", size);
+        let filtered = crate::gpu::storage_target(device, "ao.visibility", size);
         let view = wgpu::BindingResource::TextureView;
         let trace = AO_TRACE.bind_group(
             device,

@@ -253,6 +253,45 @@ pub fn attachment(
     }
 }
 
+/// A full-screen pass (one triangle, `common/fullscreen.wgsl`) of `pipeline` with `group` as its one
+/// group, over the whole of `output` (cleared first).
+pub fn fullscreen_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    output: &wgpu::TextureView,
+    (pipeline, group): (&wgpu::RenderPipeline, &wgpu::BindGroup),
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) {
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(attachment(
+            output,
+            wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+        ))],
+        depth_stencil_attachment: None,
+        timestamp_writes: timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, group, &[]);
+    pass.draw(0..3, 0..1);
+}
+
+/// An Rgba16Float target of `size` that compute writes and later passes read (or copy back).
+pub fn storage_target(device: &wgpu::Device, label: &str, size: (u32, u32)) -> wgpu::TextureView {
+    texture_2d(
+        device,
+        label,
+        size,
+        wgpu::TextureFormat::Rgba16Float,
+        wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
+    )
+    .create_view(&Default::default())
+}
+
 /// A buffer of `size` bytes (at least 16: wgpu refuses empty bindings) for `usage`.
 pub(crate) fn buffer(
     device: &wgpu::Device,

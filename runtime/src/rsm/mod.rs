@@ -33,6 +33,7 @@ use crate::Gpu;
 use crate::camera::Camera;
 use crate::frame::FrameBuffers;
 use crate::gbuffer::{self, Targets as GBufferTargets};
+use crate::gpu::storage_target;
 use crate::scene::Draw;
 use crate::scene::GpuScene;
 use crate::shaders::Program;
@@ -233,19 +234,6 @@ struct Targets {
     gathered: wgpu::TextureView,
     blurred: wgpu::TextureView,
     indirect: wgpu::TextureView,
-}
-
-fn storage_target(device: &wgpu::Device, label: &str, size: (u32, u32)) -> wgpu::TextureView {
-    crate::gpu::texture_2d(
-        device,
-        label,
-        size,
-        wgpu::TextureFormat::Rgba16Float,
-        wgpu::TextureUsages::STORAGE_BINDING
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC,
-    )
-    .create_view(&Default::default())
 }
 
 impl Targets {
