@@ -43,9 +43,10 @@ pub struct AoSettings {
 }
 
 impl Default for AoSettings {
-    /// A metre's radius, 2 slices of 8 steps a side, the last 10% faded (the report's `ao`
-    /// section: 0.033 mean error over the wall box's occluded pixels; 0.021 at 12 steps; the
-    /// horizon's fade drifts from the obscurance's as it widens, 0.075 over 40%).
+    /// A metre's radius, 2 slices of 8 steps a side, the last 10% faded (the quick report's `ao`
+    /// section: 0.033 mean error over the wall box's occluded pixels, 0.055 with 1 slice of 4
+    /// steps; the full section adds 0.027 at 12 steps and 0.067 with the fade over 40%: the
+    /// horizon's fade drifts from the obscurance's as it widens).
     fn default() -> Self {
         AoSettings {
             enabled: true,
