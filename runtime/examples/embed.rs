@@ -18,7 +18,8 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{Window, WindowId};
 
-/// The application's own adapter, device and queue on `instance`, with the runtime's features.
+/// The application's own adapter, device and queue on `instance`, with the runtime's features and
+/// limits.
 pub fn own_device(
     instance: &wgpu::Instance,
     surface: Option<&wgpu::Surface<'_>>,
@@ -31,6 +32,7 @@ pub fn own_device(
     let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
         label: Some("app.device"),
         required_features: Gpu::features_for(&adapter),
+        required_limits: Gpu::limits_for(&adapter),
         ..Default::default()
     }))?;
     Ok((adapter, device, queue))

@@ -84,7 +84,10 @@ fn cs_gtao(@builtin(global_invocation_id) id: vec3<u32>) {
                 }
                 let d = q.xyz - p;
                 let distance = length(d);
-                if distance < 1e-6 {
+                // Nothing within a few degrees of the tangent plane occludes: a tessellated curved
+                // surface's neighbouring facets lie there against its interpolated normal (1% of the
+                // cosine-weighted hemisphere lies under 5.7 degrees).
+                if distance < 1e-6 || dot(d, n) < 0.1 * distance {
                     continue;
                 }
                 let c = mix(low[side], dot(d, v) / distance, ao_falloff(distance));

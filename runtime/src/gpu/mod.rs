@@ -59,13 +59,7 @@ impl Gpu {
             pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
                 label: Some("runtime.device"),
                 required_features: Self::features_for(&adapter),
-                // Up to 8 bind groups where the adapter has them (every Vulkan, Metal and D3D12
-                // device does): the deferred lighting with shadows, the bounce light and the sky's
-                // radiance cube binds 5.
-                required_limits: wgpu::Limits {
-                    max_bind_groups: adapter.limits().max_bind_groups.clamp(4, 8),
-                    ..wgpu::Limits::default().using_resolution(adapter.limits())
-                },
+                required_limits: Self::limits_for(&adapter),
                 ..Default::default()
             }))?;
         Self::from_parts(instance, adapter, device, queue)
@@ -102,6 +96,18 @@ impl Gpu {
     pub fn features_for(adapter: &wgpu::Adapter) -> wgpu::Features {
         let wanted = wgpu::Features::TEXTURE_COMPRESSION_BC | wgpu::Features::TIMESTAMP_QUERY;
         adapter.features() & wanted
+    }
+
+    /// The limits a device should ask for ([`Gpu::from_parts`]): wgpu's defaults at the adapter's
+    /// resolution, with up to 8 bind groups where the adapter has them (every Vulkan, Metal and
+    /// D3D12 device does). The deferred lighting with shadows, the bounce light, the sky's radiance
+    /// cube and the ambient occlusion binds 6; a device with fewer renders without the cube (under
+    /// 5) and the occlusion (under 6).
+    pub fn limits_for(adapter: &wgpu::Adapter) -> wgpu::Limits {
+        wgpu::Limits {
+            max_bind_groups: adapter.limits().max_bind_groups.clamp(4, 8),
+            ..wgpu::Limits::default().using_resolution(adapter.limits())
+        }
     }
 
     /// A device without a window (headless rendering, tests): Vulkan alone first (probing the other
