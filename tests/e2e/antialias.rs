@@ -7,7 +7,8 @@ use crate::common;
 use runtime::RenderSettings;
 use scenes::antialias;
 
-/// Mean FLIP of the main view with FXAA against the supersampled one: 0.0527 measured.
+/// Mean FLIP of the main view with FXAA against the supersampled one: 0.0540 measured
+/// (docs/report/issue29).
 const FLIP_FXAA: f64 = 0.079;
 
 #[test]

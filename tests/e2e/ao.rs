@@ -6,7 +6,8 @@ use runtime::Gpu;
 use runtime::ao::AoSettings;
 use scenes::ao;
 
-/// Mean |visibility - traced| over the occluded pixels at the defaults: 0.0334 measured.
+/// Mean |visibility - traced| over the occluded pixels at the defaults: 0.0352 measured
+/// (docs/report/issue29, the quick settings).
 const AO_ABS_MEAN: f64 = 0.050;
 
 #[test]

@@ -44,9 +44,9 @@ pub struct AoSettings {
 
 impl Default for AoSettings {
     /// A metre's radius, 2 slices of 8 steps a side, the last 10% faded (the quick report's `ao`
-    /// section: 0.033 mean error over the wall box's occluded pixels, 0.055 with 1 slice of 4
-    /// steps; the full section adds 0.027 at 12 steps and 0.067 with the fade over 40%: the
-    /// horizon's fade drifts from the obscurance's as it widens).
+    /// section, docs/report/issue29: 0.035 mean error over the wall box's occluded pixels, 0.056
+    /// with 1 slice of 4 steps; the full section also shows the horizon's fade drifting from the
+    /// obscurance's as it widens).
     fn default() -> Self {
         AoSettings {
             enabled: true,
