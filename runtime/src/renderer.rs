@@ -371,6 +371,7 @@ impl Renderer {
                 spacing_m: p.spacing_m,
                 height_scale_m: p.height_scale_m,
                 height_offset_m: p.height_offset_m,
+                highest_m: terrain.highest_m,
                 origin_m: p.origin_m,
             };
             shadows.attach_far(device, &far, settings.shadows.far);
@@ -1183,7 +1184,7 @@ impl Renderer {
         if let Some(clouds) = &mut self.clouds
             && let Some(map) = &mut clouds.shadow
         {
-            map.prepare(queue, to_sun);
+            map.prepare(queue, to_sun, camera.position, self.time_s);
             if let Some(shadows) = &mut self.shadows {
                 let f = &clouds.model.file;
                 shadows.cloud_lookup = map.lookup(camera.position.y, f.bottom_m, f.top_m);
@@ -1231,7 +1232,7 @@ impl Renderer {
             }
             laps.lap(encoder, Pass::SkyLuts);
         }
-        if let Some(ocean) = &self.ocean {
+        if let Some(ocean) = self.ocean.as_ref().filter(|o| o.simulation_due()) {
             ocean.record_simulation(
                 encoder,
                 timer.and_then(|t| t.compute_pass(Pass::OceanSimulate)),

@@ -64,14 +64,16 @@ fn load_watched(
     )
 }
 
-/// A pack with large blobs: a mesh of 2^17 vertices (6 MiB) and a 2048x2048 BC4 texture (2 MiB at
-/// level 0). Their contents are zeros: only their sizes matter here.
+/// A pack with large blobs: a mesh of 2^17 vertices (6 MiB) and as many triangles (1.5 MiB of indices),
+/// and a 2048x2048 BC4 texture (2 MiB at level 0). Their contents are placeholders: only their sizes
+/// matter here. The smallest blob stays well above the bookkeeping loading makes: naga's arena for the
+/// deferred lighting shader alone reached 160 KiB once it held the IBL and occlusion terms.
 fn large_pack(dir: &std::path::Path) -> runtime::Pack<memmap2::Mmap> {
     use formats::pack::{self, IndexFormat, Manifest, MipLevel, PackWriter, TextureFormat, Vertex};
     let path = dir.join("large.pack");
     let mut writer = PackWriter::create(&path).unwrap();
     let vertices = vec![Vertex::default(); 1 << 17];
-    let indices: Vec<u32> = (0..3 * 40_000).collect();
+    let indices: Vec<u32> = (0..3 << 17).map(|i| i % (1 << 17)).collect();
     let vertex_blob = writer.add_blob(bytemuck::cast_slice(&vertices)).unwrap();
     let index_blob = writer.add_blob(bytemuck::cast_slice(&indices)).unwrap();
     let mut mips = Vec::new();

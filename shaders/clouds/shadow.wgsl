@@ -3,7 +3,8 @@
 // the transmittance of the sun's light through the layer above it (a march of the same density the
 // view march samples, equal steps, each at its middle). The lighting reads it where the sun's ray
 // from a surface meets the layer's bottom (shaders/shadows/sample.wgsl `cloud_shadow`); it follows
-// the wind because the density does, and is made again every frame.
+// the wind because the density does, and is made again each frame the sun, the camera or the time
+// moves (`runtime/src/clouds/shadow.rs`).
 
 struct CloudShadow {
     /// Unit, toward the sun.

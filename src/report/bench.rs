@@ -254,6 +254,7 @@ fn runtime_figures(pack: &Path, quick: bool) -> Result<serde_json::Value> {
             yaw: base.yaw + 90.0 * i as f32 / frames as f32,
             ..base
         };
+        renderer.set_time(f64::from(i) * FRAME_S);
         let start = Instant::now();
         let frame = runtime::headless::render(&gpu, &mut renderer, &camera, 1);
         // The first frame of the path warms the pipelines' variants; it is not averaged.
@@ -284,6 +285,10 @@ fn runtime_figures(pack: &Path, quick: bool) -> Result<serde_json::Value> {
     }))
 }
 
+/// Seconds between the bench's frames (60 Hz): each frame's time moves, as in the viewer, so the
+/// simulation and the cloud shadow, which a still capture keeps, are made every frame.
+const FRAME_S: f64 = 1.0 / 60.0;
+
 /// Frames timed for the steady frame, after two untimed ones (pipelines' variants, history).
 const STEADY_FRAMES: u32 = 4;
 
@@ -311,7 +316,11 @@ fn steady_frame<B: AsRef<[u8]>>(
     );
     let view = target.create_view(&Default::default());
     let camera = scenes::demo::camera();
+    // Time moves as in the viewer (the waves, the wind), so each frame does what a live one does.
+    let mut time_s = 0.0;
     let mut frame = |timed: bool| {
+        time_s += FRAME_S;
+        renderer.set_time(time_s);
         let stats = renderer.render(gpu, &camera, &view, timed);
         let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
         stats

@@ -20,7 +20,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     };
     let defaults = FarShadowSettings::default();
     let resolutions: &[u32] = if quick {
-        &[512]
+        &[256]
     } else {
         &[128, 256, 512, 1024, 2048]
     };

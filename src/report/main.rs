@@ -119,6 +119,17 @@ pub fn demo_pack(scratch: &std::path::Path) -> Result<runtime::Pack<runtime::Mma
     Ok(runtime::Pack::open(&path)?)
 }
 
+/// Runs one section, printing how long it took (so a slow report says where its time went).
+fn timed(name: &str, measure: impl FnOnce() -> Result<output::Section>) -> Result<output::Section> {
+    let start = Instant::now();
+    let section = measure()?;
+    eprintln!(
+        "== section {name} done in {:.0} s",
+        start.elapsed().as_secs_f64()
+    );
+    Ok(section)
+}
+
 fn main() -> Result<()> {
     // SAFETY: the first thing `main` does, before any thread or GPU instance exists.
     unsafe { runtime::programs::isolate_mesa_shader_cache() };
@@ -162,49 +173,69 @@ fn main() -> Result<()> {
     std::fs::create_dir_all(&scratch).with_context(|| format!("creating {}", scratch.display()))?;
     let mut sections = Vec::new();
     if wanted("sky") {
-        sections.push(sky::measure(&gpu, args.quick)?);
+        sections.push(timed("sky", || sky::measure(&gpu, args.quick))?);
     }
     if wanted("ibl") {
-        sections.push(ibl::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("ibl", || ibl::measure(&gpu, &scratch, args.quick))?);
     }
     if wanted("shadows") {
-        sections.push(shadows::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("shadows", || {
+            shadows::measure(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("far_shadows") {
-        sections.push(far_shadows::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("far_shadows", || {
+            far_shadows::measure(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("terrain") {
-        sections.push(terrain::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("terrain", || {
+            terrain::measure(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("ocean") {
-        sections.push(ocean::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("ocean", || {
+            ocean::measure(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("clouds") {
-        sections.push(clouds::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("clouds", || {
+            clouds::measure(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("cloud_shadows") {
-        sections.push(cloud_shadows::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("cloud_shadows", || {
+            cloud_shadows::measure(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("rsm") {
-        sections.push(rsm::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("rsm", || rsm::measure(&gpu, &scratch, args.quick))?);
     }
     if wanted("ao") {
-        sections.push(ao::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("ao", || ao::measure(&gpu, &scratch, args.quick))?);
     }
     if wanted("bloom") {
-        sections.push(post::measure_bloom(&gpu, &scratch, args.quick)?);
+        sections.push(timed("bloom", || {
+            post::measure_bloom(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("exposure") {
-        sections.push(post::measure_exposure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("exposure", || {
+            post::measure_exposure(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("antialias") {
-        sections.push(antialias::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("antialias", || {
+            antialias::measure(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("stability") {
-        sections.push(stability::measure(&gpu, &scratch, args.quick)?);
+        sections.push(timed("stability", || {
+            stability::measure(&gpu, &scratch, args.quick)
+        })?);
     }
     if wanted("frame") {
-        sections.push(frame::measure(&gpu, &scratch, &out)?);
+        sections.push(timed("frame", || frame::measure(&gpu, &scratch, &out))?);
     }
     let bench = match args.bench || args.only.iter().any(|o| o == "bench") {
         true => Some(bench::measure(&scratch, args.quick)?),

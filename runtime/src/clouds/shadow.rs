@@ -1,10 +1,11 @@
 //! The clouds' shadow on the ground, the sea and the objects (`shaders/clouds/shadow.wgsl`): a map
 //! centred on the camera lying on the layer's bottom, each texel the sun's transmittance through
-//! the layer above it, made every frame from the same density the view march samples (so it moves
-//! with the wind). The lighting reads it through the shadows' group (`crate::shadows`,
-//! `cloud_shadow` in `shaders/shadows/sample.wgsl`).
+//! the layer above it, made from the same density the view march samples each frame the sun, the
+//! camera or the time moves (so it follows the wind; a still headless capture makes it once). The
+//! lighting reads it through the shadows' group (`crate::shadows`, `cloud_shadow` in
+//! `shaders/shadows/sample.wgsl`).
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 use super::shader::{CLOUDS_SHADOW, CloudShadow};
 use crate::shaders::Program;
@@ -40,6 +41,11 @@ pub struct CloudShadowMap {
     group: wgpu::BindGroup,
     /// This frame's sun (None: it is down, nothing to make).
     to_sun: Option<Vec3>,
+    /// What the map was last made for: the sun, the camera (the map is centred on it) and the time
+    /// (the wind); a frame with all three unchanged (a still headless capture) keeps it.
+    made_for: Option<(Vec3, DVec3, f64)>,
+    /// The map is to be made this frame.
+    pending: bool,
 }
 
 impl CloudShadowMap {
@@ -94,6 +100,8 @@ impl CloudShadowMap {
             pipeline,
             group,
             to_sun: None,
+            made_for: None,
+            pending: false,
         }
     }
 
@@ -102,10 +110,23 @@ impl CloudShadowMap {
         u64::from(self.settings.resolution).pow(2) * 8
     }
 
-    /// This frame's sun (unit, toward it; `None` when it is down).
-    pub fn prepare(&mut self, queue: &wgpu::Queue, to_sun: Option<Vec3>) {
+    /// This frame's sun (unit, toward it; `None` when it is down), for a camera at `camera` (world)
+    /// after `time_s` seconds of wind.
+    pub fn prepare(
+        &mut self,
+        queue: &wgpu::Queue,
+        to_sun: Option<Vec3>,
+        camera: DVec3,
+        time_s: f64,
+    ) {
         self.to_sun = to_sun.filter(|_| self.settings.enabled);
-        if let Some(to_sun) = self.to_sun {
+        let Some(to_sun) = self.to_sun else {
+            self.pending = false;
+            return;
+        };
+        let key = (to_sun, camera, time_s);
+        self.pending = self.made_for != Some(key);
+        if self.pending {
             let data = CloudShadow {
                 to_sun: to_sun.to_array(),
                 extent_m: self.settings.extent_m,
@@ -114,12 +135,14 @@ impl CloudShadowMap {
                 ..Default::default()
             };
             queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
+            self.made_for = Some(key);
         }
     }
 
-    /// Makes this frame's map (nothing while the sun is down or the shadow is off).
+    /// Makes this frame's map (nothing while the sun is down, the shadow is off, or the map already
+    /// holds this frame's sun, camera and time).
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
-        if self.to_sun.is_none() {
+        if !self.pending {
             return;
         }
         let n = self.settings.resolution.div_ceil(8);

@@ -14,6 +14,7 @@
 pub mod shader;
 
 use glam::DVec3;
+use std::cell::Cell;
 
 use crate::Gpu;
 use crate::camera::Camera;
@@ -87,6 +88,11 @@ pub struct Ocean {
     slope_variance: [f32; 4],
     /// Bytes of buffers and textures the ocean holds.
     pub gpu_bytes: u64,
+    /// The time the fields hold (none yet), and whether this frame's simulation still has to run:
+    /// the waves depend on the time alone, so a frame at the same time (a still headless capture)
+    /// reuses them.
+    simulated_for: Cell<Option<f64>>,
+    pending: Cell<bool>,
 }
 
 fn field_array(device: &wgpu::Device, label: &str, n: u32, layers: u32) -> wgpu::TextureView {
@@ -396,6 +402,8 @@ impl Ocean {
             gpu_bytes: (modes.len() * std::mem::size_of::<OceanMode>()) as u64
                 + fft_bytes
                 + 2 * texels * u64::from(layers) * 8,
+            simulated_for: Cell::new(None),
+            pending: Cell::new(false),
         }
     }
 
@@ -469,6 +477,15 @@ impl Ocean {
     pub fn prepare(&self, queue: &wgpu::Queue, camera: &Camera, time_s: f64) {
         let data = self.uniform_data(camera.position, time_s);
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
+        if self.simulated_for.replace(Some(time_s)) != Some(time_s) {
+            self.pending.set(true);
+        }
+    }
+
+    /// Whether this frame needs the simulation (the time moved since the fields were made); asking
+    /// answers once per [`Ocean::prepare`].
+    pub fn simulation_due(&self) -> bool {
+        self.pending.replace(false)
     }
 
     /// Records the simulation: spectra, then the inverse FFT of rows and of columns.

@@ -79,7 +79,7 @@ impl Default for FarShadowSettings {
     fn default() -> Self {
         FarShadowSettings {
             enabled: true,
-            resolution: 512,
+            resolution: 256,
             near_samples: 16,
             steps: 320,
             step_fraction: 0.02,
@@ -97,8 +97,21 @@ pub struct FarTerrain<'a> {
     pub spacing_m: f64,
     pub height_scale_m: f32,
     pub height_offset_m: f32,
+    /// The highest the surface reaches, metres (the march stops once the ray is above it).
+    pub highest_m: f32,
     /// World x, z of the first height sample.
     pub origin_m: (f64, f64),
+}
+
+/// The cosine of the angle the sun moves before the map is baked again: 0.05 degrees, a 0.9 m shift of
+/// the shadow a hill casts 1 km away, well inside a texel. (An f32 dot product of a unit vector with
+/// itself may round below 1, so "unchanged" needs a margin of this kind: one of 1e-9 re-baked the map
+/// every frame.)
+const REBAKE_COS: f32 = 0.999_999_6;
+
+/// Whether a map baked for `baked` (none yet) needs baking for the sun at `to_sun` (both unit).
+fn sun_moved(baked: Option<Vec3>, to_sun: Vec3) -> bool {
+    baked.is_none_or(|baked| baked.dot(to_sun) < REBAKE_COS)
 }
 
 pub struct FarShadow {
@@ -165,7 +178,7 @@ impl FarShadow {
             spacing_m: terrain.spacing_m as f32,
             height_scale_m: terrain.height_scale_m,
             height_offset_m: terrain.height_offset_m,
-            max_height_m: terrain.height_offset_m + terrain.height_scale_m * f32::from(u16::MAX),
+            max_height_m: terrain.highest_m,
             near_m: settings.near_samples as f32 * terrain.spacing_m as f32,
             step_fraction: settings.step_fraction.max(1e-4),
             steps: settings.steps,
@@ -194,10 +207,7 @@ impl FarShadow {
     /// Writes the bake's parameters when the sun (unit, toward it) has moved since the map was
     /// made; [`FarShadow::record`] then bakes it.
     pub fn prepare(&mut self, queue: &wgpu::Queue, to_sun: Vec3) {
-        if self
-            .baked_for
-            .is_some_and(|baked| baked.dot(to_sun) > 1.0 - 1e-9)
-        {
+        if !sun_moved(self.baked_for, to_sun) {
             return;
         }
         let horizontal = glam::Vec2::new(to_sun.x, to_sun.z);
@@ -248,5 +258,29 @@ impl FarShadow {
                 self.bake.near_m,
             ],
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_map_is_baked_again_only_when_the_sun_moves() {
+        let sun = Vec3::new(0.3, 0.25, -0.9).normalize();
+        assert!(sun_moved(None, sun), "a map never baked is baked");
+        assert!(!sun_moved(Some(sun), sun), "the same sun");
+        // The same direction computed again from its angles (rounding differs in the last bits).
+        let (elevation, azimuth) = (sun.y.asin(), sun.x.atan2(sun.z));
+        let again = Vec3::new(
+            elevation.cos() * azimuth.sin(),
+            elevation.sin(),
+            elevation.cos() * azimuth.cos(),
+        );
+        assert!(!sun_moved(Some(sun), again), "the same sun, rounded apart");
+        for (degrees, moved) in [(0.01_f32, false), (0.1, true), (5.0, true)] {
+            let turned = glam::Quat::from_rotation_y(degrees.to_radians()) * sun;
+            assert_eq!(sun_moved(Some(sun), turned), moved, "{degrees} degrees");
+        }
     }
 }

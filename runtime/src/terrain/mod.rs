@@ -140,6 +140,8 @@ pub struct LodCounts {
 pub struct Terrain {
     settings: TerrainSettings,
     pub placement: Placement,
+    /// The highest point of the surface, metres (world y): the coarsest LOD level's highest node.
+    pub highest_m: f32,
     /// Index into the scene's materials.
     material: u32,
     capacity: u32,
@@ -218,6 +220,15 @@ pub fn frustum_planes(clip_from_world: &Mat4) -> [[f32; 4]; 5] {
     })
 }
 
+/// The highest of the nodes' highest heights in a level's blob ([`pack::LodLevel::blob`]); NaN when
+/// there is none.
+fn highest_node(blob: &[u8]) -> f32 {
+    blob.chunks_exact(pack::LOD_NODE_BYTES as usize)
+        .map(|node| f32::from_le_bytes([node[4], node[5], node[6], node[7]]))
+        .filter(|h| h.is_finite())
+        .fold(f32::NAN, f32::max)
+}
+
 impl Terrain {
     /// Uploads the pack's terrain (heights from its tiles, normals, LOD nodes) and builds the passes.
     pub fn new<B: AsRef<[u8]>>(
@@ -286,6 +297,16 @@ impl Terrain {
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
         gpu.queue.write_buffer(&nodes, 0, &node_bytes);
+        let highest_m = match terrain.lod.levels.last() {
+            Some(coarsest) => highest_node(pack.blob(coarsest.blob)?),
+            None => f32::NAN,
+        };
+        // Nodes that say nothing usable: the highest the samples can encode.
+        let highest_m = if highest_m.is_finite() {
+            highest_m
+        } else {
+            placement.height_offset_m + placement.height_scale_m * f32::from(u16::MAX)
+        };
         let finest = placement.levels[0];
         let lod_map = crate::gpu::texture_2d(
             device,
@@ -417,6 +438,7 @@ impl Terrain {
         );
         let caster_layout = shader::TERRAIN_CASTER.create(device, wgpu::ShaderStages::VERTEX);
         Ok(Terrain {
+            highest_m,
             settings: *settings,
             material: terrain.material,
             capacity,
@@ -854,6 +876,21 @@ fn upload_normals<B: AsRef<[u8]>>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_highest_node_bounds_the_surface() {
+        let nodes: Vec<u8> = [
+            [-3.0_f32, 12.5, 0.1, 0.0],
+            [1.0, 840.0, 2.0, 0.0],
+            [0.0, f32::NAN, 0.0, 0.0],
+        ]
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+        assert_eq!(highest_node(&nodes), 840.0);
+        assert!(highest_node(&[]).is_nan());
+    }
 
     #[test]
     fn patch_triangles_split_every_quad_along_its_main_diagonal() {

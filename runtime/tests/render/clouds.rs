@@ -135,6 +135,16 @@ fn every_vantage_sun_and_coverage_stays_finite() {
                 ..test_clouds()
             },
         );
+        // One renderer per coverage, moved from vantage to vantage and sun to sun: each cut also
+        // resolves against the history of a view far away.
+        let mut renderer = Renderer::new(
+            gpu,
+            &pack,
+            RenderSettings::default(),
+            headless::OUTPUT_FORMAT,
+            size,
+        )
+        .unwrap();
         for (name, view) in [
             ("below", "0,50,0,0,25"),
             ("horizon", "0,2,0,30,0"),
@@ -145,12 +155,7 @@ fn every_vantage_sun_and_coverage_stays_finite() {
             ("space", "0,100000,0,0,-30"),
         ] {
             for (elevation, azimuth) in [(60.0, 200.0), (0.5, 90.0), (-12.0, 180.0)] {
-                let settings = RenderSettings {
-                    sun: sun(elevation, azimuth),
-                    ..RenderSettings::default()
-                };
-                let mut renderer =
-                    Renderer::new(gpu, &pack, settings, headless::OUTPUT_FORMAT, size).unwrap();
+                renderer.set_sun(sun(elevation, azimuth).unwrap());
                 // Two frames: the second resolves against the first's history.
                 let frame = headless::render(gpu, &mut renderer, &Camera::parse(view).unwrap(), 2);
                 assert_eq!(

@@ -35,7 +35,8 @@ fn demo_hdr_stays_finite_in_stress_views() {
 fn an_injected_nan_is_counted_where_it_is_made() {
     let Some(gpu) = common::gpu() else { return };
     let pack = common::demo_pack();
-    // The house with its forward-drawn glass and the sky and clouds; the sea from high above.
+    // The house with its forward-drawn glass and the sky and clouds; the sea from high above. Each
+    // site is rendered in the view that has it (the ocean's in the sea, every other in the house).
     let views = [("house", "0,1.7,6,0,5"), ("sea", "0,25000,0,0,-89")];
     let mut hidden = 0;
     for site in FiniteSite::ALL {
@@ -44,24 +45,16 @@ fn an_injected_nan_is_counted_where_it_is_made() {
             inject_nan: Some(site),
             ..RenderSettings::default()
         };
-        let mut counted = 0;
-        for (_, view) in views {
-            let frame = common::render(
-                gpu,
-                &pack,
-                settings.clone(),
-                &Camera::parse(view).unwrap(),
-                SIZE,
-            );
-            let sites = frame.stats.non_finite_sites();
-            assert!(
-                sites.iter().all(|&(s, _)| s == site),
-                "a NaN made at {} was counted at {sites:?}",
-                site.label()
-            );
-            counted += sites.iter().map(|&(_, n)| n).sum::<u32>();
-            hidden += u32::from(frame.first_non_finite().is_none());
-        }
+        let (_, view) = views[usize::from(site == FiniteSite::OceanSurface)];
+        let frame = common::render(gpu, &pack, settings, &Camera::parse(view).unwrap(), SIZE);
+        let sites = frame.stats.non_finite_sites();
+        assert!(
+            sites.iter().all(|&(s, _)| s == site),
+            "a NaN made at {} was counted at {sites:?}",
+            site.label()
+        );
+        let counted = sites.iter().map(|&(_, n)| n).sum::<u32>();
+        hidden += u32::from(frame.first_non_finite().is_none());
         assert!(
             counted > 0,
             "a NaN made at {} was not counted",
@@ -70,7 +63,7 @@ fn an_injected_nan_is_counted_where_it_is_made() {
     }
     eprintln!(
         "{hidden} of {} frames with a NaN made in them had no non-finite HDR value",
-        2 * FiniteSite::ALL.len()
+        FiniteSite::ALL.len()
     );
     // Without the switch nothing is counted.
     let settings = RenderSettings {
