@@ -278,10 +278,13 @@ impl GroupLayout {
         device: &wgpu::Device,
         visibility: wgpu::ShaderStages,
     ) -> wgpu::BindGroupLayout {
-        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some(self.label),
-            entries: &self.entries(visibility),
-        })
+        crate::gpu::shared::bind_group_layout(
+            device,
+            &wgpu::BindGroupLayoutDescriptor {
+                label: Some(self.label),
+                entries: &self.entries(visibility),
+            },
+        )
     }
 
     /// A bind group of this layout (created as `layout`) over `resources`, in binding order.

@@ -1,6 +1,7 @@
 //! The wgpu device: Vulkan first, then any backend that works, with the features the runtime needs.
 
 pub mod pipeline;
+pub mod shared;
 
 /// Why no device could be made.
 #[derive(Debug, thiserror::Error)]
@@ -25,6 +26,13 @@ pub struct Gpu {
     /// What techniques build once per device and share between its renderers (the sky's static
     /// LUTs): one value of each type ([`Gpu::cached`]).
     cache: std::sync::Mutex<Vec<std::sync::Arc<dyn std::any::Any + Send + Sync>>>,
+}
+
+impl Drop for Gpu {
+    /// What the device's renderers shared goes with it.
+    fn drop(&mut self) {
+        shared::forget(&self.device);
+    }
 }
 
 impl Gpu {
@@ -81,6 +89,7 @@ impl Gpu {
                 adapter: format!("{} ({:?}), the device as given", info.name, info.backend),
             });
         }
+        shared::register(&device);
         Ok(Gpu {
             instance,
             adapter,

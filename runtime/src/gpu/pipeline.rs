@@ -1,6 +1,7 @@
 //! Pipelines from [`Program`]s: every compute and render pipeline of the runtime is made here, a
 //! render pipeline through one builder ([`RenderPipeline`]) that starts from the common case (no vertex
-//! buffers, no colour targets, no depth, wgpu's default primitive state) and names what differs.
+//! buffers, no colour targets, no depth, wgpu's default primitive state) and names what differs. Each
+//! is shared with the device's other renderers ([`super::shared`]).
 
 use crate::shaders::Program;
 
@@ -67,6 +68,24 @@ impl<'a> RenderPipeline<'a> {
 
     /// The pipeline, its bind groups laid out as `groups` (group `i` is `groups[i]`).
     pub fn build(
+        &self,
+        device: &wgpu::Device,
+        groups: &[&wgpu::BindGroupLayout],
+    ) -> wgpu::RenderPipeline {
+        let key = format!(
+            "{} {:x} {} {:?} {:?} {:?} {:?}",
+            self.label,
+            super::shared::source_hash(&self.program.source()),
+            self.vertex,
+            self.buffers,
+            self.fragment,
+            self.primitive,
+            self.depth
+        );
+        super::shared::render_pipeline(device, &key, groups, || self.make(device, groups))
+    }
+
+    fn make(
         &self,
         device: &wgpu::Device,
         groups: &[&wgpu::BindGroupLayout],
@@ -159,15 +178,22 @@ impl Program {
         groups: &[&wgpu::BindGroupLayout],
         entry: &str,
     ) -> wgpu::ComputePipeline {
-        let module = self.module(device);
-        let layout = pipeline_layout(device, self.label, groups);
-        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some(self.label),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some(entry),
-            compilation_options: Default::default(),
-            cache: None,
+        let key = format!(
+            "{} {:x} {entry}",
+            self.label,
+            super::shared::source_hash(&self.source())
+        );
+        super::shared::compute_pipeline(device, &key, groups, || {
+            let module = self.module(device);
+            let layout = pipeline_layout(device, self.label, groups);
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(self.label),
+                layout: Some(&layout),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
         })
     }
 

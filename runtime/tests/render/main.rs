@@ -11,6 +11,7 @@ mod golden;
 mod ocean;
 mod residency;
 mod shadows;
+mod shared;
 mod sky;
 mod stress;
 mod terrain;
