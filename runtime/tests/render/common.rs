@@ -46,6 +46,23 @@ pub fn build_pack_with_ocean(
     Pack::open(&path).unwrap()
 }
 
+/// A 2 m box standing on a floor 8 m across (around the box's foot the floor is occluded), both
+/// grey and rough.
+pub fn box_on_floor() -> [Item; 2] {
+    [
+        Item::new(
+            formats::scene::Shape::Plane,
+            glam::Mat4::from_scale(Vec3::new(4.0, 1.0, 4.0)),
+            material(0.8, 0.0, 1.0),
+        ),
+        Item::new(
+            formats::scene::Shape::Cube,
+            glam::Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)),
+            material(0.8, 0.0, 1.0),
+        ),
+    ]
+}
+
 fn next_pack_number() -> usize {
     static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)

@@ -436,17 +436,7 @@ fn ambient_occlusion_follows_its_switch_and_dims_the_ambient_alone() {
     let Some(gpu) = common::gpu() else { return };
     let dir = tempfile::tempdir().unwrap();
     // A box on a floor: the floor's pixels around the box's foot are occluded.
-    let floor = Item::new(
-        Shape::Plane,
-        Mat4::from_scale(Vec3::new(4.0, 1.0, 4.0)),
-        material(0.8, 0.0, 1.0),
-    );
-    let cube = Item::new(
-        Shape::Cube,
-        Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)),
-        material(0.8, 0.0, 1.0),
-    );
-    let pack = common::build_pack(dir.path(), &[floor, cube], &[]);
+    let pack = common::build_pack(dir.path(), &common::box_on_floor(), &[]);
     let camera = runtime::Camera::parse("0,3,5,0,-30").unwrap();
     let mut settings = common::unit_exposure(1.0);
     settings.ambient = runtime::settings::Ambient::Uniform([0.5; 3]);
@@ -495,18 +485,7 @@ fn ambient_occlusion_follows_its_switch_and_dims_the_ambient_alone() {
     settings.sun_illuminance = 1000.0;
     let lit = common::build_pack(
         dir.path(),
-        &[
-            Item::new(
-                Shape::Plane,
-                Mat4::from_scale(Vec3::new(4.0, 1.0, 4.0)),
-                material(0.8, 0.0, 1.0),
-            ),
-            Item::new(
-                Shape::Cube,
-                Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)),
-                material(0.8, 0.0, 1.0),
-            ),
-        ],
+        &common::box_on_floor(),
         &[common::sun(Vec3::new(0.3, -1.0, -0.4))],
     );
     let mut direct = Renderer::new(gpu, &lit, settings, headless::OUTPUT_FORMAT, (96, 64)).unwrap();

@@ -1,37 +1,22 @@
 //! Renderers of one device share their pipelines and bind group layouts (`runtime::gpu::shared`).
 
-use formats::scene::Shape;
-use glam::{Mat4, Vec3};
 use runtime::gpu::shared;
 use runtime::{Camera, Gpu, Renderer, headless};
 
-use crate::common::{self, Item, material};
+use crate::common;
 
 #[test]
 fn a_second_renderer_shares_the_first_ones_pipelines() {
-    if common::gpu().is_none() {
+    let Some(tests_gpu) = common::gpu() else {
         return;
-    }
+    };
     // A device of this test's own (the other tests' renderers share the common one meanwhile), from
     // the common one's instance: devices of two instances may compare equal, and then share nothing.
-    let common = common::gpu().unwrap();
-    let gpu = Gpu::new(common.instance.clone(), None).unwrap();
+    let gpu = Gpu::new(tests_gpu.instance.clone(), None).unwrap();
     let dir = tempfile::tempdir().unwrap();
     // A box on a floor under a uniform ambient (the floor's pixels around the box's foot are
     // occluded).
-    let items = [
-        Item::new(
-            Shape::Plane,
-            Mat4::from_scale(Vec3::new(4.0, 1.0, 4.0)),
-            material(0.8, 0.0, 1.0),
-        ),
-        Item::new(
-            Shape::Cube,
-            Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)),
-            material(0.8, 0.0, 1.0),
-        ),
-    ];
-    let pack = common::build_pack(dir.path(), &items, &[]);
+    let pack = common::build_pack(dir.path(), &common::box_on_floor(), &[]);
     let mut settings = common::unit_exposure(1.0);
     settings.ambient = runtime::settings::Ambient::Uniform([0.5; 3]);
     let camera = Camera::parse("0,3,5,0,-30").unwrap();
