@@ -5,7 +5,8 @@
 //! Techniques, one module each with a shader folder of the same name and a `shader.rs` holding its
 //! bind-group layouts, programs and GPU structs: [`antialias`] (FXAA), [`ao`] (ambient occlusion), [`bloom`], [`clouds`], [`exposure`] (auto exposure), [`gbuffer`], [`grass`], [`ibl`] (the sky's specular light), [`lighting`],
 //! [`ocean`], [`rsm`], [`shadows`], [`sky`], [`terrain`], [`tonemap`]; the GPU structs they share in
-//! [`frame_data`], how shaders are declared in [`shaders`], every program gathered in [`programs`]. [`headless`] renders without a
+//! [`frame_data`], how shaders are declared in [`shaders`], every program gathered in [`programs`], the pipelines a device's renderers share in
+//! [`shared`]. [`headless`] renders without a
 //! window; the `viewer` crate opens one (this crate has no windowing dependency). [`residency`] keeps
 //! the pack's textures and meshes on the GPU under a memory budget, when the settings give one.
 
@@ -33,6 +34,7 @@ pub mod scene;
 pub mod settings;
 pub mod shaders;
 pub mod shadows;
+pub mod shared;
 pub mod sky;
 mod stats;
 pub mod terrain;

@@ -278,7 +278,7 @@ impl GroupLayout {
         device: &wgpu::Device,
         visibility: wgpu::ShaderStages,
     ) -> wgpu::BindGroupLayout {
-        crate::gpu::shared::bind_group_layout(
+        crate::shared::bind_group_layout(
             device,
             &wgpu::BindGroupLayoutDescriptor {
                 label: Some(self.label),

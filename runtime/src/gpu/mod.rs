@@ -1,7 +1,6 @@
 //! The wgpu device: Vulkan first, then any backend that works, with the features the runtime needs.
 
 pub mod pipeline;
-pub mod shared;
 
 /// Why no device could be made.
 #[derive(Debug, thiserror::Error)]
@@ -31,7 +30,7 @@ pub struct Gpu {
 impl Drop for Gpu {
     /// What the device's renderers shared goes with it.
     fn drop(&mut self) {
-        shared::forget(&self.device);
+        crate::shared::forget(&self.device);
     }
 }
 
@@ -89,7 +88,7 @@ impl Gpu {
                 adapter: format!("{} ({:?}), the device as given", info.name, info.backend),
             });
         }
-        shared::register(&device);
+        crate::shared::register(&device);
         Ok(Gpu {
             instance,
             adapter,

@@ -1,7 +1,7 @@
 //! Pipelines from [`Program`]s: every compute and render pipeline of the runtime is made here, a
 //! render pipeline through one builder ([`RenderPipeline`]) that starts from the common case (no vertex
 //! buffers, no colour targets, no depth, wgpu's default primitive state) and names what differs. Each
-//! is shared with the device's other renderers ([`super::shared`]).
+//! is shared with the device's other renderers ([`crate::shared`]).
 
 use crate::shaders::Program;
 
@@ -75,14 +75,14 @@ impl<'a> RenderPipeline<'a> {
         let key = format!(
             "{} {:x} {} {:?} {:?} {:?} {:?}",
             self.label,
-            super::shared::source_hash(&self.program.source()),
+            crate::shared::source_hash(&self.program.source()),
             self.vertex,
             self.buffers,
             self.fragment,
             self.primitive,
             self.depth
         );
-        super::shared::render_pipeline(device, &key, groups, || self.make(device, groups))
+        crate::shared::render_pipeline(device, &key, groups, || self.make(device, groups))
     }
 
     fn make(
@@ -181,9 +181,9 @@ impl Program {
         let key = format!(
             "{} {:x} {entry}",
             self.label,
-            super::shared::source_hash(&self.source())
+            crate::shared::source_hash(&self.source())
         );
-        super::shared::compute_pipeline(device, &key, groups, || {
+        crate::shared::compute_pipeline(device, &key, groups, || {
             let module = self.module(device);
             let layout = pipeline_layout(device, self.label, groups);
             device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {

@@ -1,6 +1,6 @@
-//! Renderers of one device share their pipelines and bind group layouts (`runtime::gpu::shared`).
+//! Renderers of one device share their pipelines and bind group layouts (`runtime::shared`).
 
-use runtime::gpu::shared;
+use runtime::shared;
 use runtime::{Camera, Gpu, Renderer, headless};
 
 use crate::common;
