@@ -1,9 +1,16 @@
-//! Anti-aliasing measured (the report's `antialias` section and the e2e test): a view of the demo
-//! rendered at its size with and without FXAA against the same view rendered at 4x4 its size without
-//! it and box-filtered down (16 samples a pixel, averaged in linear light), by FLIP (nv-flip, at its
-//! default 67 pixels per degree). Bloom is left out of all three (its widest level depends on the
-//! frame's size); what else depends on the size (the terrain's and grass's level of detail, the
-//! clouds' half-resolution march) stays in, so the frame without anti-aliasing gives the floor.
+//! Anti-aliasing measured (the report's `antialias` and `taa` sections and the e2e tests): a view of
+//! the demo rendered at its size with FXAA, with TAA (after [`TAA_FRAMES`] frames) and without
+//! either against the same view rendered at 4x4 its size without them and box-filtered down (16
+//! samples a pixel, averaged in linear light), by FLIP (nv-flip, at its default 67 pixels per
+//! degree). Bloom is left out of all (its widest level depends on the frame's size); what else
+//! depends on the size (the terrain's and grass's level of detail, the clouds' half-resolution march)
+//! stays in, so the frame without anti-aliasing gives the floor.
+//!
+//! TAA is measured three ways: with the time stopped (the camera and everything in the view still:
+//! its convergence), the FLIP between two successive frames after that (its flicker, where a frame
+//! without TAA changes by nothing), and with the time running at 60 frames a second (the waves and
+//! the grass moving, which TAA does not reproject) against the reference at the last frame's time
+//! (its ghosting and lag, beside the frame without anti-aliasing at that time).
 
 use anyhow::Result;
 use runtime::timing::Pass;
@@ -11,6 +18,27 @@ use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, Shot, headless};
 
 /// Samples along each axis of the supersampled reference.
 pub const FACTOR: u32 = 4;
+/// The frame's size the anti-aliasing is measured at.
+pub const SIZE: (u32, u32) = (256, 144);
+
+/// The demo's cameras the report measures: the main view alone, or (`quick` false) the coast, the
+/// sea's glints and the wide view too.
+pub fn views(quick: bool) -> &'static [&'static str] {
+    match quick {
+        true => &["House_At_Noon"],
+        false => &[
+            "House_At_Noon",
+            "Coast_At_Sunset",
+            "Sea_Glints",
+            "Wide_From_400m",
+        ],
+    }
+}
+
+/// Frames TAA accumulates before it is measured: two rounds of its jitter's 8 positions.
+pub const TAA_FRAMES: u32 = 16;
+/// The time step of the frames measured with the time running, seconds (60 frames a second).
+pub const FRAME_S: f64 = 1.0 / 60.0;
 
 /// One view's figures.
 #[derive(Clone, Debug)]
@@ -21,6 +49,23 @@ pub struct AaCheck {
     pub flip_none: f64,
     /// FXAA's pass time, ms (a GPU timestamp, or a wall-clock lap on a CPU adapter).
     pub fxaa_ms: Option<f64>,
+    /// TAA's figures, when measured.
+    pub taa: Option<TaaCheck>,
+}
+
+/// TAA's figures for a view.
+#[derive(Clone, Debug)]
+pub struct TaaCheck {
+    /// Mean FLIP against the reference after [`TAA_FRAMES`] frames with the time stopped.
+    pub flip: f64,
+    /// Mean FLIP between that frame and the next (0 without TAA).
+    pub flicker: f64,
+    /// Mean FLIP against the reference at the last frame's time, the time running: TAA's, and the
+    /// frame's without anti-aliasing.
+    pub flip_moving: f64,
+    pub flip_none_moving: f64,
+    /// The resolve's time, ms (a GPU timestamp, or a wall-clock lap on a CPU adapter).
+    pub ms: Option<f64>,
 }
 
 fn srgb_to_linear(v: u8) -> f64 {
@@ -76,21 +121,36 @@ fn flip(reference: &[u8], test: &[u8], size: (u32, u32)) -> f64 {
     error.iter().map(|&v| f64::from(v)).sum::<f64>() / error.len() as f64
 }
 
-/// Renders each named camera of `pack` at `size` with `base`'s anti-aliasing, without it, and at
-/// [`FACTOR`] times the size without it (2 frames each, the camera's own time of day and EV), and
-/// compares.
+fn pass_ms(frame: &headless::Frame, pass: Pass) -> Option<f64> {
+    frame
+        .stats
+        .gpu_passes
+        .iter()
+        .find(|(p, _)| *p == pass)
+        .map(|(_, ms)| f64::from(*ms))
+}
+
+/// Renders each named camera of `pack` at `size` with `base`'s FXAA, without it, and at [`FACTOR`]
+/// times the size without it (2 frames each, the camera's own time of day and EV), and compares;
+/// with `taa`, measures that TAA too (see the module's documentation).
 pub fn measure<B: AsRef<[u8]>>(
     gpu: &Gpu,
     pack: &Pack<B>,
     base: RenderSettings,
     cameras: &[&str],
     size: (u32, u32),
+    taa: Option<runtime::taa::TaaSettings>,
 ) -> Result<Vec<AaCheck>> {
     let mut base = base;
     base.bloom.enabled = false;
-    let render = |settings: RenderSettings, camera: &Camera, shot: Shot, size: (u32, u32)| {
+    base.taa.enabled = false;
+    let renderer = |settings: RenderSettings, shot: Shot, size: (u32, u32)| {
         let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, size)?;
         renderer.set_shot(gpu, shot);
+        anyhow::Ok(renderer)
+    };
+    let render = |settings: RenderSettings, camera: &Camera, shot: Shot, size: (u32, u32)| {
+        let mut renderer = renderer(settings, shot, size)?;
         anyhow::Ok(headless::render(gpu, &mut renderer, camera, 2))
     };
     let mut out = Vec::new();
@@ -106,17 +166,49 @@ pub fn measure<B: AsRef<[u8]>>(
             FACTOR,
         );
         let fxaa = render(base.clone(), &camera, shot, size)?;
-        let none = render(off, &camera, shot, size)?;
+        let none = render(off.clone(), &camera, shot, size)?;
+        let taa = match taa {
+            Some(settings) => {
+                let mut on = off.clone();
+                on.taa = runtime::taa::TaaSettings {
+                    enabled: true,
+                    ..settings
+                };
+                let mut still = renderer(on.clone(), shot, size)?;
+                let converged = headless::render(gpu, &mut still, &camera, TAA_FRAMES);
+                let next = headless::render(gpu, &mut still, &camera, 1);
+                // The time running: the last frame's time is the reference's.
+                let mut moving = renderer(on, shot, size)?;
+                let mut last = None;
+                for i in 0..TAA_FRAMES {
+                    moving.set_time(f64::from(i) * FRAME_S);
+                    last = Some(headless::render(gpu, &mut moving, &camera, 1));
+                }
+                let last = last.expect("at least one frame");
+                let end_s = f64::from(TAA_FRAMES - 1) * FRAME_S;
+                let at_end = |settings: RenderSettings, size: (u32, u32)| {
+                    let mut r = renderer(settings, shot, size)?;
+                    r.set_time(end_s);
+                    anyhow::Ok(headless::render(gpu, &mut r, &camera, 2))
+                };
+                let moved_reference = downsample(&at_end(off.clone(), big)?.rgba8, size, FACTOR);
+                let none_moving = at_end(off.clone(), size)?;
+                Some(TaaCheck {
+                    flip: flip(&reference, &rgb(&converged.rgba8), size),
+                    flicker: flip(&rgb(&converged.rgba8), &rgb(&next.rgba8), size),
+                    flip_moving: flip(&moved_reference, &rgb(&last.rgba8), size),
+                    flip_none_moving: flip(&moved_reference, &rgb(&none_moving.rgba8), size),
+                    ms: pass_ms(&converged, Pass::Taa),
+                })
+            }
+            None => None,
+        };
         out.push(AaCheck {
             name: name.to_string(),
             flip_fxaa: flip(&reference, &rgb(&fxaa.rgba8), size),
             flip_none: flip(&reference, &rgb(&none.rgba8), size),
-            fxaa_ms: fxaa
-                .stats
-                .gpu_passes
-                .iter()
-                .find(|(p, _)| *p == Pass::Antialias)
-                .map(|(_, ms)| f64::from(*ms)),
+            fxaa_ms: pass_ms(&fxaa, Pass::Antialias),
+            taa,
         });
     }
     Ok(out)

@@ -5,16 +5,18 @@
 //! every sampled direction.
 //!
 //! What the reference shares: the sky's radiance, read from the same sky-view LUT the cube is made
-//! from (`Renderer::probe_sky`; the `sky` section measures the LUT against the f64 atmosphere), and
-//! the ground's model below the horizon (a Lambertian of the atmosphere's albedo under the sun and
-//! the sky, evaluated in f64 here). What it does not: the cube's resolution and mips, the prefilter's
-//! samples and its normal = view = mirror assumption, the split sum, Karis' fit of the environment
-//! BRDF.
+//! from (`Renderer::probe_sky`; the `sky` section measures the LUT against the f64 atmosphere), the
+//! ground's model below the horizon (a Lambertian of the atmosphere's albedo under the sun and the
+//! sky, evaluated in f64 here), the BRDF's model (GGX, height-correlated Smith, Schlick) and the
+//! energy compensation's form. What it does not: the cube's resolution and its mips' averages, the
+//! lighting's few samples of the lobe and the mip each reads, the split sum's table for the
+//! compensation's albedo.
 
 use anyhow::{Context, Result};
 use formats::time_of_day::SunAngles;
 use glam::{DVec3, Vec3};
 use runtime::ibl::SpecularCase;
+use runtime::timing::Pass;
 use runtime::{Camera, Gpu, Pack, RenderSettings, Renderer, headless};
 
 /// Samples of the reference's integral per case.
@@ -85,6 +87,24 @@ pub fn cases(sun_azimuth_deg: f32) -> Vec<SpecularCase> {
         }
     }
     out
+}
+
+/// The deferred lighting pass's time (ms; a GPU timestamp, or a wall-clock lap on a CPU adapter) in
+/// the third frame of `camera` of `pack` with `settings` at 256x144, everything the pack has drawn:
+/// what the ambient's specular lobe costs, beside the rest of the lighting.
+pub fn lighting_ms<B: AsRef<[u8]>>(
+    gpu: &Gpu,
+    pack: &Pack<B>,
+    settings: RenderSettings,
+    camera: &Camera,
+) -> Result<Option<f64>> {
+    let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, (256, 144))?;
+    let stats = headless::render(gpu, &mut renderer, camera, 3).stats;
+    Ok(stats
+        .gpu_passes
+        .iter()
+        .find(|(pass, _)| *pass == Pass::LightingDeferred)
+        .map(|(_, ms)| f64::from(*ms)))
 }
 
 /// Renders `camera` of `pack` (which has a sky) once under each of [`SUNS`] with `settings` (its

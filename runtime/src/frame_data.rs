@@ -112,10 +112,11 @@ pub enum FiniteSite {
     SkyBackground,
     CloudsMarch,
     LightingForward,
+    Taa,
 }
 
 impl FiniteSite {
-    pub const ALL: [FiniteSite; 8] = [
+    pub const ALL: [FiniteSite; 9] = [
         FiniteSite::MaterialEmissive,
         FiniteSite::RsmMap,
         FiniteSite::RsmGather,
@@ -124,6 +125,7 @@ impl FiniteSite {
         FiniteSite::SkyBackground,
         FiniteSite::CloudsMarch,
         FiniteSite::LightingForward,
+        FiniteSite::Taa,
     ];
 
     pub fn label(self) -> &'static str {
@@ -136,6 +138,7 @@ impl FiniteSite {
             FiniteSite::SkyBackground => "sky.background",
             FiniteSite::CloudsMarch => "clouds.march",
             FiniteSite::LightingForward => "lighting.forward",
+            FiniteSite::Taa => "taa",
         }
     }
 

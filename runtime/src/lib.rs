@@ -37,6 +37,7 @@ pub mod shadows;
 pub mod shared;
 pub mod sky;
 mod stats;
+pub mod taa;
 pub mod terrain;
 pub mod timing;
 pub mod tonemap;

@@ -21,6 +21,7 @@ pub fn all() -> Vec<Program> {
         crate::exposure::shader::programs(),
         crate::tonemap::shader::programs(),
         crate::antialias::shader::programs(),
+        crate::taa::shader::programs(),
         crate::ao::shader::programs(),
         crate::sky::shader::programs(),
     ]
@@ -202,6 +203,7 @@ mod tests {
             crate::exposure::shader::structs(),
             crate::tonemap::shader::structs(),
             crate::antialias::shader::structs(),
+            crate::taa::shader::structs(),
             crate::ao::shader::structs(),
         ]
         .concat()

@@ -130,6 +130,8 @@ pub struct Renderer {
     auto_exposure: Option<AutoExposure>,
     /// Only when the settings keep it: the tonemap then writes its input.
     antialias: Option<Antialias>,
+    /// Only when the settings ask for it: the frame is then jittered.
+    taa: Option<crate::taa::Taa>,
     /// The format frames are rendered into (the anti-aliasing's, or else the tonemap's, target).
     output_format: wgpu::TextureFormat,
     /// The renderer's clock at the last frame (auto exposure's time step).
@@ -462,6 +464,18 @@ impl Renderer {
         }
         .build(&settings.rsm, shadows.as_ref(), terrain.as_mut());
         let hdr = HdrTarget::new(device, size);
+        let taa = settings.taa.enabled.then(|| {
+            crate::taa::Taa::new(
+                gpu,
+                settings.taa,
+                crate::taa::TaaInputs {
+                    frame: frame_buffers,
+                    hdr: &hdr.view,
+                    depth: &gbuffer_targets.depth,
+                },
+                size,
+            )
+        });
         let bloom = settings
             .bloom
             .enabled
@@ -540,6 +554,7 @@ impl Renderer {
             bloom,
             auto_exposure,
             antialias,
+            taa,
             output_format,
             last_frame_s: None,
             sky,
@@ -596,6 +611,9 @@ impl Renderer {
         }
         if self.lighting.has_forward() {
             out.push("lighting.forward");
+        }
+        if self.taa.is_some() {
+            out.push("taa");
         }
         if self.bloom.is_some() {
             out.push("bloom");
@@ -720,6 +738,35 @@ impl Renderer {
     /// Whether the terrain casts shadows past the cascades in this renderer.
     pub fn has_far_shadows(&self) -> bool {
         self.shadows.as_ref().is_some_and(|s| s.far().is_some())
+    }
+
+    /// Forgets what the temporal passes kept of the frames before (a cut to another view): TAA's
+    /// history.
+    pub fn reset_history(&mut self) {
+        if let Some(taa) = &mut self.taa {
+            taa.reset();
+        }
+    }
+
+    /// Turns TAA on or off (the viewer's Shift+F11); a new one starts without history.
+    pub fn set_taa(&mut self, gpu: &Gpu, settings: crate::taa::TaaSettings) {
+        self.settings.taa = settings;
+        let inputs = crate::taa::TaaInputs {
+            frame: FrameBuffers {
+                uniform: &self.frame_uniform,
+                finite_counters: &self.finite_counters,
+            },
+            hdr: &self.hdr.view,
+            depth: &self.gbuffer_targets.depth,
+        };
+        self.taa = settings
+            .enabled
+            .then(|| crate::taa::Taa::new(gpu, settings, inputs, self.size));
+    }
+
+    /// Whether the frames are temporally anti-aliased.
+    pub fn has_taa(&self) -> bool {
+        self.taa.is_some()
     }
 
     /// Turns FXAA on or off (the viewer's F11): the tonemap is made again for its new target.
@@ -933,6 +980,14 @@ impl Renderer {
         }
         self.lighting.resize(&gpu.device, &self.gbuffer_targets);
         self.hdr = HdrTarget::new(&gpu.device, size);
+        if let Some(taa) = &mut self.taa {
+            let inputs = crate::taa::TaaInputs {
+                frame,
+                hdr: &self.hdr.view,
+                depth: &self.gbuffer_targets.depth,
+            };
+            taa.resize(gpu, inputs, size);
+        }
         if let Some(bloom) = &mut self.bloom {
             bloom.resize(&gpu.device, &self.hdr.view, size);
         }
@@ -962,7 +1017,13 @@ impl Renderer {
     fn frame_data<'a>(&self, camera: &'a Camera) -> (frame_data::Frame, FrameContext<'a>) {
         let (width, height) = self.size;
         let aspect = width as f32 / height as f32;
-        let clip_from_world = camera.clip_from_world(aspect);
+        // With TAA, what is drawn is shifted by this frame's sub-pixel jitter.
+        let clip_from_world = match &self.taa {
+            Some(taa) => {
+                crate::taa::jittered(camera.clip_from_world(aspect), taa.jitter(), self.size)
+            }
+            None => camera.clip_from_world(aspect),
+        };
         let mut directional = [frame_data::DirectionalLight::default(); MAX_DIRECTIONAL_LIGHTS];
         for (slot, light) in directional.iter_mut().zip(&self.scene.directional) {
             *slot = frame_data::DirectionalLight {
@@ -1050,6 +1111,7 @@ impl Renderer {
     /// the scene's own lights light it and nothing changes. The shot's exposure replaces the
     /// settings' (a shot without one goes back to the exposure the renderer was made with).
     pub fn set_shot(&mut self, gpu: &Gpu, shot: Shot) {
+        self.reset_history();
         self.settings.sun = self.settings_sun;
         self.settings.exposure_ev100 = shot.exposure_ev100.unwrap_or(self.settings_ev100);
         self.camera_sun = shot.sun.map(|sun| sun.toward_sun());
@@ -1155,6 +1217,10 @@ impl Renderer {
         let queue = &gpu.queue;
         let (frame, context) = self.frame_data(camera);
         queue.write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
+        if let Some(taa) = &mut self.taa {
+            let unjittered = camera.clip_from_world(context.aspect);
+            taa.prepare(queue, camera, unjittered, context.clip_from_world);
+        }
         if self.settings.check_finite {
             queue.write_buffer(
                 &self.finite_counters,
@@ -1366,6 +1432,14 @@ impl Renderer {
                 span(Pass::LightingForward),
             );
             laps.lap(encoder, Pass::LightingForward);
+        }
+        if let Some(taa) = &mut self.taa {
+            taa.record(
+                encoder,
+                &self.hdr.texture,
+                timer.and_then(|t| t.compute_pass(Pass::Taa)),
+            );
+            laps.lap(encoder, Pass::Taa);
         }
         if let Some(bloom) = &self.bloom {
             bloom.record(encoder, &self.hdr.texture, span(Pass::Bloom));

@@ -101,6 +101,9 @@ pub struct RenderSettings {
     pub ao: crate::ao::AoSettings,
     /// FXAA over the tonemapped frame (on by default).
     pub antialias: crate::antialias::AntialiasSettings,
+    /// Temporal anti-aliasing of the HDR frame (off by default: a single headless frame would only
+    /// show its jitter; the viewer's window turns it on).
+    pub taa: crate::taa::TaaSettings,
     /// The light scattered around what is bright (on by default).
     pub bloom: crate::bloom::BloomSettings,
     /// The exposure measured from the frame (off by default: a fixed `exposure_ev100`, so frames
@@ -146,6 +149,7 @@ impl Default for RenderSettings {
             ibl: crate::ibl::IblSettings::default(),
             ao: crate::ao::AoSettings::default(),
             antialias: crate::antialias::AntialiasSettings::default(),
+            taa: crate::taa::TaaSettings::default(),
             bloom: crate::bloom::BloomSettings::default(),
             auto_exposure: crate::exposure::AutoExposureSettings::default(),
             gpu_budget: None,

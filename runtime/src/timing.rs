@@ -33,6 +33,7 @@ pub enum Pass {
     CloudsMarch,
     CloudsComposite,
     LightingForward,
+    Taa,
     Bloom,
     Exposure,
     Tonemap,
@@ -41,7 +42,7 @@ pub enum Pass {
 
 impl Pass {
     /// Every pass, in frame order.
-    pub const ALL: [Pass; 19] = [
+    pub const ALL: [Pass; 20] = [
         Pass::SkyLuts,
         Pass::OceanSimulate,
         Pass::TerrainLod,
@@ -57,6 +58,7 @@ impl Pass {
         Pass::CloudsMarch,
         Pass::CloudsComposite,
         Pass::LightingForward,
+        Pass::Taa,
         Pass::Bloom,
         Pass::Exposure,
         Pass::Tonemap,
@@ -81,6 +83,7 @@ impl Pass {
             Pass::CloudsMarch => "clouds.march",
             Pass::CloudsComposite => "clouds.composite",
             Pass::LightingForward => "lighting.forward",
+            Pass::Taa => "taa.resolve",
             Pass::Bloom => "bloom",
             Pass::Exposure => "exposure",
             Pass::Tonemap => "tonemap",

@@ -1,10 +1,11 @@
 // import common/brdf.wgsl
 // No radiance cube (no sky, or an ambient of the scene's or the settings' own): the ambient's
-// specular light is its harmonics' cosine-blurred radiance around the mirror direction (exact for a
-// uniform ambient), and the split sum's BRDF term from Karis' analytic fit.
+// specular light is the split sum of its harmonics' cosine-blurred radiance around the dominant
+// direction (exact for a uniform ambient) and the BRDF term from Karis' analytic fit.
 
-fn ambient_specular_radiance(dir: vec3<f32>, roughness: f32) -> vec3<f32> {
-    return ambient_irradiance(dir);
+/// The specular lobe's single-scattering reflected radiance; `single` is its directional albedo.
+fn ambient_specular_single(n: vec3<f32>, v: vec3<f32>, roughness: f32, f0: vec3<f32>, single: vec3<f32>) -> vec3<f32> {
+    return single * ambient_irradiance(ambient_dominant_direction(n, v, roughness));
 }
 
 fn ambient_env_brdf(roughness: f32, n_dot_v: f32) -> vec2<f32> {

@@ -1,10 +1,12 @@
 // import sky/lookup.wgsl
-// import sky/skyview_lookup.wgsl
-// The sky's specular light: a radiance cube of the atmosphere around the observer, mip 0 the sky's
-// radiance itself, each further mip the GGX prefilter (Karis 2013's split sum: the normal, the view
-// and the mirror direction taken as one) at roughness mip / (mips - 1). Below the horizon the air's
-// light plus the ground's, a Lambertian of the atmosphere's albedo lit by the sun through the air and
-// by the sky above (as sky/ambient.wgsl). The sun's disk is not in it: the sun is a light of its own.
+// import ibl/sky.wgsl
+// The sky's specular light: a radiance cube of the atmosphere around the observer whose mips are the
+// sky's radiance averaged over their texels (mip 0 from `samples` x `samples` points of the sky a
+// texel, each further mip from four texels of the one before), so a texel of mip m holds the light of
+// its own solid angle: what the lighting's filtered importance sampling (ibl/ibl.wgsl) reads for a
+// sample of that share of the sphere. Below the horizon the air's light plus the ground's, a
+// Lambertian of the atmosphere's albedo lit by the sun through the air and by the sky above (as
+// sky/ambient.wgsl). The sun's disk is not in it: the sun is a light of its own.
 
 struct IblBake {
     /// Texels across this mip's faces.
@@ -12,22 +14,8 @@ struct IblBake {
     /// This mip, and how many there are.
     mip: u32,
     mips: u32,
-    /// GGX samples per texel.
+    /// Points of the sky across a texel of mip 0 (so samples^2 a texel).
     samples: u32,
-}
-
-/// The ground's radiance (rgb) seen from above, made by `cs_ground`.
-fn ibl_ground_radiance() -> vec3<f32> {
-    return ibl_ground[0].rgb;
-}
-
-/// The sky's radiance (nits) toward unit `dir`.
-fn ibl_sky(dir: vec3<f32>) -> vec3<f32> {
-    let air = sky_radiance(dir) * sky.sun_illuminance;
-    if dir.y >= 0.0 {
-        return air;
-    }
-    return air + ibl_ground_radiance();
 }
 
 /// The ground's radiance, once per bake: the sun through the air and the sky's irradiance above,
@@ -50,7 +38,7 @@ fn cs_ground() {
     }
     let sun_on_ground = sky.sun_illuminance * max(sky.sun_direction.y, 0.0)
         * transmittance_to_space(observer_position(), sky.sun_direction);
-    ibl_ground[0] = vec4<f32>(sky.ground_albedo / PI * (sun_on_ground + irradiance_up), 1.0);
+    ibl_light.ground = vec4<f32>(sky.ground_albedo / PI * (sun_on_ground + irradiance_up), 1.0);
 }
 
 /// The unit direction through texel centre `uv` (0 to 1 across, v down) of cube face `face` (+x, -x,
@@ -69,47 +57,27 @@ fn ibl_face_direction(face: u32, uv: vec2<f32>) -> vec3<f32> {
     return normalize(d);
 }
 
-fn radical_inverse(bits_in: u32) -> f32 {
-    var bits = bits_in;
-    bits = (bits << 16u) | (bits >> 16u);
-    bits = ((bits & 0x55555555u) << 1u) | ((bits & 0xAAAAAAAAu) >> 1u);
-    bits = ((bits & 0x33333333u) << 2u) | ((bits & 0xCCCCCCCCu) >> 2u);
-    bits = ((bits & 0x0F0F0F0Fu) << 4u) | ((bits & 0xF0F0F0F0u) >> 4u);
-    bits = ((bits & 0x00FF00FFu) << 8u) | ((bits & 0xFF00FF00u) >> 8u);
-    return f32(bits) * 2.3283064365386963e-10;
-}
-
 @compute @workgroup_size(8, 8, 1)
 fn cs_prefilter(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = ibl_bake.size;
     if id.x >= n || id.y >= n {
         return;
     }
-    let dir = ibl_face_direction(id.z, (vec2<f32>(id.xy) + 0.5) / f32(n));
-    if ibl_bake.mip == 0u {
-        textureStore(ibl_out, id.xy, id.z, vec4<f32>(ibl_sky(dir), 1.0));
+    if ibl_bake.mip > 0u {
+        let p = vec2<i32>(id.xy) * 2;
+        let face = i32(id.z);
+        let sum = textureLoad(ibl_previous, p, face, 0) + textureLoad(ibl_previous, p + vec2<i32>(1, 0), face, 0)
+            + textureLoad(ibl_previous, p + vec2<i32>(0, 1), face, 0) + textureLoad(ibl_previous, p + vec2<i32>(1, 1), face, 0);
+        textureStore(ibl_out, id.xy, id.z, vec4<f32>(sum.rgb * 0.25, 1.0));
         return;
     }
-    let roughness = f32(ibl_bake.mip) / f32(max(ibl_bake.mips - 1u, 1u));
-    let a = roughness * roughness;
-    let up = select(vec3<f32>(0.0, 0.0, 1.0), vec3<f32>(1.0, 0.0, 0.0), abs(dir.z) > 0.999);
-    let tx = normalize(cross(up, dir));
-    let ty = cross(dir, tx);
+    let k = max(ibl_bake.samples, 1u);
     var sum = vec3<f32>(0.0);
-    var weight = 0.0;
-    for (var i = 0u; i < ibl_bake.samples; i++) {
-        let u = vec2<f32>((f32(i) + 0.5) / f32(ibl_bake.samples), radical_inverse(i));
-        // GGX's distribution of half vectors around the normal (the mirror direction here).
-        let phi = 2.0 * PI * u.y;
-        let cos_theta = sqrt((1.0 - u.x) / (1.0 + (a * a - 1.0) * u.x));
-        let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
-        let h = tx * (cos(phi) * sin_theta) + ty * (sin(phi) * sin_theta) + dir * cos_theta;
-        let l = 2.0 * dot(dir, h) * h - dir;
-        let n_dot_l = dot(dir, l);
-        if n_dot_l > 0.0 {
-            sum += ibl_sky(l) * n_dot_l;
-            weight += n_dot_l;
+    for (var i = 0u; i < k; i++) {
+        for (var j = 0u; j < k; j++) {
+            let offset = (vec2<f32>(f32(i), f32(j)) + 0.5) / f32(k);
+            sum += ibl_sky(ibl_face_direction(id.z, (vec2<f32>(id.xy) + offset) / f32(n)));
         }
     }
-    textureStore(ibl_out, id.xy, id.z, vec4<f32>(sum / max(weight, 1e-6), 1.0));
+    textureStore(ibl_out, id.xy, id.z, vec4<f32>(sum / f32(k * k), 1.0));
 }

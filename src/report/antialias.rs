@@ -12,19 +12,10 @@ use crate::output::Section;
 
 pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Section> {
     let pack = crate::demo_pack(scratch)?;
-    let cameras: &[&str] = if quick {
-        &["House_At_Noon"]
-    } else {
-        &[
-            "House_At_Noon",
-            "Coast_At_Sunset",
-            "Sea_Glints",
-            "Wide_From_400m",
-        ]
-    };
-    let size = (256, 144);
+    let cameras = antialias::views(quick);
+    let size = antialias::SIZE;
     let start = std::time::Instant::now();
-    let checks = antialias::measure(gpu, &pack, RenderSettings::default(), cameras, size)?;
+    let checks = antialias::measure(gpu, &pack, RenderSettings::default(), cameras, size, None)?;
     let ms = start.elapsed().as_secs_f64() * 1e3 / checks.len().max(1) as f64;
     let mean = |f: fn(&antialias::AaCheck) -> f64| {
         checks.iter().map(f).sum::<f64>() / checks.len().max(1) as f64
@@ -78,7 +69,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
              linear light (16 samples a pixel): mean FLIP over {} demo view(s) at {}x{}, 2 frames each, \
              the cameras' EV, bloom off in all three. The row without anti-aliasing is the floor: what \
              also changes with the frame's size (the terrain's and grass's level of detail, the clouds' \
-             half-resolution march) stays in the error. No temporal anti-aliasing yet.",
+             half-resolution march) stays in the error. Temporal anti-aliasing has its own section \
+             (`taa`).",
             checks.len(),
             size.0,
             size.1,

@@ -27,6 +27,7 @@ mod rsm;
 mod shadows;
 mod sky;
 mod stability;
+mod taa;
 mod terrain;
 
 use std::path::PathBuf;
@@ -49,7 +50,7 @@ struct Args {
     out: Option<PathBuf>,
     /// Measure only these techniques (`sky`, `ibl`, `shadows`, `far_shadows`, `terrain`, `ocean`, `clouds`, `cloud_shadows`, `rsm`,
     /// `ao`, `bloom`,
-    /// `exposure`, `antialias`, `stability`, `frame` and `bench`), e.g. while working on one.
+    /// `exposure`, `antialias`, `taa`, `stability`, `frame` and `bench`), e.g. while working on one.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// Also measure the pipeline's speed: bake throughput and speedup, rebakes, time to first frame,
@@ -83,7 +84,7 @@ pub struct Row {
 }
 
 /// The techniques measured, in the report's order.
-const TECHNIQUES: [&str; 15] = [
+const TECHNIQUES: [&str; 16] = [
     "sky",
     "ibl",
     "shadows",
@@ -97,6 +98,7 @@ const TECHNIQUES: [&str; 15] = [
     "bloom",
     "exposure",
     "antialias",
+    "taa",
     "stability",
     "frame",
 ];
@@ -228,6 +230,9 @@ fn main() -> Result<()> {
         sections.push(timed("antialias", || {
             antialias::measure(&gpu, &scratch, args.quick)
         })?);
+    }
+    if wanted("taa") {
+        sections.push(timed("taa", || taa::measure(&gpu, &scratch, args.quick))?);
     }
     if wanted("stability") {
         sections.push(timed("stability", || {

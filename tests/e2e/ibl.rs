@@ -7,9 +7,9 @@ use crate::common;
 use runtime::{Camera, RenderSettings};
 use scenes::ibl;
 
-/// Mean relative error of the ambient specular radiance over the cases: 8.2% measured (the issue
-/// asks 3%: not reached, see the report's section).
-const MEAN_REL: f64 = 0.123;
+/// Mean relative error of the ambient specular radiance over the cases: 2.5% measured (the issue
+/// asks 3%).
+const MEAN_REL: f64 = 0.037;
 
 #[test]
 fn the_sky_cube_reflects_what_the_sky_holds() {

@@ -53,8 +53,13 @@ struct Args {
     /// Leave out bloom (the window's F8).
     #[arg(long)]
     no_bloom: bool,
-    /// Leave out the anti-aliasing, FXAA (the window's F11).
-    #[arg(long)]
+    /// The anti-aliasing (the window's F11 goes through them): `taa` (temporal: jittered frames
+    /// blended into a history; the window's default, and headless it needs `--frames` to converge,
+    /// 16 or more), `fxaa` (one frame's edges; headless's default) or `none`.
+    #[arg(long, value_enum)]
+    aa: Option<AaMode>,
+    /// Leave out the anti-aliasing (`--aa none`).
+    #[arg(long, conflicts_with = "aa")]
     no_aa: bool,
     /// Leave out the ambient occlusion, GTAO (the window's O).
     #[arg(long)]
@@ -84,6 +89,13 @@ struct Args {
     /// them (see `runtime::residency`). Without it, everything drawn is uploaded at start.
     #[arg(long, value_parser = parse_budget)]
     gpu_budget: Option<u64>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum AaMode {
+    Taa,
+    Fxaa,
+    None,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -171,7 +183,14 @@ fn main() -> Result<()> {
     }
     settings.rsm.enabled = !args.no_rsm;
     settings.bloom.enabled = !args.no_bloom;
-    settings.antialias.enabled = !args.no_aa;
+    let aa = match (args.no_aa, args.aa, args.headless) {
+        (true, _, _) => AaMode::None,
+        (false, Some(mode), _) => mode,
+        (false, None, true) => AaMode::Fxaa,
+        (false, None, false) => AaMode::Taa,
+    };
+    settings.antialias.enabled = aa == AaMode::Fxaa;
+    settings.taa.enabled = aa == AaMode::Taa;
     settings.ao.enabled = !args.no_ao;
     let default_mode = match args.headless || args.ev100.is_some() {
         true => ExposureMode::Fixed,
@@ -233,11 +252,18 @@ fn main() -> Result<()> {
             ViewerError::Other(error) => error,
         });
     }
+    let frames = args.frames.unwrap_or(1);
+    if settings.taa.enabled && frames < runtime::taa::TaaSettings::default().phases {
+        eprintln!(
+            "warning: --aa taa over {frames} frame(s): TAA converges over its jitter's {} positions and more (--frames 16)",
+            runtime::taa::TaaSettings::default().phases
+        );
+    }
     let capture = headless::Capture {
         camera,
         shot,
         size: args.size,
-        frames: args.frames.unwrap_or(1),
+        frames,
         png: args.out,
         exr: args.hdr_out,
         views: Vec::new(),

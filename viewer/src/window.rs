@@ -22,7 +22,7 @@
 //! | F8                           | bloom off / on                                         |
 //! | F9                           | auto exposure on / off (off: the EV it had reached)    |
 //! | F10                          | the terrain's shadows past the cascades off / on       |
-//! | F11                          | anti-aliasing (FXAA) off / on                          |
+//! | F11                          | anti-aliasing: TAA, FXAA, off, in turn                 |
 //! | O                            | ambient occlusion (GTAO) off / on                      |
 //! | F12 or P                     | write `screenshot-<unix time>.png` (without overlay)   |
 //! | Esc                          | close                                                  |
@@ -385,17 +385,30 @@ impl Viewer {
                 println!("bloom: {}", if bloom.enabled { "on" } else { "off" });
             }
             KeyCode::F11 => {
-                let settings = self.renderer.settings().antialias;
-                let enabled = !settings.enabled;
+                // TAA, then FXAA, then none.
+                let fxaa = self.renderer.settings().antialias;
+                let taa = self.renderer.settings().taa;
+                let (to_taa, to_fxaa, state) = match (taa.enabled, fxaa.enabled) {
+                    (true, _) => (false, true, "FXAA"),
+                    (false, true) => (false, false, "off"),
+                    (false, false) => (true, false, "TAA"),
+                };
+                self.renderer.set_taa(
+                    &self.gpu,
+                    runtime::taa::TaaSettings {
+                        enabled: to_taa,
+                        ..taa
+                    },
+                );
                 self.renderer.set_antialias(
                     &self.gpu,
                     runtime::antialias::AntialiasSettings {
-                        enabled,
-                        ..settings
+                        enabled: to_fxaa,
+                        ..fxaa
                     },
                 );
                 self.features = self.renderer.features();
-                println!("anti-aliasing: {}", if enabled { "FXAA" } else { "off" });
+                println!("anti-aliasing: {state}");
             }
             KeyCode::KeyO => {
                 let enabled = !self.renderer.settings().ao.enabled;
@@ -815,7 +828,7 @@ const KEY_HELP: [&str; 18] = [
     "F8: bloom off / on",
     "F9: auto exposure on / off",
     "F10: far terrain shadows off / on",
-    "F11: anti-aliasing off / on",
+    "F11: anti-aliasing TAA, FXAA, off",
     "O: ambient occlusion off / on",
     "F12 / P: screenshot",
     "Esc: close",

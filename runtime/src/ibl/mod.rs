@@ -1,7 +1,9 @@
-//! Image-based light from the sky: a radiance cube of the atmosphere around the observer, GGX-
-//! prefiltered per roughness (one mip per roughness step, `shaders/ibl/prefilter.wgsl`), which the
-//! lighting reads with the split-sum environment BRDF for the ambient's specular lobe
-//! (`shaders/ibl/ibl.wgsl`); the diffuse lobe stays on the sky's harmonics. Made again only when the
+//! Image-based light from the sky: a radiance cube of the atmosphere around the observer whose mips
+//! average the sky over their texels (`shaders/ibl/prefilter.wgsl`), which the lighting integrates
+//! against the GGX BRDF per pixel by filtered importance sampling for the ambient's specular lobe
+//! (`shaders/ibl/ibl.wgsl`: each sample reads the mip of its share of the sphere, and the sky
+//! itself where that is finer than the first mip); the lobe's directional albedo comes from the
+//! split sum's table, and the diffuse lobe stays on the sky's harmonics. Made again only when the
 //! sun or the camera's altitude moves (after that frame's sky LUTs).
 //!
 //! Created only when the pack has a sky whose light is the ambient (not a uniform ambient of the
@@ -15,7 +17,7 @@ use std::cell::Cell;
 use crate::Gpu;
 use crate::shaders::Program;
 use crate::sky::{SkyLuts, SkyView};
-use shader::{IBL, IBL_PREFILTER, IblBake};
+use shader::{IBL, IBL_PREFILTER, IblBake, IblLight};
 
 #[cfg(test)]
 mod tests {
@@ -46,9 +48,12 @@ pub struct IblSettings {
     pub enabled: bool,
     /// Texels across a face of the cube's first mip (roughness 0).
     pub size: u32,
-    /// Mips, roughness 0 to 1 in equal steps (at most what the size allows).
+    /// Mips, each half the one before (at most what the size allows).
     pub mips: u32,
-    /// GGX samples per texel of the prefiltered mips.
+    /// Samples of the specular lobe per pixel in the lighting.
+    pub lobe_samples: u32,
+    /// Points of the sky across a texel of the first mip (samples^2 a texel, averaged); the further
+    /// mips average the one before.
     pub samples: u32,
 }
 
@@ -58,10 +63,17 @@ impl Default for IblSettings {
             enabled: true,
             size: 64,
             mips: 6,
-            samples: 128,
+            lobe_samples: 32,
+            samples: 4,
         }
     }
 }
+
+/// The part of a lobe sample's share of the sphere the lighting's read of the cube averages over:
+/// the whole share blurs the sky across the horizon (ground light leaks into the lobe), much less
+/// leaves the samples' pattern in the result. Chosen from the report's `ibl` cases (0.25: 2.5%,
+/// 0.5: 2.5%, 1: 3.2% at 32 samples).
+const LOBE_SHARE: f32 = 0.5;
 
 struct Mip {
     size: u32,
@@ -96,6 +108,7 @@ impl Ibl {
             size,
             mips,
             samples: settings.samples.max(1),
+            lobe_samples: settings.lobe_samples.max(1),
             ..settings
         };
         let cube = device.create_texture(&wgpu::TextureDescriptor {
@@ -112,12 +125,45 @@ impl Ibl {
             usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
             view_formats: &[],
         });
-        let ground = crate::gpu::buffer(device, "ibl.ground", 16, wgpu::BufferUsages::STORAGE);
+        let light = wgpu::util::DeviceExt::create_buffer_init(
+            device,
+            &wgpu::util::BufferInitDescriptor {
+                label: Some("ibl.light"),
+                contents: bytemuck::bytes_of(&IblLight {
+                    ground: [0.0; 4],
+                    samples: settings.lobe_samples,
+                    share: LOBE_SHARE,
+                    _pad0: 0,
+                    _pad1: 0,
+                }),
+                usage: wgpu::BufferUsages::STORAGE,
+            },
+        );
         let prefilter_layout = IBL_PREFILTER.create(device, wgpu::ShaderStages::COMPUTE);
         let program = Program::ibl_prefilter();
         let prefilter = program.compute_pipeline(device, &[&prefilter_layout], "cs_prefilter");
         let ground_pipeline = program.compute_pipeline(device, &[&prefilter_layout], "cs_ground");
         let mut ground_group = None;
+        // Mip 0 reads the sky, not a mip before it: its group binds a placeholder there.
+        let placeholder = crate::gpu::texture_2d(
+            device,
+            "ibl.placeholder",
+            (1, 1),
+            crate::gpu::HDR_FORMAT,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        let mip_view = |mip: u32| {
+            cube.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                base_mip_level: mip,
+                mip_level_count: Some(1),
+                ..Default::default()
+            })
+        };
         let mips: Vec<Mip> = (0..mips)
             .map(|mip| {
                 let mip_size = (size >> mip).max(1);
@@ -135,12 +181,11 @@ impl Ibl {
                         usage: wgpu::BufferUsages::STORAGE,
                     },
                 );
-                let view = cube.create_view(&wgpu::TextureViewDescriptor {
-                    dimension: Some(wgpu::TextureViewDimension::D2Array),
-                    base_mip_level: mip,
-                    mip_level_count: Some(1),
-                    ..Default::default()
-                });
+                let view = mip_view(mip);
+                let previous = match mip {
+                    0 => placeholder.clone(),
+                    _ => mip_view(mip - 1),
+                };
                 let group = IBL_PREFILTER.bind_group(
                     device,
                     &prefilter_layout,
@@ -148,9 +193,10 @@ impl Ibl {
                         luts.uniform.as_entire_binding(),
                         wgpu::BindingResource::TextureView(&luts.skyview),
                         wgpu::BindingResource::TextureView(luts.transmittance()),
-                        ground.as_entire_binding(),
+                        light.as_entire_binding(),
                         uniform.as_entire_binding(),
                         wgpu::BindingResource::TextureView(&view),
+                        wgpu::BindingResource::TextureView(&previous),
                     ],
                 );
                 if mip == 0 {
@@ -181,6 +227,9 @@ impl Ibl {
                 wgpu::BindingResource::TextureView(&cube_view),
                 wgpu::BindingResource::Sampler(&sampler),
                 wgpu::BindingResource::TextureView(&dfg),
+                luts.uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(&luts.skyview),
+                light.as_entire_binding(),
             ],
         );
         Ibl {

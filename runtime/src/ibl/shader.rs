@@ -13,28 +13,31 @@ pub(crate) const NO_IBL_WGSL: ShaderFile = shader_file("ibl/none.wgsl");
 const MEASURE_WGSL: ShaderFile = shader_file("ibl/measure.wgsl");
 const OBJECT_WGSL: ShaderFile = shader_file("common/object.wgsl");
 
-/// The prefilter of one mip: the sky's LUTs, the ground's radiance, the mip it writes.
+/// The prefilter of one mip: the sky's LUTs, the ground's radiance, the mip it writes and the one
+/// before it (which it averages; mip 0 reads the sky).
 pub const IBL_PREFILTER: GroupLayout = GroupLayout {
     label: "ibl.prefilter",
     bindings: &[
         binding("sky", Resource::Uniform("Sky")),
         binding("skyview_lut", Resource::Lut),
         binding("transmittance_lut", Resource::Lut),
-        binding(
-            "ibl_ground",
-            Resource::StorageReadWrite("array<vec4<f32>, 1>"),
-        ),
+        binding("ibl_light", Resource::StorageReadWrite("IblLight")),
         binding("ibl_bake", Resource::Uniform("IblBake")),
         binding("ibl_out", Resource::StorageTextureArray),
+        binding("ibl_previous", Resource::TextureArray),
     ],
 };
-/// What the lighting reads: the radiance cube, its sampler, the split sum's BRDF table.
+/// What the lighting reads: the radiance cube, its sampler, the split sum's BRDF table, and the sky
+/// the cube is made of (read directly by the narrowest lobes).
 pub const IBL: GroupLayout = GroupLayout {
     label: "ibl",
     bindings: &[
         binding("ibl_cube", Resource::TextureCube),
         binding("ibl_sampler", Resource::Sampler),
         binding("ibl_dfg", Resource::Texture),
+        binding("sky", Resource::Uniform("Sky")),
+        binding("skyview_lut", Resource::Lut),
+        binding("ibl_light", Resource::Uniform("IblLight")),
     ],
 };
 /// The measurement's cases and results (after [`FRAME`]'s group and [`IBL`]).
@@ -58,6 +61,23 @@ gpu_struct! {
         pub mip: u32,
         pub mips: u32,
         pub samples: u32,
+    }
+}
+
+gpu_struct! {
+    /// The ground's radiance below the horizon (made by the prefilter's `cs_ground`) and how the
+    /// lighting integrates the specular lobe over the cube (`shaders/ibl/ibl.wgsl`).
+    #[repr(C)]
+    #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+    pub struct IblLight {
+        /// Rgb, nits (w unused).
+        pub ground: [f32; 4],
+        /// Samples of the lobe per pixel.
+        pub samples: u32,
+        /// The part of a sample's share of the sphere its read averages over.
+        pub share: f32,
+        pub _pad0: u32,
+        pub _pad1: u32,
     }
 }
 
@@ -100,5 +120,5 @@ pub(crate) fn programs() -> Vec<Program> {
 #[cfg(test)]
 pub(crate) fn structs() -> Vec<crate::frame_data::StructLayout> {
     use crate::frame_data::layout;
-    vec![layout::<IblBake>()]
+    vec![layout::<IblBake>(), layout::<IblLight>()]
 }

@@ -14,5 +14,6 @@ mod shadows;
 mod shared;
 mod sky;
 mod stress;
+mod taa;
 mod terrain;
 mod timing;

@@ -40,11 +40,13 @@ fn an_injected_nan_is_counted_where_it_is_made() {
     let views = [("house", "0,1.7,6,0,5"), ("sea", "0,25000,0,0,-89")];
     let mut hidden = 0;
     for site in FiniteSite::ALL {
-        let settings = RenderSettings {
+        let mut settings = RenderSettings {
             check_finite: true,
             inject_nan: Some(site),
             ..RenderSettings::default()
         };
+        // TAA's resolve clamps only where it is made.
+        settings.taa.enabled = site == FiniteSite::Taa;
         let (_, view) = views[usize::from(site == FiniteSite::OceanSurface)];
         let frame = common::render(gpu, &pack, settings, &Camera::parse(view).unwrap(), SIZE);
         let sites = frame.stats.non_finite_sites();
