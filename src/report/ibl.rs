@@ -33,6 +33,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         samples,
         ..defaults
     }));
+    // Once first, so no row's time holds the programs' compiles.
+    ibl::measure(gpu, &pack, RenderSettings::default(), &camera)?;
     let mut rows = Vec::new();
     for setting in cases {
         let settings = RenderSettings {
@@ -123,7 +125,7 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
              cases (6 normals, 3 views, 4 roughnesses, metals of F0 1 and 0.04) under a morning and \
              a low sun. `gpu_ms`: the deferred lighting pass of the demo's frame from the same \
              camera at 256x144 (the whole pass, the lobe's samples among the rest); `cpu_ms`: the \
-             whole measure of a setting.",
+             whole measure of a setting (after one measure whose time is not kept: the compiles).",
             defaults.size,
             defaults.mips,
             defaults.samples,

@@ -135,7 +135,12 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
                 ("sans-serif", 22),
             );
         }
-        let mut chart = builder.build_cartesian_2d(0.0..x_max, (y_min..y_max).log_scale())?;
+        // Ticks at 1, 2 and 5 of each decade: plotters' own for a log axis crowd around the decades.
+        let ticks = log_ticks(y_min, y_max);
+        let mut chart = builder.build_cartesian_2d(
+            0.0..x_max,
+            (y_min..y_max).log_scale().with_key_points(ticks),
+        )?;
         let mut mesh = chart.configure_mesh();
         if font {
             mesh.x_desc(if section.rows.iter().all(|r| r.gpu_ms.is_none()) {
@@ -158,16 +163,22 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
                 .map(|&(x, y, _)| Circle::new((x, y.max(y_min)), 5, BLUE.filled())),
         )?;
         if font {
-            // Labels to the right of their points, staggered (by factors, on the log axis) so
-            // neighbours do not overprint.
+            // Labels beside their points (to the left in the right half, so none runs off the
+            // edge), staggered (by factors, on the log axis) so neighbours do not overprint.
+            use plotters::style::text_anchor::{HPos, Pos, VPos};
             let step = (y_max / y_min).powf(1.0 / 28.0);
             chart.draw_series(points.iter().enumerate().map(|(i, &(x, y, label))| {
                 let offset = step.powf((i % 3) as f64 + 0.5);
-                Text::new(
-                    label.to_string(),
-                    (x + x_max * 0.01, y.max(y_min) * offset),
-                    ("sans-serif", 14).into_font(),
-                )
+                let right_half = x > 0.5 * x_max;
+                let (dx, anchor) = match right_half {
+                    true => (-0.01 * x_max, HPos::Right),
+                    false => (0.01 * x_max, HPos::Left),
+                };
+                let style = ("sans-serif", 14)
+                    .into_font()
+                    .into_text_style(&root)
+                    .pos(Pos::new(anchor, VPos::Center));
+                Text::new(label.to_string(), (x + dx, y.max(y_min) * offset), style)
             }))?;
         }
         Ok(())
@@ -178,6 +189,21 @@ fn plot_section(path: &Path, section: &Section) -> Result<()> {
     drop(root);
     image::save_buffer(path, &pixels, SIZE.0, SIZE.1, image::ColorType::Rgb8)
         .with_context(|| format!("writing {}", path.display()))
+}
+
+/// The values 1, 2 and 5 times a power of ten within `low..high` (the ends and their middle where
+/// fewer than two fall inside).
+fn log_ticks(low: f64, high: f64) -> Vec<f64> {
+    let first = low.max(1e-300).log10().floor() as i32;
+    let last = high.max(1e-300).log10().ceil() as i32;
+    let out: Vec<f64> = (first..=last)
+        .flat_map(|e| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(e)))
+        .filter(|&v| v >= low && v <= high)
+        .collect();
+    match out.len() {
+        0 | 1 => vec![low, (low * high).sqrt(), high],
+        _ => out,
+    }
 }
 
 /// Registers a system font for the plots' text; without one the plots have no labels.
@@ -205,5 +231,15 @@ fn shown_error(row: &Row) -> (f64, &'static str) {
         // A count, as it is.
         "non_finite" => (row.error, ""),
         _ => (100.0 * row.error, "%"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn log_ticks_are_one_two_and_five_of_each_decade_in_range() {
+        let ticks = super::log_ticks(0.6, 48.0);
+        assert_eq!(ticks, vec![1.0, 2.0, 5.0, 10.0, 20.0]);
+        assert_eq!(super::log_ticks(0.03, 0.04).len(), 3);
     }
 }
