@@ -4,8 +4,9 @@
 // import ocean/common.wgsl
 // The ocean's surface, drawn after the deferred lighting over its HDR result and depth: a camera-centred
 // grid warped to reach the horizon, displaced by every cascade, curving with the planet; shaded with the
-// Fresnel split between the sky's reflection (`sky_light`: the sky-view LUT, or the frame's ambient
-// harmonics without a sky) with the sun's glint, and
+// reflectance split (Fresnel over the waves drawn, the GGX lobe's albedo of those too fine to draw)
+// between the sky's reflection (`sky_light`: the sky-view LUT, or the frame's ambient harmonics without
+// a sky) with the sun's glint, and
 // what lies under the water (the lit scene, absorbed along the path through the water and on the sun's
 // way down to it), the water's own in-scattered light, and foam where the surface compresses or folds.
 
@@ -61,6 +62,15 @@ fn vs_ocean(@builtin(vertex_index) index: u32) -> SurfaceOut {
     out.plane = plane;
     out.clip = frame.clip_from_world * vec4<f32>(out.position, 1.0);
     return out;
+}
+
+/// The directional albedo of water's GGX lobe at perceptual `roughness` seen at `n_dot_v`: the
+/// split sum's scale and bias of its F0, from the table.
+fn ocean_reflectance(roughness: f32, n_dot_v: f32) -> f32 {
+    let n = vec2<f32>(textureDimensions(ocean_dfg));
+    let uv = (vec2<f32>(n_dot_v, clamp(roughness, 0.0, 1.0)) * (n - 1.0) + 0.5) / n;
+    let ab = textureSampleLevel(ocean_dfg, ocean_sampler, uv, 0.0).rg;
+    return WATER_F0 * ab.x + ab.y;
 }
 
 /// What the surface's sum of cascades gives at a point: the slopes, the Jacobian's terms, and the
@@ -132,15 +142,22 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
         n = -n;
     }
     let n_dot_v = clamp(dot(n, v), 1e-4, 1.0);
-    let fresnel = WATER_F0 + (1.0 - WATER_F0) * pow(1.0 - n_dot_v, 5.0);
+    // The waves too fine to draw here tilt the facets the pixel sees: their slope variance makes the
+    // surface a GGX lobe of alpha^2 = min^2 + 2 sigma^2 (the glint's too), and the share of the light
+    // it reflects is that lobe's directional albedo (the split sum's table), which at a grazing view
+    // falls well below the drawn surface's Fresnel: facets tilted toward the eye reflect more
+    // steeply, and those tilted away are hidden. Where every wave is drawn it is near Fresnel's.
+    let alpha = sqrt(min(ocean.min_roughness * ocean.min_roughness + 2.0 * w.hidden_slope_variance, 1.0));
+    let fresnel = ocean_reflectance(sqrt(alpha), n_dot_v);
 
     // The sky's reflection, from above the horizon.
     var r = reflect(-v, n);
     r = normalize(vec3<f32>(r.x, max(r.y, 0.0), r.z));
-    var reflected = sky_light(r);
+    let reflected = sky_light(r);
 
     // The sun: its glint (GGX, rougher where the finer waves are too small to draw) and its light in
     // the water and on the foam.
+    var glint = vec3<f32>(0.0);
     var sun_in_water = vec3<f32>(0.0);
     var sun_on_foam = vec3<f32>(0.0);
     var to_sun = vec3<f32>(0.0, 1.0, 0.0);
@@ -151,12 +168,10 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
         let e = sun.illuminance.rgb * visible;
         let n_dot_l = dot(n, to_sun);
         if n_dot_l > 0.0 {
-            let alpha2 = ocean.min_roughness * ocean.min_roughness + 2.0 * w.hidden_slope_variance;
-            let alpha = sqrt(min(alpha2, 1.0));
             let h = normalize(v + to_sun);
             let spec = d_ggx(max(dot(n, h), 0.0), alpha) * v_smith_ggx_correlated(n_dot_v, n_dot_l, alpha)
                 * f_schlick(vec3<f32>(WATER_F0), max(dot(v, h), 0.0)).x;
-            reflected += e * spec * n_dot_l;
+            glint = e * spec * n_dot_l;
         }
         sun_in_water = e * max(to_sun.y, 0.0) * (1.0 - WATER_F0);
         sun_on_foam = e * max(n_dot_l, 0.0) / PI;
@@ -190,7 +205,8 @@ fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) 
     let albedo = ocean.scattering_per_m / max(extinction, vec3<f32>(1e-6));
     let light = (sun_in_water + PI * ambient_irradiance(vec3<f32>(0.0, 1.0, 0.0))) / (4.0 * PI);
     let water = albedo * light * (vec3<f32>(1.0) - through);
-    var radiance = (1.0 - fresnel) * (behind / max(frame.exposure, 1e-30) + water) + fresnel * reflected;
+    // The glint's BRDF holds its own Fresnel.
+    var radiance = (1.0 - fresnel) * (behind / max(frame.exposure, 1e-30) + water) + fresnel * reflected + glint;
 
     // Foam where the waves compress and fold, and along the shore.
     let shore = (1.0 - smoothstep(0.0, 0.6, water_depth)) * clamp(0.5 + 4.0 * w.fine_height, 0.0, 1.0);

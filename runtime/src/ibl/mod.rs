@@ -330,7 +330,8 @@ pub fn dfg_table() -> Vec<[f32; 2]> {
     out
 }
 
-fn dfg_texture(gpu: &Gpu) -> wgpu::TextureView {
+/// The split sum's BRDF table ([`dfg_table`]) as a texture (rg: scale and bias of F0).
+pub(crate) fn dfg_texture(gpu: &Gpu) -> wgpu::TextureView {
     let texels: Vec<u16> = dfg_table()
         .iter()
         .flat_map(|&[a, b]| [a, b, 0.0, 1.0].map(|v| half::f16::from_f32(v).to_bits()))

@@ -77,6 +77,8 @@ pub struct Ocean {
     displacement: wgpu::TextureView,
     derivatives: wgpu::TextureView,
     sampler: wgpu::Sampler,
+    /// The split sum's BRDF table (`crate::ibl::dfg_table`).
+    dfg: wgpu::TextureView,
     surface_layout: wgpu::BindGroupLayout,
     surface_group: wgpu::BindGroup,
     /// The sky it reflects, when the scene has one.
@@ -142,12 +144,12 @@ impl SceneCopies {
 }
 
 /// What the surface pass reads: the uniform, the fields (displacement, derivatives) and their sampler,
-/// and the scene's copies.
+/// the scene's copies, and the split sum's BRDF table (the reflectance of the waves too fine to draw).
 fn surface_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     uniform: &wgpu::Buffer,
-    fields: [&wgpu::TextureView; 2],
+    fields: [&wgpu::TextureView; 3],
     sampler: &wgpu::Sampler,
     copies: &SceneCopies,
 ) -> wgpu::BindGroup {
@@ -163,6 +165,7 @@ fn surface_group(
             wgpu::BindingResource::Sampler(sampler),
             wgpu::BindingResource::TextureView(&color),
             wgpu::BindingResource::TextureView(&depth),
+            wgpu::BindingResource::TextureView(fields[2]),
         ]),
     })
 }
@@ -372,11 +375,12 @@ impl Ocean {
             hdr_format,
             depth_format,
         );
+        let dfg = crate::ibl::dfg_texture(gpu);
         let surface_group = surface_group(
             device,
             &surface_layout,
             &uniform,
-            [&displacement, &derivatives],
+            [&displacement, &derivatives, &dfg],
             &sampler,
             &copies,
         );
@@ -395,6 +399,7 @@ impl Ocean {
             copies,
             displacement,
             derivatives,
+            dfg,
             sampler,
             uniform,
             fft,
@@ -419,7 +424,7 @@ impl Ocean {
             device,
             &self.surface_layout,
             &self.uniform,
-            [&self.displacement, &self.derivatives],
+            [&self.displacement, &self.derivatives, &self.dfg],
             &self.sampler,
             &self.copies,
         );

@@ -38,6 +38,7 @@ pub const OCEAN_SURFACE: GroupLayout = GroupLayout {
         binding("ocean_sampler", Resource::Sampler),
         binding("ocean_scene_color", Resource::Texture),
         binding("ocean_scene_depth", Resource::DepthTexture),
+        binding("ocean_dfg", Resource::Texture),
     ],
 };
 /// The sky the ocean reflects: its uniform and sky-view LUT.
