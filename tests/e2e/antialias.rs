@@ -8,13 +8,12 @@ use runtime::RenderSettings;
 use runtime::taa::TaaSettings;
 use scenes::antialias;
 
-/// Mean FLIP of the main view with FXAA against the supersampled one: 0.0540 measured
-/// (docs/report/issue29).
-const FLIP_FXAA: f64 = 0.079;
-/// TAA's, converged with the time stopped and with the time running: 0.0516 and 0.0515 measured.
-const FLIP_TAA: f64 = 0.077;
-const FLIP_TAA_MOVING: f64 = 0.077;
-/// The FLIP between two successive TAA frames of a still view: 0.0116 measured.
+/// Mean FLIP of the main view with FXAA against the supersampled one: 0.0506 measured.
+const FLIP_FXAA: f64 = 0.075;
+/// TAA's, converged with the time stopped and with the time running: 0.0498 and 0.0499 measured.
+const FLIP_TAA: f64 = 0.074;
+const FLIP_TAA_MOVING: f64 = 0.074;
+/// The FLIP between two successive TAA frames of a still view: 0.0118 measured.
 const FLICKER_TAA: f64 = 0.017;
 
 #[test]
