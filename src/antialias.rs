@@ -9,8 +9,9 @@
 //! TAA is measured three ways: with the time stopped (the camera and everything in the view still:
 //! its convergence), the FLIP between two successive frames after that (its flicker, where a frame
 //! without TAA changes by nothing), and with the time running at 60 frames a second (the waves and
-//! the grass moving, which TAA does not reproject) against the reference at the last frame's time
-//! (its ghosting and lag, beside the frame without anti-aliasing at that time).
+//! the grass moving: TAA reprojects the blades' own motion, and by default not the ocean's) against
+//! the reference at the last frame's time (its ghosting and lag, beside the frame without
+//! anti-aliasing at that time).
 
 use anyhow::Result;
 use runtime::timing::Pass;

@@ -464,18 +464,6 @@ impl Renderer {
         }
         .build(&settings.rsm, shadows.as_ref(), terrain.as_mut());
         let hdr = HdrTarget::new(device, size);
-        let taa = settings.taa.enabled.then(|| {
-            crate::taa::Taa::new(
-                gpu,
-                settings.taa,
-                crate::taa::TaaInputs {
-                    frame: frame_buffers,
-                    hdr: &hdr.view,
-                    depth: &gbuffer_targets.depth,
-                },
-                size,
-            )
-        });
         let bloom = settings
             .bloom
             .enabled
@@ -533,6 +521,28 @@ impl Renderer {
         let streaming = settings
             .gpu_budget
             .map(|budget| Streaming::new(pack, &scene, budget, settings.upload_bytes_per_frame));
+        let mut grass = grass;
+        let mut ocean = ocean;
+        let taa = settings.taa.enabled.then(|| {
+            crate::taa::Taa::new(
+                gpu,
+                settings.taa,
+                crate::taa::TaaInputs {
+                    frame: frame_buffers,
+                    hdr: &hdr.view,
+                    depth: &gbuffer_targets.depth,
+                },
+                size,
+                (grass.is_some(), ocean.is_some()),
+            )
+        });
+        connect_motion(
+            device,
+            &frame_layout,
+            taa.as_ref(),
+            grass.as_mut(),
+            ocean.as_mut(),
+        );
         let timer = PassTimer::new(gpu);
         let pipelines = start.elapsed();
         let settings_sun = settings.sun;
@@ -614,6 +624,9 @@ impl Renderer {
         }
         if self.taa.is_some() {
             out.push("taa");
+        }
+        if self.taa.as_ref().is_some_and(|t| t.motion().is_some()) {
+            out.push("taa.motion");
         }
         if self.bloom.is_some() {
             out.push("bloom");
@@ -759,9 +772,22 @@ impl Renderer {
             hdr: &self.hdr.view,
             depth: &self.gbuffer_targets.depth,
         };
+        let moving = (self.grass.is_some(), self.ocean.is_some());
         self.taa = settings
             .enabled
-            .then(|| crate::taa::Taa::new(gpu, settings, inputs, self.size));
+            .then(|| crate::taa::Taa::new(gpu, settings, inputs, self.size, moving));
+        connect_motion(
+            &gpu.device,
+            &self.frame_layout,
+            self.taa.as_ref(),
+            self.grass.as_mut(),
+            self.ocean.as_mut(),
+        );
+    }
+
+    /// TAA's surface motion in the last submitted frame ([`crate::taa::Taa::read_motion`]).
+    pub fn read_surface_motion(&self, gpu: &Gpu) -> Option<Vec<[f32; 4]>> {
+        self.taa.as_ref()?.read_motion(gpu)
     }
 
     /// Whether the frames are temporally anti-aliased.
@@ -1298,6 +1324,9 @@ impl Renderer {
             }
             laps.lap(encoder, Pass::SkyLuts);
         }
+        if let Some(ocean) = &self.ocean {
+            ocean.record_keep_previous(encoder);
+        }
         if let Some(ocean) = self.ocean.as_ref().filter(|o| o.simulation_due()) {
             ocean.record_simulation(
                 encoder,
@@ -1363,6 +1392,27 @@ impl Renderer {
             span(Pass::GBuffer),
         );
         laps.lap(encoder, Pass::GBuffer);
+        // The surfaces' own motion for TAA: the grass's over the G-buffer's depth, then the ocean's
+        // beside its colour (each only where it won the depth test).
+        let motion = self.taa.as_ref().and_then(|t| t.motion());
+        let mut motion_load = wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT);
+        if let (Some(motion), Some(grass)) = (motion, &self.grass) {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("grass.motion"),
+                color_attachments: &[Some(crate::gpu::attachment(motion, motion_load))],
+                depth_stencil_attachment: Some(crate::gpu::depth_attachment(
+                    &self.gbuffer_targets.depth,
+                    wgpu::LoadOp::Load,
+                )),
+                timestamp_writes: span(Pass::GrassMotion),
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            grass.record_motion(&mut pass, &self.frame_group);
+            drop(pass);
+            laps.lap(encoder, Pass::GrassMotion);
+            motion_load = wgpu::LoadOp::Load;
+        }
         let ao = self.ao.as_ref().map(|ao| {
             let occlusion = ao.record(encoder, timer.and_then(|t| t.compute_pass(Pass::Ao)));
             laps.lap(encoder, Pass::Ao);
@@ -1397,6 +1447,7 @@ impl Renderer {
                     &self.gbuffer_targets.depth_texture,
                     &self.gbuffer_targets.depth,
                 ),
+                motion.map(|view| (view, motion_load)),
                 span(Pass::OceanSurface),
             );
             laps.lap(encoder, Pass::OceanSurface);
@@ -1521,5 +1572,25 @@ mod tests {
                 Some([2.0; 3])
             );
         }
+    }
+}
+
+/// Turns on the grass's and the ocean's motion where TAA has a target for it and its settings ask
+/// (and off elsewhere).
+fn connect_motion(
+    device: &wgpu::Device,
+    frame_layout: &wgpu::BindGroupLayout,
+    taa: Option<&crate::taa::Taa>,
+    grass: Option<&mut Grass>,
+    ocean: Option<&mut Ocean>,
+) {
+    let asked = taa
+        .filter(|t| t.motion().is_some())
+        .map(|t| (t.settings().grass_motion, t.settings().ocean_motion));
+    if let Some(grass) = grass {
+        grass.set_motion(device, frame_layout, asked.is_some_and(|a| a.0));
+    }
+    if let Some(ocean) = ocean {
+        ocean.set_motion(device, frame_layout, asked.is_some_and(|a| a.1));
     }
 }

@@ -25,6 +25,7 @@ pub enum Pass {
     Shadows,
     RsmMap,
     GBuffer,
+    GrassMotion,
     Ao,
     RsmGather,
     LightingDeferred,
@@ -42,7 +43,7 @@ pub enum Pass {
 
 impl Pass {
     /// Every pass, in frame order.
-    pub const ALL: [Pass; 20] = [
+    pub const ALL: [Pass; 21] = [
         Pass::SkyLuts,
         Pass::OceanSimulate,
         Pass::TerrainLod,
@@ -50,6 +51,7 @@ impl Pass {
         Pass::Shadows,
         Pass::RsmMap,
         Pass::GBuffer,
+        Pass::GrassMotion,
         Pass::Ao,
         Pass::RsmGather,
         Pass::LightingDeferred,
@@ -75,6 +77,7 @@ impl Pass {
             Pass::Shadows => "shadows",
             Pass::RsmMap => "rsm.map",
             Pass::GBuffer => "gbuffer",
+            Pass::GrassMotion => "grass.motion",
             Pass::Ao => "ao",
             Pass::RsmGather => "rsm.gather",
             Pass::LightingDeferred => "lighting.deferred",

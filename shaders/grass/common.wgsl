@@ -31,7 +31,9 @@ struct Grass {
     translucency: f32,
     /// Footprints in `grass_exclusions`, where nothing grows.
     exclusion_count: u32,
-    _pad: vec2<u32>,
+    /// The wind's time at the previous frame (the blades' motion for temporal anti-aliasing).
+    previous_time_s: f32,
+    _pad: u32,
 }
 
 /// One blade: its root, camera-relative metres (xyz), and the direction it faces, radians (w); height

@@ -34,8 +34,13 @@ fn cascade_weight(c: u32, footprint: f32) -> f32 {
     return clamp(1.5 - 0.5 * footprint / texel_m(c), 0.0, 1.0);
 }
 
-@vertex
-fn vs_ocean(@builtin(vertex_index) index: u32) -> SurfaceOut {
+/// Where grid vertex `index` lies this frame: its undisplaced point and the grid's spacing there.
+struct GridPoint {
+    plane: vec2<f32>,
+    spacing: f32,
+}
+
+fn grid_point(index: u32) -> GridPoint {
     let quads = ocean.grid_quads;
     let corners = array<vec2<u32>, 6>(
         vec2<u32>(0u, 0u), vec2<u32>(0u, 1u), vec2<u32>(1u, 0u),
@@ -44,23 +49,74 @@ fn vs_ocean(@builtin(vertex_index) index: u32) -> SurfaceOut {
     let quad = index / 6u;
     let ij = vec2<u32>(quad % quads, quad / quads) + corners[index % 6u];
     let s = vec2<f32>(ij) / f32(quads) * 2.0 - 1.0;
-    let plane = ocean.grid_centre_m + vec2<f32>(grid_offset(s.x), grid_offset(s.y));
+    var out: GridPoint;
+    out.plane = ocean.grid_centre_m + vec2<f32>(grid_offset(s.x), grid_offset(s.y));
     // The grid's spacing here: the warp's derivative over one quad.
     let b = ocean.grid_warp;
-    let spacing = ocean.grid_extent_m * b * cosh(b * max(abs(s.x), abs(s.y))) / sinh(b) * 2.0 / f32(quads);
+    out.spacing = ocean.grid_extent_m * b * cosh(b * max(abs(s.x), abs(s.y))) / sinh(b) * 2.0 / f32(quads);
+    return out;
+}
+
+/// The displaced surface at `g` from the cascades' displacement `field` (this frame's, or the
+/// previous frame's for the surface's motion), camera-relative metres.
+fn displaced(field: texture_2d_array<f32>, g: GridPoint) -> vec3<f32> {
     var d = vec3<f32>(0.0);
     for (var c = 0u; c < ocean.cascade_count; c += 1u) {
-        let sample = textureSampleLevel(ocean_displacement, ocean_sampler, cascade_uv(c, plane), c, 0.0);
-        d += sample.xyz * cascade_weight(c, 0.25 * spacing);
+        let sample = textureSampleLevel(field, ocean_sampler, cascade_uv(c, g.plane), c, 0.0);
+        d += sample.xyz * cascade_weight(c, 0.25 * g.spacing);
     }
     // The sphere's drop below its tangent plane, r^2 / (R + sqrt(R^2 - r^2)) (no cancellation).
     let radius = ocean.planet_radius_m;
-    let r2 = min(dot(plane, plane), radius * radius);
+    let r2 = min(dot(g.plane, g.plane), radius * radius);
     let drop = r2 / (radius + sqrt(radius * radius - r2));
+    return vec3<f32>(g.plane.x + d.x, ocean.surface_height_m + d.y - drop, g.plane.y + d.z);
+}
+
+@vertex
+fn vs_ocean(@builtin(vertex_index) index: u32) -> SurfaceOut {
+    let g = grid_point(index);
     var out: SurfaceOut;
-    out.position = vec3<f32>(plane.x + d.x, ocean.surface_height_m + d.y - drop, plane.y + d.z);
-    out.plane = plane;
+    out.position = displaced(ocean_displacement, g);
+    out.plane = g.plane;
     out.clip = frame.clip_from_world * vec4<f32>(out.position, 1.0);
+    return out;
+}
+
+/// The surface with its motion since the previous frame (temporal anti-aliasing's `taa.motion`).
+struct MovingSurfaceOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) position: vec3<f32>,
+    @location(1) plane: vec2<f32>,
+    /// Metres the surface here moved since the previous frame (the camera's motion apart).
+    @location(2) moved: vec3<f32>,
+}
+
+struct MovingFragment {
+    @location(0) color: vec4<f32>,
+    @location(1) moved: vec4<f32>,
+}
+
+@vertex
+fn vs_ocean_moving(@builtin(vertex_index) index: u32) -> MovingSurfaceOut {
+    let g = grid_point(index);
+    let now = displaced(ocean_displacement, g);
+    var out: MovingSurfaceOut;
+    out.position = now;
+    out.plane = g.plane;
+    out.clip = frame.clip_from_world * vec4<f32>(now, 1.0);
+    out.moved = now - displaced(ocean_previous_displacement, g);
+    return out;
+}
+
+@fragment
+fn fs_ocean_moving(in: MovingSurfaceOut, @builtin(front_facing) front: bool) -> MovingFragment {
+    var surface: SurfaceOut;
+    surface.clip = in.clip;
+    surface.position = in.position;
+    surface.plane = in.plane;
+    var out: MovingFragment;
+    out.color = ocean_shade(surface, front);
+    out.moved = vec4<f32>(in.moved, 1.0);
     return out;
 }
 
@@ -130,6 +186,11 @@ fn scene_position(pixel: vec2<i32>, depth: f32) -> vec3<f32> {
 
 @fragment
 fn fs_ocean(in: SurfaceOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return ocean_shade(in, front);
+}
+
+/// The surface's pre-exposed radiance (or, in the Jacobian's debug view, its terms).
+fn ocean_shade(in: SurfaceOut, front: bool) -> vec4<f32> {
     let distance = max(length(in.position), 1e-3);
     let v = -in.position / distance;
     // A pixel's footprint on the surface, metres (the projection's y scale is 1 / tan(fov / 2)).

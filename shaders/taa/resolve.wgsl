@@ -5,8 +5,8 @@
 // Catmull-Rom filter (no blur where it moves) and clipped into the current neighbourhood's colour
 // box in YCoCg (what it holds that the neighbourhood does not, a disoccluded or changed surface, is
 // not kept), and both are weighed by 1 / (1 + luma) so a bright sample does not flicker through.
-// Motion of the surfaces themselves (the ocean's waves, the grass in the wind) is not reprojected:
-// the clip keeps their ghosts short.
+// Surfaces that move of themselves (the ocean's waves, the grass in the wind) add their own motion
+// (`taa_surface_motion`, from taa/motion.wgsl or taa/still.wgsl).
 
 struct Taa {
     /// Camera-relative world from this frame's clip space, with its jitter.
@@ -114,7 +114,9 @@ fn cs_taa(@builtin(global_invocation_id) id: vec3<u32>) {
     let depth = textureLoad(taa_depth, p, 0);
     let world = taa.world_from_clip * vec4<f32>(ndc, depth, 1.0);
     let now = taa.clip_from_world * world;
-    let before = taa.previous_clip_from_world * world;
+    // Where the surface itself was (homogeneous: nothing moves at infinity).
+    let was = world - vec4<f32>(taa_surface_motion(p) * world.w, 0.0);
+    let before = taa.previous_clip_from_world * was;
     let to_uv = vec2<f32>(0.5, -0.5);
     let motion = (before.xy / before.w - now.xy / now.w) * to_uv;
     let history_uv = uv + motion;

@@ -102,8 +102,8 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
          view(s) at {}x{}, after {} frames from a still camera, the cameras' EV, bloom off. \
          `flip_vs_supersampled` with the time stopped measures its convergence; `default, time \
          running` the same with the time moving on 1/60 s a frame, against the reference at the last \
-         frame's time (the waves and the grass move, and TAA does not reproject their motion: its \
-         ghosts and lag); `flicker_flip` the FLIP between two successive frames with the time \
+         frame's time (the waves and the grass move; TAA reprojects the blades' motion in the wind, \
+         not the ocean's displacement, off by default: its ghosts and lag); `flicker_flip` the FLIP between two successive frames with the time \
          stopped (0 without TAA). Without anti-aliasing the same views give {none:.4} stopped and \
          {none_moving:.4} with the time running (the floor: what also changes with the frame's size, \
          the level of detail and the clouds' half-resolution march, stays in the error).",

@@ -7,6 +7,8 @@
 
 pub mod shader;
 
+use std::cell::Cell;
+
 use glam::DVec3;
 
 use crate::Gpu;
@@ -70,7 +72,12 @@ pub struct Grass {
     generate: wgpu::ComputePipeline,
     generate_group: wgpu::BindGroup,
     pipeline: wgpu::RenderPipeline,
+    draw_layout: wgpu::BindGroupLayout,
     draw_group: wgpu::BindGroup,
+    /// The blades' motion for temporal anti-aliasing ([`Grass::set_motion`]), when asked for.
+    motion: Option<wgpu::RenderPipeline>,
+    /// The wind's time at the last frame prepared (where this frame's motion starts).
+    prepared_time_s: Cell<Option<f32>>,
     /// Cells along the grid's side.
     side: u32,
     /// Footprints where no grass grows.
@@ -166,7 +173,10 @@ impl Grass {
             draw_args,
             generate,
             generate_group,
+            draw_layout,
             draw_group,
+            motion: None,
+            prepared_time_s: Cell::new(None),
             side,
             exclusion_count: footprints.len() as u32,
             gpu_bytes: blade_bytes + (footprints.len() * 16) as u64 + 16 + 96,
@@ -177,12 +187,45 @@ impl Grass {
         &self.settings
     }
 
-    /// The frame's uniform: the grid around `camera` over `placement`'s map, the wind at `time_s`.
+    /// Draws the blades' motion in [`Grass::record_motion`] (`on`), or not.
+    pub fn set_motion(
+        &mut self,
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        on: bool,
+    ) {
+        self.motion = on.then(|| {
+            let targets = [Some(crate::taa::MOTION_FORMAT.into())];
+            Program::grass_motion()
+                .render_pipeline("vs_blade_motion")
+                .fragment("fs_blade_motion", &targets)
+                .primitive(wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleStrip,
+                    ..crate::gbuffer::mesh_primitive()
+                })
+                .depth(crate::gbuffer::depth_state(false))
+                .build(device, &[frame_layout, &self.draw_layout])
+        });
+    }
+
+    /// Draws, where asked for, how far each visible blade moved since the previous frame into
+    /// `pass` (the motion target over the G-buffer's depth).
+    pub fn record_motion(&self, pass: &mut wgpu::RenderPass<'_>, frame_group: &wgpu::BindGroup) {
+        if let Some(pipeline) = &self.motion {
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, frame_group, &[]);
+            pass.set_bind_group(1, &self.draw_group, &[]);
+            pass.draw_indirect(&self.draw_args, 0);
+        }
+    }
+
+    /// The frame's uniform: the grid around `camera` over `placement`'s map, the wind at `time_s`
+    /// (and at `previous_time_s` the frame before).
     pub fn uniform_data(
         &self,
         camera: DVec3,
         placement: &terrain::Placement,
-        time_s: f32,
+        (time_s, previous_time_s): (f32, f32),
     ) -> shader::Grass {
         let s = &self.settings;
         let cell = f64::from(s.cell_m);
@@ -215,7 +258,8 @@ impl Grass {
             gust_speed: s.gust_speed,
             translucency: s.translucency,
             exclusion_count: self.exclusion_count,
-            _pad: [0; 2],
+            previous_time_s,
+            _pad: 0,
         }
     }
 
@@ -227,7 +271,8 @@ impl Grass {
         placement: &terrain::Placement,
         time_s: f32,
     ) {
-        let data = self.uniform_data(camera.position, placement, time_s);
+        let previous = self.prepared_time_s.replace(Some(time_s)).unwrap_or(time_s);
+        let data = self.uniform_data(camera.position, placement, (time_s, previous));
         queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&data));
         let draw: GrassDraw = [BLADE_VERTICES, 0, 0, 0];
         queue.write_buffer(&self.draw_args, 0, bytemuck::cast_slice(&draw));

@@ -13,6 +13,7 @@ const TERRAIN_COMMON: ShaderFile = shader_file("terrain/common.wgsl");
 const GRASS_COMMON: ShaderFile = shader_file("grass/common.wgsl");
 const GRASS_GENERATE_WGSL: ShaderFile = shader_file("grass/generate.wgsl");
 const GRASS_BLADE: ShaderFile = shader_file("grass/blade.wgsl");
+const GRASS_MOTION: ShaderFile = shader_file("grass/motion.wgsl");
 
 /// Grass blades generated around the camera (compute).
 pub const GRASS_GENERATE: GroupLayout = GroupLayout {
@@ -56,7 +57,8 @@ gpu_struct! {
         pub gust_speed: f32,
         pub translucency: f32,
         pub exclusion_count: u32,
-        pub _pad: [u32; 2],
+        pub previous_time_s: f32,
+        pub _pad: u32,
     }
 }
 const _: () = assert!(std::mem::size_of::<Grass>() == 80);
@@ -93,9 +95,32 @@ impl Program {
     }
 }
 
+impl Program {
+    /// The blades' motion since the previous frame (`vs_blade_motion`, `fs_blade_motion`): frame
+    /// and grass groups.
+    pub fn grass_motion() -> Self {
+        Program {
+            label: "grass.motion",
+            files: vec![
+                FRAME_WGSL,
+                OBJECT_WGSL,
+                TERRAIN_COMMON,
+                GRASS_COMMON,
+                GRASS_BLADE,
+                GRASS_MOTION,
+            ],
+            groups: vec![FRAME, GRASS_DRAW],
+        }
+    }
+}
+
 /// Every variant of the grass's programs (for the validation tests and the shader cache's key).
 pub(crate) fn programs() -> Vec<Program> {
-    vec![Program::grass_generate(), Program::grass()]
+    vec![
+        Program::grass_generate(),
+        Program::grass(),
+        Program::grass_motion(),
+    ]
 }
 
 /// Its GPU structs' layouts, from their Rust declarations.

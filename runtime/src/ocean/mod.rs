@@ -74,9 +74,15 @@ pub struct Ocean {
     rows: wgpu::ComputePipeline,
     columns: wgpu::ComputePipeline,
     simulate_group: wgpu::BindGroup,
+    displacement_texture: wgpu::Texture,
     displacement: wgpu::TextureView,
     derivatives: wgpu::TextureView,
     sampler: wgpu::Sampler,
+    /// The surface's motion for temporal anti-aliasing ([`Ocean::set_motion`]), when asked for.
+    motion: Option<Motion>,
+    /// The layouts of the surface's groups after the frame's (to build the moving variant).
+    shadow_layout: Option<wgpu::BindGroupLayout>,
+    sky_layout: Option<wgpu::BindGroupLayout>,
     /// The split sum's BRDF table (`crate::ibl::dfg_table`).
     dfg: wgpu::TextureView,
     surface_layout: wgpu::BindGroupLayout,
@@ -97,27 +103,39 @@ pub struct Ocean {
     pending: Cell<bool>,
 }
 
-fn field_array(device: &wgpu::Device, label: &str, n: u32, layers: u32) -> wgpu::TextureView {
-    device
-        .create_texture(&wgpu::TextureDescriptor {
-            label: Some(label),
-            size: wgpu::Extent3d {
-                width: n,
-                height: n,
-                depth_or_array_layers: layers,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba16Float,
-            usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        })
-        .create_view(&wgpu::TextureViewDescriptor {
-            label: Some(label),
-            dimension: Some(wgpu::TextureViewDimension::D2Array),
-            ..Default::default()
-        })
+/// The previous frame's displacement and the surface's variant that writes its motion beside its
+/// colour.
+struct Motion {
+    previous: wgpu::Texture,
+    pipeline: wgpu::RenderPipeline,
+}
+
+fn field_array(device: &wgpu::Device, label: &str, n: u32, layers: u32) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: n,
+            height: n,
+            depth_or_array_layers: layers,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba16Float,
+        // Copied from and to: the displacement is kept a frame for the surface's motion.
+        usage: wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    })
+}
+
+fn array_view(texture: &wgpu::Texture) -> wgpu::TextureView {
+    texture.create_view(&wgpu::TextureViewDescriptor {
+        dimension: Some(wgpu::TextureViewDimension::D2Array),
+        ..Default::default()
+    })
 }
 
 /// Copies of the frame's HDR target and depth, which the surface reads while it draws over them.
@@ -144,12 +162,13 @@ impl SceneCopies {
 }
 
 /// What the surface pass reads: the uniform, the fields (displacement, derivatives) and their sampler,
-/// the scene's copies, and the split sum's BRDF table (the reflectance of the waves too fine to draw).
+/// the scene's copies, the split sum's BRDF table (the reflectance of the waves too fine to draw), and
+/// the previous frame's displacement (this frame's where no motion is drawn).
 fn surface_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     uniform: &wgpu::Buffer,
-    fields: [&wgpu::TextureView; 3],
+    fields: [&wgpu::TextureView; 4],
     sampler: &wgpu::Sampler,
     copies: &SceneCopies,
 ) -> wgpu::BindGroup {
@@ -166,6 +185,7 @@ fn surface_group(
             wgpu::BindingResource::TextureView(&color),
             wgpu::BindingResource::TextureView(&depth),
             wgpu::BindingResource::TextureView(fields[2]),
+            wgpu::BindingResource::TextureView(fields[3]),
         ]),
     })
 }
@@ -322,8 +342,9 @@ impl Ocean {
             std::mem::size_of::<shader::Ocean>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
-        let displacement = field_array(device, "ocean.displacement", n, layers);
-        let derivatives = field_array(device, "ocean.derivatives", n, layers);
+        let displacement_texture = field_array(device, "ocean.displacement", n, layers);
+        let displacement = array_view(&displacement_texture);
+        let derivatives = array_view(&field_array(device, "ocean.derivatives", n, layers));
 
         let program = Program::ocean_simulate();
         let simulate_layout = shader::OCEAN_SIMULATE.create(device, wgpu::ShaderStages::COMPUTE);
@@ -372,7 +393,12 @@ impl Ocean {
             device,
             &Program::ocean_surface(shadow_layout.is_some(), sky.is_some()),
             &groups,
-            hdr_format,
+            ("vs_ocean", "fs_ocean"),
+            &[Some(wgpu::ColorTargetState {
+                format: hdr_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
             depth_format,
         );
         let dfg = crate::ibl::dfg_texture(gpu);
@@ -380,7 +406,7 @@ impl Ocean {
             device,
             &surface_layout,
             &uniform,
-            [&displacement, &derivatives, &dfg],
+            [&displacement, &derivatives, &dfg, &displacement],
             &sampler,
             &copies,
         );
@@ -397,10 +423,14 @@ impl Ocean {
             surface_layout,
             pipeline,
             copies,
+            displacement_texture,
             displacement,
             derivatives,
             dfg,
             sampler,
+            motion: None,
+            shadow_layout: shadow_layout.cloned(),
+            sky_layout: sky.map(|_| sky_layout),
             uniform,
             fft,
             slope_variance: variances,
@@ -420,14 +450,7 @@ impl Ocean {
             self.copies.color.format(),
             self.copies.depth.format(),
         );
-        self.surface_group = surface_group(
-            device,
-            &self.surface_layout,
-            &self.uniform,
-            [&self.displacement, &self.derivatives, &self.dfg],
-            &self.sampler,
-            &self.copies,
-        );
+        self.rebind(device);
     }
 
     /// The frame's uniform for `camera` at `time_s`.
@@ -514,8 +537,92 @@ impl Ocean {
         pass.dispatch_workgroups(n, 2, layers);
     }
 
+    /// Keeps the previous frame's displacement and draws the surface's motion beside its colour
+    /// (`on`; the frame's group has `frame_layout`), or neither.
+    pub fn set_motion(
+        &mut self,
+        device: &wgpu::Device,
+        frame_layout: &wgpu::BindGroupLayout,
+        on: bool,
+    ) {
+        let size = self.displacement_texture.size();
+        let field_bytes = u64::from(size.width)
+            * u64::from(size.height)
+            * u64::from(size.depth_or_array_layers)
+            * 8;
+        if self.motion.is_some() {
+            self.gpu_bytes -= field_bytes;
+        }
+        self.motion = on.then(|| {
+            let previous = field_array(
+                device,
+                "ocean.previous_displacement",
+                size.width,
+                size.depth_or_array_layers,
+            );
+            let mut groups: Vec<&wgpu::BindGroupLayout> = vec![frame_layout, &self.surface_layout];
+            groups.extend(&self.shadow_layout);
+            groups.extend(&self.sky_layout);
+            let target = |format: wgpu::TextureFormat| {
+                Some(wgpu::ColorTargetState {
+                    format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })
+            };
+            let targets = [
+                target(self.copies.color.format()),
+                target(crate::taa::MOTION_FORMAT),
+            ];
+            let pipeline = surface_pipeline(
+                device,
+                &Program::ocean_surface(self.shadow_layout.is_some(), self.sky_layout.is_some()),
+                &groups,
+                ("vs_ocean_moving", "fs_ocean_moving"),
+                &targets,
+                self.copies.depth.format(),
+            );
+            Motion { previous, pipeline }
+        });
+        if self.motion.is_some() {
+            self.gpu_bytes += field_bytes;
+        }
+        self.rebind(device);
+    }
+
+    /// The surface group again, over the current copies and fields.
+    fn rebind(&mut self, device: &wgpu::Device) {
+        let previous = self.motion.as_ref().map(|m| array_view(&m.previous));
+        self.surface_group = surface_group(
+            device,
+            &self.surface_layout,
+            &self.uniform,
+            [
+                &self.displacement,
+                &self.derivatives,
+                &self.dfg,
+                previous.as_ref().unwrap_or(&self.displacement),
+            ],
+            &self.sampler,
+            &self.copies,
+        );
+    }
+
+    /// Records the copy of this frame's displacement, before the simulation moves it on, as the
+    /// previous frame's (where the motion is drawn; at a still time the two are then the same).
+    pub fn record_keep_previous(&self, encoder: &mut wgpu::CommandEncoder) {
+        if let Some(motion) = &self.motion {
+            encoder.copy_texture_to_texture(
+                self.displacement_texture.as_image_copy(),
+                motion.previous.as_image_copy(),
+                self.displacement_texture.size(),
+            );
+        }
+    }
+
     /// Records the surface over the lit scene: copies `hdr` and `depth` (whose views `hdr_view` and
-    /// `depth_view` it then draws into, depth-tested and writing depth).
+    /// `depth_view` it then draws into, depth-tested and writing depth); with `motion` (where
+    /// [`Ocean::set_motion`] is on), writes the surface's motion there too, after `load`ing it.
     #[allow(clippy::too_many_arguments)]
     pub fn record_surface(
         &self,
@@ -524,8 +631,10 @@ impl Ocean {
         shadows: Option<ShadowMaps<'_>>,
         (hdr, hdr_view): (&wgpu::Texture, &wgpu::TextureView),
         (depth, depth_view): (&wgpu::Texture, &wgpu::TextureView),
+        motion: Option<(&wgpu::TextureView, wgpu::LoadOp<wgpu::Color>)>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        let moving = self.motion.as_ref().zip(motion);
         encoder.copy_texture_to_texture(
             hdr.as_image_copy(),
             self.copies.color.as_image_copy(),
@@ -538,7 +647,10 @@ impl Ocean {
         );
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("ocean.surface"),
-            color_attachments: &[Some(crate::gpu::attachment(hdr_view, wgpu::LoadOp::Load))],
+            color_attachments: &[
+                Some(crate::gpu::attachment(hdr_view, wgpu::LoadOp::Load)),
+                moving.map(|(_, (view, load))| crate::gpu::attachment(view, load)),
+            ][..1 + usize::from(moving.is_some())],
             depth_stencil_attachment: Some(crate::gpu::depth_attachment(
                 depth_view,
                 wgpu::LoadOp::Load,
@@ -547,7 +659,7 @@ impl Ocean {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipeline);
+        pass.set_pipeline(moving.map_or(&self.pipeline, |(m, _)| &m.pipeline));
         pass.set_bind_group(0, frame_group, &[]);
         pass.set_bind_group(1, &self.surface_group, &[]);
         for (index, group) in (2..).zip(
@@ -580,17 +692,13 @@ fn surface_pipeline(
     device: &wgpu::Device,
     program: &Program,
     groups: &[&wgpu::BindGroupLayout],
-    color: wgpu::TextureFormat,
+    (vertex, fragment): (&str, &str),
+    targets: &[Option<wgpu::ColorTargetState>],
     depth: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
-    let targets = [Some(wgpu::ColorTargetState {
-        format: color,
-        blend: None,
-        write_mask: wgpu::ColorWrites::ALL,
-    })];
     program
-        .render_pipeline("vs_ocean")
-        .fragment("fs_ocean", &targets)
+        .render_pipeline(vertex)
+        .fragment(fragment, targets)
         .primitive(wgpu::PrimitiveState {
             cull_mode: None,
             ..Default::default()

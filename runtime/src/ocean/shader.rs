@@ -28,7 +28,8 @@ pub const OCEAN_SIMULATE: GroupLayout = GroupLayout {
         binding("derivatives_out", Resource::StorageTextureArray),
     ],
 };
-/// The ocean's surface: its fields, and the scene it lies over (copies of the HDR target and depth).
+/// The ocean's surface: its fields, and the scene it lies over (copies of the HDR target and depth);
+/// the previous frame's displacement (for its motion; this frame's where none is kept).
 pub const OCEAN_SURFACE: GroupLayout = GroupLayout {
     label: "ocean.surface",
     bindings: &[
@@ -39,6 +40,7 @@ pub const OCEAN_SURFACE: GroupLayout = GroupLayout {
         binding("ocean_scene_color", Resource::Texture),
         binding("ocean_scene_depth", Resource::DepthTexture),
         binding("ocean_dfg", Resource::Texture),
+        binding("ocean_previous_displacement", Resource::TextureArray),
     ],
 };
 /// The sky the ocean reflects: its uniform and sky-view LUT.

@@ -7,9 +7,17 @@
 //!
 //! It sits between the lit scene and the post-process: after `lighting.forward`, before bloom, on the
 //! HDR target, which the resolve's result replaces (so bloom, exposure and the tonemap read it as
-//! before). Created only when [`TaaSettings::enabled`]; without it nothing is jittered. The surfaces'
-//! own motion (the ocean's waves, the grass in the wind) is not reprojected: the clip bounds their
-//! ghosts (the report's `taa` rows measure them).
+//! before). Created only when [`TaaSettings::enabled`]; without it nothing is jittered.
+//!
+//! Surfaces that move of themselves, the grass in the wind and the ocean's waves, write how far they
+//! moved since the previous frame into the `taa.motion` target ([`MOTION_FORMAT`], camera-relative
+//! metres, 0 where nothing moved): the grass in its own pass over the G-buffer's depth
+//! (`shaders/grass/motion.wgsl`), the ocean beside its colour (`vs_ocean_moving`, from the previous
+//! frame's displacement kept for it). The resolve moves each pixel's surface back by it before
+//! reprojecting. The target, the pass and the ocean's copy exist only when the frame has such
+//! surfaces and [`TaaSettings::grass_motion`] or [`TaaSettings::ocean_motion`] asks for them;
+//! without, the resolve's variant reads none. (The ocean's is off by default; with the grass's alone
+//! the water over grass keeps the blades' motion, which no view of the demo has.)
 
 pub mod shader;
 
@@ -19,7 +27,7 @@ use crate::Gpu;
 use crate::camera::Camera;
 use crate::gpu::HDR_FORMAT;
 use crate::shaders::Program;
-use shader::{TAA, Taa as TaaUniform};
+use shader::{TAA, TAA_MOVING, Taa as TaaUniform};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TaaSettings {
@@ -31,7 +39,19 @@ pub struct TaaSettings {
     pub gamma: f32,
     /// Jitter positions before the sequence repeats.
     pub phases: u32,
+    /// The grass's own motion in the wind reprojected too (else the clip alone bounds its ghosts):
+    /// on by default, 4% nearer the frame without TAA in a strong wind at 10 frames a second (the
+    /// render test `taa::the_waves_and_the_grass_write_their_own_motion_and_taa_follows_it`).
+    pub grass_motion: bool,
+    /// The ocean's displacement reprojected too: off by default, because it made the same test's
+    /// waves 3% farther from their own frame. The sea's look moves with the waves' phase (a
+    /// spectrum of speeds and directions, metres a second), not with the water the displacement
+    /// follows (orbits of centimetres), so the water's motion does not say where its look was.
+    pub ocean_motion: bool,
 }
+
+/// The surfaces' motion target: camera-relative metres moved since the previous frame (xyz).
+pub const MOTION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 impl Default for TaaSettings {
     fn default() -> Self {
@@ -40,6 +60,8 @@ impl Default for TaaSettings {
             blend: 0.1,
             gamma: 1.0,
             phases: 8,
+            grass_motion: true,
+            ocean_motion: false,
         }
     }
 }
@@ -92,6 +114,8 @@ pub struct Taa {
     /// Frames resolved since the last reset; which history is written next.
     frame: u64,
     previous: Option<Previous>,
+    /// The surfaces' motion target, where the frame has surfaces that move and the setting is on.
+    motion: Option<(wgpu::Texture, wgpu::TextureView)>,
 }
 
 /// What the resolve reads from the frame: its parameters, counters, HDR target and depth.
@@ -103,10 +127,22 @@ pub struct TaaInputs<'a> {
 }
 
 impl Taa {
-    pub fn new(gpu: &Gpu, settings: TaaSettings, inputs: TaaInputs, size: (u32, u32)) -> Self {
+    /// The resolve at `settings` for a frame of `size` with (or without) `grass` and an `ocean`,
+    /// whose motion it then reads where the settings ask.
+    pub fn new(
+        gpu: &Gpu,
+        settings: TaaSettings,
+        inputs: TaaInputs,
+        size: (u32, u32),
+        (grass, ocean): (bool, bool),
+    ) -> Self {
         let device = &gpu.device;
-        let layout = TAA.create(device, wgpu::ShaderStages::COMPUTE);
-        let pipeline = Program::taa().compute_pipeline(device, &[&layout], "cs_taa");
+        let moving = (grass && settings.grass_motion) || (ocean && settings.ocean_motion);
+        let layout = match moving {
+            true => TAA_MOVING.create(device, wgpu::ShaderStages::COMPUTE),
+            false => TAA.create(device, wgpu::ShaderStages::COMPUTE),
+        };
+        let pipeline = Program::taa(moving).compute_pipeline(device, &[&layout], "cs_taa");
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("taa"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -119,7 +155,16 @@ impl Taa {
             std::mem::size_of::<TaaUniform>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
-        let (histories, groups) = Self::targets(gpu, &layout, &sampler, &uniform, inputs, size);
+        let motion = moving.then(|| motion_target(device, size));
+        let (histories, groups) = Self::targets(
+            gpu,
+            &layout,
+            &sampler,
+            &uniform,
+            inputs,
+            motion.as_ref().map(|m| &m.1),
+            size,
+        );
         Taa {
             settings,
             layout,
@@ -131,6 +176,7 @@ impl Taa {
             size,
             frame: 0,
             previous: None,
+            motion,
         }
     }
 
@@ -140,6 +186,7 @@ impl Taa {
         sampler: &wgpu::Sampler,
         uniform: &wgpu::Buffer,
         inputs: TaaInputs,
+        motion: Option<&wgpu::TextureView>,
         size: (u32, u32),
     ) -> ([wgpu::Texture; 2], [wgpu::BindGroup; 2]) {
         let history = || {
@@ -159,20 +206,24 @@ impl Taa {
             .map(|t| t.create_view(&Default::default()));
         // Group i writes history i and reads the other.
         let group = |i: usize| {
-            TAA.bind_group(
-                &gpu.device,
-                layout,
-                &[
-                    inputs.frame.uniform.as_entire_binding(),
-                    inputs.frame.finite_counters.as_entire_binding(),
-                    uniform.as_entire_binding(),
-                    wgpu::BindingResource::TextureView(inputs.hdr),
-                    wgpu::BindingResource::TextureView(inputs.depth),
-                    wgpu::BindingResource::TextureView(&views[1 - i]),
-                    wgpu::BindingResource::Sampler(sampler),
-                    wgpu::BindingResource::TextureView(&views[i]),
-                ],
-            )
+            let mut resources = vec![
+                inputs.frame.uniform.as_entire_binding(),
+                inputs.frame.finite_counters.as_entire_binding(),
+                uniform.as_entire_binding(),
+                wgpu::BindingResource::TextureView(inputs.hdr),
+                wgpu::BindingResource::TextureView(inputs.depth),
+                wgpu::BindingResource::TextureView(&views[1 - i]),
+                wgpu::BindingResource::Sampler(sampler),
+                wgpu::BindingResource::TextureView(&views[i]),
+            ];
+            let group = match motion {
+                Some(motion) => {
+                    resources.push(wgpu::BindingResource::TextureView(motion));
+                    TAA_MOVING
+                }
+                None => TAA,
+            };
+            group.bind_group(&gpu.device, layout, &resources)
         };
         (histories, [group(0), group(1)])
     }
@@ -183,12 +234,16 @@ impl Taa {
 
     /// New targets for a frame of `size` (the history starts again).
     pub fn resize(&mut self, gpu: &Gpu, inputs: TaaInputs, size: (u32, u32)) {
+        if self.motion.is_some() {
+            self.motion = Some(motion_target(&gpu.device, size));
+        }
         (self.histories, self.groups) = Self::targets(
             gpu,
             &self.layout,
             &self.sampler,
             &self.uniform,
             inputs,
+            self.motion.as_ref().map(|m| &m.1),
             size,
         );
         self.size = size;
@@ -198,6 +253,18 @@ impl Taa {
     /// Forgets the history (a cut: the next frame keeps nothing of the ones before).
     pub fn reset(&mut self) {
         self.previous = None;
+    }
+
+    /// The surfaces' motion target the grass's and the ocean's passes write, when there is one.
+    pub fn motion(&self) -> Option<&wgpu::TextureView> {
+        self.motion.as_ref().map(|m| &m.1)
+    }
+
+    /// The last submitted frame's surface motion, metres per pixel row by row (xyz; w 1 where a
+    /// moving surface wrote it), when there is a target for it (waits for the GPU).
+    pub fn read_motion(&self, gpu: &Gpu) -> Option<Vec<[f32; 4]>> {
+        let (texture, _) = self.motion.as_ref()?;
+        Some(crate::capture::read_hdr(gpu, texture))
     }
 
     /// This frame's jitter, pixels.
@@ -268,8 +335,23 @@ impl Taa {
 
     /// Bytes of its targets.
     pub fn bytes(&self) -> u64 {
-        2 * u64::from(self.size.0) * u64::from(self.size.1) * 8
+        let targets = 2 + u64::from(self.motion.is_some());
+        targets * u64::from(self.size.0) * u64::from(self.size.1) * 8
     }
+}
+
+fn motion_target(device: &wgpu::Device, size: (u32, u32)) -> (wgpu::Texture, wgpu::TextureView) {
+    let texture = crate::gpu::texture_2d(
+        device,
+        "taa.motion",
+        size,
+        MOTION_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
+    );
+    let view = texture.create_view(&Default::default());
+    (texture, view)
 }
 
 #[cfg(test)]

@@ -10,6 +10,8 @@ use crate::shaders::{
 };
 
 const RESOLVE_WGSL: ShaderFile = shader_file("taa/resolve.wgsl");
+const MOTION_WGSL: ShaderFile = shader_file("taa/motion.wgsl");
+const STILL_WGSL: ShaderFile = shader_file("taa/still.wgsl");
 
 /// The resolve: the frame's parameters and non-finite counters (its clamp's), its own, the frame
 /// just drawn and its depth, the history, the history it writes.
@@ -24,6 +26,21 @@ pub const TAA: GroupLayout = GroupLayout {
         binding("taa_previous", Resource::Texture),
         binding("taa_sampler", Resource::Sampler),
         binding("taa_out", Resource::StorageTexture),
+    ],
+};
+/// [`TAA`] and the surfaces' own motion (`taa.motion`), where the frame has surfaces that move.
+pub const TAA_MOVING: GroupLayout = GroupLayout {
+    label: "taa.moving",
+    bindings: &[
+        binding("frame", Resource::Uniform("Frame")),
+        FINITE_COUNTERS,
+        binding("taa", Resource::Uniform("Taa")),
+        binding("taa_current", Resource::Texture),
+        binding("taa_depth", Resource::DepthTexture),
+        binding("taa_previous", Resource::Texture),
+        binding("taa_sampler", Resource::Sampler),
+        binding("taa_out", Resource::StorageTexture),
+        binding("taa_motion", Resource::Texture),
     ],
 };
 
@@ -43,11 +60,12 @@ gpu_struct! {
 const _: () = assert!(std::mem::size_of::<Taa>() == 208);
 
 impl Program {
-    pub fn taa() -> Self {
+    /// The resolve, reading the surfaces' own motion when `moving`.
+    pub fn taa(moving: bool) -> Self {
         Program {
             label: "taa.resolve",
-            files: vec![RESOLVE_WGSL],
-            groups: vec![TAA],
+            files: vec![RESOLVE_WGSL, if moving { MOTION_WGSL } else { STILL_WGSL }],
+            groups: vec![if moving { TAA_MOVING } else { TAA }],
         }
     }
 }
@@ -55,7 +73,7 @@ impl Program {
 /// Every variant of the temporal anti-aliasing's programs (for the validation tests and the shader
 /// cache's key).
 pub(crate) fn programs() -> Vec<Program> {
-    vec![Program::taa()]
+    vec![Program::taa(false), Program::taa(true)]
 }
 
 /// Its GPU structs' layouts, from their Rust declarations.

@@ -129,3 +129,149 @@ fn a_still_view_converges_toward_its_supersampled_self_and_a_moving_one_leaves_n
         "moving: {trail} from its own view, {apart} between the views"
     );
 }
+
+/// The surface motion TAA read in the frame at `times[1]` after one at `times[0]`: per pixel the
+/// metres moved (xyz) and 1 where a moving surface wrote it (w).
+fn motion_between(renderer: &mut Renderer, camera: &Camera, times: [f64; 2]) -> Vec<[f32; 4]> {
+    let gpu = common::gpu().expect("checked by the caller");
+    renderer.reset_history();
+    for t in times {
+        renderer.set_time(t);
+        headless::render(gpu, renderer, camera, 1);
+    }
+    renderer
+        .read_surface_motion(gpu)
+        .expect("a frame with moving surfaces has a motion target")
+}
+
+/// Mean metres moved over the pixels a moving surface wrote, and their share of the frame.
+fn moved(motion: &[[f32; 4]]) -> (f32, f32) {
+    let written: Vec<f32> = motion
+        .iter()
+        .filter(|m| m[3] > 0.5)
+        .map(|m| Vec3::new(m[0], m[1], m[2]).length())
+        .collect();
+    let mean = written.iter().sum::<f32>() / written.len().max(1) as f32;
+    (mean, written.len() as f32 / motion.len() as f32)
+}
+
+/// Checks a renderer's surface motion: none at a still time, and over a short step in proportion
+/// to the step (the waves' and the blades' motion is smooth in time); returns the share of the
+/// frame written.
+fn motion_follows_the_time(what: &str, renderer: &mut Renderer, camera: &Camera) -> f32 {
+    let still = motion_between(renderer, camera, [2.0, 2.0]);
+    let largest = still
+        .iter()
+        .map(|m| m[0].abs().max(m[1].abs()).max(m[2].abs()))
+        .fold(0.0f32, f32::max);
+    assert_eq!(largest, 0.0, "{what}: motion at a still time");
+    let (step, share) = moved(&motion_between(renderer, camera, [2.0, 2.05]));
+    let (half_step, _) = moved(&motion_between(renderer, camera, [2.0, 2.025]));
+    eprintln!(
+        "{what}: {share:.3} of the frame moving, mean {step:.5} m over 50 ms, {half_step:.5} m over 25 ms"
+    );
+    assert!(step > 1e-5, "{what}: {step} m in 50 ms");
+    let ratio = half_step / step;
+    assert!(
+        (0.4..0.6).contains(&ratio),
+        "{what}: half the step moved {ratio} as far"
+    );
+    share
+}
+
+#[test]
+fn the_waves_and_the_grass_write_their_own_motion_and_taa_follows_it() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    // The sky's exposure (the unit one would leave the sea white).
+    let sea_settings = |taa: bool| {
+        let mut s = RenderSettings::default();
+        s.antialias.enabled = false;
+        s.bloom.enabled = false;
+        s.ao.enabled = false;
+        s.ocean.grid_quads = 64;
+        s.ocean.fft_size = 64;
+        s.taa.enabled = taa;
+        s.taa.ocean_motion = true;
+        s
+    };
+    let s = sea_settings(true);
+    let sea = common::ocean_pack(
+        dir.path(),
+        Some(common::plain_sky()),
+        formats::ocean::Ocean::default(),
+    );
+    let over_sea = Camera::parse("0,2,10,0,-30").unwrap();
+    let mut renderer = Renderer::new(gpu, &sea, s.clone(), headless::OUTPUT_FORMAT, SIZE).unwrap();
+    assert!(renderer.features().contains(&"taa.motion"));
+    let share = motion_follows_the_time("ocean", &mut renderer, &over_sea);
+    assert!(share > 0.3, "the sea covers {share} of the frame");
+
+    // Without anything moving of itself, or with the setting off, there is no motion target.
+    let still_pack = common::build_pack(dir.path(), &common::box_on_floor(), &[]);
+    let still = Renderer::new(gpu, &still_pack, s.clone(), headless::OUTPUT_FORMAT, SIZE).unwrap();
+    assert!(!still.features().contains(&"taa.motion"));
+    let mut off = s.clone();
+    off.taa.ocean_motion = false;
+    let unmoved = Renderer::new(gpu, &sea, off.clone(), headless::OUTPUT_FORMAT, SIZE).unwrap();
+    assert!(!unmoved.features().contains(&"taa.motion"));
+
+    let meadow = image::ImageBuffer::from_fn(129, 129, |x, y| {
+        image::Luma([10_000 + ((x * 7 + y * 3) % 50) as u16])
+    });
+    let field = common::terrain_pack(
+        dir.path(),
+        &common::TerrainScene {
+            heights: &meadow,
+            spacing: 1.0,
+            height_scale: 0.01,
+            grass: true,
+            sun_and_sky: false,
+        },
+    );
+    let over_grass = Camera::parse("0,101.2,0,0,-30").unwrap();
+    let mut grass = Renderer::new(gpu, &field, s.clone(), headless::OUTPUT_FORMAT, SIZE).unwrap();
+    let share = motion_follows_the_time("grass", &mut grass, &over_grass);
+    assert!(share > 0.1, "the blades cover {share} of the frame");
+
+    // TAA's last frame of a sequence at 10 frames a second against the frame without it at that
+    // time, with the surfaces' motion reprojected and without.
+    let lag = |pack: &runtime::Pack<memmap2::Mmap>, camera: &Camera, settings: RenderSettings| {
+        let own = {
+            let mut without = settings.clone();
+            without.taa.enabled = false;
+            let mut r = Renderer::new(gpu, pack, without, headless::OUTPUT_FORMAT, SIZE).unwrap();
+            r.set_time(2.0 + 11.0 * 0.1);
+            // Two frames: the sky's ambient is measured from the first.
+            linear_rgb(&headless::render(gpu, &mut r, camera, 2))
+        };
+        let mut r = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, SIZE).unwrap();
+        let mut last = Vec::new();
+        for i in 0..12 {
+            r.set_time(2.0 + f64::from(i) * 0.1);
+            last = linear_rgb(&headless::render(gpu, &mut r, camera, 1));
+        }
+        mean_abs(&last, &own)
+    };
+    let near_grass = Camera::parse("0,100.6,0,0,-20").unwrap();
+    let mut windy = s.clone();
+    windy.grass.wind_strength = 1.0;
+    windy.grass.gust_speed = 6.0;
+    let mut windy_off = windy.clone();
+    windy_off.taa.grass_motion = false;
+    let grass_lag = (
+        lag(&field, &near_grass, windy),
+        lag(&field, &near_grass, windy_off),
+    );
+    let sea_lag = (lag(&sea, &over_sea, s), lag(&sea, &over_sea, off));
+    eprintln!(
+        "10 fps, mean |error| against the frame without TAA: grass in a strong wind {:.5} with its \
+         motion, {:.5} without; waves {:.5} with, {:.5} without",
+        grass_lag.0, grass_lag.1, sea_lag.0, sea_lag.1
+    );
+    // The blades' motion brings TAA 4% nearer (0.00645 against 0.00674). The sea's makes it 3%
+    // worse (0.01570 against 0.01530): its look moves with its waves' phase (metres a second), not
+    // with its water (the displacement's orbits, centimetres), which is why it is off by default.
+    assert!(grass_lag.0 < 0.975 * grass_lag.1, "grass: {grass_lag:?}");
+    assert!(sea_lag.0 < 1.04 * sea_lag.1, "waves: {sea_lag:?}");
+}
