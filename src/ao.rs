@@ -54,23 +54,26 @@ pub struct AoCheck {
     pub trace_ms: f64,
 }
 
-/// Renders `pack` (the [`scene`]) with `ao` at `size` (2 frames) and measures every `stride`-th
-/// pixel of every `stride`-th row that shows a surface against `samples` traced rays each.
+/// Renders `pack` (the [`scene`]) with `ao` at `size` (2 frames; with `temporal_frames`, that
+/// many with TAA on, so the occlusion's temporal filter runs) and measures every `stride`-th pixel
+/// of every `stride`-th row that shows a surface against `samples` traced rays each.
 pub fn measure(
     gpu: &Gpu,
     pack: &Pack<runtime::Mmap>,
     ao: AoSettings,
     size: (u32, u32),
-    stride: u32,
-    samples: u32,
+    (stride, samples): (u32, u32),
+    temporal_frames: Option<u32>,
 ) -> Result<AoCheck> {
-    let settings = RenderSettings {
+    let mut settings = RenderSettings {
         ao,
         ..RenderSettings::default()
     };
+    settings.taa.enabled = temporal_frames.is_some();
     let mut renderer = Renderer::new(gpu, pack, settings, headless::OUTPUT_FORMAT, size)?;
     let camera = Camera::parse(crate::bounce::CAMERA).map_err(anyhow::Error::msg)?;
-    let stats = headless::render(gpu, &mut renderer, &camera, 2).stats;
+    let frames = temporal_frames.unwrap_or(2);
+    let stats = headless::render(gpu, &mut renderer, &camera, frames).stats;
     let gpu_ms = stats
         .gpu_passes
         .iter()

@@ -15,7 +15,7 @@
 use std::time::{Duration, Instant};
 
 use formats::pack::Pack;
-use glam::{Mat3, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 
 use crate::Gpu;
 use crate::antialias::Antialias;
@@ -132,6 +132,8 @@ pub struct Renderer {
     antialias: Option<Antialias>,
     /// Only when the settings ask for it: the frame is then jittered.
     taa: Option<crate::taa::Taa>,
+    /// The clip space of the last frame recorded, where TAA jittered it (for reading its surfaces).
+    drawn_clip_from_world: Option<Mat4>,
     /// The format frames are rendered into (the anti-aliasing's, or else the tonemap's, target).
     output_format: wgpu::TextureFormat,
     /// The renderer's clock at the last frame (auto exposure's time step).
@@ -444,7 +446,7 @@ impl Renderer {
             _ => None,
         };
 
-        let ao = Ao::new(
+        let mut ao = Ao::new(
             gpu,
             settings.ao,
             ao_possible(device, &scene),
@@ -543,6 +545,14 @@ impl Renderer {
             grass.as_mut(),
             ocean.as_mut(),
         );
+        if let Some(ao) = &mut ao {
+            ao.set_temporal(
+                gpu,
+                taa.as_ref().map(crate::taa::Taa::uniform),
+                frame_buffers,
+                &gbuffer_targets,
+            );
+        }
         let timer = PassTimer::new(gpu);
         let pipelines = start.elapsed();
         let settings_sun = settings.sun;
@@ -565,6 +575,7 @@ impl Renderer {
             auto_exposure,
             antialias,
             taa,
+            drawn_clip_from_world: None,
             output_format,
             last_frame_s: None,
             sky,
@@ -627,6 +638,9 @@ impl Renderer {
         }
         if self.taa.as_ref().is_some_and(|t| t.motion().is_some()) {
             out.push("taa.motion");
+        }
+        if self.ao.as_ref().is_some_and(Ao::is_temporal) {
+            out.push("ao.temporal");
         }
         if self.bloom.is_some() {
             out.push("bloom");
@@ -783,6 +797,17 @@ impl Renderer {
             self.grass.as_mut(),
             self.ocean.as_mut(),
         );
+        if let Some(ao) = &mut self.ao {
+            ao.set_temporal(
+                gpu,
+                self.taa.as_ref().map(crate::taa::Taa::uniform),
+                FrameBuffers {
+                    uniform: &self.frame_uniform,
+                    finite_counters: &self.finite_counters,
+                },
+                &self.gbuffer_targets,
+            );
+        }
     }
 
     /// TAA's surface motion in the last submitted frame ([`crate::taa::Taa::read_motion`]).
@@ -921,8 +946,10 @@ impl Renderer {
     /// normal, or `None` where nothing was drawn (waits for the GPU). `camera` is the frame's.
     pub fn read_surfaces(&self, gpu: &Gpu, camera: &Camera) -> Vec<Option<(Vec3, Vec3)>> {
         let (width, height) = self.size;
-        let world_from_clip = camera
-            .clip_from_world(width as f32 / height as f32)
+        // The clip space the frame was drawn in (TAA's jittered one, where it runs).
+        let world_from_clip = self
+            .drawn_clip_from_world
+            .unwrap_or_else(|| camera.clip_from_world(width as f32 / height as f32))
             .inverse();
         let normals = crate::capture::read_texture(gpu, self.gbuffer_targets.color[1].texture(), 4);
         let half = |k: usize| half::f16::from_le_bytes([normals[k], normals[k + 1]]).to_f32();
@@ -1243,6 +1270,7 @@ impl Renderer {
         let queue = &gpu.queue;
         let (frame, context) = self.frame_data(camera);
         queue.write_buffer(&self.frame_uniform, 0, bytemuck::bytes_of(&frame));
+        self.drawn_clip_from_world = self.taa.is_some().then_some(context.clip_from_world);
         if let Some(taa) = &mut self.taa {
             let unjittered = camera.clip_from_world(context.aspect);
             taa.prepare(queue, camera, unjittered, context.clip_from_world);
@@ -1263,6 +1291,9 @@ impl Renderer {
         let to_sun = context.lit_sun().map(|sun| sun.toward);
         if let Some(ocean) = &self.ocean {
             ocean.prepare(queue, camera, self.time_s);
+        }
+        if let Some(ao) = &self.ao {
+            ao.prepare(queue);
         }
         if let Some(clouds) = &mut self.clouds {
             clouds.prepare(queue, camera, context.clip_from_world, self.time_s);

@@ -47,7 +47,7 @@ fn cs_gtao(@builtin(global_invocation_id) id: vec3<u32>) {
     let helper = select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), abs(v.y) > 0.9);
     let across = normalize(cross(v, helper));
     let radius_px = min(length(ao_project(p + across * gtao.radius_m) - here), gtao.max_pixels);
-    let noise = ao_pattern(pixel);
+    let noise = fract(ao_pattern(pixel) + gtao.rotation / 16.0);
     // The samples' offset along the slice, from the same pattern permuted (5 is prime to 16).
     let jitter = fract(noise * 5.0);
     let slices = max(gtao.slices, 1u);

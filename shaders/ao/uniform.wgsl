@@ -12,7 +12,9 @@ struct Gtao {
     fade: f32,
     /// Most pixels one side of a slice reaches.
     max_pixels: f32,
-    _pad0: f32,
+    /// This frame's turn of the slices, in steps of the 4x4 pattern (0 to 1; 0 without the
+    /// temporal filter, which turns them every frame).
+    rotation: f32,
 }
 
 /// An occluder's weight at `distance` metres: 1 up to where the fade starts, 0 from the radius.

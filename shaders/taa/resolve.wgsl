@@ -1,4 +1,5 @@
 // import common/finite.wgsl
+// import taa/uniform.wgsl
 // Temporal anti-aliasing's resolve (Karis 2014, with Salvi 2016's variance clipping): the frame,
 // drawn with a sub-pixel jitter that changes every frame, blended into the history of the frames
 // before it, reprojected by the camera's motion from the depth. The history is read with a
@@ -7,21 +8,6 @@
 // not kept), and both are weighed by 1 / (1 + luma) so a bright sample does not flicker through.
 // Surfaces that move of themselves (the ocean's waves, the grass in the wind) add their own motion
 // (`taa_surface_motion`, from taa/motion.wgsl or taa/still.wgsl).
-
-struct Taa {
-    /// Camera-relative world from this frame's clip space, with its jitter.
-    world_from_clip: mat4x4<f32>,
-    /// Clip spaces without their jitter: this frame's, and the previous frame's from this frame's
-    /// camera-relative world.
-    clip_from_world: mat4x4<f32>,
-    previous_clip_from_world: mat4x4<f32>,
-    /// The current frame's share of the blend, and the clip box's half size in standard deviations.
-    blend: f32,
-    gamma: f32,
-    /// 1 when the history holds nothing to keep (the first frame, a cut, a resize).
-    reset: u32,
-    _pad0: u32,
-}
 
 fn taa_ycocg(c: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(

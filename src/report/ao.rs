@@ -10,6 +10,9 @@ use scenes::ao;
 use crate::Row;
 use crate::output::Section;
 
+/// Frames the temporal filter is measured after: as many as it averages.
+const TEMPORAL_FRAMES: u32 = 8;
+
 pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Section> {
     let pack = ao::pack(scratch)?;
     let (size, stride, samples) = if quick {
@@ -42,9 +45,18 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
     }
     let mut rows = Vec::new();
     let mut reference_error: f64 = 0.0;
-    for settings in cases {
-        let c = ao::measure(gpu, &pack, settings, size, stride, samples)?;
+    // Each case alone (2 frames), then the defaults with TAA and the temporal filter.
+    let cases = cases
+        .into_iter()
+        .map(|c| (c, None))
+        .chain([(defaults, Some(TEMPORAL_FRAMES))]);
+    for (settings, temporal) in cases {
+        let c = ao::measure(gpu, &pack, settings, size, (stride, samples), temporal)?;
         let setting = match (settings == defaults, settings.fade == defaults.fade) {
+            (true, _) if temporal.is_some() => format!(
+                "default, temporal over {TEMPORAL_FRAMES} frames (TAA): {} slices, {} steps",
+                settings.slices, settings.steps
+            ),
             (true, _) => format!(
                 "default: {} slices, {} steps",
                 settings.slices, settings.steps
@@ -98,7 +110,9 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
              |visibility - traced| over the sampled pixels the reference finds occluded (occlusion \
              above {}), one pixel in {} along each axis at {}x{} (the mean over every pixel and before the filter \
              in the details). The reference's own standard error is at most {:.4} a pixel. \
-             `gpu_ms`: the horizon search and the filter.",
+             `gpu_ms`: the horizon search and the filter. The temporal row renders {TEMPORAL_FRAMES} \
+             frames with TAA on (jittered, its slices turned an eighth of the pattern's step each \
+             frame, averaged over the frames; `gpu_ms` there adds the temporal filter).",
             defaults.radius_m,
             defaults.fade * 100.0,
             ao::OCCLUDED,

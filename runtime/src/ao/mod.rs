@@ -12,7 +12,13 @@
 //!
 //! The deferred lighting multiplies each surface's own occlusion by the result for the diffuse
 //! ambient and, through Lagarde and de Rousiers' specular occlusion, the ambient's specular lobe
-//! (`shaders/lighting/ambient.wgsl`). No temporal filter: each frame stands alone. The forward pass
+//! (`shaders/lighting/ambient.wgsl`).
+//!
+//! Where TAA runs, `ao.temporal` (compute, `shaders/ao/temporal.wgsl`) follows: the slices turn by an
+//! eighth of the pattern's step every frame and each pixel's filtered visibility is averaged over
+//! up to 8 frames of the same surface, reprojected with TAA's matrices and kept only where the
+//! surface lies at the same distance (so 2 slices a pixel act as 256 once converged; the report's
+//! `ao` rows measure it after 8 frames). Without TAA each frame stands alone. The forward pass
 //! (objects marked `isDeferred: false`) is not occluded. Made only when the scene draws meshes into
 //! the G-buffer and [`AoSettings::enabled`]; without, nothing of it exists and the lighting is built
 //! without its read. Measured against `reference::ao`'s ray tracing of the scene's triangles (the
@@ -24,7 +30,7 @@ use crate::Gpu;
 use crate::frame::FrameBuffers;
 use crate::gbuffer::Targets as GBufferTargets;
 use crate::shaders::Program;
-use shader::{AO_FILTER, AO_TRACE, Gtao, LIGHTING_AO};
+use shader::{AO_FILTER, AO_TEMPORAL, AO_TRACE, Gtao, LIGHTING_AO};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AoSettings {
@@ -40,7 +46,13 @@ pub struct AoSettings {
     pub steps: u32,
     /// Most pixels a slice reaches either way (a surface near the camera searches no farther).
     pub max_pixels: f32,
+    /// The temporal filter where TAA runs (else nothing of it exists).
+    pub temporal: bool,
 }
+
+/// The slices' turns of the temporal filter, in eighths of the pattern's step: every turn once in 8
+/// frames, each frame's far from the last.
+const TURNS: [u32; 8] = [0, 4, 2, 6, 1, 5, 3, 7];
 
 impl Default for AoSettings {
     /// A metre's radius, 2 slices of 8 steps a side, the last 10% faded (the quick report's `ao`
@@ -55,6 +67,7 @@ impl Default for AoSettings {
             slices: 2,
             steps: 8,
             max_pixels: 256.0,
+            temporal: true,
         }
     }
 }
@@ -88,6 +101,55 @@ pub struct Ao {
     filter: wgpu::ComputePipeline,
     targets: Targets,
     size: (u32, u32),
+    /// The temporal filter, where TAA runs ([`Ao::set_temporal`]).
+    temporal: Option<Temporal>,
+}
+
+/// The temporal filter: its pipeline, TAA's uniform it reprojects with, and its two histories
+/// (each frame writes one from the other), with the lighting's group of each.
+struct Temporal {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::ComputePipeline,
+    taa_uniform: wgpu::Buffer,
+    histories: [wgpu::TextureView; 2],
+    groups: [wgpu::BindGroup; 2],
+    lighting: [wgpu::BindGroup; 2],
+    /// Frames filtered: which history is written next, and the slices' turn.
+    frame: std::cell::Cell<u64>,
+}
+
+impl Temporal {
+    fn targets(
+        &mut self,
+        device: &wgpu::Device,
+        ao: (&Layouts, &wgpu::Buffer, &wgpu::TextureView),
+        frame: FrameBuffers<'_>,
+        gbuffer: &GBufferTargets,
+        size: (u32, u32),
+    ) {
+        let (layouts, uniform, filtered) = ao;
+        self.histories = [0, 1].map(|_| crate::gpu::storage_target(device, "ao.history", size));
+        let view = wgpu::BindingResource::TextureView;
+        let group = |i: usize| {
+            AO_TEMPORAL.bind_group(
+                device,
+                &self.layout,
+                &[
+                    uniform.as_entire_binding(),
+                    frame.uniform.as_entire_binding(),
+                    self.taa_uniform.as_entire_binding(),
+                    view(&gbuffer.depth),
+                    view(filtered),
+                    view(&self.histories[1 - i]),
+                    view(&self.histories[i]),
+                ],
+            )
+        };
+        self.groups = [group(0), group(1)];
+        self.lighting = [0, 1].map(|i| {
+            LIGHTING_AO.bind_group(device, &layouts.lighting, &[view(&self.histories[i])])
+        });
+    }
 }
 
 struct Layouts {
@@ -189,8 +251,9 @@ impl Ao {
             filter,
             targets,
             size,
+            temporal: None,
         };
-        ao.write_uniform(&gpu.queue);
+        ao.write_uniform(&gpu.queue, 0.0);
         Some(ao)
     }
 
@@ -203,9 +266,68 @@ impl Ao {
         &self.layouts.lighting
     }
 
-    /// Bytes of its two targets.
+    /// Bytes of its targets (two, and the temporal filter's two histories).
     pub fn bytes(&self) -> u64 {
-        2 * u64::from(self.size.0) * u64::from(self.size.1) * 8
+        let targets = 2 + 2 * u64::from(self.temporal.is_some());
+        targets * u64::from(self.size.0) * u64::from(self.size.1) * 8
+    }
+
+    /// Filters over time with `taa_uniform`'s matrices (TAA's, where it runs and the settings ask),
+    /// or not (`None`).
+    pub fn set_temporal(
+        &mut self,
+        gpu: &Gpu,
+        taa_uniform: Option<&wgpu::Buffer>,
+        frame: FrameBuffers<'_>,
+        gbuffer: &GBufferTargets,
+    ) {
+        let device = &gpu.device;
+        self.temporal = taa_uniform
+            .filter(|_| self.settings.temporal)
+            .map(|buffer| {
+                let layout = AO_TEMPORAL.create(device, wgpu::ShaderStages::COMPUTE);
+                let pipeline =
+                    Program::ao_temporal().compute_pipeline(device, &[&layout], "cs_ao_temporal");
+                let placeholder = || crate::gpu::storage_target(device, "ao.history", (1, 1));
+                let empty = || {
+                    LIGHTING_AO.bind_group(
+                        device,
+                        &self.layouts.lighting,
+                        &[wgpu::BindingResource::TextureView(&self.targets.filtered)],
+                    )
+                };
+                let mut temporal = Temporal {
+                    groups: [0, 1].map(|_| empty()),
+                    lighting: [0, 1].map(|_| empty()),
+                    histories: [placeholder(), placeholder()],
+                    layout,
+                    pipeline,
+                    taa_uniform: buffer.clone(),
+                    frame: std::cell::Cell::new(0),
+                };
+                temporal.targets(
+                    device,
+                    (&self.layouts, &self.uniform, &self.targets.filtered),
+                    frame,
+                    gbuffer,
+                    self.size,
+                );
+                temporal
+            });
+        self.write_uniform(&gpu.queue, 0.0);
+    }
+
+    /// Whether it filters over time.
+    pub fn is_temporal(&self) -> bool {
+        self.temporal.is_some()
+    }
+
+    /// Writes this frame's turn of the slices (the temporal filter's; none without it).
+    pub fn prepare(&self, queue: &wgpu::Queue) {
+        if let Some(t) = &self.temporal {
+            let turn = TURNS[(t.frame.get() % TURNS.len() as u64) as usize];
+            self.write_uniform(queue, turn as f32 / TURNS.len() as f32);
+        }
     }
 
     /// Makes the targets for a frame of `size` and binds them with the G-buffer's new ones.
@@ -225,10 +347,19 @@ impl Ao {
             gbuffer,
             size,
         );
-        self.write_uniform(&gpu.queue);
+        if let Some(temporal) = &mut self.temporal {
+            temporal.targets(
+                &gpu.device,
+                (&self.layouts, &self.uniform, &self.targets.filtered),
+                frame,
+                gbuffer,
+                size,
+            );
+        }
+        self.write_uniform(&gpu.queue, 0.0);
     }
 
-    fn write_uniform(&self, queue: &wgpu::Queue) {
+    fn write_uniform(&self, queue: &wgpu::Queue, rotation: f32) {
         let s = self.settings;
         queue.write_buffer(
             &self.uniform,
@@ -240,7 +371,7 @@ impl Ao {
                 radius_m: s.radius_m,
                 fade: s.fade,
                 max_pixels: s.max_pixels,
-                _pad0: 0.0,
+                rotation,
             }),
         );
     }
@@ -262,15 +393,29 @@ impl Ao {
         pass.set_pipeline(&self.filter);
         pass.set_bind_group(0, &self.targets.filter, &[]);
         pass.dispatch_workgroups(groups.0, groups.1, 1);
-        drop(pass);
+        let Some(t) = &self.temporal else {
+            return AmbientOcclusion {
+                group: &self.targets.lighting,
+            };
+        };
+        let i = (t.frame.get() % 2) as usize;
+        t.frame.set(t.frame.get() + 1);
+        pass.set_pipeline(&t.pipeline);
+        pass.set_bind_group(0, &t.groups[i], &[]);
+        pass.dispatch_workgroups(groups.0, groups.1, 1);
         AmbientOcclusion {
-            group: &self.targets.lighting,
+            group: &t.lighting[i],
         }
     }
 
-    /// The last frame's filtered visibility, per pixel, row by row.
+    /// The last frame's visibility as the lighting read it (filtered, and over time where the
+    /// temporal filter runs), per pixel, row by row.
     pub fn read_visibility(&self, gpu: &Gpu) -> Vec<f32> {
-        crate::capture::read_hdr(gpu, self.targets.filtered.texture())
+        let target = match &self.temporal {
+            Some(t) => &t.histories[((t.frame.get() + 1) % 2) as usize],
+            None => &self.targets.filtered,
+        };
+        crate::capture::read_hdr(gpu, target.texture())
             .into_iter()
             .map(|v| v[0])
             .collect()

@@ -9,6 +9,7 @@ use crate::shaders::{GroupLayout, Program, Resource, ShaderFile, binding, shader
 
 const GTAO_WGSL: ShaderFile = shader_file("ao/gtao.wgsl");
 const FILTER_WGSL: ShaderFile = shader_file("ao/filter.wgsl");
+const TEMPORAL_WGSL: ShaderFile = shader_file("ao/temporal.wgsl");
 
 /// The horizon search: its parameters, the frame, the G-buffer's depth and normals, the raw
 /// visibility it writes.
@@ -34,6 +35,19 @@ pub const AO_FILTER: GroupLayout = GroupLayout {
         binding("ao_out", Resource::StorageTexture),
     ],
 };
+/// The temporal filter: TAA's matrices, the filtered visibility in, the history before and after.
+pub const AO_TEMPORAL: GroupLayout = GroupLayout {
+    label: "ao.temporal",
+    bindings: &[
+        binding("gtao", Resource::Uniform("Gtao")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("taa", Resource::Uniform("Taa")),
+        binding("gbuffer_depth", Resource::DepthTexture),
+        binding("ao_current", Resource::Texture),
+        binding("ao_history", Resource::Texture),
+        binding("ao_history_out", Resource::StorageTexture),
+    ],
+};
 /// What the deferred lighting reads of it (only with the occlusion pass).
 pub const LIGHTING_AO: GroupLayout = GroupLayout {
     label: "lighting.ao",
@@ -51,7 +65,7 @@ gpu_struct! {
         pub radius_m: f32,
         pub fade: f32,
         pub max_pixels: f32,
-        pub _pad0: f32,
+        pub rotation: f32,
     }
 }
 const _: () = assert!(std::mem::size_of::<Gtao>() == 32);
@@ -76,9 +90,24 @@ impl Program {
     }
 }
 
+impl Program {
+    /// The temporal filter (`cs_ao_temporal`).
+    pub fn ao_temporal() -> Self {
+        Program {
+            label: "ao.temporal",
+            files: vec![TEMPORAL_WGSL],
+            groups: vec![AO_TEMPORAL],
+        }
+    }
+}
+
 /// Every variant of the occlusion's programs (for the validation tests and the shader cache's key).
 pub(crate) fn programs() -> Vec<Program> {
-    vec![Program::ao_gtao(), Program::ao_filter()]
+    vec![
+        Program::ao_gtao(),
+        Program::ao_filter(),
+        Program::ao_temporal(),
+    ]
 }
 
 /// Its GPU structs' layouts, from their Rust declarations.

@@ -255,6 +255,12 @@ impl Taa {
         self.previous = None;
     }
 
+    /// Its parameters' buffer (this frame's matrices, and whether the history restarts), which the
+    /// occlusion's temporal filter reprojects with too.
+    pub fn uniform(&self) -> &wgpu::Buffer {
+        &self.uniform
+    }
+
     /// The surfaces' motion target the grass's and the ocean's passes write, when there is one.
     pub fn motion(&self) -> Option<&wgpu::TextureView> {
         self.motion.as_ref().map(|m| &m.1)
