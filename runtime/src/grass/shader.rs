@@ -99,18 +99,10 @@ impl Program {
     /// The blades' motion since the previous frame (`vs_blade_motion`, `fs_blade_motion`): frame
     /// and grass groups.
     pub fn grass_motion() -> Self {
-        Program {
-            label: "grass.motion",
-            files: vec![
-                FRAME_WGSL,
-                OBJECT_WGSL,
-                TERRAIN_COMMON,
-                GRASS_COMMON,
-                GRASS_BLADE,
-                GRASS_MOTION,
-            ],
-            groups: vec![FRAME, GRASS_DRAW],
-        }
+        let mut program = Program::grass();
+        program.label = "grass.motion";
+        program.files.push(GRASS_MOTION);
+        program
     }
 }
 

@@ -27,7 +27,7 @@ use crate::Gpu;
 use crate::camera::Camera;
 use crate::gpu::HDR_FORMAT;
 use crate::shaders::Program;
-use shader::{TAA, TAA_MOVING, Taa as TaaUniform};
+use shader::{TAA, TAA_MOTION, Taa as TaaUniform};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TaaSettings {
@@ -115,7 +115,38 @@ pub struct Taa {
     frame: u64,
     previous: Option<Previous>,
     /// The surfaces' motion target, where the frame has surfaces that move and the setting is on.
-    motion: Option<(wgpu::Texture, wgpu::TextureView)>,
+    motion: Option<Motion>,
+}
+
+/// The surfaces' motion target and the resolve's group that reads it.
+struct Motion {
+    layout: wgpu::BindGroupLayout,
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    group: wgpu::BindGroup,
+}
+
+impl Motion {
+    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, size: (u32, u32)) -> Self {
+        let texture = crate::gpu::texture_2d(
+            device,
+            "taa.motion",
+            size,
+            MOTION_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+        );
+        let view = texture.create_view(&Default::default());
+        let group =
+            TAA_MOTION.bind_group(device, layout, &[wgpu::BindingResource::TextureView(&view)]);
+        Motion {
+            layout: layout.clone(),
+            texture,
+            view,
+            group,
+        }
+    }
 }
 
 /// What the resolve reads from the frame: its parameters, counters, HDR target and depth.
@@ -138,11 +169,13 @@ impl Taa {
     ) -> Self {
         let device = &gpu.device;
         let moving = (grass && settings.grass_motion) || (ocean && settings.ocean_motion);
-        let layout = match moving {
-            true => TAA_MOVING.create(device, wgpu::ShaderStages::COMPUTE),
-            false => TAA.create(device, wgpu::ShaderStages::COMPUTE),
+        let layout = TAA.create(device, wgpu::ShaderStages::COMPUTE);
+        let motion_layout = TAA_MOTION.create(device, wgpu::ShaderStages::COMPUTE);
+        let layouts: &[&wgpu::BindGroupLayout] = match moving {
+            true => &[&layout, &motion_layout],
+            false => &[&layout],
         };
-        let pipeline = Program::taa(moving).compute_pipeline(device, &[&layout], "cs_taa");
+        let pipeline = Program::taa(moving).compute_pipeline(device, layouts, "cs_taa");
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("taa"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -155,16 +188,8 @@ impl Taa {
             std::mem::size_of::<TaaUniform>() as u64,
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         );
-        let motion = moving.then(|| motion_target(device, size));
-        let (histories, groups) = Self::targets(
-            gpu,
-            &layout,
-            &sampler,
-            &uniform,
-            inputs,
-            motion.as_ref().map(|m| &m.1),
-            size,
-        );
+        let motion = moving.then(|| Motion::new(device, &motion_layout, size));
+        let (histories, groups) = Self::targets(gpu, &layout, &sampler, &uniform, inputs, size);
         Taa {
             settings,
             layout,
@@ -186,7 +211,6 @@ impl Taa {
         sampler: &wgpu::Sampler,
         uniform: &wgpu::Buffer,
         inputs: TaaInputs,
-        motion: Option<&wgpu::TextureView>,
         size: (u32, u32),
     ) -> ([wgpu::Texture; 2], [wgpu::BindGroup; 2]) {
         let history = || {
@@ -206,24 +230,20 @@ impl Taa {
             .map(|t| t.create_view(&Default::default()));
         // Group i writes history i and reads the other.
         let group = |i: usize| {
-            let mut resources = vec![
-                inputs.frame.uniform.as_entire_binding(),
-                inputs.frame.finite_counters.as_entire_binding(),
-                uniform.as_entire_binding(),
-                wgpu::BindingResource::TextureView(inputs.hdr),
-                wgpu::BindingResource::TextureView(inputs.depth),
-                wgpu::BindingResource::TextureView(&views[1 - i]),
-                wgpu::BindingResource::Sampler(sampler),
-                wgpu::BindingResource::TextureView(&views[i]),
-            ];
-            let group = match motion {
-                Some(motion) => {
-                    resources.push(wgpu::BindingResource::TextureView(motion));
-                    TAA_MOVING
-                }
-                None => TAA,
-            };
-            group.bind_group(&gpu.device, layout, &resources)
+            TAA.bind_group(
+                &gpu.device,
+                layout,
+                &[
+                    inputs.frame.uniform.as_entire_binding(),
+                    inputs.frame.finite_counters.as_entire_binding(),
+                    uniform.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(inputs.hdr),
+                    wgpu::BindingResource::TextureView(inputs.depth),
+                    wgpu::BindingResource::TextureView(&views[1 - i]),
+                    wgpu::BindingResource::Sampler(sampler),
+                    wgpu::BindingResource::TextureView(&views[i]),
+                ],
+            )
         };
         (histories, [group(0), group(1)])
     }
@@ -234,8 +254,8 @@ impl Taa {
 
     /// New targets for a frame of `size` (the history starts again).
     pub fn resize(&mut self, gpu: &Gpu, inputs: TaaInputs, size: (u32, u32)) {
-        if self.motion.is_some() {
-            self.motion = Some(motion_target(&gpu.device, size));
+        if let Some(motion) = &mut self.motion {
+            *motion = Motion::new(&gpu.device, &motion.layout, size);
         }
         (self.histories, self.groups) = Self::targets(
             gpu,
@@ -243,7 +263,6 @@ impl Taa {
             &self.sampler,
             &self.uniform,
             inputs,
-            self.motion.as_ref().map(|m| &m.1),
             size,
         );
         self.size = size;
@@ -263,14 +282,16 @@ impl Taa {
 
     /// The surfaces' motion target the grass's and the ocean's passes write, when there is one.
     pub fn motion(&self) -> Option<&wgpu::TextureView> {
-        self.motion.as_ref().map(|m| &m.1)
+        self.motion.as_ref().map(|m| &m.view)
     }
 
     /// The last submitted frame's surface motion, metres per pixel row by row (xyz; w 1 where a
     /// moving surface wrote it), when there is a target for it (waits for the GPU).
     pub fn read_motion(&self, gpu: &Gpu) -> Option<Vec<[f32; 4]>> {
-        let (texture, _) = self.motion.as_ref()?;
-        Some(crate::capture::read_hdr(gpu, texture))
+        Some(crate::capture::read_hdr(
+            gpu,
+            &self.motion.as_ref()?.texture,
+        ))
     }
 
     /// This frame's jitter, pixels.
@@ -325,6 +346,9 @@ impl Taa {
             });
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.groups[i], &[]);
+            if let Some(motion) = &self.motion {
+                pass.set_bind_group(1, &motion.group, &[]);
+            }
             pass.dispatch_workgroups(self.size.0.div_ceil(8), self.size.1.div_ceil(8), 1);
         }
         encoder.copy_texture_to_texture(
@@ -344,20 +368,6 @@ impl Taa {
         let targets = 2 + u64::from(self.motion.is_some());
         targets * u64::from(self.size.0) * u64::from(self.size.1) * 8
     }
-}
-
-fn motion_target(device: &wgpu::Device, size: (u32, u32)) -> (wgpu::Texture, wgpu::TextureView) {
-    let texture = crate::gpu::texture_2d(
-        device,
-        "taa.motion",
-        size,
-        MOTION_FORMAT,
-        wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC,
-    );
-    let view = texture.create_view(&Default::default());
-    (texture, view)
 }
 
 #[cfg(test)]

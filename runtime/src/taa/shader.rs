@@ -28,20 +28,10 @@ pub const TAA: GroupLayout = GroupLayout {
         binding("taa_out", Resource::StorageTexture),
     ],
 };
-/// [`TAA`] and the surfaces' own motion (`taa.motion`), where the frame has surfaces that move.
-pub const TAA_MOVING: GroupLayout = GroupLayout {
-    label: "taa.moving",
-    bindings: &[
-        binding("frame", Resource::Uniform("Frame")),
-        FINITE_COUNTERS,
-        binding("taa", Resource::Uniform("Taa")),
-        binding("taa_current", Resource::Texture),
-        binding("taa_depth", Resource::DepthTexture),
-        binding("taa_previous", Resource::Texture),
-        binding("taa_sampler", Resource::Sampler),
-        binding("taa_out", Resource::StorageTexture),
-        binding("taa_motion", Resource::Texture),
-    ],
+/// The surfaces' own motion (`taa.motion`), where the frame has surfaces that move.
+pub const TAA_MOTION: GroupLayout = GroupLayout {
+    label: "taa.motion",
+    bindings: &[binding("taa_motion", Resource::Texture)],
 };
 
 gpu_struct! {
@@ -60,12 +50,16 @@ gpu_struct! {
 const _: () = assert!(std::mem::size_of::<Taa>() == 208);
 
 impl Program {
-    /// The resolve, reading the surfaces' own motion when `moving`.
+    /// The resolve, reading the surfaces' own motion (its second group) when `moving`.
     pub fn taa(moving: bool) -> Self {
         Program {
             label: "taa.resolve",
             files: vec![RESOLVE_WGSL, if moving { MOTION_WGSL } else { STILL_WGSL }],
-            groups: vec![if moving { TAA_MOVING } else { TAA }],
+            groups: if moving {
+                vec![TAA, TAA_MOTION]
+            } else {
+                vec![TAA]
+            },
         }
     }
 }
