@@ -4,6 +4,7 @@
 pub mod antialias;
 pub mod ao;
 pub mod bounce;
+pub mod cloud_ambient;
 pub mod cloud_shadow;
 pub mod coverage;
 pub mod cycles;

@@ -304,7 +304,9 @@ impl Renderer {
         let frame_uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame.uniform"),
             size: std::mem::size_of::<frame_data::Frame>() as u64,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_DST
+                | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
         let finite_counters = device.create_buffer(&wgpu::BufferDescriptor {
@@ -509,6 +511,7 @@ impl Renderer {
                 sky.as_ref().map(|s| CloudSky {
                     luts: &s.luts,
                     aerial_volume: s.aerial_volume(),
+                    ambient: s.ambient_buffer(),
                 }),
                 size,
                 HDR_FORMAT,
@@ -641,6 +644,13 @@ impl Renderer {
         }
         if self.ao.as_ref().is_some_and(Ao::is_temporal) {
             out.push("ao.temporal");
+        }
+        if self
+            .clouds
+            .as_ref()
+            .is_some_and(CloudLayerPass::has_ambient)
+        {
+            out.push("clouds.ambient");
         }
         if self.bloom.is_some() {
             out.push("bloom");
@@ -808,6 +818,14 @@ impl Renderer {
                 &self.gbuffer_targets,
             );
         }
+    }
+
+    /// The ambient's harmonics the last submitted frame lit with (9 RGB coefficients, nits; waits for
+    /// the GPU): the sky's, dimmed by the clouds where they are, or the settings' uniform ambient.
+    pub fn read_ambient(&self, gpu: &Gpu) -> [[f32; 4]; 9] {
+        let bytes = crate::gpu::read_buffer(gpu, &self.frame_uniform);
+        let offset = std::mem::offset_of!(frame_data::Frame, ambient);
+        bytemuck::pod_read_unaligned(&bytes[offset..offset + 9 * 16])
     }
 
     /// TAA's surface motion in the last submitted frame ([`crate::taa::Taa::read_motion`]).
@@ -1350,6 +1368,20 @@ impl Renderer {
                     .then_some(std::mem::offset_of!(frame_data::Frame, ambient) as u64),
                 timer.and_then(|t| t.compute_pass(Pass::SkyLuts)),
             );
+            // The clouds' share of the ambient, where the frame takes the sky's.
+            let ambient_offset = std::mem::offset_of!(frame_data::Frame, ambient) as u64;
+            if let Some(clouds) = &self.clouds
+                && let Some(group) = clouds.sky_group()
+                && self.uniform_ambient().is_none()
+            {
+                let toward = context.sun.map_or(Vec3::ZERO, |sun| sun.toward);
+                clouds.record_ambient(
+                    encoder,
+                    group,
+                    toward,
+                    (&self.frame_uniform, ambient_offset),
+                );
+            }
             if let Some(ibl) = &self.ibl {
                 ibl.record(encoder, &self.sky_view(camera));
             }

@@ -23,9 +23,10 @@ fn cloud_sun_illuminance(p: vec3<f32>) -> vec3<f32> {
     return sky.sun_illuminance * transmittance_to_space(position, sky.sun_direction);
 }
 
-// The ambient's irradiance over pi facing `n` (nits).
+// The ambient's irradiance over pi facing `n` (nits): the clear sky's (the sky's own harmonics;
+// the layer is lit by the sky above it, not by the frame's ambient, which it dims below).
 fn cloud_ambient(n: vec3<f32>) -> vec3<f32> {
-    return ambient_irradiance(n);
+    return sh_irradiance(sky_ambient_clear, n);
 }
 
 // Transmittance of the air from the observer `km` kilometres along unit `dir`: two transmittances to
@@ -44,6 +45,13 @@ fn air_transmittance(origin: vec3<f32>, dir: vec3<f32>, km: f32) -> vec3<f32> {
 // The march's clouds seen through the air at screen position `uv`: what reaches the camera (nits) and
 // the clouds' transmittance.
 fn cloud_through_air(m: CloudMarch, uv: vec2<f32>, dir: vec3<f32>) -> vec4<f32> {
+    return cloud_seen(m, dir, uv, true);
+}
+
+// The march's clouds seen through the air along `dir`: with `aerial`, through the
+// aerial-perspective volume at screen position `uv` within its reach; without (a direction off the
+// screen), by the sky-view LUT's estimate alone.
+fn cloud_seen(m: CloudMarch, dir: vec3<f32>, uv: vec2<f32>, aerial: bool) -> vec4<f32> {
     if m.transmittance >= 1.0 {
         return vec4<f32>(0.0, 0.0, 0.0, 1.0);
     }
@@ -58,7 +66,7 @@ fn cloud_through_air(m: CloudMarch, uv: vec2<f32>, dir: vec3<f32>) -> vec4<f32> 
     let share = saturate((vec3<f32>(1.0) - near_air) / max(vec3<f32>(1.0) - whole_air, vec3<f32>(1e-4)));
     var inscattered = sky_radiance(dir) * share;
     var transmitted = near_air;
-    if sky.aerial_distance_km > 0.0 {
+    if aerial && sky.aerial_distance_km > 0.0 {
         // Within the volume's reach its froxels, fading to the estimate over its last quarter.
         let aerial = aerial_perspective(uv, km);
         let w = saturate((km / sky.aerial_distance_km - 0.75) * 4.0);

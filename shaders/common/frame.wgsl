@@ -34,17 +34,10 @@ struct Frame {
     inject_nan: u32,
 }
 
-/// Irradiance from the frame's ambient on a surface facing unit `n`, over pi: the radiance a white
-/// Lambertian surface returns (Ramamoorthi and Hanrahan's clamped-cosine convolution, per band:
-/// pi, 2 pi / 3, pi / 4). A uniform ambient of L gives L.
+/// Irradiance from the frame's ambient on a surface facing unit `n`, over pi (common/sh.wgsl's
+/// `sh_irradiance`): a uniform ambient of L gives L.
 fn ambient_irradiance(n: vec3<f32>) -> vec3<f32> {
-    let y = sh_basis(n);
-    let band = array<f32, 9>(1.0, 2.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0, 0.25, 0.25, 0.25, 0.25, 0.25);
-    var e = vec3<f32>(0.0);
-    for (var k = 0u; k < 9u; k += 1u) {
-        e += frame.ambient[k].rgb * (band[k] * y[k]);
-    }
-    return max(e, vec3<f32>(0.0));
+    return sh_irradiance(frame.ambient, n);
 }
 
 /// Camera-relative world position at `pixel` (window coordinates, a pixel's centre at +0.5) of

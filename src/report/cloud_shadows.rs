@@ -83,6 +83,30 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             }),
         });
     }
+    // The clouds' share of the ambient (scenes::cloud_ambient).
+    for coverage in scenes::cloud_ambient::COVERAGES {
+        let c =
+            scenes::cloud_ambient::measure(gpu, scratch, &scenes::cloud_ambient::layer(coverage))?;
+        eprintln!(
+            "cloud_shadows ambient, coverage {coverage}: {:.4} of the change, {:.3} of the sky hidden",
+            c.error, c.hidden
+        );
+        let rgb = |v: glam::DVec3| [v.x, v.y, v.z];
+        rows.push(Row {
+            technique: "cloud_shadows",
+            setting: format!("ambient, coverage {coverage} (absorbing layer)"),
+            gpu_ms: None,
+            cpu_ms: c.frame_ms,
+            error: c.error,
+            metric: "ambient_change_rel",
+            reference: "an f64 march of the same density over 48 x 48 directions of the sky".into(),
+            details: serde_json::json!({
+                "clear_up": rgb(c.clear), "dimmed_up": rgb(c.dimmed), "expected_up": rgb(c.expected),
+                "cosine_change_up": rgb(c.cosine_change), "hidden_sky": c.hidden,
+                "camera": scenes::cloud_ambient::CAMERA,
+            }),
+        });
+    }
     Ok(Section {
         technique: "cloud_shadows",
         title: "Cloud shadows",
@@ -93,7 +117,14 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
              |renderer - reference| of that transmittance over the demo's terrain pixels (every {}rd \
              at {}x{}) in two views under its broken cumulus (coverage 0.5), the sun 30 degrees up; \
              the details give each view's cloudiness (the reference's mean and the share below 0.9). \
-             `cpu_ms`: per view, render and reference.",
+             `cpu_ms`: per view, render and reference. \
+             The `ambient` rows: the layer's share of the ambient (`clouds.ambient`: 256 directions \
+             of the upper hemisphere marched as the view marches, each adding the clouds' light less \
+             the sky's they hide, projected on the ambient's order-2 harmonics; the ground below \
+             loses the sky's and the sun's light they take) for a layer of pure absorbers over a \
+             ground, the camera looking up: `ambient_change_rel` is the largest over the channels of \
+             |frame - reference| / |change| of the upward irradiance the lighting evaluates, the \
+             change being the reference's. `cpu_ms` there: a frame at 64x36 that makes the pass.",
             defaults.resolution,
             defaults.extent_m / 1000.0,
             defaults.extent_m / defaults.resolution as f32,
@@ -105,7 +136,10 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
         shares: "The density field (the same baked noise, coverage and shape functions, mirrored in \
                  f64). The reference marches the spherical layer from the receiver itself in 2 m steps; \
                  the technique reads a flat map of coarse texels marched in few steps, stored in f16, \
-                 and takes a receiver inside the layer as under a uniform layer.",
+                 and takes a receiver inside the layer as under a uniform layer. For the ambient: the \
+                 density field, the sky-view LUT's radiance and the order-2 harmonics (the lighting's \
+                 representation); not the march, its directions or the air before the clouds (f64 \
+                 transmittance of the same atmosphere).",
         rows,
         tables: Vec::new(),
     })

@@ -45,3 +45,26 @@ fn clouds_shade_the_ground_as_their_density_says() {
         "off, no map is made"
     );
 }
+
+/// The clouds' share of the ambient (`scenes::cloud_ambient`): the change in the upward irradiance
+/// under absorbing cloud against the f64 march's account of the sky it hides, 1.5 times the quick
+/// report's figures (broken 1.17%, overcast 0.36% of the change), and the layer hides what it
+/// should of the sky.
+#[test]
+fn the_layer_takes_from_the_ambient_the_sky_it_hides() {
+    let Some(gpu) = common::gpu() else { return };
+    let scratch = tempfile::tempdir().unwrap();
+    for (coverage, bound, least_hidden) in [(0.45, 0.0175, 0.2), (0.7, 0.0055, 0.9)] {
+        let c = scenes::cloud_ambient::measure(
+            &gpu,
+            scratch.path(),
+            &scenes::cloud_ambient::layer(coverage),
+        )
+        .unwrap();
+        eprintln!("{c:?}");
+        assert!(c.hidden > least_hidden, "{c:?}");
+        assert!(c.error <= bound, "{c:?}");
+        // Dimmed, not brightened: the absorbers take light only.
+        assert!((c.dimmed - c.clear).max_element() < 0.0, "{c:?}");
+    }
+}

@@ -29,6 +29,9 @@ use crate::shaders::Program;
 use formats::clouds::Clouds as CloudsFile;
 use formats::pack::{CloudLayer, CloudNoise};
 
+/// The ambient's harmonics: 9 RGB coefficients as vec4.
+const AMBIENT_BYTES: u64 = 9 * 16;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CloudSettings {
     /// False: no clouds even where the pack has them.
@@ -53,6 +56,9 @@ pub struct CloudSettings {
     pub jitter: bool,
     /// The shadow the layer casts on what lies below it.
     pub shadow: shadow::CloudShadowSettings,
+    /// The layer dims the sky's ambient below it (and adds its own light to it), with a sky:
+    /// `clouds.ambient`, 256 directions marched whenever the sun, the camera or the time moves.
+    pub ambient: bool,
 }
 
 impl Default for CloudSettings {
@@ -69,6 +75,7 @@ impl Default for CloudSettings {
             history_frames: 16,
             jitter: true,
             shadow: shadow::CloudShadowSettings::default(),
+            ambient: true,
         }
     }
 }
@@ -396,12 +403,27 @@ pub struct CloudLayerPass {
     previous: Option<CloudView>,
     /// The layer's shadow on the sun's light (when its settings keep it).
     pub shadow: Option<shadow::CloudShadowMap>,
+    /// Its share of the ambient (with a sky, when its settings keep it).
+    ambient: Option<CloudAmbient>,
+    /// The camera and time `prepare` was given last.
+    prepared: (DVec3, f64),
 }
 
 /// What the march reads of the sky, when the scene has one.
 pub struct CloudSky<'a> {
     pub luts: &'a crate::sky::SkyLuts,
     pub aerial_volume: &'a wgpu::TextureView,
+    /// The sky's clear ambient ([`crate::sky::SkyPass::ambient_buffer`]).
+    pub ambient: &'a wgpu::Buffer,
+}
+
+/// The clouds' share of the ambient: its pass, and the frame's ambient it writes.
+struct CloudAmbient {
+    pipeline: wgpu::ComputePipeline,
+    group: wgpu::BindGroup,
+    buffer: wgpu::Buffer,
+    /// The camera, time and sun it was made for (it is kept while they stay).
+    made_for: std::cell::Cell<Option<(DVec3, f64, Vec3)>>,
 }
 
 impl CloudLayerPass {
@@ -457,6 +479,7 @@ impl CloudLayerPass {
                     wgpu::BindingResource::TextureView(&s.luts.skyview),
                     wgpu::BindingResource::TextureView(s.aerial_volume),
                     wgpu::BindingResource::Sampler(&s.luts.sampler),
+                    s.ambient.as_entire_binding(),
                 ],
             )
         });
@@ -495,7 +518,42 @@ impl CloudLayerPass {
                 ],
             )
         });
+        let ambient = sky.as_ref().filter(|_| settings.ambient).map(|_| {
+            let buffer = buffer(
+                device,
+                "clouds.ambient",
+                AMBIENT_BYTES,
+                wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            );
+            let layout = shader::CLOUDS_AMBIENT.create(device, wgpu::ShaderStages::COMPUTE);
+            let [shape, detail, weather, sampler] = bindings.noise.resources();
+            let group = shader::CLOUDS_AMBIENT.bind_group(
+                device,
+                &layout,
+                &[
+                    bindings.uniform.as_entire_binding(),
+                    frame.uniform.as_entire_binding(),
+                    shape,
+                    detail,
+                    weather,
+                    sampler,
+                    buffer.as_entire_binding(),
+                ],
+            );
+            CloudAmbient {
+                pipeline: Program::clouds_ambient().compute_pipeline(
+                    device,
+                    &[&layout, &sky_layout],
+                    "cs_cloud_ambient",
+                ),
+                group,
+                buffer,
+                made_for: std::cell::Cell::new(None),
+            }
+        });
         CloudLayerPass {
+            ambient,
+            prepared: (DVec3::ZERO, 0.0),
             model: LayerModel {
                 file: layer.settings.clone(),
                 settings,
@@ -564,6 +622,44 @@ impl CloudLayerPass {
         queue.write_buffer(&self.bindings.uniform, 0, bytemuck::bytes_of(&data));
         self.previous = Some(view);
         self.frame += 1;
+        self.prepared = (camera.position, time_s);
+    }
+
+    /// Whether the layer dims the frame's ambient ([`CloudSettings::ambient`], with a sky).
+    pub fn has_ambient(&self) -> bool {
+        self.ambient.is_some()
+    }
+
+    /// Records the clouds' share of the ambient toward `to_sun` (after the sky's LUTs and its
+    /// ambient, and `prepare`), made again only when the camera, the time or the sun moved, and its
+    /// copy into the frame's ambient in `frame_uniform` at `offset`.
+    pub fn record_ambient(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        sky_group: &wgpu::BindGroup,
+        to_sun: Vec3,
+        (frame_uniform, offset): (&wgpu::Buffer, u64),
+    ) {
+        let Some(ambient) = &self.ambient else {
+            return;
+        };
+        let key = (self.prepared.0, self.prepared.1, to_sun);
+        if ambient.made_for.replace(Some(key)) != Some(key) {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("clouds.ambient"),
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&ambient.pipeline);
+            pass.set_bind_group(0, &ambient.group, &[]);
+            pass.set_bind_group(1, sky_group, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        encoder.copy_buffer_to_buffer(&ambient.buffer, 0, frame_uniform, offset, AMBIENT_BYTES);
+    }
+
+    /// The group of the sky the clouds read (with a sky).
+    pub fn sky_group(&self) -> Option<&wgpu::BindGroup> {
+        self.sky_group.as_ref()
     }
 
     /// History `read` holds the last frame's result (`prepare` counted this frame).

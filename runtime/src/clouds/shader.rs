@@ -16,6 +16,7 @@ const CLOUDS_RESOLVE_WGSL: ShaderFile = shader_file("clouds/resolve.wgsl");
 const CLOUDS_COMPOSITE_WGSL: ShaderFile = shader_file("clouds/composite.wgsl");
 const CLOUDS_MEASURE_WGSL: ShaderFile = shader_file("clouds/measure.wgsl");
 const CLOUDS_SHADOW_WGSL: ShaderFile = shader_file("clouds/shadow.wgsl");
+const CLOUDS_AMBIENT_WGSL: ShaderFile = shader_file("clouds/ambient.wgsl");
 
 /// The clouds' march: the layer's noise, the scene's depth, and the low-resolution targets it writes.
 pub const CLOUDS_MARCH: GroupLayout = GroupLayout {
@@ -33,7 +34,8 @@ pub const CLOUDS_MARCH: GroupLayout = GroupLayout {
         crate::shaders::FINITE_COUNTERS,
     ],
 };
-/// The sky the clouds are lit by and seen through.
+/// The sky the clouds are lit by and seen through: its uniform, LUTs, aerial-perspective volume, and
+/// its clear ambient (the harmonics of its radiance around the observer, before the clouds).
 pub const CLOUDS_SKY: GroupLayout = GroupLayout {
     label: "clouds.sky",
     bindings: &[
@@ -42,6 +44,26 @@ pub const CLOUDS_SKY: GroupLayout = GroupLayout {
         binding("skyview_lut", Resource::Lut),
         binding("aerial_volume", Resource::Texture3d),
         binding("lut_sampler", Resource::Sampler),
+        binding(
+            "sky_ambient_clear",
+            Resource::Storage("array<vec4<f32>, 9>"),
+        ),
+    ],
+};
+/// The clouds' share of the ambient (with a sky): the layer's noise and the ambient it writes.
+pub const CLOUDS_AMBIENT: GroupLayout = GroupLayout {
+    label: "clouds.ambient",
+    bindings: &[
+        binding("clouds", Resource::Uniform("Clouds")),
+        binding("frame", Resource::Uniform("Frame")),
+        binding("cloud_shape", Resource::Texture3d),
+        binding("cloud_detail", Resource::Texture3d),
+        binding("cloud_weather_map", Resource::Texture),
+        binding("cloud_sampler", Resource::Sampler),
+        binding(
+            "cloud_ambient_out",
+            Resource::StorageReadWrite("array<vec4<f32>, 9>"),
+        ),
     ],
 };
 /// The clouds' temporal resolve: this frame's march and the history it reprojects (one group per
@@ -182,6 +204,15 @@ impl Program {
         }
     }
 
+    /// The clouds' share of the ambient (`cs_cloud_ambient`; with a sky only).
+    pub fn clouds_ambient() -> Self {
+        Program {
+            label: "clouds.ambient",
+            files: vec![CLOUDS_AMBIENT_WGSL],
+            groups: vec![CLOUDS_AMBIENT, CLOUDS_SKY],
+        }
+    }
+
     /// The clouds' temporal resolve (`cs_resolve`).
     pub fn clouds_resolve() -> Self {
         Program {
@@ -228,6 +259,7 @@ pub(crate) fn programs() -> Vec<Program> {
         Program::clouds_composite(),
         Program::clouds_measure(),
         Program::clouds_shadow(),
+        Program::clouds_ambient(),
     ]
 }
 

@@ -215,6 +215,12 @@ impl SkyPass {
         &self.luts.settings
     }
 
+    /// The sky's own ambient: the harmonics of its radiance around the observer (9 RGB coefficients
+    /// as vec4, nits), before anything dims it.
+    pub fn ambient_buffer(&self) -> &wgpu::Buffer {
+        &self.ambient_buffer
+    }
+
     /// The aerial-perspective volume (in-scattered light and transmittance per froxel).
     pub fn aerial_volume(&self) -> &wgpu::TextureView {
         &self.aerial_volume
