@@ -392,7 +392,10 @@ impl Renderer {
             )),
             _ => None,
         };
-        let gbuffer = GBuffer::new(device, &frame_layout, &scene);
+        // The forward objects go into the G-buffer's depth and normals where the occlusion pass reads
+        // them.
+        let occluded = settings.ao.enabled && ao_possible(device, &scene);
+        let gbuffer = GBuffer::new(device, &frame_layout, &scene, occluded);
         let gbuffer_targets = GBufferTargets::new(device, size);
         let scene_sun = pack
             .manifest()
@@ -641,6 +644,9 @@ impl Renderer {
         }
         if self.taa.as_ref().is_some_and(|t| t.motion().is_some()) {
             out.push("taa.motion");
+        }
+        if self.gbuffer.has_forward_prepass() {
+            out.push("gbuffer.forward_prepass");
         }
         if self.ao.as_ref().is_some_and(Ao::is_temporal) {
             out.push("ao.temporal");
@@ -920,16 +926,28 @@ impl Renderer {
         }
         self.settings.ao.enabled = enabled;
         self.ao = None;
+        let possible = ao_possible(&gpu.device, &self.scene);
+        let frame = FrameBuffers {
+            uniform: &self.frame_uniform,
+            finite_counters: &self.finite_counters,
+        };
         self.ao = Ao::new(
             gpu,
             self.settings.ao,
-            ao_possible(&gpu.device, &self.scene),
-            FrameBuffers {
-                uniform: &self.frame_uniform,
-                finite_counters: &self.finite_counters,
-            },
+            possible,
+            frame,
             &self.gbuffer_targets,
             self.size,
+        );
+        if let Some(ao) = &mut self.ao {
+            let taa = self.taa.as_ref().map(crate::taa::Taa::uniform);
+            ao.set_temporal(gpu, taa, frame, &self.gbuffer_targets);
+        }
+        self.gbuffer = GBuffer::new(
+            &gpu.device,
+            &self.frame_layout,
+            &self.scene,
+            enabled && possible,
         );
         self.lighting = Lighting::new(
             &gpu.device,
@@ -1540,7 +1558,7 @@ impl Renderer {
                     shadows: shadow_maps,
                     bounce: None,
                     ibl: self.ibl.as_ref().map(|i| &i.group),
-                    ao: None,
+                    ao,
                 },
                 &self.scene,
                 span(Pass::LightingForward),

@@ -18,8 +18,10 @@
 //! eighth of the pattern's step every frame and each pixel's filtered visibility is averaged over
 //! up to 8 frames of the same surface, reprojected with TAA's matrices and kept only where the
 //! surface lies at the same distance (so 2 slices a pixel act as 256 once converged; the report's
-//! `ao` rows measure it after 8 frames). Without TAA each frame stands alone. The forward pass
-//! (objects marked `isDeferred: false`) is not occluded. Made only when the scene draws meshes into
+//! `ao` rows measure it after 8 frames). Without TAA each frame stands alone. The objects drawn
+//! forward (`isDeferred: false`) are occluded too: their depth and normals go into the G-buffer first
+//! (`gbuffer::GBuffer`'s prepass, only with this pass), and the forward pass reads the same
+//! visibility at its pixels. Made only when the scene draws meshes into
 //! the G-buffer and [`AoSettings::enabled`]; without, nothing of it exists and the lighting is built
 //! without its read. Measured against `reference::ao`'s ray tracing of the scene's triangles (the
 //! report's `ao` section).

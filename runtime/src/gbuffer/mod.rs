@@ -104,26 +104,63 @@ pub trait GBufferDraw {
 /// the grass). Its targets are the renderer's ([`Targets`]).
 pub struct GBuffer {
     pipeline: wgpu::RenderPipeline,
+    /// The forward objects' depth and normals, for the occlusion pass (with `forward_prepass`).
+    prepass: Option<wgpu::RenderPipeline>,
 }
 
 impl GBuffer {
+    /// The G-buffer pass; with `forward_prepass` (the scene has forward objects and an occlusion pass
+    /// reads the G-buffer), it also draws the forward objects' depth and normals, their depth biased a
+    /// few steps farther so the forward pass's own depth test still passes where they are.
     pub fn new(
         device: &wgpu::Device,
         frame_layout: &wgpu::BindGroupLayout,
         scene: &GpuScene,
+        forward_prepass: bool,
     ) -> Self {
         let targets: Vec<Option<wgpu::ColorTargetState>> = COLOR_FORMATS
             .iter()
             .map(|&(_, format)| Some(format.into()))
             .collect();
-        let pipeline = mesh_pipeline(
-            device,
-            &Program::gbuffer(),
-            [frame_layout, &scene.material_layout],
-            "fs_gbuffer",
-            &targets,
-        );
-        GBuffer { pipeline }
+        let program = Program::gbuffer();
+        let layouts = [frame_layout, &scene.material_layout];
+        let pipeline = mesh_pipeline(device, &program, layouts, "fs_gbuffer", &targets);
+        let prepass = (forward_prepass && !scene.forward_draws.is_empty()).then(|| {
+            // The normal alone of the colour targets.
+            let targets: Vec<Option<wgpu::ColorTargetState>> = COLOR_FORMATS
+                .iter()
+                .map(|&(label, format)| {
+                    Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: match label {
+                            "gbuffer.normal" => wgpu::ColorWrites::ALL,
+                            _ => wgpu::ColorWrites::empty(),
+                        },
+                    })
+                })
+                .collect();
+            program
+                .render_pipeline("vs_main")
+                .buffers(&[Some(vertex_layout())])
+                .fragment("fs_gbuffer", &targets)
+                .primitive(mesh_primitive())
+                .depth(wgpu::DepthStencilState {
+                    bias: wgpu::DepthBiasState {
+                        constant: -4,
+                        slope_scale: -1.0,
+                        clamp: 0.0,
+                    },
+                    ..depth_state(true)
+                })
+                .build(device, &layouts)
+        });
+        GBuffer { pipeline, prepass }
+    }
+
+    /// Whether it draws the forward objects' depth and normals too.
+    pub fn has_forward_prepass(&self) -> bool {
+        self.prepass.is_some()
     }
 
     /// Clears `targets` and draws every deferred surface into them.
@@ -164,6 +201,10 @@ impl GBuffer {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame_group, &[]);
         draw_meshes(&mut pass, scene, &scene.deferred_draws);
+        if let Some(prepass) = &self.prepass {
+            pass.set_pipeline(prepass);
+            draw_meshes(&mut pass, scene, &scene.forward_draws);
+        }
         for draw in extra {
             draw.draw(&mut pass, scene, frame_group);
         }

@@ -48,8 +48,8 @@ pub struct Lighting {
     forward: Option<wgpu::RenderPipeline>,
     /// With the sky's radiance cube: its group's index in the deferred and the forward pipelines.
     ibl_groups: Option<(u32, u32)>,
-    /// With the ambient occlusion: its group's index in the deferred pipeline.
-    ao_group: Option<u32>,
+    /// With the ambient occlusion: its group's index in the deferred and the forward pipelines.
+    ao_group: Option<(u32, u32)>,
 }
 
 fn gbuffer_group(
@@ -105,15 +105,21 @@ impl Lighting {
         )
         .fullscreen_pipeline(device, &groups, "fs_deferred", HDR_FORMAT);
         let deferred_ibl_group = 2 + u32::from(shadows) + u32::from(indirect_layout.is_some());
-        let ao_group = ao_layout.map(|_| deferred_ibl_group + u32::from(ibl));
+        let ao_group = ao_layout.map(|_| {
+            (
+                deferred_ibl_group + u32::from(ibl),
+                2 + u32::from(shadows) + u32::from(ibl),
+            )
+        });
         let forward = (!scene.forward_draws.is_empty()).then(|| {
             gbuffer::mesh_pipeline_with(
                 device,
-                &Program::forward(local_lights, shadows, ibl),
+                &Program::forward(local_lights, shadows, ibl, ao_layout.is_some()),
                 &[frame_layout, &scene.material_layout]
                     .into_iter()
                     .chain(shadow_layout)
                     .chain(ibl_layout)
+                    .chain(ao_layout)
                     .collect::<Vec<_>>(),
                 "fs_forward",
                 &[Some(HDR_FORMAT.into())],
@@ -178,7 +184,7 @@ impl Lighting {
         if let (Some((index, _)), Some(group)) = (self.ibl_groups, ibl) {
             pass.set_bind_group(index, group, &[]);
         }
-        if let (Some(index), Some(ao)) = (self.ao_group, ao) {
+        if let (Some((index, _)), Some(ao)) = (self.ao_group, ao) {
             pass.set_bind_group(index, ao.group, &[]);
         }
         pass.draw(0..3, 0..1);
@@ -198,6 +204,7 @@ impl Lighting {
             frame: frame_group,
             shadows,
             ibl,
+            ao,
             ..
         } = sources;
         let SceneTargets { hdr, depth } = targets;
@@ -219,6 +226,9 @@ impl Lighting {
         }
         if let (Some((_, index)), Some(group)) = (self.ibl_groups, ibl) {
             pass.set_bind_group(index, group, &[]);
+        }
+        if let (Some((_, index)), Some(ao)) = (self.ao_group, ao) {
+            pass.set_bind_group(index, ao.group, &[]);
         }
         gbuffer::draw_meshes(&mut pass, scene, &scene.forward_draws);
     }

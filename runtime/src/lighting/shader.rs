@@ -68,8 +68,9 @@ impl Program {
     }
 
     /// The forward lighting; its groups are frame, material and, with `shadows`, the shadows, then
-    /// with `ibl` the sky's radiance cube.
-    pub fn forward(local_lights: bool, shadows: bool, ibl: bool) -> Self {
+    /// with `ibl` the sky's radiance cube, then with `ao` the ambient occlusion (the forward objects'
+    /// depth and normals are in the G-buffer when it runs: `gbuffer::GBuffer`'s prepass).
+    pub fn forward(local_lights: bool, shadows: bool, ibl: bool, ao: bool) -> Self {
         let (frame, lights) = Self::frame_group(local_lights);
         let (shadow_file, shadow_group) = Self::shadow_files(shadows);
         let (ibl_file, ibl_group) = Self::ibl_files(ibl);
@@ -81,12 +82,14 @@ impl Program {
                 shadow_file,
                 lights,
                 ibl_file,
+                if ao { AO } else { NO_AO },
                 FORWARD,
             ],
             groups: [frame, MATERIAL]
                 .into_iter()
                 .chain(shadow_group)
                 .chain(ibl_group)
+                .chain(ao.then_some(LIGHTING_AO))
                 .collect(),
         }
     }
@@ -103,7 +106,9 @@ pub(crate) fn programs() -> Vec<Program> {
                 }
             }
             for shadows in [false, true] {
-                out.push(Program::forward(local, shadows, ibl));
+                for ao in [false, true] {
+                    out.push(Program::forward(local, shadows, ibl, ao));
+                }
             }
         }
     }

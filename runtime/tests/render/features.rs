@@ -493,3 +493,95 @@ fn ambient_occlusion_follows_its_switch_and_dims_the_ambient_alone() {
     direct.set_ao(gpu, false);
     assert_eq!(luminance(&mut direct), on, "the occlusion dimmed the sun");
 }
+
+/// Objects drawn forward (`isDeferred: false`) are occluded as the deferred ones are: their depth
+/// and normals go into the G-buffer before the occlusion pass (a prepass, only with the pass), so
+/// the floor around a forward box is occluded by it and the box's own ambient is dimmed; the prepass
+/// leaves the forward pass's own depth test passing (no hole: with no ambient the frame is the same
+/// with and without it).
+#[test]
+fn forward_objects_occlude_and_are_occluded() {
+    let Some(gpu) = common::gpu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let [floor, mut cube] = common::box_on_floor();
+    cube.deferred = false;
+    let pack = common::build_pack(dir.path(), &[floor, cube], &[]);
+    let camera = runtime::Camera::parse("0,3,5,0,-30").unwrap();
+    let mut settings = common::unit_exposure(1.0);
+    settings.ambient = runtime::settings::Ambient::Uniform([0.5; 3]);
+    settings.bloom.enabled = false;
+    settings.antialias.enabled = false;
+    let hdr = |r: &mut Renderer| -> Vec<f32> {
+        headless::render(gpu, r, &camera, 1);
+        runtime::capture::read_hdr(gpu, r.hdr())
+            .iter()
+            .map(|p| p[1])
+            .collect()
+    };
+    let mut renderer = Renderer::new(
+        gpu,
+        &pack,
+        settings.clone(),
+        headless::OUTPUT_FORMAT,
+        (96, 64),
+    )
+    .unwrap();
+    assert!(renderer.features().contains(&"gbuffer.forward_prepass"));
+    let with = hdr(&mut renderer);
+    let visibility = renderer.ao.as_ref().unwrap().read_visibility(gpu);
+    let hidden = visibility.iter().filter(|&&v| v < 0.7).count();
+    assert!(
+        hidden > 20,
+        "only {hidden} pixels occluded around the forward box"
+    );
+    renderer.set_ao(gpu, false);
+    assert!(!renderer.features().contains(&"gbuffer.forward_prepass"));
+    let without = hdr(&mut renderer);
+    // Where the occlusion dims the frame, both on the floor and on the box.
+    let depth_of_floor = {
+        let floor_only = common::build_pack(dir.path(), &[common::box_on_floor()[0].clone()], &[]);
+        let mut r = Renderer::new(
+            gpu,
+            &floor_only,
+            settings.clone(),
+            headless::OUTPUT_FORMAT,
+            (96, 64),
+        )
+        .unwrap();
+        headless::render(gpu, &mut r, &camera, 1);
+        r.read_depth(gpu)
+    };
+    let depth = renderer.read_depth(gpu);
+    let on_box: Vec<usize> = (0..depth.len())
+        .filter(|&k| depth[k] > depth_of_floor[k] + 1e-6)
+        .collect();
+    assert!(on_box.len() > 100, "the box covers {} pixels", on_box.len());
+    let dimmed_on_box = on_box
+        .iter()
+        .filter(|&&k| with[k] < 0.95 * without[k])
+        .count();
+    eprintln!(
+        "{hidden} pixels occluded; {dimmed_on_box} of the box's {} dimmed by 5% or more",
+        on_box.len()
+    );
+    assert!(
+        dimmed_on_box > 20,
+        "{dimmed_on_box} of the box's pixels dimmed"
+    );
+
+    // No ambient: the occlusion changes nothing, so the frame is the same with the prepass and
+    // without (the forward pass drew every pixel of the box either way).
+    settings.ambient = runtime::settings::Ambient::Uniform([0.0; 3]);
+    settings.sun_illuminance = 1000.0;
+    let [floor, mut cube] = common::box_on_floor();
+    cube.deferred = false;
+    let lit = common::build_pack(
+        dir.path(),
+        &[floor, cube],
+        &[common::sun(Vec3::new(0.3, -1.0, -0.4))],
+    );
+    let mut direct = Renderer::new(gpu, &lit, settings, headless::OUTPUT_FORMAT, (96, 64)).unwrap();
+    let on = hdr(&mut direct);
+    direct.set_ao(gpu, false);
+    assert_eq!(hdr(&mut direct), on, "the prepass changed the sunlit frame");
+}
