@@ -616,6 +616,9 @@ impl Renderer {
         out.extend(self.shadows.iter().flat_map(Shadows::features));
         out.extend(self.rsm.iter().map(|_| "rsm"));
         out.push("gbuffer");
+        if self.gbuffer.has_forward_prepass() {
+            out.push("gbuffer.forward_prepass");
+        }
         out.extend(self.ao.iter().map(|_| "ao"));
         out.push("lighting.deferred");
         if !self.scene.directional.is_empty() {
@@ -644,9 +647,6 @@ impl Renderer {
         }
         if self.taa.as_ref().is_some_and(|t| t.motion().is_some()) {
             out.push("taa.motion");
-        }
-        if self.gbuffer.has_forward_prepass() {
-            out.push("gbuffer.forward_prepass");
         }
         if self.ao.as_ref().is_some_and(Ao::is_temporal) {
             out.push("ao.temporal");

@@ -146,6 +146,7 @@ fn features_follow_the_pack() {
         features(&with_forward),
         [
             "gbuffer",
+            "gbuffer.forward_prepass",
             "ao",
             "lighting.deferred",
             "lighting.forward",
