@@ -1628,6 +1628,26 @@ fn sky_view(
     }
 }
 
+/// Turns on the grass's and the ocean's motion where TAA has a target for it and its settings ask
+/// (and off elsewhere).
+fn connect_motion(
+    device: &wgpu::Device,
+    frame_layout: &wgpu::BindGroupLayout,
+    taa: Option<&crate::taa::Taa>,
+    grass: Option<&mut Grass>,
+    ocean: Option<&mut Ocean>,
+) {
+    let asked = taa
+        .filter(|t| t.motion().is_some())
+        .map(|t| (t.settings().grass_motion, t.settings().ocean_motion));
+    if let Some(grass) = grass {
+        grass.set_motion(device, frame_layout, asked.is_some_and(|a| a.0));
+    }
+    if let Some(ocean) = ocean {
+        ocean.set_motion(device, frame_layout, asked.is_some_and(|a| a.1));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::uniform_ambient;
@@ -1653,25 +1673,5 @@ mod tests {
                 Some([2.0; 3])
             );
         }
-    }
-}
-
-/// Turns on the grass's and the ocean's motion where TAA has a target for it and its settings ask
-/// (and off elsewhere).
-fn connect_motion(
-    device: &wgpu::Device,
-    frame_layout: &wgpu::BindGroupLayout,
-    taa: Option<&crate::taa::Taa>,
-    grass: Option<&mut Grass>,
-    ocean: Option<&mut Ocean>,
-) {
-    let asked = taa
-        .filter(|t| t.motion().is_some())
-        .map(|t| (t.settings().grass_motion, t.settings().ocean_motion));
-    if let Some(grass) = grass {
-        grass.set_motion(device, frame_layout, asked.is_some_and(|a| a.0));
-    }
-    if let Some(ocean) = ocean {
-        ocean.set_motion(device, frame_layout, asked.is_some_and(|a| a.1));
     }
 }
