@@ -27,6 +27,10 @@ pub fn measure(gpu: &runtime::Gpu, scratch: &Path, quick: bool) -> Result<Sectio
             let s = TaaSettings { blend, ..defaults };
             settings.push((format!("blend {blend}"), s, &cameras[..1]));
         }
+        for gamma in [1.0, 2.0] {
+            let s = TaaSettings { gamma, ..defaults };
+            settings.push((format!("clip {gamma} sigma"), s, &cameras[..1]));
+        }
     }
     let mut rows = Vec::new();
     let mut floor = None;

@@ -35,16 +35,18 @@ pub struct TaaSettings {
     /// The current frame's share of the blend (0 to 1): lower converges to more samples, and lags
     /// more where the clip cannot tell.
     pub blend: f32,
-    /// The clip box's half size, in standard deviations of the neighbourhood's colours.
+    /// The clip box's half size, in standard deviations of the neighbourhood's colours (1.5: the
+    /// demo's main view 0.0489 against the supersampled frame, 0.0506 at 1.0, with less flicker and
+    /// no longer trail behind a moving camera in the render test).
     pub gamma: f32,
     /// Jitter positions before the sequence repeats.
     pub phases: u32,
     /// The grass's own motion in the wind reprojected too (else the clip alone bounds its ghosts):
-    /// on by default, 4% nearer the frame without TAA in a strong wind at 10 frames a second (the
+    /// on by default, 5% nearer the frame without TAA in a strong wind at 10 frames a second (the
     /// render test `taa::the_waves_and_the_grass_write_their_own_motion_and_taa_follows_it`).
     pub grass_motion: bool,
     /// The ocean's displacement reprojected too: off by default, because it made the same test's
-    /// waves 3% farther from their own frame. The sea's look moves with the waves' phase (a
+    /// waves 4% farther from their own frame. The sea's look moves with the waves' phase (a
     /// spectrum of speeds and directions, metres a second), not with the water the displacement
     /// follows (orbits of centimetres), so the water's motion does not say where its look was.
     pub ocean_motion: bool,
@@ -58,7 +60,7 @@ impl Default for TaaSettings {
         TaaSettings {
             enabled: false,
             blend: 0.1,
-            gamma: 1.0,
+            gamma: 1.5,
             phases: 8,
             grass_motion: true,
             ocean_motion: false,

@@ -269,9 +269,9 @@ fn the_waves_and_the_grass_write_their_own_motion_and_taa_follows_it() {
          motion, {:.5} without; waves {:.5} with, {:.5} without",
         grass_lag.0, grass_lag.1, sea_lag.0, sea_lag.1
     );
-    // The blades' motion brings TAA 4% nearer (0.00645 against 0.00674). The sea's makes it 3%
-    // worse (0.01570 against 0.01530): its look moves with its waves' phase (metres a second), not
+    // The blades' motion brings TAA 5% nearer (0.00634 against 0.00669). The sea's makes it 4%
+    // worse (0.01695 against 0.01633): its look moves with its waves' phase (metres a second), not
     // with its water (the displacement's orbits, centimetres), which is why it is off by default.
-    assert!(grass_lag.0 < 0.975 * grass_lag.1, "grass: {grass_lag:?}");
-    assert!(sea_lag.0 < 1.04 * sea_lag.1, "waves: {sea_lag:?}");
+    assert!(grass_lag.0 < 0.97 * grass_lag.1, "grass: {grass_lag:?}");
+    assert!(sea_lag.0 < 1.057 * sea_lag.1, "waves: {sea_lag:?}");
 }
