@@ -8,13 +8,13 @@ use runtime::RenderSettings;
 use runtime::taa::TaaSettings;
 use scenes::antialias;
 
-/// Mean FLIP of the main view with FXAA against the supersampled one: 0.0506 measured.
-const FLIP_FXAA: f64 = 0.075;
-/// TAA's, converged with the time stopped and with the time running: 0.0498 and 0.0499 measured.
-const FLIP_TAA: f64 = 0.074;
-const FLIP_TAA_MOVING: f64 = 0.074;
-/// The FLIP between two successive TAA frames of a still view: 0.0118 measured.
-const FLICKER_TAA: f64 = 0.017;
+/// Mean FLIP of the main view with FXAA against the supersampled one: 0.0517 measured.
+const FLIP_FXAA: f64 = 0.0775;
+/// TAA's, converged with the time stopped and with the time running: 0.0489 and 0.0490 measured.
+const FLIP_TAA: f64 = 0.073;
+const FLIP_TAA_MOVING: f64 = 0.073;
+/// The FLIP between two successive TAA frames of a still view: 0.0112 measured.
+const FLICKER_TAA: f64 = 0.0168;
 
 #[test]
 fn fxaa_and_taa_bring_the_frame_nearer_its_supersampled_self() {
