@@ -1,6 +1,7 @@
 //! Anti-aliasing of single frames: FXAA (`shaders/antialias/fxaa.wgsl`) over the tonemapped frame.
 //! With it on, the tonemap writes an sRGB texture of the frame's size, and this pass reads it and
-//! writes the output. No temporal anti-aliasing yet (issue 29 leaves TAA open).
+//! writes the output. Temporal anti-aliasing is `crate::taa`, on the HDR target before bloom; this
+//! one is for single frames (headless captures) and for TAA turned off.
 //!
 //! Made only when [`AntialiasSettings::enabled`].
 
