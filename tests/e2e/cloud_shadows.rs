@@ -54,7 +54,7 @@ fn clouds_shade_the_ground_as_their_density_says() {
 fn the_layer_takes_from_the_ambient_the_sky_it_hides() {
     let Some(gpu) = common::gpu() else { return };
     let scratch = tempfile::tempdir().unwrap();
-    for (coverage, bound, least_hidden) in [(0.45, 0.0175, 0.2), (0.7, 0.0055, 0.9)] {
+    for (coverage, bound, least_hidden) in [(0.45, 0.0175, 0.2), (0.7, 0.0054, 0.9)] {
         let c = scenes::cloud_ambient::measure(
             &gpu,
             scratch.path(),
